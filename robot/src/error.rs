@@ -1,0 +1,40 @@
+//! Errors of the robot model: bad parameters and impossible kinematics.
+
+use nalgebra::Vector2;
+use thiserror::Error;
+
+/// A robot file that cannot be used, or a pose the model cannot handle.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum RobotError {
+    /// The robot file could not be read.
+    #[error("{file}: cannot read the robot file: {reason}")]
+    Io { file: String, reason: String },
+    /// The TOML is malformed or a key has the wrong type (the message carries line and column).
+    #[error("{file}: {message}")]
+    Syntax { file: String, message: String },
+    /// A value that is physically impossible.
+    #[error("{file}: `{key}` = {value}: {reason}")]
+    Param {
+        file: String,
+        key: String,
+        value: String,
+        reason: String,
+    },
+    /// A point the arm cannot reach.
+    #[error("point ({x:.4}, {y:.4}) m is out of the arm's reach: distance from the base joint {distance_m:.4} m, reachable annulus [{min_m:.4}, {max_m:.4}] m", x = point.x, y = point.y)]
+    Unreachable {
+        point: Vector2<f64>,
+        distance_m: f64,
+        min_m: f64,
+        max_m: f64,
+    },
+    /// A point where the arm is (nearly) stretched or folded, so its Jacobian is singular.
+    #[error("point ({x:.4}, {y:.4}) m is singular for the arm: |sin(phi2r)| = {sin_phi2r:.2e} (arm stretched or folded)", x = point.x, y = point.y)]
+    Singular { point: Vector2<f64>, sin_phi2r: f64 },
+    /// A point where the two cables are parallel, so the structure matrix `S` is singular.
+    #[error("point ({x:.4}, {y:.4}) m makes both cables parallel: det(S) = {det:.2e}", x = point.x, y = point.y)]
+    CablesParallel { point: Vector2<f64>, det: f64 },
+}
+
+/// Shorthand for results of this crate.
+pub type Result<T> = std::result::Result<T, RobotError>;

@@ -1,0 +1,339 @@
+//! Robot parameters as written in a robot TOML file (every key carries its unit), and their
+//! validation. See `assets/robots/padova_2cable.toml` for the reference machine.
+
+use crate::error::{Result, RobotError};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Which of the two inverse-kinematics solutions the passive arm takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ElbowBranch {
+    /// `phi2r = phi2 - phi1 = +acos(...) > 0`: the elbow lies clockwise of the line O->P
+    /// (on the -X side when P is below O).
+    Positive,
+    /// `phi2r < 0`: the mirror branch.
+    Negative,
+}
+
+impl ElbowBranch {
+    /// `+1` or `-1`, the sign of `phi2r`.
+    pub fn sign(self) -> f64 {
+        match self {
+            ElbowBranch::Positive => 1.0,
+            ElbowBranch::Negative => -1.0,
+        }
+    }
+}
+
+/// The rectangular base polygon, centred at the origin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseParams {
+    /// `L_B`, extent along X, m.
+    pub width_m: f64,
+    /// `L_A`, extent along Y, m.
+    pub height_m: f64,
+}
+
+/// The passive two-link arm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmParams {
+    /// Base joint O, m.
+    pub base_joint_m: [f64; 2],
+    pub elbow_branch: ElbowBranch,
+    /// `z1`, m.
+    pub link1_length_m: f64,
+    /// `z2`, m.
+    pub link2_length_m: f64,
+    /// `zG1`, distance of link 1's centre of gravity from O, m.
+    pub link1_cog_m: f64,
+    /// `zG2`, distance of link 2's centre of gravity from the elbow E, m.
+    pub link2_cog_m: f64,
+    /// `m1`, kg.
+    pub link1_mass_kg: f64,
+    /// `m2`, kg.
+    pub link2_mass_kg: f64,
+    /// `m_enc2`, point mass at the elbow, kg.
+    pub elbow_encoder_mass_kg: f64,
+    /// `I1_O`, link 1 about O, kg m^2.
+    pub link1_inertia_o_kgm2: f64,
+    /// `I2_G2`, link 2 about its centre of gravity, kg m^2.
+    pub link2_inertia_g_kgm2: f64,
+    /// Counts per revolution of the link encoders (on `phi1` and on `phi2r`).
+    pub link_encoder_counts_per_rev: u32,
+}
+
+/// The payload disk at the tool centre point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadParams {
+    /// `M`, kg.
+    pub mass_kg: f64,
+    /// Disk radius, m (drawing and spin inertia only).
+    pub disk_radius_m: f64,
+}
+
+/// Admissible cable tensions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TensionLimits {
+    /// Lower bound, N (0 keeps the cables taut).
+    #[serde(default)]
+    pub tension_min_n: f64,
+    /// `tau_max`, N.
+    pub tension_max_n: f64,
+}
+
+/// One cable with its guide point, drive pulley and motor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CableParams {
+    pub name: String,
+    /// `A_i`, the cable exit (guide pulley), m.
+    pub exit_point_m: [f64; 2],
+    /// `l_route_i`, fixed run from the drive pulley to `A_i`, m.
+    pub route_length_m: f64,
+    /// Young's modulus E, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Cable diameter, m.
+    pub diameter_m: f64,
+    /// Cable damping `c_i` in `tau = k e + c ed`, N s/m.
+    pub damping_ns_per_m: f64,
+    /// `r_i`, m.
+    pub pulley_radius_m: f64,
+    /// `J_i`, kg m^2.
+    pub pulley_inertia_kgm2: f64,
+    /// `cv_i`, N m s.
+    pub pulley_damping_nms: f64,
+    /// `|u_i| <= motor_torque_max_nm`, N m.
+    pub motor_torque_max_nm: f64,
+    /// Rated (continuous) torque, N m, reported only.
+    pub motor_rated_torque_nm: f64,
+    /// Rated speed, rpm, reported only.
+    pub motor_rated_speed_rpm: f64,
+    /// Counts per revolution of the motor encoder.
+    pub motor_encoder_counts_per_rev: u32,
+}
+
+impl CableParams {
+    /// Cross-section `A = pi d^2 / 4`, m^2.
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0
+    }
+    /// Axial rigidity `E A`, N.
+    pub fn axial_rigidity_n(&self) -> f64 {
+        self.youngs_modulus_pa * self.area_m2()
+    }
+    /// Stiffness `k = E A / l_free` of a free length, N/m.
+    pub fn stiffness_npm(&self, free_length_m: f64) -> f64 {
+        self.axial_rigidity_n() / free_length_m
+    }
+}
+
+/// Every parameter of a robot file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotParams {
+    pub name: String,
+    /// g, m/s^2, along -Y.
+    pub gravity_mps2: f64,
+    pub base: BaseParams,
+    pub arm: ArmParams,
+    pub payload: PayloadParams,
+    pub limits: TensionLimits,
+    /// Exactly two cables.
+    pub cables: Vec<CableParams>,
+}
+
+fn bad(file: &str, key: &str, value: impl std::fmt::Display, reason: &str) -> RobotError {
+    RobotError::Param {
+        file: file.to_string(),
+        key: key.to_string(),
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+fn positive(file: &str, key: &str, v: f64) -> Result<()> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(bad(file, key, v, "must be a finite number > 0"));
+    }
+    Ok(())
+}
+
+fn non_negative(file: &str, key: &str, v: f64) -> Result<()> {
+    if !v.is_finite() || v < 0.0 {
+        return Err(bad(file, key, v, "must be a finite number >= 0"));
+    }
+    Ok(())
+}
+
+fn finite_point(file: &str, key: &str, p: [f64; 2]) -> Result<()> {
+    if !p[0].is_finite() || !p[1].is_finite() {
+        return Err(bad(
+            file,
+            key,
+            format!("[{}, {}]", p[0], p[1]),
+            "coordinates must be finite numbers",
+        ));
+    }
+    Ok(())
+}
+
+impl RobotParams {
+    /// Parse a robot file's text; `file` names it in error messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        let params: RobotParams = toml::from_str(text).map_err(|e| RobotError::Syntax {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        params.validate(file)?;
+        Ok(params)
+    }
+
+    /// Read and validate a robot file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
+            file: file.clone(),
+            reason: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, &file)
+    }
+
+    /// Check every physical constraint; the error names the key, the value and what is valid.
+    pub fn validate(&self, file: &str) -> Result<()> {
+        let f = file;
+        positive(f, "gravity_mps2", self.gravity_mps2)?;
+        positive(f, "base.width_m", self.base.width_m)?;
+        positive(f, "base.height_m", self.base.height_m)?;
+        let a = &self.arm;
+        finite_point(f, "arm.base_joint_m", a.base_joint_m)?;
+        positive(f, "arm.link1_length_m", a.link1_length_m)?;
+        positive(f, "arm.link2_length_m", a.link2_length_m)?;
+        non_negative(f, "arm.link1_cog_m", a.link1_cog_m)?;
+        non_negative(f, "arm.link2_cog_m", a.link2_cog_m)?;
+        if a.link1_cog_m > a.link1_length_m {
+            return Err(bad(
+                f,
+                "arm.link1_cog_m",
+                a.link1_cog_m,
+                &format!(
+                    "must lie on link 1: 0 <= link1_cog_m <= link1_length_m = {}",
+                    a.link1_length_m
+                ),
+            ));
+        }
+        if a.link2_cog_m > a.link2_length_m {
+            return Err(bad(
+                f,
+                "arm.link2_cog_m",
+                a.link2_cog_m,
+                &format!(
+                    "must lie on link 2: 0 <= link2_cog_m <= link2_length_m = {}",
+                    a.link2_length_m
+                ),
+            ));
+        }
+        positive(f, "arm.link1_mass_kg", a.link1_mass_kg)?;
+        positive(f, "arm.link2_mass_kg", a.link2_mass_kg)?;
+        non_negative(f, "arm.elbow_encoder_mass_kg", a.elbow_encoder_mass_kg)?;
+        positive(f, "arm.link1_inertia_o_kgm2", a.link1_inertia_o_kgm2)?;
+        positive(f, "arm.link2_inertia_g_kgm2", a.link2_inertia_g_kgm2)?;
+        // Parallel-axis theorem: the inertia about O is at least m1 zG1^2.
+        let i1_min = a.link1_mass_kg * a.link1_cog_m * a.link1_cog_m;
+        if a.link1_inertia_o_kgm2 < i1_min {
+            return Err(bad(
+                f,
+                "arm.link1_inertia_o_kgm2",
+                a.link1_inertia_o_kgm2,
+                &format!(
+                    "the inertia about O cannot be below m1 zG1^2 = {i1_min:.5} kg m^2 (parallel-axis theorem)"
+                ),
+            ));
+        }
+        if a.link_encoder_counts_per_rev == 0 {
+            return Err(bad(f, "arm.link_encoder_counts_per_rev", 0, "must be >= 1"));
+        }
+        positive(f, "payload.mass_kg", self.payload.mass_kg)?;
+        positive(f, "payload.disk_radius_m", self.payload.disk_radius_m)?;
+        let l = &self.limits;
+        non_negative(f, "limits.tension_min_n", l.tension_min_n)?;
+        positive(f, "limits.tension_max_n", l.tension_max_n)?;
+        if l.tension_max_n <= l.tension_min_n {
+            return Err(bad(
+                f,
+                "limits.tension_max_n",
+                l.tension_max_n,
+                &format!("must exceed limits.tension_min_n = {}", l.tension_min_n),
+            ));
+        }
+        if self.cables.len() != 2 {
+            return Err(bad(
+                f,
+                "cables",
+                format!("{} entries", self.cables.len()),
+                "this robot model needs exactly two [[cables]] tables",
+            ));
+        }
+        let (hw, hh) = (self.base.width_m / 2.0, self.base.height_m / 2.0);
+        let inside =
+            |p: [f64; 2]| p[0].abs() <= hw * (1.0 + 1e-9) && p[1].abs() <= hh * (1.0 + 1e-9);
+        if !inside(a.base_joint_m) {
+            return Err(bad(
+                f,
+                "arm.base_joint_m",
+                format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
+                &format!("the base joint must lie on or inside the base polygon |x| <= {hw}, |y| <= {hh}"),
+            ));
+        }
+        // The arm must reach the polygon's centre region: at least the centroid.
+        let reach = a.link1_length_m + a.link2_length_m;
+        let dist = (a.base_joint_m[0].powi(2) + a.base_joint_m[1].powi(2)).sqrt();
+        if dist >= reach {
+            return Err(bad(
+                f,
+                "arm.base_joint_m",
+                format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
+                &format!(
+                    "the arm (reach {reach} m) cannot reach the base polygon's centroid, {dist:.4} m away"
+                ),
+            ));
+        }
+        for (i, c) in self.cables.iter().enumerate() {
+            let k = |s: &str| format!("cables[{i}].{s}");
+            finite_point(f, &k("exit_point_m"), c.exit_point_m)?;
+            non_negative(f, &k("route_length_m"), c.route_length_m)?;
+            positive(f, &k("youngs_modulus_pa"), c.youngs_modulus_pa)?;
+            positive(f, &k("diameter_m"), c.diameter_m)?;
+            non_negative(f, &k("damping_ns_per_m"), c.damping_ns_per_m)?;
+            positive(f, &k("pulley_radius_m"), c.pulley_radius_m)?;
+            positive(f, &k("pulley_inertia_kgm2"), c.pulley_inertia_kgm2)?;
+            non_negative(f, &k("pulley_damping_nms"), c.pulley_damping_nms)?;
+            positive(f, &k("motor_torque_max_nm"), c.motor_torque_max_nm)?;
+            positive(f, &k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
+            positive(f, &k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
+            if c.motor_encoder_counts_per_rev == 0 {
+                return Err(bad(
+                    f,
+                    &k("motor_encoder_counts_per_rev"),
+                    0,
+                    "must be >= 1",
+                ));
+            }
+        }
+        let (p1, p2) = (self.cables[0].exit_point_m, self.cables[1].exit_point_m);
+        let sep = ((p1[0] - p2[0]).powi(2) + (p1[1] - p2[1]).powi(2)).sqrt();
+        if sep < 1e-6 {
+            return Err(bad(
+                f,
+                "cables[1].exit_point_m",
+                format!("[{}, {}]", p2[0], p2[1]),
+                "coincides with cables[0].exit_point_m: the two cable exits must be distinct points",
+            ));
+        }
+        Ok(())
+    }
+}
