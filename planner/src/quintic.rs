@@ -1,0 +1,79 @@
+//! Rest-to-rest quintic timing (MODEL.md section 4, eq. 9-10):
+//! `l(t) = b3 t^3 + b4 t^4 + b5 t^5`, `b3 = 10 L/tf^3`, `b4 = -15 L/tf^4`, `b5 = 6 L/tf^5`.
+
+/// A quintic profile covering `length` in `tf_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quintic {
+    pub length: f64,
+    pub tf_s: f64,
+}
+
+impl Quintic {
+    /// `(l, ld, ldd)` at time `t` (clamped to `[0, tf]`: at rest outside).
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let tf = self.tf_s;
+        let l = self.length;
+        if t <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        if t >= tf {
+            return (l, 0.0, 0.0);
+        }
+        let tau = t / tf;
+        let (t2, t3) = (tau * tau, tau * tau * tau);
+        let pos = l * (10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2);
+        let vel = l / tf * (30.0 * t2 - 60.0 * t3 + 30.0 * t2 * t2);
+        let acc = l / (tf * tf) * (60.0 * tau - 180.0 * t2 + 120.0 * t3);
+        (pos, vel, acc)
+    }
+
+    /// Jerk `l'''(t)`.
+    pub fn jerk(&self, t: f64) -> f64 {
+        if t <= 0.0 || t >= self.tf_s {
+            return 0.0;
+        }
+        let tau = t / self.tf_s;
+        self.length / self.tf_s.powi(3) * (60.0 - 360.0 * tau + 360.0 * tau * tau)
+    }
+
+    /// Peak speed `15 L / (8 tf)`, at `tf/2`.
+    pub fn peak_speed(&self) -> f64 {
+        15.0 * self.length / (8.0 * self.tf_s)
+    }
+
+    /// Peak acceleration magnitude `10 L / (sqrt(3) tf^2)`.
+    pub fn peak_acceleration(&self) -> f64 {
+        10.0 * self.length / (3f64.sqrt() * self.tf_s * self.tf_s)
+    }
+
+    /// Eq. 10: `tf = max( sqrt(10 L / (sqrt(3) ldd_max)), 15 L / (8 ld_lim) )`, and which term decides.
+    pub fn min_time(length: f64, ldd_max: f64, ld_lim: f64) -> (f64, Binding) {
+        let t_acc = (10.0 * length / (3f64.sqrt() * ldd_max)).sqrt();
+        let t_vel = 15.0 * length / (8.0 * ld_lim);
+        if t_acc >= t_vel {
+            (t_acc, Binding::Acceleration)
+        } else {
+            (t_vel, Binding::Velocity)
+        }
+    }
+}
+
+/// Which bound decides the minimum time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Binding {
+    Velocity,
+    Acceleration,
+    /// A tension or torque constraint of the time-optimal method.
+    Tension,
+}
+
+impl std::fmt::Display for Binding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Binding::Velocity => "velocity",
+            Binding::Acceleration => "acceleration",
+            Binding::Tension => "tension",
+        })
+    }
+}
