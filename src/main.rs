@@ -1,1 +1,193 @@
-fn main() {}
+//! `taut`: plan tension-safe trajectories for cable robots, simulate them, report.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use taut::output::{sibling, write_atomic, Csv};
+use taut::report::{envelope_csv, timed_csv, PlanSummary};
+use taut::Scenario;
+use taut_robot::prelude::*;
+
+#[derive(Parser)]
+#[command(
+    name = "taut",
+    version,
+    about = "Testbed for cable-driven parallel robots: tension-safe planning, elastic-cable simulation, telemetry"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a scenario's path and verify its tensions densely.
+    Plan {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+        /// Print one JSON object instead of the text summary.
+        #[arg(long)]
+        json: bool,
+        /// Write the constraint envelopes to FILE and the timed plan to FILE's `.timed.csv` sibling.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Sample rate of the timed plan in the CSV, Hz.
+        #[arg(long, default_value_t = 1000.0)]
+        rate_hz: f64,
+    },
+    /// Map the static equilibrium workspace of a robot over its base polygon.
+    Sew {
+        /// Robot TOML file.
+        robot: PathBuf,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write one row per grid point (x_m, y_m, class, tension1_n, tension2_n).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Grid points along X.
+        #[arg(long, default_value_t = 72)]
+        nx: usize,
+        /// Grid points along Y.
+        #[arg(long, default_value_t = 112)]
+        ny: usize,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Plan {
+            scenario,
+            json,
+            csv,
+            rate_hz,
+        } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz),
+        Command::Sew {
+            robot,
+            json,
+            csv,
+            nx,
+            ny,
+        } => cmd_sew(&robot, json, csv.as_deref(), nx, ny),
+    }
+}
+
+fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result<ExitCode> {
+    anyhow::ensure!(
+        rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
+        "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
+    );
+    let sc = Scenario::load(path)?;
+    let plan = sc.plan()?;
+    let summary = PlanSummary::new(&sc.spec.name, &plan);
+    if let Some(file) = csv {
+        let timed = sibling(file, "timed");
+        write_atomic(file, envelope_csv(&plan).as_bytes())
+            .with_context(|| format!("writing {}", file.display()))?;
+        write_atomic(&timed, timed_csv(&sc.robot, &plan, rate_hz).as_bytes())
+            .with_context(|| format!("writing {}", timed.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.text());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_sew(path: &Path, json: bool, csv: Option<&Path>, nx: usize, ny: usize) -> Result<ExitCode> {
+    anyhow::ensure!(
+        (2..=2000).contains(&nx),
+        "--nx {nx}: must be between 2 and 2000"
+    );
+    anyhow::ensure!(
+        (2..=2000).contains(&ny),
+        "--ny {ny}: must be between 2 and 2000"
+    );
+    let robot = Robot::load(path)?;
+    let map = sew_map(&robot, nx, ny);
+    if let Some(file) = csv {
+        let mut out = Csv::new(&["x_m", "y_m", "class", "tension1_n", "tension2_n"]);
+        for p in &map.points {
+            let class = serde_json::to_value(p.class)?
+                .as_str()
+                .unwrap_or("?")
+                .to_string();
+            out.raw(&format!(
+                "{},{},{},{},{}",
+                p.x_m, p.y_m, class, p.tension_n[0], p.tension_n[1]
+            ));
+        }
+        write_atomic(file, out.as_bytes())
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    let counts = [
+        ("feasible", map.count(SewClass::Feasible)),
+        ("slack", map.count(SewClass::Slack)),
+        ("overload", map.count(SewClass::Overload)),
+        ("unreachable", map.count(SewClass::Unreachable)),
+        ("singular", map.count(SewClass::Singular)),
+    ];
+    if json {
+        let mut obj = serde_json::json!({
+            "robot": robot.params.name,
+            "nx": nx, "ny": ny,
+            "fraction": map.fraction(),
+            "fraction_within_tension_max": map.fraction_within_limits(),
+        });
+        for (k, v) in counts {
+            obj[k] = v.into();
+        }
+        println!("{}", serde_json::to_string_pretty(&obj)?);
+    } else {
+        println!("robot        {}", robot.params.name);
+        println!(
+            "base polygon {} x {} m, grid {nx} x {ny}",
+            robot.params.base.width_m, robot.params.base.height_m
+        );
+        println!(
+            "SEW fraction {:.1} % of the base polygon (static tensions > 0); {:.1} % also within tension_max",
+            100.0 * map.fraction(),
+            100.0 * map.fraction_within_limits()
+        );
+        for (k, v) in counts {
+            println!("  {k:<12}{v:>7} points");
+        }
+        print!("{}", ascii_map(&map));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A coarse picture of the map, top row first: `#` feasible, `.` slack, `^` overload,
+/// ` ` unreachable, `x` singular.
+fn ascii_map(map: &SewMap) -> String {
+    let step_x = (map.nx / 36).max(1);
+    let step_y = (map.ny / 28).max(1);
+    let mut s = String::new();
+    for iy in (0..map.ny).rev().step_by(step_y) {
+        s.push_str("  |");
+        for ix in (0..map.nx).step_by(step_x) {
+            s.push(match map.points[iy * map.nx + ix].class {
+                SewClass::Feasible => '#',
+                SewClass::Slack => '.',
+                SewClass::Overload => '^',
+                SewClass::Unreachable => ' ',
+                SewClass::Singular => 'x',
+            });
+        }
+        s.push_str("|\n");
+    }
+    s
+}

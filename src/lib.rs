@@ -1,0 +1,10 @@
+//! # taut
+//!
+//! The command-line front of the taut testbed: scenario files, reports and output files. The
+//! mathematics lives in `taut-robot` and `taut-planner`, the physics in `taut-sim`.
+
+pub mod output;
+pub mod report;
+pub mod scenario;
+
+pub use scenario::{Scenario, ScenarioError};

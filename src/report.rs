@@ -1,0 +1,174 @@
+//! Summaries of plans for people (text) and machines (JSON, CSV).
+
+use crate::output::Csv;
+use serde::Serialize;
+use taut_planner::prelude::*;
+use taut_robot::Robot;
+
+/// The `taut plan --json` object (SI units).
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanSummary {
+    pub scenario: String,
+    pub path_kind: String,
+    /// Path length in the path coordinate (m on a line, rad on an arc).
+    pub path_length: f64,
+    pub path_length_m: f64,
+    pub path_unit: String,
+    pub timing: String,
+    pub tf_s: f64,
+    pub tf_min_s: f64,
+    pub time_scale: f64,
+    pub binding: Binding,
+    pub ld_lim: f64,
+    pub ldd_max: f64,
+    pub critical_l: f64,
+    pub critical_ldd: f64,
+    pub tension_min_n: [f64; 2],
+    pub tension_max_n: [f64; 2],
+    pub tension_bounds_n: [f64; 2],
+    pub verified: bool,
+    pub verification_samples: usize,
+    pub grid_points: usize,
+    pub peak_ld: f64,
+    pub peak_ldd: f64,
+}
+
+impl PlanSummary {
+    pub fn new(name: &str, plan: &Plan) -> Self {
+        let (mut peak_ld, mut peak_ldd) = (0.0f64, 0.0f64);
+        let n = plan.verification.samples.max(2);
+        for k in 0..n {
+            let (_, ld, ldd) = plan.profile.eval(plan.tf_s * k as f64 / (n - 1) as f64);
+            peak_ld = peak_ld.max(ld.abs());
+            peak_ldd = peak_ldd.max(ldd.abs());
+        }
+        PlanSummary {
+            scenario: name.to_string(),
+            path_kind: plan.request.path.kind().to_string(),
+            path_length: plan.length,
+            path_length_m: plan.length_m,
+            path_unit: plan.request.path.unit().to_string(),
+            timing: plan.request.settings.timing.to_string(),
+            tf_s: plan.tf_s,
+            tf_min_s: plan.tf_min_s,
+            time_scale: plan.request.settings.time_scale,
+            binding: plan.binding,
+            ld_lim: plan.ld_lim,
+            ldd_max: plan.critical.ldd_max,
+            critical_l: plan.critical.l,
+            critical_ldd: plan.critical.ldd,
+            tension_min_n: plan.verification.tension_min_n,
+            tension_max_n: plan.verification.tension_max_n,
+            tension_bounds_n: [plan.verification.bound_min_n, plan.verification.bound_max_n],
+            verified: plan.verification.ok,
+            verification_samples: plan.verification.samples,
+            grid_points: plan.grid.len(),
+            peak_ld,
+            peak_ldd,
+        }
+    }
+
+    /// The readable summary of `taut plan`.
+    pub fn text(&self) -> String {
+        let u = &self.path_unit;
+        let mut s = String::new();
+        s += &format!("scenario     {}\n", self.scenario);
+        s += &format!(
+            "path         {} of {:.4} {u} ({:.4} m), {} grid points\n",
+            self.path_kind, self.path_length, self.path_length_m, self.grid_points
+        );
+        s += &format!("timing       {}", self.timing);
+        if self.time_scale != 1.0 {
+            s += &format!(
+                " scaled by {} (tf_min {:.4} s)",
+                self.time_scale, self.tf_min_s
+            );
+        }
+        s += "\n";
+        s += &format!(
+            "tf           {:.4} s, decided by the {} bound\n",
+            self.tf_s, self.binding
+        );
+        s += &format!(
+            "speed limit  ld_lim = {:.4} {u}/s (peak planned {:.4} {u}/s)\n",
+            self.ld_lim, self.peak_ld
+        );
+        s +=
+            &format!(
+            "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2)\n",
+            self.ldd_max,
+            self.critical_l,
+            if self.critical_ldd < 0.0 { "ldd_inf" } else { "ldd_sup" },
+            self.critical_ldd
+        );
+        for i in 0..2 {
+            s += &format!(
+                "cable {}      tension {:8.3} .. {:8.3} N\n",
+                i + 1,
+                self.tension_min_n[i],
+                self.tension_max_n[i]
+            );
+        }
+        s += &format!(
+            "verified     {} ({} samples, bounds [{}, {}] N)\n",
+            if self.verified {
+                "yes"
+            } else {
+                "NO: the plan breaks the tension bounds"
+            },
+            self.verification_samples,
+            self.tension_bounds_n[0],
+            self.tension_bounds_n[1]
+        );
+        s
+    }
+}
+
+/// Constraint envelopes along the path: `l, ld_lim, ldd_inf, ldd_sup`, plus `u_i`, `s_i`.
+pub fn envelope_csv(plan: &Plan) -> Csv {
+    let mut csv = Csv::new(&[
+        "l", "ld_lim", "ldd_inf", "ldd_sup", "u1_n", "u2_n", "s1_n", "s2_n",
+    ]);
+    for e in &plan.envelope.points {
+        csv.row(&[
+            e.l,
+            plan.envelope.ld_lim,
+            e.ldd_inf,
+            e.ldd_sup,
+            e.u[0],
+            e.u[1],
+            e.s[0],
+            e.s[1],
+        ]);
+    }
+    csv
+}
+
+/// The timed plan sampled at `rate_hz`, with the model's tensions.
+pub fn timed_csv(robot: &Robot, plan: &Plan, rate_hz: f64) -> Csv {
+    let mut csv = Csv::new(&[
+        "time_s",
+        "l",
+        "ld",
+        "ldd",
+        "x_m",
+        "y_m",
+        "xd_mps",
+        "yd_mps",
+        "xdd_mps2",
+        "ydd_mps2",
+        "tension1_n",
+        "tension2_n",
+    ]);
+    for p in plan.sample_at_rate(rate_hz) {
+        let tau = robot
+            .tensions(p.x, p.xd, p.xdd)
+            .map(|t| [t.x, t.y])
+            .unwrap_or([f64::NAN; 2]);
+        csv.row(&[
+            p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y, tau[0],
+            tau[1],
+        ]);
+    }
+    csv
+}

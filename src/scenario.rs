@@ -1,0 +1,303 @@
+//! Scenario files: which robot, which path, which limits, how to plan, simulate and check.
+//! Every key carries its unit; unknown keys are errors. See `docs/scenarios.md`.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use taut_planner::path::Path as _;
+use taut_planner::prelude::*;
+use taut_robot::{Robot, RobotError};
+use thiserror::Error;
+
+/// A scenario file that cannot be used. Every variant names the file.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    #[error("{file}: cannot read: {reason}")]
+    Io { file: String, reason: String },
+    #[error("{file}: {message}")]
+    Syntax { file: String, message: String },
+    #[error("{file}: `{key}` = {value}: {reason}")]
+    Value {
+        file: String,
+        key: String,
+        value: String,
+        reason: String,
+    },
+    #[error("{file}: robot file: {source}")]
+    Robot { file: String, source: RobotError },
+    #[error("{file}: cannot plan: {source}")]
+    Plan { file: String, source: PlanError },
+}
+
+/// A speed limit given as a number or as `"auto"`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum LimitValue {
+    Number(f64),
+    Word(String),
+}
+
+/// The `[limits]` table.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Path speed limit on a line, m/s, or `"auto"`.
+    pub speed_limit_mps: Option<LimitValue>,
+    /// Path speed limit on an arc, rad/s, or `"auto"`.
+    pub angular_speed_limit_radps: Option<LimitValue>,
+    /// Override of the robot file's lower tension bound, N.
+    pub tension_min_n: Option<f64>,
+    /// Override of the robot file's upper tension bound, N.
+    pub tension_max_n: Option<f64>,
+}
+
+/// A scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Robot file, relative to the scenario file.
+    pub robot: String,
+    pub path: PathSpec,
+    #[serde(default)]
+    pub limits: LimitsSpec,
+    #[serde(default)]
+    pub planner: PlannerSettings,
+}
+
+/// A loaded, validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Where it came from (a path, or `<embedded ...>`).
+    pub file: String,
+    pub spec: ScenarioFile,
+    pub robot: Robot,
+    pub request: PlanRequest,
+}
+
+/// The paper's T1 scenario and robot, built into the binary.
+pub const EMBEDDED_T1: &str = include_str!("../scenarios/paper_t1_line.toml");
+/// The reference robot, built into the binary.
+pub const EMBEDDED_ROBOT: &str = include_str!("../assets/robots/padova_2cable.toml");
+
+impl Scenario {
+    /// Load a scenario file and the robot file it names.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            file: file.clone(),
+            reason: e.to_string(),
+        })?;
+        let spec = parse(&text, &file)?;
+        let robot_path = resolve(path, &spec.robot);
+        if !robot_path.is_file() {
+            return Err(ScenarioError::Value {
+                file,
+                key: "robot".into(),
+                value: format!("\"{}\"", spec.robot),
+                reason: format!(
+                    "no robot file at {} (paths are relative to the scenario file)",
+                    robot_path.display()
+                ),
+            });
+        }
+        let robot = Robot::load(&robot_path).map_err(|source| ScenarioError::Robot {
+            file: file.clone(),
+            source,
+        })?;
+        Self::assemble(file, spec, robot)
+    }
+
+    /// The paper's T1, embedded in the binary.
+    pub fn embedded_t1() -> Scenario {
+        let file = "<embedded scenarios/paper_t1_line.toml>".to_string();
+        let spec = parse(EMBEDDED_T1, &file).expect("the embedded scenario parses");
+        let robot = Robot::from_toml_str(
+            EMBEDDED_ROBOT,
+            "<embedded assets/robots/padova_2cable.toml>",
+        )
+        .expect("the embedded robot is valid");
+        Self::assemble(file, spec, robot).expect("the embedded scenario is valid")
+    }
+
+    /// Load from text with the robot given (tests, fuzzing).
+    pub fn from_text(text: &str, file: &str, robot: Robot) -> Result<Scenario, ScenarioError> {
+        let spec = parse(text, file)?;
+        Self::assemble(file.to_string(), spec, robot)
+    }
+
+    fn assemble(file: String, spec: ScenarioFile, robot: Robot) -> Result<Scenario, ScenarioError> {
+        let bad = |key: &str, value: String, reason: String| ScenarioError::Value {
+            file: file.clone(),
+            key: key.into(),
+            value,
+            reason,
+        };
+        let min_n = spec
+            .limits
+            .tension_min_n
+            .unwrap_or(robot.params.limits.tension_min_n);
+        let max_n = spec
+            .limits
+            .tension_max_n
+            .unwrap_or(robot.params.limits.tension_max_n);
+        if !(min_n.is_finite() && min_n >= 0.0) {
+            return Err(bad(
+                "limits.tension_min_n",
+                min_n.to_string(),
+                "must be a finite number >= 0".into(),
+            ));
+        }
+        if !(max_n.is_finite() && max_n > min_n) {
+            return Err(bad(
+                "limits.tension_max_n",
+                max_n.to_string(),
+                format!("must be finite and exceed tension_min_n = {min_n}"),
+            ));
+        }
+        check_path(&spec.path).map_err(|(k, v, r)| bad(&k, v, r))?;
+        let (key, wrong, value) = match spec.path {
+            PathSpec::Line(_) => (
+                "limits.speed_limit_mps",
+                spec.limits
+                    .angular_speed_limit_radps
+                    .as_ref()
+                    .map(|_| "limits.angular_speed_limit_radps"),
+                spec.limits.speed_limit_mps.clone(),
+            ),
+            PathSpec::Arc(_) => (
+                "limits.angular_speed_limit_radps",
+                spec.limits
+                    .speed_limit_mps
+                    .as_ref()
+                    .map(|_| "limits.speed_limit_mps"),
+                spec.limits.angular_speed_limit_radps.clone(),
+            ),
+        };
+        if let Some(w) = wrong {
+            return Err(bad(
+                w,
+                "(set)".into(),
+                format!(
+                    "does not apply to a path of kind \"{}\"; use `{key}`",
+                    spec.path.kind()
+                ),
+            ));
+        }
+        let speed_limit = match value {
+            None => {
+                return Err(bad(
+                    key,
+                    "(missing)".into(),
+                    "a path speed limit is required: a number > 0 or \"auto\"".into(),
+                ))
+            }
+            Some(LimitValue::Number(v)) if v.is_finite() && v > 0.0 => SpeedLimit::Value(v),
+            Some(LimitValue::Number(v)) => {
+                return Err(bad(
+                    key,
+                    v.to_string(),
+                    "must be a finite number > 0 or \"auto\"".into(),
+                ))
+            }
+            Some(LimitValue::Word(w)) if w == "auto" => SpeedLimit::Auto,
+            Some(LimitValue::Word(w)) => {
+                return Err(bad(
+                    key,
+                    format!("\"{w}\""),
+                    "must be a number > 0 or \"auto\"".into(),
+                ))
+            }
+        };
+        let request = PlanRequest {
+            path: spec.path.clone(),
+            speed_limit,
+            bounds: TensionBounds { min_n, max_n },
+            settings: spec.planner.clone(),
+        };
+        Ok(Scenario {
+            file,
+            spec,
+            robot,
+            request,
+        })
+    }
+
+    /// Plan the scenario's path.
+    pub fn plan(&self) -> Result<Plan, ScenarioError> {
+        taut_planner::plan(&self.robot, &self.request).map_err(|source| ScenarioError::Plan {
+            file: self.file.clone(),
+            source,
+        })
+    }
+}
+
+fn parse(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
+    toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+fn resolve(scenario: &Path, target: &str) -> PathBuf {
+    let t = Path::new(target);
+    if t.is_absolute() {
+        t.to_path_buf()
+    } else {
+        scenario.parent().unwrap_or(Path::new(".")).join(t)
+    }
+}
+
+fn check_path(p: &PathSpec) -> Result<(), (String, String, String)> {
+    let finite2 = |k: &str, v: [f64; 2]| {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err((
+                k.to_string(),
+                format!("[{}, {}]", v[0], v[1]),
+                "coordinates must be finite".to_string(),
+            ))
+        }
+    };
+    match p {
+        PathSpec::Line(l) => {
+            finite2("path.start_m", l.start_m)?;
+            finite2("path.end_m", l.end_m)?;
+            if l.length() < 1e-9 {
+                return Err((
+                    "path.end_m".into(),
+                    format!("[{}, {}]", l.end_m[0], l.end_m[1]),
+                    "coincides with path.start_m: a line needs two distinct points".into(),
+                ));
+            }
+        }
+        PathSpec::Arc(a) => {
+            finite2("path.center_m", a.center_m)?;
+            if !(a.radius_m.is_finite() && a.radius_m > 0.0) {
+                return Err((
+                    "path.radius_m".into(),
+                    a.radius_m.to_string(),
+                    "must be a finite number > 0".into(),
+                ));
+            }
+            if !a.start_angle_rad.is_finite() {
+                return Err((
+                    "path.start_angle_rad".into(),
+                    a.start_angle_rad.to_string(),
+                    "must be finite".into(),
+                ));
+            }
+            if !(a.sweep_rad.is_finite() && a.sweep_rad != 0.0 && a.sweep_rad.abs() <= 100.0) {
+                return Err((
+                    "path.sweep_rad".into(),
+                    a.sweep_rad.to_string(),
+                    "must be finite, non-zero, |sweep| <= 100 rad (positive counter-clockwise)"
+                        .into(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
