@@ -108,30 +108,20 @@ fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result
 }
 
 fn cmd_sew(path: &Path, json: bool, csv: Option<&Path>, nx: usize, ny: usize) -> Result<ExitCode> {
-    anyhow::ensure!(
-        (2..=2000).contains(&nx),
-        "--nx {nx}: must be between 2 and 2000"
-    );
-    anyhow::ensure!(
-        (2..=2000).contains(&ny),
-        "--ny {ny}: must be between 2 and 2000"
-    );
+    anyhow::ensure!((2..=2000).contains(&nx), "--nx {nx}: must be between 2 and 2000");
+    anyhow::ensure!((2..=2000).contains(&ny), "--ny {ny}: must be between 2 and 2000");
     let robot = Robot::load(path)?;
     let map = sew_map(&robot, nx, ny);
     if let Some(file) = csv {
         let mut out = Csv::new(&["x_m", "y_m", "class", "tension1_n", "tension2_n"]);
         for p in &map.points {
-            let class = serde_json::to_value(p.class)?
-                .as_str()
-                .unwrap_or("?")
-                .to_string();
+            let class = serde_json::to_value(p.class)?.as_str().unwrap_or("?").to_string();
             out.raw(&format!(
                 "{},{},{},{},{}",
                 p.x_m, p.y_m, class, p.tension_n[0], p.tension_n[1]
             ));
         }
-        write_atomic(file, out.as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
+        write_atomic(file, out.as_bytes()).with_context(|| format!("writing {}", file.display()))?;
     }
     let counts = [
         ("feasible", map.count(SewClass::Feasible)),

@@ -79,10 +79,7 @@ impl PlanSummary {
         );
         s += &format!("timing       {}", self.timing);
         if self.time_scale != 1.0 {
-            s += &format!(
-                " scaled by {} (tf_min {:.4} s)",
-                self.time_scale, self.tf_min_s
-            );
+            s += &format!(" scaled by {} (tf_min {:.4} s)", self.time_scale, self.tf_min_s);
         }
         s += "\n";
         s += &format!(
@@ -93,12 +90,15 @@ impl PlanSummary {
             "speed limit  ld_lim = {:.4} {u}/s (peak planned {:.4} {u}/s)\n",
             self.ld_lim, self.peak_ld
         );
-        s +=
-            &format!(
+        s += &format!(
             "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2)\n",
             self.ldd_max,
             self.critical_l,
-            if self.critical_ldd < 0.0 { "ldd_inf" } else { "ldd_sup" },
+            if self.critical_ldd < 0.0 {
+                "ldd_inf"
+            } else {
+                "ldd_sup"
+            },
             self.critical_ldd
         );
         for i in 0..2 {
@@ -166,8 +166,7 @@ pub fn timed_csv(robot: &Robot, plan: &Plan, rate_hz: f64) -> Csv {
             .map(|t| [t.x, t.y])
             .unwrap_or([f64::NAN; 2]);
         csv.row(&[
-            p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y, tau[0],
-            tau[1],
+            p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y, tau[0], tau[1],
         ]);
     }
     csv

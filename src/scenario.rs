@@ -113,11 +113,8 @@ impl Scenario {
     pub fn embedded_t1() -> Scenario {
         let file = "<embedded scenarios/paper_t1_line.toml>".to_string();
         let spec = parse(EMBEDDED_T1, &file).expect("the embedded scenario parses");
-        let robot = Robot::from_toml_str(
-            EMBEDDED_ROBOT,
-            "<embedded assets/robots/padova_2cable.toml>",
-        )
-        .expect("the embedded robot is valid");
+        let robot = Robot::from_toml_str(EMBEDDED_ROBOT, "<embedded assets/robots/padova_2cable.toml>")
+            .expect("the embedded robot is valid");
         Self::assemble(file, spec, robot).expect("the embedded scenario is valid")
     }
 
@@ -293,8 +290,7 @@ fn check_path(p: &PathSpec) -> Result<(), (String, String, String)> {
                 return Err((
                     "path.sweep_rad".into(),
                     a.sweep_rad.to_string(),
-                    "must be finite, non-zero, |sweep| <= 100 rad (positive counter-clockwise)"
-                        .into(),
+                    "must be finite, non-zero, |sweep| <= 100 rad (positive counter-clockwise)".into(),
                 ));
             }
         }

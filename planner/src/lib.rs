@@ -19,9 +19,7 @@ pub use plan::{plan, Plan, PlanRequest, PlannerSettings, SpeedLimit, TimingMetho
 
 /// The usual imports.
 pub mod prelude {
-    pub use crate::constraints::{
-        CriticalAcceleration, Envelope, EnvelopePoint, GridPoint, TensionBounds,
-    };
+    pub use crate::constraints::{CriticalAcceleration, Envelope, EnvelopePoint, GridPoint, TensionBounds};
     pub use crate::error::PlanError;
     pub use crate::path::{Arc, Line, Path, PathPoint, PathSpec};
     pub use crate::plan::{plan, Plan, PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};

@@ -310,23 +310,11 @@ pub fn violation(plan: &Plan) -> PlanError {
     for i in 0..2 {
         let below = v.bound_min_n - v.tension_min_n[i];
         if below > worst.4 {
-            worst = (
-                i,
-                v.tension_min_n[i],
-                v.time_of_min_s[i],
-                v.l_of_min[i],
-                below,
-            );
+            worst = (i, v.tension_min_n[i], v.time_of_min_s[i], v.l_of_min[i], below);
         }
         let above = v.tension_max_n[i] - v.bound_max_n;
         if above > worst.4 {
-            worst = (
-                i,
-                v.tension_max_n[i],
-                v.time_of_max_s[i],
-                v.l_of_max[i],
-                above,
-            );
+            worst = (i, v.tension_max_n[i], v.time_of_max_s[i], v.l_of_max[i], above);
         }
     }
     let hint = if plan.request.settings.time_scale < 1.0 {

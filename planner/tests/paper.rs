@@ -70,9 +70,7 @@ fn a_plan_faster_than_allowed_is_caught_by_the_verification() {
     let mut req = t1();
     req.settings.time_scale = 0.8;
     match plan(&robot(), &req) {
-        Err(PlanError::Violation {
-            cable, tension_n, ..
-        }) => {
+        Err(PlanError::Violation { cable, tension_n, .. }) => {
             assert_eq!(cable, 2);
             assert!(tension_n < 0.0);
         }
@@ -138,10 +136,7 @@ fn a_too_high_speed_limit_names_the_largest_that_works() {
     req.speed_limit = SpeedLimit::Value(largest * 0.999);
     plan(&robot(), &req).expect("just below the largest limit the plan exists");
     req.speed_limit = SpeedLimit::Value(largest * 1.001);
-    assert!(matches!(
-        plan(&robot(), &req),
-        Err(PlanError::SpeedLimit { .. })
-    ));
+    assert!(matches!(plan(&robot(), &req), Err(PlanError::SpeedLimit { .. })));
 }
 
 #[test]

@@ -308,12 +308,7 @@ impl Robot {
     }
 
     /// Eq. 3-4: cable tensions that produce the motion `(x, xd, xdd)`, N.
-    pub fn tensions(
-        &self,
-        x: Vector2<f64>,
-        xd: Vector2<f64>,
-        xdd: Vector2<f64>,
-    ) -> Result<Vector2<f64>> {
+    pub fn tensions(&self, x: Vector2<f64>, xd: Vector2<f64>, xdd: Vector2<f64>) -> Result<Vector2<f64>> {
         Ok(self.dynamics(x)?.tensions(xd, xdd))
     }
 

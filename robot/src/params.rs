@@ -279,8 +279,7 @@ impl RobotParams {
             ));
         }
         let (hw, hh) = (self.base.width_m / 2.0, self.base.height_m / 2.0);
-        let inside =
-            |p: [f64; 2]| p[0].abs() <= hw * (1.0 + 1e-9) && p[1].abs() <= hh * (1.0 + 1e-9);
+        let inside = |p: [f64; 2]| p[0].abs() <= hw * (1.0 + 1e-9) && p[1].abs() <= hh * (1.0 + 1e-9);
         if !inside(a.base_joint_m) {
             return Err(bad(
                 f,
@@ -316,12 +315,7 @@ impl RobotParams {
             positive(f, &k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
             positive(f, &k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
             if c.motor_encoder_counts_per_rev == 0 {
-                return Err(bad(
-                    f,
-                    &k("motor_encoder_counts_per_rev"),
-                    0,
-                    "must be >= 1",
-                ));
+                return Err(bad(f, &k("motor_encoder_counts_per_rev"), 0, "must be >= 1"));
             }
         }
         let (p1, p2) = (self.cables[0].exit_point_m, self.cables[1].exit_point_m);

@@ -41,14 +41,15 @@ pub struct SewMap {
 }
 
 impl SewMap {
-    /// Fraction of the grid (hence of the polygon's area) that is feasible.
+    /// Fraction of the grid (hence of the polygon's area) in the SEW: both static tensions > 0
+    /// (MODEL.md section 2), whatever their size.
     pub fn fraction(&self) -> f64 {
-        let n = self
-            .points
-            .iter()
-            .filter(|p| p.class == SewClass::Feasible)
-            .count();
-        n as f64 / self.points.len() as f64
+        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len() as f64
+    }
+
+    /// Fraction where both static tensions are in `(0, tension_max]`.
+    pub fn fraction_within_limits(&self) -> f64 {
+        self.count(SewClass::Feasible) as f64 / self.points.len() as f64
     }
 
     /// Number of points in a class.

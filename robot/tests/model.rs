@@ -107,11 +107,7 @@ fn mass_matrix_is_the_hessian_of_the_kinetic_energy() {
             };
             let fd = (e(h, h) - e(h, -h) - e(-h, h) + e(-h, -h)) / (4.0 * h * h);
             // the payload would add M z1 z2 terms; with M ~ 0 only the arm remains
-            assert!(
-                (fd - m[(i, j)]).abs() < 1e-9,
-                "M[{i}{j}] = {} vs {fd}",
-                m[(i, j)]
-            );
+            assert!((fd - m[(i, j)]).abs() < 1e-9, "M[{i}{j}] = {} vs {fd}", m[(i, j)]);
         }
     }
 }
