@@ -1,0 +1,123 @@
+//! `taut plan` and `taut sew` from the outside: exit codes, JSON fields, CSV files, and the
+//! numbers cross-checked against the library by an independent evaluation.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn taut() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_taut"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("taut-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn plan_json_has_the_documented_fields_and_agrees_with_quintic_closed_forms() {
+    let out = taut()
+        .arg("plan")
+        .arg(root().join("scenarios/paper_t1_line.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "path_length",
+        "tf_s",
+        "binding",
+        "ld_lim",
+        "ldd_max",
+        "critical_l",
+        "critical_ldd",
+        "tension_min_n",
+        "tension_max_n",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    let l = v["path_length"].as_f64().unwrap();
+    assert!((l - (0.3f64.powi(2) + 0.6f64.powi(2)).sqrt()).abs() < 1e-12);
+    let tf = v["tf_s"].as_f64().unwrap();
+    let ldd_max = v["ldd_max"].as_f64().unwrap();
+    // eq. 10 when the acceleration bound decides
+    assert_eq!(v["binding"], "acceleration");
+    assert!((tf - (10.0 * l / (3f64.sqrt() * ldd_max)).sqrt()).abs() < 1e-12);
+    assert!(15.0 * l / (8.0 * tf) <= v["ld_lim"].as_f64().unwrap());
+    assert!(v["critical_ldd"].as_f64().unwrap() < 0.0);
+    let tmin = v["tension_min_n"].as_array().unwrap();
+    assert_eq!(tmin.len(), 2);
+    assert!(tmin.iter().all(|t| t.as_f64().unwrap() >= 0.0));
+}
+
+#[test]
+fn plan_text_names_binding_and_tensions() {
+    let out = taut()
+        .arg("plan")
+        .arg(root().join("scenarios/paper_t2_circle.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("velocity bound"), "{s}");
+    assert!(s.contains("cable 1") && s.contains("cable 2"), "{s}");
+}
+
+#[test]
+fn plan_csv_writes_envelopes_and_the_timed_plan() {
+    let d = tmpdir("csv");
+    let f = d.join("t1.csv");
+    let out = taut()
+        .arg("plan")
+        .arg(root().join("scenarios/paper_t1_line.toml"))
+        .arg("--csv")
+        .arg(&f)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let env = std::fs::read_to_string(&f).unwrap();
+    let mut lines = env.lines();
+    assert!(lines.next().unwrap().starts_with("l,ld_lim,ldd_inf,ldd_sup"));
+    assert_eq!(lines.count(), 1000);
+    let timed = std::fs::read_to_string(d.join("t1.timed.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = timed
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // the x column integrates the xd column (trapezoid), an independent check of the sampling
+    let mut x = rows[0][4];
+    for w in rows.windows(2) {
+        x += 0.5 * (w[0][6] + w[1][6]) * (w[1][0] - w[0][0]);
+    }
+    assert!((x - rows.last().unwrap()[4]).abs() < 1e-5, "{x}");
+    assert!((rows.last().unwrap()[4] - 0.3).abs() < 1e-9);
+    // no temporary files left behind
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 2);
+}
+
+#[test]
+fn sew_reports_a_fraction_between_zero_and_one() {
+    let out = taut()
+        .args(["sew", "--json", "--nx", "36", "--ny", "56"])
+        .arg(root().join("assets/robots/padova_2cable.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = v["fraction"].as_f64().unwrap();
+    assert!(f > 0.3 && f < 1.0, "{f}");
+}
+
+#[test]
+fn missing_file_exits_2_with_the_file_named() {
+    let out = taut().args(["plan", "no/such/file.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.toml"));
+}
