@@ -59,11 +59,96 @@ pub struct ScenarioFile {
     pub description: String,
     /// Robot file, relative to the scenario file.
     pub robot: String,
-    pub path: PathSpec,
+    pub path: RawPath,
     #[serde(default)]
     pub limits: LimitsSpec,
     #[serde(default)]
     pub planner: PlannerSettings,
+}
+
+/// The `[path]` table as written: every key of every kind, so that a wrong type is reported with
+/// its line and column (serde's tagged enums lose positions), then checked against `kind`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPath {
+    pub kind: PathKind,
+    pub start_m: Option<[f64; 2]>,
+    pub end_m: Option<[f64; 2]>,
+    pub center_m: Option<[f64; 2]>,
+    pub radius_m: Option<f64>,
+    pub start_angle_rad: Option<f64>,
+    pub sweep_rad: Option<f64>,
+}
+
+/// Path kinds a scenario can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PathKind {
+    Line,
+    Arc,
+}
+
+impl RawPath {
+    /// The path this table describes; errors name the key.
+    pub fn to_spec(&self) -> Result<PathSpec, (String, String, String)> {
+        let kind = match self.kind {
+            PathKind::Line => "line",
+            PathKind::Arc => "arc",
+        };
+        let need = |name: &str, v: Option<[f64; 2]>| {
+            v.ok_or_else(|| {
+                (
+                    format!("path.{name}"),
+                    "(missing)".to_string(),
+                    format!("required for kind \"{kind}\""),
+                )
+            })
+        };
+        let needf = |name: &str, v: Option<f64>| {
+            v.ok_or_else(|| {
+                (
+                    format!("path.{name}"),
+                    "(missing)".to_string(),
+                    format!("required for kind \"{kind}\""),
+                )
+            })
+        };
+        let forbid = |name: &str, set: bool| {
+            if set {
+                Err((
+                    format!("path.{name}"),
+                    "(set)".to_string(),
+                    format!("does not apply to kind \"{kind}\""),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let spec = match self.kind {
+            PathKind::Line => {
+                forbid("center_m", self.center_m.is_some())?;
+                forbid("radius_m", self.radius_m.is_some())?;
+                forbid("start_angle_rad", self.start_angle_rad.is_some())?;
+                forbid("sweep_rad", self.sweep_rad.is_some())?;
+                PathSpec::Line(Line {
+                    start_m: need("start_m", self.start_m)?,
+                    end_m: need("end_m", self.end_m)?,
+                })
+            }
+            PathKind::Arc => {
+                forbid("start_m", self.start_m.is_some())?;
+                forbid("end_m", self.end_m.is_some())?;
+                PathSpec::Arc(Arc {
+                    center_m: need("center_m", self.center_m)?,
+                    radius_m: needf("radius_m", self.radius_m)?,
+                    start_angle_rad: self.start_angle_rad.unwrap_or(0.0),
+                    sweep_rad: needf("sweep_rad", self.sweep_rad)?,
+                })
+            }
+        };
+        check_path(&spec)?;
+        Ok(spec)
+    }
 }
 
 /// A loaded, validated scenario.
@@ -153,8 +238,8 @@ impl Scenario {
                 format!("must be finite and exceed tension_min_n = {min_n}"),
             ));
         }
-        check_path(&spec.path).map_err(|(k, v, r)| bad(&k, v, r))?;
-        let (key, wrong, value) = match spec.path {
+        let path = spec.path.to_spec().map_err(|(k, v, r)| bad(&k, v, r))?;
+        let (key, wrong, value) = match path {
             PathSpec::Line(_) => (
                 "limits.speed_limit_mps",
                 spec.limits
@@ -178,7 +263,7 @@ impl Scenario {
                 "(set)".into(),
                 format!(
                     "does not apply to a path of kind \"{}\"; use `{key}`",
-                    spec.path.kind()
+                    path.kind()
                 ),
             ));
         }
@@ -208,7 +293,7 @@ impl Scenario {
             }
         };
         let request = PlanRequest {
-            path: spec.path.clone(),
+            path,
             speed_limit,
             bounds: TensionBounds { min_n, max_n },
             settings: spec.planner.clone(),
