@@ -3,6 +3,7 @@
 //! The command-line front of the taut testbed: scenario files, reports and output files. The
 //! mathematics lives in `taut-robot` and `taut-planner`, the physics in `taut-sim`.
 
+pub mod checks;
 pub mod output;
 pub mod report;
 pub mod scenario;

@@ -1,0 +1,184 @@
+//! The `[checks]` table of a scenario: pass/fail criteria on a simulated run.
+
+use serde::{Deserialize, Serialize};
+
+/// What a scenario expects of slack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SlackExpectation {
+    /// No cable may go slack (default).
+    #[default]
+    Forbidden,
+    /// A cable must go slack (`slack_cable` says which; `slack_start_window_s` when).
+    Expected,
+    /// Slack is neither required nor forbidden.
+    Allowed,
+}
+
+/// The `[checks]` table. Every limit is optional; unset limits are not checked.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChecksSpec {
+    /// Max |x_planned - x_true| over the run, m.
+    pub tracking_error_max_m: Option<f64>,
+    /// Max |x_planned - x_encoders| over the run, m.
+    pub encoder_tracking_error_max_m: Option<f64>,
+    /// Every simulated tension >= this, N.
+    pub tension_min_n: Option<f64>,
+    /// Every simulated tension <= this, N.
+    pub tension_max_n: Option<f64>,
+    /// `"forbidden"` (default), `"expected"` or `"allowed"`.
+    #[serde(default)]
+    pub slack: SlackExpectation,
+    /// With `slack = "expected"`: the cable (1 or 2) that must go slack (and no other).
+    pub slack_cable: Option<u8>,
+    /// With `slack = "expected"`: the first slack event must start in `[a, b]`, s.
+    pub slack_start_window_s: Option<[f64; 2]>,
+    /// Max |motor torque| of both motors, N m.
+    pub torque_max_nm: Option<f64>,
+    /// The run must be at least this many times faster than real time.
+    pub real_time_factor_min: Option<f64>,
+}
+
+/// One slack interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Slack {
+    pub cable: u8,
+    pub start_s: f64,
+    pub duration_s: f64,
+}
+
+/// What the checks look at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    pub tracking_error_max_m: f64,
+    pub encoder_tracking_error_max_m: f64,
+    pub tension_min_n: [f64; 2],
+    pub tension_max_n: [f64; 2],
+    pub slack_events: Vec<Slack>,
+    pub torque_max_nm: [f64; 2],
+    pub real_time_factor: f64,
+}
+
+/// The result of one check.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckOutcome {
+    pub name: String,
+    pub passed: bool,
+    pub value: serde_json::Value,
+    pub limit: serde_json::Value,
+}
+
+fn num(v: f64) -> serde_json::Value {
+    serde_json::Number::from_f64(v).map(serde_json::Value::Number).unwrap_or(serde_json::Value::Null)
+}
+
+impl ChecksSpec {
+    /// Check the values; the error names the key, the value and the valid range.
+    pub fn validate(&self) -> Result<(), (String, String, String)> {
+        let pos = |k: &str, v: Option<f64>| match v {
+            Some(x) if !(x.is_finite() && x > 0.0) => {
+                Err((format!("checks.{k}"), x.to_string(), "must be a finite number > 0".to_string()))
+            }
+            _ => Ok(()),
+        };
+        pos("tracking_error_max_m", self.tracking_error_max_m)?;
+        pos("encoder_tracking_error_max_m", self.encoder_tracking_error_max_m)?;
+        pos("torque_max_nm", self.torque_max_nm)?;
+        pos("real_time_factor_min", self.real_time_factor_min)?;
+        if let Some(x) = self.tension_min_n {
+            if !x.is_finite() {
+                return Err(("checks.tension_min_n".into(), x.to_string(), "must be finite".into()));
+            }
+        }
+        if let Some(x) = self.tension_max_n {
+            if !x.is_finite() || self.tension_min_n.is_some_and(|m| x <= m) {
+                return Err((
+                    "checks.tension_max_n".into(),
+                    x.to_string(),
+                    "must be finite and exceed checks.tension_min_n".into(),
+                ));
+            }
+        }
+        if let Some(c) = self.slack_cable {
+            if c != 1 && c != 2 {
+                return Err(("checks.slack_cable".into(), c.to_string(), "must be 1 or 2".into()));
+            }
+            if self.slack != SlackExpectation::Expected {
+                return Err((
+                    "checks.slack_cable".into(),
+                    c.to_string(),
+                    "only applies with slack = \"expected\"".into(),
+                ));
+            }
+        }
+        if let Some([a, b]) = self.slack_start_window_s {
+            if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
+                return Err((
+                    "checks.slack_start_window_s".into(),
+                    format!("[{a}, {b}]"),
+                    "must be [a, b] with 0 <= a < b".into(),
+                ));
+            }
+            if self.slack != SlackExpectation::Expected {
+                return Err((
+                    "checks.slack_start_window_s".into(),
+                    format!("[{a}, {b}]"),
+                    "only applies with slack = \"expected\"".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluate every configured check.
+    pub fn evaluate(&self, m: &Metrics) -> Vec<CheckOutcome> {
+        let mut out = Vec::new();
+        let mut push = |name: &str, passed: bool, value: serde_json::Value, limit: serde_json::Value| {
+            out.push(CheckOutcome { name: name.to_string(), passed, value, limit })
+        };
+        if let Some(lim) = self.tracking_error_max_m {
+            let v = m.tracking_error_max_m;
+            push("tracking_error_max_m", v <= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.encoder_tracking_error_max_m {
+            let v = m.encoder_tracking_error_max_m;
+            push("encoder_tracking_error_max_m", v <= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.tension_min_n {
+            let v = m.tension_min_n[0].min(m.tension_min_n[1]);
+            push("tension_min_n", v >= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.tension_max_n {
+            let v = m.tension_max_n[0].max(m.tension_max_n[1]);
+            push("tension_max_n", v <= lim, num(v), num(lim));
+        }
+        let n = m.slack_events.len();
+        match self.slack {
+            SlackExpectation::Forbidden => push("no_slack", n == 0, n.into(), 0.into()),
+            SlackExpectation::Allowed => {}
+            SlackExpectation::Expected => {
+                push("slack_expected", n > 0, n.into(), ">= 1".into());
+                if let Some(c) = self.slack_cable {
+                    let cables: Vec<u8> = m.slack_events.iter().map(|e| e.cable).collect();
+                    let ok = n > 0 && cables.iter().all(|&x| x == c);
+                    push("slack_cable", ok, serde_json::json!(cables), c.into());
+                }
+                if let Some([a, b]) = self.slack_start_window_s {
+                    let first = m.slack_events.first().map(|e| e.start_s);
+                    let ok = first.is_some_and(|t| t >= a && t <= b);
+                    push("slack_start_s", ok, first.map(num).unwrap_or(serde_json::Value::Null), serde_json::json!([a, b]));
+                }
+            }
+        }
+        if let Some(lim) = self.torque_max_nm {
+            let v = m.torque_max_nm[0].max(m.torque_max_nm[1]);
+            push("torque_max_nm", v <= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.real_time_factor_min {
+            let v = m.real_time_factor;
+            push("real_time_factor_min", v >= lim, num(v), num(lim));
+        }
+        out
+    }
+}
