@@ -1,1 +1,54 @@
-//! placeholder
+//! # taut-sim
+//!
+//! The testbed: a rapier2d-f64 world of the passive two-link arm carrying the payload disk, two
+//! torque-driven drive pulleys and two elastic, unilateral cables computed here every physics step
+//! ([`world`], [`cable`]); incremental encoders with optional noise ([`sensors`]); a computed-torque
+//! controller with a model-based velocity observer ([`controller`], [`observer`]); and the run loop
+//! ([`run::simulate`]) that reports to a [`recorder::Recorder`].
+//!
+//! ```no_run
+//! use taut_sim::prelude::*;
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let robot = Robot::load(std::path::Path::new("assets/robots/padova_2cable.toml"))?;
+//! let hold = Hold { x_m: Vector2::new(0.0, -0.3) };
+//! let mut cfg = RunConfig::default();
+//! cfg.sim.settle_s = 1.0;
+//! let result = simulate(&robot, &hold, &cfg, &mut NullRecorder)?;
+//! println!("{:.2e} m, {:.1}x real time", result.tracking_error_max_m, result.real_time_factor);
+//! # Ok(()) }
+//! ```
+
+pub mod cable;
+pub mod config;
+pub mod controller;
+pub mod convert;
+pub mod error;
+pub mod observer;
+pub mod recorder;
+pub mod reference;
+pub mod rng;
+pub mod run;
+pub mod sensors;
+pub mod world;
+
+pub use config::{ControllerConfig, PulleyLayout, RunConfig, SensorConfig, SimConfig};
+pub use error::SimError;
+pub use recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent, TickSample};
+pub use reference::{Hold, Reference, ReferenceSample};
+pub use run::{simulate, RunResult};
+pub use world::{ArmState, TrueState, World};
+
+/// The usual imports.
+pub mod prelude {
+    pub use crate::cable::{Cable, CableReading};
+    pub use crate::config::{ControllerConfig, PulleyLayout, RunConfig, SensorConfig, SimConfig};
+    pub use crate::controller::{ControlOutput, Controller};
+    pub use crate::error::SimError;
+    pub use crate::recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent, TickSample};
+    pub use crate::reference::{Hold, Reference, ReferenceSample};
+    pub use crate::run::{simulate, RunResult};
+    pub use crate::sensors::{Measurement, Sensors};
+    pub use crate::world::{ArmState, TrueState, World};
+    pub use nalgebra::Vector2;
+    pub use taut_robot::Robot;
+}

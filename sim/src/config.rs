@@ -1,0 +1,322 @@
+//! Run configuration: the `[sim]`, `[controller]` and `[sensors]` tables of a scenario file.
+//! Every key carries its unit; every struct has documented defaults and a `validate` that names
+//! the key, the value and the valid range.
+
+use crate::error::SimError;
+use serde::{Deserialize, Serialize};
+
+/// Where the two drive pulleys sit in rapier's multibody forest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PulleyLayout {
+    /// Each pulley on its own fixed anchor: two extra 1-dof multibodies next to the 3-dof arm.
+    /// Measured faster than `shared` (benches/step.rs), hence the default.
+    #[default]
+    Separate,
+    /// Both pulleys jointed to the arm's ground body: one 5-dof multibody.
+    Shared,
+}
+
+/// Physics settings (`[sim]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// Physics step, s (default 1e-4; valid (0, 0.01]).
+    pub dt_s: f64,
+    /// Controller rate, Hz (default 1000). `1 / (control_rate_hz dt_s)` must be a whole number of
+    /// physics steps.
+    pub control_rate_hz: f64,
+    /// Simulated time after the end of the reference, s (default 0.5; valid [0, 3600]).
+    pub settle_s: f64,
+    /// rapier `num_solver_iterations`, i.e. substeps per physics step (default 1; valid 1..=64).
+    /// 1 passes every test and is the fastest (benches/step.rs).
+    pub substeps: usize,
+    /// Multiplies the cables' axial rigidity `E A` (default 1; valid (0, 1e6]); e.g. 100 for the
+    /// rigid limit.
+    pub stiffness_scale: f64,
+    /// Multiplies the cables' damping `c_i` (default 1; valid [0, 1e6]).
+    pub cable_damping_scale: f64,
+    /// Pulley placement in the multibody forest (default `separate`).
+    pub pulley_layout: PulleyLayout,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt_s: 1e-4,
+            control_rate_hz: 1000.0,
+            settle_s: 0.5,
+            substeps: 1,
+            stiffness_scale: 1.0,
+            cable_damping_scale: 1.0,
+            pulley_layout: PulleyLayout::Separate,
+        }
+    }
+}
+
+/// Computed-torque controller settings (`[controller]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerConfig {
+    /// Use TCP feedback (default true). `false`: model feed-forward only: the tensions are the
+    /// model's eq. 4 along the plan, the TCP is not looked at; the drives' local pulley-angle loop
+    /// (below) stays on.
+    pub feedback: bool,
+    /// `K_P`, s^-2 (default 400; valid [0, 1e6]).
+    pub kp_per_s2: f64,
+    /// `K_D`, s^-1 (default 40; valid [0, 1e4]).
+    pub kd_per_s: f64,
+    /// Payload mass of the controller's model, kg (default: the robot file's).
+    pub payload_mass_kg: Option<f64>,
+    /// Pulley-angle stiffness of the drive loop, N m/rad (default 5; valid [0, 1e4]).
+    pub pulley_kp_nm_per_rad: f64,
+    /// Pulley-rate damping of the drive loop, N m s/rad (default 0.02; valid [0, 100]).
+    pub pulley_kd_nms_per_rad: f64,
+    /// Bandwidth of the TCP observer (double pole), rad/s (default 150; valid (0, 0.5 control rate)).
+    pub observer_bandwidth_rad_per_s: f64,
+    /// Bandwidth of the pulley-rate observers (double pole), rad/s (default 300; valid (0, 0.5 control rate)).
+    pub pulley_observer_bandwidth_rad_per_s: f64,
+    /// Lowest tension ever commanded, N (default 0; valid [0, 1e4]): cables cannot push.
+    pub tension_floor_n: f64,
+    /// Fuse the motor encoders into the TCP estimate (default true): the TCP from the cable lengths
+    /// the pulleys pay out (with the stretch of the commanded tension), corrected towards the
+    /// link-encoder TCP by a first-order low-pass of their difference. `false`: link encoders only.
+    pub motor_encoder_fusion: bool,
+    /// Time constant of that low-pass, s (default 0.05; valid (0, 100]).
+    pub fusion_time_constant_s: f64,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig {
+            feedback: true,
+            kp_per_s2: 400.0,
+            kd_per_s: 40.0,
+            payload_mass_kg: None,
+            pulley_kp_nm_per_rad: 5.0,
+            pulley_kd_nms_per_rad: 0.02,
+            observer_bandwidth_rad_per_s: 150.0,
+            pulley_observer_bandwidth_rad_per_s: 300.0,
+            tension_floor_n: 0.0,
+            motor_encoder_fusion: true,
+            fusion_time_constant_s: 0.05,
+        }
+    }
+}
+
+/// Sensor settings (`[sensors]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorConfig {
+    /// Standard deviation of Gaussian noise on the link encoders, counts (default 0; valid [0, 1e6]).
+    pub link_noise_counts: f64,
+    /// Standard deviation of Gaussian noise on the motor encoders, counts (default 0; valid [0, 1e6]).
+    pub motor_noise_counts: f64,
+    /// Seed of the noise generator (default 1).
+    pub seed: u64,
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        SensorConfig {
+            link_noise_counts: 0.0,
+            motor_noise_counts: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// Everything a run needs besides the robot and the reference.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub sim: SimConfig,
+    pub controller: ControllerConfig,
+    pub sensors: SensorConfig,
+}
+
+/// `lo < v <= hi` (`open_lo`) or `lo <= v <= hi`, and finite.
+fn in_range(key: &str, v: f64, lo: f64, hi: f64, open_lo: bool) -> Result<(), SimError> {
+    let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
+    if ok {
+        Ok(())
+    } else {
+        let l = if open_lo { "(" } else { "[" };
+        Err(SimError::config(key, v, format!("must be in {l}{lo}, {hi}]")))
+    }
+}
+
+impl SimConfig {
+    /// Check every key.
+    pub fn validate(&self) -> Result<(), SimError> {
+        in_range("sim.dt_s", self.dt_s, 0.0, 0.01, true)?;
+        in_range(
+            "sim.control_rate_hz",
+            self.control_rate_hz,
+            0.0,
+            1.0 / self.dt_s,
+            true,
+        )?;
+        let ratio = 1.0 / (self.control_rate_hz * self.dt_s);
+        if (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            return Err(SimError::config(
+                "sim.control_rate_hz",
+                self.control_rate_hz,
+                format!(
+                    "1 / (control_rate_hz dt_s) = {ratio} must be a whole number of physics steps (dt_s = {})",
+                    self.dt_s
+                ),
+            ));
+        }
+        in_range("sim.settle_s", self.settle_s, 0.0, 3600.0, false)?;
+        if !(1..=64).contains(&self.substeps) {
+            return Err(SimError::config(
+                "sim.substeps",
+                self.substeps,
+                "must be in 1..=64",
+            ));
+        }
+        in_range("sim.stiffness_scale", self.stiffness_scale, 0.0, 1e6, true)?;
+        in_range(
+            "sim.cable_damping_scale",
+            self.cable_damping_scale,
+            0.0,
+            1e6,
+            false,
+        )?;
+        Ok(())
+    }
+
+    /// Physics steps per control period.
+    pub fn steps_per_tick(&self) -> usize {
+        (1.0 / (self.control_rate_hz * self.dt_s)).round().max(1.0) as usize
+    }
+}
+
+impl ControllerConfig {
+    /// Check every key; the observer bandwidths are bounded by the control rate `rate_hz`.
+    pub fn validate(&self, rate_hz: f64) -> Result<(), SimError> {
+        in_range("controller.kp_per_s2", self.kp_per_s2, 0.0, 1e6, false)?;
+        in_range("controller.kd_per_s", self.kd_per_s, 0.0, 1e4, false)?;
+        if let Some(m) = self.payload_mass_kg {
+            in_range("controller.payload_mass_kg", m, 0.0, 1e4, true)?;
+        }
+        in_range(
+            "controller.pulley_kp_nm_per_rad",
+            self.pulley_kp_nm_per_rad,
+            0.0,
+            1e4,
+            false,
+        )?;
+        in_range(
+            "controller.pulley_kd_nms_per_rad",
+            self.pulley_kd_nms_per_rad,
+            0.0,
+            100.0,
+            false,
+        )?;
+        let nyq = 0.5 * rate_hz;
+        in_range(
+            "controller.observer_bandwidth_rad_per_s",
+            self.observer_bandwidth_rad_per_s,
+            0.0,
+            nyq,
+            true,
+        )?;
+        in_range(
+            "controller.pulley_observer_bandwidth_rad_per_s",
+            self.pulley_observer_bandwidth_rad_per_s,
+            0.0,
+            nyq,
+            true,
+        )?;
+        in_range(
+            "controller.tension_floor_n",
+            self.tension_floor_n,
+            0.0,
+            1e4,
+            false,
+        )?;
+        in_range(
+            "controller.fusion_time_constant_s",
+            self.fusion_time_constant_s,
+            0.0,
+            100.0,
+            true,
+        )?;
+        Ok(())
+    }
+}
+
+impl SensorConfig {
+    /// Check every key.
+    pub fn validate(&self) -> Result<(), SimError> {
+        in_range(
+            "sensors.link_noise_counts",
+            self.link_noise_counts,
+            0.0,
+            1e6,
+            false,
+        )?;
+        in_range(
+            "sensors.motor_noise_counts",
+            self.motor_noise_counts,
+            0.0,
+            1e6,
+            false,
+        )?;
+        Ok(())
+    }
+}
+
+impl RunConfig {
+    /// Validate all three tables.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.sim.validate()?;
+        self.controller.validate(self.sim.control_rate_hz)?;
+        self.sensors.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        RunConfig::default().validate().unwrap();
+    }
+
+    #[test]
+    fn bad_dt_names_key_value_and_range() {
+        let mut c = RunConfig::default();
+        c.sim.dt_s = -1.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert_eq!(e, "sim.dt_s = -1: must be in (0, 0.01]");
+    }
+
+    #[test]
+    fn control_rate_must_divide() {
+        let mut c = RunConfig::default();
+        c.sim.control_rate_hz = 3000.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("sim.control_rate_hz = 3000"), "{e}");
+        c.sim.control_rate_hz = 2000.0;
+        c.validate().unwrap();
+        assert_eq!(c.sim.steps_per_tick(), 5);
+    }
+
+    #[test]
+    fn nan_and_substeps_rejected() {
+        let mut c = RunConfig::default();
+        c.controller.kp_per_s2 = f64::NAN;
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("controller.kp_per_s2 = NaN"));
+        let mut c = RunConfig::default();
+        c.sim.substeps = 0;
+        assert!(c.validate().is_err());
+    }
+}

@@ -1,0 +1,289 @@
+//! Computed-torque control of the payload through elastic cables (MODEL.md section 5).
+//!
+//! Every control period `T`, with the encoders read at `t_k`:
+//!
+//! 1. **TCP estimate.** `x_enc = fk(phi1, phi1 + phi2r)` from the link encoders; position and
+//!    velocity from an alpha-beta [`Observer`] driven by the previous commanded acceleration.
+//! 2. **Outer loop** (eq. 4 with the controller's own model, whose payload mass may differ):
+//!    `a = xdd_d + K_D (xd_d - xd^) + K_P (x_d - x^)`, `tau_c = B(x^) a - C(x^) (J^-1 xd^)^2 + d(x^)`,
+//!    floored at `tension_floor_n`. With `feedback = false`: `tau_c = tau_d`, the model's tension
+//!    along the plan (eq. 4 at `x_d, xd_d, xdd_d`).
+//! 3. **Elastic cables.** The planned pulley angle `beta_f(t) = (l0 - l_free(l(x_d), tau_d)) / r`,
+//!    `l_free(l, tau) = (l + l_route) / (1 + tau / (E A))`, is evaluated at `t_k`, `t_k + T/2` and
+//!    `t_k + T`; central differences give `betad_f`, `betadd_f` at the middle of the hold interval
+//!    `t_m = t_k + T/2`. The pulley-angle target is `beta_r = (l0 - l_free(l(x_d), tau_c)) / r`.
+//! 4. **Motor torque** from the pulley equation `J betadd + cv betad = u - r tau`:
+//!    `u = r (tau_c + tau_d(t_m) - tau_d(t_k)) + J betadd_f + cv betad_f
+//!         + K_pb (beta_r - beta_enc) + K_db (betad_f - betad^)`,
+//!    held (zero-order hold) until the next tick; `betad^` from an alpha-beta observer on the motor
+//!    encoder driven by `betadd_f`. The feed-forward is taken at `t_m` because a held torque acts
+//!    on average at the middle of its interval.
+//!
+//! The controller calibrates `l0` like the world: `beta = 0` at the start point with the static
+//! tension of its own model. Its cable model is the robot file's cables with the simulation's
+//! stiffness and damping scales (it knows the cables it drives).
+
+use crate::cable::Cable;
+use crate::config::{ControllerConfig, SimConfig};
+use crate::error::SimError;
+use crate::observer::Observer;
+use crate::reference::{Reference, ReferenceSample};
+use crate::sensors::Measurement;
+use nalgebra::Vector2;
+use taut_robot::Robot;
+
+/// The controller's output for one tick, with what it believed.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Motor torques to hold until the next tick (before saturation), N m.
+    pub torque_nm: [f64; 2],
+    /// Commanded tensions `tau_c`, N.
+    pub commanded_tension_n: [f64; 2],
+    /// Planned tensions `tau_d(t_k)` (eq. 4 along the plan), N.
+    pub planned_tension_n: [f64; 2],
+    /// The reference at `t_k`.
+    pub planned: ReferenceSample,
+    /// TCP by direct kinematics of the link encoders, m.
+    pub encoder_x_m: Vector2<f64>,
+    /// Observer estimates of the TCP position, m, and velocity, m/s.
+    pub estimated_x_m: Vector2<f64>,
+    pub estimated_xd_mps: Vector2<f64>,
+}
+
+/// Feed-forward at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Feedforward {
+    time_s: f64,
+    sample: ReferenceSample,
+    tension_n: Vector2<f64>,
+    /// Geometric cable lengths at the planned position, m.
+    length_m: [f64; 2],
+    beta_rad: [f64; 2],
+}
+
+#[derive(Debug, Clone, Copy)]
+struct DriveModel {
+    cable: Cable,
+    inertia_kgm2: f64,
+    damping_nms: f64,
+}
+
+/// The computed-torque controller with its observers.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    model: Robot,
+    cfg: ControllerConfig,
+    period_s: f64,
+    drives: [DriveModel; 2],
+    tcp: Observer<2>,
+    pulleys: Observer<2>,
+    accel_prev: [f64; 2],
+    pulley_accel_prev: [f64; 2],
+    next: Option<Feedforward>,
+    started: bool,
+    /// Low-passed `x_enc - x_mot`, m.
+    fusion_bias: Vector2<f64>,
+    fusion_gain: f64,
+    /// Planned tensions at the current tick (for the stretch of the motor-encoder TCP), N.
+    stretch_tension: Vector2<f64>,
+}
+
+/// The intersection of the circles `|P - a1| = l1`, `|P - a2| = l2` nearest to `guess`:
+/// `a = (l1^2 - l2^2 + d^2) / (2 d)`, `h = sqrt(l1^2 - a^2)`, `P = a1 + a u +- h perp(u)`, `u = (a2 - a1) / d`.
+pub fn trilaterate(
+    a1: Vector2<f64>,
+    a2: Vector2<f64>,
+    l1: f64,
+    l2: f64,
+    guess: Vector2<f64>,
+) -> Vector2<f64> {
+    let dv = a2 - a1;
+    let d = dv.norm();
+    let u = dv / d;
+    let n = Vector2::new(-u.y, u.x);
+    let a = (l1 * l1 - l2 * l2 + d * d) / (2.0 * d);
+    let h = (l1 * l1 - a * a).max(0.0).sqrt();
+    let base = a1 + a * u;
+    let (p, m) = (base + h * n, base - h * n);
+    if (p - guess).norm_squared() <= (m - guess).norm_squared() {
+        p
+    } else {
+        m
+    }
+}
+
+impl Controller {
+    /// A controller for the true robot `robot` (its model uses `cfg.payload_mass_kg` if given),
+    /// calibrated at rest at `start` (the reference's start point).
+    pub fn new(
+        robot: &Robot,
+        cfg: &ControllerConfig,
+        sim: &SimConfig,
+        start: Vector2<f64>,
+    ) -> Result<Self, SimError> {
+        cfg.validate(sim.control_rate_hz)?;
+        let model = match cfg.payload_mass_kg {
+            Some(m) => robot.with_payload_mass(m),
+            None => robot.clone(),
+        };
+        let dynamics = model.dynamics(start)?;
+        let drives = [0, 1].map(|i| {
+            let c = &model.params.cables[i];
+            let mut cable = Cable::from_params(c, sim.stiffness_scale, sim.cable_damping_scale, 0.0);
+            cable.rest_length_m = cable.free_length_for(dynamics.cables.length_m[i], dynamics.d[i]);
+            DriveModel {
+                cable,
+                inertia_kgm2: c.pulley_inertia_kgm2,
+                damping_nms: c.pulley_damping_nms,
+            }
+        });
+        let period_s = 1.0 / sim.control_rate_hz;
+        Ok(Controller {
+            model,
+            cfg: cfg.clone(),
+            period_s,
+            drives,
+            tcp: Observer::new(cfg.observer_bandwidth_rad_per_s, period_s, [start.x, start.y]),
+            pulleys: Observer::new(cfg.pulley_observer_bandwidth_rad_per_s, period_s, [0.0; 2]),
+            accel_prev: [0.0; 2],
+            pulley_accel_prev: [0.0; 2],
+            next: None,
+            started: false,
+            fusion_bias: Vector2::zeros(),
+            fusion_gain: 1.0 - (-period_s / cfg.fusion_time_constant_s).exp(),
+            stretch_tension: dynamics.d,
+        })
+    }
+
+    /// The controller's model.
+    pub fn model(&self) -> &Robot {
+        &self.model
+    }
+
+    /// Control period, s.
+    pub fn period_s(&self) -> f64 {
+        self.period_s
+    }
+
+    /// The pulley angle that realises tension `tau` over geometric length `l`:
+    /// `beta = (l0 - l_free(l, tau)) / r`.
+    fn beta_for(&self, i: usize, length_m: f64, tension_n: f64) -> f64 {
+        let c = &self.drives[i].cable;
+        (c.rest_length_m - c.free_length_for(length_m, tension_n)) / c.radius_m
+    }
+
+    /// The TCP from the motor encoders: cable lengths `l_i = l0_i - r_i beta_i - l_route_i + e_i`
+    /// with the stretch `e_i = tau_d,i l_free_i / (E A)` of the planned tension (not the commanded one,
+    /// which would close an algebraic loop through the feedback), then [`trilaterate`].
+    fn motor_tcp(&self, m: &Measurement, guess: Vector2<f64>) -> Vector2<f64> {
+        let l = [0, 1].map(|i| {
+            let c = &self.drives[i].cable;
+            let free = c.rest_length_m - c.radius_m * m.pulley_angle_rad[i];
+            free - c.route_m + self.stretch_tension[i].max(0.0) * free / c.axial_rigidity_n
+        });
+        let (a1, a2) = (self.drives[0].cable.exit_m, self.drives[1].cable.exit_m);
+        trilaterate(a1, a2, l[0], l[1], guess)
+    }
+
+    fn feedforward(&self, reference: &dyn Reference, time_s: f64) -> Result<Feedforward, SimError> {
+        let sample = reference.sample(time_s);
+        let dynamics = self.model.dynamics(sample.x_m)?;
+        let tension_n = dynamics.tensions(sample.xd_mps, sample.xdd_mps2);
+        let length_m = dynamics.cables.length_m;
+        let beta_rad = [0, 1].map(|i| self.beta_for(i, length_m[i], tension_n[i]));
+        Ok(Feedforward {
+            time_s,
+            sample,
+            tension_n,
+            length_m,
+            beta_rad,
+        })
+    }
+
+    /// One control tick at `time_s` with encoder readings `m`.
+    pub fn update(
+        &mut self,
+        time_s: f64,
+        reference: &dyn Reference,
+        m: &Measurement,
+    ) -> Result<ControlOutput, SimError> {
+        let t = self.period_s;
+        // Feed-forward at t_k (cached from the last tick when it matches), t_k + T/2, t_k + T.
+        let ff_k = match self.next {
+            Some(f) if (f.time_s - time_s).abs() < 1e-9 * t => f,
+            _ => self.feedforward(reference, time_s)?,
+        };
+        let ff_m = self.feedforward(reference, time_s + 0.5 * t)?;
+        let ff_n = self.feedforward(reference, time_s + t)?;
+        self.next = Some(ff_n);
+        let half = 0.5 * t;
+        let betad_f = [0, 1].map(|i| (ff_n.beta_rad[i] - ff_k.beta_rad[i]) / t);
+        let betadd_f =
+            [0, 1].map(|i| (ff_n.beta_rad[i] - 2.0 * ff_m.beta_rad[i] + ff_k.beta_rad[i]) / (half * half));
+
+        // TCP from the link encoders and the observers.
+        self.stretch_tension = ff_k.tension_n;
+        let q = Vector2::new(m.phi1_rad, m.phi1_rad + m.phi2r_rad);
+        let x_enc = self.model.fk(q);
+        let y = if self.cfg.motor_encoder_fusion {
+            let x_mot = self.motor_tcp(m, Vector2::from(self.tcp.position));
+            if self.started {
+                self.fusion_bias += self.fusion_gain * (x_enc - x_mot - self.fusion_bias);
+            } else {
+                self.fusion_bias = x_enc - x_mot;
+            }
+            x_mot + self.fusion_bias
+        } else {
+            x_enc
+        };
+        if self.started {
+            self.tcp.update(self.accel_prev, [y.x, y.y]);
+            self.pulleys.update(self.pulley_accel_prev, m.pulley_angle_rad);
+        } else {
+            // at rest at the start pose
+            self.tcp.position = [y.x, y.y];
+            self.pulleys.position = m.pulley_angle_rad;
+            self.started = true;
+        }
+        let x_hat = Vector2::from(self.tcp.position);
+        let xd_hat = Vector2::from(self.tcp.rate);
+
+        let planned = ff_k.sample;
+        let (tension_c, accel) = if self.cfg.feedback {
+            let a = planned.xdd_mps2
+                + self.cfg.kd_per_s * (planned.xd_mps - xd_hat)
+                + self.cfg.kp_per_s2 * (planned.x_m - x_hat);
+            (self.model.dynamics(x_hat)?.tensions(xd_hat, a), a)
+        } else {
+            (ff_k.tension_n, planned.xdd_mps2)
+        };
+        let floor = self.cfg.tension_floor_n;
+        let tension_c = tension_c.map(|v| v.max(floor));
+
+        let mut torque_nm = [0.0; 2];
+        for (i, u) in torque_nm.iter_mut().enumerate() {
+            let d = &self.drives[i];
+            let r = d.cable.radius_m;
+            let beta_r = self.beta_for(i, ff_k.length_m[i], tension_c[i]);
+            let lead = ff_m.tension_n[i].max(floor) - ff_k.tension_n[i].max(floor);
+            *u = r * (tension_c[i] + lead)
+                + d.inertia_kgm2 * betadd_f[i]
+                + d.damping_nms * betad_f[i]
+                + self.cfg.pulley_kp_nm_per_rad * (beta_r - m.pulley_angle_rad[i])
+                + self.cfg.pulley_kd_nms_per_rad * (betad_f[i] - self.pulleys.rate[i]);
+        }
+        // the acceleration expected over the hold interval, at its middle
+        let accel = accel + ff_m.sample.xdd_mps2 - planned.xdd_mps2;
+        self.accel_prev = [accel.x, accel.y];
+        self.pulley_accel_prev = betadd_f;
+        Ok(ControlOutput {
+            torque_nm,
+            commanded_tension_n: [tension_c.x, tension_c.y],
+            planned_tension_n: [ff_k.tension_n.x, ff_k.tension_n.y],
+            planned,
+            encoder_x_m: x_enc,
+            estimated_x_m: x_hat,
+            estimated_xd_mps: xd_hat,
+        })
+    }
+}

@@ -1,0 +1,40 @@
+//! Errors of the simulator: bad configuration, an unusable model or reference, a diverging run.
+
+use taut_robot::RobotError;
+use thiserror::Error;
+
+/// Everything that can stop a simulation.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SimError {
+    /// A configuration value outside its valid range; the message names key, value and range,
+    /// e.g. `sim.dt_s = -1: must be in (0, 0.01]`.
+    #[error("{key} = {value}: {reason}")]
+    Config {
+        key: String,
+        value: String,
+        reason: String,
+    },
+    /// The robot model failed (unreachable or singular pose, parallel cables).
+    #[error("robot model: {0}")]
+    Robot(#[from] RobotError),
+    /// The reference trajectory cannot be run.
+    #[error("reference: {0}")]
+    Reference(String),
+    /// The physics engine refused the world (should not happen with a validated robot).
+    #[error("world construction: {0}")]
+    World(String),
+    /// The state became non-finite.
+    #[error("the simulation diverged at t = {time_s:.6} s: {what}")]
+    Diverged { time_s: f64, what: String },
+}
+
+impl SimError {
+    /// A configuration error for `key` with `value` and what would be valid.
+    pub fn config(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        SimError::Config {
+            key: key.to_string(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}

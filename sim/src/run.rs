@@ -1,0 +1,299 @@
+//! The run loop: world, sensors and controller in the loop, statistics, telemetry.
+
+use crate::config::RunConfig;
+use crate::controller::Controller;
+use crate::error::SimError;
+use crate::recorder::{Recorder, SimEvent, SlackEvent, TickSample};
+use crate::reference::Reference;
+use crate::sensors::{Measurement, Sensors};
+use crate::world::{TrueState, World};
+use serde::Serialize;
+use std::time::Instant;
+use taut_robot::Robot;
+
+/// Summary of one run. Everything except `wall_s`, `real_time_factor` and `us_per_step` is
+/// deterministic (see [`RunResult::without_timing`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// Physics steps and control ticks taken.
+    pub steps: u64,
+    pub control_ticks: u64,
+    /// Simulated time (motion + settle, rounded up to whole control periods), s.
+    pub sim_time_s: f64,
+    /// Duration of the reference's motion, s.
+    pub motion_duration_s: f64,
+    /// Wall-clock time of the loop, s; simulated seconds per wall second; microseconds per physics step.
+    pub wall_s: f64,
+    pub real_time_factor: f64,
+    pub us_per_step: f64,
+    /// `|x_planned(t) - x(t)|` of the true TCP over motion and settle time, sampled at every
+    /// control tick: maximum and RMS, m; time of the maximum, s.
+    pub tracking_error_max_m: f64,
+    pub tracking_error_rms_m: f64,
+    pub time_of_max_error_s: f64,
+    /// The same for the TCP from the link encoders (what the paper judges), m.
+    pub encoder_tracking_error_max_m: f64,
+    pub encoder_tracking_error_rms_m: f64,
+    /// True TCP error at the end of the run, m.
+    pub final_error_m: f64,
+    /// Extremes of the true tensions over every physics step, N, and their times, s.
+    pub tension_min_n: [f64; 2],
+    pub tension_max_n: [f64; 2],
+    pub time_of_tension_min_s: [f64; 2],
+    pub time_of_tension_max_s: [f64; 2],
+    /// Slack intervals, in order of their start.
+    pub slack_events: Vec<SlackEvent>,
+    /// Largest applied motor torque magnitude, N m.
+    pub torque_max_nm: [f64; 2],
+    /// Control ticks at which a motor torque was saturated.
+    pub saturated_ticks: u64,
+}
+
+impl RunResult {
+    /// The deterministic part: the wall-clock fields set to zero.
+    pub fn without_timing(&self) -> RunResult {
+        RunResult {
+            wall_s: 0.0,
+            real_time_factor: 0.0,
+            us_per_step: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+/// Running statistics.
+struct Stats {
+    err_max: f64,
+    err_sq: f64,
+    err_time: f64,
+    enc_max: f64,
+    enc_sq: f64,
+    samples: u64,
+    t_min: [f64; 2],
+    t_max: [f64; 2],
+    t_min_at: [f64; 2],
+    t_max_at: [f64; 2],
+    torque_max: [f64; 2],
+    saturated: u64,
+    slack_since: [Option<f64>; 2],
+    slack_events: Vec<SlackEvent>,
+}
+
+impl Stats {
+    fn new() -> Self {
+        Stats {
+            err_max: 0.0,
+            err_sq: 0.0,
+            err_time: 0.0,
+            enc_max: 0.0,
+            enc_sq: 0.0,
+            samples: 0,
+            t_min: [f64::INFINITY; 2],
+            t_max: [f64::NEG_INFINITY; 2],
+            t_min_at: [0.0; 2],
+            t_max_at: [0.0; 2],
+            torque_max: [0.0; 2],
+            saturated: 0,
+            slack_since: [None; 2],
+            slack_events: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn cables(&mut self, time_s: f64, tension: [f64; 2], slack: [bool; 2], recorder: &mut dyn Recorder) {
+        for i in 0..2 {
+            let v = tension[i];
+            if v < self.t_min[i] {
+                self.t_min[i] = v;
+                self.t_min_at[i] = time_s;
+            }
+            if v > self.t_max[i] {
+                self.t_max[i] = v;
+                self.t_max_at[i] = time_s;
+            }
+            match (slack[i], self.slack_since[i]) {
+                (true, None) => {
+                    self.slack_since[i] = Some(time_s);
+                    recorder.event(&SimEvent::SlackStart { cable: i + 1, time_s });
+                }
+                (false, Some(start)) => {
+                    self.slack_since[i] = None;
+                    let e = SlackEvent {
+                        cable: i + 1,
+                        start_s: start,
+                        duration_s: time_s - start,
+                    };
+                    self.slack_events.push(e);
+                    recorder.event(&SimEvent::SlackEnd(e));
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn close_slack(&mut self, end_s: f64, recorder: &mut dyn Recorder) {
+        for i in 0..2 {
+            if let Some(start) = self.slack_since[i].take() {
+                let e = SlackEvent {
+                    cable: i + 1,
+                    start_s: start,
+                    duration_s: end_s - start,
+                };
+                self.slack_events.push(e);
+                recorder.event(&SimEvent::SlackEnd(e));
+            }
+        }
+        self.slack_events
+            .sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then(a.cable.cmp(&b.cable)));
+    }
+}
+
+fn finite(s: &TrueState) -> bool {
+    let a = &s.arm;
+    [a.phi1_rad, a.phi2r_rad, a.phi1d_radps, a.phi2rd_radps]
+        .iter()
+        .chain(&s.pulley_angle_rad)
+        .chain(&s.pulley_rate_radps)
+        .all(|v| v.is_finite())
+}
+
+/// Run `reference` on the testbed built from `true_robot`: start in static equilibrium at the
+/// reference's start, simulate its duration plus `cfg.sim.settle_s`, control at
+/// `cfg.sim.control_rate_hz` with zero-order hold, and report to `recorder`.
+pub fn simulate(
+    true_robot: &Robot,
+    reference: &dyn Reference,
+    cfg: &RunConfig,
+    recorder: &mut dyn Recorder,
+) -> Result<RunResult, SimError> {
+    cfg.validate()?;
+    let duration = reference.duration_s();
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(SimError::Reference(format!(
+            "duration {duration} s must be a finite number >= 0"
+        )));
+    }
+    let start = reference.start();
+    let mut world = World::new(true_robot, &cfg.sim, true)?;
+    let mut torque = world.start_at_rest(start)?;
+    let s0 = world.state();
+    let home = Measurement {
+        phi1_rad: s0.arm.phi1_rad,
+        phi2r_rad: s0.arm.phi2r_rad,
+        pulley_angle_rad: s0.pulley_angle_rad,
+    };
+    let mut sensors = Sensors::new(true_robot, &cfg.sensors, home);
+    let mut controller = Controller::new(true_robot, &cfg.controller, &cfg.sim, start)?;
+    let torque_limit = [0, 1].map(|i| true_robot.params.cables[i].motor_torque_max_nm);
+
+    let per_tick = cfg.sim.steps_per_tick();
+    let tick_s = per_tick as f64 * cfg.sim.dt_s;
+    let total_s = duration + cfg.sim.settle_s;
+    let ticks = ((total_s / tick_s) * (1.0 - 1e-12)).ceil().max(0.0) as u64;
+    let mut st = Stats::new();
+    let mut tension_mean = [s0.cables[0].tension_n, s0.cables[1].tension_n];
+    let wall = Instant::now();
+
+    for k in 0..=ticks {
+        let s = world.state();
+        if !finite(&s) {
+            return Err(SimError::Diverged {
+                time_s: s.time_s,
+                what: "non-finite arm or pulley state".into(),
+            });
+        }
+        let m = sensors.read(&s);
+        let out = controller.update(s.time_s, reference, &m)?;
+        let last = k == ticks;
+        if !last {
+            torque = out.torque_nm;
+        }
+        let applied = [0, 1].map(|i| torque[i].clamp(-torque_limit[i], torque_limit[i]));
+        if applied != torque {
+            st.saturated += 1;
+        }
+        let err = (out.planned.x_m - s.x_m).norm();
+        let enc = (out.planned.x_m - out.encoder_x_m).norm();
+        if err > st.err_max {
+            st.err_max = err;
+            st.err_time = s.time_s;
+        }
+        st.err_sq += err * err;
+        st.enc_max = st.enc_max.max(enc);
+        st.enc_sq += enc * enc;
+        st.samples += 1;
+        for i in 0..2 {
+            st.torque_max[i] = st.torque_max[i].max(applied[i].abs());
+        }
+        recorder.tick(&TickSample {
+            time_s: s.time_s,
+            planned_x_m: out.planned.x_m,
+            planned_xd_mps: out.planned.xd_mps,
+            true_x_m: s.x_m,
+            true_xd_mps: s.xd_mps,
+            encoder_x_m: out.encoder_x_m,
+            estimated_xd_mps: out.estimated_xd_mps,
+            tension_n: [s.cables[0].tension_n, s.cables[1].tension_n],
+            tension_mean_n: tension_mean,
+            commanded_tension_n: out.commanded_tension_n,
+            planned_tension_n: out.planned_tension_n,
+            motor_torque_nm: applied,
+            pulley_angle_rad: s.pulley_angle_rad,
+            phi1_rad: s.arm.phi1_rad,
+            phi2r_rad: s.arm.phi2r_rad,
+            slack: [s.cables[0].slack, s.cables[1].slack],
+        });
+        if last {
+            st.cables(
+                s.time_s,
+                [s.cables[0].tension_n, s.cables[1].tension_n],
+                [s.cables[0].slack, s.cables[1].slack],
+                recorder,
+            );
+            break;
+        }
+        let mut sum = [0.0; 2];
+        for _ in 0..per_tick {
+            let t = world.time_s();
+            let c = world.step(torque);
+            let (tension, slack) = ([c[0].tension_n, c[1].tension_n], [c[0].slack, c[1].slack]);
+            sum[0] += tension[0];
+            sum[1] += tension[1];
+            st.cables(t, tension, slack, recorder);
+        }
+        tension_mean = sum.map(|v| v / per_tick as f64);
+    }
+    let wall_s = wall.elapsed().as_secs_f64();
+    let end = world.state();
+    st.close_slack(end.time_s, recorder);
+    let n = st.samples.max(1) as f64;
+    let steps = world.steps();
+    let result = RunResult {
+        steps,
+        control_ticks: ticks,
+        sim_time_s: end.time_s,
+        motion_duration_s: duration,
+        wall_s,
+        real_time_factor: if wall_s > 0.0 {
+            end.time_s / wall_s
+        } else {
+            f64::INFINITY
+        },
+        us_per_step: wall_s * 1e6 / steps.max(1) as f64,
+        tracking_error_max_m: st.err_max,
+        tracking_error_rms_m: (st.err_sq / n).sqrt(),
+        time_of_max_error_s: st.err_time,
+        encoder_tracking_error_max_m: st.enc_max,
+        encoder_tracking_error_rms_m: (st.enc_sq / n).sqrt(),
+        final_error_m: (reference.sample(end.time_s).x_m - end.x_m).norm(),
+        tension_min_n: st.t_min,
+        tension_max_n: st.t_max,
+        time_of_tension_min_s: st.t_min_at,
+        time_of_tension_max_s: st.t_max_at,
+        slack_events: st.slack_events,
+        torque_max_nm: st.torque_max,
+        saturated_ticks: st.saturated,
+    };
+    recorder.finish(&result);
+    Ok(result)
+}
