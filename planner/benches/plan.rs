@@ -1,1 +1,72 @@
-fn main() {}
+//! Planning T1 and T2 (MODEL.md section 6) at 1000 grid points, with and without the dense
+//! verification (10x the grid in time samples). Target: under 1 ms each on one core.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::path::Path as FsPath;
+use taut_planner::constraints;
+use taut_planner::prelude::*;
+use taut_robot::Robot;
+
+fn robot() -> Robot {
+    Robot::load(FsPath::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/robots/padova_2cable.toml"
+    )))
+    .expect("the reference robot file loads")
+}
+
+fn t1() -> PlanRequest {
+    PlanRequest {
+        path: PathSpec::Line(Line {
+            start_m: [0.0, -0.554],
+            end_m: [0.3, 0.046],
+        }),
+        speed_limit: SpeedLimit::Value(1.5),
+        bounds: TensionBounds {
+            min_n: 0.0,
+            max_n: 200.0,
+        },
+        settings: PlannerSettings::default(),
+    }
+}
+
+fn t2() -> PlanRequest {
+    PlanRequest {
+        path: PathSpec::Arc(Arc {
+            center_m: [0.1, -0.1],
+            radius_m: 0.1,
+            start_angle_rad: 0.0,
+            sweep_rad: std::f64::consts::TAU,
+        }),
+        speed_limit: SpeedLimit::Value(4.0),
+        bounds: TensionBounds {
+            min_n: 0.0,
+            max_n: 200.0,
+        },
+        settings: PlannerSettings::default(),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let r = robot();
+    for (name, req) in [("t1", t1()), ("t2", t2())] {
+        c.bench_function(&format!("{name}/grid_1000"), |b| {
+            b.iter(|| constraints::grid(&r, &req.path, 1000, req.bounds).unwrap())
+        });
+        let p = plan(&r, &req).unwrap();
+        c.bench_function(&format!("{name}/verify_10000"), |b| {
+            b.iter(|| verify(&r, &req.path, &p.profile, 10_000, 0.0, 200.0))
+        });
+        c.bench_function(&format!("{name}/quintic/with_verification"), |b| {
+            b.iter(|| plan(&r, black_box(&req)).unwrap())
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);

@@ -9,6 +9,7 @@
 //!
 //! and `u_i <= p_i ldd <= s_i` bounds the path acceleration at every grid point.
 
+use crate::actuation::{cable_rates, CableRates};
 use crate::error::PlanError;
 use crate::path::Path;
 use nalgebra::Vector2;
@@ -67,6 +68,17 @@ pub fn grid<P: Path + ?Sized>(
     n: usize,
     bounds: TensionBounds,
 ) -> Result<Vec<GridPoint>, PlanError> {
+    Ok(grid_with_rates(robot, path, n, bounds)?.0)
+}
+
+/// [`grid`] plus the cable-length rates `l_i'`, `l_i''` at each point (for the motor torques),
+/// from the same single evaluation of the model per point.
+pub fn grid_with_rates<P: Path + ?Sized>(
+    robot: &Robot,
+    path: &P,
+    n: usize,
+    bounds: TensionBounds,
+) -> Result<(Vec<GridPoint>, Vec<CableRates>), PlanError> {
     if n < 3 {
         return Err(PlanError::Setting {
             key: "planner.grid_points".into(),
@@ -75,37 +87,43 @@ pub fn grid<P: Path + ?Sized>(
         });
     }
     let len = path.length();
-    (0..n)
-        .map(|k| {
-            let l = len * k as f64 / (n - 1) as f64;
-            let pp = path.at(l);
-            let terms = robot.dynamics(pp.x).map_err(|source| PlanError::Model {
-                l,
-                unit: path.unit(),
-                point: pp.x,
-                source,
-            })?;
-            for i in 0..2 {
-                let d = terms.d[i];
-                if d <= bounds.min_n || d >= bounds.max_n {
-                    return Err(PlanError::OutsideSew {
-                        l,
-                        unit: path.unit(),
-                        point: pp.x,
-                        cable: i + 1,
-                        tension_n: d,
-                        min_n: bounds.min_n,
-                        max_n: bounds.max_n,
-                    });
-                }
+    let mut points = Vec::with_capacity(n);
+    let mut rates = Vec::with_capacity(n);
+    for k in 0..n {
+        let l = if k == n - 1 {
+            len
+        } else {
+            len * k as f64 / (n - 1) as f64
+        };
+        let pp = path.at(l);
+        let terms = robot.dynamics(pp.x).map_err(|source| PlanError::Model {
+            l,
+            unit: path.unit(),
+            point: pp.x,
+            source,
+        })?;
+        for i in 0..2 {
+            let d = terms.d[i];
+            if d <= bounds.min_n || d >= bounds.max_n || !d.is_finite() {
+                return Err(PlanError::OutsideSew {
+                    l,
+                    unit: path.unit(),
+                    point: pp.x,
+                    cable: i + 1,
+                    tension_n: d,
+                    min_n: bounds.min_n,
+                    max_n: bounds.max_n,
+                });
             }
-            Ok(GridPoint {
-                l,
-                x: pp.x,
-                coeff: terms.path_coefficients(pp.dx, pp.ddx),
-            })
-        })
-        .collect()
+        }
+        points.push(GridPoint {
+            l,
+            x: pp.x,
+            coeff: terms.path_coefficients(pp.dx, pp.ddx),
+        });
+        rates.push(cable_rates(&terms.cables, pp.dx, pp.ddx));
+    }
+    Ok((points, rates))
 }
 
 /// Where the largest admissible speed limit is decided.

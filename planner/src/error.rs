@@ -23,7 +23,7 @@ pub enum PlanError {
         source: RobotError,
     },
     /// A path point where gravity alone cannot keep a cable within its tension bounds.
-    #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m is outside the static equilibrium workspace: static tension of cable {cable} is {tension_n:.3} N, outside [{min_n}, {max_n}] N", x = point.x, y = point.y)]
+    #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m is outside the static equilibrium workspace: static tension of cable {cable} is {tension_n:.3} N, outside [{min_n}, {max_n}] N; {hint}", x = point.x, y = point.y, hint = sew_hint(*cable, *tension_n, *min_n, *max_n))]
     OutsideSew {
         l: f64,
         unit: &'static str,
@@ -58,4 +58,138 @@ pub enum PlanError {
     /// No timing exists (time-optimal reachability analysis found an empty set).
     #[error("no feasible timing: {reason}")]
     Infeasible { reason: String },
+    /// No timing exists, and where and why: the point, the cable or motor and bound, a way out.
+    #[error("no feasible timing at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m: {what}; {suggestion}", x = point.x, y = point.y)]
+    NoTiming {
+        l: f64,
+        unit: &'static str,
+        point: Vector2<f64>,
+        what: String,
+        suggestion: String,
+    },
+    /// The dense verification found motor torques beyond their limit.
+    #[error("the timed plan breaks the motor torque limit: motor {motor} reaches {torque_nm:.4} N m at t = {time_s:.4} s (l = {l:.4}), limit +-{limit_nm} N m; {hint}")]
+    TorqueViolation {
+        motor: usize,
+        torque_nm: f64,
+        limit_nm: f64,
+        time_s: f64,
+        l: f64,
+        hint: String,
+    },
+}
+
+/// The nearest change that would put a point with static tension `d` back inside the bounds.
+fn sew_hint(cable: usize, d: f64, min_n: f64, max_n: f64) -> String {
+    if !d.is_finite() {
+        "the model is undefined there; move the path".to_string()
+    } else if d >= max_n {
+        format!("raise tension_max_n above {d:.3} N or move the path where cable {cable} carries less")
+    } else if min_n > 0.0 && d > 0.0 {
+        format!("lower tension_min_n below {d:.3} N or move the path into the static equilibrium workspace")
+    } else {
+        format!(
+            "gravity alone cannot keep cable {cable} taut there; move the path into the static equilibrium \
+             workspace (see `taut sew`)"
+        )
+    }
+}
+
+impl PlanError {
+    /// The same error with every path coordinate moved by `dl` (a piece of a longer path).
+    pub fn shifted(self, dl: f64) -> PlanError {
+        match self {
+            PlanError::Model {
+                l,
+                unit,
+                point,
+                source,
+            } => PlanError::Model {
+                l: l + dl,
+                unit,
+                point,
+                source,
+            },
+            PlanError::OutsideSew {
+                l,
+                unit,
+                point,
+                cable,
+                tension_n,
+                min_n,
+                max_n,
+            } => PlanError::OutsideSew {
+                l: l + dl,
+                unit,
+                point,
+                cable,
+                tension_n,
+                min_n,
+                max_n,
+            },
+            PlanError::SpeedLimit {
+                ld_lim,
+                unit,
+                l,
+                point,
+                cable,
+                what,
+                largest,
+            } => PlanError::SpeedLimit {
+                ld_lim,
+                unit,
+                l: l + dl,
+                point,
+                cable,
+                what,
+                largest,
+            },
+            PlanError::Violation {
+                cable,
+                tension_n,
+                time_s,
+                l,
+                min_n,
+                max_n,
+                hint,
+            } => PlanError::Violation {
+                cable,
+                tension_n,
+                time_s,
+                l: l + dl,
+                min_n,
+                max_n,
+                hint,
+            },
+            PlanError::TorqueViolation {
+                motor,
+                torque_nm,
+                limit_nm,
+                time_s,
+                l,
+                hint,
+            } => PlanError::TorqueViolation {
+                motor,
+                torque_nm,
+                limit_nm,
+                time_s,
+                l: l + dl,
+                hint,
+            },
+            PlanError::NoTiming {
+                l,
+                unit,
+                point,
+                what,
+                suggestion,
+            } => PlanError::NoTiming {
+                l: l + dl,
+                unit,
+                point,
+                what,
+                suggestion,
+            },
+            other => other,
+        }
+    }
 }

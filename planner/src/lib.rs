@@ -6,24 +6,39 @@
 //! verification that recomputes the tensions from the inverse dynamics. A plan that breaks the bounds
 //! is reported, never returned silently. This crate never depends on the simulator.
 
+// Errors carry where, which cable and what would work (strings, points): large by design, and
+// returned only on cold paths.
+#![allow(clippy::result_large_err)]
+
+pub mod actuation;
+pub mod compare;
 pub mod constraints;
 pub mod error;
+pub mod fastmodel;
+pub mod optimal;
 pub mod path;
 pub mod plan;
 pub mod profile;
 pub mod quintic;
+pub mod smooth;
+pub mod toppra;
 pub mod verify;
+pub mod waypoints;
 
+pub use compare::{plan_all, Comparison};
 pub use error::PlanError;
 pub use plan::{plan, Plan, PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};
 
 /// The usual imports.
 pub mod prelude {
+    pub use crate::compare::{plan_all, Comparison};
     pub use crate::constraints::{CriticalAcceleration, Envelope, EnvelopePoint, GridPoint, TensionBounds};
     pub use crate::error::PlanError;
-    pub use crate::path::{Arc, Line, Path, PathPoint, PathSpec};
+    pub use crate::optimal::{ActiveLimit, Limit};
+    pub use crate::path::{Arc, Line, Path, PathPoint, PathSpec, Spline, Waypoints};
     pub use crate::plan::{plan, Plan, PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};
-    pub use crate::profile::{Profile, TableProfile};
+    pub use crate::profile::{Profile, SegmentedProfile, TableProfile};
     pub use crate::quintic::{Binding, Quintic};
+    pub use crate::smooth::SmoothProfile;
     pub use crate::verify::{sample, verify, TrajectoryPoint, Verification};
 }

@@ -1,11 +1,22 @@
 //! From a path and limits to a timed, verified plan.
+//!
+//! Every plan goes through the same end: the raw timing (quintic, time-optimal or smooth) is
+//! verified densely ([`crate::verify`]); if a bound fails (between grid points, or after smoothing)
+//! it is slowed down by the smallest time scale `lambda` with which the verification's samples pass
+//! (closed form per sample, then re-verified; bisection as a fallback), and `tf_min_s` is the
+//! verified minimum. A plan that still fails is an error unless `allow_violation` is set.
 
+use crate::actuation::Drive;
 use crate::constraints::{self, CriticalAcceleration, Envelope, GridPoint, TensionBounds};
 use crate::error::PlanError;
+use crate::fastmodel::FastModel;
+use crate::optimal::{self, ActiveLimit, OptimalLimits};
 use crate::path::{Path, PathSpec};
-use crate::profile::Profile;
+use crate::profile::{Piece, Profile, SegmentedProfile};
 use crate::quintic::{Binding, Quintic};
-use crate::verify::{self, TrajectoryPoint, Verification};
+use crate::smooth;
+use crate::verify::{self, TrajectoryPoint, Verification, VerifyOptions};
+use crate::waypoints::Waypoints;
 use serde::{Deserialize, Serialize};
 use taut_robot::Robot;
 
@@ -20,6 +31,15 @@ pub enum TimingMethod {
     TimeOptimal,
     /// Continuous acceleration, bounded jerk, close to the time-optimal profile.
     Smooth,
+}
+
+impl TimingMethod {
+    /// All three, in the order quintic, time-optimal, smooth.
+    pub const ALL: [TimingMethod; 3] = [
+        TimingMethod::Quintic,
+        TimingMethod::TimeOptimal,
+        TimingMethod::Smooth,
+    ];
 }
 
 impl std::fmt::Display for TimingMethod {
@@ -41,6 +61,9 @@ fn default_dense_factor() -> usize {
 fn default_time_scale() -> f64 {
     1.0
 }
+fn yes() -> bool {
+    true
+}
 
 /// Planner settings (the `[planner]` table of a scenario).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,7 +72,7 @@ pub struct PlannerSettings {
     /// `"quintic"` (default), `"time-optimal"` or `"smooth"`.
     #[serde(default)]
     pub timing: TimingMethod,
-    /// Points of the planning grid along the path (default 1000).
+    /// Points of the planning grid along the path (default 1000; per segment on waypoints).
     #[serde(default = "default_grid_points")]
     pub grid_points: usize,
     /// The dense verification uses `dense_factor x grid_points` time samples (default 10, at least 10).
@@ -61,6 +84,18 @@ pub struct PlannerSettings {
     /// Return a plan that fails the dense verification instead of an error (to study slack).
     #[serde(default)]
     pub allow_violation: bool,
+    /// `|ldd| <= acceleration_limit`, path units/s^2 (m/s^2 on a line, rad/s^2 on an arc); all timings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration_limit: Option<f64>,
+    /// `|l'''| <= jerk_limit` for the smooth timing, path units/s^3. Without it the smooth timing
+    /// averages over [`smooth::DEFAULT_WINDOW_FRACTION`] of the time-optimal duration.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk_limit: Option<f64>,
+    /// Respect the motors' `|u_i| <= motor_torque_max_nm` (rigid-cable pulley model): a constraint of
+    /// the time-optimal and smooth timings, and checked by the verification of every timing
+    /// (default true).
+    #[serde(default = "yes")]
+    pub motor_torque_limits: bool,
 }
 
 impl Default for PlannerSettings {
@@ -71,6 +106,9 @@ impl Default for PlannerSettings {
             dense_factor: default_dense_factor(),
             time_scale: default_time_scale(),
             allow_violation: false,
+            acceleration_limit: None,
+            jerk_limit: None,
+            motor_torque_limits: true,
         }
     }
 }
@@ -78,9 +116,11 @@ impl Default for PlannerSettings {
 /// The speed limit on the path coordinate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SpeedLimit {
-    /// `ld_lim` in m/s on a line, rad/s on an arc.
+    /// `ld_lim` in m/s on a line (and waypoints, and a spline's chord-length coordinate), rad/s on
+    /// an arc.
     Value(f64),
-    /// The value that minimises the quintic's `tf` while eq. 7-8 hold.
+    /// Quintic: the value that minimises the quintic's `tf` while eq. 7-8 hold. Time-optimal and
+    /// smooth: no explicit limit (the tension and torque limits bound the speed by themselves).
     Auto,
 }
 
@@ -100,23 +140,30 @@ pub struct Plan {
     /// Path length in the path coordinate (m or rad), and in metres.
     pub length: f64,
     pub length_m: f64,
-    /// The speed limit used.
+    /// The speed limit used (time-optimal and smooth with `SpeedLimit::Auto`: the plan's peak
+    /// speed, as no explicit limit applies).
     pub ld_lim: f64,
-    /// Minimum time before scaling, and the plan's duration (`time_scale x tf_min_s`), s.
+    /// Minimum (verified) time before scaling, and the plan's duration (`time_scale x tf_min_s`), s.
     pub tf_min_s: f64,
     pub tf_s: f64,
     /// What decides `tf_min_s`.
     pub binding: Binding,
-    /// The binding acceleration bound of the quintic method.
+    /// The binding acceleration bound of the quintic method (for the other timings: of the
+    /// quintic reference at the same, or the largest admissible, speed limit).
     pub critical: CriticalAcceleration,
     /// The model on the planning grid.
     pub grid: Vec<GridPoint>,
-    /// Acceleration envelopes on the planning grid.
+    /// Acceleration envelopes of eq. 7-8 on the planning grid.
     pub envelope: Envelope,
     /// The timing law.
     pub profile: Profile,
     /// The dense verification of the returned timing.
     pub verification: Verification,
+    /// Where limits are active in the time-optimal profile (time-optimal and smooth timings; for
+    /// smooth, those of the time-optimal profile it was made from; empty for quintic).
+    pub active_limits: Vec<ActiveLimit>,
+    /// The time scale the repair applied to the raw timing to pass the verification (1 if none).
+    pub repair_time_scale: f64,
 }
 
 impl Plan {
@@ -127,10 +174,18 @@ impl Plan {
 
     /// Samples at `rate_hz` from 0 to `tf` inclusive.
     pub fn sample_at_rate(&self, rate_hz: f64) -> Vec<TrajectoryPoint> {
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return vec![self.sample(0.0), self.sample(self.tf_s)];
+        }
         let n = (self.tf_s * rate_hz).ceil() as usize;
         (0..=n)
             .map(|k| self.sample((k as f64 / rate_hz).min(self.tf_s)))
             .collect()
+    }
+
+    /// Largest `|l'''|` of the timing, path units/s^3 (infinite for the bang-bang time-optimal).
+    pub fn jerk_max(&self) -> f64 {
+        self.profile.jerk_max()
     }
 }
 
@@ -162,6 +217,27 @@ fn check_settings(req: &PlanRequest) -> Result<(), PlanError> {
             "must be between 3 and 10000000",
         ));
     }
+    if s.grid_points.saturating_mul(s.dense_factor) > 100_000_000 {
+        return Err(bad(
+            "planner.dense_factor",
+            s.dense_factor.to_string(),
+            "grid_points x dense_factor must not exceed 100000000 samples",
+        ));
+    }
+    for (key, v) in [
+        ("planner.acceleration_limit", s.acceleration_limit),
+        ("planner.jerk_limit", s.jerk_limit),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(
+                    key,
+                    v.to_string(),
+                    "must be a finite number > 0 (path units/s^n)",
+                ));
+            }
+        }
+    }
     if let SpeedLimit::Value(v) = req.speed_limit {
         if !(v.is_finite() && v > 0.0) {
             return Err(bad(
@@ -171,6 +247,15 @@ fn check_settings(req: &PlanRequest) -> Result<(), PlanError> {
             ));
         }
     }
+    let b = req.bounds;
+    if !(b.min_n.is_finite() && b.max_n.is_finite() && b.max_n > b.min_n) {
+        return Err(bad(
+            "limits.tension_max_n",
+            format!("[{}, {}]", b.min_n, b.max_n),
+            "tension bounds must be finite with tension_max_n > tension_min_n",
+        ));
+    }
+    req.path.validate()?;
     let len = req.path.length();
     if !(len.is_finite() && len > 0.0) {
         return Err(bad(
@@ -182,6 +267,14 @@ fn check_settings(req: &PlanRequest) -> Result<(), PlanError> {
     Ok(())
 }
 
+/// The quintic's acceleration bound after an optional `acceleration_limit`.
+fn effective_ldd(crit: &CriticalAcceleration, req: &PlanRequest) -> f64 {
+    match req.settings.acceleration_limit {
+        Some(a) => crit.ldd_max.min(a),
+        None => crit.ldd_max,
+    }
+}
+
 /// The quintic's minimum time and its deciding terms for one speed limit.
 fn quintic_for(
     grid: &[GridPoint],
@@ -191,7 +284,7 @@ fn quintic_for(
     let env = constraints::envelope(grid, ld_lim, req.bounds, &req.path)?;
     let length = req.path.length();
     let crit = constraints::quintic_acceleration_bound(&env, length);
-    let (tf, binding) = Quintic::min_time(length, crit.ldd_max, ld_lim);
+    let (tf, binding) = Quintic::min_time(length, effective_ldd(&crit, req), ld_lim);
     Ok((env, crit, tf, binding))
 }
 
@@ -209,7 +302,7 @@ pub fn auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) -> Result<f64, Pl
     };
     let gap = |v: f64| -> Result<f64, PlanError> {
         let (_, crit, _, _) = quintic_for(grid, req, v)?;
-        let t_acc = (10.0 * length / (3f64.sqrt() * crit.ldd_max)).sqrt();
+        let t_acc = (10.0 * length / (3f64.sqrt() * effective_ldd(&crit, req))).sqrt();
         Ok(t_acc - 15.0 * length / (8.0 * v))
     };
     if gap(hi0)? <= 0.0 {
@@ -230,73 +323,360 @@ pub fn auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) -> Result<f64, Pl
     Ok(lo)
 }
 
-/// Plan with the quintic method (the paper's), then verify densely.
-pub fn plan(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
-    check_settings(req)?;
-    let grid = constraints::grid(robot, &req.path, req.settings.grid_points, req.bounds)?;
-    let ld_lim = match req.speed_limit {
-        SpeedLimit::Value(v) => v,
-        SpeedLimit::Auto => auto_speed_limit(&grid, req)?,
+/// The quintic's envelope used as a reference by the other timings: at the requested speed limit
+/// if eq. 7-8 admit it, else just below the largest admissible one; at the quintic's automatic
+/// limit for `SpeedLimit::Auto`.
+fn reference_envelope(
+    grid: &[GridPoint],
+    req: &PlanRequest,
+) -> Result<(Envelope, CriticalAcceleration), PlanError> {
+    let sup = constraints::speed_bound(grid, req.bounds).ld_sup;
+    let ld = match req.speed_limit {
+        SpeedLimit::Value(v) if v < sup => v,
+        SpeedLimit::Value(v) if !sup.is_finite() => v,
+        SpeedLimit::Value(_) => sup * (1.0 - 1e-9),
+        SpeedLimit::Auto => auto_speed_limit(grid, req)?,
     };
-    let (envelope, critical, tf_min, binding) = quintic_for(&grid, req, ld_lim)?;
-    let length = req.path.length();
-    let profile = match req.settings.timing {
-        TimingMethod::Quintic => Profile::Quintic(Quintic {
-            length,
-            tf_s: tf_min * req.settings.time_scale,
-        }),
-        other => {
-            return Err(PlanError::Setting {
-                key: "planner.timing".into(),
-                value: other.to_string(),
-                reason: "not available in this build; use \"quintic\"".into(),
-            })
-        }
-    };
-    finish(
-        robot, req, grid, envelope, critical, ld_lim, tf_min, binding, profile,
-    )
+    let env = constraints::envelope(grid, ld, req.bounds, &req.path)?;
+    let crit = constraints::quintic_acceleration_bound(&env, req.path.length());
+    Ok((env, crit))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn finish(
-    robot: &Robot,
-    req: &PlanRequest,
+/// The limits of the time-optimal problem for a request.
+pub fn optimal_limits(robot: &Robot, req: &PlanRequest) -> OptimalLimits {
+    OptimalLimits {
+        bounds: req.bounds,
+        speed_limit: match req.speed_limit {
+            SpeedLimit::Value(v) => Some(v),
+            SpeedLimit::Auto => None,
+        },
+        acceleration_limit: req.settings.acceleration_limit,
+        drives: req.settings.motor_torque_limits.then(|| Drive::of(robot)),
+    }
+}
+
+fn verify_options(req: &PlanRequest) -> VerifyOptions {
+    VerifyOptions {
+        samples: req.settings.grid_points * req.settings.dense_factor,
+        bounds: req.bounds,
+        torque: req.settings.motor_torque_limits,
+    }
+}
+
+/// Plan with the requested timing, then verify densely (and repair if needed).
+pub fn plan(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
+    check_settings(req)?;
+    match &req.path {
+        PathSpec::Waypoints(w) => plan_waypoints(robot, req, w),
+        _ => plan_single(robot, req),
+    }
+}
+
+/// Plan a single-piece path.
+fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
+    let (grid, rates) = constraints::grid_with_rates(robot, &req.path, req.settings.grid_points, req.bounds)?;
+    let model = FastModel::new(robot);
+    let length = req.path.length();
+    match req.settings.timing {
+        TimingMethod::Quintic => {
+            let ld_lim = match req.speed_limit {
+                SpeedLimit::Value(v) => v,
+                SpeedLimit::Auto => auto_speed_limit(&grid, req)?,
+            };
+            let (envelope, critical, tf_min, binding) = quintic_for(&grid, req, ld_lim)?;
+            let raw = Profile::Quintic(Quintic { length, tf_s: tf_min });
+            finish(
+                &model,
+                req,
+                Parts {
+                    grid,
+                    envelope,
+                    critical,
+                    ld_lim,
+                    binding,
+                    active_limits: Vec::new(),
+                },
+                raw,
+            )
+        }
+        TimingMethod::TimeOptimal | TimingMethod::Smooth => {
+            let (envelope, critical) = reference_envelope(&grid, req)?;
+            let limits = optimal_limits(robot, req);
+            let unit = req.path.unit();
+            let opt = optimal::time_optimal(&grid, &rates, &limits, unit)?;
+            let ld_lim = match req.speed_limit {
+                SpeedLimit::Value(v) => v,
+                SpeedLimit::Auto => opt.profile.ld.iter().fold(0.0, |m: f64, v| m.max(*v)),
+            };
+            let raw = if req.settings.timing == TimingMethod::Smooth {
+                smooth::smooth_timing(
+                    &model,
+                    &req.path,
+                    &grid,
+                    &rates,
+                    &limits,
+                    &opt,
+                    req,
+                    &verify_options(req),
+                )?
+            } else {
+                Profile::Table(opt.profile.clone())
+            };
+            finish(
+                &model,
+                req,
+                Parts {
+                    grid,
+                    envelope,
+                    critical,
+                    ld_lim,
+                    binding: opt.binding,
+                    active_limits: opt.active,
+                },
+                raw,
+            )
+        }
+    }
+}
+
+/// What a plan is made of besides its timing.
+struct Parts {
     grid: Vec<GridPoint>,
     envelope: Envelope,
     critical: CriticalAcceleration,
     ld_lim: f64,
-    tf_min_s: f64,
     binding: Binding,
-    profile: Profile,
-) -> Result<Plan, PlanError> {
-    let samples = req.settings.grid_points * req.settings.dense_factor;
-    let verification = verify::verify(
-        robot,
-        &req.path,
-        &profile,
-        samples,
-        req.bounds.min_n,
-        req.bounds.max_n,
-    );
+    active_limits: Vec<ActiveLimit>,
+}
+
+/// The raw profile slowed down by the smallest time scale that passes the dense verification:
+/// `(profile, lambda, verification)`. If none is found the raw profile comes back with its
+/// failing verification.
+pub fn repair<P: Path + ?Sized>(
+    model: &FastModel,
+    path: &P,
+    raw: &Profile,
+    opts: &VerifyOptions,
+) -> (Profile, f64, Verification) {
+    let v0 = verify::verify_with(model, path, raw, opts);
+    if v0.ok {
+        return (raw.clone(), 1.0, v0);
+    }
+    const MAX_SCALE: f64 = 1e3;
+    // closed form from the samples, re-verified (a second round absorbs round-off)
+    let mut lambda = 1.0;
+    let mut v = v0.clone();
+    for _ in 0..3 {
+        match v.min_time_scale {
+            Some(l) if l.is_finite() && lambda * l <= MAX_SCALE => {
+                lambda *= l * (1.0 + 1e-9);
+                let p = raw.time_scaled(lambda);
+                v = verify::verify_with(model, path, &p, opts);
+                if v.ok {
+                    return (p, lambda, v);
+                }
+            }
+            _ => break,
+        }
+    }
+    // fallback: double until it passes, then bisect
+    let (mut lo, mut hi) = (lambda, lambda);
+    let mut passing = None;
+    while hi < MAX_SCALE {
+        hi *= 2.0;
+        let p = raw.time_scaled(hi);
+        let vh = verify::verify_with(model, path, &p, opts);
+        if vh.ok {
+            passing = Some((p, vh));
+            break;
+        }
+        lo = hi;
+    }
+    let Some(mut best) = passing else {
+        return (raw.clone(), 1.0, v0);
+    };
+    for _ in 0..40 {
+        if hi - lo <= 1e-9 * hi {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        let p = raw.time_scaled(mid);
+        let vm = verify::verify_with(model, path, &p, opts);
+        if vm.ok {
+            hi = mid;
+            best = (p, vm);
+        } else {
+            lo = mid;
+        }
+    }
+    (best.0, hi, best.1)
+}
+
+fn finish(model: &FastModel, req: &PlanRequest, parts: Parts, raw: Profile) -> Result<Plan, PlanError> {
+    let opts = verify_options(req);
+    let (min_profile, repair_time_scale, v_min) = repair(model, &req.path, &raw, &opts);
+    let tf_min_s = min_profile.duration();
+    let ts = req.settings.time_scale;
+    let (profile, verification) = if ts == 1.0 {
+        (min_profile, v_min)
+    } else {
+        let p = min_profile.time_scaled(ts);
+        let v = verify::verify_with(model, &req.path, &p, &opts);
+        (p, v)
+    };
     let plan = Plan {
         request: req.clone(),
         length: req.path.length(),
         length_m: req.path.arc_length_m(),
-        ld_lim,
+        ld_lim: parts.ld_lim,
         tf_min_s,
         tf_s: profile.duration(),
-        binding,
-        critical,
-        grid,
-        envelope,
+        binding: parts.binding,
+        critical: parts.critical,
+        grid: parts.grid,
+        envelope: parts.envelope,
         profile,
         verification,
+        active_limits: parts.active_limits,
+        repair_time_scale,
     };
     if !plan.verification.ok && !req.settings.allow_violation {
         return Err(violation(&plan));
     }
     Ok(plan)
+}
+
+/// Plan a polyline through waypoints: every segment rest to rest with the request's timing and
+/// settings (`grid_points` per segment), concatenated in time.
+fn plan_waypoints(robot: &Robot, req: &PlanRequest, w: &Waypoints) -> Result<Plan, PlanError> {
+    let offsets = w.cumulative_m();
+    let mut parts: Vec<Plan> = Vec::new();
+    for (k, seg) in w.segments().into_iter().enumerate() {
+        let sub = PlanRequest {
+            path: PathSpec::Line(seg),
+            ..req.clone()
+        };
+        let p = plan_single(robot, &sub).map_err(|e| e.shifted(offsets[k]))?;
+        parts.push(p);
+    }
+    let mut grid = Vec::new();
+    let mut env_points = Vec::new();
+    let mut pieces = Vec::new();
+    let mut active = Vec::new();
+    let mut critical = CriticalAcceleration {
+        ldd_max: f64::INFINITY,
+        l: 0.0,
+        ldd: f64::INFINITY,
+    };
+    let (mut t0, mut tf_min, mut ld_lim, mut repair) = (0.0, 0.0, f64::INFINITY, 1.0f64);
+    let mut longest = (0.0, Binding::Tension);
+    let mut ver: Option<Verification> = None;
+    for (k, p) in parts.iter().enumerate() {
+        let l0 = offsets[k];
+        grid.extend(p.grid.iter().map(|g| GridPoint { l: g.l + l0, ..*g }));
+        env_points.extend(
+            p.envelope
+                .points
+                .iter()
+                .map(|e| crate::constraints::EnvelopePoint { l: e.l + l0, ..*e }),
+        );
+        active.extend(p.active_limits.iter().map(|a| ActiveLimit {
+            l_from: a.l_from + l0,
+            l_to: a.l_to + l0,
+            ..*a
+        }));
+        if p.critical.ldd_max < critical.ldd_max {
+            critical = CriticalAcceleration {
+                l: p.critical.l + l0,
+                ..p.critical
+            };
+        }
+        if p.tf_s > longest.0 {
+            longest = (p.tf_s, p.binding);
+        }
+        ld_lim = ld_lim.min(p.ld_lim);
+        repair = repair.max(p.repair_time_scale);
+        tf_min += p.tf_min_s;
+        ver = Some(match ver {
+            None => shift_verification(&p.verification, t0, l0),
+            Some(v) => merge_verification(v, &shift_verification(&p.verification, t0, l0)),
+        });
+        pieces.push(Piece {
+            start_s: t0,
+            l0,
+            profile: p.profile.clone(),
+        });
+        t0 += p.tf_s;
+    }
+    let verification = ver.ok_or_else(|| PlanError::Setting {
+        key: "path.points_m".into(),
+        value: "(none)".into(),
+        reason: "needs at least 2 points".into(),
+    })?;
+    let profile = Profile::Segments(SegmentedProfile { pieces });
+    Ok(Plan {
+        request: req.clone(),
+        length: req.path.length(),
+        length_m: req.path.arc_length_m(),
+        ld_lim,
+        tf_min_s: tf_min,
+        tf_s: profile.duration(),
+        binding: longest.1,
+        critical,
+        grid,
+        envelope: Envelope {
+            ld_lim,
+            points: env_points,
+        },
+        profile,
+        verification,
+        active_limits: active,
+        repair_time_scale: repair,
+    })
+}
+
+fn shift_verification(v: &Verification, t0: f64, l0: f64) -> Verification {
+    let add = |a: [f64; 2], d: f64| [a[0] + d, a[1] + d];
+    Verification {
+        time_of_min_s: add(v.time_of_min_s, t0),
+        time_of_max_s: add(v.time_of_max_s, t0),
+        time_of_torque_max_s: add(v.time_of_torque_max_s, t0),
+        l_of_min: add(v.l_of_min, l0),
+        l_of_max: add(v.l_of_max, l0),
+        l_of_torque_max: add(v.l_of_torque_max, l0),
+        ..v.clone()
+    }
+}
+
+/// Extremes over two verifications of consecutive pieces.
+fn merge_verification(mut a: Verification, b: &Verification) -> Verification {
+    a.samples += b.samples;
+    for i in 0..2 {
+        if b.tension_min_n[i] < a.tension_min_n[i] {
+            a.tension_min_n[i] = b.tension_min_n[i];
+            a.time_of_min_s[i] = b.time_of_min_s[i];
+            a.l_of_min[i] = b.l_of_min[i];
+        }
+        if b.tension_max_n[i] > a.tension_max_n[i] {
+            a.tension_max_n[i] = b.tension_max_n[i];
+            a.time_of_max_s[i] = b.time_of_max_s[i];
+            a.l_of_max[i] = b.l_of_max[i];
+        }
+        if b.torque_max_abs_nm[i] > a.torque_max_abs_nm[i] {
+            a.torque_max_abs_nm[i] = b.torque_max_abs_nm[i];
+            a.time_of_torque_max_s[i] = b.time_of_torque_max_s[i];
+            a.l_of_torque_max[i] = b.l_of_torque_max[i];
+        }
+    }
+    a.ok &= b.ok;
+    if a.model_error.is_none() {
+        a.model_error = b.model_error.clone();
+    }
+    a.min_time_scale = match (a.min_time_scale, b.min_time_scale) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        _ => None,
+    };
+    a
 }
 
 /// The error describing a plan whose dense verification failed.
@@ -305,7 +685,20 @@ pub fn violation(plan: &Plan) -> PlanError {
     if let Some(e) = &v.model_error {
         return PlanError::Infeasible { reason: e.clone() };
     }
-    // the worst violation over both cables and both bounds
+    let hint = if plan.request.settings.time_scale < 1.0 {
+        format!(
+            "planner.time_scale = {} is faster than the minimum time {:.4} s; use time_scale >= 1",
+            plan.request.settings.time_scale, plan.tf_min_s
+        )
+    } else {
+        match v.min_time_scale {
+            Some(l) => format!(
+                "slowing down by {l:.4}x would pass; refine planner.grid_points or lower the speed limit"
+            ),
+            None => "refine planner.grid_points or lower the speed limit".to_string(),
+        }
+    };
+    // the worst tension violation over both cables and both bounds
     let mut worst = (0usize, 0.0f64, 0.0, 0.0, f64::NEG_INFINITY);
     for i in 0..2 {
         let below = v.bound_min_n - v.tension_min_n[i];
@@ -317,14 +710,25 @@ pub fn violation(plan: &Plan) -> PlanError {
             worst = (i, v.tension_max_n[i], v.time_of_max_s[i], v.l_of_max[i], above);
         }
     }
-    let hint = if plan.request.settings.time_scale < 1.0 {
-        format!(
-            "planner.time_scale = {} is faster than the minimum time {:.4} s; use time_scale >= 1",
-            plan.request.settings.time_scale, plan.tf_min_s
-        )
-    } else {
-        "refine planner.grid_points or lower the speed limit".to_string()
-    };
+    let tol = 1e-9 * v.bound_max_n.abs().max(1.0);
+    if worst.4 <= tol && v.torque_checked {
+        // the tensions pass: a motor torque does not
+        let i = if v.torque_max_abs_nm[0] - v.torque_limit_nm[0]
+            >= v.torque_max_abs_nm[1] - v.torque_limit_nm[1]
+        {
+            0
+        } else {
+            1
+        };
+        return PlanError::TorqueViolation {
+            motor: i + 1,
+            torque_nm: v.torque_max_abs_nm[i],
+            limit_nm: v.torque_limit_nm[i],
+            time_s: v.time_of_torque_max_s[i],
+            l: v.l_of_torque_max[i],
+            hint,
+        };
+    }
     PlanError::Violation {
         cable: worst.0 + 1,
         tension_n: worst.1,

@@ -1,6 +1,11 @@
 //! Timing profiles `l(t)`: how the path coordinate advances in time.
+//!
+//! Every profile evaluates exactly (closed forms, no numerical integration) and can be slowed down
+//! exactly by a time scale `lambda`: `l_lambda(t) = l(t / lambda)`, so `ld -> ld / lambda`,
+//! `ldd -> ldd / lambda^2`.
 
 use crate::quintic::Quintic;
+use crate::smooth::SmoothProfile;
 
 /// A timing law for the path coordinate.
 #[derive(Debug, Clone, PartialEq)]
@@ -8,8 +13,25 @@ pub enum Profile {
     /// Rest-to-rest quintic polynomial (the paper's method).
     Quintic(Quintic),
     /// A tabulated profile: piecewise-constant path acceleration between grid points
-    /// (time-optimal), or a smoothed version of it.
+    /// (time-optimal).
     Table(TableProfile),
+    /// A moving average in time of a table profile: continuous acceleration, bounded jerk.
+    Smooth(SmoothProfile),
+    /// One profile per path piece, one after the other in time (rest at each waypoint).
+    Segments(SegmentedProfile),
+}
+
+/// A profile evaluated at one time, with the path piece it falls on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PieceEval {
+    /// Index of the path piece (0 for single-piece paths).
+    pub piece: usize,
+    /// Path coordinate within the piece.
+    pub local_l: f64,
+    /// Path coordinate of the whole path.
+    pub l: f64,
+    pub ld: f64,
+    pub ldd: f64,
 }
 
 impl Profile {
@@ -18,13 +40,72 @@ impl Profile {
         match self {
             Profile::Quintic(q) => q.tf_s,
             Profile::Table(t) => t.duration(),
+            Profile::Smooth(s) => s.duration(),
+            Profile::Segments(s) => s.duration(),
         }
     }
+
     /// `(l, ld, ldd)` at `t`; at rest before 0 and after the end.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let e = self.eval_piece(t);
+        (e.l, e.ld, e.ldd)
+    }
+
+    /// The profile at `t` with the path piece it falls on.
+    pub fn eval_piece(&self, t: f64) -> PieceEval {
+        let single = |(l, ld, ldd): (f64, f64, f64)| PieceEval {
+            piece: 0,
+            local_l: l,
+            l,
+            ld,
+            ldd,
+        };
         match self {
-            Profile::Quintic(q) => q.eval(t),
-            Profile::Table(p) => p.eval(t),
+            Profile::Quintic(q) => single(q.eval(t)),
+            Profile::Table(p) => single(p.eval(t)),
+            Profile::Smooth(s) => single(s.eval(t)),
+            Profile::Segments(s) => s.eval_piece(t),
+        }
+    }
+
+    /// The same motion `lambda` times slower (`lambda > 0`).
+    pub fn time_scaled(&self, lambda: f64) -> Profile {
+        match self {
+            Profile::Quintic(q) => Profile::Quintic(Quintic {
+                length: q.length,
+                tf_s: q.tf_s * lambda,
+            }),
+            Profile::Table(p) => Profile::Table(p.time_scaled(lambda)),
+            Profile::Smooth(s) => Profile::Smooth(s.time_scaled(lambda)),
+            Profile::Segments(s) => Profile::Segments(SegmentedProfile {
+                pieces: s
+                    .pieces
+                    .iter()
+                    .map(|p| Piece {
+                        start_s: p.start_s * lambda,
+                        l0: p.l0,
+                        profile: p.profile.time_scaled(lambda),
+                    })
+                    .collect(),
+            }),
+        }
+    }
+
+    /// The largest jerk magnitude `|l'''(t)|`, path units/s^3; infinite where the acceleration
+    /// jumps (a table profile).
+    pub fn jerk_max(&self) -> f64 {
+        match self {
+            // l''' = L/tf^3 (60 - 360 tau + 360 tau^2): largest at tau = 0 and 1
+            Profile::Quintic(q) => 60.0 * q.length / q.tf_s.powi(3),
+            Profile::Table(t) => {
+                if t.ldd.iter().any(|a| *a != 0.0) {
+                    f64::INFINITY
+                } else {
+                    0.0
+                }
+            }
+            Profile::Smooth(s) => s.jerk_max(),
+            Profile::Segments(s) => s.pieces.iter().map(|p| p.profile.jerk_max()).fold(0.0, f64::max),
         }
     }
 }
@@ -48,7 +129,7 @@ impl TableProfile {
         let mut time_s = Vec::with_capacity(n);
         let mut ldd = Vec::with_capacity(n.saturating_sub(1));
         time_s.push(0.0);
-        for k in 0..n - 1 {
+        for k in 0..n.saturating_sub(1) {
             let dl = l[k + 1] - l[k];
             let vs = ld[k] + ld[k + 1];
             let dt = if vs > 0.0 { 2.0 * dl / vs } else { 0.0 };
@@ -66,18 +147,27 @@ impl TableProfile {
         *self.time_s.last().unwrap_or(&0.0)
     }
 
+    /// The interval `k` with `t_k <= t < t_{k+1}` (for `0 < t < duration`).
+    fn interval(&self, t: f64) -> usize {
+        let n = self.time_s.len();
+        // first knot strictly after t, minus one
+        let k = self.time_s.partition_point(|&x| x <= t);
+        k.saturating_sub(1).min(n - 2)
+    }
+
+    /// `(l, ld, ldd)` at `t`: at rest (first or last knot) outside `(0, duration)` and for NaN.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         let n = self.time_s.len();
-        if t <= 0.0 || n < 2 {
+        if n == 0 {
+            return (0.0, 0.0, 0.0);
+        }
+        if t.is_nan() || t <= 0.0 || n < 2 {
             return (self.l[0], self.ld[0], 0.0);
         }
         if t >= self.duration() {
             return (self.l[n - 1], self.ld[n - 1], 0.0);
         }
-        let k = match self.time_s.binary_search_by(|x| x.partial_cmp(&t).unwrap()) {
-            Ok(k) => k.min(n - 2),
-            Err(k) => k - 1,
-        };
+        let k = self.interval(t);
         let dt = t - self.time_s[k];
         let a = self.ldd[k];
         (
@@ -85,5 +175,95 @@ impl TableProfile {
             self.ld[k] + a * dt,
             a,
         )
+    }
+
+    /// `int_0^t l(tau) dtau` with `l` held at its end values outside `[0, duration]`, given the
+    /// prefix integrals at the knots (`prefix[k] = int_0^{t_k} l`).
+    pub(crate) fn integral(&self, prefix: &[f64], t: f64) -> f64 {
+        let n = self.time_s.len();
+        if t <= 0.0 {
+            return self.l[0] * t;
+        }
+        let tf = self.duration();
+        if t >= tf {
+            return prefix[n - 1] + self.l[n - 1] * (t - tf);
+        }
+        let k = self.interval(t);
+        let dt = t - self.time_s[k];
+        prefix[k] + self.l[k] * dt + self.ld[k] * dt * dt / 2.0 + self.ldd[k] * dt * dt * dt / 6.0
+    }
+
+    /// `prefix[k] = int_0^{t_k} l(tau) dtau`, exact for piecewise-constant acceleration.
+    pub(crate) fn prefix_integrals(&self) -> Vec<f64> {
+        let n = self.time_s.len();
+        let mut p = Vec::with_capacity(n);
+        p.push(0.0);
+        for k in 0..n.saturating_sub(1) {
+            let dt = self.time_s[k + 1] - self.time_s[k];
+            p.push(p[k] + self.l[k] * dt + self.ld[k] * dt * dt / 2.0 + self.ldd[k] * dt * dt * dt / 6.0);
+        }
+        p
+    }
+
+    /// The same motion `lambda` times slower.
+    pub fn time_scaled(&self, lambda: f64) -> TableProfile {
+        TableProfile {
+            time_s: self.time_s.iter().map(|t| t * lambda).collect(),
+            l: self.l.clone(),
+            ld: self.ld.iter().map(|v| v / lambda).collect(),
+            ldd: self.ldd.iter().map(|a| a / (lambda * lambda)).collect(),
+        }
+    }
+}
+
+/// One piece of a segmented profile: starts at `start_s`, covers `[l0, l0 + length]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Piece {
+    pub start_s: f64,
+    /// Path coordinate where the piece starts.
+    pub l0: f64,
+    /// The piece's own profile, in its own path coordinate from 0.
+    pub profile: Profile,
+}
+
+/// Profiles of consecutive path pieces, each rest to rest, back to back in time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentedProfile {
+    pub pieces: Vec<Piece>,
+}
+
+impl SegmentedProfile {
+    pub fn duration(&self) -> f64 {
+        self.pieces
+            .last()
+            .map(|p| p.start_s + p.profile.duration())
+            .unwrap_or(0.0)
+    }
+
+    /// The piece containing `t` (the later one at a boundary) evaluated there.
+    pub fn eval_piece(&self, t: f64) -> PieceEval {
+        if self.pieces.is_empty() {
+            return PieceEval {
+                piece: 0,
+                local_l: 0.0,
+                l: 0.0,
+                ld: 0.0,
+                ldd: 0.0,
+            };
+        }
+        let k = if t.is_nan() {
+            0
+        } else {
+            self.pieces.partition_point(|p| p.start_s <= t).saturating_sub(1)
+        };
+        let p = &self.pieces[k];
+        let (l, ld, ldd) = p.profile.eval(t - p.start_s);
+        PieceEval {
+            piece: k,
+            local_l: l,
+            l: p.l0 + l,
+            ld,
+            ldd,
+        }
     }
 }

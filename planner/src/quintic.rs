@@ -64,8 +64,10 @@ impl Quintic {
 pub enum Binding {
     Velocity,
     Acceleration,
-    /// A tension or torque constraint of the time-optimal method.
+    /// A tension constraint of the time-optimal method.
     Tension,
+    /// A motor torque constraint of the time-optimal method.
+    Torque,
 }
 
 impl std::fmt::Display for Binding {
@@ -74,6 +76,7 @@ impl std::fmt::Display for Binding {
             Binding::Velocity => "velocity",
             Binding::Acceleration => "acceleration",
             Binding::Tension => "tension",
+            Binding::Torque => "torque",
         })
     }
 }

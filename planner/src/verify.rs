@@ -1,6 +1,17 @@
 //! Dense verification: recompute both tensions from the model (eq. 4, not the planner's
-//! coefficients) along the timed trajectory and report their extremes per cable.
+//! coefficients) along the timed trajectory, and optionally the motor torques, and report their
+//! extremes per cable.
+//!
+//! The evaluation is [`FastModel`], an independent implementation of eq. 1-4 and of the pulley model
+//! from the state `(x, xd, xdd)` of each time sample (tested against [`Robot::tensions`]).
+//!
+//! Besides pass/fail it gives, in closed form, the smallest time scale `lambda >= 1` at which the
+//! same samples would pass: slowing a profile down by `lambda` keeps the path points and turns
+//! `tau - d` into `(tau - d) / lambda^2` (`d` the static tension there) and a motor torque
+//! `r d + v + w` (viscous part `v`, the rest `w`) into `r d + v / lambda + w / lambda^2`.
 
+use crate::constraints::TensionBounds;
+use crate::fastmodel::FastModel;
 use crate::path::Path;
 use crate::profile::Profile;
 use nalgebra::Vector2;
@@ -21,22 +32,23 @@ pub struct TrajectoryPoint {
     pub xdd: Vector2<f64>,
 }
 
-/// Sample a path timed by a profile: `xd = x' ld`, `xdd = x' ldd + x'' ld^2`.
+/// Sample a path timed by a profile: `xd = x' ld`, `xdd = x' ldd + x'' ld^2` (on a multi-piece
+/// path, within the piece the profile is on).
 pub fn sample<P: Path + ?Sized>(path: &P, profile: &Profile, time_s: f64) -> TrajectoryPoint {
-    let (l, ld, ldd) = profile.eval(time_s);
-    let pp = path.at(l);
+    let e = profile.eval_piece(time_s);
+    let pp = path.at_piece(e.piece, e.local_l, e.l);
     TrajectoryPoint {
         time_s,
-        l,
-        ld,
-        ldd,
+        l: e.l,
+        ld: e.ld,
+        ldd: e.ldd,
         x: pp.x,
-        xd: pp.dx * ld,
-        xdd: pp.dx * ldd + pp.ddx * ld * ld,
+        xd: pp.dx * e.ld,
+        xdd: pp.dx * e.ldd + pp.ddx * e.ld * e.ld,
     }
 }
 
-/// Tension extremes found by the dense verification.
+/// Tension (and torque) extremes found by the dense verification.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verification {
     /// Number of time samples.
@@ -52,13 +64,34 @@ pub struct Verification {
     /// Bounds checked against, N.
     pub bound_min_n: f64,
     pub bound_max_n: f64,
+    /// Were the motor torques checked against their limits?
+    pub torque_checked: bool,
+    /// Largest `|u_i|`, N m, with time and path coordinate.
+    pub torque_max_abs_nm: [f64; 2],
+    pub time_of_torque_max_s: [f64; 2],
+    pub l_of_torque_max: [f64; 2],
+    /// `motor_torque_max_nm` of each drive.
+    pub torque_limit_nm: [f64; 2],
     /// Did every sample stay within the bounds (and the model stay defined)?
     pub ok: bool,
     /// A point where the model was undefined, if any.
     pub model_error: Option<String>,
+    /// The smallest time scale `lambda >= 1` with which these samples would pass (1 if they do),
+    /// `None` if no slowing down can help (a static load outside the bounds, or a model error).
+    pub min_time_scale: Option<f64>,
 }
 
-/// Verify on `samples` evenly spaced times over `[0, tf]`.
+/// What the dense verification checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerifyOptions {
+    /// Evenly spaced time samples over `[0, tf]`, both ends included.
+    pub samples: usize,
+    pub bounds: TensionBounds,
+    /// Check `|u_i| <= motor_torque_max_nm` too.
+    pub torque: bool,
+}
+
+/// Verify on `samples` evenly spaced times over `[0, tf]` (tensions only).
 pub fn verify<P: Path + ?Sized>(
     robot: &Robot,
     path: &P,
@@ -67,7 +100,64 @@ pub fn verify<P: Path + ?Sized>(
     min_n: f64,
     max_n: f64,
 ) -> Verification {
-    let tf = profile.duration();
+    verify_with(
+        &FastModel::new(robot),
+        path,
+        profile,
+        &VerifyOptions {
+            samples,
+            bounds: TensionBounds { min_n, max_n },
+            torque: false,
+        },
+    )
+}
+
+/// The smallest positive root of `a m^2 + b m + c` (with `c < 0`), if any.
+fn first_positive_root(a: f64, b: f64, c: f64) -> Option<f64> {
+    if a == 0.0 {
+        return (b > 0.0).then(|| -c / b);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    let mut best: Option<f64> = None;
+    for r in [q / a, if q != 0.0 { c / q } else { f64::NAN }] {
+        if r > 0.0 && r.is_finite() && best.is_none_or(|b| r < b) {
+            best = Some(r);
+        }
+    }
+    best
+}
+
+/// The largest `mu = 1/lambda in (0, 1]` up to which `lo <= s + v mu + w mu^2 <= hi` holds for all
+/// smaller `mu`, given that it holds at `mu = 0` (`None` if it does not).
+fn largest_rate(s: f64, v: f64, w: f64, lo: f64, hi: f64) -> Option<f64> {
+    if !(s > lo && s < hi) {
+        return None;
+    }
+    let mut mu = 1.0f64;
+    // s + v m + w m^2 - hi = 0 and lo - s - v m - w m^2 = 0, both negative at m = 0
+    if let Some(r) = first_positive_root(w, v, s - hi) {
+        mu = mu.min(r);
+    }
+    if let Some(r) = first_positive_root(-w, -v, lo - s) {
+        mu = mu.min(r);
+    }
+    Some(mu)
+}
+
+/// Dense verification with an independent model evaluation.
+pub fn verify_with<P: Path + ?Sized>(
+    model: &FastModel,
+    path: &P,
+    profile: &Profile,
+    opts: &VerifyOptions,
+) -> Verification {
+    let (min_n, max_n) = (opts.bounds.min_n, opts.bounds.max_n);
+    let drives = model.drives();
+    let samples = opts.samples;
     let mut v = Verification {
         samples,
         tension_min_n: [f64::INFINITY; 2],
@@ -78,31 +168,67 @@ pub fn verify<P: Path + ?Sized>(
         l_of_max: [0.0; 2],
         bound_min_n: min_n,
         bound_max_n: max_n,
+        torque_checked: opts.torque,
+        torque_max_abs_nm: [0.0; 2],
+        time_of_torque_max_s: [0.0; 2],
+        l_of_torque_max: [0.0; 2],
+        torque_limit_nm: [drives[0].torque_max_nm, drives[1].torque_max_nm],
         ok: true,
         model_error: None,
+        min_time_scale: Some(1.0),
     };
+    let tf = profile.duration();
     let n = samples.max(2);
+    // the smallest mu = 1/lambda over the samples
+    let mut mu_min = 1.0f64;
+    let mut hopeless = false;
     for k in 0..n {
         let t = tf * k as f64 / (n - 1) as f64;
         let p = sample(path, profile, t);
-        let tau = match robot.tensions(p.x, p.xd, p.xdd) {
-            Ok(tau) => tau,
+        let loads = match model.loads(p.x, p.xd, p.xdd) {
+            Ok(l) => l,
             Err(e) => {
                 v.ok = false;
                 v.model_error = Some(format!("t = {t:.4} s: {e}"));
+                hopeless = true;
                 break;
             }
         };
-        for i in 0..2 {
-            if tau[i] < v.tension_min_n[i] {
-                v.tension_min_n[i] = tau[i];
+        for (i, drive) in drives.iter().enumerate() {
+            let tau = loads.tension_n[i];
+            if tau < v.tension_min_n[i] {
+                v.tension_min_n[i] = tau;
                 v.time_of_min_s[i] = t;
                 v.l_of_min[i] = p.l;
             }
-            if tau[i] > v.tension_max_n[i] {
-                v.tension_max_n[i] = tau[i];
+            if tau > v.tension_max_n[i] {
+                v.tension_max_n[i] = tau;
                 v.time_of_max_s[i] = t;
                 v.l_of_max[i] = p.l;
+            }
+            if tau < min_n || tau > max_n {
+                let d = loads.static_n[i];
+                match largest_rate(d, 0.0, tau - d, min_n, max_n) {
+                    Some(mu) => mu_min = mu_min.min(mu),
+                    None => hopeless = true,
+                }
+            }
+            if opts.torque {
+                let u = loads.torque_nm[i];
+                if u.abs() > v.torque_max_abs_nm[i] {
+                    v.torque_max_abs_nm[i] = u.abs();
+                    v.time_of_torque_max_s[i] = t;
+                    v.l_of_torque_max[i] = p.l;
+                }
+                let lim = drive.torque_max_nm;
+                if u.abs() > lim {
+                    let s = drive.radius_m * loads.static_n[i];
+                    let visc = loads.torque_viscous_nm[i];
+                    match largest_rate(s, visc, u - s - visc, -lim, lim) {
+                        Some(mu) => mu_min = mu_min.min(mu),
+                        None => hopeless = true,
+                    }
+                }
             }
         }
     }
@@ -112,6 +238,16 @@ pub fn verify<P: Path + ?Sized>(
         if v.tension_min_n[i] < min_n - tol || v.tension_max_n[i] > max_n + tol {
             v.ok = false;
         }
+        if opts.torque && v.torque_max_abs_nm[i] > v.torque_limit_nm[i] * (1.0 + 1e-9) {
+            v.ok = false;
+        }
     }
+    v.min_time_scale = if hopeless {
+        None
+    } else if v.ok {
+        Some(1.0)
+    } else {
+        Some(1.0 / mu_min)
+    };
     v
 }

@@ -1,3 +1,4 @@
+#![allow(dead_code)]
 use std::path::Path as FsPath;
 use taut_planner::prelude::*;
 use taut_robot::Robot;

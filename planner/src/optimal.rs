@@ -1,0 +1,415 @@
+//! Time-optimal timing of a path for the robot (TOPP-RA on the planning grid, see [`crate::toppra`]).
+//!
+//! At each grid point, with `x = sd^2` and `u = sdd`:
+//!
+//! * tensions (eq. 4 along the path): `tension_min <= a_i u + b_i x + d_i <= tension_max`, `i = 1, 2`;
+//! * motor torques (rigid-cable pulley model, [`crate::actuation`]):
+//!   `|A_i u + B_i x + C_i + k_i sd| <= motor_torque_max_nm`. The viscous term `k_i sd = k_i sqrt(x)`
+//!   is not linear in `x`; it is replaced by sound linear bounds valid on `0 <= x <= x_m` (chord
+//!   below, tangent above, [`TorqueCoefficients::viscous_envelope`]), where `x_m` is the tension-only
+//!   maximum velocity curve at that point (capped by the speed limit): every feasible profile has
+//!   `x <= x_m`, and `x <= x_m` is also imposed explicitly, so the linear constraint implies the true
+//!   one (conservative by at most `|k_i| sqrt(x_m) / 2`, about 2e-3 N m on the reference robot);
+//! * optional `x <= ld_lim^2` and `|u| <= acceleration_limit`.
+
+use crate::actuation::{CableRates, Drive, TorqueCoefficients};
+use crate::constraints::{GridPoint, TensionBounds};
+use crate::error::PlanError;
+use crate::profile::TableProfile;
+use crate::quintic::Binding;
+use crate::toppra::{self, Discretization, Infeasibility, LinearConstraint, Problem, Solution};
+use serde::Serialize;
+
+/// Tag of the tension row of cable `i` is `TAG_TENSION + i`.
+pub const TAG_TENSION: u32 = 0;
+/// Tag of the torque rows of motor `i` is `TAG_TORQUE + i`.
+pub const TAG_TORQUE: u32 = 2;
+/// Tag of the path acceleration row.
+pub const TAG_ACCELERATION: u32 = 4;
+
+/// A limit of the time-optimal problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(tag = "limit", rename_all = "snake_case")]
+pub enum Limit {
+    /// `tau_i = tension_min` (cable 1-based).
+    TensionMin { cable: usize },
+    /// `tau_i = tension_max`.
+    TensionMax { cable: usize },
+    /// `u_i = +motor_torque_max_nm` (motor 1-based).
+    TorqueMax { motor: usize },
+    /// `u_i = -motor_torque_max_nm`.
+    TorqueMin { motor: usize },
+    /// `ld = ld_lim`.
+    Speed,
+    /// `ldd = +acceleration_limit`.
+    AccelerationMax,
+    /// `ldd = -acceleration_limit`.
+    AccelerationMin,
+}
+
+impl Limit {
+    /// The coarse class reported as a plan's `binding`.
+    pub fn binding(&self) -> Binding {
+        match self {
+            Limit::TensionMin { .. } | Limit::TensionMax { .. } => Binding::Tension,
+            Limit::TorqueMax { .. } | Limit::TorqueMin { .. } => Binding::Torque,
+            Limit::Speed => Binding::Velocity,
+            Limit::AccelerationMax | Limit::AccelerationMin => Binding::Acceleration,
+        }
+    }
+
+    fn from_tag(tag: u32, at_hi: bool) -> Option<Limit> {
+        Some(match (tag, at_hi) {
+            (t, false) if t < TAG_TORQUE => Limit::TensionMin {
+                cable: t as usize + 1,
+            },
+            (t, true) if t < TAG_TORQUE => Limit::TensionMax {
+                cable: t as usize + 1,
+            },
+            (t, true) if t < TAG_ACCELERATION => Limit::TorqueMax {
+                motor: (t - TAG_TORQUE) as usize + 1,
+            },
+            (t, false) if t < TAG_ACCELERATION => Limit::TorqueMin {
+                motor: (t - TAG_TORQUE) as usize + 1,
+            },
+            (TAG_ACCELERATION, true) => Limit::AccelerationMax,
+            (TAG_ACCELERATION, false) => Limit::AccelerationMin,
+            _ => return None,
+        })
+    }
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Limit::TensionMin { cable } => write!(f, "cable {cable} at tension_min"),
+            Limit::TensionMax { cable } => write!(f, "cable {cable} at tension_max"),
+            Limit::TorqueMax { motor } => write!(f, "motor {motor} at +motor_torque_max"),
+            Limit::TorqueMin { motor } => write!(f, "motor {motor} at -motor_torque_max"),
+            Limit::Speed => f.write_str("speed limit"),
+            Limit::AccelerationMax => f.write_str("+acceleration_limit"),
+            Limit::AccelerationMin => f.write_str("-acceleration_limit"),
+        }
+    }
+}
+
+/// A stretch of the path where a limit is active in the time-optimal profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ActiveLimit {
+    #[serde(flatten)]
+    pub limit: Limit,
+    /// Path coordinates where it starts and ends being active.
+    pub l_from: f64,
+    pub l_to: f64,
+}
+
+/// What the time-optimal problem includes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimalLimits {
+    pub bounds: TensionBounds,
+    /// `ld <= ld_lim` (path units/s), if any.
+    pub speed_limit: Option<f64>,
+    /// `|ldd| <= acceleration_limit` (path units/s^2), if any.
+    pub acceleration_limit: Option<f64>,
+    /// Motor torque limits, if included.
+    pub drives: Option<[Drive; 2]>,
+}
+
+/// The time-optimal profile and what decides it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimal {
+    pub solution: Solution,
+    pub profile: TableProfile,
+    /// The limit class active over the longest time.
+    pub binding: Binding,
+    pub active: Vec<ActiveLimit>,
+}
+
+/// The constraints of the robot on the grid as a [`Problem`].
+pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalLimits) -> Problem {
+    let rows =
+        2 + if limits.drives.is_some() { 4 } else { 0 } + usize::from(limits.acceleration_limit.is_some());
+    let mut p = Problem::with_capacity(grid.len(), rows, Discretization::Interpolation);
+    let (tmin, tmax) = (limits.bounds.min_n, limits.bounds.max_n);
+    let x_speed = limits.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
+    let mut proj = toppra::Projector::default();
+    let mut tension = [LinearConstraint {
+        a: 0.0,
+        b: 0.0,
+        c: 0.0,
+        lo: tmin,
+        hi: tmax,
+        tag: 0,
+    }; 2];
+    for (g, r) in grid.iter().zip(rates) {
+        for (i, t) in tension.iter_mut().enumerate() {
+            *t = LinearConstraint {
+                a: g.coeff.a[i],
+                b: g.coeff.b[i],
+                c: g.coeff.d[i],
+                lo: tmin,
+                hi: tmax,
+                tag: TAG_TENSION + i as u32,
+            };
+        }
+        // the tension-only maximum velocity curve bounds x for the viscous envelope
+        let mut x_max = x_speed;
+        if let Some(drives) = &limits.drives {
+            let mvc = proj.max_x(&tension, x_speed).unwrap_or(0.0);
+            let mut x_m = mvc.min(x_speed);
+            if !x_m.is_finite() {
+                // nothing bounds the speed here: cap it (sound, since imposed explicitly)
+                x_m = 1e8;
+            }
+            x_max = x_m;
+            p.push_point(g.l, x_max);
+            for t in &tension {
+                p.push_constraint(*t);
+            }
+            for (i, d) in drives.iter().enumerate() {
+                let tc = TorqueCoefficients::new(d, &g.coeff, r, i);
+                let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
+                let tag = TAG_TORQUE + i as u32;
+                p.push_constraint(LinearConstraint {
+                    a: tc.a,
+                    b: tc.b + bu,
+                    c: tc.c + cu,
+                    lo: f64::NEG_INFINITY,
+                    hi: d.torque_max_nm,
+                    tag,
+                });
+                p.push_constraint(LinearConstraint {
+                    a: tc.a,
+                    b: tc.b + bl,
+                    c: tc.c + cl,
+                    lo: -d.torque_max_nm,
+                    hi: f64::INFINITY,
+                    tag,
+                });
+            }
+        } else {
+            p.push_point(g.l, x_max);
+            for t in &tension {
+                p.push_constraint(*t);
+            }
+        }
+        if let Some(acc) = limits.acceleration_limit {
+            p.push_constraint(LinearConstraint {
+                a: 1.0,
+                b: 0.0,
+                c: 0.0,
+                lo: -acc,
+                hi: acc,
+                tag: TAG_ACCELERATION,
+            });
+        }
+    }
+    p
+}
+
+/// Time-optimal, rest-to-rest timing of the grid's path.
+pub fn time_optimal(
+    grid: &[GridPoint],
+    rates: &[CableRates],
+    limits: &OptimalLimits,
+    unit: &'static str,
+) -> Result<Optimal, PlanError> {
+    let problem = build_problem(grid, rates, limits);
+    let sol =
+        toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, rates, limits, unit, e))?;
+    // a stall (two consecutive zero speeds inside the path) cannot be timed
+    for (k, g) in grid.iter().enumerate().take(sol.u.len()) {
+        if sol.x[k] + sol.x[k + 1] <= 0.0 {
+            return Err(PlanError::NoTiming {
+                l: g.l,
+                unit,
+                point: g.x,
+                what: "the path cannot be traversed at a positive speed here".into(),
+                suggestion: "relax the binding limits near this point".into(),
+            });
+        }
+    }
+    let ld: Vec<f64> = sol.x.iter().map(|x| x.max(0.0).sqrt()).collect();
+    let profile = TableProfile::from_speeds(problem.s().to_vec(), ld);
+    let (binding, active) = active_limits(&problem, &sol, &profile, limits);
+    Ok(Optimal {
+        solution: sol,
+        profile,
+        binding,
+        active,
+    })
+}
+
+/// Runs of active limits along the path and the class active over the longest time.
+fn active_limits(
+    problem: &Problem,
+    sol: &Solution,
+    profile: &TableProfile,
+    limits: &OptimalLimits,
+) -> (Binding, Vec<ActiveLimit>) {
+    let s = problem.s();
+    let x_speed = limits.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
+    let mut runs: Vec<ActiveLimit> = Vec::new();
+    // time with each binding class active: velocity, acceleration, tension, torque
+    let mut time = [0.0f64; 4];
+    let mut open: Vec<Limit> = Vec::new();
+    let mut now: Vec<Limit> = Vec::new();
+    let mut buf = Vec::new();
+    for k in 0..sol.u.len() {
+        buf.clear();
+        toppra::active_constraints(problem, sol, k, 1e-7, &mut buf);
+        now.clear();
+        now.extend(buf.iter().filter_map(|&(tag, hi)| Limit::from_tag(tag, hi)));
+        if sol.x[k].max(sol.x[k + 1]) >= x_speed * (1.0 - 1e-9) {
+            now.push(Limit::Speed);
+        }
+        now.sort();
+        now.dedup();
+        let dt = profile.time_s[k + 1] - profile.time_s[k];
+        for c in [
+            Binding::Velocity,
+            Binding::Acceleration,
+            Binding::Tension,
+            Binding::Torque,
+        ] {
+            if now.iter().any(|l| l.binding() == c) {
+                time[c as usize] += dt;
+            }
+        }
+        for l in &now {
+            if open.contains(l) {
+                if let Some(r) = runs.iter_mut().rev().find(|r| r.limit == *l) {
+                    r.l_to = s[k + 1];
+                }
+            } else {
+                runs.push(ActiveLimit {
+                    limit: *l,
+                    l_from: s[k],
+                    l_to: s[k + 1],
+                });
+            }
+        }
+        std::mem::swap(&mut open, &mut now);
+    }
+    runs.sort_by(|a, b| a.l_from.total_cmp(&b.l_from));
+    let classes = [
+        Binding::Velocity,
+        Binding::Acceleration,
+        Binding::Tension,
+        Binding::Torque,
+    ];
+    let mut best = Binding::Tension;
+    let mut best_t = -1.0;
+    for c in classes {
+        if time[c as usize] > best_t {
+            best_t = time[c as usize];
+            best = c;
+        }
+    }
+    (best, runs)
+}
+
+/// Explain an infeasible problem: where, which cable or motor, which bound, what would work.
+fn diagnose(
+    problem: &Problem,
+    grid: &[GridPoint],
+    rates: &[CableRates],
+    limits: &OptimalLimits,
+    unit: &'static str,
+    e: Infeasibility,
+) -> PlanError {
+    let k = match e {
+        Infeasibility::Empty { index } => index,
+        Infeasibility::Malformed { index } | Infeasibility::Unbounded { index } => index,
+        Infeasibility::Start { .. } => 0,
+        Infeasibility::End { .. } => grid.len() - 1,
+    };
+    // look for a point near k where even rest (x = 0, u = 0) breaks a bound
+    let lo = k.saturating_sub(1);
+    let hi = (k + 2).min(grid.len());
+    for j in lo..hi {
+        let g = &grid[j];
+        if let Some(drives) = &limits.drives {
+            for (i, d) in drives.iter().enumerate() {
+                let tc = TorqueCoefficients::new(d, &g.coeff, &rates[j], i);
+                if tc.c.abs() >= d.torque_max_nm {
+                    let need_tension = d.torque_max_nm / d.radius_m;
+                    return PlanError::NoTiming {
+                        l: g.l,
+                        unit,
+                        point: g.x,
+                        what: format!(
+                            "motor {m} cannot hold the payload at rest: static torque r_{m} d_{m} = {:.4} N m \
+                             (static tension of cable {m} {:.3} N) exceeds motor_torque_max_nm = {} N m",
+                            tc.c,
+                            g.coeff.d[i],
+                            d.torque_max_nm,
+                            m = i + 1
+                        ),
+                        suggestion: format!(
+                            "raise cables[{i}].motor_torque_max_nm above {:.4} N m, or keep the path where the \
+                             static tension of cable {} is below {:.3} N",
+                            tc.c.abs(),
+                            i + 1,
+                            need_tension
+                        ),
+                    };
+                }
+            }
+        }
+    }
+    let g = &grid[k.min(grid.len() - 1)];
+    let (what, suggestion) = match e {
+        Infeasibility::Start { x_start, lo, hi } => (
+            format!(
+                "the start speed {:.4} {unit}/s is outside the controllable speeds [{:.4}, {:.4}] {unit}/s",
+                x_start.sqrt(),
+                lo.sqrt(),
+                hi.sqrt()
+            ),
+            "start from a speed inside that range".to_string(),
+        ),
+        Infeasibility::End { x_end, x_max } => (
+            format!(
+                "the end speed {:.4} {unit}/s exceeds the largest admissible {:.4} {unit}/s",
+                x_end.sqrt(),
+                x_max.sqrt()
+            ),
+            "end at a lower speed".to_string(),
+        ),
+        Infeasibility::Unbounded { .. } => (
+            "nothing bounds the path acceleration here".to_string(),
+            "set planner.acceleration_limit or a path speed limit".to_string(),
+        ),
+        Infeasibility::Malformed { .. } => (
+            "the model gave non-finite coefficients here".to_string(),
+            "move the path away from this point".to_string(),
+        ),
+        Infeasibility::Empty { .. } => {
+            let rows = problem.constraints(k.min(problem.len() - 1));
+            let worst = rows
+                .iter()
+                .filter_map(|r| {
+                    let v = r.c;
+                    let over = (v - r.hi).max(r.lo - v);
+                    Limit::from_tag(r.tag, v > r.hi).map(|l| (l, over))
+                })
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            (
+                format!(
+                    "no speed profile can pass this point (the controllable set is empty); the tightest \
+                     limit here is {}",
+                    worst.map(|w| w.0.to_string()).unwrap_or_else(|| "unknown".into())
+                ),
+                "relax that limit near this point or refine planner.grid_points".to_string(),
+            )
+        }
+    };
+    PlanError::NoTiming {
+        l: g.l,
+        unit,
+        point: g.x,
+        what,
+        suggestion,
+    }
+}

@@ -1,0 +1,352 @@
+//! Paths through waypoints: a polyline with rest at every waypoint, and a C2 cubic spline.
+//!
+//! Both are validated when built (and when deserialised): every coordinate finite, at least two
+//! points, consecutive points distinct. Errors name the key (`path.points_m[k]`).
+
+use crate::error::PlanError;
+use crate::path::{Line, Path, PathPoint};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// Smallest admissible distance between consecutive points, m.
+pub const MIN_POINT_SPACING_M: f64 = 1e-9;
+
+fn setting(key: String, value: String, reason: &str) -> PlanError {
+    PlanError::Setting {
+        key,
+        value,
+        reason: reason.to_string(),
+    }
+}
+
+/// Check `points`: >= 2, finite, consecutive points at least [`MIN_POINT_SPACING_M`] apart.
+fn check_points(points: &[[f64; 2]]) -> Result<(), PlanError> {
+    if points.len() < 2 {
+        return Err(setting(
+            "path.points_m".into(),
+            format!("{} point(s)", points.len()),
+            "needs at least 2 points [[x, y], ...] in metres",
+        ));
+    }
+    for (k, p) in points.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(setting(
+                format!("path.points_m[{k}]"),
+                format!("[{}, {}]", p[0], p[1]),
+                "coordinates must be finite numbers (m)",
+            ));
+        }
+        if k > 0 {
+            let q = points[k - 1];
+            let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            if d < MIN_POINT_SPACING_M {
+                return Err(setting(
+                    format!("path.points_m[{k}]"),
+                    format!("[{}, {}]", p[0], p[1]),
+                    &format!(
+                        "coincides with path.points_m[{}]: consecutive points must be distinct",
+                        k - 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The `kind = "waypoints"` table as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointsSpec {
+    /// `[[x, y], ...]`, m.
+    pub points_m: Vec<[f64; 2]>,
+    /// Rest at every waypoint (the only mode: a polyline's corners can only be passed at rest).
+    #[serde(default = "yes")]
+    pub rest: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A polyline through waypoints, at rest at each one: each straight segment is timed rest to rest
+/// and the plan is their concatenation in time. The path coordinate is arc length (m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "WaypointsSpec", into = "WaypointsSpec")]
+pub struct Waypoints {
+    points: Vec<[f64; 2]>,
+    /// Arc length at each waypoint.
+    cumulative: Vec<f64>,
+}
+
+impl TryFrom<WaypointsSpec> for Waypoints {
+    type Error = PlanError;
+    fn try_from(spec: WaypointsSpec) -> Result<Self, PlanError> {
+        if !spec.rest {
+            return Err(setting(
+                "path.rest".into(),
+                "false".into(),
+                "a polyline's corners can only be passed at rest; use rest = true, or kind = \"spline\" \
+                 for a smooth path through the points",
+            ));
+        }
+        Waypoints::new(spec.points_m)
+    }
+}
+
+impl From<Waypoints> for WaypointsSpec {
+    fn from(w: Waypoints) -> Self {
+        WaypointsSpec {
+            points_m: w.points,
+            rest: true,
+        }
+    }
+}
+
+impl Waypoints {
+    /// A polyline through `points` (m), validated.
+    pub fn new(points: Vec<[f64; 2]>) -> Result<Self, PlanError> {
+        check_points(&points)?;
+        let mut cumulative = Vec::with_capacity(points.len());
+        cumulative.push(0.0);
+        for k in 1..points.len() {
+            let d = (Vector2::from(points[k]) - Vector2::from(points[k - 1])).norm();
+            cumulative.push(cumulative[k - 1] + d);
+        }
+        Ok(Waypoints { points, cumulative })
+    }
+
+    /// The waypoints, m.
+    pub fn points_m(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+
+    /// Arc length at each waypoint, m.
+    pub fn cumulative_m(&self) -> &[f64] {
+        &self.cumulative
+    }
+
+    /// The straight segments.
+    pub fn segments(&self) -> Vec<Line> {
+        self.points
+            .windows(2)
+            .map(|w| Line {
+                start_m: w[0],
+                end_m: w[1],
+            })
+            .collect()
+    }
+
+    fn segment(&self, k: usize) -> Line {
+        Line {
+            start_m: self.points[k],
+            end_m: self.points[k + 1],
+        }
+    }
+
+    /// The segment containing `s` (the later one at a waypoint).
+    fn segment_of(&self, s: f64) -> usize {
+        let n = self.points.len();
+        self.cumulative
+            .partition_point(|&c| c <= s)
+            .saturating_sub(1)
+            .min(n - 2)
+    }
+}
+
+impl Path for Waypoints {
+    fn length(&self) -> f64 {
+        *self.cumulative.last().unwrap_or(&0.0)
+    }
+    /// On segment `k` (with `c_k <= s < c_{k+1}`): `x = p_k + (s - c_k) t_k`, `x' = t_k`, `x'' = 0`.
+    fn at(&self, s: f64) -> PathPoint {
+        let k = self.segment_of(s);
+        self.segment(k).at(s - self.cumulative[k])
+    }
+    fn unit(&self) -> &'static str {
+        "m"
+    }
+    fn arc_length_m(&self) -> f64 {
+        self.length()
+    }
+    fn at_piece(&self, piece: usize, local_s: f64, s: f64) -> PathPoint {
+        if piece + 1 < self.points.len() {
+            self.segment(piece).at(local_s)
+        } else {
+            self.at(s)
+        }
+    }
+}
+
+/// The `kind = "spline"` table as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SplineSpec {
+    /// `[[x, y], ...]`, m: the spline passes through every point.
+    pub points_m: Vec<[f64; 2]>,
+}
+
+/// A natural C2 cubic spline through points, parameterised by cumulative chord length `s` (m):
+/// knots `s_0 = 0`, `s_{j+1} = s_j + |p_{j+1} - p_j|`, so `|x'(s)|` is close to (not exactly) 1.
+///
+/// On `[s_j, s_{j+1}]`, with `h = s_{j+1} - s_j`, `A = s_{j+1} - s`, `B = s - s_j` and `M_j = x''(s_j)`:
+///
+/// `x = M_j A^3/(6h) + M_{j+1} B^3/(6h) + (p_j/h - M_j h/6) A + (p_{j+1}/h - M_{j+1} h/6) B`,
+/// `x' = -M_j A^2/(2h) + M_{j+1} B^2/(2h) - (p_j/h - M_j h/6) + (p_{j+1}/h - M_{j+1} h/6)`,
+/// `x'' = (M_j A + M_{j+1} B)/h`,
+///
+/// where `M_0 = M_n = 0` (natural ends) and, inside,
+/// `h_{j-1} M_{j-1} + 2 (h_{j-1} + h_j) M_j + h_j M_{j+1} = 6 ((p_{j+1} - p_j)/h_j - (p_j - p_{j-1})/h_{j-1})`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SplineSpec", into = "SplineSpec")]
+pub struct Spline {
+    points: Vec<[f64; 2]>,
+    knots: Vec<f64>,
+    second: Vec<Vector2<f64>>,
+    arc_length_m: f64,
+}
+
+impl TryFrom<SplineSpec> for Spline {
+    type Error = PlanError;
+    fn try_from(spec: SplineSpec) -> Result<Self, PlanError> {
+        Spline::new(spec.points_m)
+    }
+}
+
+impl From<Spline> for SplineSpec {
+    fn from(s: Spline) -> Self {
+        SplineSpec { points_m: s.points }
+    }
+}
+
+impl Spline {
+    /// The natural cubic spline through `points` (m), validated.
+    pub fn new(points: Vec<[f64; 2]>) -> Result<Self, PlanError> {
+        check_points(&points)?;
+        let n = points.len();
+        let p: Vec<Vector2<f64>> = points.iter().map(|q| Vector2::from(*q)).collect();
+        let mut knots = Vec::with_capacity(n);
+        knots.push(0.0);
+        for j in 1..n {
+            knots.push(knots[j - 1] + (p[j] - p[j - 1]).norm());
+        }
+        let h: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
+        // Thomas algorithm on the interior unknowns M_1..M_{n-2}
+        let mut second = vec![Vector2::zeros(); n];
+        if n > 2 {
+            let m = n - 2;
+            let mut diag = vec![0.0; m];
+            let mut upper = vec![0.0; m];
+            let mut rhs = vec![Vector2::zeros(); m];
+            for i in 0..m {
+                let j = i + 1;
+                diag[i] = 2.0 * (h[j - 1] + h[j]);
+                upper[i] = h[j];
+                rhs[i] = 6.0 * ((p[j + 1] - p[j]) / h[j] - (p[j] - p[j - 1]) / h[j - 1]);
+            }
+            for i in 1..m {
+                let lower = h[i]; // coefficient of M_i in row i+1 (j = i + 1): h_{j-1} = h_i
+                let f = lower / diag[i - 1];
+                diag[i] -= f * upper[i - 1];
+                let r = rhs[i - 1];
+                rhs[i] -= r * f;
+            }
+            let mut sol = vec![Vector2::zeros(); m];
+            sol[m - 1] = rhs[m - 1] / diag[m - 1];
+            for i in (0..m - 1).rev() {
+                sol[i] = (rhs[i] - sol[i + 1] * upper[i]) / diag[i];
+            }
+            second[1..(m + 1)].copy_from_slice(&sol);
+        }
+        let mut s = Spline {
+            points,
+            knots,
+            second,
+            arc_length_m: 0.0,
+        };
+        s.arc_length_m = s.integrate_speed();
+        Ok(s)
+    }
+
+    /// The points, m.
+    pub fn points_m(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+
+    /// The knots `s_j` (cumulative chord length), m.
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// `int |x'(s)| ds`: 5-point Gauss-Legendre on 8 sub-intervals of each span.
+    fn integrate_speed(&self) -> f64 {
+        const X: [f64; 5] = [
+            0.0,
+            -0.538_469_310_105_683,
+            0.538_469_310_105_683,
+            -0.906_179_845_938_664,
+            0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+            0.236_926_885_056_189,
+        ];
+        let mut total = 0.0;
+        for j in 0..self.knots.len() - 1 {
+            let (a, b) = (self.knots[j], self.knots[j + 1]);
+            let sub = 8;
+            for q in 0..sub {
+                let (sa, sb) = (
+                    a + (b - a) * q as f64 / sub as f64,
+                    a + (b - a) * (q + 1) as f64 / sub as f64,
+                );
+                let (mid, half) = (0.5 * (sa + sb), 0.5 * (sb - sa));
+                for i in 0..5 {
+                    total += W[i] * half * self.eval_span(j, mid + half * X[i]).dx.norm();
+                }
+            }
+        }
+        total
+    }
+
+    fn eval_span(&self, j: usize, s: f64) -> PathPoint {
+        let (s0, s1) = (self.knots[j], self.knots[j + 1]);
+        let h = s1 - s0;
+        let (a, b) = (s1 - s, s - s0);
+        let (m0, m1) = (self.second[j], self.second[j + 1]);
+        let (p0, p1) = (Vector2::from(self.points[j]), Vector2::from(self.points[j + 1]));
+        let c0 = p0 / h - m0 * (h / 6.0);
+        let c1 = p1 / h - m1 * (h / 6.0);
+        PathPoint {
+            x: m0 * (a * a * a / (6.0 * h)) + m1 * (b * b * b / (6.0 * h)) + c0 * a + c1 * b,
+            dx: -m0 * (a * a / (2.0 * h)) + m1 * (b * b / (2.0 * h)) - c0 + c1,
+            ddx: (m0 * a + m1 * b) / h,
+        }
+    }
+}
+
+impl Path for Spline {
+    fn length(&self) -> f64 {
+        *self.knots.last().unwrap_or(&0.0)
+    }
+    fn at(&self, s: f64) -> PathPoint {
+        let n = self.knots.len();
+        let s = s.clamp(0.0, self.length());
+        let j = self
+            .knots
+            .partition_point(|&k| k <= s)
+            .saturating_sub(1)
+            .min(n - 2);
+        self.eval_span(j, s)
+    }
+    /// Cumulative chord length, m.
+    fn unit(&self) -> &'static str {
+        "m"
+    }
+    fn arc_length_m(&self) -> f64 {
+        self.arc_length_m
+    }
+}
