@@ -70,16 +70,20 @@ pub struct CheckOutcome {
 }
 
 fn num(v: f64) -> serde_json::Value {
-    serde_json::Number::from_f64(v).map(serde_json::Value::Number).unwrap_or(serde_json::Value::Null)
+    serde_json::Number::from_f64(v)
+        .map(serde_json::Value::Number)
+        .unwrap_or(serde_json::Value::Null)
 }
 
 impl ChecksSpec {
     /// Check the values; the error names the key, the value and the valid range.
     pub fn validate(&self) -> Result<(), (String, String, String)> {
         let pos = |k: &str, v: Option<f64>| match v {
-            Some(x) if !(x.is_finite() && x > 0.0) => {
-                Err((format!("checks.{k}"), x.to_string(), "must be a finite number > 0".to_string()))
-            }
+            Some(x) if !(x.is_finite() && x > 0.0) => Err((
+                format!("checks.{k}"),
+                x.to_string(),
+                "must be a finite number > 0".to_string(),
+            )),
             _ => Ok(()),
         };
         pos("tracking_error_max_m", self.tracking_error_max_m)?;
@@ -88,7 +92,11 @@ impl ChecksSpec {
         pos("real_time_factor_min", self.real_time_factor_min)?;
         if let Some(x) = self.tension_min_n {
             if !x.is_finite() {
-                return Err(("checks.tension_min_n".into(), x.to_string(), "must be finite".into()));
+                return Err((
+                    "checks.tension_min_n".into(),
+                    x.to_string(),
+                    "must be finite".into(),
+                ));
             }
         }
         if let Some(x) = self.tension_max_n {
@@ -102,7 +110,11 @@ impl ChecksSpec {
         }
         if let Some(c) = self.slack_cable {
             if c != 1 && c != 2 {
-                return Err(("checks.slack_cable".into(), c.to_string(), "must be 1 or 2".into()));
+                return Err((
+                    "checks.slack_cable".into(),
+                    c.to_string(),
+                    "must be 1 or 2".into(),
+                ));
             }
             if self.slack != SlackExpectation::Expected {
                 return Err((
@@ -135,7 +147,12 @@ impl ChecksSpec {
     pub fn evaluate(&self, m: &Metrics) -> Vec<CheckOutcome> {
         let mut out = Vec::new();
         let mut push = |name: &str, passed: bool, value: serde_json::Value, limit: serde_json::Value| {
-            out.push(CheckOutcome { name: name.to_string(), passed, value, limit })
+            out.push(CheckOutcome {
+                name: name.to_string(),
+                passed,
+                value,
+                limit,
+            })
         };
         if let Some(lim) = self.tracking_error_max_m {
             let v = m.tracking_error_max_m;
@@ -167,7 +184,12 @@ impl ChecksSpec {
                 if let Some([a, b]) = self.slack_start_window_s {
                     let first = m.slack_events.first().map(|e| e.start_s);
                     let ok = first.is_some_and(|t| t >= a && t <= b);
-                    push("slack_start_s", ok, first.map(num).unwrap_or(serde_json::Value::Null), serde_json::json!([a, b]));
+                    push(
+                        "slack_start_s",
+                        ok,
+                        first.map(num).unwrap_or(serde_json::Value::Null),
+                        serde_json::json!([a, b]),
+                    );
                 }
             }
         }

@@ -5,7 +5,9 @@
 
 pub mod checks;
 pub mod output;
+pub mod plots;
 pub mod report;
+pub mod run;
 pub mod scenario;
 
 pub use scenario::{Scenario, ScenarioError};

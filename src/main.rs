@@ -36,6 +36,18 @@ enum Command {
         #[arg(long, default_value_t = 1000.0)]
         rate_hz: f64,
     },
+    /// Plan a scenario, simulate it with elastic cables, motors and the controller, and check it.
+    /// Without a file, runs the paper's T1 built into the binary.
+    Run {
+        /// Scenario TOML file (default: the embedded paper T1).
+        scenario: Option<PathBuf>,
+        /// Print one JSON object instead of the text report.
+        #[arg(long)]
+        json: bool,
+        /// Write one row per control tick to FILE.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+    },
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew {
         /// Robot TOML file.
@@ -86,6 +98,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             csv,
             rate_hz,
         } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz),
+        Command::Run { scenario, json, csv } => cmd_run(scenario.as_deref(), json, csv.as_deref()),
         Command::Sew {
             robot,
             json,
@@ -117,6 +130,32 @@ fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result
         print!("{}", summary.text());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_run(path: Option<&Path>, json: bool, csv: Option<&Path>) -> Result<ExitCode> {
+    let sc = match path {
+        Some(p) => Scenario::load(p)?,
+        None => Scenario::embedded_t1(),
+    };
+    let mut memory = taut_sim::MemoryRecorder::new();
+    let mut null = taut_sim::NullRecorder;
+    let recorder: &mut dyn taut_sim::Recorder = if csv.is_some() { &mut memory } else { &mut null };
+    let outcome = taut::run::run_scenario(&sc, recorder)?;
+    if let Some(file) = csv {
+        let mut bytes = Vec::new();
+        memory.write_csv(&mut bytes)?;
+        write_atomic(file, &bytes).with_context(|| format!("writing {}", file.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&outcome.json(&sc))?);
+    } else {
+        print!("{}", outcome.text(&sc));
+    }
+    Ok(if outcome.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 fn cmd_sew(path: &Path, json: bool, csv: Option<&Path>, nx: usize, ny: usize) -> Result<ExitCode> {

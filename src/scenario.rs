@@ -5,6 +5,7 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use taut_planner::path::Path as _;
 use taut_planner::prelude::*;
+use taut_planner::waypoints::{Spline, SplineSpec, Waypoints, WaypointsSpec};
 use taut_robot::{Robot, RobotError};
 use thiserror::Error;
 
@@ -24,6 +25,11 @@ pub enum ScenarioError {
     },
     #[error("{file}: robot file: {source}")]
     Robot { file: String, source: RobotError },
+    #[error("{file}: {source}")]
+    Sim {
+        file: String,
+        source: taut_sim::SimError,
+    },
     #[error("{file}: cannot plan: {source}")]
     Plan { file: String, source: PlanError },
 }
@@ -64,6 +70,18 @@ pub struct ScenarioFile {
     pub limits: LimitsSpec,
     #[serde(default)]
     pub planner: PlannerSettings,
+    /// Physics settings.
+    #[serde(default)]
+    pub sim: taut_sim::SimConfig,
+    /// Computed-torque controller settings.
+    #[serde(default)]
+    pub controller: taut_sim::ControllerConfig,
+    /// Encoder noise and seed.
+    #[serde(default)]
+    pub sensors: taut_sim::SensorConfig,
+    /// Pass/fail criteria of `taut run` and `taut check`.
+    #[serde(default)]
+    pub checks: crate::checks::ChecksSpec,
 }
 
 /// The `[path]` table as written: every key of every kind, so that a wrong type is reported with
@@ -78,6 +96,10 @@ pub struct RawPath {
     pub radius_m: Option<f64>,
     pub start_angle_rad: Option<f64>,
     pub sweep_rad: Option<f64>,
+    /// Waypoints and splines: the points, m.
+    pub points_m: Option<Vec<[f64; 2]>>,
+    /// Waypoints: rest at each waypoint (default true).
+    pub rest: Option<bool>,
 }
 
 /// Path kinds a scenario can name.
@@ -86,6 +108,8 @@ pub struct RawPath {
 pub enum PathKind {
     Line,
     Arc,
+    Waypoints,
+    Spline,
 }
 
 impl RawPath {
@@ -94,6 +118,8 @@ impl RawPath {
         let kind = match self.kind {
             PathKind::Line => "line",
             PathKind::Arc => "arc",
+            PathKind::Waypoints => "waypoints",
+            PathKind::Spline => "spline",
         };
         let need = |name: &str, v: Option<[f64; 2]>| {
             v.ok_or_else(|| {
@@ -130,6 +156,8 @@ impl RawPath {
                 forbid("radius_m", self.radius_m.is_some())?;
                 forbid("start_angle_rad", self.start_angle_rad.is_some())?;
                 forbid("sweep_rad", self.sweep_rad.is_some())?;
+                forbid("points_m", self.points_m.is_some())?;
+                forbid("rest", self.rest.is_some())?;
                 PathSpec::Line(Line {
                     start_m: need("start_m", self.start_m)?,
                     end_m: need("end_m", self.end_m)?,
@@ -138,12 +166,51 @@ impl RawPath {
             PathKind::Arc => {
                 forbid("start_m", self.start_m.is_some())?;
                 forbid("end_m", self.end_m.is_some())?;
+                forbid("points_m", self.points_m.is_some())?;
+                forbid("rest", self.rest.is_some())?;
                 PathSpec::Arc(Arc {
                     center_m: need("center_m", self.center_m)?,
                     radius_m: needf("radius_m", self.radius_m)?,
                     start_angle_rad: self.start_angle_rad.unwrap_or(0.0),
                     sweep_rad: needf("sweep_rad", self.sweep_rad)?,
                 })
+            }
+            PathKind::Waypoints | PathKind::Spline => {
+                for (name, set) in [
+                    ("start_m", self.start_m.is_some()),
+                    ("end_m", self.end_m.is_some()),
+                    ("center_m", self.center_m.is_some()),
+                    ("radius_m", self.radius_m.is_some()),
+                    ("start_angle_rad", self.start_angle_rad.is_some()),
+                    ("sweep_rad", self.sweep_rad.is_some()),
+                ] {
+                    forbid(name, set)?;
+                }
+                let points = self.points_m.clone().ok_or_else(|| {
+                    (
+                        "path.points_m".to_string(),
+                        "(missing)".to_string(),
+                        format!("required for kind \"{kind}\""),
+                    )
+                })?;
+                let as_triple = |e: PlanError| match e {
+                    PlanError::Setting { key, value, reason } => (key, value, reason),
+                    other => (
+                        "path.points_m".to_string(),
+                        "(given)".to_string(),
+                        other.to_string(),
+                    ),
+                };
+                if self.kind == PathKind::Waypoints {
+                    let spec = WaypointsSpec {
+                        points_m: points,
+                        rest: self.rest.unwrap_or(true),
+                    };
+                    PathSpec::Waypoints(Waypoints::try_from(spec).map_err(as_triple)?)
+                } else {
+                    forbid("rest", self.rest.is_some())?;
+                    PathSpec::Spline(Spline::try_from(SplineSpec { points_m: points }).map_err(as_triple)?)
+                }
             }
         };
         check_path(&spec)?;
@@ -159,6 +226,8 @@ pub struct Scenario {
     pub spec: ScenarioFile,
     pub robot: Robot,
     pub request: PlanRequest,
+    /// Simulation, controller and sensor settings.
+    pub run: taut_sim::RunConfig,
 }
 
 /// The paper's T1 scenario and robot, built into the binary.
@@ -240,7 +309,7 @@ impl Scenario {
         }
         let path = spec.path.to_spec().map_err(|(k, v, r)| bad(&k, v, r))?;
         let (key, wrong, value) = match path {
-            PathSpec::Line(_) => (
+            PathSpec::Line(_) | PathSpec::Waypoints(_) | PathSpec::Spline(_) => (
                 "limits.speed_limit_mps",
                 spec.limits
                     .angular_speed_limit_radps
@@ -292,6 +361,16 @@ impl Scenario {
                 ))
             }
         };
+        let run = taut_sim::RunConfig {
+            sim: spec.sim.clone(),
+            controller: spec.controller.clone(),
+            sensors: spec.sensors.clone(),
+        };
+        run.validate().map_err(|source| ScenarioError::Sim {
+            file: file.clone(),
+            source,
+        })?;
+        spec.checks.validate().map_err(|(k, v, r)| bad(&k, v, r))?;
         let request = PlanRequest {
             path,
             speed_limit,
@@ -303,6 +382,7 @@ impl Scenario {
             spec,
             robot,
             request,
+            run,
         })
     }
 
@@ -379,6 +459,7 @@ fn check_path(p: &PathSpec) -> Result<(), (String, String, String)> {
                 ));
             }
         }
+        PathSpec::Waypoints(_) | PathSpec::Spline(_) => {}
     }
     Ok(())
 }
