@@ -35,6 +35,9 @@ enum Command {
         /// Sample rate of the timed plan in the CSV, Hz.
         #[arg(long, default_value_t = 1000.0)]
         rate_hz: f64,
+        /// Write SVG figures (envelopes with the planned profiles, SEW map with the path) into DIR.
+        #[arg(long, value_name = "DIR")]
+        plots: Option<PathBuf>,
     },
     /// Plan a scenario, simulate it with elastic cables, motors and the controller, and check it.
     /// Without a file, runs the paper's T1 built into the binary.
@@ -47,6 +50,9 @@ enum Command {
         /// Write one row per control tick to FILE.
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
+        /// Write SVG figures (envelopes, displacements, velocities, errors, tensions, torques, SEW) into DIR.
+        #[arg(long, value_name = "DIR")]
+        plots: Option<PathBuf>,
     },
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew {
@@ -97,8 +103,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             json,
             csv,
             rate_hz,
-        } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz),
-        Command::Run { scenario, json, csv } => cmd_run(scenario.as_deref(), json, csv.as_deref()),
+            plots,
+        } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz, plots.as_deref()),
+        Command::Run {
+            scenario,
+            json,
+            csv,
+            plots,
+        } => cmd_run(scenario.as_deref(), json, csv.as_deref(), plots.as_deref()),
         Command::Sew {
             robot,
             json,
@@ -109,7 +121,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
     }
 }
 
-fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result<ExitCode> {
+fn cmd_plan(
+    path: &Path,
+    json: bool,
+    csv: Option<&Path>,
+    rate_hz: f64,
+    plots: Option<&Path>,
+) -> Result<ExitCode> {
     anyhow::ensure!(
         rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
         "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
@@ -124,6 +142,11 @@ fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result
         write_atomic(&timed, timed_csv(&sc.robot, &plan, rate_hz).as_bytes())
             .with_context(|| format!("writing {}", timed.display()))?;
     }
+    if let Some(dir) = plots {
+        let figs = taut::plots::plan_figures(&sc.spec.name, &sc.robot, &plan).map_err(anyhow::Error::msg)?;
+        taut::plots::write_figures(dir, &figs)
+            .with_context(|| format!("writing figures into {}", dir.display()))?;
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -132,19 +155,28 @@ fn cmd_plan(path: &Path, json: bool, csv: Option<&Path>, rate_hz: f64) -> Result
     Ok(ExitCode::SUCCESS)
 }
 
-fn cmd_run(path: Option<&Path>, json: bool, csv: Option<&Path>) -> Result<ExitCode> {
+fn cmd_run(path: Option<&Path>, json: bool, csv: Option<&Path>, plots: Option<&Path>) -> Result<ExitCode> {
     let sc = match path {
         Some(p) => Scenario::load(p)?,
         None => Scenario::embedded_t1(),
     };
     let mut memory = taut_sim::MemoryRecorder::new();
     let mut null = taut_sim::NullRecorder;
-    let recorder: &mut dyn taut_sim::Recorder = if csv.is_some() { &mut memory } else { &mut null };
+    let keep = csv.is_some() || plots.is_some();
+    let recorder: &mut dyn taut_sim::Recorder = if keep { &mut memory } else { &mut null };
     let outcome = taut::run::run_scenario(&sc, recorder)?;
     if let Some(file) = csv {
         let mut bytes = Vec::new();
         memory.write_csv(&mut bytes)?;
         write_atomic(file, &bytes).with_context(|| format!("writing {}", file.display()))?;
+    }
+    if let Some(dir) = plots {
+        let name = &sc.spec.name;
+        let mut figs =
+            taut::plots::plan_figures(name, &sc.robot, &outcome.plan).map_err(anyhow::Error::msg)?;
+        figs.extend(taut::plots::run_figures(name, &sc.robot, &memory.samples).map_err(anyhow::Error::msg)?);
+        taut::plots::write_figures(dir, &figs)
+            .with_context(|| format!("writing figures into {}", dir.display()))?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&outcome.json(&sc))?);

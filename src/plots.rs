@@ -417,10 +417,25 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
             .map_err(|e| e.to_string())?
             .label("path")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLUE.stroke_width(3)));
+        for (label, c) in [
+            (
+                "SEW, static tensions in (0, tension_max]",
+                RGBColor(198, 230, 198),
+            ),
+            ("static tension > tension_max", RGBColor(250, 215, 160)),
+            ("a static tension <= 0 (slack)", RGBColor(240, 240, 240)),
+        ] {
+            chart
+                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.filled()));
+        }
         chart
             .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
+            .background_style(WHITE.mix(0.9))
             .border_style(GREY)
+            .position(SeriesLabelPosition::LowerLeft)
             .draw()
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
