@@ -5,15 +5,22 @@
 use crate::error::SimError;
 use serde::{Deserialize, Serialize};
 
-/// Where the two drive pulleys sit in rapier's multibody forest.
+/// How the two drive pulleys are jointed to the ground in rapier.
+///
+/// All three are the same physics (a rotor of inertia `J_i` about a fixed axis, semi-implicit Euler);
+/// they differ in cost. Measured with `benches/step.rs` and instruction counts (callgrind, 20k steps,
+/// cables on): `locked` 33k, `separate` 44k, `shared` 51k instructions per physics step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PulleyLayout {
-    /// Each pulley on its own fixed anchor: two extra 1-dof multibodies next to the 3-dof arm.
-    /// Measured faster than `shared` (benches/step.rs), hence the default.
+    /// Each pulley a dynamic body with both translations locked, i.e. a revolute joint to the
+    /// ground built into the body (rapier's rigid-body solver, no multibody). Fastest: the default.
     #[default]
+    Locked,
+    /// Each pulley on a reduced-coordinate revolute joint to its own fixed anchor: two 1-dof
+    /// multibodies next to the 3-dof arm.
     Separate,
-    /// Both pulleys jointed to the arm's ground body: one 5-dof multibody.
+    /// Both pulleys on revolute joints to the arm's ground body: one 5-dof multibody.
     Shared,
 }
 
@@ -36,7 +43,7 @@ pub struct SimConfig {
     pub stiffness_scale: f64,
     /// Multiplies the cables' damping `c_i` (default 1; valid [0, 1e6]).
     pub cable_damping_scale: f64,
-    /// Pulley placement in the multibody forest (default `separate`).
+    /// How the pulleys are jointed (default `locked`, the fastest; see [`PulleyLayout`]).
     pub pulley_layout: PulleyLayout,
 }
 
@@ -49,7 +56,7 @@ impl Default for SimConfig {
             substeps: 1,
             stiffness_scale: 1.0,
             cable_damping_scale: 1.0,
-            pulley_layout: PulleyLayout::Separate,
+            pulley_layout: PulleyLayout::Locked,
         }
     }
 }

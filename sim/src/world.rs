@@ -9,8 +9,9 @@
 //!   no torque to the arm).
 //! * Reduced-coordinate multibody revolute joints ground-O-link 1, link 1-E-link 2, link 2-P-disk;
 //!   joint 1 coordinate = `phi1`, joint 2 = `phi2r`; multibody damping zeroed; nothing sleeps.
-//! * Pulleys: bodies on revolute joints to fixed anchors (see [`PulleyLayout`]), inertia `J_i`,
-//!   viscous torque `-cv_i betad_i` added each step; joint coordinate = `beta_i`.
+//! * Pulleys: bodies of inertia `J_i` turning about a fixed axis (see [`PulleyLayout`]: translations
+//!   locked, or a multibody revolute joint to the ground); viscous torque `-cv_i betad_i` added each
+//!   step; their (continuous, multi-turn) angle is `beta_i`.
 //!
 //! Each [`World::step`]: read the joint coordinates and generalized velocities, evaluate both
 //! cables ([`Cable::evaluate`], explicit in the step), apply `sum tau_i e_i` at the disk centre and
@@ -22,10 +23,11 @@ use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
 use ::nalgebra::Vector2;
 use rapier2d_f64::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
+    BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager, LockedAxes,
     MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder,
-    RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
+    RigidBodyBuilder, RigidBodyHandle, RigidBodySet, Rotation, SoftBodySet, Vector,
 };
+use std::f64::consts::{PI, TAU};
 use taut_robot::Robot;
 
 /// Arm joint state: `phi1` (absolute) and `phi2r = phi2 - phi1` (relative elbow angle).
@@ -117,7 +119,11 @@ pub struct World {
     pulleys: [RigidBodyHandle; 2],
     /// phi1, phi2r, disk spin.
     arm_dofs: [Dof; 3],
-    pulley_dofs: [Dof; 2],
+    /// Multibody pulley joints (`None`: translation-locked bodies, see `pulley_unwrap`).
+    pulley_dofs: [Option<Dof>; 2],
+    /// For locked pulley bodies: `(last wrapped body angle, continuous angle)`; the body angle is
+    /// wrapped to (-pi, pi], the continuous one is updated after every change of the body.
+    pulley_unwrap: [(f64, f64); 2],
     cables: Option<[Cable; 2]>,
     drives: [Drive; 2],
     time_s: f64,
@@ -211,19 +217,28 @@ impl World {
         let mut pulleys = [link1; 2];
         for (i, c) in p.cables.iter().enumerate() {
             let at = Vector::new(c.exit_point_m[0], c.exit_point_m[1]);
-            let body = dynamic_body(Vector::ZERO, PULLEY_BODY_MASS_KG, c.pulley_inertia_kgm2);
-            let pulley = e.bodies.insert(body.translation(at));
-            let (parent, anchor1) = match sim.pulley_layout {
-                PulleyLayout::Shared => (ground, at - to_rapier(base)),
-                PulleyLayout::Separate => (
-                    e.bodies.insert(RigidBodyBuilder::fixed().translation(at)),
-                    Vector::ZERO,
+            let body = dynamic_body(Vector::ZERO, PULLEY_BODY_MASS_KG, c.pulley_inertia_kgm2).translation(at);
+            pulleys[i] = match sim.pulley_layout {
+                PulleyLayout::Locked => e.bodies.insert(
+                    body.locked_axes(LockedAxes::TRANSLATION_LOCKED)
+                        .allow_fast_rotation(true),
                 ),
+                PulleyLayout::Shared | PulleyLayout::Separate => {
+                    let pulley = e.bodies.insert(body);
+                    let (parent, anchor1) = if sim.pulley_layout == PulleyLayout::Shared {
+                        (ground, at - to_rapier(base))
+                    } else {
+                        (
+                            e.bodies.insert(RigidBodyBuilder::fixed().translation(at)),
+                            Vector::ZERO,
+                        )
+                    };
+                    e.multibody_joints
+                        .insert(parent, pulley, revolute(anchor1), true)
+                        .ok_or_else(|| world_err("pulley joint"))?;
+                    pulley
+                }
             };
-            e.multibody_joints
-                .insert(parent, pulley, revolute(anchor1), true)
-                .ok_or_else(|| world_err("pulley joint"))?;
-            pulleys[i] = pulley;
         }
         // A zero-dt step applies the user changes (mass properties) and resolves the fixed
         // multibody roots without simulating anything; then the dof indices are final.
@@ -233,12 +248,10 @@ impl World {
         e.params.dt = dt;
         let mut indices = Vec::new();
         for h in [link1, pulleys[0], pulleys[1]] {
-            let id = *e
-                .multibody_joints
-                .rigid_body_link(h)
-                .ok_or_else(|| world_err("link"))?;
-            if !indices.contains(&id.multibody) {
-                indices.push(id.multibody);
+            if let Some(id) = e.multibody_joints.rigid_body_link(h) {
+                if !indices.contains(&id.multibody) {
+                    indices.push(id.multibody);
+                }
             }
         }
         for mb_index in indices {
@@ -266,7 +279,10 @@ impl World {
             })
         };
         let arm_dofs = [dof(e, link1)?, dof(e, link2)?, dof(e, disk)?];
-        let pulley_dofs = [dof(e, pulleys[0])?, dof(e, pulleys[1])?];
+        let pulley_dofs = match sim.pulley_layout {
+            PulleyLayout::Locked => [None, None],
+            _ => [Some(dof(e, pulleys[0])?), Some(dof(e, pulleys[1])?)],
+        };
         let drives = [0, 1].map(|i| Drive {
             damping_nms: p.cables[i].pulley_damping_nms,
             torque_max_nm: p.cables[i].motor_torque_max_nm,
@@ -287,6 +303,7 @@ impl World {
             pulleys,
             arm_dofs,
             pulley_dofs,
+            pulley_unwrap: [(0.0, 0.0); 2],
             cables,
             drives,
             time_s: 0.0,
@@ -394,11 +411,17 @@ impl World {
 
     /// Set both pulley angles, rad, and rates, rad/s.
     pub fn set_pulleys(&mut self, angle_rad: [f64; 2], rate_radps: [f64; 2]) {
-        let dofs = self.pulley_dofs;
-        self.set_dofs(
-            &dofs,
-            &[(angle_rad[0], rate_radps[0]), (angle_rad[1], rate_radps[1])],
-        );
+        for i in 0..2 {
+            match self.pulley_dofs[i] {
+                Some(dof) => self.set_dofs(&[dof], &[(angle_rad[i], rate_radps[i])]),
+                None => {
+                    let rb = &mut self.engine.bodies[self.pulleys[i]];
+                    rb.set_rotation(Rotation::new(angle_rad[i]), true);
+                    rb.set_angvel(rate_radps[i], true);
+                    self.pulley_unwrap[i] = (rb.rotation().angle(), angle_rad[i]);
+                }
+            }
+        }
         self.refresh_cables();
     }
 
@@ -429,11 +452,38 @@ impl World {
         (q, mb.generalized_velocity()[d.index])
     }
 
+    /// Continuous angle and rate of pulley `i`.
+    #[inline]
+    fn pulley(&self, i: usize) -> (f64, f64) {
+        match self.pulley_dofs[i] {
+            Some(d) => self.coord(d),
+            None => (
+                self.pulley_unwrap[i].1,
+                self.engine.bodies[self.pulleys[i]].angvel(),
+            ),
+        }
+    }
+
     fn pulley_angles(&self) -> [f64; 2] {
-        [
-            self.coord(self.pulley_dofs[0]).0,
-            self.coord(self.pulley_dofs[1]).0,
-        ]
+        [self.pulley(0).0, self.pulley(1).0]
+    }
+
+    /// Keep the locked pulley bodies' angles continuous across the +-pi wrap: add the wrapped
+    /// change of the body angle (the rotation per step stays far below pi).
+    fn unwrap_pulleys(&mut self) {
+        for i in 0..2 {
+            if self.pulley_dofs[i].is_none() {
+                let raw = self.engine.bodies[self.pulleys[i]].rotation().angle();
+                let (last, angle) = self.pulley_unwrap[i];
+                let mut change = raw - last;
+                if change > PI {
+                    change -= TAU;
+                } else if change < -PI {
+                    change += TAU;
+                }
+                self.pulley_unwrap[i] = (raw, angle + change);
+            }
+        }
     }
 
     /// The true state, from rapier's joint coordinates and generalized velocities:
@@ -443,8 +493,8 @@ impl World {
     pub fn state(&self) -> TrueState {
         let (q1, w1) = self.coord(self.arm_dofs[0]);
         let (q2, w2) = self.coord(self.arm_dofs[1]);
-        let (b1, bd1) = self.coord(self.pulley_dofs[0]);
-        let (b2, bd2) = self.coord(self.pulley_dofs[1]);
+        let (b1, bd1) = self.pulley(0);
+        let (b2, bd2) = self.pulley(1);
         let (s1, c1) = q1.sin_cos();
         let (s2, c2) = (q1 + q2).sin_cos();
         let x = self.base + Vector2::new(self.z1 * c1 + self.z2 * c2, self.z1 * s1 + self.z2 * s2);
@@ -505,6 +555,7 @@ impl World {
         }
         self.last_cables = s.cables;
         self.engine.step();
+        self.unwrap_pulleys();
         self.steps += 1;
         self.time_s = self.steps as f64 * self.engine.params.dt;
         &self.last_cables
