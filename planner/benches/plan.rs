@@ -4,8 +4,9 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::Path as FsPath;
-use taut_planner::constraints;
+use taut_planner::plan::optimal_limits;
 use taut_planner::prelude::*;
+use taut_planner::{constraints, optimal};
 use taut_robot::Robot;
 
 fn robot() -> Robot {
@@ -50,16 +51,33 @@ fn t2() -> PlanRequest {
 
 fn bench(c: &mut Criterion) {
     let r = robot();
-    for (name, req) in [("t1", t1()), ("t2", t2())] {
+    for (name, base) in [("t1", t1()), ("t2", t2())] {
         c.bench_function(&format!("{name}/grid_1000"), |b| {
-            b.iter(|| constraints::grid(&r, &req.path, 1000, req.bounds).unwrap())
+            b.iter(|| constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap())
         });
-        let p = plan(&r, &req).unwrap();
-        c.bench_function(&format!("{name}/verify_10000"), |b| {
-            b.iter(|| verify(&r, &req.path, &p.profile, 10_000, 0.0, 200.0))
+        for timing in TimingMethod::ALL {
+            let mut req = base.clone();
+            req.settings.timing = timing;
+            let p = plan(&r, &req).unwrap();
+            c.bench_function(&format!("{name}/{timing}/verify_10000"), |b| {
+                b.iter(|| verify(&r, &req.path, &p.profile, 10_000, 0.0, 200.0))
+            });
+            c.bench_function(&format!("{name}/{timing}/plan_with_verification"), |b| {
+                b.iter(|| plan(&r, black_box(&req)).unwrap())
+            });
+        }
+        // time-optimal without the dense verification: grid (one model evaluation per point),
+        // constraint rows, backward and forward passes, table profile
+        let limits = optimal_limits(&r, &base);
+        c.bench_function(&format!("{name}/time-optimal/plan_without_verification"), |b| {
+            b.iter(|| {
+                let (grid, rates) = constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap();
+                optimal::time_optimal(&grid, &rates, black_box(&limits), "m").unwrap()
+            })
         });
-        c.bench_function(&format!("{name}/quintic/with_verification"), |b| {
-            b.iter(|| plan(&r, black_box(&req)).unwrap())
+        let (grid, rates) = constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap();
+        c.bench_function(&format!("{name}/time-optimal/toppra_only"), |b| {
+            b.iter(|| optimal::time_optimal(&grid, &rates, black_box(&limits), "m").unwrap())
         });
     }
 }

@@ -87,10 +87,14 @@ pub struct PlannerSettings {
     /// `|ldd| <= acceleration_limit`, path units/s^2 (m/s^2 on a line, rad/s^2 on an arc); all timings.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub acceleration_limit: Option<f64>,
-    /// `|l'''| <= jerk_limit` for the smooth timing, path units/s^3. Without it the smooth timing
-    /// averages over [`smooth::DEFAULT_WINDOW_FRACTION`] of the time-optimal duration.
+    /// `|l'''| <= jerk_limit` for the smooth timing, path units/s^3: sets the averaging window
+    /// (see [`smooth::window_for`]). Without it (and without `smooth_window_s`) the window is the
+    /// longest natural period of the payload on its elastic cables along the path.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jerk_limit: Option<f64>,
+    /// The smooth timing's averaging window, s (overrides `jerk_limit`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smooth_window_s: Option<f64>,
     /// Respect the motors' `|u_i| <= motor_torque_max_nm` (rigid-cable pulley model): a constraint of
     /// the time-optimal and smooth timings, and checked by the verification of every timing
     /// (default true).
@@ -108,6 +112,7 @@ impl Default for PlannerSettings {
             allow_violation: false,
             acceleration_limit: None,
             jerk_limit: None,
+            smooth_window_s: None,
             motor_torque_limits: true,
         }
     }
@@ -227,6 +232,7 @@ fn check_settings(req: &PlanRequest) -> Result<(), PlanError> {
     for (key, v) in [
         ("planner.acceleration_limit", s.acceleration_limit),
         ("planner.jerk_limit", s.jerk_limit),
+        ("planner.smooth_window_s", s.smooth_window_s),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
@@ -410,6 +416,7 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
             };
             let raw = if req.settings.timing == TimingMethod::Smooth {
                 smooth::smooth_timing(
+                    robot,
                     &model,
                     &req.path,
                     &grid,

@@ -68,6 +68,24 @@ impl Profile {
         }
     }
 
+    /// [`Profile::eval_piece`] for increasing times: `cursor` remembers the last interval, so a
+    /// sweep costs O(1) per sample instead of a binary search. Any cursor gives the same values.
+    pub fn eval_piece_with(&self, t: f64, cursor: &mut Cursor) -> PieceEval {
+        let single = |(l, ld, ldd): (f64, f64, f64)| PieceEval {
+            piece: 0,
+            local_l: l,
+            l,
+            ld,
+            ldd,
+        };
+        match self {
+            Profile::Quintic(q) => single(q.eval(t)),
+            Profile::Table(p) => single(p.eval_hint(t, &mut cursor.a)),
+            Profile::Smooth(s) => single(s.eval_with(t, &mut cursor.a, &mut cursor.b)),
+            Profile::Segments(s) => s.eval_piece_with(t, cursor),
+        }
+    }
+
     /// The same motion `lambda` times slower (`lambda > 0`).
     pub fn time_scaled(&self, lambda: f64) -> Profile {
         match self {
@@ -108,6 +126,14 @@ impl Profile {
             Profile::Segments(s) => s.pieces.iter().map(|p| p.profile.jerk_max()).fold(0.0, f64::max),
         }
     }
+}
+
+/// Where the last evaluation of a profile was (see [`Profile::eval_piece_with`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Cursor {
+    piece: usize,
+    a: usize,
+    b: usize,
 }
 
 /// Knots `(t_k, l_k, ld_k)` with constant acceleration on each interval:
@@ -155,6 +181,49 @@ impl TableProfile {
         k.saturating_sub(1).min(n - 2)
     }
 
+    /// [`TableProfile::interval`] starting from the interval `hint` (updated).
+    #[inline]
+    pub(crate) fn interval_hint(&self, t: f64, hint: &mut usize) -> usize {
+        let ts = &self.time_s;
+        let n = ts.len();
+        let h = *hint;
+        if h + 1 < n && ts[h] <= t {
+            if t < ts[h + 1] {
+                return h;
+            }
+            if h + 2 < n && t < ts[h + 2] {
+                *hint = h + 1;
+                return h + 1;
+            }
+        }
+        let k = self.interval(t);
+        *hint = k;
+        k
+    }
+
+    /// [`TableProfile::eval`] with an interval hint.
+    #[inline]
+    pub fn eval_hint(&self, t: f64, hint: &mut usize) -> (f64, f64, f64) {
+        let n = self.time_s.len();
+        if n == 0 {
+            return (0.0, 0.0, 0.0);
+        }
+        if t.is_nan() || t <= 0.0 || n < 2 {
+            return (self.l[0], self.ld[0], 0.0);
+        }
+        if t >= self.duration() {
+            return (self.l[n - 1], self.ld[n - 1], 0.0);
+        }
+        let k = self.interval_hint(t, hint);
+        let dt = t - self.time_s[k];
+        let a = self.ldd[k];
+        (
+            self.l[k] + self.ld[k] * dt + 0.5 * a * dt * dt,
+            self.ld[k] + a * dt,
+            a,
+        )
+    }
+
     /// `(l, ld, ldd)` at `t`: at rest (first or last knot) outside `(0, duration)` and for NaN.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         let n = self.time_s.len();
@@ -179,7 +248,7 @@ impl TableProfile {
 
     /// `int_0^t l(tau) dtau` with `l` held at its end values outside `[0, duration]`, given the
     /// prefix integrals at the knots (`prefix[k] = int_0^{t_k} l`).
-    pub(crate) fn integral(&self, prefix: &[f64], t: f64) -> f64 {
+    pub(crate) fn integral(&self, prefix: &[f64], t: f64, hint: &mut usize) -> f64 {
         let n = self.time_s.len();
         if t <= 0.0 {
             return self.l[0] * t;
@@ -188,7 +257,7 @@ impl TableProfile {
         if t >= tf {
             return prefix[n - 1] + self.l[n - 1] * (t - tf);
         }
-        let k = self.interval(t);
+        let k = self.interval_hint(t, hint);
         let dt = t - self.time_s[k];
         prefix[k] + self.l[k] * dt + self.ld[k] * dt * dt / 2.0 + self.ldd[k] * dt * dt * dt / 6.0
     }
@@ -242,6 +311,11 @@ impl SegmentedProfile {
 
     /// The piece containing `t` (the later one at a boundary) evaluated there.
     pub fn eval_piece(&self, t: f64) -> PieceEval {
+        self.eval_piece_with(t, &mut Cursor::default())
+    }
+
+    /// [`SegmentedProfile::eval_piece`] with a cursor.
+    pub fn eval_piece_with(&self, t: f64, cursor: &mut Cursor) -> PieceEval {
         if self.pieces.is_empty() {
             return PieceEval {
                 piece: 0,
@@ -256,8 +330,18 @@ impl SegmentedProfile {
         } else {
             self.pieces.partition_point(|p| p.start_s <= t).saturating_sub(1)
         };
+        if k != cursor.piece {
+            *cursor = Cursor {
+                piece: k,
+                ..Cursor::default()
+            };
+        }
         let p = &self.pieces[k];
-        let (l, ld, ldd) = p.profile.eval(t - p.start_s);
+        let mut inner = Cursor { piece: 0, ..*cursor };
+        let e = p.profile.eval_piece_with(t - p.start_s, &mut inner);
+        cursor.a = inner.a;
+        cursor.b = inner.b;
+        let (l, ld, ldd) = (e.l, e.ld, e.ldd);
         PieceEval {
             piece: k,
             local_l: l,

@@ -22,9 +22,15 @@ use crate::path::Path;
 use crate::plan::PlanRequest;
 use crate::profile::{Profile, TableProfile};
 use crate::verify::VerifyOptions;
+use nalgebra::Matrix2;
+use taut_robot::Robot;
 
-/// Without a jerk limit, the averaging window is this fraction of the time-optimal duration.
+/// Fallback averaging window as a fraction of the time-optimal duration, when the cables' natural
+/// period cannot be computed.
 pub const DEFAULT_WINDOW_FRACTION: f64 = 0.1;
+
+/// Points along the path where the natural period is evaluated.
+const PERIOD_SAMPLES: usize = 33;
 
 /// A moving average of a rest-to-rest table profile (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -55,6 +61,11 @@ impl SmoothProfile {
 
     /// `(l, ld, ldd)` at `t`: at rest before 0 and after the end (and for NaN).
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        self.eval_with(t, &mut 0, &mut 0)
+    }
+
+    /// [`SmoothProfile::eval`] with interval hints for `t` and `t - w`.
+    pub(crate) fn eval_with(&self, t: f64, h1: &mut usize, h0: &mut usize) -> (f64, f64, f64) {
         let n = self.base.l.len();
         if n == 0 {
             return (0.0, 0.0, 0.0);
@@ -66,10 +77,10 @@ impl SmoothProfile {
             return (self.base.l[n - 1], 0.0, 0.0);
         }
         let w = self.window_s;
-        let (l1, v1, _) = self.base.eval(t);
-        let (l0, v0, _) = self.base.eval(t - w);
-        let p1 = self.base.integral(&self.prefix, t);
-        let p0 = self.base.integral(&self.prefix, t - w);
+        let (l1, v1, _) = self.base.eval_hint(t, h1);
+        let (l0, v0, _) = self.base.eval_hint(t - w, h0);
+        let p1 = self.base.integral(&self.prefix, t, h1);
+        let p0 = self.base.integral(&self.prefix, t - w, h0);
         ((p1 - p0) / w, (l1 - l0) / w, (v1 - v0) / w)
     }
 
@@ -99,16 +110,56 @@ impl SmoothProfile {
     }
 }
 
-/// The averaging window for a base profile: `(max ldd* - min ldd*) / jerk_limit` (the range
-/// including the rest outside, 0), which bounds the jerk by `jerk_limit`; without a jerk limit
-/// [`DEFAULT_WINDOW_FRACTION`] of the base duration.
-pub fn window_for(base: &TableProfile, jerk_limit: Option<f64>) -> f64 {
-    match jerk_limit {
-        Some(j) => {
-            let hi = base.ldd.iter().fold(0.0f64, |m, a| m.max(*a));
-            let lo = base.ldd.iter().fold(0.0f64, |m, a| m.min(*a));
-            ((hi - lo) / j).max(1e-9 * base.duration())
+/// The longest natural period of the payload on its elastic cables along the path, s: at each of
+/// [`PERIOD_SAMPLES`] points the slowest mode of `K v = omega^2 M v`, with the stiffness
+/// `K = sum_i k_i e_i e_i^T`, `k_i = E A_i / (l_i + l_route_i)` (drive pulleys held still) and the
+/// payload's apparent mass `M = M_payload I - I_S` (eq. 2, the arm's inertia felt at the tip).
+/// `None` if the model is undefined somewhere.
+pub fn natural_period<P: Path + ?Sized>(robot: &Robot, path: &P) -> Option<f64> {
+    let mut longest = 0.0f64;
+    for k in 0..PERIOD_SAMPLES {
+        let s = path.length() * k as f64 / (PERIOD_SAMPLES - 1) as f64;
+        let t = robot.dynamics(path.at(s).x).ok()?;
+        let mass = Matrix2::identity() * robot.params.payload.mass_kg - t.i_s;
+        let mut stiff = Matrix2::zeros();
+        for i in 0..2 {
+            let c = &robot.params.cables[i];
+            let ki = c.axial_rigidity_n() / (t.cables.length_m[i] + c.route_length_m);
+            stiff += t.cables.unit[i] * t.cables.unit[i].transpose() * ki;
         }
+        // omega^2 are the eigenvalues of M^-1 K (real, positive: both matrices are SPD)
+        let m = mass.try_inverse()? * stiff;
+        let (tr, det) = (m.trace(), m.determinant());
+        let w2_min = tr / 2.0 - (tr * tr / 4.0 - det).max(0.0).sqrt();
+        if !(w2_min > 0.0 && w2_min.is_finite()) {
+            return None;
+        }
+        longest = longest.max(2.0 * std::f64::consts::PI / w2_min.sqrt());
+    }
+    Some(longest)
+}
+
+/// The averaging window: `smooth_window_s` if set; else `(max ldd* - min ldd*) / jerk_limit` (the
+/// range including the rest outside, 0), which bounds the jerk by `jerk_limit`; else the longest
+/// natural period of the cables (`period`), so that every acceleration step of the time-optimal
+/// profile becomes a ramp lasting one period, which leaves no residual vibration in that mode
+/// (input shaping); else [`DEFAULT_WINDOW_FRACTION`] of the base duration.
+pub fn window_for(
+    base: &TableProfile,
+    window_s: Option<f64>,
+    jerk_limit: Option<f64>,
+    period: Option<f64>,
+) -> f64 {
+    if let Some(w) = window_s {
+        return w;
+    }
+    if let Some(j) = jerk_limit {
+        let hi = base.ldd.iter().fold(0.0f64, |m, a| m.max(*a));
+        let lo = base.ldd.iter().fold(0.0f64, |m, a| m.min(*a));
+        return ((hi - lo) / j).max(1e-9 * base.duration());
+    }
+    match period {
+        Some(p) => p,
         None => DEFAULT_WINDOW_FRACTION * base.duration(),
     }
 }
@@ -117,6 +168,7 @@ pub fn window_for(base: &TableProfile, jerk_limit: Option<f64>) -> f64 {
 /// by the planner like every timing).
 #[allow(clippy::too_many_arguments)]
 pub fn smooth_timing<P: Path + ?Sized>(
+    robot: &Robot,
     model: &FastModel,
     path: &P,
     grid: &[GridPoint],
@@ -126,8 +178,18 @@ pub fn smooth_timing<P: Path + ?Sized>(
     req: &PlanRequest,
     opts: &VerifyOptions,
 ) -> Result<Profile, PlanError> {
-    let _ = (model, path, grid, rates, limits, opts);
+    let _ = (model, grid, rates, limits, opts);
     let base = opt.profile.clone();
-    let w = window_for(&base, req.settings.jerk_limit);
+    let period = if req.settings.smooth_window_s.is_none() && req.settings.jerk_limit.is_none() {
+        natural_period(robot, path)
+    } else {
+        None
+    };
+    let w = window_for(
+        &base,
+        req.settings.smooth_window_s,
+        req.settings.jerk_limit,
+        period,
+    );
     Ok(Profile::Smooth(SmoothProfile::new(base, w)))
 }

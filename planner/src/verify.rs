@@ -13,7 +13,7 @@
 use crate::constraints::TensionBounds;
 use crate::fastmodel::FastModel;
 use crate::path::Path;
-use crate::profile::Profile;
+use crate::profile::{Cursor, Profile};
 use nalgebra::Vector2;
 use serde::Serialize;
 use taut_robot::Robot;
@@ -35,7 +35,18 @@ pub struct TrajectoryPoint {
 /// Sample a path timed by a profile: `xd = x' ld`, `xdd = x' ldd + x'' ld^2` (on a multi-piece
 /// path, within the piece the profile is on).
 pub fn sample<P: Path + ?Sized>(path: &P, profile: &Profile, time_s: f64) -> TrajectoryPoint {
-    let e = profile.eval_piece(time_s);
+    sample_with(path, profile, time_s, &mut Cursor::default())
+}
+
+/// [`sample`] for increasing times, with a profile cursor.
+#[inline]
+pub fn sample_with<P: Path + ?Sized>(
+    path: &P,
+    profile: &Profile,
+    time_s: f64,
+    cursor: &mut Cursor,
+) -> TrajectoryPoint {
+    let e = profile.eval_piece_with(time_s, cursor);
     let pp = path.at_piece(e.piece, e.local_l, e.l);
     TrajectoryPoint {
         time_s,
@@ -182,9 +193,11 @@ pub fn verify_with<P: Path + ?Sized>(
     // the smallest mu = 1/lambda over the samples
     let mut mu_min = 1.0f64;
     let mut hopeless = false;
+    let mut cursor = Cursor::default();
+    let dt = tf / (n - 1) as f64;
     for k in 0..n {
-        let t = tf * k as f64 / (n - 1) as f64;
-        let p = sample(path, profile, t);
+        let t = if k == n - 1 { tf } else { dt * k as f64 };
+        let p = sample_with(path, profile, t, &mut cursor);
         let loads = match model.loads(p.x, p.xd, p.xdd) {
             Ok(l) => l,
             Err(e) => {
