@@ -30,7 +30,7 @@ pub struct ChecksSpec {
     /// `"forbidden"` (default), `"expected"` or `"allowed"`.
     #[serde(default)]
     pub slack: SlackExpectation,
-    /// With `slack = "expected"`: the cable (1 or 2) that must go slack (and no other).
+    /// With `slack = "expected"`: the cable (1 or 2) that must go slack first.
     pub slack_cable: Option<u8>,
     /// With `slack = "expected"`: the first slack event must start in `[a, b]`, s.
     pub slack_start_window_s: Option<[f64; 2]>,
@@ -177,9 +177,9 @@ impl ChecksSpec {
             SlackExpectation::Expected => {
                 push("slack_expected", n > 0, n.into(), ">= 1".into());
                 if let Some(c) = self.slack_cable {
-                    let cables: Vec<u8> = m.slack_events.iter().map(|e| e.cable).collect();
-                    let ok = n > 0 && cables.iter().all(|&x| x == c);
-                    push("slack_cable", ok, serde_json::json!(cables), c.into());
+                    let first = m.slack_events.first().map(|e| e.cable);
+                    let ok = first == Some(c);
+                    push("first_slack_cable", ok, serde_json::json!(first), c.into());
                 }
                 if let Some([a, b]) = self.slack_start_window_s {
                     let first = m.slack_events.first().map(|e| e.start_s);

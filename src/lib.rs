@@ -9,5 +9,6 @@ pub mod plots;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod suite;
 
 pub use scenario::{Scenario, ScenarioError};

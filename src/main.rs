@@ -54,6 +54,17 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         plots: Option<PathBuf>,
     },
+    /// Run every scenario found (in parallel) and summarise; exit 1 if any check failed.
+    Check {
+        /// Scenario files or folders (searched recursively for *.toml); default `scenarios/`.
+        paths: Vec<PathBuf>,
+        /// Write JUnit XML (one testcase per scenario) to FILE.
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew {
         /// Robot TOML file.
@@ -105,6 +116,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             rate_hz,
             plots,
         } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz, plots.as_deref()),
+        Command::Check { paths, junit, json } => cmd_check(paths, junit.as_deref(), json),
         Command::Run {
             scenario,
             json,
@@ -187,6 +199,62 @@ fn cmd_run(path: Option<&Path>, json: bool, csv: Option<&Path>, plots: Option<&P
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
+    })
+}
+
+fn cmd_check(paths: Vec<PathBuf>, junit: Option<&Path>, json: bool) -> Result<ExitCode> {
+    use std::io::IsTerminal;
+    let paths = if paths.is_empty() {
+        vec![PathBuf::from("scenarios")]
+    } else {
+        paths
+    };
+    let files = taut::suite::collect(&paths).map_err(anyhow::Error::msg)?;
+    anyhow::ensure!(!files.is_empty(), "no scenario files (*.toml) under {paths:?}");
+    let n = files.len();
+    let tty = std::io::stderr().is_terminal();
+    let bar = indicatif::ProgressBar::new(n as u64);
+    if tty {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios  {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let cases = taut::suite::run_all(&files, &|c| {
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        if tty {
+            bar.inc(1);
+            bar.set_message(c.scenario.clone());
+        } else {
+            eprintln!(
+                "[{k}/{n}] {} {} ({:.2} s)",
+                c.scenario,
+                c.status.to_uppercase(),
+                c.wall_s
+            );
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(file) = junit {
+        write_atomic(file, taut::suite::junit(&cases).as_bytes())
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&cases)?);
+    } else {
+        print!("{}", taut::suite::table(&cases));
+    }
+    let errors = cases.iter().any(|c| c.status == "error");
+    let failed = cases.iter().any(|c| c.status == "fail");
+    Ok(if errors {
+        ExitCode::from(2)
+    } else if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
     })
 }
 

@@ -56,6 +56,72 @@ pub struct LimitsSpec {
     pub tension_max_n: Option<f64>,
 }
 
+/// The `[overrides]` table: changes to the robot file for this scenario (planner, controller and
+/// simulation alike). Unset keys keep the robot file's values.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Overrides {
+    /// Payload mass `M`, kg.
+    pub payload_mass_kg: Option<f64>,
+    /// Diameter of both cables, m.
+    pub cable_diameter_m: Option<f64>,
+    /// Young's modulus of both cables, Pa.
+    pub cable_youngs_modulus_pa: Option<f64>,
+    /// Damping of both cables, N s/m.
+    pub cable_damping_ns_per_m: Option<f64>,
+    /// Route length (drive pulley to exit point) of both cables, m.
+    pub route_length_m: Option<f64>,
+}
+
+impl Overrides {
+    fn apply(&self, robot: &Robot, file: &str) -> Result<Robot, ScenarioError> {
+        let mut p = robot.params.clone();
+        if let Some(m) = self.payload_mass_kg {
+            p.payload.mass_kg = m;
+        }
+        for c in p.cables.iter_mut() {
+            if let Some(d) = self.cable_diameter_m {
+                c.diameter_m = d;
+            }
+            if let Some(e) = self.cable_youngs_modulus_pa {
+                c.youngs_modulus_pa = e;
+            }
+            if let Some(d) = self.cable_damping_ns_per_m {
+                c.damping_ns_per_m = d;
+            }
+            if let Some(l) = self.route_length_m {
+                c.route_length_m = l;
+            }
+        }
+        // The robot file's validation, with the keys renamed to the scenario's.
+        p.validate(file).map_err(|e| match e {
+            RobotError::Param {
+                key, value, reason, ..
+            } => {
+                let k = match key.as_str() {
+                    "payload.mass_kg" => "overrides.payload_mass_kg".to_string(),
+                    k if k.ends_with(".diameter_m") => "overrides.cable_diameter_m".to_string(),
+                    k if k.ends_with(".youngs_modulus_pa") => "overrides.cable_youngs_modulus_pa".to_string(),
+                    k if k.ends_with(".damping_ns_per_m") => "overrides.cable_damping_ns_per_m".to_string(),
+                    k if k.ends_with(".route_length_m") => "overrides.route_length_m".to_string(),
+                    k => k.to_string(),
+                };
+                ScenarioError::Value {
+                    file: file.to_string(),
+                    key: k,
+                    value,
+                    reason,
+                }
+            }
+            other => ScenarioError::Robot {
+                file: file.to_string(),
+                source: other,
+            },
+        })?;
+        Ok(Robot::new(p))
+    }
+}
+
 /// A scenario file as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,6 +134,9 @@ pub struct ScenarioFile {
     pub path: RawPath,
     #[serde(default)]
     pub limits: LimitsSpec,
+    /// Changes to the robot file.
+    #[serde(default)]
+    pub overrides: Overrides,
     #[serde(default)]
     pub planner: PlannerSettings,
     /// Physics settings.
@@ -279,6 +348,7 @@ impl Scenario {
     }
 
     fn assemble(file: String, spec: ScenarioFile, robot: Robot) -> Result<Scenario, ScenarioError> {
+        let robot = spec.overrides.apply(&robot, &file)?;
         let bad = |key: &str, value: String, reason: String| ScenarioError::Value {
             file: file.clone(),
             key: key.into(),

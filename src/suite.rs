@@ -1,0 +1,228 @@
+//! `taut check`: every scenario found, run in parallel, summarised as a table, JSON or JUnit XML.
+
+use crate::run::{run_scenario, RunOutcome};
+use crate::scenario::Scenario;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Every `*.toml` under the given files and folders (recursively), sorted, without duplicates.
+pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            walk(p, &mut out).map_err(|e| format!("{}: cannot read the folder: {e}", p.display()))?;
+        } else if p.is_file() {
+            out.push(p.clone());
+        } else {
+            return Err(format!("{}: no such file or folder", p.display()));
+        }
+    }
+    out.sort();
+    out.dedup();
+    Ok(out)
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let p = entry?.path();
+        if p.is_dir() {
+            walk(&p, out)?;
+        } else if p.extension().is_some_and(|e| e == "toml") {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+/// One scenario's line of the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseSummary {
+    pub file: String,
+    pub scenario: String,
+    /// `"pass"`, `"fail"` (a check failed) or `"error"` (bad input, or the run could not be done).
+    pub status: String,
+    pub tf_s: Option<f64>,
+    pub tracking_error_max_m: Option<f64>,
+    pub tension_min_n: Option<[f64; 2]>,
+    pub slack_events: Option<usize>,
+    pub wall_s: f64,
+    pub failed_checks: Vec<String>,
+    pub error: Option<String>,
+    pub checks: Vec<crate::checks::CheckOutcome>,
+}
+
+fn summarise(file: &Path, result: Result<(Scenario, RunOutcome), String>, wall_s: f64) -> CaseSummary {
+    let file_s = file.display().to_string();
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    match result {
+        Ok((sc, o)) => {
+            let failed: Vec<String> = o
+                .checks
+                .iter()
+                .filter(|c| !c.passed)
+                .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
+                .collect();
+            CaseSummary {
+                file: file_s,
+                scenario: sc.spec.name.clone(),
+                status: if o.passed { "pass" } else { "fail" }.into(),
+                tf_s: Some(o.plan.tf_s),
+                tracking_error_max_m: Some(o.result.tracking_error_max_m),
+                tension_min_n: Some(o.result.tension_min_n),
+                slack_events: Some(o.result.slack_events.len()),
+                wall_s,
+                failed_checks: failed,
+                error: None,
+                checks: o.checks,
+            }
+        }
+        Err(e) => CaseSummary {
+            file: file_s,
+            scenario: stem,
+            status: "error".into(),
+            tf_s: None,
+            tracking_error_max_m: None,
+            tension_min_n: None,
+            slack_events: None,
+            wall_s,
+            failed_checks: Vec::new(),
+            error: Some(e),
+            checks: Vec::new(),
+        },
+    }
+}
+
+/// Run every file in parallel; `progress` is told after each one finishes.
+pub fn run_all(files: &[PathBuf], progress: &(dyn Fn(&CaseSummary) + Sync)) -> Vec<CaseSummary> {
+    let mut out: Vec<(usize, CaseSummary)> = files
+        .par_iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let t = Instant::now();
+            let r = Scenario::load(f).map_err(|e| e.to_string()).and_then(|sc| {
+                run_scenario(&sc, &mut taut_sim::NullRecorder)
+                    .map(|o| (sc, o))
+                    .map_err(|e| e.to_string())
+            });
+            let s = summarise(f, r, t.elapsed().as_secs_f64());
+            progress(&s);
+            (i, s)
+        })
+        .collect();
+    out.sort_by_key(|(i, _)| *i);
+    out.into_iter().map(|(_, s)| s).collect()
+}
+
+fn opt(v: Option<f64>, scale: f64, prec: usize) -> String {
+    v.map(|x| format!("{:.*}", prec, x * scale))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// The summary table.
+pub fn table(cases: &[CaseSummary]) -> String {
+    let w = cases.iter().map(|c| c.scenario.len()).max().unwrap_or(8).max(8);
+    let mut s = format!(
+        "{:<w$}  {:>8}  {:>12}  {:>9}  {:>9}  {:>5}  {:>6}  {:>8}\n",
+        "scenario", "tf [s]", "err max [mm]", "tmin1 [N]", "tmin2 [N]", "slack", "result", "wall [s]"
+    );
+    for c in cases {
+        let (t1, t2) = match c.tension_min_n {
+            Some([a, b]) => (format!("{a:.3}"), format!("{b:.3}")),
+            None => ("-".into(), "-".into()),
+        };
+        s += &format!(
+            "{:<w$}  {:>8}  {:>12}  {:>9}  {:>9}  {:>5}  {:>6}  {:>8.3}\n",
+            c.scenario,
+            opt(c.tf_s, 1.0, 4),
+            opt(c.tracking_error_max_m, 1e3, 4),
+            t1,
+            t2,
+            c.slack_events
+                .map(|n| n.to_string())
+                .unwrap_or_else(|| "-".into()),
+            c.status.to_uppercase(),
+            c.wall_s
+        );
+        for f in &c.failed_checks {
+            s += &format!("{:<w$}    failed: {f}\n", "");
+        }
+        if let Some(e) = &c.error {
+            s += &format!("{:<w$}    error: {e}\n", "");
+        }
+    }
+    let n = cases.len();
+    let pass = cases.iter().filter(|c| c.status == "pass").count();
+    let fail = cases.iter().filter(|c| c.status == "fail").count();
+    s += &format!(
+        "{pass} passed, {fail} failed, {} errors, {n} scenarios\n",
+        n - pass - fail
+    );
+    s
+}
+
+fn xml_escape(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '<' => "&lt;".to_string(),
+            '>' => "&gt;".to_string(),
+            '&' => "&amp;".to_string(),
+            '"' => "&quot;".to_string(),
+            '\'' => "&apos;".to_string(),
+            c if (c as u32) < 0x20 && c != '\n' && c != '\t' => " ".to_string(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
+/// JUnit XML: one testcase per scenario; failed checks as `<failure>`, bad input as `<error>`.
+pub fn junit(cases: &[CaseSummary]) -> String {
+    let fails = cases.iter().filter(|c| c.status == "fail").count();
+    let errors = cases.iter().filter(|c| c.status == "error").count();
+    let time: f64 = cases.iter().map(|c| c.wall_s).sum();
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    s += &format!(
+        "<testsuites name=\"taut\" tests=\"{}\" failures=\"{fails}\" errors=\"{errors}\" time=\"{time:.3}\">\n",
+        cases.len()
+    );
+    s += &format!(
+        "  <testsuite name=\"taut check\" tests=\"{}\" failures=\"{fails}\" errors=\"{errors}\" time=\"{time:.3}\">\n",
+        cases.len()
+    );
+    for c in cases {
+        s += &format!(
+            "    <testcase classname=\"taut.scenarios\" name=\"{}\" file=\"{}\" time=\"{:.3}\"",
+            xml_escape(&c.scenario),
+            xml_escape(&c.file),
+            c.wall_s
+        );
+        match c.status.as_str() {
+            "pass" => s += "/>\n",
+            "fail" => {
+                s += ">\n";
+                s += &format!(
+                    "      <failure message=\"{}\" type=\"check\">{}</failure>\n",
+                    xml_escape(&format!("{} check(s) failed", c.failed_checks.len())),
+                    xml_escape(&c.failed_checks.join("\n"))
+                );
+                s += "    </testcase>\n";
+            }
+            _ => {
+                let e = c.error.clone().unwrap_or_default();
+                s += ">\n";
+                s += &format!(
+                    "      <error message=\"{}\" type=\"input\">{}</error>\n",
+                    xml_escape(e.lines().next().unwrap_or("")),
+                    xml_escape(&e)
+                );
+                s += "    </testcase>\n";
+            }
+        }
+    }
+    s += "  </testsuite>\n</testsuites>\n";
+    s
+}
