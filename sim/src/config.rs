@@ -121,6 +121,10 @@ pub struct SensorConfig {
     pub motor_noise_counts: f64,
     /// Seed of the noise generator (default 1).
     pub seed: u64,
+    /// Round the readings to whole counts (default true). `false` gives ideal encoders (exact
+    /// angles plus the configured noise), for numerical studies: quantisation makes the closed loop
+    /// discontinuous, so runs with different steps cross counts at different times.
+    pub quantise: bool,
 }
 
 impl Default for SensorConfig {
@@ -129,6 +133,7 @@ impl Default for SensorConfig {
             link_noise_counts: 0.0,
             motor_noise_counts: 0.0,
             seed: 1,
+            quantise: true,
         }
     }
 }

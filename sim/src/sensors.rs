@@ -4,7 +4,8 @@
 //! Each encoder is zeroed at the start pose (homing), so it reads
 //! `q_home + res round((q - q_home) / res + n)`, `res = 2 pi / counts_per_rev`, `n ~ N(0, sigma^2)`
 //! in counts (drawn only when `sigma > 0`). Rounding to the nearest count keeps the error of a
-//! noise-free reading within +-1/2 count and exactly zero at the start pose.
+//! noise-free reading within +-1/2 count and exactly zero at the start pose. With
+//! `quantise = false` the rounding is skipped (ideal encoders, for numerical studies).
 
 use crate::config::SensorConfig;
 use crate::rng::Rng;
@@ -31,6 +32,7 @@ pub struct Sensors {
     home: Measurement,
     link_noise: f64,
     motor_noise: f64,
+    quantise: bool,
     rng: Rng,
 }
 
@@ -44,6 +46,7 @@ impl Sensors {
             home,
             link_noise: cfg.link_noise_counts,
             motor_noise: cfg.motor_noise_counts,
+            quantise: cfg.quantise,
             rng: Rng::new(cfg.seed),
         }
     }
@@ -59,7 +62,8 @@ impl Sensors {
         } else {
             0.0
         };
-        home + res * ((q - home) / res + noise).round()
+        let counts = (q - home) / res + noise;
+        home + res * if self.quantise { counts.round() } else { counts }
     }
 
     /// Read all encoders.
