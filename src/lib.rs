@@ -10,5 +10,6 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod suite;
+pub mod sweep;
 
 pub use scenario::{Scenario, ScenarioError};

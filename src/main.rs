@@ -65,6 +65,26 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Grid or Monte Carlo sweep over numeric scenario keys, in parallel; one CSV row per run.
+    Sweep {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+        /// `key=a..b:n`: vary a dotted scenario key (e.g. overrides.payload_mass_kg=1.5..2.5:5). Repeatable.
+        #[arg(long, required = true)]
+        vary: Vec<taut::sweep::Vary>,
+        /// Monte Carlo: N uniform samples in the ranges instead of a grid.
+        #[arg(long, value_name = "N")]
+        samples: Option<usize>,
+        /// Seed of the Monte Carlo samples.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run only the K-th of N slices (1-based), for array jobs; slices' CSVs concatenate.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<taut::sweep::Shard>,
+        /// CSV output (default: stdout). Only slice 1 writes the header.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+    },
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew {
         /// Robot TOML file.
@@ -117,6 +137,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             plots,
         } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz, plots.as_deref()),
         Command::Check { paths, junit, json } => cmd_check(paths, junit.as_deref(), json),
+        Command::Sweep {
+            scenario,
+            vary,
+            samples,
+            seed,
+            shard,
+            csv,
+        } => cmd_sweep(&scenario, &vary, samples, seed, shard, csv.as_deref()),
         Command::Run {
             scenario,
             json,
@@ -255,6 +283,75 @@ fn cmd_check(paths: Vec<PathBuf>, junit: Option<&Path>, json: bool) -> Result<Ex
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
+    })
+}
+
+fn cmd_sweep(
+    path: &Path,
+    vary: &[taut::sweep::Vary],
+    samples: Option<usize>,
+    seed: u64,
+    shard: Option<taut::sweep::Shard>,
+    csv: Option<&Path>,
+) -> Result<ExitCode> {
+    use std::io::IsTerminal;
+    if let Some(n) = samples {
+        anyhow::ensure!(
+            (1..=10_000_000).contains(&n),
+            "--samples {n}: must be between 1 and 10000000"
+        );
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    // the file itself must be valid, and so must every corner of the ranges
+    Scenario::load_text(&text, path)?;
+    let base: toml::Table = toml::from_str(&text).with_context(|| format!("{}", path.display()))?;
+    let corners: Vec<Vec<f64>> = vec![
+        vary.iter().map(|v| v.from).collect(),
+        vary.iter().map(|v| v.to).collect(),
+    ];
+    for c in &corners {
+        taut::sweep::scenario_for(&base, path, vary, c).map_err(|e| {
+            let keys: Vec<String> = vary
+                .iter()
+                .zip(c)
+                .map(|(v, x)| format!("{} = {x}", v.key))
+                .collect();
+            anyhow::anyhow!(
+                "--vary: the scenario with {} is not valid (positions refer to the modified copy): {e}",
+                keys.join(", ")
+            )
+        })?;
+    }
+    let all = taut::sweep::design(vary, samples, seed);
+    let shard = shard.unwrap_or(taut::sweep::Shard { k: 1, n: 1 });
+    let range = shard.range(all.len());
+    let runs: Vec<(usize, Vec<f64>)> = range.clone().map(|i| (i, all[i].clone())).collect();
+    let tty = std::io::stderr().is_terminal();
+    let bar = indicatif::ProgressBar::new(runs.len() as u64);
+    if !tty {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    eprintln!(
+        "sweep of {} runs; slice {}/{} runs {}..{}",
+        all.len(),
+        shard.k,
+        shard.n,
+        range.start,
+        range.end
+    );
+    let rows = taut::sweep::run(&base, path, vary, &runs, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let table = taut::sweep::csv(vary, &rows, shard.k == 1);
+    match csv {
+        Some(f) => write_atomic(f, table.as_bytes()).with_context(|| format!("writing {}", f.display()))?,
+        None => print!("{}", table.into_string()),
+    }
+    eprint!("{}", taut::sweep::summary(vary, &rows));
+    let all_ok = rows.iter().all(|r| r.outcome.as_ref().is_ok_and(|o| o.passed));
+    Ok(if all_ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
     })
 }
 

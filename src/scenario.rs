@@ -312,7 +312,14 @@ impl Scenario {
             file: file.clone(),
             reason: e.to_string(),
         })?;
-        let spec = parse(&text, &file)?;
+        Self::load_text(&text, path)
+    }
+
+    /// Load a scenario from its text as if it were the file at `path` (robot paths resolve from
+    /// there); `taut sweep` uses it for modified copies of a file.
+    pub fn load_text(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let spec = parse(text, &file)?;
         let robot_path = resolve(path, &spec.robot);
         if !robot_path.is_file() {
             return Err(ScenarioError::Value {
