@@ -222,8 +222,8 @@ pub fn simulate(
         st.enc_max = st.enc_max.max(enc);
         st.enc_sq += enc * enc;
         st.samples += 1;
-        for i in 0..2 {
-            st.torque_max[i] = st.torque_max[i].max(applied[i].abs());
+        for (m, u) in st.torque_max.iter_mut().zip(applied) {
+            *m = m.max(u.abs());
         }
         recorder.tick(&TickSample {
             time_s: s.time_s,

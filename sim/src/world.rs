@@ -169,9 +169,12 @@ impl World {
         let p = &robot.params;
         let a = &p.arm;
         let base = robot.base_joint();
-        let mut params = IntegrationParameters::default();
-        params.dt = sim.dt_s;
-        params.num_solver_iterations = sim.substeps;
+        let params = IntegrationParameters {
+            dt: sim.dt_s,
+            // the number of substeps per step
+            num_solver_iterations: sim.substeps,
+            ..IntegrationParameters::default()
+        };
         let mut pipeline = PhysicsPipeline::new();
         pipeline.counters.disable();
         let mut engine = Engine {
