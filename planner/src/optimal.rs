@@ -27,6 +27,12 @@ pub const TAG_TORQUE: u32 = 2;
 /// Tag of the path acceleration row.
 pub const TAG_ACCELERATION: u32 = 4;
 
+/// The tension and torque bounds of the problem are tightened by this fraction of their range: the
+/// interpolation scheme meets every bound at both ends of each grid interval, and inside an
+/// interval a tension can pass the chord between its ends by a second-order amount (about
+/// `|tau''| ds^2 / 8`, below 1e-7 N at 1000 grid points on the reference paths).
+pub const GRID_MARGIN: f64 = 1e-6;
+
 /// A limit of the time-optimal problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(tag = "limit", rename_all = "snake_case")]
@@ -130,7 +136,8 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
     let rows =
         2 + if limits.drives.is_some() { 4 } else { 0 } + usize::from(limits.acceleration_limit.is_some());
     let mut p = Problem::with_capacity(grid.len(), rows, Discretization::Interpolation);
-    let (tmin, tmax) = (limits.bounds.min_n, limits.bounds.max_n);
+    let margin = GRID_MARGIN * (limits.bounds.max_n - limits.bounds.min_n);
+    let (tmin, tmax) = (limits.bounds.min_n + margin, limits.bounds.max_n - margin);
     let x_speed = limits.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
     let mut proj = toppra::Projector::default();
     let mut tension = [LinearConstraint {
@@ -170,19 +177,20 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
                 let tc = TorqueCoefficients::new(d, &g.coeff, r, i);
                 let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
                 let tag = TAG_TORQUE + i as u32;
+                let t_max = d.torque_max_nm * (1.0 - GRID_MARGIN);
                 p.push_constraint(LinearConstraint {
                     a: tc.a,
                     b: tc.b + bu,
                     c: tc.c + cu,
                     lo: f64::NEG_INFINITY,
-                    hi: d.torque_max_nm,
+                    hi: t_max,
                     tag,
                 });
                 p.push_constraint(LinearConstraint {
                     a: tc.a,
                     b: tc.b + bl,
                     c: tc.c + cl,
-                    lo: -d.torque_max_nm,
+                    lo: -t_max,
                     hi: f64::INFINITY,
                     tag,
                 });

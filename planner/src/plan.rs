@@ -366,6 +366,7 @@ fn verify_options(req: &PlanRequest) -> VerifyOptions {
         samples: req.settings.grid_points * req.settings.dense_factor,
         bounds: req.bounds,
         torque: req.settings.motor_torque_limits,
+        margin_n: 0.0,
     }
 }
 
@@ -456,30 +457,55 @@ struct Parts {
     active_limits: Vec<ActiveLimit>,
 }
 
+/// Is the profile's tension continuous in time (so that the between-samples bounds of the
+/// verification apply)? The time-optimal table jumps in acceleration at its knots.
+fn continuous_tension(profile: &Profile) -> bool {
+    match profile {
+        Profile::Quintic(_) | Profile::Smooth(_) => true,
+        Profile::Table(_) => false,
+        Profile::Segments(s) => s.pieces.iter().all(|p| continuous_tension(&p.profile)),
+    }
+}
+
 /// The raw profile slowed down by the smallest time scale that passes the dense verification:
-/// `(profile, lambda, verification)`. If none is found the raw profile comes back with its
-/// failing verification.
+/// `(profile, lambda, verification)`. For profiles with continuous tensions the samples must also
+/// keep the between-samples bounds inside the tension bounds: the scale then aims that far inside.
+/// If nothing passes the raw profile comes back with its failing verification.
 pub fn repair<P: Path + ?Sized>(
     model: &FastModel,
     path: &P,
     raw: &Profile,
     opts: &VerifyOptions,
 ) -> (Profile, f64, Verification) {
+    const MAX_SCALE: f64 = 1e3;
+    let continuous = continuous_tension(raw);
+    let passes = |v: &Verification| v.ok && (!continuous || v.between_ok());
     let v0 = verify::verify_with(model, path, raw, opts);
-    if v0.ok {
+    if passes(&v0) {
         return (raw.clone(), 1.0, v0);
     }
-    const MAX_SCALE: f64 = 1e3;
-    // closed form from the samples, re-verified (a second round absorbs round-off)
+    // closed form from the samples, re-verified; a repaired profile's worst sample sits on a
+    // bound, so later rounds aim inside by the between-samples allowance of the crossing intervals
     let mut lambda = 1.0;
     let mut v = v0.clone();
-    for _ in 0..3 {
-        match v.min_time_scale {
+    let mut margin = 0.0f64;
+    for _ in 0..6 {
+        let l = if v.ok {
+            margin = margin.max(1.25 * v.between_excursion_n);
+            let aim = VerifyOptions {
+                margin_n: margin,
+                ..*opts
+            };
+            verify::verify_with(model, path, &raw.time_scaled(lambda), &aim).min_time_scale
+        } else {
+            v.min_time_scale
+        };
+        match l {
             Some(l) if l.is_finite() && lambda * l <= MAX_SCALE => {
-                lambda *= l * (1.0 + 1e-9);
+                lambda *= l.max(1.0) * (1.0 + 1e-9);
                 let p = raw.time_scaled(lambda);
                 v = verify::verify_with(model, path, &p, opts);
-                if v.ok {
+                if passes(&v) {
                     return (p, lambda, v);
                 }
             }
@@ -493,7 +519,7 @@ pub fn repair<P: Path + ?Sized>(
         hi *= 2.0;
         let p = raw.time_scaled(hi);
         let vh = verify::verify_with(model, path, &p, opts);
-        if vh.ok {
+        if passes(&vh) {
             passing = Some((p, vh));
             break;
         }
@@ -509,7 +535,7 @@ pub fn repair<P: Path + ?Sized>(
         let mid = 0.5 * (lo + hi);
         let p = raw.time_scaled(mid);
         let vm = verify::verify_with(model, path, &p, opts);
-        if vm.ok {
+        if passes(&vm) {
             hi = mid;
             best = (p, vm);
         } else {

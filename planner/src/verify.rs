@@ -87,9 +87,32 @@ pub struct Verification {
     pub ok: bool,
     /// A point where the model was undefined, if any.
     pub model_error: Option<String>,
-    /// The smallest time scale `lambda >= 1` with which these samples would pass (1 if they do),
-    /// `None` if no slowing down can help (a static load outside the bounds, or a model error).
+    /// The smallest time scale `lambda >= 1` with which these samples would pass (1 if they do;
+    /// with [`VerifyOptions::margin_n`], would stay that far inside the tension bounds), `None` if
+    /// no slowing down can help (a static load outside the bounds, or a model error).
     pub min_time_scale: Option<f64>,
+    /// Bounds on each tension between consecutive samples, N: on `[t_j, t_{j+1}]` a continuous
+    /// tension whose slope is continuous but for kinks stays within
+    /// `min(tau_j, tau_{j+1}) - (|D2_j| + |D2_{j+1}|) / 4` and `max(..) + (..)`, with
+    /// `D2_j = tau_{j+1} - 2 tau_j + tau_{j-1}` (a quadratic passes its samples by `|D2| / 8`, a kink
+    /// by at most a quarter of the slope jump times the spacing). Meaningful for the quintic and
+    /// smooth timings; across the time-optimal profile's acceleration jumps these are loose.
+    pub tension_min_between_n: [f64; 2],
+    pub tension_max_between_n: [f64; 2],
+    /// The largest such allowance `(|D2_j| + |D2_{j+1}|) / 4` over the intervals whose bounds leave
+    /// `[bound_min_n, bound_max_n]`, N (0 if none does).
+    pub between_excursion_n: f64,
+}
+
+impl Verification {
+    /// Do the between-samples bounds stay within the tension bounds (up to round-off)?
+    pub fn between_ok(&self) -> bool {
+        let tol = 1e-9 * self.bound_max_n.abs().max(1.0);
+        (0..2).all(|i| {
+            self.tension_min_between_n[i] >= self.bound_min_n - tol
+                && self.tension_max_between_n[i] <= self.bound_max_n + tol
+        })
+    }
 }
 
 /// What the dense verification checks.
@@ -100,6 +123,8 @@ pub struct VerifyOptions {
     pub bounds: TensionBounds,
     /// Check `|u_i| <= motor_torque_max_nm` too.
     pub torque: bool,
+    /// `min_time_scale` aims this far inside the tension bounds, N (the pass/fail check does not).
+    pub margin_n: f64,
 }
 
 /// Verify on `samples` evenly spaced times over `[0, tf]` (tensions only).
@@ -119,6 +144,7 @@ pub fn verify<P: Path + ?Sized>(
             samples,
             bounds: TensionBounds { min_n, max_n },
             torque: false,
+            margin_n: 0.0,
         },
     )
 }
@@ -159,6 +185,18 @@ fn largest_rate(s: f64, v: f64, w: f64, lo: f64, hi: f64) -> Option<f64> {
     Some(mu)
 }
 
+/// Widen cable `i`'s between-samples bounds by the interval `[a, b]` (sampled tensions) with its
+/// allowance.
+fn between(v: &mut Verification, i: usize, a: f64, b: f64, allowance: f64) {
+    let lo = a.min(b) - allowance;
+    let hi = a.max(b) + allowance;
+    v.tension_min_between_n[i] = v.tension_min_between_n[i].min(lo);
+    v.tension_max_between_n[i] = v.tension_max_between_n[i].max(hi);
+    if lo < v.bound_min_n || hi > v.bound_max_n {
+        v.between_excursion_n = v.between_excursion_n.max(allowance);
+    }
+}
+
 /// Dense verification with an independent model evaluation.
 pub fn verify_with<P: Path + ?Sized>(
     model: &FastModel,
@@ -187,7 +225,14 @@ pub fn verify_with<P: Path + ?Sized>(
         ok: true,
         model_error: None,
         min_time_scale: Some(1.0),
+        tension_min_between_n: [f64::INFINITY; 2],
+        tension_max_between_n: [f64::NEG_INFINITY; 2],
+        between_excursion_n: 0.0,
     };
+    let (aim_lo, aim_hi) = (min_n + opts.margin_n, max_n - opts.margin_n);
+    // the last three tensions per cable (oldest first) and the last second difference
+    let mut prev = [[f64::NAN; 3]; 2];
+    let mut last_dd = [f64::NAN; 2];
     let tf = profile.duration();
     let n = samples.max(2);
     // the smallest mu = 1/lambda over the samples
@@ -219,9 +264,22 @@ pub fn verify_with<P: Path + ?Sized>(
                 v.time_of_max_s[i] = t;
                 v.l_of_max[i] = p.l;
             }
-            if tau < min_n || tau > max_n {
+            // second difference at the previous sample; bounds on the interval before it
+            let [_, t1, t2] = prev[i];
+            let dd = (tau - 2.0 * t2 + t1).abs();
+            if dd.is_finite() {
+                let allowance = if last_dd[i].is_finite() {
+                    (last_dd[i] + dd) / 4.0
+                } else {
+                    dd / 2.0
+                };
+                between(&mut v, i, t1, t2, allowance);
+                last_dd[i] = dd;
+            }
+            prev[i] = [t1, t2, tau];
+            if tau < aim_lo || tau > aim_hi {
                 let d = loads.static_n[i];
-                match largest_rate(d, 0.0, tau - d, min_n, max_n) {
+                match largest_rate(d, 0.0, tau - d, aim_lo, aim_hi) {
                     Some(mu) => mu_min = mu_min.min(mu),
                     None => hopeless = true,
                 }
@@ -245,6 +303,13 @@ pub fn verify_with<P: Path + ?Sized>(
             }
         }
     }
+    // the last interval: only one second difference
+    for i in 0..2 {
+        let [_, t1, t2] = prev[i];
+        if last_dd[i].is_finite() {
+            between(&mut v, i, t1, t2, last_dd[i] / 2.0);
+        }
+    }
     // A tiny tolerance for round-off where a bound is met exactly.
     let tol = 1e-9 * max_n.abs().max(1.0);
     for i in 0..2 {
@@ -257,7 +322,7 @@ pub fn verify_with<P: Path + ?Sized>(
     }
     v.min_time_scale = if hopeless {
         None
-    } else if v.ok {
+    } else if v.ok && opts.margin_n == 0.0 {
         Some(1.0)
     } else {
         Some(1.0 / mu_min)
