@@ -35,8 +35,9 @@ fn check(subcommand: &[&str], out_flag: &str) {
     let mut failures = Vec::new();
     for (file, expect) in &cases {
         let dir = std::env::temp_dir().join(format!(
-            "taut-bad-{}-{}",
+            "taut-bad-{}-{}-{}",
             std::process::id(),
+            subcommand.join("-"),
             file.file_stem().unwrap().to_string_lossy()
         ));
         let _ = std::fs::remove_dir_all(&dir);
@@ -76,4 +77,9 @@ fn check(subcommand: &[&str], out_flag: &str) {
 #[test]
 fn bad_files_fail_clearly_in_plan() {
     check(&["plan"], "--csv");
+}
+
+#[test]
+fn bad_files_fail_clearly_in_run() {
+    check(&["run"], "--csv");
 }
