@@ -223,8 +223,7 @@ pub fn time_optimal(
     unit: &'static str,
 ) -> Result<Optimal, PlanError> {
     let problem = build_problem(grid, rates, limits);
-    let sol =
-        toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, rates, limits, unit, e))?;
+    let sol = toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
     // a stall (two consecutive zero speeds inside the path) cannot be timed
     for (k, g) in grid.iter().enumerate().take(sol.u.len()) {
         if sol.x[k] + sol.x[k + 1] <= 0.0 {
@@ -321,7 +320,6 @@ fn active_limits(
 fn diagnose(
     problem: &Problem,
     grid: &[GridPoint],
-    rates: &[CableRates],
     limits: &OptimalLimits,
     unit: &'static str,
     e: Infeasibility,
@@ -332,37 +330,46 @@ fn diagnose(
         Infeasibility::Start { .. } => 0,
         Infeasibility::End { .. } => grid.len() - 1,
     };
-    // look for a point near k where even rest (x = 0, u = 0) breaks a bound
-    let lo = k.saturating_sub(1);
-    let hi = (k + 2).min(grid.len());
-    for j in lo..hi {
-        let g = &grid[j];
-        if let Some(drives) = &limits.drives {
-            for (i, d) in drives.iter().enumerate() {
-                let tc = TorqueCoefficients::new(d, &g.coeff, &rates[j], i);
-                if tc.c.abs() >= d.torque_max_nm {
-                    let need_tension = d.torque_max_nm / d.radius_m;
-                    return PlanError::NoTiming {
-                        l: g.l,
-                        unit,
-                        point: g.x,
-                        what: format!(
-                            "motor {m} cannot hold the payload at rest: static torque r_{m} d_{m} = {:.4} N m \
-                             (static tension of cable {m} {:.3} N) exceeds motor_torque_max_nm = {} N m",
-                            tc.c,
-                            g.coeff.d[i],
-                            d.torque_max_nm,
-                            m = i + 1
-                        ),
-                        suggestion: format!(
-                            "raise cables[{i}].motor_torque_max_nm above {:.4} N m, or keep the path where the \
-                             static tension of cable {} is below {:.3} N",
-                            tc.c.abs(),
-                            i + 1,
-                            need_tension
-                        ),
-                    };
+    // a motor that cannot even hold the payload at rest somewhere: name the first such point and
+    // the torque that would do along the whole path
+    if let Some(drives) = &limits.drives {
+        for (i, d) in drives.iter().enumerate() {
+            let t_max = d.torque_max_nm * (1.0 - GRID_MARGIN);
+            let mut first = None;
+            let mut worst = (0.0f64, 0usize);
+            for (j, g) in grid.iter().enumerate() {
+                let c = (d.radius_m * g.coeff.d[i]).abs();
+                if c >= t_max && first.is_none() {
+                    first = Some(j);
                 }
+                if c > worst.0 {
+                    worst = (c, j);
+                }
+            }
+            if let Some(j) = first {
+                let g = &grid[j];
+                return PlanError::NoTiming {
+                    l: g.l,
+                    unit,
+                    point: g.x,
+                    what: format!(
+                        "motor {m} cannot hold the payload at rest: static torque r_{m} d_{m} = {:.4} N m \
+                         (static tension of cable {m} {:.3} N) exceeds motor_torque_max_nm = {} N m",
+                        d.radius_m * g.coeff.d[i],
+                        g.coeff.d[i],
+                        d.torque_max_nm,
+                        m = i + 1
+                    ),
+                    suggestion: format!(
+                        "raise cables[{i}].motor_torque_max_nm above {:.4} N m (the largest static torque on \
+                         this path, at l = {:.4} {unit}), or keep the path where the static tension of cable {} \
+                         stays below {:.3} N",
+                        worst.0,
+                        grid[worst.1].l,
+                        i + 1,
+                        t_max / d.radius_m
+                    ),
+                };
             }
         }
     }

@@ -728,7 +728,9 @@ pub fn violation(plan: &Plan) -> PlanError {
             Some(l) => format!(
                 "slowing down by {l:.4}x would pass; refine planner.grid_points or lower the speed limit"
             ),
-            None => "refine planner.grid_points or lower the speed limit".to_string(),
+            None => "no slowing down helps: the load at rest already breaks the bound there (plan with \
+                     timing = \"time-optimal\" for where and what would work)"
+                .to_string(),
         }
     };
     // the worst tension violation over both cables and both bounds
