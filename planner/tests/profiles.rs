@@ -53,7 +53,7 @@ fn smooth_profile_is_exact_continuous_and_jerk_bounded() {
         assert!((a - prev_a).abs() <= p.duration() / n as f64 * jmax * (1.0 + 1e-9) + 1e-12);
         prev_a = a;
         // averaging keeps the speed within the base's and never negative
-        assert!(v >= 0.0 && v <= 1.2 + 1e-12 && l >= 0.0 && l <= 0.6 + 1e-15);
+        assert!((0.0..=1.2 + 1e-12).contains(&v) && (0.0..=0.6 + 1e-15).contains(&l));
         // the exact jerk against finite differences of the acceleration (off breakpoints)
         let j = sp.jerk(t);
         if ((ap - a) / h - j).abs() > 1e-6 * j.abs().max(1.0)
