@@ -4,6 +4,7 @@
 //! mathematics lives in `taut-robot` and `taut-planner`, the physics in `taut-sim`.
 
 pub mod checks;
+pub mod compare;
 pub mod output;
 pub mod plots;
 pub mod report;

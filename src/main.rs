@@ -38,6 +38,9 @@ enum Command {
         /// Write SVG figures (envelopes with the planned profiles, SEW map with the path) into DIR.
         #[arg(long, value_name = "DIR")]
         plots: Option<PathBuf>,
+        /// Override the scenario's timing method.
+        #[arg(long, value_enum)]
+        timing: Option<Timing>,
     },
     /// Plan a scenario, simulate it with elastic cables, motors and the controller, and check it.
     /// Without a file, runs the paper's T1 built into the binary.
@@ -53,6 +56,17 @@ enum Command {
         /// Write SVG figures (envelopes, displacements, velocities, errors, tensions, torques, SEW) into DIR.
         #[arg(long, value_name = "DIR")]
         plots: Option<PathBuf>,
+        /// Override the scenario's timing method.
+        #[arg(long, value_enum)]
+        timing: Option<Timing>,
+    },
+    /// The three timings (quintic, time-optimal, smooth) side by side, planned and simulated.
+    Compare {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Run every scenario found (in parallel) and summarise; exit 1 if any check failed.
     Check {
@@ -104,6 +118,36 @@ enum Command {
     },
 }
 
+/// Timing methods on the command line.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Timing {
+    Quintic,
+    TimeOptimal,
+    Smooth,
+}
+
+impl From<Timing> for taut_planner::TimingMethod {
+    fn from(t: Timing) -> Self {
+        match t {
+            Timing::Quintic => taut_planner::TimingMethod::Quintic,
+            Timing::TimeOptimal => taut_planner::TimingMethod::TimeOptimal,
+            Timing::Smooth => taut_planner::TimingMethod::Smooth,
+        }
+    }
+}
+
+fn load(path: Option<&Path>, timing: Option<Timing>) -> Result<Scenario> {
+    let mut sc = match path {
+        Some(p) => Scenario::load(p)?,
+        None => Scenario::embedded_t1(),
+    };
+    if let Some(t) = timing {
+        sc.request.settings.timing = t.into();
+        sc.spec.planner.timing = t.into();
+    }
+    Ok(sc)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -135,7 +179,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
             csv,
             rate_hz,
             plots,
-        } => cmd_plan(&scenario, json, csv.as_deref(), rate_hz, plots.as_deref()),
+            timing,
+        } => cmd_plan(
+            &load(Some(&scenario), timing)?,
+            json,
+            csv.as_deref(),
+            rate_hz,
+            plots.as_deref(),
+        ),
+        Command::Compare { scenario, json } => cmd_compare(&scenario, json),
         Command::Check { paths, junit, json } => cmd_check(paths, junit.as_deref(), json),
         Command::Sweep {
             scenario,
@@ -150,7 +202,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             json,
             csv,
             plots,
-        } => cmd_run(scenario.as_deref(), json, csv.as_deref(), plots.as_deref()),
+            timing,
+        } => cmd_run(
+            &load(scenario.as_deref(), timing)?,
+            json,
+            csv.as_deref(),
+            plots.as_deref(),
+        ),
         Command::Sew {
             robot,
             json,
@@ -162,7 +220,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
 }
 
 fn cmd_plan(
-    path: &Path,
+    sc: &Scenario,
     json: bool,
     csv: Option<&Path>,
     rate_hz: f64,
@@ -172,7 +230,6 @@ fn cmd_plan(
         rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
         "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
     );
-    let sc = Scenario::load(path)?;
     let plan = sc.plan()?;
     let summary = PlanSummary::new(&sc.spec.name, &plan);
     if let Some(file) = csv {
@@ -195,16 +252,23 @@ fn cmd_plan(
     Ok(ExitCode::SUCCESS)
 }
 
-fn cmd_run(path: Option<&Path>, json: bool, csv: Option<&Path>, plots: Option<&Path>) -> Result<ExitCode> {
-    let sc = match path {
-        Some(p) => Scenario::load(p)?,
-        None => Scenario::embedded_t1(),
-    };
+fn cmd_compare(path: &Path, json: bool) -> Result<ExitCode> {
+    let sc = Scenario::load(path)?;
+    let rows = taut::compare::compare(&sc);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        print!("{}", taut::compare::table(&sc, &rows));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_run(sc: &Scenario, json: bool, csv: Option<&Path>, plots: Option<&Path>) -> Result<ExitCode> {
     let mut memory = taut_sim::MemoryRecorder::new();
     let mut null = taut_sim::NullRecorder;
     let keep = csv.is_some() || plots.is_some();
     let recorder: &mut dyn taut_sim::Recorder = if keep { &mut memory } else { &mut null };
-    let outcome = taut::run::run_scenario(&sc, recorder)?;
+    let outcome = taut::run::run_scenario(sc, recorder)?;
     if let Some(file) = csv {
         let mut bytes = Vec::new();
         memory.write_csv(&mut bytes)?;

@@ -1,0 +1,151 @@
+//! `taut compare`: the three timings of one scenario side by side, planned and simulated.
+
+use crate::report::PlanSummary;
+use crate::run::run_plan;
+use crate::scenario::Scenario;
+use serde::Serialize;
+use taut_planner::TimingMethod;
+
+/// One column of the comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct TimingRow {
+    pub timing: String,
+    pub plan: Option<PlanSummary>,
+    pub tracking_error_max_m: Option<f64>,
+    pub tension_min_sim_n: Option<[f64; 2]>,
+    pub slack_events: Option<usize>,
+    pub passed: Option<bool>,
+    pub error: Option<String>,
+}
+
+/// Plan `sc` with every timing and simulate each plan.
+pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
+    let cmp = taut_planner::plan_all(&sc.robot, &sc.request);
+    let rows: Vec<(TimingMethod, Result<taut_planner::Plan, String>)> = cmp
+        .iter()
+        .map(|(t, r)| (t, r.clone().map_err(|e| e.to_string())))
+        .collect();
+    use rayon::prelude::*;
+    rows.into_par_iter()
+        .map(|(timing, plan)| match plan {
+            Err(e) => TimingRow {
+                timing: timing.to_string(),
+                plan: None,
+                tracking_error_max_m: None,
+                tension_min_sim_n: None,
+                slack_events: None,
+                passed: None,
+                error: Some(e),
+            },
+            Ok(plan) => {
+                let summary = PlanSummary::new(&sc.spec.name, &plan);
+                match run_plan(sc, plan, &mut taut_sim::NullRecorder) {
+                    Ok(o) => TimingRow {
+                        timing: timing.to_string(),
+                        plan: Some(summary),
+                        tracking_error_max_m: Some(o.result.tracking_error_max_m),
+                        tension_min_sim_n: Some(o.result.tension_min_n),
+                        slack_events: Some(o.result.slack_events.len()),
+                        passed: Some(o.passed),
+                        error: None,
+                    },
+                    Err(e) => TimingRow {
+                        timing: timing.to_string(),
+                        plan: Some(summary),
+                        tracking_error_max_m: None,
+                        tension_min_sim_n: None,
+                        slack_events: None,
+                        passed: None,
+                        error: Some(e.to_string()),
+                    },
+                }
+            }
+        })
+        .collect()
+}
+
+/// The side-by-side table.
+pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
+    let u = rows
+        .iter()
+        .find_map(|r| r.plan.as_ref().map(|p| p.path_unit.clone()))
+        .unwrap_or_default();
+    let mut s = format!("scenario {}\n", sc.spec.name);
+    let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
+        rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
+    };
+    let lines: Vec<(String, Vec<String>)> = vec![
+        ("".into(), rows.iter().map(|r| r.timing.clone()).collect()),
+        (
+            "tf [s]".into(),
+            cell(&|r| r.plan.as_ref().map(|p| format!("{:.4}", p.tf_s))),
+        ),
+        (
+            "limited by".into(),
+            cell(&|r| r.plan.as_ref().map(|p| p.binding.to_string())),
+        ),
+        (
+            format!("peak speed [{u}/s]"),
+            cell(&|r| r.plan.as_ref().map(|p| format!("{:.4}", p.peak_ld))),
+        ),
+        (
+            format!("peak accel [{u}/s^2]"),
+            cell(&|r| r.plan.as_ref().map(|p| format!("{:.3}", p.peak_ldd))),
+        ),
+        (
+            "planned tension 1 [N]".into(),
+            cell(&|r| {
+                r.plan
+                    .as_ref()
+                    .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[0], p.tension_max_n[0]))
+            }),
+        ),
+        (
+            "planned tension 2 [N]".into(),
+            cell(&|r| {
+                r.plan
+                    .as_ref()
+                    .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[1], p.tension_max_n[1]))
+            }),
+        ),
+        (
+            "sim min tension [N]".into(),
+            cell(&|r| r.tension_min_sim_n.map(|t| format!("{:.2} / {:.2}", t[0], t[1]))),
+        ),
+        (
+            "sim max error [mm]".into(),
+            cell(&|r| r.tracking_error_max_m.map(|e| format!("{:.4}", e * 1e3))),
+        ),
+        (
+            "slack events".into(),
+            cell(&|r| r.slack_events.map(|n| n.to_string())),
+        ),
+        (
+            "checks".into(),
+            cell(&|r| {
+                r.passed
+                    .map(|p| if p { "pass".to_string() } else { "FAIL".to_string() })
+            }),
+        ),
+    ];
+    let w0 = lines.iter().map(|(h, _)| h.len()).max().unwrap_or(0);
+    let w = lines
+        .iter()
+        .flat_map(|(_, c)| c.iter().map(|x| x.len()))
+        .max()
+        .unwrap_or(8)
+        .max(12);
+    for (h, cells) in &lines {
+        s += &format!("{h:<w0$}");
+        for c in cells {
+            s += &format!("  {c:>w$}");
+        }
+        s += "\n";
+    }
+    for r in rows {
+        if let Some(e) = &r.error {
+            s += &format!("{}: {e}\n", r.timing);
+        }
+    }
+    s
+}
