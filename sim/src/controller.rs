@@ -2,8 +2,14 @@
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!
-//! 1. **TCP estimate.** `x_enc = fk(phi1, phi1 + phi2r)` from the link encoders; position and
-//!    velocity from an alpha-beta [`Observer`] driven by the previous commanded acceleration.
+//! 1. **TCP estimate.** `x_enc = fk(phi1, phi1 + phi2r)` from the link encoders (one count moves
+//!    the TCP by up to ~0.2 mm). With `motor_encoder_fusion` (default) the measurement fed to the
+//!    observer is `y = x_mot + b`: `x_mot` the TCP located by the two cable lengths the motor
+//!    encoders imply (29 um of cable per count, [`trilaterate`]), `b` a first-order low-pass
+//!    (`fusion_time_constant_s`) of `x_enc - x_mot`, so the link encoders fix the absolute position
+//!    and the finer motor encoders the fast part. Position and velocity `x^`, `xd^` then come from
+//!    an alpha-beta [`Observer`] driven by the commanded acceleration of the previous tick. (A
+//!    plain difference of `x_enc` at 1 kHz would be 0.2 m/s per count.)
 //! 2. **Outer loop** (eq. 4 with the controller's own model, whose payload mass may differ):
 //!    `a = xdd_d + K_D (xd_d - xd^) + K_P (x_d - x^)`, `tau_c = B(x^) a - C(x^) (J^-1 xd^)^2 + d(x^)`,
 //!    floored at `tension_floor_n`. With `feedback = false`: `tau_c = tau_d`, the model's tension
