@@ -46,7 +46,7 @@ pub enum LimitValue {
 #[derive(Debug, Clone, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSpec {
-    /// Path speed limit on a line, m/s, or `"auto"`.
+    /// Path speed limit on a line, waypoints or a spline, m/s, or `"auto"`.
     pub speed_limit_mps: Option<LimitValue>,
     /// Path speed limit on an arc, rad/s, or `"auto"`.
     pub angular_speed_limit_radps: Option<LimitValue>,

@@ -19,8 +19,8 @@ pub struct Vary {
 
 impl std::str::FromStr for Vary {
     type Err = String;
-    /// `key=a..b:n` (grid of n points from a to b) or `key=a..b` (n = 1 means a; Monte Carlo
-    /// samples uniformly in [a, b]).
+    /// `key=a..b:n` (grid of n points from a to b; n = 1 means a) or `key=a..b` (n = 2: a and b).
+    /// Monte Carlo ignores n and samples uniformly in [a, b].
     fn from_str(s: &str) -> Result<Self, String> {
         let usage = "expected key=a..b:n, e.g. overrides.payload_mass_kg=1.5..2.5:5";
         let (key, range) = s
@@ -151,10 +151,12 @@ pub fn set_key(doc: &mut toml::Table, key: &str, value: f64) -> Result<(), Strin
             .ok_or_else(|| format!("`{key}`: `{p}` is not a table in the scenario"))?;
     }
     let last = parts[parts.len() - 1];
-    // keep integers integral (e.g. grid_points, seed)
-    let v = match t.get(last) {
-        Some(toml::Value::Integer(_)) if value.fract() == 0.0 => toml::Value::Integer(value as i64),
-        _ => toml::Value::Float(value),
+    // whole numbers go in as integers, which integer keys (grid_points, seed) need and float keys
+    // accept
+    let v = if value.fract() == 0.0 && value.abs() < 9.0e15 {
+        toml::Value::Integer(value as i64)
+    } else {
+        toml::Value::Float(value)
     };
     t.insert(last.to_string(), v);
     Ok(())
