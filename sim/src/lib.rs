@@ -2,9 +2,20 @@
 //!
 //! The testbed: a rapier2d-f64 world of the passive two-link arm carrying the payload disk, two
 //! torque-driven drive pulleys and two elastic, unilateral cables computed here every physics step
-//! ([`world`], [`cable`]); incremental encoders with optional noise ([`sensors`]); a computed-torque
-//! controller with a model-based velocity observer ([`controller`], [`observer`]); and the run loop
-//! ([`run::simulate`]) that reports to a [`recorder::Recorder`].
+//! ([`world`], [`cable`]); incremental encoders with optional seeded noise ([`sensors`]); a
+//! computed-torque controller with a model-based velocity observer ([`controller`], [`observer`]);
+//! and the run loop ([`run::simulate`]) that reports to a [`recorder::Recorder`].
+//!
+//! Conventions and choices:
+//! * The run starts in exact static equilibrium at the reference's first point: inverse kinematics,
+//!   pulleys at `beta = 0`, rest lengths `l0_i` chosen so that `beta = 0` stretches each cable to its
+//!   static tension `d_i` of eq. 4, motors holding `r_i d_i`.
+//! * Encoders are incremental, zeroed at that pose, and round to the nearest count.
+//! * The controller runs every `1 / (control_rate_hz dt_s)` physics steps with a zero-order hold
+//!   of the motor torques; motor torques saturate in the world at `motor_torque_max_nm`.
+//! * Physics and controller never log: every control tick becomes one [`recorder::TickSample`].
+//! * Deterministic: the same inputs and seed give bit-identical results
+//!   ([`run::RunResult::without_timing`] drops the wall-clock fields).
 //!
 //! ```no_run
 //! use taut_sim::prelude::*;
@@ -13,8 +24,10 @@
 //! let hold = Hold { x_m: Vector2::new(0.0, -0.3) };
 //! let mut cfg = RunConfig::default();
 //! cfg.sim.settle_s = 1.0;
-//! let result = simulate(&robot, &hold, &cfg, &mut NullRecorder)?;
+//! let mut recorder = MemoryRecorder::new();
+//! let result = simulate(&robot, &hold, &cfg, &mut recorder)?;
 //! println!("{:.2e} m, {:.1}x real time", result.tracking_error_max_m, result.real_time_factor);
+//! recorder.write_csv(&mut std::io::stdout())?;
 //! # Ok(()) }
 //! ```
 

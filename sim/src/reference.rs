@@ -22,6 +22,8 @@ pub trait Reference {
     fn sample(&self, time_s: f64) -> ReferenceSample;
 }
 
+/// Note that `plan.sample(t)` on a `Plan` value calls the planner's inherent method (a
+/// `TrajectoryPoint`); this impl is reached through `&dyn Reference` or `Reference::sample(&plan, t)`.
 impl Reference for Plan {
     fn duration_s(&self) -> f64 {
         self.tf_s
