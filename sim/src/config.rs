@@ -206,8 +206,15 @@ impl SimConfig {
 }
 
 impl ControllerConfig {
-    /// Check every key; the observer bandwidths are bounded by the control rate `rate_hz`.
-    pub fn validate(&self, rate_hz: f64) -> Result<(), SimError> {
+    /// Check every key on its own. The bound of the observer bandwidths by the control rate
+    /// (`bandwidth <= control_rate_hz / 2`, i.e. `bandwidth T <= 0.5`) needs `[sim]` and is checked
+    /// by [`ControllerConfig::validate_with_rate`] (and by [`RunConfig::validate`]).
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.validate_with_rate(2e6)
+    }
+
+    /// Check every key, with the observer bandwidths bounded by half the control rate `rate_hz`.
+    pub fn validate_with_rate(&self, rate_hz: f64) -> Result<(), SimError> {
         in_range("controller.kp_per_s2", self.kp_per_s2, 0.0, 1e6, false)?;
         in_range("controller.kd_per_s", self.kd_per_s, 0.0, 1e4, false)?;
         if let Some(m) = self.payload_mass_kg {
@@ -282,10 +289,10 @@ impl SensorConfig {
 }
 
 impl RunConfig {
-    /// Validate all three tables.
+    /// Validate all three tables, and the observer bandwidths against the control rate.
     pub fn validate(&self) -> Result<(), SimError> {
         self.sim.validate()?;
-        self.controller.validate(self.sim.control_rate_hz)?;
+        self.controller.validate_with_rate(self.sim.control_rate_hz)?;
         self.sensors.validate()
     }
 }

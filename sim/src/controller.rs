@@ -127,7 +127,8 @@ impl Controller {
         sim: &SimConfig,
         start: Vector2<f64>,
     ) -> Result<Self, SimError> {
-        cfg.validate(sim.control_rate_hz)?;
+        sim.validate()?;
+        cfg.validate_with_rate(sim.control_rate_hz)?;
         let model = match cfg.payload_mass_kg {
             Some(m) => robot.with_payload_mass(m),
             None => robot.clone(),

@@ -370,6 +370,13 @@ impl World {
         } else {
             Vector2::zeros()
         };
+        if d.x < 0.0 || d.y < 0.0 {
+            return Err(SimError::Reference(format!(
+                "start point ({:.4}, {:.4}) m is outside the static equilibrium workspace: static tensions \
+                 ({:.3}, {:.3}) N, so no taut cables can hold it at rest",
+                x0.x, x0.y, d.x, d.y
+            )));
+        }
         self.set_arm_state(ArmState {
             phi1_rad: q.x,
             phi2r_rad: q.y - q.x,

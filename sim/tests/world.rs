@@ -114,4 +114,21 @@ fn bad_inputs_are_errors_not_panics() {
     )
     .unwrap_err();
     assert!(matches!(e, SimError::Robot(_)), "{e}");
+    // a start point outside the static equilibrium workspace (some d_i < 0), found on a grid
+    let x = (0..=40)
+        .flat_map(|i| {
+            (0..=40).map(move |j| Vector2::new(-0.35 + 0.0175 * i as f64, -0.54 + 0.027 * j as f64))
+        })
+        .find(|&x| robot.static_tensions(x).is_ok_and(|d| d.x < -1.0 || d.y < -1.0))
+        .expect("the base polygon is not all static equilibrium workspace");
+    let e = simulate(&robot, &Hold { x_m: x }, &RunConfig::default(), &mut NullRecorder).unwrap_err();
+    assert!(e.to_string().contains("static equilibrium workspace"), "{e}");
+    // each table validates on its own too
+    assert!(ControllerConfig::default().validate().is_ok());
+    assert!(SensorConfig {
+        link_noise_counts: -1.0,
+        ..SensorConfig::default()
+    }
+    .validate()
+    .is_err());
 }
