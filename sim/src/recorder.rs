@@ -154,3 +154,25 @@ impl Recorder for MemoryRecorder {
         self.result = Some(result.clone());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_rows_match_the_header() {
+        let mut r = MemoryRecorder::new();
+        r.tick(&TickSample {
+            time_s: 0.5,
+            slack: [false, true],
+            ..Default::default()
+        });
+        let mut out = Vec::new();
+        r.write_csv(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 2);
+        assert_eq!(lines[0].split(',').count(), lines[1].split(',').count());
+        assert!(lines[1].starts_with("0.5,") && lines[1].ends_with(",0,1"));
+    }
+}
