@@ -1,0 +1,90 @@
+//! The cost of recording: the real-time factor of T1 (`RunConfig::default()`) without a recorder
+//! (`NullRecorder`), with the in-memory recorder, and with `RerunRecorder` writing a file.
+//!
+//! `cargo run --release -p taut-telemetry --example overhead [-- REPEATS [OUT.rrd]]`
+//!
+//! The real-time factor is `RunResult::real_time_factor` (simulated s per wall s of the run loop,
+//! which calls the recorder every tick); "total" adds opening the recording (static content,
+//! workspace map) and `finish_recording` (last batch, flush, footer, rename).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use taut_planner::prelude::*;
+use taut_sim::prelude::*;
+use taut_telemetry::prelude::*;
+
+fn t1() -> PlanRequest {
+    PlanRequest {
+        path: PathSpec::Line(Line {
+            start_m: [0.0, -0.554],
+            end_m: [0.3, 0.046],
+        }),
+        speed_limit: SpeedLimit::Value(1.5),
+        bounds: TensionBounds {
+            min_n: 0.0,
+            max_n: 200.0,
+        },
+        settings: PlannerSettings::default(),
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let repeats: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(5).max(1);
+    let out: PathBuf = args
+        .next()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| std::env::temp_dir().join("taut-telemetry-overhead.rrd"));
+    let robot = Robot::load(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/robots/padova_2cable.toml"
+    )))?;
+    let plan = plan(&robot, &t1())?;
+    let cfg = RunConfig::default();
+    println!(
+        "T1: tf = {:.4} s + settle {} s, {} repeats (median)",
+        plan.tf_s, cfg.sim.settle_s, repeats
+    );
+    let (mut null_rtf, mut mem_rtf, mut rr_rtf, mut rr_total) = (vec![], vec![], vec![], vec![]);
+    let mut sim_s = 0.0;
+    for _ in 0..repeats {
+        let r = simulate(&robot, &plan, &cfg, &mut NullRecorder)?;
+        null_rtf.push(r.real_time_factor);
+        let mut mem = MemoryRecorder::new();
+        let r = simulate(&robot, &plan, &cfg, &mut mem)?;
+        mem_rtf.push(r.real_time_factor);
+        let start = Instant::now();
+        let mut rec = RerunRecorder::new(Sink::File(out.clone()), "T1 overhead", &robot, &plan)?;
+        let r = simulate(&robot, &plan, &cfg, &mut rec)?;
+        rec.finish_recording()?;
+        let total = start.elapsed().as_secs_f64();
+        rr_rtf.push(r.real_time_factor);
+        rr_total.push(r.sim_time_s / total);
+        sim_s = r.sim_time_s;
+    }
+    let (n, m, rr, tot) = (
+        median(null_rtf),
+        median(mem_rtf),
+        median(rr_rtf),
+        median(rr_total),
+    );
+    println!("simulated {sim_s:.3} s per run");
+    println!("real-time factor, no recorder (NullRecorder): {n:8.2}x");
+    println!("real-time factor, MemoryRecorder:             {m:8.2}x");
+    println!(
+        "real-time factor, RerunRecorder (file):       {rr:8.2}x  ({:+.1} % wall time of the loop)",
+        100.0 * (n / rr - 1.0)
+    );
+    println!("  including open + finish_recording:          {tot:8.2}x");
+    let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+    println!("recording: {} ({:.1} KiB)", out.display(), size as f64 / 1024.0);
+    for (e, rows) in read_back(&out)?.iter().filter(|(e, _)| e.starts_with("/plots")) {
+        println!("  {e}: {rows} rows");
+    }
+    Ok(())
+}

@@ -1,0 +1,110 @@
+//! # taut-telemetry
+//!
+//! The Rerun recording of taut runs, behind one small boundary: the physics and the controller
+//! never call Rerun, they hand [`taut_sim::TickSample`]s and [`taut_sim::SimEvent`]s to a
+//! [`taut_sim::Recorder`], and [`RerunRecorder`] is one.
+//!
+//! ```no_run
+//! use taut_telemetry::prelude::*;
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! # let robot: taut_robot::Robot = unimplemented!();
+//! # let plan: taut_planner::Plan = unimplemented!();
+//! let mut rec = RerunRecorder::new(Sink::File("out/t1.rrd".into()), "T1", &robot, &plan)?;
+//! let result = taut_sim::simulate(&robot, &plan, &taut_sim::RunConfig::default(), &mut rec)?;
+//! rec.finish_recording()?; // only now does out/t1.rrd appear
+//! let rows = read_back("out/t1.rrd")?; // rows per entity path
+//! assert_eq!(rows["/plots/tension/cables"], result.control_ticks as usize + 2);
+//! # Ok(()) }
+//! ```
+//!
+//! The crate depends on `re_sdk` + `re_sdk_types` =0.36.3 (not the `rerun` facade: 340 instead of
+//! 396 crates and no C builds of aws-lc/ring for TLS; it has everything used here: the
+//! blueprint, gRPC and the `.rrd` decoder). Open recordings with the viewer of the same minor
+//! version: `pip install rerun-sdk==0.36.3`, then `rerun out/t1.rrd`.
+//!
+//! ## What is recorded
+//!
+//! Timelines: `time` (simulated seconds, every per-tick entity) and `l` (the path coordinate as a
+//! duration, **1 s = 1 path unit**, m on lines, rad on arcs: the envelopes; select it in the time
+//! panel to see them). Entity paths are the constants of [`layout`]; "rows" are what
+//! [`read_back`] counts (static rows included).
+//!
+//! | entity | content | rows |
+//! |---|---|---|
+//! | `/world` | `Transform3D` scale (1, -1, 1): the 2-D view draws +Y up | 1 static |
+//! | `/world/base` | base polygon (`LineStrips2D`) | 1 static |
+//! | `/world/sew` | static equilibrium workspace (`Image` + `Transform3D`, 5 mm cells, green = both static tensions within limits) | 2 static |
+//! | `/world/exits`, `/world/arm_base` | cable exits A1, A2 and the arm's base joint O (`Points2D`, labelled) | 1 static each |
+//! | `/world/path`, `/world/path_ends` | the planned path and its ends | 1 static each |
+//! | `/world/arm` | links O-E-P (`LineStrips2D`) | scene rows + 1 style |
+//! | `/world/cable1`, `/world/cable2` | A_i-P coloured by tension (cyan 0 N ... red `tension_max`), 12 grey dashes when slack | scene rows + 1 style |
+//! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
+//! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
+//! | `/world/trace/NNNN` | TCP trace, piece `NNNN` of [`TRACE_PIECE_ROWS`] scene rows (each row: the piece so far) | up to 50 each |
+//! | `/plots/position/tcp` | x, y planned / actual [m] (`Scalars`, 4 series) | ticks + 1 style |
+//! | `/plots/velocity/tcp` | xd, yd planned / actual [m/s] | ticks + 1 |
+//! | `/plots/error/tcp` | planned - actual X, Y of the true TCP and of the encoder TCP [mm] | ticks + 1 |
+//! | `/plots/tension/cables` | tension 1, 2 and planned tension 1, 2 [N] | ticks + 1 |
+//! | `/plots/tension/limits` | tension_min, tension_max [N] at t = 0, tf and the run's end | 3 + 1 |
+//! | `/plots/torque/motors` | applied motor torques 1, 2 [N m] | ticks + 1 |
+//! | `/plots/torque/limits` | +- motor torque limit [N m], same times | 3 + 1 |
+//! | `/envelope/speed/limit` | `ld_lim` at l = 0 and l = L (timeline `l`) | 2 + 1 |
+//! | `/envelope/speed/planned` | planned `ld` vs `l` (2001 samples) | 2001 + 1 |
+//! | `/envelope/acceleration/bounds` | `ldd_inf(l)`, `ldd_sup(l)` on the planning grid (clipped at 4x the binding bound) | grid + 1 |
+//! | `/envelope/acceleration/planned` | planned `ldd` vs `l` | 2001 + 1 |
+//! | `/log/slack` | `TextLog` WARN at every slack start and end ([`taut_sim::SimEvent`]) | 2 per slack interval |
+//! | `/log/run` | INFO at t = 0 (plan, colour legend) and the run summary at the end | 2 |
+//!
+//! "ticks" = calls of `Recorder::tick` = `RunResult::control_ticks + 1`; "scene rows" = every
+//! `d = round(control rate / scene rate)`-th tick starting with the first, plus the last tick.
+//!
+//! The blueprint (see [`layout`]): the 2-D scene with the log under it on the left (60 %), tabs
+//! "vs time" (position, velocity, error, tensions, torques) and "vs l" (envelopes) on the right;
+//! the time panel on `time`, following the data.
+
+mod error;
+pub mod layout;
+mod recorder;
+mod sink;
+mod statics;
+
+pub use error::TelemetryError;
+pub use recorder::{RerunRecorder, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS};
+pub use sink::{connect_url, locate_viewer, Sink, FLUSH_TIMEOUT, VIEWER_PORT};
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The Rerun SDK version this crate records with; a viewer must have the same minor version.
+pub const RERUN_VERSION: &str = "0.36.3";
+/// How to install the matching viewer.
+pub const VIEWER_INSTALL: &str = "pip install rerun-sdk==0.36.3";
+
+/// The usual imports.
+pub mod prelude {
+    pub use crate::{read_back, RerunRecorder, Sink, TelemetryError, RERUN_VERSION, VIEWER_INSTALL};
+}
+
+/// Rows per entity path of the recording (data store only, not the blueprint), static rows
+/// included. Decodes with the SDK's own decoder, so it also reads a file still being written.
+pub fn read_back(path: impl AsRef<Path>) -> Result<BTreeMap<String, usize>, TelemetryError> {
+    use re_sdk::external::re_log_encoding::DecoderApp;
+    use re_sdk::log::{Chunk, LogMsg};
+    let path = path.as_ref();
+    let err = |reason: String| TelemetryError::Decode {
+        path: path.display().to_string(),
+        reason,
+    };
+    let file = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
+    let mut rows = BTreeMap::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).map_err(|e| err(e.to_string()))? {
+        if let LogMsg::ArrowMsg(store_id, arrow) = msg.map_err(|e| err(e.to_string()))? {
+            if store_id.kind() != re_sdk::StoreKind::Recording {
+                continue;
+            }
+            let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| err(e.to_string()))?;
+            *rows.entry(chunk.entity_path().to_string()).or_default() += chunk.num_rows();
+        }
+    }
+    Ok(rows)
+}
