@@ -30,6 +30,8 @@ pub const PATH_COORD: &str = "l";
 /// The Y flip of the scene (a `Transform3D` scale (1, -1, 1)); everything drawn is below it.
 pub const WORLD: &str = "/world";
 pub const BASE: &str = "/world/base";
+/// An invisible rectangle around the base polygon (margin 8 % of its height): the view's default bounds.
+pub const FRAME: &str = "/world/frame";
 pub const SEW: &str = "/world/sew";
 pub const EXITS: &str = "/world/exits";
 pub const ARM_BASE: &str = "/world/arm_base";
@@ -77,7 +79,7 @@ pub(crate) const GREY: Color = rgb(150, 150, 150);
 pub(crate) const SLACK_GREY: Color = rgb(140, 140, 140);
 pub(crate) const ARM_COLOR: Color = rgb(200, 200, 210);
 pub(crate) const PAYLOAD_COLOR: Color = rgb(150, 165, 190);
-pub(crate) const PATH_COLOR: Color = rgb(0, 160, 255);
+pub(crate) const PATH_COLOR: Color = rgb(40, 110, 255);
 pub(crate) const TRACE_COLOR: Color = rgb(255, 220, 60);
 
 const fn rgb(r: u8, g: u8, b: u8) -> Color {
@@ -119,7 +121,7 @@ pub(crate) fn blueprint(unit: &str) -> Blueprint {
             .into(),
         TextLogView::new("log (slack events)").with_origin("/log").into(),
     ])
-    .with_row_shares([5.0, 1.0])
+    .with_row_shares([3.0, 1.0])
     .into();
     let vs_time: ContainerLike = Vertical::new([
         ts("TCP position [m]", "/plots/position"),

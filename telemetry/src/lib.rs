@@ -33,6 +33,7 @@
 //! |---|---|---|
 //! | `/world` | `Transform3D` scale (1, -1, 1): the 2-D view draws +Y up | 1 static |
 //! | `/world/base` | base polygon (`LineStrips2D`) | 1 static |
+//! | `/world/frame` | an invisible rectangle around it (margin of the view's default bounds) | 1 static |
 //! | `/world/sew` | static equilibrium workspace (`Image` + `Transform3D`, 5 mm cells, green = both static tensions within limits) | 2 static |
 //! | `/world/exits`, `/world/arm_base` | cable exits A1, A2 and the arm's base joint O (`Points2D`, labelled) | 1 static each |
 //! | `/world/path`, `/world/path_ends` | the planned path and its ends | 1 static each |

@@ -50,6 +50,13 @@ struct CableColumn {
     lengths: Vec<usize>,
 }
 
+/// Rows of one trace piece: its index, the times and the strip so far at each.
+struct TracePiece {
+    piece: usize,
+    times: Vec<f64>,
+    strips: Vec<Vec<[f32; 2]>>,
+}
+
 #[derive(Default)]
 struct SceneColumns {
     time: Vec<f64>,
@@ -57,8 +64,8 @@ struct SceneColumns {
     cables: [CableColumn; 2],
     payload: Vec<[f32; 2]>,
     planned: Vec<[f32; 2]>,
-    /// `(piece, times, strips)` of the trace pieces touched since the last flush.
-    trace: Vec<(usize, Vec<f64>, Vec<Vec<[f32; 2]>>)>,
+    /// The trace pieces touched since the last flush.
+    trace: Vec<TracePiece>,
 }
 
 #[derive(Default)]
@@ -330,13 +337,15 @@ impl RerunRecorder {
         }
         self.trace_points.push(pp);
         match sc.trace.last_mut() {
-            Some((k, times, strips)) if *k == piece => {
-                times.push(s.time_s);
-                strips.push(self.trace_points.clone());
+            Some(t) if t.piece == piece => {
+                t.times.push(s.time_s);
+                t.strips.push(self.trace_points.clone());
             }
-            _ => sc
-                .trace
-                .push((piece, vec![s.time_s], vec![self.trace_points.clone()])),
+            _ => sc.trace.push(TracePiece {
+                piece,
+                times: vec![s.time_s],
+                strips: vec![self.trace_points.clone()],
+            }),
         }
         self.scene_rows += 1;
         self.last_scene_tick = Some(tick);
@@ -393,7 +402,7 @@ fn send_scene(rec: &RecordingStream, sc: SceneColumns) -> Result<(), TelemetryEr
             .columns_of_unit_batches()
             .map(Iterator::collect),
     )?;
-    for (piece, times, strips) in sc.trace {
+    for TracePiece { piece, times, strips } in sc.trace {
         let entity = trace_piece(piece);
         let rows = strips.len();
         send(
@@ -401,7 +410,7 @@ fn send_scene(rec: &RecordingStream, sc: SceneColumns) -> Result<(), TelemetryEr
             TimeColumn::new_duration_secs(TIME, times),
             LineStrips2D::new(strips)
                 .with_colors(vec![TRACE_COLOR; rows])
-                .with_radii(vec![0.0015f32; rows])
+                .with_radii(vec![0.002f32; rows])
                 .with_many_draw_order(vec![1.0f32; rows])
                 .columns_of_unit_batches()
                 .map(Iterator::collect),

@@ -116,6 +116,20 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
         .with_radii([0.002f32])
         .with_draw_order(-5.0),
     )?;
+    let (mw, mh) = (hw + 0.08 * h, hh + 0.08 * h);
+    put(
+        rec,
+        FRAME,
+        &LineStrips2D::new([vec![
+            p2(-mw, -mh),
+            p2(mw, -mh),
+            p2(mw, mh),
+            p2(-mw, mh),
+            p2(-mw, -mh),
+        ]])
+        .with_colors([Color::TRANSPARENT])
+        .with_radii([0.0005f32]),
+    )?;
     sew_image(rec, robot)?;
     let a = [0, 1].map(|i| robot.exit_point(i));
     put(
@@ -143,7 +157,7 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
         PATH,
         &LineStrips2D::new([path])
             .with_colors([PATH_COLOR])
-            .with_radii([0.003f32])
+            .with_radii([0.0045f32])
             .with_draw_order(0.0),
     )?;
     let (s, e) = (plan.request.path.at(0.0).x, plan.request.path.at(plan.length).x);
@@ -198,9 +212,9 @@ fn sew_image(rec: &RecordingStream, robot: &Robot) -> Result<(), TelemetryError>
     // row-major from the bottom-left corner: under the Y flip image row 0 is drawn at the bottom
     for p in &map.points {
         rgba.extend_from_slice(&match p.class {
-            SewClass::Feasible => [24, 78, 46, 255],
-            SewClass::Overload => [92, 30, 30, 255],
-            SewClass::Slack => [58, 44, 30, 255],
+            SewClass::Feasible => [22, 62, 40, 255],
+            SewClass::Overload => [80, 28, 28, 255],
+            SewClass::Slack => [52, 40, 30, 255],
             SewClass::Unreachable => [24, 24, 28, 255],
             SewClass::Singular => [70, 70, 70, 255],
         });

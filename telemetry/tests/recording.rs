@@ -87,6 +87,7 @@ fn check_rows(rows: &BTreeMap<String, usize>, result: &RunResult, counts: (usize
     for (e, n) in [
         (layout::WORLD, 1),
         (layout::BASE, 1),
+        (layout::FRAME, 1),
         (layout::SEW, 2),
         (layout::EXITS, 1),
         (layout::ARM_BASE, 1),
