@@ -72,12 +72,12 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("{name}/time-optimal/plan_without_verification"), |b| {
             b.iter(|| {
                 let (grid, rates) = constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap();
-                optimal::time_optimal(&grid, &rates, black_box(&limits), "m").unwrap()
+                optimal::time_optimal(&grid, &rates, black_box(&limits), &[], "m").unwrap()
             })
         });
         let (grid, rates) = constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap();
         c.bench_function(&format!("{name}/time-optimal/toppra_only"), |b| {
-            b.iter(|| optimal::time_optimal(&grid, &rates, black_box(&limits), "m").unwrap())
+            b.iter(|| optimal::time_optimal(&grid, &rates, black_box(&limits), &[], "m").unwrap())
         });
     }
 }

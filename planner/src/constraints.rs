@@ -60,8 +60,9 @@ pub struct Envelope {
     pub points: Vec<EnvelopePoint>,
 }
 
-/// Evaluate the model on `n` evenly spaced points `l_k = k L/(n-1)`; every point must be
-/// reachable, regular and inside the static equilibrium workspace.
+/// Evaluate the model on `n` points `l_k = k L/(n-1)` (evenly spaced, except that the point nearest
+/// to each of the path's [`Path::breakpoints`] is moved onto it); every point must be reachable,
+/// regular and inside the static equilibrium workspace.
 pub fn grid<P: Path + ?Sized>(
     robot: &Robot,
     path: &P,
@@ -89,12 +90,8 @@ pub fn grid_with_rates<P: Path + ?Sized>(
     let len = path.length();
     let mut points = Vec::with_capacity(n);
     let mut rates = Vec::with_capacity(n);
-    for k in 0..n {
-        let l = if k == n - 1 {
-            len
-        } else {
-            len * k as f64 / (n - 1) as f64
-        };
+    let ls = grid_coordinates(len, n, &path.breakpoints());
+    for &l in &ls {
         let pp = path.at(l);
         let terms = robot.dynamics(pp.x).map_err(|source| PlanError::Model {
             l,
@@ -124,6 +121,42 @@ pub fn grid_with_rates<P: Path + ?Sized>(
         rates.push(cable_rates(&terms.cables, pp.dx, pp.ddx));
     }
     Ok((points, rates))
+}
+
+/// `n` path coordinates from 0 to `len`, evenly spaced but for the points moved onto breakpoints
+/// (each breakpoint takes the nearest interior point not already taken; the result is strictly
+/// increasing).
+pub fn grid_coordinates(len: f64, n: usize, breakpoints: &[f64]) -> Vec<f64> {
+    let step = len / (n - 1) as f64;
+    let mut ls: Vec<f64> = (0..n)
+        .map(|k| if k == n - 1 { len } else { step * k as f64 })
+        .collect();
+    let mut taken = vec![false; n];
+    for &b in breakpoints {
+        if !(b > 0.0 && b < len) {
+            continue;
+        }
+        let k = ((b / step).round() as usize).clamp(1, n - 2);
+        if taken[k] {
+            continue;
+        }
+        // keep the order with the neighbours
+        let lo = if taken[k - 1] {
+            ls[k - 1]
+        } else {
+            step * (k - 1) as f64
+        };
+        let hi = if taken[k + 1] {
+            ls[k + 1]
+        } else {
+            step * (k + 1) as f64
+        };
+        if b > lo && b < hi {
+            ls[k] = b;
+            taken[k] = true;
+        }
+    }
+    ls
 }
 
 /// Where the largest admissible speed limit is decided.

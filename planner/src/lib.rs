@@ -1,10 +1,22 @@
 //! # taut-planner
 //!
 //! Turns a path and limits into a timed trajectory whose cable tensions provably stay in
-//! `[tension_min, tension_max]` (MODEL.md sections 3-4): paths with a path coordinate, the tension
-//! constraints of eq. 6-8 on a grid, the paper's quintic minimum-time timing (eq. 9-10), and a dense
-//! verification that recomputes the tensions from the inverse dynamics. A plan that breaks the bounds
-//! is reported, never returned silently. This crate never depends on the simulator.
+//! `[tension_min, tension_max]` (MODEL.md sections 3-4) and whose motor torques stay within
+//! `motor_torque_max_nm`. A plan that breaks a bound is reported, never returned silently. This
+//! crate never depends on the simulator.
+//!
+//! * [`path`], [`waypoints`]: lines, arcs, polylines with rest at each waypoint, C2 splines, with
+//!   exact `x(s)`, `x'(s)`, `x''(s)`.
+//! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
+//! * Timings ([`plan::TimingMethod`]): [`quintic`] (the paper's eq. 9-10); time-optimal by
+//!   reachability analysis ([`toppra`]: generic linear constraints in `(sdd, sd^2)`, exact 2-D
+//!   projections; [`optimal`]: the robot's tension, motor-torque, speed and acceleration rows,
+//!   active limits, infeasibility diagnostics); [`smooth`]: the time-optimal profile averaged over a
+//!   window (continuous acceleration, bounded jerk; by default the cables' natural period).
+//! * [`verify`]: dense verification (>= 10x the grid in time samples) by an independent evaluation
+//!   of eq. 3-4 and of the pulley model ([`fastmodel`]), with the closed-form time scale that would
+//!   make it pass; [`plan`] repairs a failing timing with it and returns only verified plans.
+//! * [`compare::plan_all`]: one request with all three timings.
 
 // Errors carry where, which cable and what would work (strings, points): large by design, and
 // returned only on cold paths.

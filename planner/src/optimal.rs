@@ -11,6 +11,16 @@
 //!   `x <= x_m`, and `x <= x_m` is also imposed explicitly, so the linear constraint implies the true
 //!   one (conservative by at most `|k_i| sqrt(x_m) / 2`, about 2e-3 N m on the reference robot);
 //! * optional `x <= ld_lim^2` and `|u| <= acceleration_limit`.
+//!
+//! Between grid points: with `u` constant on an interval of length `h`, a tension or torque
+//! `f(s) = a(s) u + b(s) x(s) + c(s)` (with `x` linear in `s`) is nearly quadratic, so it stays
+//! above `min(f_k, f_{k+1}) - max(0, f'') h^2 / 8` and below `max(..) + max(0, -f'') h^2 / 8`, with
+//! `f'' = a'' u + b'' x_mid + 4 b' u + c''` linear in `(u, x)`. After solving, every interval where
+//! this correction at the solution's `(u_k, x_k)` exceeds [`GRID_MARGIN`] gets the rows
+//! `f_end - f'' h^2 / 8` within the bounds at both of its ends (curvatures from second differences
+//! of the grid coefficients, never across a path breakpoint), which with the plain rows implies the
+//! bound inside to second order, and the problem is solved again (a few rounds at most; none on
+//! fine grids, where the corrections are far below the margin).
 
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
 use crate::constraints::{GridPoint, TensionBounds};
@@ -131,7 +141,8 @@ pub struct Optimal {
     pub active: Vec<ActiveLimit>,
 }
 
-/// The constraints of the robot on the grid as a [`Problem`].
+/// The constraints of the robot at the grid points as a [`Problem`] (without the curvature rows,
+/// which [`time_optimal`] adds where its solution needs them).
 pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalLimits) -> Problem {
     let rows =
         2 + if limits.drives.is_some() { 4 } else { 0 } + usize::from(limits.acceleration_limit.is_some());
@@ -215,15 +226,180 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
     p
 }
 
+/// The second-order behaviour of every constrained quantity on every interval: with `u` constant
+/// on interval `k`, `f'' = A u + B x_k + C` (see the module documentation), and the quantity's
+/// coefficients `(a, b, c)` at each point. Quantities: tensions 1, 2, then torques 1, 2.
+struct Curvature {
+    /// `(a, b, c)` per point and quantity.
+    coef: Vec<[[f64; 3]; 4]>,
+    /// `(A, B, C)` per interval and quantity, `None` where no stencil avoids a breakpoint.
+    second: Vec<Option<[[f64; 3]; 4]>>,
+    quantities: usize,
+}
+
+impl Curvature {
+    fn new(
+        grid: &[GridPoint],
+        rates: &[CableRates],
+        limits: &OptimalLimits,
+        s: &[f64],
+        breakpoints: &[f64],
+    ) -> Self {
+        let n = grid.len();
+        let quantities = if limits.drives.is_some() { 4 } else { 2 };
+        let coef: Vec<[[f64; 3]; 4]> = grid
+            .iter()
+            .zip(rates)
+            .map(|(g, r)| {
+                let mut q = [[0.0; 3]; 4];
+                for i in 0..2 {
+                    q[i] = [g.coeff.a[i], g.coeff.b[i], g.coeff.d[i]];
+                    if let Some(drives) = &limits.drives {
+                        let tc = TorqueCoefficients::new(&drives[i], &g.coeff, r, i);
+                        q[2 + i] = [tc.a, tc.b, tc.c];
+                    }
+                }
+                q
+            })
+            .collect();
+        let is_break = |j: usize| breakpoints.contains(&s[j]);
+        // second derivative estimates at interior points
+        let d2: Vec<Option<[[f64; 3]; 4]>> = (0..n)
+            .map(|j| {
+                if j == 0 || j + 1 >= n || is_break(j) {
+                    return None;
+                }
+                let (h0, h1) = (s[j] - s[j - 1], s[j + 1] - s[j]);
+                let w = 2.0 / (h0 + h1);
+                let mut out = [[0.0; 3]; 4];
+                for (q, o) in out.iter_mut().enumerate().take(quantities) {
+                    for m in 0..3 {
+                        let (f0, f1, f2) = (coef[j - 1][q][m], coef[j][q][m], coef[j + 1][q][m]);
+                        o[m] = w * ((f2 - f1) / h1 - (f1 - f0) / h0);
+                    }
+                }
+                Some(out)
+            })
+            .collect();
+        let second = (0..n.saturating_sub(1))
+            .map(|k| {
+                let (e0, e1) = (d2[k], d2[k + 1]);
+                let f2 = match (e0, e1) {
+                    (Some(a), Some(b)) => {
+                        let mut m = a;
+                        for q in 0..4 {
+                            for c in 0..3 {
+                                m[q][c] = 0.5 * (a[q][c] + b[q][c]);
+                            }
+                        }
+                        m
+                    }
+                    (Some(a), None) | (None, Some(a)) => a,
+                    (None, None) => return None,
+                };
+                let h = s[k + 1] - s[k];
+                let mut out = [[0.0; 3]; 4];
+                for q in 0..quantities {
+                    // f'' = a2 u + b2 (x + h u) + 4 b' u + c2
+                    let db = (coef[k + 1][q][1] - coef[k][q][1]) / h;
+                    out[q] = [f2[q][0] + 4.0 * db + f2[q][1] * h, f2[q][1], f2[q][2]];
+                }
+                Some(out)
+            })
+            .collect();
+        Curvature {
+            coef,
+            second,
+            quantities,
+        }
+    }
+
+    /// `|f''| h^2 / 8` of each quantity on interval `k` at `(u, x)`, beyond its `margin`?
+    fn needed(&self, k: usize, h: f64, u: f64, x: f64, margins: &[f64; 4]) -> bool {
+        let Some(f2) = &self.second[k] else {
+            return false;
+        };
+        (0..self.quantities)
+            .any(|q| (f2[q][0] * u + f2[q][1] * x + f2[q][2]).abs() * h * h / 8.0 > margins[q])
+    }
+
+    /// The rows `f_end - f'' h^2 / 8 within the bounds` at both ends of interval `k`.
+    fn add_rows(&self, p: &mut Problem, k: usize, h: f64, bounds: &[(f64, f64, u32); 4]) {
+        let Some(f2) = &self.second[k] else {
+            return;
+        };
+        let w = h * h / 8.0;
+        for q in 0..self.quantities {
+            let [a0, b0, c0] = self.coef[k][q];
+            let [a1, b1, c1] = self.coef[k + 1][q];
+            let (lo, hi, tag) = bounds[q];
+            for (a, b, c) in [(a0, b0, c0), (a1 + 2.0 * h * b1, b1, c1)] {
+                let row = LinearConstraint {
+                    a: a - w * f2[q][0],
+                    b: b - w * f2[q][1],
+                    c: c - w * f2[q][2],
+                    lo,
+                    hi,
+                    tag,
+                };
+                if row.a.is_finite() && row.b.is_finite() && row.c.is_finite() {
+                    p.push_interval_constraint(k, row);
+                }
+            }
+        }
+    }
+}
+
 /// Time-optimal, rest-to-rest timing of the grid's path.
 pub fn time_optimal(
     grid: &[GridPoint],
     rates: &[CableRates],
     limits: &OptimalLimits,
+    breakpoints: &[f64],
     unit: &'static str,
 ) -> Result<Optimal, PlanError> {
-    let problem = build_problem(grid, rates, limits);
-    let sol = toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
+    let mut problem = build_problem(grid, rates, limits);
+    let mut sol = toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
+    // between grid points: add the curvature-corrected rows where the solution needs them, re-solve
+    let curvature = Curvature::new(grid, rates, limits, problem.s(), breakpoints);
+    let t_margin = GRID_MARGIN * (limits.bounds.max_n - limits.bounds.min_n);
+    let torque = |i: usize| limits.drives.as_ref().map(|d| d[i].torque_max_nm).unwrap_or(0.0);
+    let margins = [
+        t_margin,
+        t_margin,
+        GRID_MARGIN * torque(0),
+        GRID_MARGIN * torque(1),
+    ];
+    let (tmin, tmax) = (limits.bounds.min_n + t_margin, limits.bounds.max_n - t_margin);
+    let tq = |i: usize| torque(i) * (1.0 - GRID_MARGIN);
+    let bounds = [
+        (tmin, tmax, TAG_TENSION),
+        (tmin, tmax, TAG_TENSION + 1),
+        (-tq(0), tq(0), TAG_TORQUE),
+        (-tq(1), tq(1), TAG_TORQUE + 1),
+    ];
+    let mut with_rows = vec![false; sol.u.len()];
+    let s = problem.s().to_vec();
+    for _ in 0..4 {
+        let mut highest = None;
+        for k in 0..sol.u.len() {
+            let h = s[k + 1] - s[k];
+            if !with_rows[k] && curvature.needed(k, h, sol.u[k], sol.x[k], &margins) {
+                curvature.add_rows(&mut problem, k, h, &bounds);
+                with_rows[k] = true;
+                highest = Some(k);
+            }
+        }
+        let Some(from) = highest else {
+            break;
+        };
+        // only the controllable sets at and below the highest changed interval change
+        let mut sets = std::mem::take(&mut sol.controllable);
+        toppra::update_controllable_sets(&problem, &mut sets, from)
+            .map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
+        sol = toppra::forward_pass(&problem, &sets, 0.0)
+            .map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
+    }
     // a stall (two consecutive zero speeds inside the path) cannot be timed
     for (k, g) in grid.iter().enumerate().take(sol.u.len()) {
         if sol.x[k] + sol.x[k + 1] <= 0.0 {

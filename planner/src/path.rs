@@ -37,6 +37,11 @@ pub trait Path {
         let _ = (piece, local_s);
         self.at(s)
     }
+    /// Interior path coordinates where `x'''` (or a higher derivative) jumps, such as a spline's
+    /// knots: the tensions have kinks there, so the planning grid puts a point on each.
+    fn breakpoints(&self) -> Vec<f64> {
+        Vec::new()
+    }
 }
 
 /// Straight line from `start_m` to `end_m`; the path coordinate is arc length.
@@ -234,5 +239,8 @@ impl Path for PathSpec {
     }
     fn at_piece(&self, piece: usize, local_s: f64, s: f64) -> PathPoint {
         self.as_path().at_piece(piece, local_s, s)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.as_path().breakpoints()
     }
 }

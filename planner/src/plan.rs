@@ -410,7 +410,7 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
             let (envelope, critical) = reference_envelope(&grid, req)?;
             let limits = optimal_limits(robot, req);
             let unit = req.path.unit();
-            let opt = optimal::time_optimal(&grid, &rates, &limits, unit)?;
+            let opt = optimal::time_optimal(&grid, &rates, &limits, &req.path.breakpoints(), unit)?;
             let ld_lim = match req.speed_limit {
                 SpeedLimit::Value(v) => v,
                 SpeedLimit::Auto => opt.profile.ld.iter().fold(0.0, |m: f64, v| m.max(*v)),

@@ -56,6 +56,8 @@ pub struct Problem {
     x_max: Vec<f64>,
     rows: Vec<LinearConstraint>,
     start: Vec<usize>,
+    /// Constraints of whole intervals, in `(u_k, x_k)`: `(interval, constraint)`, sorted.
+    interval_rows: Vec<(usize, LinearConstraint)>,
     pub discretization: Discretization,
 }
 
@@ -117,6 +119,7 @@ impl Problem {
             x_max: Vec::with_capacity(points),
             rows: Vec::with_capacity(points * rows),
             start: Vec::with_capacity(points + 1),
+            interval_rows: Vec::new(),
             discretization,
         }
     }
@@ -132,6 +135,27 @@ impl Problem {
     /// Append a constraint to the last grid point.
     pub fn push_constraint(&mut self, c: LinearConstraint) {
         self.rows.push(c);
+    }
+
+    /// Add a constraint of interval `k` (from grid point `k` to `k + 1`), in that interval's
+    /// `(u_k, x_k)`: `lo <= a u_k + b x_k + c <= hi`.
+    pub fn push_interval_constraint(&mut self, k: usize, c: LinearConstraint) {
+        let at = self.interval_rows.partition_point(|(j, _)| *j <= k);
+        self.interval_rows.insert(at, (k, c));
+    }
+
+    /// Number of interval constraints.
+    pub fn interval_constraint_count(&self) -> usize {
+        self.interval_rows.len()
+    }
+
+    /// The constraints of interval `k` of their own.
+    pub fn interval_constraints(&self, k: usize) -> impl Iterator<Item = &LinearConstraint> {
+        let a = self.interval_rows.partition_point(|(j, _)| *j < k);
+        self.interval_rows[a..]
+            .iter()
+            .take_while(move |(j, _)| *j == k)
+            .map(|(_, c)| c)
     }
 
     /// Number of grid points.
@@ -164,17 +188,22 @@ impl Problem {
         if self.s.len() < 2 {
             return Err(Infeasibility::Malformed { index: 0 });
         }
+        let bad = |r: &LinearConstraint| {
+            !(r.a.is_finite() && r.b.is_finite() && r.c.is_finite())
+                || r.lo.is_nan()
+                || r.hi.is_nan()
+                || r.lo > r.hi
+        };
         for k in 0..self.s.len() {
             let bad_s = !self.s[k].is_finite() || (k > 0 && self.s[k] <= self.s[k - 1]);
             let bad_x = self.x_max[k].is_nan() || self.x_max[k] < 0.0;
-            let bad_row = self.constraints(k).iter().any(|r| {
-                !(r.a.is_finite() && r.b.is_finite() && r.c.is_finite())
-                    || r.lo.is_nan()
-                    || r.hi.is_nan()
-                    || r.lo > r.hi
-            });
-            if bad_s || bad_x || bad_row {
+            if bad_s || bad_x || self.constraints(k).iter().any(bad) {
                 return Err(Infeasibility::Malformed { index: k });
+            }
+        }
+        for (k, r) in &self.interval_rows {
+            if *k + 1 >= self.s.len() || bad(r) {
+                return Err(Infeasibility::Malformed { index: *k });
             }
         }
         Ok(())
@@ -204,6 +233,11 @@ impl Problem {
             let two_delta = 2.0 * (self.s[k + 1] - self.s[k]);
             for r in self.constraints(k + 1) {
                 push_row(out, r.a + two_delta * r.b, r.b, r);
+            }
+        }
+        if !self.interval_rows.is_empty() {
+            for r in self.interval_constraints(k) {
+                push_row(out, r.a, r.b, r);
             }
         }
     }
@@ -413,6 +447,33 @@ pub fn controllable_sets(problem: &Problem, x_end: f64) -> Result<Vec<[f64; 2]>,
     Ok(sets)
 }
 
+/// Recompute the controllable sets `K_from, ..., K_0` after constraints of intervals `<= from`
+/// changed (the sets above `from` do not depend on them).
+pub fn update_controllable_sets(
+    problem: &Problem,
+    sets: &mut [[f64; 2]],
+    from: usize,
+) -> Result<(), Infeasibility> {
+    problem.validate()?;
+    let n = problem.len();
+    let mut sc = Scratch::default();
+    for k in (0..=from.min(n.saturating_sub(2))).rev() {
+        problem.interval_halfplanes(k, &mut sc.hp);
+        let two_delta = 2.0 * (problem.s[k + 1] - problem.s[k]);
+        push_next_set(&mut sc.hp, two_delta, sets[k + 1]);
+        let start = if sets[k + 1][1].is_finite() {
+            sets[k + 1][1]
+        } else {
+            1.0
+        };
+        match project_warm(&mut sc, start) {
+            Some([lo, hi]) => sets[k] = [lo.max(0.0), hi],
+            None => return Err(Infeasibility::Empty { index: k }),
+        }
+    }
+    Ok(())
+}
+
 /// The greedy forward pass through given controllable sets from `x_0 = x_start`.
 pub fn forward_pass(problem: &Problem, sets: &[[f64; 2]], x_start: f64) -> Result<Solution, Infeasibility> {
     let n = problem.len();
@@ -527,6 +588,9 @@ pub fn active_constraints(
         for r in problem.constraints(k + 1) {
             check(r, sol.x[k + 1]);
         }
+    }
+    for r in problem.interval_constraints(k) {
+        check(r, sol.x[k]);
     }
 }
 

@@ -176,6 +176,11 @@ impl Path for Waypoints {
             self.at(s)
         }
     }
+    /// The corners (each segment is planned on its own grid).
+    fn breakpoints(&self) -> Vec<f64> {
+        let n = self.cumulative.len();
+        self.cumulative[1..n - 1].to_vec()
+    }
 }
 
 /// The `kind = "spline"` table as written.
@@ -348,5 +353,10 @@ impl Path for Spline {
     }
     fn arc_length_m(&self) -> f64 {
         self.arc_length_m
+    }
+    /// The interior knots (`x'''` jumps there).
+    fn breakpoints(&self) -> Vec<f64> {
+        let n = self.knots.len();
+        self.knots[1..n - 1].to_vec()
     }
 }

@@ -35,7 +35,9 @@ fn time_optimal_planning_at_1000_points_is_fast() {
         let unit = req.path.unit();
         let without = median(21, || {
             let (grid, rates) = constraints::grid_with_rates(&r, &req.path, 1000, req.bounds).unwrap();
-            std::hint::black_box(optimal::time_optimal(&grid, &rates, &limits, unit).unwrap());
+            std::hint::black_box(
+                optimal::time_optimal(&grid, &rates, &limits, &req.path.breakpoints(), unit).unwrap(),
+            );
         });
         let with = median(21, || {
             std::hint::black_box(plan(&r, &req).unwrap());
