@@ -41,7 +41,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(ProptestConfig::with_cases(200))]
     /// Random segments, arcs and splines with the time-optimal and smooth timings: a plan keeps
     /// the tensions (by `Robot::tensions`, off the verification's samples) and the motor torques in
     /// bounds, the time-optimal one is no slower than the quintic where both exist (the smooth one

@@ -310,3 +310,31 @@ fn smooth_jerk_limit_is_respected_and_costs_time() {
         assert!(j.abs() <= 200.0 * (1.0 + 1e-6), "{j} at {t}");
     }
 }
+
+#[test]
+fn auto_speed_limit_means_no_explicit_limit_for_time_optimal() {
+    let r = robot();
+    let mut req = with_timing(t1(), TimingMethod::TimeOptimal);
+    let limited = plan(&r, &req).unwrap();
+    req.speed_limit = SpeedLimit::Auto;
+    let free = plan(&r, &req).unwrap();
+    assert!(!free.active_limits.iter().any(|a| a.limit == Limit::Speed));
+    assert!(free.tf_s < limited.tf_s);
+    // the reported ld_lim is the plan's peak speed
+    let peak = (0..=20_000)
+        .map(|k| free.sample(free.tf_s * k as f64 / 20_000.0).ld)
+        .fold(0.0, f64::max);
+    assert!(
+        (free.ld_lim - peak).abs() < 1e-3 * peak,
+        "{} vs {peak}",
+        free.ld_lim
+    );
+    println!(
+        "T1 time-optimal without a speed limit: tf {:.4} s, peak {:.3} m/s ({})",
+        free.tf_s, peak, free.binding
+    );
+    // and it still beats the quintic at its own automatic limit
+    req.settings.timing = TimingMethod::Quintic;
+    let q = plan(&r, &req).unwrap();
+    assert!(free.tf_s < q.tf_s);
+}
