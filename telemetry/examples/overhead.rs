@@ -5,7 +5,9 @@
 //!
 //! The real-time factor is `RunResult::real_time_factor` (simulated s per wall s of the run loop,
 //! which calls the recorder every tick); "total" adds opening the recording (static content,
-//! workspace map) and `finish_recording` (last batch, flush, footer, rename).
+//! workspace map) and `finish_recording` (last batch, flush, footer, rename). On a loaded machine
+//! the loop times are noisy, so the time spent inside the recorder's methods is also measured
+//! directly (`Timed`).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -51,6 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         plan.tf_s, cfg.sim.settle_s, repeats
     );
     let (mut null_rtf, mut mem_rtf, mut rr_rtf, mut rr_total) = (vec![], vec![], vec![], vec![]);
+    let (mut in_rec, mut open_s, mut finish_s, mut loop_s) = (vec![], vec![], vec![], vec![]);
     let mut sim_s = 0.0;
     for _ in 0..repeats {
         let r = simulate(&robot, &plan, &cfg, &mut NullRecorder)?;
@@ -59,9 +62,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let r = simulate(&robot, &plan, &cfg, &mut mem)?;
         mem_rtf.push(r.real_time_factor);
         let start = Instant::now();
-        let mut rec = RerunRecorder::new(Sink::File(out.clone()), "T1 overhead", &robot, &plan)?;
-        let r = simulate(&robot, &plan, &cfg, &mut rec)?;
-        rec.finish_recording()?;
+        let rec = RerunRecorder::new(Sink::File(out.clone()), "T1 overhead", &robot, &plan)?;
+        open_s.push(start.elapsed().as_secs_f64());
+        let mut timed = Timed {
+            inner: rec,
+            spent_s: 0.0,
+        };
+        let r = simulate(&robot, &plan, &cfg, &mut timed)?;
+        in_rec.push(timed.spent_s);
+        loop_s.push(r.wall_s);
+        let t_fin = Instant::now();
+        timed.inner.finish_recording()?;
+        finish_s.push(t_fin.elapsed().as_secs_f64());
         let total = start.elapsed().as_secs_f64();
         rr_rtf.push(r.real_time_factor);
         rr_total.push(r.sim_time_s / total);
@@ -81,10 +93,45 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         100.0 * (n / rr - 1.0)
     );
     println!("  including open + finish_recording:          {tot:8.2}x");
+    let (spent, lp) = (median(in_rec), median(loop_s));
+    println!(
+        "time inside the RerunRecorder's methods: {:.2} ms of a {:.2} ms loop ({:.1} %, {:.2} us per tick); \
+         open {:.1} ms, finish_recording {:.1} ms",
+        1e3 * spent,
+        1e3 * lp,
+        100.0 * spent / lp,
+        1e6 * spent / (sim_s * 1000.0),
+        1e3 * median(open_s),
+        1e3 * median(finish_s)
+    );
     let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
     println!("recording: {} ({:.1} KiB)", out.display(), size as f64 / 1024.0);
     for (e, rows) in read_back(&out)?.iter().filter(|(e, _)| e.starts_with("/plots")) {
         println!("  {e}: {rows} rows");
     }
     Ok(())
+}
+
+/// Measures the wall time spent in the wrapped recorder.
+struct Timed<R> {
+    inner: R,
+    spent_s: f64,
+}
+
+impl<R: Recorder> Recorder for Timed<R> {
+    fn tick(&mut self, s: &TickSample) {
+        let t = Instant::now();
+        self.inner.tick(s);
+        self.spent_s += t.elapsed().as_secs_f64();
+    }
+    fn event(&mut self, e: &SimEvent) {
+        let t = Instant::now();
+        self.inner.event(e);
+        self.spent_s += t.elapsed().as_secs_f64();
+    }
+    fn finish(&mut self, r: &RunResult) {
+        let t = Instant::now();
+        self.inner.finish(r);
+        self.spent_s += t.elapsed().as_secs_f64();
+    }
 }

@@ -1,5 +1,6 @@
-//! Record T1 to an `.rrd` (for looking at the layout):
-//! `cargo run --release -p taut-telemetry --example record -- OUT.rrd [TIME_SCALE [SETTLE_S [STOP_S]]]`
+//! Record T1 (for looking at the layout):
+//! `cargo run --release -p taut-telemetry --example record -- SINK [TIME_SCALE [SETTLE_S [STOP_S]]]`
+//! where SINK is a path ending in `.rrd`, `spawn`, or a viewer address (`host:port` or URL);
 //! (a time scale below 1 runs faster than the plan allows, with slack; with `STOP_S` only the
 //! ticks and events up to that time are recorded, so that a viewer following the data shows
 //! the scene at `STOP_S`).
@@ -9,11 +10,25 @@ use taut_planner::prelude::*;
 use taut_sim::prelude::*;
 use taut_telemetry::prelude::*;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let out = args
         .first()
-        .ok_or("usage: record OUT.rrd [TIME_SCALE [SETTLE_S]]")?;
+        .ok_or("usage: record OUT.rrd|spawn|HOST:PORT [TIME_SCALE [SETTLE_S [STOP_S]]]")?;
+    let sink = if out.ends_with(".rrd") {
+        Sink::File(out.into())
+    } else if out == "spawn" {
+        Sink::Spawn
+    } else {
+        Sink::Connect(out.clone())
+    };
     let time_scale: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
     let settle_s: f64 = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(0.5);
     let stop_s: f64 = args
@@ -42,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let plan = plan(&robot, &req)?;
     let mut cfg = RunConfig::default();
     cfg.sim.settle_s = settle_s;
-    let mut rec = RerunRecorder::new(Sink::File(out.into()), "T1", &robot, &plan)?;
+    let mut rec = RerunRecorder::new(sink, "T1", &robot, &plan)?;
     let r = if stop_s.is_finite() {
         simulate(
             &robot,

@@ -42,13 +42,13 @@
 //! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
 //! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
 //! | `/world/trace/NNNN` | TCP trace, piece `NNNN` of [`TRACE_PIECE_ROWS`] scene rows (each row: the piece so far) | up to 50 each |
-//! | `/plots/position/tcp` | x, y planned / actual [m] (`Scalars`, 4 series) | ticks + 1 style |
-//! | `/plots/velocity/tcp` | xd, yd planned / actual [m/s] | ticks + 1 |
-//! | `/plots/error/tcp` | planned - actual X, Y of the true TCP and of the encoder TCP [mm] | ticks + 1 |
-//! | `/plots/tension/cables` | tension 1, 2 and planned tension 1, 2 [N] | ticks + 1 |
-//! | `/plots/tension/limits` | tension_min, tension_max [N] at t = 0, tf and the run's end | 3 + 1 |
-//! | `/plots/torque/motors` | applied motor torques 1, 2 [N m] | ticks + 1 |
-//! | `/plots/torque/limits` | +- motor torque limit [N m], same times | 3 + 1 |
+//! | `/plots/position/tcp` | x, y planned / actual `[m]` (`Scalars`, 4 series) | ticks + 1 style |
+//! | `/plots/velocity/tcp` | xd, yd planned / actual `[m/s]` | ticks + 1 |
+//! | `/plots/error/tcp` | planned - actual X, Y of the true TCP and of the encoder TCP `[mm]` | ticks + 1 |
+//! | `/plots/tension/cables` | tension 1, 2 and planned tension 1, 2 `[N]` | ticks + 1 |
+//! | `/plots/tension/limits` | tension_min, tension_max `[N]` at t = 0, tf and the run's end | 3 + 1 |
+//! | `/plots/torque/motors` | applied motor torques 1, 2 `[N m]` | ticks + 1 |
+//! | `/plots/torque/limits` | +- motor torque limit `[N m]`, same times | 3 + 1 |
 //! | `/envelope/speed/limit` | `ld_lim` at l = 0 and l = L (timeline `l`) | 2 + 1 |
 //! | `/envelope/speed/planned` | planned `ld` vs `l` (2001 samples) | 2001 + 1 |
 //! | `/envelope/acceleration/bounds` | `ldd_inf(l)`, `ldd_sup(l)` on the planning grid (clipped at 4x the binding bound) | grid + 1 |

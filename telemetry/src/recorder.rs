@@ -147,11 +147,11 @@ impl RerunRecorder {
     /// path, static equilibrium workspace, the limit lines and the plan's envelopes against `l`.
     pub fn new(sink: Sink, scenario_name: &str, robot: &Robot, plan: &Plan) -> Result<Self, TelemetryError> {
         let opened = sink::open(&sink, scenario_name, blueprint(plan.request.path.unit()))?;
-        let rec = opened.stream();
-        rec.set_log_time_enabled(false);
+        opened.stream().set_log_time_enabled(false);
         let b = plan.request.bounds;
+        // owned by `this` at once: an error below drops it, which removes a temporary file
         let mut this = RerunRecorder {
-            opened: None,
+            opened: Some(opened),
             robot: robot.clone(),
             plan_tf_s: plan.tf_s,
             tension_range: (b.min_n, b.max_n),
@@ -172,7 +172,9 @@ impl RerunRecorder {
             finished: false,
             error: None,
         };
-        statics::log_all(rec, robot, plan)?;
+        if let Some(rec) = this.rec() {
+            statics::log_all(rec, robot, plan)?;
+        }
         this.run_log.push(
             0.0,
             TextLogLevel::INFO,
@@ -189,7 +191,6 @@ impl RerunRecorder {
                 b.max_n
             ),
         );
-        this.opened = Some(opened);
         Ok(this)
     }
 

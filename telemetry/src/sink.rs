@@ -17,8 +17,11 @@ pub enum Sink {
     /// removes the temporary file, so a failed run never leaves a half-written `.rrd`.
     File(PathBuf),
     /// A Rerun Viewer on this machine, port 9876: reuses one already listening there, else starts
-    /// `rerun` from `PATH` (its output goes to `$TMPDIR/taut-rerun-viewer-9876.log`, not to this
-    /// process's stdout, so piping taut's output never waits for the viewer).
+    /// `rerun` from `PATH`. The viewer must be version 0.36 ([`crate::VIEWER_INSTALL`]; checked
+    /// with `rerun --version`), and it runs in its own process group with its output in
+    /// `$TMPDIR/taut-rerun-viewer-9876.log`, not on this process's stdout/stderr, so a piped
+    /// `taut ... | tail` never waits for the viewer to exit (Rerun's own `spawn` lets it inherit
+    /// them, hence this implementation). It outlives the run.
     Spawn,
     /// A running viewer (`rerun`, or `rerun --serve-grpc`): `host:port` (e.g. `127.0.0.1:9876`) or
     /// a full `rerun+http://host:port/proxy` URL.
@@ -89,8 +92,11 @@ pub(crate) fn open(
             let stream = builder(scenario_name, blueprint)
                 .save(&tmp)
                 .map_err(|e| TelemetryError::File {
-                    path: tmp.display().to_string(),
-                    reason: e.to_string(),
+                    path: target.display().to_string(),
+                    reason: format!(
+                        "cannot create the temporary file {} next to it: {e}",
+                        tmp.display()
+                    ),
                 })?;
             Ok(Opened::File {
                 stream,
