@@ -8,14 +8,14 @@
 //! * [`path`], [`waypoints`]: lines, arcs, polylines with rest at each waypoint, C2 splines, with
 //!   exact `x(s)`, `x'(s)`, `x''(s)`.
 //! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
-//! * Timings ([`plan::TimingMethod`]): [`quintic`] (the paper's eq. 9-10); time-optimal by
+//! * Timings ([`TimingMethod`]): [`quintic`] (the paper's eq. 9-10); time-optimal by
 //!   reachability analysis ([`toppra`]: generic linear constraints in `(sdd, sd^2)`, exact 2-D
 //!   projections; [`optimal`]: the robot's tension, motor-torque, speed and acceleration rows,
 //!   active limits, infeasibility diagnostics); [`smooth`]: the time-optimal profile averaged over a
 //!   window (continuous acceleration, bounded jerk; by default the cables' natural period).
 //! * [`verify`]: dense verification (>= 10x the grid in time samples) by an independent evaluation
 //!   of eq. 3-4 and of the pulley model ([`fastmodel`]), with the closed-form time scale that would
-//!   make it pass; [`plan`] repairs a failing timing with it and returns only verified plans.
+//!   make it pass; [`plan()`] repairs a failing timing with it and returns only verified plans.
 //! * [`compare::plan_all`]: one request with all three timings.
 
 // Errors carry where, which cable and what would work (strings, points): large by design, and

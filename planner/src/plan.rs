@@ -3,8 +3,10 @@
 //! Every plan goes through the same end: the raw timing (quintic, time-optimal or smooth) is
 //! verified densely ([`crate::verify`]); if a bound fails (between grid points, or after smoothing)
 //! it is slowed down by the smallest time scale `lambda` with which the verification's samples pass
-//! (closed form per sample, then re-verified; bisection as a fallback), and `tf_min_s` is the
-//! verified minimum. A plan that still fails is an error unless `allow_violation` is set.
+//! (closed form per sample, then re-verified; bisection as a fallback) and, for timings whose
+//! tensions are continuous in time (quintic, smooth), with which the verification's
+//! between-samples bounds stay inside too. `tf_min_s` is the verified minimum. A plan that still
+//! fails is an error unless `allow_violation` is set.
 
 use crate::actuation::Drive;
 use crate::constraints::{self, CriticalAcceleration, Envelope, GridPoint, TensionBounds};

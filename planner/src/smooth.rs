@@ -111,7 +111,7 @@ impl SmoothProfile {
 }
 
 /// The longest natural period of the payload on its elastic cables along the path, s: at each of
-/// [`PERIOD_SAMPLES`] points the slowest mode of `K v = omega^2 M v`, with the stiffness
+/// 33 evenly spaced points the slowest mode of `K v = omega^2 M v`, with the stiffness
 /// `K = sum_i k_i e_i e_i^T`, `k_i = E A_i / (l_i + l_route_i)` (drive pulleys held still) and the
 /// payload's apparent mass `M = M_payload I - I_S` (eq. 2, the arm's inertia felt at the tip).
 /// `None` if the model is undefined somewhere.

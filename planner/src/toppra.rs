@@ -17,7 +17,11 @@
 //! With [`Discretization::Interpolation`] (the default) interval `k` imposes the constraints at
 //! both of its ends, at `(u_k, x_k)` on `s_k` and at `(u_k, x_k + 2 delta_k u_k)` on `s_{k+1}`, so the
 //! constant-acceleration profile meets every bound at every grid point from both sides;
-//! [`Discretization::Collocation`] imposes them at `s_k` only.
+//! [`Discretization::Collocation`] imposes them at `s_k` only. Constraints of a whole interval, in
+//! its `(u_k, x_k)`, can be added with [`Problem::push_interval_constraint`].
+//!
+//! The projections are warm-started Newton steps on the concave gap between the upper and lower
+//! bounds on `u` (exact once the active pair repeats), with the full enumeration as fallback.
 
 /// One linear constraint at a grid point: `lo <= a u + b x + c <= hi` (either bound may be
 /// infinite). `tag` is the caller's label, returned in diagnostics and active sets.
