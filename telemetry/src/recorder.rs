@@ -105,7 +105,8 @@ impl LogColumns {
 /// [`DEFAULT_BATCH_TICKS`] ticks and at the end, sends them with `send_columns`; the 2-D scene is
 /// sampled at [`DEFAULT_SCENE_RATE_HZ`] (every `round(control rate / scene rate)`-th tick, plus
 /// the last one). The [`Recorder`] methods cannot fail: the first error is kept and returned by
-/// `finish_recording`.
+/// `finish_recording`. One recorder records one run; to keep no file of a failed run, drop it
+/// instead of finishing it.
 pub struct RerunRecorder {
     opened: Option<Opened>,
     robot: Robot,
