@@ -59,6 +59,15 @@ enum Command {
         /// Override the scenario's timing method.
         #[arg(long, value_enum)]
         timing: Option<Timing>,
+        /// Write a Rerun recording to FILE (open it with `rerun FILE`, viewer 0.36.x).
+        #[arg(long, value_name = "FILE", conflicts_with_all = ["spawn", "connect"])]
+        rrd: Option<PathBuf>,
+        /// Stream to a new Rerun viewer (needs `rerun` 0.36.x on the PATH: pip install rerun-sdk==0.36.3).
+        #[arg(long, conflicts_with = "connect")]
+        spawn: bool,
+        /// Stream to a running Rerun viewer at ADDR (host:port or rerun+http://host:port/proxy).
+        #[arg(long, value_name = "ADDR")]
+        connect: Option<String>,
     },
     /// The three timings (quintic, time-optimal, smooth) side by side, planned and simulated.
     Compare {
@@ -203,12 +212,24 @@ fn run(cli: Cli) -> Result<ExitCode> {
             csv,
             plots,
             timing,
-        } => cmd_run(
-            &load(scenario.as_deref(), timing)?,
-            json,
-            csv.as_deref(),
-            plots.as_deref(),
-        ),
+            rrd,
+            spawn,
+            connect,
+        } => {
+            let sink = match (rrd, spawn, connect) {
+                (Some(f), _, _) => Some(taut_telemetry::Sink::File(f)),
+                (None, true, _) => Some(taut_telemetry::Sink::Spawn),
+                (None, false, Some(a)) => Some(taut_telemetry::Sink::Connect(a)),
+                _ => None,
+            };
+            cmd_run(
+                &load(scenario.as_deref(), timing)?,
+                json,
+                csv.as_deref(),
+                plots.as_deref(),
+                sink,
+            )
+        }
         Command::Sew {
             robot,
             json,
@@ -263,12 +284,36 @@ fn cmd_compare(path: &Path, json: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn cmd_run(sc: &Scenario, json: bool, csv: Option<&Path>, plots: Option<&Path>) -> Result<ExitCode> {
+fn cmd_run(
+    sc: &Scenario,
+    json: bool,
+    csv: Option<&Path>,
+    plots: Option<&Path>,
+    sink: Option<taut_telemetry::Sink>,
+) -> Result<ExitCode> {
+    let plan = sc.plan()?;
     let mut memory = taut_sim::MemoryRecorder::new();
-    let mut null = taut_sim::NullRecorder;
-    let keep = csv.is_some() || plots.is_some();
-    let recorder: &mut dyn taut_sim::Recorder = if keep { &mut memory } else { &mut null };
-    let outcome = taut::run::run_scenario(sc, recorder)?;
+    let mut rerun = match sink {
+        Some(s) => Some(taut_telemetry::RerunRecorder::new(
+            s,
+            &sc.spec.name,
+            &sc.robot,
+            &plan,
+        )?),
+        None => None,
+    };
+    let mut tee = taut::run::Tee::default();
+    if csv.is_some() || plots.is_some() {
+        tee.recorders.push(&mut memory);
+    }
+    if let Some(r) = rerun.as_mut() {
+        tee.recorders.push(r);
+    }
+    let outcome = taut::run::run_plan(sc, plan, &mut tee)?;
+    drop(tee);
+    if let Some(r) = rerun {
+        r.finish_recording()?;
+    }
     if let Some(file) = csv {
         let mut bytes = Vec::new();
         memory.write_csv(&mut bytes)?;
