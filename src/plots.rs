@@ -77,7 +77,8 @@ pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
                 .copied()
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
-            let drawn = if s.dashed {
+            // dashes on a long, noisy series make thousands of SVG segments: draw those thin instead
+            let drawn = if s.dashed && pts.len() <= 64 {
                 chart
                     .draw_series(DashedLineSeries::new(pts, 6, 4, style))
                     .map_err(|e| e.to_string())?
@@ -254,6 +255,18 @@ pub fn run_figures(
             "error [mm]",
             &[
                 Series {
+                    name: "X (encoders)",
+                    color: RGBColor(158, 202, 225),
+                    dashed: false,
+                    points: ser(&|s| 1e3 * (s.planned_x_m.x - s.encoder_x_m.x)),
+                },
+                Series {
+                    name: "Y (encoders)",
+                    color: RGBColor(253, 208, 162),
+                    dashed: false,
+                    points: ser(&|s| 1e3 * (s.planned_x_m.y - s.encoder_x_m.y)),
+                },
+                Series {
                     name: "X (true TCP)",
                     color: BLUE,
                     dashed: false,
@@ -264,18 +277,6 @@ pub fn run_figures(
                     color: ORANGE,
                     dashed: false,
                     points: ser(&|s| 1e3 * (s.planned_x_m.y - s.true_x_m.y)),
-                },
-                Series {
-                    name: "X (encoders)",
-                    color: BLUE,
-                    dashed: true,
-                    points: ser(&|s| 1e3 * (s.planned_x_m.x - s.encoder_x_m.x)),
-                },
-                Series {
-                    name: "Y (encoders)",
-                    color: ORANGE,
-                    dashed: true,
-                    points: ser(&|s| 1e3 * (s.planned_x_m.y - s.encoder_x_m.y)),
                 },
             ],
         )?,
@@ -378,23 +379,33 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
             .draw()
             .map_err(|e| e.to_string())?;
         let (dx, dy) = (w / nx as f64, h / ny as f64);
-        chart
-            .draw_series(map.points.iter().map(|p| {
-                let c = match p.class {
-                    SewClass::Feasible => RGBColor(198, 230, 198),
-                    SewClass::Overload => RGBColor(250, 215, 160),
-                    SewClass::Slack => RGBColor(240, 240, 240),
-                    _ => RGBColor(200, 200, 200),
-                };
-                Rectangle::new(
+        let color = |c: SewClass| match c {
+            SewClass::Feasible => RGBColor(198, 230, 198),
+            SewClass::Overload => RGBColor(250, 215, 160),
+            SewClass::Slack => RGBColor(240, 240, 240),
+            _ => RGBColor(200, 200, 200),
+        };
+        // one rectangle per run of equal cells along a row keeps the SVG small
+        let mut rects = Vec::new();
+        for iy in 0..ny {
+            let mut ix = 0;
+            while ix < nx {
+                let c = map.points[iy * nx + ix].class;
+                let start = ix;
+                while ix < nx && map.points[iy * nx + ix].class == c {
+                    ix += 1;
+                }
+                let (p0, p1) = (&map.points[iy * nx + start], &map.points[iy * nx + ix - 1]);
+                rects.push(Rectangle::new(
                     [
-                        (p.x_m - dx / 2.0, p.y_m - dy / 2.0),
-                        (p.x_m + dx / 2.0, p.y_m + dy / 2.0),
+                        (p0.x_m - dx / 2.0, p0.y_m - dy / 2.0),
+                        (p1.x_m + dx / 2.0, p1.y_m + dy / 2.0),
                     ],
-                    c.filled(),
-                )
-            }))
-            .map_err(|e| e.to_string())?;
+                    color(c).filled(),
+                ));
+            }
+        }
+        chart.draw_series(rects).map_err(|e| e.to_string())?;
         let a: Vec<(f64, f64)> = (0..2)
             .map(|i| (robot.exit_point(i).x, robot.exit_point(i).y))
             .collect();
