@@ -328,9 +328,9 @@ fn cmd_run(
             .with_context(|| format!("writing figures into {}", dir.display()))?;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&outcome.json(&sc))?);
+        println!("{}", serde_json::to_string_pretty(&outcome.json(sc))?);
     } else {
-        print!("{}", outcome.text(&sc));
+        print!("{}", outcome.text(sc));
     }
     Ok(if outcome.passed {
         ExitCode::SUCCESS

@@ -31,7 +31,7 @@ pub enum ScenarioError {
         source: taut_sim::SimError,
     },
     #[error("{file}: cannot plan: {source}")]
-    Plan { file: String, source: PlanError },
+    Plan { file: String, source: Box<PlanError> },
 }
 
 /// A speed limit given as a number or as `"auto"`.
@@ -467,7 +467,7 @@ impl Scenario {
     pub fn plan(&self) -> Result<Plan, ScenarioError> {
         taut_planner::plan(&self.robot, &self.request).map_err(|source| ScenarioError::Plan {
             file: self.file.clone(),
-            source,
+            source: Box::new(source),
         })
     }
 }

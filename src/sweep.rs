@@ -280,7 +280,7 @@ pub fn csv(vary: &[Vary], rows: &[SweepRow], header: bool) -> Csv {
                 );
             }
             Err(e) => {
-                line += &",false,,,,,,,,,,,".to_string();
+                line += ",false,,,,,,,,,,,";
                 line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
             }
         }
