@@ -323,6 +323,12 @@ pub fn run_figures(
                     dashed: true,
                     points: vec![(t0, lim.tension_min_n), (t1, lim.tension_min_n)],
                 },
+                Series {
+                    name: "tension_max",
+                    color: RED,
+                    dashed: false,
+                    points: vec![(t0, lim.tension_max_n), (t1, lim.tension_max_n)],
+                },
             ],
         )?,
     ));
@@ -345,6 +351,18 @@ pub fn run_figures(
                     color: ORANGE,
                     dashed: false,
                     points: ser(&|s| s.motor_torque_nm[1]),
+                },
+                Series {
+                    name: "+limit",
+                    color: RED,
+                    dashed: true,
+                    points: vec![(t0, umax), (t1, umax)],
+                },
+                Series {
+                    name: "-limit",
+                    color: RED,
+                    dashed: true,
+                    points: vec![(t0, -umax), (t1, -umax)],
                 },
             ],
         )?,

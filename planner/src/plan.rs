@@ -102,6 +102,16 @@ pub struct PlannerSettings {
     /// (default true).
     #[serde(default = "yes")]
     pub motor_torque_limits: bool,
+    /// The smooth timing keeps every tension at least this far inside `[tension_min, tension_max]`,
+    /// N (default 2; valid `[0, (tension_max - tension_min)/2)`): with elastic cables a plan that
+    /// touches a bound exactly goes slack (measured: T1 smooth at 0 N margin slacks 10 times, at
+    /// 2 N never). Quintic and time-optimal timings use the bounds as given.
+    #[serde(default = "default_smooth_margin")]
+    pub smooth_tension_margin_n: f64,
+}
+
+fn default_smooth_margin() -> f64 {
+    2.0
 }
 
 impl Default for PlannerSettings {
@@ -116,6 +126,7 @@ impl Default for PlannerSettings {
             jerk_limit: None,
             smooth_window_s: None,
             motor_torque_limits: true,
+            smooth_tension_margin_n: default_smooth_margin(),
         }
     }
 }
@@ -375,6 +386,38 @@ fn verify_options(req: &PlanRequest) -> VerifyOptions {
 /// Plan with the requested timing, then verify densely (and repair if needed).
 pub fn plan(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
     check_settings(req)?;
+    let m = req.settings.smooth_tension_margin_n;
+    let span = req.bounds.max_n - req.bounds.min_n;
+    if !(m.is_finite() && m >= 0.0 && m < span / 2.0) {
+        return Err(PlanError::Setting {
+            key: "planner.smooth_tension_margin_n".into(),
+            value: m.to_string(),
+            reason: format!("must be in [0, {}) N: half the tension range", span / 2.0),
+        });
+    }
+    if req.settings.timing == TimingMethod::Smooth && m > 0.0 {
+        // plan and verify inside the narrowed bounds: the returned plan's request says so
+        let mut narrowed = req.clone();
+        narrowed.bounds.min_n += m;
+        narrowed.bounds.max_n -= m;
+        narrowed.settings.smooth_tension_margin_n = 0.0;
+        let mut p = plan(robot, &narrowed).map_err(|e| match e {
+            PlanError::OutsideSew { l, unit, point, cable, tension_n, min_n, max_n, .. } => PlanError::Setting {
+                key: "planner.smooth_tension_margin_n".into(),
+                value: m.to_string(),
+                reason: format!(
+                    "the smooth timing plans inside [{min_n}, {max_n}] N, but at l = {l:.4} {unit}, ({:.4}, {:.4}) m \
+                     the static tension of cable {cable} is {tension_n:.3} N; lower the margin below {:.3} N",
+                    point.x,
+                    point.y,
+                    (tension_n - req.bounds.min_n).min(req.bounds.max_n - tension_n).max(0.0)
+                ),
+            },
+            other => other,
+        })?;
+        p.request.settings.smooth_tension_margin_n = m;
+        return Ok(p);
+    }
     match &req.path {
         PathSpec::Waypoints(w) => plan_waypoints(robot, req, w),
         _ => plan_single(robot, req),

@@ -133,6 +133,9 @@ fn waypoints_rest_at_every_waypoint_and_sample_continuously() {
         let mut req = t1();
         req.path = PathSpec::Waypoints(Waypoints::new(pts.clone()).unwrap());
         req.settings.timing = timing;
+        // the last waypoint's static tension of cable 2 is 2.0 N: no room for the smooth timing's
+        // default 2 N margin there
+        req.settings.smooth_tension_margin_n = 0.0;
         let p = plan(&r, &req).unwrap();
         let Profile::Segments(seg) = &p.profile else {
             panic!("{:?}", p.profile)

@@ -245,10 +245,15 @@ fn repair_slows_down_by_the_smallest_passing_scale() {
     assert!(p.verification.ok);
     let opts = taut_planner::verify::VerifyOptions {
         samples: p.verification.samples,
-        bounds: req.bounds,
+        // the bounds the plan was made for: narrowed by the smooth timing's margin
+        bounds: p.request.bounds,
         torque: true,
         margin_n: 0.0,
     };
+    assert_eq!(
+        p.request.bounds.min_n,
+        req.bounds.min_n + req.settings.smooth_tension_margin_n
+    );
     let model = taut_planner::fastmodel::FastModel::new(&r);
     let raw = p.profile.time_scaled(1.0 / p.repair_time_scale);
     assert!(!taut_planner::verify::verify_with(&model, &req.path, &raw, &opts).ok);
