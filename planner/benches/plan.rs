@@ -17,41 +17,9 @@ fn robot() -> Robot {
     .expect("the reference robot file loads")
 }
 
-fn t1() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    }
-}
-
-fn t2() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Arc(Arc {
-            center_m: [0.1, -0.1],
-            radius_m: 0.1,
-            start_angle_rad: 0.0,
-            sweep_rad: std::f64::consts::TAU,
-        }),
-        speed_limit: SpeedLimit::Value(4.0),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    }
-}
-
 fn bench(c: &mut Criterion) {
     let r = robot();
-    for (name, base) in [("t1", t1()), ("t2", t2())] {
+    for (name, base) in [("t1", t1_request()), ("t2", t2_request())] {
         c.bench_function(&format!("{name}/grid_1000"), |b| {
             b.iter(|| constraints::grid_with_rates(&r, &base.path, 1000, base.bounds).unwrap())
         });

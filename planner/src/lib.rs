@@ -17,6 +17,7 @@
 //!   of eq. 3-4 and of the pulley model ([`fastmodel`]), with the closed-form time scale that would
 //!   make it pass; [`plan()`] repairs a failing timing with it and returns only verified plans.
 //! * [`compare::plan_all`]: one request with all three timings.
+//! * [`paper`]: the paper's reference requests T1 and T2 (MODEL.md section 6).
 
 // Errors carry where, which cable and what would work (strings, points): large by design, and
 // returned only on cold paths.
@@ -28,6 +29,7 @@ pub mod constraints;
 pub mod error;
 pub mod fastmodel;
 pub mod optimal;
+pub mod paper;
 pub mod path;
 pub mod plan;
 pub mod profile;
@@ -47,6 +49,7 @@ pub mod prelude {
     pub use crate::constraints::{CriticalAcceleration, Envelope, EnvelopePoint, GridPoint, TensionBounds};
     pub use crate::error::PlanError;
     pub use crate::optimal::{ActiveLimit, Limit};
+    pub use crate::paper::{t1_request, t2_request};
     pub use crate::path::{Arc, Line, Path, PathPoint, PathSpec, Spline, Waypoints};
     pub use crate::plan::{plan, Plan, PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};
     pub use crate::profile::{Profile, SegmentedProfile, TableProfile};

@@ -22,19 +22,7 @@ fn robot() -> Robot {
 }
 
 fn t1(robot: &Robot) -> Plan {
-    let req = PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    };
-    plan(robot, &req).expect("T1 plans")
+    plan(robot, &t1_request()).expect("T1 plans")
 }
 
 fn world_step(c: &mut Criterion) {

@@ -15,21 +15,6 @@ use taut_planner::prelude::*;
 use taut_sim::prelude::*;
 use taut_telemetry::prelude::*;
 
-fn t1() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    }
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -46,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         env!("CARGO_MANIFEST_DIR"),
         "/../assets/robots/padova_2cable.toml"
     )))?;
-    let plan = plan(&robot, &t1())?;
+    let plan = plan(&robot, &t1_request())?;
     let cfg = RunConfig::default();
     println!(
         "T1: tf = {:.4} s + settle {} s, {} repeats (median)",

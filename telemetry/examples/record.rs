@@ -40,18 +40,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         env!("CARGO_MANIFEST_DIR"),
         "/../assets/robots/padova_2cable.toml"
     )))?;
-    let mut req = PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    };
+    let mut req = t1_request();
     req.settings.time_scale = time_scale;
     req.settings.allow_violation = time_scale < 1.0;
     let plan = plan(&robot, &req)?;

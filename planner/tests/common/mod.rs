@@ -18,28 +18,12 @@ pub fn bounds() -> TensionBounds {
     }
 }
 
+/// T1 of the paper (MODEL.md section 6), as [`taut_planner::paper::t1_request`].
 pub fn t1() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: bounds(),
-        settings: PlannerSettings::default(),
-    }
+    taut_planner::paper::t1_request()
 }
 
+/// T2 of the paper (MODEL.md section 6), as [`taut_planner::paper::t2_request`].
 pub fn t2() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Arc(Arc {
-            center_m: [0.1, -0.1],
-            radius_m: 0.1,
-            start_angle_rad: 0.0,
-            sweep_rad: std::f64::consts::TAU,
-        }),
-        speed_limit: SpeedLimit::Value(4.0),
-        bounds: bounds(),
-        settings: PlannerSettings::default(),
-    }
+    taut_planner::paper::t2_request()
 }

@@ -14,38 +14,19 @@ pub fn robot() -> Robot {
     .expect("the reference robot file loads")
 }
 
-pub fn bounds() -> TensionBounds {
-    TensionBounds {
-        min_n: 0.0,
-        max_n: 200.0,
-    }
-}
-
-/// T1: line (0, -0.554) -> (0.3, 0.046), ld_lim 1.5 m/s, quintic.
+/// T1 (MODEL.md section 6, [`taut_planner::paper::t1_request`]) with `settings`.
 pub fn t1_request(settings: PlannerSettings) -> PlanRequest {
     PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: bounds(),
         settings,
+        ..taut_planner::paper::t1_request()
     }
 }
 
-/// T2: full circle, centre (0.1, -0.1), radius 0.1, from phi = 0, ld_lim 4 rad/s, quintic.
+/// T2 (MODEL.md section 6, [`taut_planner::paper::t2_request`]) with `settings`.
 pub fn t2_request(settings: PlannerSettings) -> PlanRequest {
     PlanRequest {
-        path: PathSpec::Arc(Arc {
-            center_m: [0.1, -0.1],
-            radius_m: 0.1,
-            start_angle_rad: 0.0,
-            sweep_rad: std::f64::consts::TAU,
-        }),
-        speed_limit: SpeedLimit::Value(4.0),
-        bounds: bounds(),
         settings,
+        ..taut_planner::paper::t2_request()
     }
 }
 

@@ -13,24 +13,9 @@ pub fn robot() -> Robot {
     .unwrap()
 }
 
-pub fn t1() -> PlanRequest {
-    PlanRequest {
-        path: PathSpec::Line(Line {
-            start_m: [0.0, -0.554],
-            end_m: [0.3, 0.046],
-        }),
-        speed_limit: SpeedLimit::Value(1.5),
-        bounds: TensionBounds {
-            min_n: 0.0,
-            max_n: 200.0,
-        },
-        settings: PlannerSettings::default(),
-    }
-}
-
 /// T1 at `time_scale` (below 1: faster than allowed, with the violation allowed).
 pub fn t1_plan(robot: &Robot, time_scale: f64) -> Plan {
-    let mut req = t1();
+    let mut req = t1_request();
     req.settings.time_scale = time_scale;
     req.settings.allow_violation = time_scale < 1.0;
     plan(robot, &req).unwrap()
