@@ -433,20 +433,8 @@ pub fn controllable_sets(problem: &Problem, x_end: f64) -> Result<Vec<[f64; 2]>,
     }
     let mut sets = vec![[0.0, 0.0]; n];
     sets[n - 1] = [x_end, x_end];
-    let mut sc = Scratch::default();
-    for k in (0..n - 1).rev() {
-        problem.interval_halfplanes(k, &mut sc.hp);
-        let two_delta = 2.0 * (problem.s[k + 1] - problem.s[k]);
-        push_next_set(&mut sc.hp, two_delta, sets[k + 1]);
-        let start = if sets[k + 1][1].is_finite() {
-            sets[k + 1][1]
-        } else {
-            1.0
-        };
-        match project_warm(&mut sc, start) {
-            Some([lo, hi]) => sets[k] = [lo.max(0.0), hi],
-            None => return Err(Infeasibility::Empty { index: k }),
-        }
+    if n >= 2 {
+        update_controllable_sets(problem, &mut sets, n - 2)?;
     }
     Ok(sets)
 }
