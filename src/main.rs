@@ -431,6 +431,17 @@ fn cmd_sweep(
             )
         })?;
     }
+    if samples.is_none() {
+        let total = vary.iter().try_fold(1usize, |acc, v| acc.checked_mul(v.n));
+        anyhow::ensure!(
+            total.is_some_and(|t| t <= 1_000_000),
+            "--vary: the grid has {} runs (the product of the n's); at most 1000000: use fewer points, \
+             or --samples N for Monte Carlo",
+            total
+                .map(|t| t.to_string())
+                .unwrap_or_else(|| "more than 2^64".into())
+        );
+    }
     let all = taut::sweep::design(vary, samples, seed);
     let shard = shard.unwrap_or(taut::sweep::Shard { k: 1, n: 1 });
     let range = shard.range(all.len());

@@ -113,6 +113,42 @@ fn mass_matrix_is_the_hessian_of_the_kinetic_energy() {
 }
 
 #[test]
+fn velocity_and_gravity_torques_follow_from_the_lagrangian() {
+    // For the arm alone (payload mass ~ 0): d/dt(dT/dqd) - dT/dq + dV/dq = M qdd + n + g. With
+    // qdd = 0 along q(t) = q + qd t the left side, by finite differences of the energies computed
+    // from the centres of gravity, must equal n(q, qd) + g(q).
+    let r = robot().with_payload_mass(1e-300);
+    let h = 1e-5;
+    for &(a, b, ad, bd) in &[
+        (-1.7, -0.9, 0.8, -1.4),
+        (-2.2, -0.4, -1.1, 2.0),
+        (-1.2, -2.1, 0.3, 0.9),
+    ] {
+        let (q, qd) = (Vector2::new(a, b), Vector2::new(ad, bd));
+        let e = |i: usize| {
+            let mut v = Vector2::zeros();
+            v[i] = 1.0;
+            v
+        };
+        let dt_dqd = |q: Vector2<f64>, i: usize| {
+            (kinetic_energy(&r, q, qd + h * e(i)) - kinetic_energy(&r, q, qd - h * e(i))) / (2.0 * h)
+        };
+        let lhs = Vector2::from_fn(|i, _| {
+            let ddt = (dt_dqd(q + qd * h, i) - dt_dqd(q - qd * h, i)) / (2.0 * h);
+            let dtdq =
+                (kinetic_energy(&r, q + h * e(i), qd) - kinetic_energy(&r, q - h * e(i), qd)) / (2.0 * h);
+            let dvdq = (potential_energy(&r, q + h * e(i)) - potential_energy(&r, q - h * e(i))) / (2.0 * h);
+            ddt - dtdq + dvdq
+        });
+        let rhs = r.arm_velocity_torques(q, qd) + r.arm_gravity_torques(q);
+        assert!(
+            (lhs - rhs).norm() < 1e-5 * (1.0 + rhs.norm()),
+            "at q {q}, qd {qd}: {lhs} vs {rhs}"
+        );
+    }
+}
+
+#[test]
 fn static_tensions_satisfy_virtual_work() {
     // At rest the cable forces balance gravity: S d = grad V(x), V the potential energy of
     // arm + payload as a function of the payload position.

@@ -11,8 +11,6 @@ mod common;
 
 use taut_sim::prelude::*;
 
-const G: f64 = 9.81;
-
 /// Energy from the robot crate: `1/2 qd' M(q) qd + 1/2 M |J qd|^2 + 1/2 I_disk phi2d^2 + V`, with
 /// `V = g [(m1 zG1 + (m_enc2 + m2) z1) sin phi1 + m2 zG2 sin phi2 + (m1 + m_enc2 + m2) y_O + M y_P]`.
 fn model_energy(robot: &Robot, s: &ArmState) -> f64 {
@@ -24,7 +22,7 @@ fn model_energy(robot: &Robot, s: &ArmState) -> f64 {
         + 0.5 * m * (robot.jacobian(q) * qd).norm_squared()
         + 0.5 * (0.5 * m * robot.params.payload.disk_radius_m.powi(2)) * qd.y * qd.y;
     let y_o = robot.base_joint().y;
-    let potential = G
+    let potential = robot.params.gravity_mps2
         * ((a.link1_mass_kg * a.link1_cog_m
             + (a.elbow_encoder_mass_kg + a.link2_mass_kg) * a.link1_length_m)
             * q.x.sin()
