@@ -179,38 +179,49 @@ pub fn run_figures(
         samples.iter().zip(&t).map(|(s, &t)| (t, f(s))).collect()
     };
     let mut out = Vec::new();
+    // x and y, planned (dashed) and actual, of one vector quantity
+    let planned_vs_actual =
+        |names: [&'static str; 4],
+         planned: &dyn Fn(&TickSample) -> nalgebra::Vector2<f64>,
+         actual: &dyn Fn(&TickSample) -> nalgebra::Vector2<f64>| {
+            vec![
+                Series {
+                    name: names[0],
+                    color: BLUE,
+                    dashed: true,
+                    points: ser(&|s| planned(s).x),
+                },
+                Series {
+                    name: names[1],
+                    color: BLUE,
+                    dashed: false,
+                    points: ser(&|s| actual(s).x),
+                },
+                Series {
+                    name: names[2],
+                    color: ORANGE,
+                    dashed: true,
+                    points: ser(&|s| planned(s).y),
+                },
+                Series {
+                    name: names[3],
+                    color: ORANGE,
+                    dashed: false,
+                    points: ser(&|s| actual(s).y),
+                },
+            ]
+        };
     out.push((
         "displacement.svg".to_string(),
         line_chart(
             &format!("{name}: planned and actual TCP position"),
             "time [s]",
             "position [m]",
-            &[
-                Series {
-                    name: "x planned",
-                    color: BLUE,
-                    dashed: true,
-                    points: ser(&|s| s.planned_x_m.x),
-                },
-                Series {
-                    name: "x actual",
-                    color: BLUE,
-                    dashed: false,
-                    points: ser(&|s| s.true_x_m.x),
-                },
-                Series {
-                    name: "y planned",
-                    color: ORANGE,
-                    dashed: true,
-                    points: ser(&|s| s.planned_x_m.y),
-                },
-                Series {
-                    name: "y actual",
-                    color: ORANGE,
-                    dashed: false,
-                    points: ser(&|s| s.true_x_m.y),
-                },
-            ],
+            &planned_vs_actual(
+                ["x planned", "x actual", "y planned", "y actual"],
+                &|s| s.planned_x_m,
+                &|s| s.true_x_m,
+            ),
         )?,
     ));
     out.push((
@@ -219,32 +230,11 @@ pub fn run_figures(
             &format!("{name}: planned and actual TCP velocity"),
             "time [s]",
             "velocity [m/s]",
-            &[
-                Series {
-                    name: "xd planned",
-                    color: BLUE,
-                    dashed: true,
-                    points: ser(&|s| s.planned_xd_mps.x),
-                },
-                Series {
-                    name: "xd actual",
-                    color: BLUE,
-                    dashed: false,
-                    points: ser(&|s| s.true_xd_mps.x),
-                },
-                Series {
-                    name: "yd planned",
-                    color: ORANGE,
-                    dashed: true,
-                    points: ser(&|s| s.planned_xd_mps.y),
-                },
-                Series {
-                    name: "yd actual",
-                    color: ORANGE,
-                    dashed: false,
-                    points: ser(&|s| s.true_xd_mps.y),
-                },
-            ],
+            &planned_vs_actual(
+                ["xd planned", "xd actual", "yd planned", "yd actual"],
+                &|s| s.planned_xd_mps,
+                &|s| s.true_xd_mps,
+            ),
         )?,
     ));
     out.push((

@@ -34,6 +34,17 @@ pub struct PieceEval {
     pub ldd: f64,
 }
 
+/// A single-piece profile's `(l, ld, ldd)` as a [`PieceEval`] on piece 0.
+fn single((l, ld, ldd): (f64, f64, f64)) -> PieceEval {
+    PieceEval {
+        piece: 0,
+        local_l: l,
+        l,
+        ld,
+        ldd,
+    }
+}
+
 impl Profile {
     /// Duration, s.
     pub fn duration(&self) -> f64 {
@@ -53,13 +64,6 @@ impl Profile {
 
     /// The profile at `t` with the path piece it falls on.
     pub fn eval_piece(&self, t: f64) -> PieceEval {
-        let single = |(l, ld, ldd): (f64, f64, f64)| PieceEval {
-            piece: 0,
-            local_l: l,
-            l,
-            ld,
-            ldd,
-        };
         match self {
             Profile::Quintic(q) => single(q.eval(t)),
             Profile::Table(p) => single(p.eval(t)),
@@ -71,13 +75,6 @@ impl Profile {
     /// [`Profile::eval_piece`] for increasing times: `cursor` remembers the last interval, so a
     /// sweep costs O(1) per sample instead of a binary search. Any cursor gives the same values.
     pub fn eval_piece_with(&self, t: f64, cursor: &mut Cursor) -> PieceEval {
-        let single = |(l, ld, ldd): (f64, f64, f64)| PieceEval {
-            piece: 0,
-            local_l: l,
-            l,
-            ld,
-            ldd,
-        };
         match self {
             Profile::Quintic(q) => single(q.eval(t)),
             Profile::Table(p) => single(p.eval_hint(t, &mut cursor.a)),
