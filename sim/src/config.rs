@@ -138,6 +138,12 @@ pub struct ControllerConfig {
     /// Anti-windup clamp of the integral action, m/s^2 (default 1; valid [0, 100]): each
     /// component of `K_I z` is held within `+-integral_limit_mps2` (the integrator stops there).
     pub integral_limit_mps2: f64,
+    /// Delay the controller compensates, s (default 0: off; valid [0, 0.1]): the control law is
+    /// evaluated for the moment its torque takes effect, `t_k + L`: the reference (feed-forward,
+    /// planned tensions, pulley angles) at `t_k + L`, and the TCP and pulley states predicted to it
+    /// from the observers, `x_p = x^ + L v^ + L^2/2 a`, `v_p = v^ + L a`. What the controller
+    /// believes; the plant's delay is `sim.actuation_delay_ticks` (one tick is `1 / control_rate_hz`).
+    pub delay_compensation_s: f64,
 }
 
 impl Default for ControllerConfig {
@@ -158,6 +164,7 @@ impl Default for ControllerConfig {
             friction_deadband_radps: 0.1,
             ki_per_s3: 0.0,
             integral_limit_mps2: 1.0,
+            delay_compensation_s: 0.0,
         }
     }
 }
@@ -341,6 +348,7 @@ impl ControllerConfig {
             ("friction_deadband_radps", self.friction_deadband_radps, 1e3),
             ("ki_per_s3", self.ki_per_s3, 1e6),
             ("integral_limit_mps2", self.integral_limit_mps2, 100.0),
+            ("delay_compensation_s", self.delay_compensation_s, 0.1),
         ] {
             in_range(&format!("{c}{key}"), v, 0.0, hi, false)?;
         }

@@ -104,6 +104,10 @@ pub struct Controller {
     pulleys: Observer<2>,
     accel_prev: [f64; 2],
     pulley_accel_prev: [f64; 2],
+    /// The last `round(L / T)` (TCP, pulley) accelerations commanded, oldest first: with a
+    /// compensated delay `L` the observers propagate with the command that acts now, not the
+    /// newest one (empty at `L = 0`).
+    accel_queue: std::collections::VecDeque<([f64; 2], [f64; 2])>,
     next: Option<Feedforward>,
     started: bool,
     /// Low-passed `x_enc - x_mot`, m.
@@ -183,6 +187,9 @@ impl Controller {
             pulleys: Observer::new(cfg.pulley_observer_bandwidth_rad_per_s, period_s, [0.0; 2]),
             accel_prev: [0.0; 2],
             pulley_accel_prev: [0.0; 2],
+            accel_queue: std::iter::repeat(([0.0; 2], [0.0; 2]))
+                .take((cfg.delay_compensation_s / period_s).round() as usize)
+                .collect(),
             next: None,
             started: false,
             fusion_bias: Vector2::zeros(),
@@ -263,21 +270,34 @@ impl Controller {
         m: &Measurement,
     ) -> Result<ControlOutput, SimError> {
         let t = self.period_s;
-        // Feed-forward at t_k (cached from the last tick when it matches), t_k + T/2, t_k + T.
+        // The law is evaluated for the moment the torque acts, t_a = t_k + L (L = 0 unless the
+        // controller compensates a delay). Feed-forward at t_a (cached from the last tick when it
+        // matches), t_a + T/2, t_a + T.
+        let lead_s = self.cfg.delay_compensation_s;
+        let t_a = time_s + lead_s;
         let ff_k = match self.next {
-            Some(f) if (f.time_s - time_s).abs() < 1e-9 * t => f,
-            _ => self.feedforward(reference, time_s)?,
+            Some(f) if (f.time_s - t_a).abs() < 1e-9 * t => f,
+            _ => self.feedforward(reference, t_a)?,
         };
-        let ff_m = self.feedforward(reference, time_s + 0.5 * t)?;
-        let ff_n = self.feedforward(reference, time_s + t)?;
+        let ff_m = self.feedforward(reference, t_a + 0.5 * t)?;
+        let ff_n = self.feedforward(reference, t_a + t)?;
         self.next = Some(ff_n);
         let half = 0.5 * t;
         let betad_f = [0, 1].map(|i| (ff_n.beta_rad[i] - ff_k.beta_rad[i]) / t);
         let betadd_f =
             [0, 1].map(|i| (ff_n.beta_rad[i] - 2.0 * ff_m.beta_rad[i] + ff_k.beta_rad[i]) / (half * half));
 
+        // the reference at t_k itself (what the measurements are compared with)
+        let (planned_now, planned_tension_now) = if lead_s > 0.0 {
+            let now = reference.reference_at(time_s);
+            let tension = self.model.dynamics(now.x_m)?.tensions(now.xd_mps, now.xdd_mps2);
+            (now, tension)
+        } else {
+            (ff_k.sample, ff_k.tension_n)
+        };
+
         // TCP from the link encoders and the observers.
-        self.stretch_tension = ff_k.tension_n;
+        self.stretch_tension = planned_tension_now;
         let q = Vector2::new(m.phi1_rad, m.phi1_rad + m.phi2r_rad);
         let x_enc = self.model.fk(q);
         let y = if self.cfg.motor_encoder_fusion {
@@ -292,8 +312,16 @@ impl Controller {
             x_enc
         };
         if self.started {
-            self.tcp.update(self.accel_prev, [y.x, y.y]);
-            self.pulleys.update(self.pulley_accel_prev, m.pulley_angle_rad);
+            let (a, pa) = match self.accel_queue.pop_front() {
+                Some(acting) => {
+                    self.accel_queue
+                        .push_back((self.accel_prev, self.pulley_accel_prev));
+                    acting
+                }
+                None => (self.accel_prev, self.pulley_accel_prev),
+            };
+            self.tcp.update(a, [y.x, y.y]);
+            self.pulleys.update(pa, m.pulley_angle_rad);
         } else {
             // at rest at the start pose
             self.tcp.position = [y.x, y.y];
@@ -302,20 +330,35 @@ impl Controller {
         }
         let x_hat = Vector2::from(self.tcp.position);
         let xd_hat = Vector2::from(self.tcp.rate);
+        // states predicted to t_a with the acceleration the observers expect (identity at L = 0)
+        let (x_p, xd_p, pulley_p, pulley_rate_p) = if lead_s > 0.0 {
+            let a = Vector2::from(self.accel_prev);
+            let x_p = x_hat + lead_s * xd_hat + 0.5 * lead_s * lead_s * a;
+            let pa = self.pulley_accel_prev;
+            let (pp, pr) = (self.pulleys.position, self.pulleys.rate);
+            (
+                x_p,
+                xd_hat + lead_s * a,
+                [0, 1].map(|i| pp[i] + lead_s * pr[i] + 0.5 * lead_s * lead_s * pa[i]),
+                [0, 1].map(|i| pr[i] + lead_s * pa[i]),
+            )
+        } else {
+            (x_hat, xd_hat, m.pulley_angle_rad, self.pulleys.rate)
+        };
 
         let planned = ff_k.sample;
         let (tension_c, accel) = if self.cfg.feedback {
             let a = planned.xdd_mps2
-                + self.cfg.kd_per_s * (planned.xd_mps - xd_hat)
-                + self.cfg.kp_per_s2 * (planned.x_m - x_hat);
+                + self.cfg.kd_per_s * (planned.xd_mps - xd_p)
+                + self.cfg.kp_per_s2 * (planned.x_m - x_p);
             // the integral term balances an unmodelled force: it is not an acceleration the
             // observer should expect, so it is left out of `accel`
             let a_i = if self.cfg.ki_per_s3 > 0.0 {
-                a + self.integral_term(planned.x_m - x_hat)
+                a + self.integral_term(planned.x_m - x_p)
             } else {
                 a
             };
-            (self.model.dynamics(x_hat)?.tensions(xd_hat, a_i), a)
+            (self.model.dynamics(x_p)?.tensions(xd_p, a_i), a)
         } else {
             (ff_k.tension_n, planned.xdd_mps2)
         };
@@ -331,8 +374,8 @@ impl Controller {
             *u = r * (tension_c[i] + lead)
                 + d.inertia_kgm2 * betadd_f[i]
                 + d.damping_nms * betad_f[i]
-                + self.cfg.pulley_kp_nm_per_rad * (beta_r - m.pulley_angle_rad[i])
-                + self.cfg.pulley_kd_nms_per_rad * (betad_f[i] - self.pulleys.rate[i]);
+                + self.cfg.pulley_kp_nm_per_rad * (beta_r - pulley_p[i])
+                + self.cfg.pulley_kd_nms_per_rad * (betad_f[i] - pulley_rate_p[i]);
             let fc = self.cfg.friction_compensation_nm;
             if fc > 0.0 && betad_f[i].abs() > self.cfg.friction_deadband_radps {
                 *u += fc.copysign(betad_f[i]);
@@ -345,8 +388,8 @@ impl Controller {
         Ok(ControlOutput {
             torque_nm,
             commanded_tension_n: [tension_c.x, tension_c.y],
-            planned_tension_n: [ff_k.tension_n.x, ff_k.tension_n.y],
-            planned,
+            planned_tension_n: [planned_tension_now.x, planned_tension_now.y],
+            planned: planned_now,
             encoder_x_m: x_enc,
             estimated_x_m: x_hat,
             estimated_xd_mps: xd_hat,
