@@ -6,6 +6,7 @@
 pub mod checks;
 pub mod commands;
 pub mod compare;
+pub mod interrupt;
 pub mod long_run;
 pub mod output;
 pub mod plant;

@@ -161,4 +161,8 @@ impl Recorder for Tee<'_> {
             r.finish(result);
         }
     }
+    /// Ctrl-C (once [`crate::interrupt::install`]ed), or any recorder asking.
+    fn stop_requested(&self) -> bool {
+        crate::interrupt::requested() || self.recorders.iter().any(|r| r.stop_requested())
+    }
 }

@@ -339,3 +339,44 @@ fn a_run_beyond_the_step_cap_is_refused_up_front_with_the_key_and_the_count() {
     assert!(!csv.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Ctrl-C during a long run: the run ends at the next control tick, exit 130, a message with the
+/// simulated time reached, and neither the CSV nor the Rerun file (nor its temporary) is written.
+#[test]
+fn ctrl_c_ends_a_run_cleanly_and_writes_nothing() {
+    let d = tmpdir("sigint");
+    let (csv, rrd) = (d.join("out.csv"), d.join("out.rrd"));
+    // T1 at 0.2 us steps: 7.3e6 physics steps, about 20 s of wall time (under the step cap)
+    let child = taut()
+        .args([
+            "run".as_ref(),
+            root().join("scenarios/paper_t1_line.toml").as_os_str(),
+            "--set".as_ref(),
+            "sim.dt_s=2e-7".as_ref(),
+            "--csv".as_ref(),
+            csv.as_os_str(),
+            "--rrd".as_ref(),
+            rrd.as_os_str(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // well after planning (tens of ms), well before the end
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    // SAFETY: kill(2) on our own child's pid
+    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted (Ctrl-C) at t = ") && err.contains("nothing written"),
+        "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "files left behind: {left:?}");
+    let _ = std::fs::remove_dir_all(&d);
+}

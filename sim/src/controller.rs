@@ -187,9 +187,11 @@ impl Controller {
             pulleys: Observer::new(cfg.pulley_observer_bandwidth_rad_per_s, period_s, [0.0; 2]),
             accel_prev: [0.0; 2],
             pulley_accel_prev: [0.0; 2],
-            accel_queue: std::iter::repeat(([0.0; 2], [0.0; 2]))
-                .take((cfg.delay_compensation_s / period_s).round() as usize)
-                .collect(),
+            accel_queue: std::iter::repeat_n(
+                ([0.0; 2], [0.0; 2]),
+                (cfg.delay_compensation_s / period_s).round() as usize,
+            )
+            .collect(),
             next: None,
             started: false,
             fusion_bias: Vector2::zeros(),

@@ -22,6 +22,9 @@ pub enum SimError {
     /// The state became non-finite.
     #[error("the simulation diverged at t = {time_s:.6} s: {what}")]
     Diverged { time_s: f64, what: String },
+    /// The recorder asked the run to stop ([`crate::Recorder::stop_requested`]).
+    #[error("interrupted at t = {time_s:.4} s of the run")]
+    Interrupted { time_s: f64 },
 }
 
 impl SimError {

@@ -67,6 +67,11 @@ pub trait Recorder {
     fn event(&mut self, _event: &SimEvent) {}
     /// Called once after the run with its summary.
     fn finish(&mut self, _result: &RunResult) {}
+    /// Asked once per control tick, after [`Recorder::tick`]: `true` ends the run there with
+    /// [`crate::SimError::Interrupted`] (e.g. the user pressed Ctrl-C); `finish` is not called.
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 /// Discards everything.

@@ -215,6 +215,9 @@ pub fn simulate_plant(
             friction_torque_nm: world.last_friction_nm(),
             wrap_angle_rad: [s.cables[0].wrap_angle_rad, s.cables[1].wrap_angle_rad],
         });
+        if recorder.stop_requested() {
+            return Err(SimError::Interrupted { time_s: s.time_s });
+        }
         if last {
             st.cables(
                 s.time_s,

@@ -3,6 +3,7 @@
 use super::timing::{load, Timing};
 use crate::output::write_atomic;
 use crate::run::{run_plan, Tee};
+use crate::scenario::ScenarioError;
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -91,7 +92,27 @@ pub fn run(a: Args) -> Result<ExitCode> {
     if let Some(p) = progress.as_mut() {
         tee.recorders.push(p);
     }
-    let outcome = run_plan(&sc, plan, &mut tee)?;
+    crate::interrupt::install();
+    let outcome = match run_plan(&sc, plan, &mut tee) {
+        Ok(o) => o,
+        Err(e) => {
+            let time_s = match e {
+                ScenarioError::Sim {
+                    source: taut_sim::SimError::Interrupted { time_s },
+                    ..
+                } => time_s,
+                e => return Err(e.into()),
+            };
+            // the recorders go first: a Rerun file's temporary is removed, nothing is written
+            drop(tee);
+            drop(rerun);
+            eprintln!(
+                "{}: interrupted (Ctrl-C) at t = {time_s:.4} s of {simulated_s:.4} s simulated; nothing written",
+                sc.file
+            );
+            return Ok(ExitCode::from(crate::interrupt::EXIT_CODE));
+        }
+    };
     drop(tee);
     if let Some(r) = rerun {
         r.finish_recording()?;
