@@ -17,6 +17,7 @@ pub mod error;
 pub mod field;
 pub mod model;
 pub mod params;
+pub mod planar;
 pub mod reference;
 pub mod scalar;
 pub mod sew;

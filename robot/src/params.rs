@@ -174,7 +174,7 @@ fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> F
     FieldError::new(key, value, reason)
 }
 
-fn positive(key: &str, v: f64) -> std::result::Result<f64, FieldError> {
+pub(crate) fn positive(key: &str, v: f64) -> std::result::Result<f64, FieldError> {
     FieldError::positive(key, v)
 }
 
@@ -182,7 +182,7 @@ fn non_negative(key: &str, v: f64) -> std::result::Result<f64, FieldError> {
     FieldError::non_negative(key, v)
 }
 
-fn finite_point(key: &str, p: [f64; 2]) -> std::result::Result<(), FieldError> {
+pub(crate) fn finite_point(key: &str, p: [f64; 2]) -> std::result::Result<(), FieldError> {
     if !p[0].is_finite() || !p[1].is_finite() {
         return Err(bad(
             key,
@@ -231,6 +231,26 @@ fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> std::result:
         1.0,
         true,
     )
+}
+
+/// Every key of the `i`-th `[[cables]]` table (shared by every robot kind of the family).
+pub(crate) fn check_cable(i: usize, c: &CableParams) -> std::result::Result<(), FieldError> {
+    let k = |s: &str| format!("cables[{i}].{s}");
+    finite_point(&k("exit_point_m"), c.exit_point_m)?;
+    non_negative(&k("route_length_m"), c.route_length_m)?;
+    positive(&k("youngs_modulus_pa"), c.youngs_modulus_pa)?;
+    positive(&k("diameter_m"), c.diameter_m)?;
+    non_negative(&k("damping_ns_per_m"), c.damping_ns_per_m)?;
+    positive(&k("pulley_radius_m"), c.pulley_radius_m)?;
+    positive(&k("pulley_inertia_kgm2"), c.pulley_inertia_kgm2)?;
+    non_negative(&k("pulley_damping_nms"), c.pulley_damping_nms)?;
+    positive(&k("motor_torque_max_nm"), c.motor_torque_max_nm)?;
+    positive(&k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
+    positive(&k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
+    if c.motor_encoder_counts_per_rev == 0 {
+        return Err(bad(&k("motor_encoder_counts_per_rev"), 0, "must be >= 1"));
+    }
+    check_plant_keys(c, &k)
 }
 
 impl RobotParams<RawBounds> {
@@ -349,22 +369,7 @@ impl RobotParams {
             ));
         }
         for (i, c) in self.cables.iter().enumerate() {
-            let k = |s: &str| format!("cables[{i}].{s}");
-            finite_point(&k("exit_point_m"), c.exit_point_m)?;
-            non_negative(&k("route_length_m"), c.route_length_m)?;
-            positive(&k("youngs_modulus_pa"), c.youngs_modulus_pa)?;
-            positive(&k("diameter_m"), c.diameter_m)?;
-            non_negative(&k("damping_ns_per_m"), c.damping_ns_per_m)?;
-            positive(&k("pulley_radius_m"), c.pulley_radius_m)?;
-            positive(&k("pulley_inertia_kgm2"), c.pulley_inertia_kgm2)?;
-            non_negative(&k("pulley_damping_nms"), c.pulley_damping_nms)?;
-            positive(&k("motor_torque_max_nm"), c.motor_torque_max_nm)?;
-            positive(&k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
-            positive(&k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
-            if c.motor_encoder_counts_per_rev == 0 {
-                return Err(bad(&k("motor_encoder_counts_per_rev"), 0, "must be >= 1"));
-            }
-            check_plant_keys(c, &k)?;
+            check_cable(i, c)?;
         }
         let (p1, p2) = (self.cables[0].exit_point_m, self.cables[1].exit_point_m);
         let sep = ((p1[0] - p2[0]).powi(2) + (p1[1] - p2[1]).powi(2)).sqrt();
