@@ -1,7 +1,7 @@
 //! Building the world: the rapier sets, bodies with the arm's mass properties, the multibody
 //! joints of the arm and the pulleys, their degrees of freedom.
 
-use super::{Dof, Drive, Rotor, World};
+use super::{Dof, Drive, Rotor, Stepper, World};
 use crate::cable::{Cable, CableReading};
 use crate::config::{PayloadJoint, PulleyLayout, RunConfig};
 use crate::convert::to_rapier;
@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
 use rapier2d_f64::prelude::{
     BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
-    MassProperties, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder, RigidBodyBuilder,
+    MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder, RigidBodyBuilder,
     RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
 };
 use taut_robot::Robot;
@@ -28,10 +28,24 @@ pub(crate) struct Engine {
     pub(crate) multibody_joints: MultibodyJointSet,
     pub(crate) soft_bodies: SoftBodySet,
     pub(crate) ccd: CCDSolver,
+    /// The world's multibodies (the arm's, and the pulleys' own in the Separate layout).
+    pub(crate) multibodies: Vec<MultibodyIndex>,
+    /// How [`Engine::step`] advances them.
+    pub(crate) stepper: Stepper,
 }
 
 impl Engine {
+    /// One step: [`Engine::step_direct`] or rapier's full pipeline, as [`Engine::stepper`] says.
+    #[inline]
     pub(crate) fn step(&mut self) {
+        match self.stepper {
+            Stepper::Direct => self.step_direct(),
+            Stepper::Pipeline => self.step_pipeline(),
+        }
+    }
+
+    /// One `PhysicsPipeline::step`.
+    pub(crate) fn step_pipeline(&mut self) {
         self.pipeline.step(
             self.gravity,
             &self.params,
@@ -128,6 +142,8 @@ impl World {
             multibody_joints: MultibodyJointSet::new(),
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
+            multibodies: Vec::new(),
+            stepper: Stepper::Pipeline,
         };
         let e = &mut engine;
         let ground = e
@@ -184,7 +200,7 @@ impl World {
         // multibody roots without simulating anything; then the dof indices are final.
         let dt = e.params.dt;
         e.params.dt = 0.0;
-        e.step();
+        e.step_pipeline();
         e.params.dt = dt;
         let mut indices = Vec::new();
         for h in [link1, pulleys[0], pulleys[1]] {
@@ -194,7 +210,7 @@ impl World {
                 }
             }
         }
-        for mb_index in indices {
+        for &mb_index in &indices {
             let mb = e
                 .multibody_joints
                 .get_multibody_mut(mb_index)
@@ -202,6 +218,10 @@ impl World {
             mb.forward_kinematics(&e.bodies, true);
             mb.damping_mut().fill(0.0); // the default is 0.1 N m s/rad per dof
         }
+        e.multibodies = indices;
+        // the direct step where nothing can collide; `TAUT_STEPPER` may choose
+        let wanted = Stepper::from_env().unwrap_or_default();
+        e.stepper = if e.can_step_direct() { wanted } else { Stepper::Pipeline };
         let dof = |e: &Engine, h: RigidBodyHandle| -> Result<Dof, SimError> {
             let id = *e
                 .multibody_joints

@@ -25,9 +25,11 @@
 //! `sat(u_i) - r_i tau_i - cv_i betad_i` on pulley i, then one rapier step.
 
 mod build;
+mod direct;
 mod pose;
 
 pub use build::{link1_mass_properties, link2_mass_properties};
+pub use direct::Stepper;
 
 use crate::cable::{Cable, CableReading};
 use crate::convert::{to_na, to_rapier};
@@ -185,6 +187,20 @@ impl World {
     /// Physics steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// How the world advances rapier (default [`Stepper::Direct`], or what `TAUT_STEPPER` says).
+    pub fn stepper(&self) -> Stepper {
+        self.engine.stepper
+    }
+
+    /// Choose how the world advances rapier; [`Stepper::Direct`] only if nothing can collide
+    /// (always so today: the world has no colliders). Returns the stepper in force.
+    pub fn set_stepper(&mut self, stepper: Stepper) -> Stepper {
+        if stepper == Stepper::Pipeline || self.engine.can_step_direct() {
+            self.engine.stepper = stepper;
+        }
+        self.engine.stepper
     }
 
     /// Physics step, s.
