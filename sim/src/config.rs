@@ -11,7 +11,8 @@ use taut_robot::FieldError;
 ///
 /// All three are the same physics (a rotor of inertia `J_i` about a fixed axis, semi-implicit Euler);
 /// they differ in cost. Measured with `benches/step.rs` and instruction counts (callgrind, 20k steps,
-/// cables on): `locked` 33k, `separate` 44k, `shared` 51k instructions per physics step.
+/// cables on, the world's direct multibody step, [`crate::world::Stepper`]): `locked` 15.7k, `separate`
+/// 25.2k, `shared` 32.0k instructions per physics step (31.0k, 43.8k, 50.2k through rapier's full pipeline).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PulleyLayout {
@@ -33,14 +34,14 @@ pub enum PulleyLayout {
 /// rapier's linearly implicit Coriolis term (which sees the extra dof), at first order in `dt`:
 /// on T1 with ideal encoders the two differ by at most 7.3e-4 N and 0.19 um at dt = 0.1 ms,
 /// half that at 0.05 ms (the step's own discretisation error there is 1.5e-2 N, 1.6 um).
-/// Callgrind, T1 loop: `free` 31.7k, `folded` 25.3k instructions per physics step.
+/// Callgrind, T1 loop (direct multibody step): `free` 16.6k, `folded` 11.3k instructions per physics step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PayloadJoint {
     /// A disk body on a free multibody revolute joint at P (a 3-dof arm): the default.
     #[default]
     Free,
-    /// The payload folded into link 2 as the point mass `M` at P (a 2-dof arm): 20 % fewer
+    /// The payload folded into link 2 as the point mass `M` at P (a 2-dof arm): 32 % fewer
     /// instructions per step.
     Folded,
 }

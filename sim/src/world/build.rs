@@ -9,8 +9,8 @@ use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
 use rapier2d_f64::prelude::{
     BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
-    MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder, RigidBodyBuilder,
-    RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
+    MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder,
+    RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
 };
 use taut_robot::Robot;
 
@@ -221,7 +221,11 @@ impl World {
         e.multibodies = indices;
         // the direct step where nothing can collide; `TAUT_STEPPER` may choose
         let wanted = Stepper::from_env().unwrap_or_default();
-        e.stepper = if e.can_step_direct() { wanted } else { Stepper::Pipeline };
+        e.stepper = if e.can_step_direct() {
+            wanted
+        } else {
+            Stepper::Pipeline
+        };
         let dof = |e: &Engine, h: RigidBodyHandle| -> Result<Dof, SimError> {
             let id = *e
                 .multibody_joints

@@ -26,7 +26,7 @@ use super::build::Engine;
 /// How the world advances rapier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Stepper {
-    /// The multibodies' own dynamics only ([`Engine::step_direct`]): the default for a world
+    /// The multibodies' own dynamics only (`Engine::step_direct`, module docs): the default for a world
     /// that cannot collide (no collider, no impulse joint), bit-identical to `Pipeline`.
     #[default]
     Direct,

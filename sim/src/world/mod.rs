@@ -22,7 +22,9 @@
 //!
 //! Each [`World::step`]: read the joint coordinates and generalized velocities, evaluate both
 //! cables ([`Cable::evaluate`], explicit in the step), apply `sum tau_i e_i` at P (the disk centre) and
-//! `sat(u_i) - r_i tau_i - cv_i betad_i` on pulley i, then one rapier step.
+//! `sat(u_i) - r_i tau_i - cv_i betad_i` on pulley i, then one rapier step: by default the
+//! multibodies' own dynamics alone, exactly as rapier's pipeline computes it ([`Stepper::Direct`],
+//! `world/direct.rs`), or the full `PhysicsPipeline::step` ([`Stepper::Pipeline`]).
 
 mod build;
 mod direct;
