@@ -3,7 +3,8 @@
 //! controller at 1 kHz) over T1 with a `NullRecorder`, with its real-time factor (free and folded
 //! payload joint).
 //!
-//! `cargo bench -p taut-sim --bench step`
+//! `cargo bench -p taut-sim --bench step` (`TAUT_STEPPER=pipeline cargo bench ...`: the same through
+//! rapier's full pipeline instead of the world's direct multibody step).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;

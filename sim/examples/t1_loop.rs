@@ -7,6 +7,8 @@
 //!   every tick's tensions and true TCP written to FILE (`time tau1 tau2 x y`, 17 digits).
 //! * `... -- diff FILE_A FILE_B`: max |delta| of the tensions and of the TCP between two dumps.
 //! * `T1_PAYLOAD=folded` runs all of these with `sim.payload_joint = "folded"`.
+//! * `TAUT_STEPPER=pipeline` runs them through rapier's full `PhysicsPipeline::step` instead of the
+//!   world's direct multibody step (bit-identical dumps; for instruction and time comparisons).
 //! * `... -- conv [ideal]`: the step-size convergence table, dt = 0.025 (reference), 0.05, 0.1, 0.2,
 //!   0.5 ms, on T1 and on the too-fast T1 (time scale 0.8), with real-time factors (`ideal`:
 //!   unquantised encoders).
