@@ -15,6 +15,14 @@ use taut_sim::prelude::*;
 
 const STEPS: u64 = 1000;
 
+/// `sim.stepper` from the environment variable `TAUT_STEPPER` (`pipeline`; default `direct`).
+fn stepper_from_env() -> Stepper {
+    match std::env::var("TAUT_STEPPER").as_deref() {
+        Ok("pipeline") => Stepper::Pipeline,
+        _ => Stepper::Direct,
+    }
+}
+
 fn robot() -> Robot {
     Robot::load(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -34,6 +42,7 @@ fn world_step(c: &mut Criterion) {
     for layout in [PulleyLayout::Locked, PulleyLayout::Separate, PulleyLayout::Shared] {
         let sim = SimConfig {
             pulley_layout: layout,
+            stepper: stepper_from_env(),
             ..SimConfig::default()
         };
         let mut world = World::new(&robot, &RunConfig::with_sim(sim).expect("world"), true).expect("world");
@@ -68,6 +77,7 @@ fn closed_loop(c: &mut Criterion) {
     for payload_joint in [PayloadJoint::Free, PayloadJoint::Folded] {
         let mut t = RunTables::default();
         t.sim.payload_joint = payload_joint;
+        t.sim.stepper = stepper_from_env();
         let cfg = t.validate().expect("config");
         let mut best = f64::INFINITY;
         let mut sim_s = 0.0;

@@ -47,7 +47,16 @@ fn tables() -> RunTables {
     if std::env::var("T1_PAYLOAD").as_deref() == Ok("folded") {
         t.sim.payload_joint = PayloadJoint::Folded;
     }
+    t.sim.stepper = stepper_from_env();
     t
+}
+
+/// `sim.stepper` from the environment variable `TAUT_STEPPER` (`pipeline`; default `direct`).
+fn stepper_from_env() -> Stepper {
+    match std::env::var("TAUT_STEPPER").as_deref() {
+        Ok("pipeline") => Stepper::Pipeline,
+        _ => Stepper::Direct,
+    }
 }
 
 fn pinned_cfg() -> RunConfig {

@@ -46,6 +46,20 @@ pub enum PayloadJoint {
     Folded,
 }
 
+/// How the world advances rapier (`sim.stepper`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stepper {
+    /// The multibodies' own dynamics only (`Engine::step_direct`, `world/direct.rs`): the default;
+    /// used where the world cannot collide (no collider, no impulse joint, always so today),
+    /// bit-identical to `Pipeline` (tests/stepper.rs), about 2.5x faster.
+    #[default]
+    Direct,
+    /// rapier's full `PhysicsPipeline::step` (collision detection, islands, the staged solver):
+    /// for side-by-side checks and benchmarks.
+    Pipeline,
+}
+
 /// Physics settings (`[sim]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -69,6 +83,8 @@ pub struct SimConfig {
     pub pulley_layout: PulleyLayout,
     /// How the payload disk is attached (default `free`; see [`PayloadJoint`]).
     pub payload_joint: PayloadJoint,
+    /// How rapier is stepped (default `direct`; see [`Stepper`]).
+    pub stepper: Stepper,
     /// Whole control periods between reading the encoders and applying the torque they produce
     /// (default 0; valid 0..=100): the torque computed at tick `k` acts from tick `k + N` on
     /// ([`crate::actuator::Delay`]); until then the static holding torques act.
@@ -90,6 +106,7 @@ impl Default for SimConfig {
             cable_damping_scale: 1.0,
             pulley_layout: PulleyLayout::Locked,
             payload_joint: PayloadJoint::Free,
+            stepper: Stepper::Direct,
             actuation_delay_ticks: 0,
             torque_time_constant_s: 0.0,
         }

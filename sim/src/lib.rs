@@ -53,6 +53,7 @@ pub mod world;
 
 pub use config::{
     ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig, SimConfig,
+    Stepper,
 };
 pub use error::SimError;
 pub use recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent, TickSample};
@@ -65,7 +66,8 @@ pub use world::{ArmState, TrueState, World};
 pub mod prelude {
     pub use crate::cable::{Cable, CableReading};
     pub use crate::config::{
-        ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig, SimConfig,
+        ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig,
+        SimConfig, Stepper,
     };
     pub use crate::controller::{ControlOutput, Controller};
     pub use crate::error::SimError;

@@ -219,10 +219,9 @@ impl World {
             mb.damping_mut().fill(0.0); // the default is 0.1 N m s/rad per dof
         }
         e.multibodies = indices;
-        // the direct step where nothing can collide; `TAUT_STEPPER` may choose
-        let wanted = Stepper::from_env().unwrap_or_default();
+        // the direct step where nothing can collide (`sim.stepper` may ask for the pipeline)
         e.stepper = if e.can_step_direct() {
-            wanted
+            sim.stepper
         } else {
             Stepper::Pipeline
         };

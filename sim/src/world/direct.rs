@@ -23,28 +23,7 @@
 
 use super::build::Engine;
 
-/// How the world advances rapier.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Stepper {
-    /// The multibodies' own dynamics only (`Engine::step_direct`, module docs): the default for a world
-    /// that cannot collide (no collider, no impulse joint), bit-identical to `Pipeline`.
-    #[default]
-    Direct,
-    /// rapier's full `PhysicsPipeline::step` (collision detection, islands, the staged solver).
-    Pipeline,
-}
-
-impl Stepper {
-    /// The stepper from the environment variable `TAUT_STEPPER` (`pipeline` or `direct`; a debug
-    /// switch for side-by-side checks of the whole program): `None` when unset or anything else.
-    pub fn from_env() -> Option<Stepper> {
-        match std::env::var("TAUT_STEPPER").as_deref() {
-            Ok("pipeline") => Some(Stepper::Pipeline),
-            Ok("direct") => Some(Stepper::Direct),
-            _ => None,
-        }
-    }
-}
+pub use crate::config::Stepper;
 
 impl Engine {
     /// Can the direct step replace the pipeline? Only for a world without colliders and impulse

@@ -191,7 +191,7 @@ impl World {
         self.steps
     }
 
-    /// How the world advances rapier (default [`Stepper::Direct`], or what `TAUT_STEPPER` says).
+    /// How the world advances rapier (`sim.stepper`, default [`Stepper::Direct`]).
     pub fn stepper(&self) -> Stepper {
         self.engine.stepper
     }
