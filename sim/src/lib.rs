@@ -44,6 +44,7 @@ pub mod error;
 pub mod friction;
 pub mod guide;
 pub mod observer;
+pub mod planar;
 pub mod recorder;
 pub mod result;
 pub mod rng;
