@@ -86,10 +86,18 @@ fn tracks_a_quintic_line_with_every_cable_taut() {
             res.control_ticks,
             res.us_per_step
         );
-        assert!(res.slack_events.is_empty(), "m = {m}: slack {:?}", res.slack_events);
+        assert!(
+            res.slack_events.is_empty(),
+            "m = {m}: slack {:?}",
+            res.slack_events
+        );
         assert_eq!(res.distribution_failed_ticks, 0, "m = {m}");
         assert_eq!(res.saturated_ticks, 0, "m = {m}");
-        assert!(res.tracking_error_max_m < 1e-4, "m = {m}: {} m", res.tracking_error_max_m);
+        assert!(
+            res.tracking_error_max_m < 1e-4,
+            "m = {m}: {} m",
+            res.tracking_error_max_m
+        );
         assert!(res.final_error_m < 5e-5, "m = {m}: {} m", res.final_error_m);
         assert_eq!(res.samples.len() as u64, res.control_ticks + 1);
         // the tensions at the end balance gravity at the true position (an independent check of
@@ -152,6 +160,28 @@ fn a_reference_faster_than_gravity_slacks_the_cables() {
         first.start_s
     );
     assert!(res.distribution_failed_ticks > 0);
-    assert!(res.samples.iter().any(|s| s.slack.iter().all(|&b| b)), "both cables slack at some tick");
-    assert!(res.tracking_error_max_m > 1e-3, "the payload cannot follow: {} m", res.tracking_error_max_m);
+    assert!(
+        res.samples.iter().any(|s| s.slack.iter().all(|&b| b)),
+        "both cables slack at some tick"
+    );
+    assert!(
+        res.tracking_error_max_m > 1e-3,
+        "the payload cannot follow: {} m",
+        res.tracking_error_max_m
+    );
+}
+
+/// A start point where no tensions in the bounds hold the payload (above the two top exits) is a
+/// clear error naming the point, not a panic.
+#[test]
+fn a_start_outside_the_static_workspace_is_an_error() {
+    let hold = taut_robot::Hold {
+        x_m: Vector2::new(0.0, 0.6),
+    };
+    let err = simulate_planar(&robot(2), &hold, &cfg(0.1)).expect_err("cannot hang above the exits");
+    let text = err.to_string();
+    assert!(
+        text.contains("static equilibrium workspace") && text.contains("(0.0000, 0.6000)"),
+        "{text}"
+    );
 }

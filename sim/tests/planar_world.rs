@@ -31,7 +31,11 @@ fn cfg(dt_s: f64, stiffness_scale: f64, cable_damping_scale: f64) -> RunConfig {
 /// `sum T_i u_i + M g = 0` at `x*`.
 #[test]
 fn static_hang_balances_gravity() {
-    for (m, pre) in [(2, vec![30.0, 5.0]), (3, vec![60.0, 20.0, 40.0]), (4, vec![60.0, 20.0, 40.0, 50.0])] {
+    for (m, pre) in [
+        (2, vec![30.0, 5.0]),
+        (3, vec![60.0, 20.0, 40.0]),
+        (4, vec![60.0, 20.0, 40.0, 50.0]),
+    ] {
         let r = robot(m);
         let mut w = PlanarWorld::new(&r, &cfg(1e-4, 1.0, 1.0)).expect("world");
         let x0 = Vector2::new(0.1, -0.1);
@@ -44,11 +48,12 @@ fn static_hang_balances_gravity() {
         }
         let s = w.state();
         assert!(s.xd_mps.norm() < 1e-9, "m = {m}: still moving {:?}", s.xd_mps);
-        assert!((s.x_m - x0).norm() > 1e-5, "m = {m}: the payload should have moved");
+        assert!(
+            (s.x_m - x0).norm() > 1e-5,
+            "m = {m}: the payload should have moved"
+        );
         let mg = r.params.payload.mass_kg * r.params.gravity_mps2;
-        let u: Vec<Vector2<f64>> = (0..m)
-            .map(|i| (r.exit_point(i) - s.x_m).normalize())
-            .collect();
+        let u: Vec<Vector2<f64>> = (0..m).map(|i| (r.exit_point(i) - s.x_m).normalize()).collect();
         let t: Vec<f64> = s.cables.iter().map(|c| c.tension_n).collect();
         if m == 2 {
             let det = u[0].x * u[1].y - u[1].x * u[0].y;
@@ -68,7 +73,11 @@ fn static_hang_balances_gravity() {
             residual += t[i] * u[i];
             assert!(t[i] > 0.0, "m = {m}: cable {i} slack at rest");
         }
-        println!("m = {m}: x* = {:?}, |sum T u + M g| = {:.3e} N", s.x_m, residual.norm());
+        println!(
+            "m = {m}: x* = {:?}, |sum T u + M g| = {:.3e} N",
+            s.x_m,
+            residual.norm()
+        );
         assert!(residual.norm() < 1e-7 * mg, "m = {m}: residual {residual:?} N");
     }
 }
@@ -90,16 +99,28 @@ fn free_fall_with_slack_cables() {
         let mut worst = 0.0f64;
         for n in 1..=3000 {
             let c = w.step(&zero);
-            assert!(c.iter().all(|c| c.slack && c.tension_n == 0.0), "m = {m}: step {n} taut");
+            assert!(
+                c.iter().all(|c| c.slack && c.tension_n == 0.0),
+                "m = {m}: step {n} taut"
+            );
             let t = n as f64 * dt;
             let (x, xd) = w.payload();
             let y = x0.y - 0.5 * g * t * t;
             let dev = (x.y - y).abs();
-            assert!(dev <= 0.5 * g * t * dt * (1.0 + 1e-9) + 1e-12, "m = {m}: t = {t}: {dev} m");
-            assert!((xd.y + g * t).abs() < 1e-9 && (x.x - x0.x).abs() < 1e-15, "m = {m}: t = {t}");
+            assert!(
+                dev <= 0.5 * g * t * dt * (1.0 + 1e-9) + 1e-12,
+                "m = {m}: t = {t}: {dev} m"
+            );
+            assert!(
+                (xd.y + g * t).abs() < 1e-9 && (x.x - x0.x).abs() < 1e-15,
+                "m = {m}: t = {t}"
+            );
             worst = worst.max(dev);
         }
-        println!("m = {m}: free fall 0.3 s, max |y - (y0 - g t^2/2)| = {worst:.3e} m (bound g t dt / 2 = {:.3e})", 0.5 * g * 0.3 * dt);
+        println!(
+            "m = {m}: free fall 0.3 s, max |y - (y0 - g t^2/2)| = {worst:.3e} m (bound g t dt / 2 = {:.3e})",
+            0.5 * g * 0.3 * dt
+        );
     }
 }
 
@@ -128,14 +149,23 @@ fn energy_is_conserved_without_damping() {
             dev = dev.max((w.energy_j() - e0).abs());
         }
         let kinetic = 0.5 * r.params.payload.mass_kg * (0.2f64 * 0.2 + 0.1 * 0.1);
-        println!("dt = {dt}: max |E - E0| = {dev:.3e} J (kinetic at start {kinetic:.3e} J), x in [{:.4}, {:.4}] m", span.0, span.1);
-        assert!(span.1 - span.0 > 0.01, "the payload should swing, x span {span:?}");
+        println!(
+            "dt = {dt}: max |E - E0| = {dev:.3e} J (kinetic at start {kinetic:.3e} J), x in [{:.4}, {:.4}] m",
+            span.0, span.1
+        );
+        assert!(
+            span.1 - span.0 > 0.01,
+            "the payload should swing, x span {span:?}"
+        );
         // first order: |E - E0| <= C dt E_kin with C = 5 /s (measured 3.7 /s)
         assert!(dev < 5.0 * dt * kinetic, "dt = {dt}: {dev} J");
         drift.push(dev);
     }
     for k in 1..drift.len() {
         let ratio = drift[k - 1] / drift[k];
-        assert!((1.7..2.3).contains(&ratio), "halving dt divides the drift by {ratio}");
+        assert!(
+            (1.7..2.3).contains(&ratio),
+            "halving dt divides the drift by {ratio}"
+        );
     }
 }

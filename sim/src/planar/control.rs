@@ -328,7 +328,9 @@ impl PlanarController {
         let ff_m = self.feedforward(reference, time_s + 0.5 * t);
         let ff_n = self.feedforward(reference, time_s + t);
         let half = 0.5 * t;
-        let betad_f: Vec<f64> = (0..m).map(|i| (ff_n.beta_rad[i] - ff_k.beta_rad[i]) / t).collect();
+        let betad_f: Vec<f64> = (0..m)
+            .map(|i| (ff_n.beta_rad[i] - ff_k.beta_rad[i]) / t)
+            .collect();
         let betadd_f: Vec<f64> = (0..m)
             .map(|i| (ff_n.beta_rad[i] - 2.0 * ff_m.beta_rad[i] + ff_k.beta_rad[i]) / (half * half))
             .collect();

@@ -129,7 +129,12 @@ pub fn simulate_planar(
     let s0 = world.state();
     let mut sensors = PlanarSensors::new(robot, cfg.sensors(), &s0.pulley_angle_rad);
     let mut controller = PlanarController::new(robot, cfg, start)?;
-    let limit: Vec<f64> = robot.params.cables.iter().map(|c| c.motor_torque_max_nm).collect();
+    let limit: Vec<f64> = robot
+        .params
+        .cables
+        .iter()
+        .map(|c| c.motor_torque_max_nm)
+        .collect();
 
     let sim = cfg.sim();
     let per_tick = sim.steps_per_tick();
@@ -146,7 +151,10 @@ pub fn simulate_planar(
     for k in 0..=ticks {
         let s = world.state();
         if !(s.x_m.iter().chain(&s.xd_mps).all(|v| v.is_finite())
-            && s.pulley_angle_rad.iter().chain(&s.pulley_rate_radps).all(|v| v.is_finite()))
+            && s.pulley_angle_rad
+                .iter()
+                .chain(&s.pulley_rate_radps)
+                .all(|v| v.is_finite()))
         {
             return Err(SimError::Diverged {
                 time_s: s.time_s,
