@@ -100,6 +100,17 @@ fn tracks_a_quintic_line_with_every_cable_taut() {
         );
         assert!(res.final_error_m < 5e-5, "m = {m}: {} m", res.final_error_m);
         assert_eq!(res.samples.len() as u64, res.control_ticks + 1);
+        // the payload located from the motor encoders stays within a few encoder counts of cable
+        // of the truth (half a count is r pi / N = 14.7 um of cable; the geometry amplifies it)
+        let c0 = &r.params.cables[0];
+        let half_count_m = c0.pulley_radius_m * std::f64::consts::PI / c0.motor_encoder_counts_per_rev as f64;
+        let est = res
+            .samples
+            .iter()
+            .map(|s| (s.estimated_x_m - s.true_x_m).norm())
+            .fold(0.0, f64::max);
+        println!("m = {m}: |x^ - x| <= {est:.3e} m (half a count of cable {half_count_m:.3e} m)");
+        assert!(est < 3.0 * half_count_m, "m = {m}: estimate off by {est} m");
         // the tensions at the end balance gravity at the true position (an independent check of
         // what the samples report)
         let last = res.samples.last().expect("samples");
@@ -184,4 +195,34 @@ fn a_start_outside_the_static_workspace_is_an_error() {
         text.contains("static equilibrium workspace") && text.contains("(0.0000, 0.6000)"),
         "{text}"
     );
+}
+
+/// Edge-counting encoders with noise run as well (the same line, m = 4), and the same inputs give
+/// the same result bit for bit (wall-clock fields aside).
+#[test]
+fn edge_encoders_with_noise_and_determinism() {
+    let line = QuinticLine {
+        a: Vector2::new(0.1, 0.1),
+        b: Vector2::new(-0.1, -0.2),
+        duration_s: 0.8,
+    };
+    let mut t = RunTables::default();
+    t.sim.settle_s = 0.2;
+    t.sensors.quantise = taut_sim::Quantise::Edges;
+    t.sensors.motor_noise_counts = 0.5;
+    t.sensors.seed = 7;
+    let cfg = t.validate().expect("config");
+    let r = robot(4);
+    let a = simulate_planar(&r, &line, &cfg).expect("run");
+    let b = simulate_planar(&r, &line, &cfg).expect("run");
+    println!(
+        "m = 4, edges + 0.5 count noise: max error {:.3e} m, final {:.3e} m",
+        a.tracking_error_max_m, a.final_error_m
+    );
+    assert!(
+        a.without_timing() == b.without_timing(),
+        "two identical runs differ"
+    );
+    assert!(a.slack_events.is_empty());
+    assert!(a.tracking_error_max_m < 2e-4, "{} m", a.tracking_error_max_m);
 }

@@ -65,6 +65,17 @@ pub struct PlanarRunResult {
     pub samples: Vec<PlanarTickSample>,
 }
 
+impl PlanarRunResult {
+    /// The result with the wall-clock fields zeroed (for comparing runs: the rest is deterministic).
+    pub fn without_timing(&self) -> PlanarRunResult {
+        PlanarRunResult {
+            wall_s: 0.0,
+            us_per_step: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
 /// Tension extremes and slack intervals over physics steps.
 struct CableStats {
     t_min: Vec<f64>,
