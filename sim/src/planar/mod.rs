@@ -12,11 +12,23 @@
 //! The Padova world ([`crate::world`]), controller and run loop are untouched: this module only
 //! reuses [`crate::cable`], [`crate::observer`], [`crate::encoder`], [`crate::config`] and
 //! [`crate::controller::trilaterate`].
+//!
+//! ```no_run
+//! use taut_robot::planar::PlanarRobot;
+//! use taut_sim::planar::simulate_planar;
+//! use taut_sim::{Hold, RunConfig};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let robot = PlanarRobot::load(std::path::Path::new("assets/robots/point_mass_3cable.toml"))?;
+//! let hold = Hold { x_m: nalgebra::Vector2::new(0.1, -0.1) };
+//! let result = simulate_planar(&robot, &hold, &RunConfig::default())?;
+//! println!("{:.2e} m, tensions {:?} N", result.tracking_error_max_m, result.tension_max_n);
+//! # Ok(()) }
+//! ```
 
 pub mod control;
 pub mod run;
 pub mod world;
 
 pub use control::{multilaterate, tensions_for, PlanarControlOutput, PlanarController, PlanarSensors};
-pub use run::{simulate_planar, PlanarRunResult, PlanarTickSample};
+pub use run::{check_planar_config, simulate_planar, PlanarRunResult, PlanarTickSample};
 pub use world::{PlanarState, PlanarWorld};

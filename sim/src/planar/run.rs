@@ -116,17 +116,43 @@ impl CableStats {
     }
 }
 
+/// Refuse the run settings a point-mass run does not model yet (each must keep its default 0):
+/// `sim.actuation_delay_ticks`, `sim.torque_time_constant_s`, `controller.ki_per_s3`,
+/// `controller.friction_compensation_nm`, `controller.delay_compensation_s`.
+pub fn check_planar_config(cfg: &RunConfig) -> Result<(), SimError> {
+    let (sim, c) = (cfg.sim(), cfg.controller());
+    for (key, v) in [
+        ("sim.actuation_delay_ticks", sim.actuation_delay_ticks as f64),
+        ("sim.torque_time_constant_s", sim.torque_time_constant_s),
+        ("controller.ki_per_s3", c.ki_per_s3),
+        ("controller.friction_compensation_nm", c.friction_compensation_nm),
+        ("controller.delay_compensation_s", c.delay_compensation_s),
+    ] {
+        if v != 0.0 {
+            return Err(SimError::config(
+                key,
+                v,
+                "not modelled for kind = \"point_mass\" robots yet: must be 0 (the default)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Run `reference` on the point-mass robot `robot`, controlled with `robot` as its model: start in
 /// static equilibrium at the reference's start ([`PlanarWorld::start_at_rest`]), simulate its
 /// duration plus `cfg.sim().settle_s`, control at `cfg.sim().control_rate_hz` with zero-order hold
 /// of the motor torques ([`PlanarController`]), encoders as `[sensors]` says ([`PlanarSensors`]).
-/// Of `[sim]`, the actuation delay, current-loop lag, pulley layout and payload joint are not
-/// modelled for this family (a point mass on rotors; no delay).
+/// The keys this family does not model yet are refused ([`check_planar_config`]); `pulley_layout`
+/// and `payload_joint` are the same physics for a point mass on rotors and are ignored, as are
+/// the link-encoder keys (`motor_encoder_fusion`, `fusion_time_constant_s`, `link_noise_counts`:
+/// there are no link encoders).
 pub fn simulate_planar(
     robot: &PlanarRobot,
     reference: &dyn Reference,
     cfg: &RunConfig,
 ) -> Result<PlanarRunResult, SimError> {
+    check_planar_config(cfg)?;
     let duration = reference.duration_s();
     if !(duration.is_finite() && duration >= 0.0) {
         return Err(SimError::Reference(format!(

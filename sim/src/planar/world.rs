@@ -108,9 +108,31 @@ impl PlanarWorld {
     /// The world of `robot` with the physics settings of `cfg.sim()` (`dt_s`, `substeps`,
     /// `stiffness_scale`, `cable_damping_scale`; the Padova-only keys are not used). The payload
     /// starts at the origin at rest, the pulleys at `beta = 0`, every cable just taut (zero tension).
+    ///
+    /// Drive friction and guide pulleys are not modelled for this family yet: a cable with
+    /// `drive_coulomb_friction_nm`, `drive_stiction_nm` or `guide_pulley_radius_m` above 0, or
+    /// `guide_pulley_efficiency` below 1, is refused with its key.
     pub fn new(robot: &PlanarRobot, cfg: &RunConfig) -> Result<PlanarWorld, SimError> {
         let sim = cfg.sim();
         let p = &robot.params;
+        for (i, c) in p.cables.iter().enumerate() {
+            for (key, v, off) in [
+                ("drive_coulomb_friction_nm", c.drive_coulomb_friction_nm, 0.0),
+                ("drive_stiction_nm", c.drive_stiction_nm, 0.0),
+                ("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0),
+                ("guide_pulley_efficiency", c.guide_pulley_efficiency, 1.0),
+            ] {
+                if v != off {
+                    return Err(SimError::config(
+                        &format!("cables[{i}].{key}"),
+                        v,
+                        format!(
+                            "not modelled for kind = \"point_mass\" robots yet: must be {off} (drive friction and guide pulleys exist for the Padova machine only)"
+                        ),
+                    ));
+                }
+            }
+        }
         let params = IntegrationParameters {
             dt: sim.dt_s,
             num_solver_iterations: sim.substeps,
