@@ -7,6 +7,7 @@ use crate::planar::control::{PlanarController, PlanarSensors};
 use crate::planar::world::PlanarWorld;
 use crate::recorder::SlackEvent;
 use nalgebra::Vector2;
+use serde::Serialize;
 use std::time::Instant;
 use taut_robot::planar::PlanarRobot;
 use taut_robot::Reference;
@@ -35,8 +36,8 @@ pub struct PlanarTickSample {
     pub slack: Vec<bool>,
 }
 
-/// What a planar run measured.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// What a planar run measured (serialised without the samples, e.g. for `--json`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct PlanarRunResult {
     pub steps: u64,
     pub control_ticks: u64,
@@ -61,7 +62,8 @@ pub struct PlanarRunResult {
     pub saturated_ticks: u64,
     /// Ticks where the tension distribution found no tensions in the bounds for the commanded wrench.
     pub distribution_failed_ticks: u64,
-    /// Every control tick.
+    /// Every control tick (not serialised).
+    #[serde(skip)]
     pub samples: Vec<PlanarTickSample>,
 }
 
