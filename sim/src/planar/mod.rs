@@ -1,0 +1,34 @@
+//! Simulation and control of the point-mass robots of the planar family (issue 14,
+//! `kind = "point_mass"` robot files, [`taut_robot::planar::PlanarRobot`]): a payload on `m >= 2`
+//! elastic unilateral cables with exits anywhere, each wound on its own drive.
+//!
+//! * [`world`]: one dynamic rapier body for the payload, `m` cables ([`crate::cable::Cable`]) and
+//!   `m` 1-dof drive rotors.
+//! * [`control`]: motor encoders, the payload located from the cable lengths, the computed-torque
+//!   law `w = M (xdd_d + K_D (xd_d - xd^) + K_P (x_d - x^) - g)`, `T_c = distribute(x^, w)`, and
+//!   the Padova drive loop per cable.
+//! * [`run`]: [`simulate_planar`], per-tick samples and statistics in a [`PlanarRunResult`].
+//!
+//! The Padova world ([`crate::world`]), controller and run loop are untouched: this module only
+//! reuses [`crate::cable`], [`crate::observer`], [`crate::encoder`], [`crate::config`] and
+//! [`crate::controller::trilaterate`].
+//!
+//! ```no_run
+//! use taut_robot::planar::PlanarRobot;
+//! use taut_sim::planar::simulate_planar;
+//! use taut_sim::{Hold, RunConfig};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let robot = PlanarRobot::load(std::path::Path::new("assets/robots/point_mass_3cable.toml"))?;
+//! let hold = Hold { x_m: nalgebra::Vector2::new(0.1, -0.1) };
+//! let result = simulate_planar(&robot, &hold, &RunConfig::default())?;
+//! println!("{:.2e} m, tensions {:?} N", result.tracking_error_max_m, result.tension_max_n);
+//! # Ok(()) }
+//! ```
+
+pub mod control;
+pub mod run;
+pub mod world;
+
+pub use control::{multilaterate, tensions_for, PlanarControlOutput, PlanarController, PlanarSensors};
+pub use run::{check_planar_config, simulate_planar, PlanarRunResult, PlanarTickSample};
+pub use world::{PlanarState, PlanarWorld};
