@@ -200,7 +200,7 @@ impl Scenario {
     }
 }
 
-fn parse(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
+pub(crate) fn parse(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
     toml::from_str(text).map_err(|e| ScenarioError::Syntax {
         file: file.to_string(),
         message: e.to_string().trim_end().to_string(),
@@ -229,7 +229,7 @@ fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Ro
     })
 }
 
-fn resolve(scenario: &Path, target: &str) -> PathBuf {
+pub(crate) fn resolve(scenario: &Path, target: &str) -> PathBuf {
     let t = Path::new(target);
     if t.is_absolute() {
         t.to_path_buf()

@@ -1,0 +1,6 @@
+//! `taut plan`, `run`, `check` and `sew` on a planar robot of the family (issue 14: robot files
+//! with `kind = "point_mass"`); the Padova machine keeps its own path through the CLI.
+
+pub mod scenario;
+
+pub use scenario::{robot_kind, PlanarScenario};

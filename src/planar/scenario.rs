@@ -1,0 +1,115 @@
+//! A scenario whose `robot` is a planar robot of the family (`kind = "point_mass"`, issue 14): the
+//! same scenario file format, the tables that apply to such a robot, checked once.
+
+use crate::scenario::{parse, resolve, ScenarioError, ScenarioFile};
+use crate::scenario_file::Overrides;
+use std::path::Path;
+use taut_planner::prelude::*;
+use taut_robot::planar::{kind_of, PlanarRobot};
+use taut_robot::FieldError;
+
+/// A scenario on a planar robot of the family, validated.
+#[derive(Debug, Clone)]
+pub struct PlanarScenario {
+    pub file: String,
+    pub spec: ScenarioFile,
+    /// The robot with the scenario's tension bounds.
+    pub robot: PlanarRobot,
+    pub path: PathSpec,
+    pub speed_limit: SpeedLimit,
+    pub bounds: TensionBounds,
+    pub run: taut_sim::RunConfig,
+}
+
+/// The `kind` of the robot file a scenario file names, if it names a readable one with a `kind`
+/// (`None`: the Padova machine, or something the usual loader will report).
+pub fn robot_kind(scenario: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(scenario).ok()?;
+    let v: toml::Value = toml::from_str(&text).ok()?;
+    let robot = v.get("robot")?.as_str()?;
+    kind_of(&std::fs::read_to_string(resolve(scenario, robot)).ok()?)
+}
+
+impl PlanarScenario {
+    /// Load a scenario file whose robot file has a `kind`.
+    pub fn load(path: &Path) -> Result<PlanarScenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            file: file.clone(),
+            reason: e.to_string(),
+        })?;
+        let spec = parse(&text, &file)?;
+        let field = |field: FieldError| ScenarioError::Field {
+            file: file.clone(),
+            field,
+        };
+        let robot_path = resolve(path, &spec.robot);
+        let robot = PlanarRobot::load(&robot_path).map_err(|source| ScenarioError::Robot {
+            file: file.clone(),
+            source,
+        })?;
+        unsupported(&spec).map_err(field)?;
+        let bounds = spec.limits.bounds(robot.params.limits).map_err(field)?;
+        let mut params = robot.params.clone();
+        params.limits = bounds;
+        let robot = PlanarRobot::new(params);
+        let path_spec = spec.path.to_spec().map_err(field)?;
+        let speed_limit = spec.limits.speed_limit(&path_spec).map_err(field)?;
+        let run = taut_sim::RunConfig::new(spec.sim.clone(), spec.controller.clone(), spec.sensors.clone())
+            .map_err(|source| ScenarioError::Sim {
+            file: file.clone(),
+            source,
+        })?;
+        spec.checks.validate().map_err(field)?;
+        Ok(PlanarScenario {
+            file,
+            spec,
+            robot,
+            path: path_spec,
+            speed_limit,
+            bounds,
+            run,
+        })
+    }
+}
+
+/// The keys a planar robot of the family does not take (yet): named, with what to do instead.
+fn unsupported(spec: &ScenarioFile) -> Result<(), FieldError> {
+    let why = "is not supported for a `kind = \"point_mass\"` robot file";
+    if let Some(p) = &spec.plant_robot {
+        return Err(FieldError::new(
+            "plant_robot",
+            format!("\"{p}\""),
+            format!("{why}: the simulated machine is the robot file itself"),
+        ));
+    }
+    if !spec.plant.is_empty() {
+        return Err(FieldError::new(
+            "plant",
+            "(set)",
+            format!("{why}: edit the robot file instead"),
+        ));
+    }
+    if spec.overrides != Overrides::default() {
+        return Err(FieldError::new(
+            "overrides",
+            "(set)",
+            format!("{why}: edit the robot file instead"),
+        ));
+    }
+    if spec.limits.tension_rate_max_n_per_s.is_some() {
+        return Err(FieldError::new(
+            "limits.tension_rate_max_n_per_s",
+            "(set)",
+            format!("{why}: the rate-limited timing needs the Padova machine"),
+        ));
+    }
+    match spec.planner.timing {
+        TimingMethod::Quintic | TimingMethod::TimeOptimal => Ok(()),
+        other => Err(FieldError::new(
+            "planner.timing",
+            format!("{other:?}"),
+            format!("{why}: use \"quintic\" or \"time-optimal\""),
+        )),
+    }
+}
