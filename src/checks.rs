@@ -47,6 +47,22 @@ pub struct ChecksSpec {
     pub robust_samples: Option<usize>,
 }
 
+/// What the checks look at: one run's extremes, over every cable.
+#[derive(Debug, Clone, Copy)]
+pub struct CheckInputs<'a> {
+    pub tracking_error_max_m: f64,
+    /// From the position the controller measured (link encoders, or motor encoders).
+    pub encoder_tracking_error_max_m: f64,
+    /// Lowest simulated tension of any cable, N.
+    pub tension_min_n: f64,
+    /// Highest simulated tension of any cable, N.
+    pub tension_max_n: f64,
+    pub slack_events: &'a [taut_sim::SlackEvent],
+    /// Largest |motor torque| of any motor, N m.
+    pub torque_max_nm: f64,
+    pub real_time_factor: f64,
+}
+
 /// The result of one check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckOutcome {
@@ -136,8 +152,21 @@ impl ChecksSpec {
         Ok(())
     }
 
-    /// Evaluate every configured check on a run.
+    /// Evaluate every configured check on a run of the Padova machine.
     pub fn evaluate(&self, m: &RunResult) -> Vec<CheckOutcome> {
+        self.evaluate_inputs(&CheckInputs {
+            tracking_error_max_m: m.tracking_error_max_m,
+            encoder_tracking_error_max_m: m.encoder_tracking_error_max_m,
+            tension_min_n: m.tension_min_n[0].min(m.tension_min_n[1]),
+            tension_max_n: m.tension_max_n[0].max(m.tension_max_n[1]),
+            slack_events: &m.slack_events,
+            torque_max_nm: m.torque_max_nm[0].max(m.torque_max_nm[1]),
+            real_time_factor: m.real_time_factor,
+        })
+    }
+
+    /// Evaluate every configured check on what a run of any robot of the family measured.
+    pub fn evaluate_inputs(&self, m: &CheckInputs) -> Vec<CheckOutcome> {
         let mut out = Vec::new();
         let mut push = |name: &str, passed: bool, value: serde_json::Value, limit: serde_json::Value| {
             out.push(CheckOutcome {
@@ -156,11 +185,11 @@ impl ChecksSpec {
             push("encoder_tracking_error_max_m", v <= lim, num(v), num(lim));
         }
         if let Some(lim) = self.tension_min_n {
-            let v = m.tension_min_n[0].min(m.tension_min_n[1]);
+            let v = m.tension_min_n;
             push("tension_min_n", v >= lim, num(v), num(lim));
         }
         if let Some(lim) = self.tension_max_n {
-            let v = m.tension_max_n[0].max(m.tension_max_n[1]);
+            let v = m.tension_max_n;
             push("tension_max_n", v <= lim, num(v), num(lim));
         }
         let n = m.slack_events.len();
@@ -187,7 +216,7 @@ impl ChecksSpec {
             }
         }
         if let Some(lim) = self.torque_max_nm {
-            let v = m.torque_max_nm[0].max(m.torque_max_nm[1]);
+            let v = m.torque_max_nm;
             push("torque_max_nm", v <= lim, num(v), num(lim));
         }
         if let Some(lim) = self.real_time_factor_min {
