@@ -68,6 +68,46 @@ pub enum Topp3Failure {
     Stall { index: usize },
 }
 
+/// The rows divided, station by station, by their largest finite bound `max(|lo_k|, |hi_k|)` (the
+/// same feasible set): every right-hand side of the LP is then O(1), so that Clarabel's
+/// feasibility tolerance, relative to the largest right-hand side, means the same for tension rows
+/// in N and rate rows in N/s whatever `R` is.
+fn scaled_rows(rows: &Topp3Rows) -> Topp3Rows {
+    let scale = |lo: f64, hi: f64| {
+        let m = [lo, hi]
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        if m > 0.0 && m.is_finite() {
+            1.0 / m
+        } else {
+            1.0
+        }
+    };
+    let mut out = rows.clone();
+    for r in &mut out.second {
+        for k in 0..r.a.len() {
+            let w = scale(r.lo[k], r.hi[k]);
+            r.a[k] *= w;
+            r.b[k] *= w;
+            r.lo[k] *= w;
+            r.hi[k] *= w;
+        }
+    }
+    for r in &mut out.third {
+        for k in 0..r.a.len() {
+            let w = scale(r.lo[k], r.hi[k]);
+            r.a[k] *= w;
+            r.b[k] *= w;
+            r.c[k] *= w;
+            r.d[k] *= w;
+            r.lo[k] *= w;
+            r.hi[k] *= w;
+        }
+    }
+    out
+}
+
 fn matrix(rows: &[&[f64]], n: usize) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), n, |r, k| rows[r][k])
 }
@@ -82,6 +122,8 @@ fn fail(what: &str, e: impl std::fmt::Display) -> Topp3Failure {
 /// previous solution feasible, so the duration never grows) until it changes by less than
 /// `opts.tolerance`.
 pub fn solve_topp3(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, Topp3Failure> {
+    let scaled = scaled_rows(rows);
+    let rows = &scaled;
     let s = &rows.s;
     let n = s.len();
     let mut cons = Constraints::with_capacity(1, n);
@@ -139,9 +181,13 @@ pub fn solve_topp3(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution
     let bound: Vec<f64> = topp2.iter().map(|v| v.max(1e-12)).collect();
     cons.amax_substitute(&bound, 0)
         .map_err(|e| fail("speed rows", e))?;
+    // Clarabel's Ruiz equilibration: on for the LP (the rows mix `1/ds`-scaled jerk stencils with
+    // O(1) rows; with it and the rows scaled above, the interior point takes 25-31 iterations
+    // instead of 35-110, same durations to 1e-7), off for the SOCP (there it ends "AlmostSolved"
+    // and wanders); one thread
     let settings = clarabel::solver::DefaultSettings::<f64> {
         verbose: false,
-        equilibrate_enable: false,
+        equilibrate_enable: opts.solver == Topp3Solver::Lp,
         max_threads: 1,
         ..Default::default()
     };
