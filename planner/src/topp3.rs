@@ -53,7 +53,7 @@ pub struct Topp3Solution {
     /// `a = sd^2`, `b = sdd` at the stations.
     pub a: Vec<f64>,
     pub b: Vec<f64>,
-    /// Duration after each TOPP3-LP solve, s.
+    /// Duration after each TOPP3-LP solve, s (the coarse stages' first, see [`solve_topp3`]).
     pub durations_s: Vec<f64>,
     /// The TOPP2 (second-order rows only) duration, s.
     pub topp2_duration_s: f64,
@@ -121,155 +121,300 @@ fn fail(what: &str, e: impl std::fmt::Display) -> Topp3Failure {
 /// re-linearised around its last solution (copp's `GivenFeasibleAdaptive` anchors, which keep the
 /// previous solution feasible, so the duration never grows) until it changes by less than
 /// `opts.tolerance`.
+///
+/// With `opts.coarse_factor > 1` the first linearisation point is instead the solution of the same
+/// problem on every `coarse_factor`-th station (the refined ends kept whole; solved the same way,
+/// recursively), carried to the fine stations exactly as its motion runs between them (constant
+/// `c` per coarse interval: `b` linear, `a = a_K + 2 b_K x + c x^2`, which meets the fine
+/// stations' dynamics `a_{k+1} - a_k = ds (b_k + b_{k+1})` exactly). The fine sequence then starts
+/// near its limit: 3 fine solves instead of 5-6 on T1 and T2 (the coarse ones cost a tenth each).
+/// If anything fails on the way, the fine sequence starts from its TOPP2 profile as without.
 pub fn solve_topp3(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, Topp3Failure> {
-    let scaled = scaled_rows(rows);
-    let rows = &scaled;
-    let s = &rows.s;
-    let n = s.len();
-    let mut cons = Constraints::with_capacity(1, n);
-    cons.with_s(s.as_slice()).map_err(|e| fail("grid", e))?;
-    cons.with_constraint_1order(rows.a_max.as_slice(), 0)
-        .map_err(|e| fail("speed rows", e))?;
-    // a side that is infinite everywhere is left out; a side infinite at some stations only is
-    // made large there
-    let side = |v: &[f64], big: f64| -> Option<Vec<f64>> {
-        v.iter()
-            .any(|x| x.is_finite())
-            .then(|| v.iter().map(|x| if x.is_finite() { *x } else { big }).collect())
-    };
-    for r in &rows.second {
-        let (a, b) = (matrix(&[&r.a], n), matrix(&[&r.b], n));
-        for (bound, neg) in [(side(&r.hi, 1e12), false), (side(&r.lo, -1e12), true)] {
-            let Some(bound) = bound else { continue };
-            let m = matrix(&[&bound], n);
-            cons.with_constraint_2order(&a.as_view(), &b.as_view(), &m.as_view(), 0, neg)
-                .map_err(|e| fail("second-order rows", e))?;
+    solve_scaled(&scaled_rows(rows), opts)
+}
+
+fn solve_scaled(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, Topp3Failure> {
+    let mut stage = Stage::new(rows)?;
+    let lp = clarabel_options(opts)?;
+    let coarse = coarse_indices(&rows.s, opts.coarse_factor, opts.coarse_min_points);
+    if let Some(idx) = coarse {
+        let sub = rows.subset(&idx);
+        if let Ok(c) = solve_scaled(&sub, opts) {
+            let (a, _) = carry(&sub.s, &c.a, &c.b, &rows.s);
+            // the first fine solve anchored at the carried `a` itself (copp's `Direct`): the
+            // carried profile is not a solution of the fine rows, and the adaptive anchors
+            // (made for one) cost a fine solve more
+            if let Ok(mut sol) = stage.iterate(a, None, opts, &lp) {
+                let mut d = c.durations_s;
+                d.append(&mut sol.durations_s);
+                sol.durations_s = d;
+                return Ok(sol);
+            }
         }
     }
-    for r in &rows.third {
-        let (a, b, c, d) = (
-            matrix(&[&r.a], n),
-            matrix(&[&r.b], n),
-            matrix(&[&r.c], n),
-            matrix(&[&r.d], n),
-        );
-        for (bound, neg) in [(&r.hi, false), (&r.lo, true)] {
-            let m = matrix(&[bound], n);
-            cons.with_constraint_3order(
-                &a.as_view(),
-                &b.as_view(),
-                &c.as_view(),
-                &d.as_view(),
-                &m.as_view(),
-                0,
-                neg,
-            )
-            .map_err(|e| fail("third-order rows", e))?;
-        }
-    }
-    // TOPP2 on the same rows: the first linearisation point, and an upper bound on a
-    let topp2 = {
-        let problem = Topp2ProblemBuilder::with_constraint(&cons, (0, n - 1), (0.0, 0.0))
-            .build()
-            .map_err(|e| fail("TOPP2 problem", e))?;
-        let o = ReachSet2OptionsBuilder::new()
-            .build()
-            .map_err(|e| fail("TOPP2 options", e))?;
-        topp2_ra(&problem, &o).map_err(|e| fail("TOPP2-RA", e))?
-    };
-    let topp2_duration_s = duration_of_a(s, &topp2);
-    let bound: Vec<f64> = topp2.iter().map(|v| v.max(1e-12)).collect();
-    cons.amax_substitute(&bound, 0)
-        .map_err(|e| fail("speed rows", e))?;
+    let reference = stage.topp2.clone();
+    stage.iterate(reference, None, opts, &lp)
+}
+
+/// Clarabel's settings for the LP or SOCP.
+fn clarabel_options(opts: &RateOptions) -> Result<copp::solver::topp3_lp::ClarabelOptions, Topp3Failure> {
     // Clarabel's Ruiz equilibration: on for the LP (the rows mix `1/ds`-scaled jerk stencils with
     // O(1) rows; with it and the rows scaled above, the interior point takes 25-31 iterations
     // instead of 35-110, same durations to 1e-7), off for the SOCP (there it ends "AlmostSolved"
-    // and wanders); one thread
+    // and wanders). Iterative refinement of the KKT solves off for the LP: it was half the time
+    // (up to 10 refinement steps per solve against the 1e-13 tolerance) and moves the durations
+    // by 1e-9. One thread.
     let settings = clarabel::solver::DefaultSettings::<f64> {
         verbose: false,
         equilibrate_enable: opts.solver == Topp3Solver::Lp,
+        iterative_refinement_enable: opts.solver == Topp3Solver::Socp,
         max_threads: 1,
         ..Default::default()
     };
-    let lp = ClarabelOptionsBuilder::with_clarabel_setting(settings)
+    ClarabelOptionsBuilder::with_clarabel_setting(settings)
         .allow_almost_solved(true)
         .build()
-        .map_err(|e| fail("Clarabel options", e))?;
-    let mut reference = topp2;
-    let mut reference_b: Option<Vec<f64>> = None;
-    let mut best: Option<(f64, Topp3Profile, JerkProfile)> = None;
-    let mut durations_s = Vec::new();
-    let debug = std::env::var_os("TAUT_RATE_DEBUG").is_some();
-    for _ in 0..opts.max_solves.max(1) {
-        // interior linearisation points strictly positive (copp's requirement)
-        let top = reference.iter().fold(0.0f64, |m, a| m.max(*a));
-        let last = reference.len() - 1;
-        for (k, a) in reference.iter_mut().enumerate() {
-            *a = if k > 0 && k < last {
-                a.max(1e-12 * top)
-            } else {
-                a.max(0.0)
-            };
+        .map_err(|e| fail("Clarabel options", e))
+}
+
+/// The coarse stations of [`solve_topp3`]'s first stage: both ends' refinement whole (every
+/// station closer to an end than 1.5 times the largest interval), every `factor`-th station in
+/// between. `None` when the coarse grid would have fewer than `min_points` stations.
+fn coarse_indices(s: &[f64], factor: usize, min_points: usize) -> Option<Vec<usize>> {
+    let n = s.len();
+    if factor < 2 || n / factor < min_points.max(8) {
+        return None;
+    }
+    let h = s.windows(2).fold(0.0f64, |m, w| m.max(w[1] - w[0]));
+    let (first, last) = (s[0], s[n - 1]);
+    let idx: Vec<usize> = (0..n)
+        .filter(|&k| {
+            k == 0 || k == n - 1 || s[k] - first < 1.5 * h || last - s[k] < 1.5 * h || k % factor == 0
+        })
+        .collect();
+    (idx.len() >= min_points.max(8) && idx.len() < n).then_some(idx)
+}
+
+/// The coarse solution `(a, b)` on `sc` at the fine stations `s`, as its motion runs: constant
+/// `c = (b_{K+1} - b_K) / ds_K` on each coarse interval, `b = b_K + c x`,
+/// `a = a_K + 2 b_K x + c x^2` at `x = s - s_K` (floored at 0).
+fn carry(sc: &[f64], ac: &[f64], bc: &[f64], s: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut a = Vec::with_capacity(s.len());
+    let mut b = Vec::with_capacity(s.len());
+    let mut kk = 0;
+    for &x in s {
+        while kk + 2 < sc.len() && x > sc[kk + 1] {
+            kk += 1;
         }
-        let builder = Topp3ProblemBuilder::with_constraint(&mut cons, 0, &reference, (0.0, 0.0), (0.0, 0.0))
-            .with_num_stationary_max(1);
-        let builder = match &reference_b {
-            Some(b) => builder.with_linearization_mode(LinearizationModeTopp3::GivenFeasibleAdaptive(b)),
-            None => builder,
-        };
-        let problem = builder
-            .build_with_linearization()
-            .map_err(|e| fail("TOPP3 linearisation", e))?;
-        let (prof, sol) = match opts.solver {
-            Topp3Solver::Lp => topp3_lp_expert(&problem, &lp).map_err(|e| fail("TOPP3-LP", e))?,
-            Topp3Solver::Socp => topp3_socp_expert(&problem, &lp).map_err(|e| fail("TOPP3-SOCP", e))?,
-        };
-        if debug {
-            eprintln!(
-                "TOPP3-LP: {:?}, {} iterations, {:.3} s",
-                sol.status, sol.iterations, sol.solve_time
-            );
-        }
-        let prof = match prof {
-            Some(p) if sol.status == SolverStatus::Solved || best.is_none() => p,
-            _ if best.is_some() => break,
-            _ => {
-                return Err(fail(
-                    "TOPP3-LP",
-                    format!("Clarabel ended with {:?} on the first linearisation", sol.status),
-                ))
-            }
-        };
-        let (head, tail) = prof.num_stationary;
-        let motion = match JerkProfile::from_topp3(s, &prof.a, &prof.b, head, tail) {
-            Ok(m) => m,
-            Err(e) if best.is_none() => return Err(Topp3Failure::Stall { index: e.index }),
-            Err(_) => break,
-        };
-        let t = motion.duration();
-        durations_s.push(t);
-        let done = best
-            .as_ref()
-            .is_some_and(|(tb, _, _)| (tb - t).abs() <= opts.tolerance * tb);
-        reference = prof.a.clone();
-        reference_b = Some(prof.b.clone());
-        if best.as_ref().is_none_or(|(tb, _, _)| t < *tb) {
-            best = Some((t, prof, motion));
-        }
-        if done {
-            break;
+        let d = x - sc[kk];
+        let c = (bc[kk + 1] - bc[kk]) / (sc[kk + 1] - sc[kk]);
+        b.push(bc[kk] + c * d);
+        a.push((ac[kk] + 2.0 * bc[kk] * d + c * d * d).max(0.0));
+    }
+    let last = s.len() - 1;
+    a[0] = ac[0];
+    b[0] = bc[0];
+    a[last] = ac[ac.len() - 1];
+    b[last] = bc[bc.len() - 1];
+    (a, b)
+}
+
+impl Topp3Rows {
+    /// The same problem on the stations `idx` only.
+    fn subset(&self, idx: &[usize]) -> Topp3Rows {
+        let pick = |v: &[f64]| idx.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+        Topp3Rows {
+            s: pick(&self.s),
+            a_max: pick(&self.a_max),
+            second: self
+                .second
+                .iter()
+                .map(|r| SecondOrderRow {
+                    a: pick(&r.a),
+                    b: pick(&r.b),
+                    lo: pick(&r.lo),
+                    hi: pick(&r.hi),
+                })
+                .collect(),
+            third: self
+                .third
+                .iter()
+                .map(|r| ThirdOrderRow {
+                    a: pick(&r.a),
+                    b: pick(&r.b),
+                    c: pick(&r.c),
+                    d: pick(&r.d),
+                    lo: pick(&r.lo),
+                    hi: pick(&r.hi),
+                })
+                .collect(),
         }
     }
-    let Some((_, prof, profile)) = best else {
-        return Err(Topp3Failure::Solver("no solve".into()));
-    };
-    Ok(Topp3Solution {
-        profile,
-        a: prof.a,
-        b: prof.b,
-        durations_s,
-        topp2_duration_s,
-    })
+}
+
+/// copp's constraints of one grid, with the TOPP2 profile (and the bound `a <= a_TOPP2` set).
+struct Stage {
+    s: Vec<f64>,
+    cons: Constraints,
+    topp2: Vec<f64>,
+    topp2_duration_s: f64,
+}
+
+impl Stage {
+    fn new(rows: &Topp3Rows) -> Result<Stage, Topp3Failure> {
+        let s = &rows.s;
+        let n = s.len();
+        let mut cons = Constraints::with_capacity(1, n);
+        cons.with_s(s.as_slice()).map_err(|e| fail("grid", e))?;
+        cons.with_constraint_1order(rows.a_max.as_slice(), 0)
+            .map_err(|e| fail("speed rows", e))?;
+        // a side that is infinite everywhere is left out; a side infinite at some stations only is
+        // made large there
+        let side = |v: &[f64], big: f64| -> Option<Vec<f64>> {
+            v.iter()
+                .any(|x| x.is_finite())
+                .then(|| v.iter().map(|x| if x.is_finite() { *x } else { big }).collect())
+        };
+        for r in &rows.second {
+            let (a, b) = (matrix(&[&r.a], n), matrix(&[&r.b], n));
+            for (bound, neg) in [(side(&r.hi, 1e12), false), (side(&r.lo, -1e12), true)] {
+                let Some(bound) = bound else { continue };
+                let m = matrix(&[&bound], n);
+                cons.with_constraint_2order(&a.as_view(), &b.as_view(), &m.as_view(), 0, neg)
+                    .map_err(|e| fail("second-order rows", e))?;
+            }
+        }
+        for r in &rows.third {
+            let (a, b, c, d) = (
+                matrix(&[&r.a], n),
+                matrix(&[&r.b], n),
+                matrix(&[&r.c], n),
+                matrix(&[&r.d], n),
+            );
+            for (bound, neg) in [(&r.hi, false), (&r.lo, true)] {
+                let m = matrix(&[bound], n);
+                cons.with_constraint_3order(
+                    &a.as_view(),
+                    &b.as_view(),
+                    &c.as_view(),
+                    &d.as_view(),
+                    &m.as_view(),
+                    0,
+                    neg,
+                )
+                .map_err(|e| fail("third-order rows", e))?;
+            }
+        }
+        // TOPP2 on the same rows: the first linearisation point, and an upper bound on a
+        let topp2 = {
+            let problem = Topp2ProblemBuilder::with_constraint(&cons, (0, n - 1), (0.0, 0.0))
+                .build()
+                .map_err(|e| fail("TOPP2 problem", e))?;
+            let o = ReachSet2OptionsBuilder::new()
+                .build()
+                .map_err(|e| fail("TOPP2 options", e))?;
+            topp2_ra(&problem, &o).map_err(|e| fail("TOPP2-RA", e))?
+        };
+        let topp2_duration_s = duration_of_a(s, &topp2);
+        let bound: Vec<f64> = topp2.iter().map(|v| v.max(1e-12)).collect();
+        cons.amax_substitute(&bound, 0)
+            .map_err(|e| fail("speed rows", e))?;
+        Ok(Stage {
+            s: s.clone(),
+            cons,
+            topp2,
+            topp2_duration_s,
+        })
+    }
+
+    /// TOPP3-LP (or SOCP) linearised first around `(reference, reference_b)` (copp's `Direct`
+    /// anchors when `reference_b` is `None`), then around its last solution.
+    fn iterate(
+        &mut self,
+        mut reference: Vec<f64>,
+        mut reference_b: Option<Vec<f64>>,
+        opts: &RateOptions,
+        lp: &copp::solver::topp3_lp::ClarabelOptions,
+    ) -> Result<Topp3Solution, Topp3Failure> {
+        let s = &self.s;
+        let cons = &mut self.cons;
+        let mut best: Option<(f64, Topp3Profile, JerkProfile)> = None;
+        let mut durations_s = Vec::new();
+        let debug = std::env::var_os("TAUT_RATE_DEBUG").is_some();
+        for _ in 0..opts.max_solves.max(1) {
+            // interior linearisation points strictly positive (copp's requirement)
+            let top = reference.iter().fold(0.0f64, |m, a| m.max(*a));
+            let last = reference.len() - 1;
+            for (k, a) in reference.iter_mut().enumerate() {
+                *a = if k > 0 && k < last {
+                    a.max(1e-12 * top)
+                } else {
+                    a.max(0.0)
+                };
+            }
+            let builder = Topp3ProblemBuilder::with_constraint(cons, 0, &reference, (0.0, 0.0), (0.0, 0.0))
+                .with_num_stationary_max(1);
+            let builder = match &reference_b {
+                Some(b) => builder.with_linearization_mode(LinearizationModeTopp3::GivenFeasibleAdaptive(b)),
+                None => builder,
+            };
+            let problem = builder
+                .build_with_linearization()
+                .map_err(|e| fail("TOPP3 linearisation", e))?;
+            let (prof, sol) = match opts.solver {
+                Topp3Solver::Lp => topp3_lp_expert(&problem, lp).map_err(|e| fail("TOPP3-LP", e))?,
+                Topp3Solver::Socp => topp3_socp_expert(&problem, lp).map_err(|e| fail("TOPP3-SOCP", e))?,
+            };
+            if debug {
+                eprintln!(
+                    "TOPP3-LP ({} stations): {:?}, {} iterations, {:.3} s",
+                    s.len(),
+                    sol.status,
+                    sol.iterations,
+                    sol.solve_time
+                );
+            }
+            let prof = match prof {
+                Some(p) if sol.status == SolverStatus::Solved || best.is_none() => p,
+                _ if best.is_some() => break,
+                _ => {
+                    return Err(fail(
+                        "TOPP3-LP",
+                        format!("Clarabel ended with {:?} on the first linearisation", sol.status),
+                    ))
+                }
+            };
+            let (head, tail) = prof.num_stationary;
+            let motion = match JerkProfile::from_topp3(s, &prof.a, &prof.b, head, tail) {
+                Ok(m) => m,
+                Err(e) if best.is_none() => return Err(Topp3Failure::Stall { index: e.index }),
+                Err(_) => break,
+            };
+            let t = motion.duration();
+            durations_s.push(t);
+            let done = best
+                .as_ref()
+                .is_some_and(|(tb, _, _)| (tb - t).abs() <= opts.tolerance * tb);
+            reference = prof.a.clone();
+            reference_b = Some(prof.b.clone());
+            if best.as_ref().is_none_or(|(tb, _, _)| t < *tb) {
+                best = Some((t, prof, motion));
+            }
+            if done {
+                break;
+            }
+        }
+        let Some((_, prof, profile)) = best else {
+            return Err(Topp3Failure::Solver("no solve".into()));
+        };
+        Ok(Topp3Solution {
+            profile,
+            a: prof.a,
+            b: prof.b,
+            durations_s,
+            topp2_duration_s: self.topp2_duration_s,
+        })
+    }
 }
 
 /// How the third-order problem is discretised and iterated.
@@ -283,6 +428,10 @@ pub struct RateOptions {
     pub max_solves: usize,
     /// Stop when the duration changes by less than this fraction between two solves.
     pub tolerance: f64,
+    /// Start from the solution on every `coarse_factor`-th station (1: from the TOPP2 profile).
+    pub coarse_factor: usize,
+    /// ... when that coarse grid has at least this many stations.
+    pub coarse_min_points: usize,
     /// TOPP3-LP (maximises `sum w_k a_k`, a proxy of the time) or TOPP3-SOCP (minimises the
     /// time itself through reciprocal cones).
     pub solver: Topp3Solver,
@@ -303,6 +452,8 @@ impl Default for RateOptions {
             end_fraction: 1e-5,
             max_solves: 6,
             tolerance: 1e-5,
+            coarse_factor: 5,
+            coarse_min_points: 40,
             solver: Topp3Solver::Lp,
         }
     }
