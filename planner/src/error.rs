@@ -73,6 +73,16 @@ pub enum PlanError {
         l: f64,
         hint: String,
     },
+    /// The dense verification found the path speed beyond the speed limit.
+    #[error("the timed plan breaks the speed limit: ld reaches {speed:.5} {unit}/s at t = {time_s:.4} s (l = {l:.4} {unit}), limit ld_lim = {limit} {unit}/s (speed_limit); {hint}")]
+    SpeedViolation {
+        speed: f64,
+        limit: f64,
+        unit: &'static str,
+        time_s: f64,
+        l: f64,
+        hint: String,
+    },
     /// The dense verification found motor torques beyond their limit.
     #[error("the timed plan breaks the motor torque limit: motor {motor} reaches {torque_nm:.4} N m at t = {time_s:.4} s (l = {l:.4}), limit +-{limit_nm} N m; {hint}")]
     TorqueViolation {
@@ -111,6 +121,7 @@ impl PlanError {
             | PlanError::Violation { l, .. }
             | PlanError::TorqueViolation { l, .. }
             | PlanError::RateViolation { l, .. }
+            | PlanError::SpeedViolation { l, .. }
             | PlanError::NoTiming { l, .. } => *l += dl,
             PlanError::Field(_) | PlanError::Infeasible { .. } => {}
         }

@@ -220,6 +220,11 @@ fn verify_options(req: &PlanRequest) -> VerifyOptions {
         bounds: req.bounds,
         torque: req.settings.motor_torque_limits,
         margin_n: 0.0,
+        // an explicit limit only: "auto" is the quintic's own choice, and no limit otherwise
+        speed_limit: match req.speed_limit {
+            SpeedLimit::Value(v) => Some(v),
+            SpeedLimit::Auto => None,
+        },
     }
 }
 

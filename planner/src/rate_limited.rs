@@ -241,6 +241,21 @@ pub fn rate_limited<P: Path + ?Sized>(
         second.extend(torque_hi);
         second.extend(torque_lo);
     }
+    if let Some(v) = limits.speed_limit {
+        // between stations `a(s) = a_k + 2 b_k x + c x^2` is the quadratic Bezier curve with control
+        // points `a_k`, `a_k + ds_k b_k`, `a_{k+1}`, inside their hull: with the middle one
+        // `<= ld_lim^2` too (the ends are in `a_max`) the speed holds on the whole interval
+        // (the stations alone let T1 reach 1.5003 m/s against 1.5)
+        let ds: Vec<f64> = (0..n)
+            .map(|k| if k + 1 < n { s[k + 1] - s[k] } else { 0.0 })
+            .collect();
+        second.push(SecondOrderRow {
+            a: vec![1.0; n],
+            b: ds,
+            lo: vec![f64::NEG_INFINITY; n],
+            hi: vec![v * v; n],
+        });
+    }
     if let Some(acc) = limits.acceleration_limit {
         second.push(SecondOrderRow {
             a: vec![0.0; n],

@@ -1,6 +1,6 @@
 //! Dense verification: recompute both tensions from the model (eq. 4, not the planner's
 //! coefficients) along the timed trajectory, and optionally the motor torques, and report their
-//! extremes per cable.
+//! extremes per cable, and the path speed against the speed limit if there is one.
 //!
 //! The evaluation is [`FastModel`], an independent implementation of eq. 1-4 and of the pulley model
 //! from the state `(x, xd, xdd)` of each time sample (tested against [`Robot::tensions`]).
@@ -82,7 +82,13 @@ pub struct Verification {
     pub l_of_torque_max: [f64; 2],
     /// `motor_torque_max_nm` of each drive.
     pub torque_limit_nm: [f64; 2],
-    /// Did every sample stay within the bounds (and the model stay defined)?
+    /// The speed limit `ld <= ld_lim` checked against (path units/s), if any.
+    pub speed_limit: Option<f64>,
+    /// Largest `|ld|` over the samples, path units/s, with its time and path coordinate.
+    pub speed_max: f64,
+    pub time_of_speed_max_s: f64,
+    pub l_of_speed_max: f64,
+    /// Did every sample stay within the bounds and the speed limit (and the model stay defined)?
     pub ok: bool,
     /// A point where the model was undefined, if any.
     pub model_error: Option<String>,
@@ -124,7 +130,12 @@ pub struct VerifyOptions {
     pub torque: bool,
     /// `min_time_scale` aims this far inside the tension bounds, N (the pass/fail check does not).
     pub margin_n: f64,
+    /// Check `|ld| <= speed_limit` (path units/s) too.
+    pub speed_limit: Option<f64>,
 }
+
+/// The speed check accepts `ld_lim (1 + SPEED_TOLERANCE)` (round-off where a plan rides the limit).
+pub const SPEED_TOLERANCE: f64 = 1e-9;
 
 /// Verify on `samples` evenly spaced times over `[0, tf]` (tensions only).
 pub fn verify<P: Path + ?Sized>(
@@ -143,6 +154,7 @@ pub fn verify<P: Path + ?Sized>(
             bounds,
             torque: false,
             margin_n: 0.0,
+            speed_limit: None,
         },
     )
 }
@@ -220,6 +232,10 @@ pub fn verify_with<P: Path + ?Sized>(
         time_of_torque_max_s: [0.0; 2],
         l_of_torque_max: [0.0; 2],
         torque_limit_nm: [drives[0].torque_max_nm, drives[1].torque_max_nm],
+        speed_limit: opts.speed_limit,
+        speed_max: 0.0,
+        time_of_speed_max_s: 0.0,
+        l_of_speed_max: 0.0,
         ok: true,
         model_error: None,
         min_time_scale: Some(1.0),
@@ -241,6 +257,17 @@ pub fn verify_with<P: Path + ?Sized>(
     for k in 0..n {
         let t = if k == n - 1 { tf } else { dt * k as f64 };
         let p = sample_with(path, profile, t, &mut cursor);
+        // the speed: slowing down by lambda divides ld by lambda
+        if p.ld.abs() > v.speed_max {
+            v.speed_max = p.ld.abs();
+            v.time_of_speed_max_s = t;
+            v.l_of_speed_max = p.l;
+        }
+        if let Some(lim) = opts.speed_limit {
+            if p.ld.abs() > lim {
+                mu_min = mu_min.min(lim / p.ld.abs());
+            }
+        }
         let loads = match model.loads(p.x, p.xd, p.xdd) {
             Ok(l) => l,
             Err(e) => {
@@ -317,6 +344,11 @@ pub fn verify_with<P: Path + ?Sized>(
         if opts.torque && v.torque_max_abs_nm[i] > v.torque_limit_nm[i] * (1.0 + 1e-9) {
             v.ok = false;
         }
+    }
+    if v.speed_limit
+        .is_some_and(|lim| v.speed_max > lim * (1.0 + SPEED_TOLERANCE))
+    {
+        v.ok = false;
     }
     v.min_time_scale = if hopeless {
         None

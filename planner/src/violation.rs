@@ -1,7 +1,8 @@
 //! The error that describes a plan whose dense verification failed: the worst tension (or motor
-//! torque) violation, where and when, and what would pass.
+//! torque, or speed) violation, where and when, and what would pass.
 
 use crate::error::PlanError;
+use crate::path::Path;
 use crate::plan::Plan;
 
 /// The error describing a plan whose dense verification failed.
@@ -38,6 +39,22 @@ pub fn violation(plan: &Plan) -> PlanError {
         }
     }
     let tol = 1e-9 * v.bound_max_n.abs().max(1.0);
+    let torque_fails =
+        v.torque_checked && (0..2).any(|i| v.torque_max_abs_nm[i] > v.torque_limit_nm[i] * (1.0 + 1e-9));
+    let speed_fails = v
+        .speed_limit
+        .is_some_and(|lim| v.speed_max > lim * (1.0 + crate::verify::SPEED_TOLERANCE));
+    if worst.4 <= tol && !torque_fails && speed_fails {
+        // the tensions and torques pass: the speed does not
+        return PlanError::SpeedViolation {
+            speed: v.speed_max,
+            limit: v.speed_limit.unwrap_or(f64::INFINITY),
+            unit: plan.request.path.unit(),
+            time_s: v.time_of_speed_max_s,
+            l: v.l_of_speed_max,
+            hint,
+        };
+    }
     if worst.4 <= tol && v.torque_checked {
         // the tensions pass: a motor torque does not
         let i = if v.torque_max_abs_nm[0] - v.torque_limit_nm[0]

@@ -134,6 +134,8 @@ fn shift_verification(v: &Verification, t0: f64, l0: f64) -> Verification {
         l_of_min: add(v.l_of_min, l0),
         l_of_max: add(v.l_of_max, l0),
         l_of_torque_max: add(v.l_of_torque_max, l0),
+        time_of_speed_max_s: v.time_of_speed_max_s + t0,
+        l_of_speed_max: v.l_of_speed_max + l0,
         ..v.clone()
     }
 }
@@ -158,6 +160,15 @@ fn merge_verification(mut a: Verification, b: &Verification) -> Verification {
             a.l_of_torque_max[i] = b.l_of_torque_max[i];
         }
     }
+    if b.speed_max > a.speed_max {
+        a.speed_max = b.speed_max;
+        a.time_of_speed_max_s = b.time_of_speed_max_s;
+        a.l_of_speed_max = b.l_of_speed_max;
+    }
+    a.speed_limit = match (a.speed_limit, b.speed_limit) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, y) => x.or(y),
+    };
     a.ok &= b.ok;
     if a.model_error.is_none() {
         a.model_error = b.model_error.clone();

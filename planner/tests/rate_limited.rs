@@ -285,3 +285,111 @@ fn auto_rate_is_span_per_natural_period() {
     assert!((c.rate_max_n_per_s - auto).abs() < 1e-9);
     assert!(c.ok);
 }
+
+/// The TCP speed of a plan at its largest, by finite differences of the payload position
+/// `|x(t_{j+1}) - x(t_j)| / dt` on 20 000 intervals (a chord over a time step: never above the
+/// true speed's maximum), m/s.
+fn tcp_speed_max(p: &Plan) -> f64 {
+    let k = 20_000;
+    let dt = p.tf_s / k as f64;
+    let mut prev = p.sample(0.0).x;
+    let mut worst = 0.0f64;
+    for j in 1..=k {
+        let x = p.sample(j as f64 * dt).x;
+        worst = worst.max((x - prev).norm() / dt);
+        prev = x;
+    }
+    worst
+}
+
+/// The speed limit in m/s of the TCP: `ld_lim` on a line, `r ld_lim` on an arc.
+fn tcp_limit(req: &PlanRequest) -> f64 {
+    let SpeedLimit::Value(v) = req.speed_limit else {
+        panic!("an explicit speed limit")
+    };
+    match &req.path {
+        PathSpec::Arc(a) => v * a.radius_m,
+        _ => v,
+    }
+}
+
+/// The rate-limited plans keep the paper's speed limits (1.5 m/s on T1, 4 rad/s on T2) between
+/// the third-order stations too, on the default and on a fine grid and at two rate bounds, and so
+/// does every other timing: the TCP speed by finite differences of the path at 20 000 points.
+#[test]
+fn every_timing_keeps_the_speed_limit_between_samples() {
+    let robot = robot();
+    for base in [t1(), t2()] {
+        let lim = tcp_limit(&base);
+        let mut cases: Vec<(String, PlanRequest)> = Vec::new();
+        for (rate, grid) in [(2000.0, None), (5000.0, None), (2000.0, Some(1000))] {
+            cases.push((
+                format!("rate-limited R = {rate}, grid {grid:?}"),
+                with_rate(base.clone(), rate, 2.0, grid),
+            ));
+        }
+        for timing in [
+            TimingMethod::Quintic,
+            TimingMethod::TimeOptimal,
+            TimingMethod::Smooth,
+        ] {
+            let mut q = base.clone();
+            q.settings.timing = timing;
+            cases.push((format!("{timing}"), q));
+        }
+        for (what, req) in cases {
+            let p = plan(&robot, &req).unwrap();
+            let v = tcp_speed_max(&p);
+            println!("{what}: TCP speed {v:.6} m/s against {lim} m/s");
+            assert!(v <= lim * (1.0 + 1e-9), "{what}: {v} m/s against {lim} m/s");
+            // and the plan's own check says so
+            assert!(p.verification.ok && p.verification.speed_limit.is_some());
+        }
+    }
+}
+
+/// The dense verification checks the speed limit and gives the time scale that passes in closed
+/// form (slowing down by `lambda` divides the speed by `lambda`); a plan that breaks only the
+/// speed limit is reported with where and what would pass.
+#[test]
+fn speed_limit_violation_is_verified_and_reported() {
+    let robot = robot();
+    let mut req = t1();
+    req.settings.timing = TimingMethod::TimeOptimal;
+    let p = plan(&robot, &req).unwrap();
+    // the plan rides its 1.5 m/s limit: checked against 1.2 m/s it fails
+    let lower = 1.2;
+    let opts = taut_planner::verify::VerifyOptions {
+        samples: p.verification.samples,
+        bounds: p.request.bounds,
+        torque: true,
+        margin_n: 0.0,
+        speed_limit: Some(lower),
+    };
+    let model = taut_planner::fastmodel::FastModel::new(&robot);
+    let v = taut_planner::verify::verify_with(&model, &req.path, &p.profile, &opts);
+    assert!(!v.ok);
+    // the peak speed found is the finite-difference one (within the sampling)
+    let fd = tcp_speed_max(&p);
+    assert!(
+        (v.speed_max - fd).abs() < 1e-3 * fd,
+        "{} against {fd}",
+        v.speed_max
+    );
+    let lambda = v.min_time_scale.unwrap();
+    assert!((lambda - v.speed_max / lower).abs() < 1e-12 * lambda);
+    // slowed down by it, the speed passes (tensions only relax when slower here)
+    let slower = p.profile.time_scaled(lambda * (1.0 + 1e-9));
+    let vs = taut_planner::verify::verify_with(&model, &req.path, &slower, &opts);
+    assert!(vs.speed_max <= lower * (1.0 + 1e-9), "{}", vs.speed_max);
+    // the error of such a plan names the speed, the limit, where, and the scale that passes
+    let mut bad = p.clone();
+    bad.verification = v;
+    let e = taut_planner::violation::violation(&bad);
+    let msg = e.to_string();
+    assert!(matches!(e, PlanError::SpeedViolation { .. }), "{msg}");
+    assert!(
+        msg.contains("speed limit") && msg.contains("ld_lim = 1.2 m/s") && msg.contains("slowing down by"),
+        "{msg}"
+    );
+}

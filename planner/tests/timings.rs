@@ -249,6 +249,7 @@ fn repair_slows_down_by_the_smallest_passing_scale() {
         bounds: p.request.bounds,
         torque: true,
         margin_n: 0.0,
+        speed_limit: None,
     };
     assert_eq!(
         p.request.bounds.min_n(),
