@@ -1,6 +1,8 @@
-//! The rate-limited timing's third-order solve (model rows, TOPP2-RA, TOPP3-LP linearisations,
-//! exact profile) for T1 and T2 (MODEL.md section 6) without a speed limit, R = 2 kN/s, at 1000
-//! and at the planner's default 200 third-order grid points; and the whole plan with verification.
+//! The rate-limited timing for T1 and T2 (MODEL.md section 6) without a speed limit, R = 2 kN/s,
+//! at 1000 and at the planner's default 200 third-order grid points: the third-order solve alone
+//! (model rows, TOPP2-RA, coarse start, TOPP3-LP linearisations, exact profile), and the whole
+//! plan (the rigid time-optimal reference, the solve, the dense rate and speed checks, repair,
+//! dense verification).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -34,12 +36,15 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| rate_limited(&r, &req.path, black_box(&limits), 2000.0, &opts).unwrap())
             });
         }
-        let mut q = req.clone();
-        q.settings.timing = TimingMethod::RateLimited;
-        q.settings.tension_rate_max_n_per_s = Some(TensionRateLimit::Value(2000.0));
-        c.bench_function(&format!("{name}/rate-limited/plan_with_verification"), |b| {
-            b.iter(|| plan(&r, black_box(&q)).unwrap())
-        });
+        for points in [1000, 200] {
+            let mut q = req.clone();
+            q.settings.timing = TimingMethod::RateLimited;
+            q.settings.tension_rate_max_n_per_s = Some(TensionRateLimit::Value(2000.0));
+            q.settings.rate_grid_points = Some(points);
+            c.bench_function(&format!("{name}/rate-limited/plan_{points}"), |b| {
+                b.iter(|| plan(&r, black_box(&q)).unwrap())
+            });
+        }
     }
 }
 
