@@ -129,6 +129,15 @@ fn fail(what: &str, e: impl std::fmt::Display) -> Topp3Failure {
 /// stations' dynamics `a_{k+1} - a_k = ds (b_k + b_{k+1})` exactly). The fine sequence then starts
 /// near its limit: 3 fine solves instead of 5-6 on T1 and T2 (the coarse ones cost a tenth each).
 /// If anything fails on the way, the fine sequence starts from its TOPP2 profile as without.
+///
+/// Only the first solve of a grid is on all its stations: the later ones re-solve only the
+/// windows around stations whose rate rows were nearly active (`opts.window_slack`), the rest of
+/// the profile held (a quarter of T1's stations, a fifth of T2's).
+///
+/// The rows are built by copp and solved by Clarabel, not on Clarabel directly: copp's assembly
+/// (TOPP2-RA, linearisation, the sparse matrices) is under 1 % of the time, all the rest is
+/// Clarabel's interior point, which a hand-made assembly would call with the same matrices; copp
+/// also brings the stationary end intervals and the adaptive anchors.
 pub fn solve_topp3(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, Topp3Failure> {
     solve_scaled(&scaled_rows(rows), opts)
 }
@@ -175,6 +184,27 @@ fn clarabel_options(opts: &RateOptions) -> Result<copp::solver::topp3_lp::Clarab
         .allow_almost_solved(true)
         .build()
         .map_err(|e| fail("Clarabel options", e))
+}
+
+/// copp's anchor of one third-order row `(j_a, j_b, j_c, j_d, j_max)` linearised adaptively at the
+/// state `(a, b, c)` (copp 0.2.3, `adaptive_anchor_3order`): `amax` where the row is slack at
+/// that state for every `a` (`v = j_a a + j_b b + j_c c + j_d <= 0`), else the geometric mean of
+/// `a` and the `a = (j_max / v)^2` where the row becomes active, at most `amax`.
+fn adaptive_anchor(row: (f64, f64, f64, f64, f64), (a, b, c): (f64, f64, f64), amax: f64) -> f64 {
+    let (ja, jb, jc, jd, jmax) = row;
+    if !jmax.is_finite() || !amax.is_finite() || !c.is_finite() {
+        return a;
+    }
+    let v = ja * a + jb * b + jc * c + jd;
+    if v <= 0.0 {
+        return amax;
+    }
+    let root = jmax / v;
+    if a <= 0.0 {
+        (root * root).min(amax)
+    } else {
+        (a.sqrt() * root).min(amax)
+    }
 }
 
 /// The coarse stations of [`solve_topp3`]'s first stage: both ends' refinement whole (every
@@ -255,6 +285,8 @@ impl Topp3Rows {
 /// copp's constraints of one grid, with the TOPP2 profile (and the bound `a <= a_TOPP2` set).
 struct Stage {
     s: Vec<f64>,
+    /// The (scaled) third-order rows, for [`Stage::windows`].
+    third: Vec<ThirdOrderRow>,
     cons: Constraints,
     topp2: Vec<f64>,
     topp2_duration_s: f64,
@@ -321,14 +353,137 @@ impl Stage {
             .map_err(|e| fail("speed rows", e))?;
         Ok(Stage {
             s: s.clone(),
+            third: rows.third.clone(),
             cons,
             topp2,
             topp2_duration_s,
         })
     }
 
+    /// One TOPP3-LP (or SOCP) on the stations `i0..=i1`, linearised around `(reference,
+    /// reference_b)` there, with `a` and `b` held at `boundary` at both ends (rest, `(0, 0)`, at the
+    /// path's ends: copp's stationary intervals; elsewhere the current solution's values).
+    #[allow(clippy::too_many_arguments)]
+    fn solve_window(
+        &mut self,
+        (i0, i1): (usize, usize),
+        reference: &[f64],
+        reference_b: Option<&[f64]>,
+        boundary: ((f64, f64), (f64, f64)),
+        opts: &RateOptions,
+        lp: &copp::solver::topp3_lp::ClarabelOptions,
+        debug: bool,
+    ) -> Result<(Option<Topp3Profile>, SolverStatus), Topp3Failure> {
+        let reference = &reference[i0..=i1];
+        let builder =
+            Topp3ProblemBuilder::with_constraint(&mut self.cons, i0, reference, boundary.0, boundary.1)
+                .with_num_stationary_max(1);
+        let builder = match reference_b {
+            Some(b) => {
+                builder.with_linearization_mode(LinearizationModeTopp3::GivenFeasibleAdaptive(&b[i0..=i1]))
+            }
+            None => builder,
+        };
+        let problem = builder
+            .build_with_linearization()
+            .map_err(|e| fail("TOPP3 linearisation", e))?;
+        let (prof, sol) = match opts.solver {
+            Topp3Solver::Lp => topp3_lp_expert(&problem, lp).map_err(|e| fail("TOPP3-LP", e))?,
+            Topp3Solver::Socp => topp3_socp_expert(&problem, lp).map_err(|e| fail("TOPP3-SOCP", e))?,
+        };
+        if debug {
+            eprintln!(
+                "TOPP3-LP (stations {i0}..={i1} of {}): {:?}, {} iterations, {:.4} s",
+                self.s.len(),
+                sol.status,
+                sol.iterations,
+                sol.solve_time
+            );
+        }
+        Ok((prof, sol.status))
+    }
+
+    /// Is a rate row at station `k` nearly active in the LP just solved, at its solution `(a, b)`:
+    /// the row as that LP had it (linearised at copp's anchor: `reference` itself with `Direct`,
+    /// copp's adaptive anchor with `reference_b`, [`adaptive_anchor`]),
+    /// `(j_a + j_max h^3 / 2) a + j_b b + j_c c <= 3 j_max h / 2 - j_d` with `h = anchor^-1/2`,
+    /// within `slack * j_max h` of its bound, for either stencil of `c`? Only such rows loosen when
+    /// re-linearised around `(a, b)` and let the next solution move.
+    fn near_active(
+        &self,
+        k: usize,
+        (a, b): (&[f64], &[f64]),
+        reference: &[f64],
+        reference_b: Option<&[f64]>,
+        slack: f64,
+    ) -> bool {
+        let n = self.s.len();
+        let s = &self.s;
+        if k == 0 || k + 1 >= n {
+            return false;
+        }
+        let stencil = |v: &[f64], fwd: bool| {
+            if fwd {
+                (v[k + 1] - v[k]) / (s[k + 1] - s[k])
+            } else {
+                (v[k] - v[k - 1]) / (s[k] - s[k - 1])
+            }
+        };
+        // the stencils the LP has at k (copp: forward on [1, n - 2), backward on (1, n - 2])
+        let stencils: Vec<bool> = [(true, k + 2 < n), (false, k > 1)]
+            .iter()
+            .filter(|(_, ok)| *ok)
+            .map(|(f, _)| *f)
+            .collect();
+        let amax = self.topp2[k].max(1e-12);
+        for r in &self.third {
+            for (sign, jmax) in [(1.0, r.hi[k]), (-1.0, -r.lo[k])] {
+                if !jmax.is_finite() {
+                    continue;
+                }
+                let row = (sign * r.a[k], sign * r.b[k], sign * r.c[k], sign * r.d[k], jmax);
+                let anchor = match reference_b {
+                    None => reference[k],
+                    Some(rb) => stencils
+                        .iter()
+                        .map(|&f| adaptive_anchor(row, (reference[k], rb[k], stencil(rb, f)), amax))
+                        .fold(f64::INFINITY, f64::min),
+                };
+                let h = 1.0 / anchor.max(1e-10).sqrt();
+                for &f in &stencils {
+                    let lhs = (row.0 + 0.5 * jmax * h * h * h) * a[k] + row.1 * b[k] + row.2 * stencil(b, f);
+                    let rhs = 1.5 * jmax * h - row.3;
+                    if rhs - lhs <= slack * jmax * h {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The windows around the flagged stations, widened by `opts.window_margin` of the stations
+    /// each side and merged; `None` when they would cover most of the grid.
+    fn windows(&self, flags: &[bool], opts: &RateOptions) -> Option<Vec<(usize, usize)>> {
+        let n = self.s.len();
+        let margin = ((opts.window_margin * n as f64).ceil() as usize).max(4);
+        let mut windows: Vec<(usize, usize)> = Vec::new();
+        for k in (0..n).filter(|&k| flags[k]) {
+            let (lo, hi) = (k.saturating_sub(margin), (k + margin).min(n - 1));
+            match windows.last_mut() {
+                Some(w) if lo <= w.1 + margin => w.1 = w.1.max(hi),
+                _ => windows.push((lo, hi)),
+            }
+        }
+        let covered: usize = windows.iter().map(|w| w.1 - w.0).sum();
+        ((covered as f64) < opts.window_max_fraction * n as f64).then_some(windows)
+    }
+
     /// TOPP3-LP (or SOCP) linearised first around `(reference, reference_b)` (copp's `Direct`
-    /// anchors when `reference_b` is `None`), then around its last solution.
+    /// anchors when `reference_b` is `None`), then around its last solution. From the second solve
+    /// on, only the windows where the rate rows are nearly active ([`Self::windows`]) are solved
+    /// again, the rest held (re-linearising a slack row changes nothing there): the profile stays
+    /// feasible, the windows being joined at fixed `a`, `b`.
     fn iterate(
         &mut self,
         mut reference: Vec<f64>,
@@ -336,11 +491,14 @@ impl Stage {
         opts: &RateOptions,
         lp: &copp::solver::topp3_lp::ClarabelOptions,
     ) -> Result<Topp3Solution, Topp3Failure> {
-        let s = &self.s;
-        let cons = &mut self.cons;
-        let mut best: Option<(f64, Topp3Profile, JerkProfile)> = None;
+        let n = self.s.len();
+        let mut best: Option<(f64, Vec<f64>, Vec<f64>, JerkProfile)> = None;
         let mut durations_s = Vec::new();
         let debug = std::env::var_os("TAUT_RATE_DEBUG").is_some();
+        let mut stationary = (1, 1);
+        let mut current: Option<(Vec<f64>, Vec<f64>)> = None;
+        // stations whose rate rows were nearly active when last solved
+        let mut flags = vec![false; n];
         for _ in 0..opts.max_solves.max(1) {
             // interior linearisation points strictly positive (copp's requirement)
             let top = reference.iter().fold(0.0f64, |m, a| m.max(*a));
@@ -352,65 +510,106 @@ impl Stage {
                     a.max(0.0)
                 };
             }
-            let builder = Topp3ProblemBuilder::with_constraint(cons, 0, &reference, (0.0, 0.0), (0.0, 0.0))
-                .with_num_stationary_max(1);
-            let builder = match &reference_b {
-                Some(b) => builder.with_linearization_mode(LinearizationModeTopp3::GivenFeasibleAdaptive(b)),
-                None => builder,
+            let windows = match &current {
+                Some(_) if opts.window_slack > 0.0 => self.windows(&flags, opts),
+                _ => None,
             };
-            let problem = builder
-                .build_with_linearization()
-                .map_err(|e| fail("TOPP3 linearisation", e))?;
-            let (prof, sol) = match opts.solver {
-                Topp3Solver::Lp => topp3_lp_expert(&problem, lp).map_err(|e| fail("TOPP3-LP", e))?,
-                Topp3Solver::Socp => topp3_socp_expert(&problem, lp).map_err(|e| fail("TOPP3-SOCP", e))?,
-            };
-            if debug {
-                eprintln!(
-                    "TOPP3-LP ({} stations): {:?}, {} iterations, {:.3} s",
-                    s.len(),
-                    sol.status,
-                    sol.iterations,
-                    sol.solve_time
-                );
+            let windows = windows.unwrap_or_else(|| vec![(0, n - 1)]);
+            if windows.is_empty() {
+                // no rate row is nearly active: re-linearising changes nothing
+                break;
             }
-            let prof = match prof {
-                Some(p) if sol.status == SolverStatus::Solved || best.is_none() => p,
-                _ if best.is_some() => break,
-                _ => {
-                    return Err(fail(
-                        "TOPP3-LP",
-                        format!("Clarabel ended with {:?} on the first linearisation", sol.status),
-                    ))
+            let (mut a_new, mut b_new) = current.clone().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
+            let mut failed = false;
+            for &(i0, i1) in &windows {
+                let boundary = match &current {
+                    Some((a, b)) => ((a[i0], a[i1]), (b[i0], b[i1])),
+                    None => ((0.0, 0.0), (0.0, 0.0)),
+                };
+                let boundary = (
+                    (
+                        if i0 == 0 { 0.0 } else { boundary.0 .0 },
+                        if i1 == n - 1 { 0.0 } else { boundary.0 .1 },
+                    ),
+                    (
+                        if i0 == 0 { 0.0 } else { boundary.1 .0 },
+                        if i1 == n - 1 { 0.0 } else { boundary.1 .1 },
+                    ),
+                );
+                let (prof, status) = self.solve_window(
+                    (i0, i1),
+                    &reference,
+                    reference_b.as_deref(),
+                    boundary,
+                    opts,
+                    lp,
+                    debug,
+                )?;
+                let prof = match prof {
+                    Some(p) if status == SolverStatus::Solved || best.is_none() => p,
+                    _ if best.is_some() => {
+                        failed = true;
+                        break;
+                    }
+                    _ => {
+                        return Err(fail(
+                            "TOPP3-LP",
+                            format!("Clarabel ended with {status:?} on the first linearisation"),
+                        ))
+                    }
+                };
+                if (i0, i1) == (0, n - 1) {
+                    stationary = prof.num_stationary;
                 }
-            };
-            let (head, tail) = prof.num_stationary;
-            let motion = match JerkProfile::from_topp3(s, &prof.a, &prof.b, head, tail) {
+                // the window's inner stations (its ends stay at the values it was held to)
+                let (k0, k1) = (if i0 == 0 { 0 } else { i0 + 1 }, if i1 == n - 1 { n } else { i1 });
+                a_new[k0..k1].copy_from_slice(&prof.a[k0 - i0..k1 - i0]);
+                b_new[k0..k1].copy_from_slice(&prof.b[k0 - i0..k1 - i0]);
+            }
+            if failed {
+                break;
+            }
+            let (head, tail) = stationary;
+            let motion = match JerkProfile::from_topp3(&self.s, &a_new, &b_new, head, tail) {
                 Ok(m) => m,
                 Err(e) if best.is_none() => return Err(Topp3Failure::Stall { index: e.index }),
                 Err(_) => break,
             };
+            if opts.window_slack > 0.0 {
+                for &(i0, i1) in &windows {
+                    for (k, flag) in flags.iter_mut().enumerate().take(i1 + 1).skip(i0) {
+                        *flag = self.near_active(
+                            k,
+                            (&a_new, &b_new),
+                            &reference,
+                            reference_b.as_deref(),
+                            opts.window_slack,
+                        );
+                    }
+                }
+            }
             let t = motion.duration();
             durations_s.push(t);
             let done = best
                 .as_ref()
-                .is_some_and(|(tb, _, _)| (tb - t).abs() <= opts.tolerance * tb);
-            reference = prof.a.clone();
-            reference_b = Some(prof.b.clone());
-            if best.as_ref().is_none_or(|(tb, _, _)| t < *tb) {
-                best = Some((t, prof, motion));
+                .is_some_and(|(tb, ..)| (tb - t).abs() <= opts.tolerance * tb);
+            reference = a_new.clone();
+            reference_b = Some(b_new.clone());
+            current = Some((a_new.clone(), b_new.clone()));
+            if best.as_ref().is_none_or(|(tb, ..)| t < *tb) {
+                best = Some((t, a_new, b_new, motion));
             }
             if done {
                 break;
             }
         }
-        let Some((_, prof, profile)) = best else {
+        let Some((_, a, b, profile)) = best else {
             return Err(Topp3Failure::Solver("no solve".into()));
         };
         Ok(Topp3Solution {
             profile,
-            a: prof.a,
-            b: prof.b,
+            a,
+            b,
             durations_s,
             topp2_duration_s: self.topp2_duration_s,
         })
@@ -432,6 +631,13 @@ pub struct RateOptions {
     pub coarse_factor: usize,
     /// ... when that coarse grid has at least this many stations.
     pub coarse_min_points: usize,
+    /// From the second solve on, solve again only where a rate row is within this fraction of its
+    /// bound (0: always the whole grid) ...
+    pub window_slack: f64,
+    /// ... widened by this fraction of the stations each side ...
+    pub window_margin: f64,
+    /// ... unless the windows cover more than this fraction of the grid.
+    pub window_max_fraction: f64,
     /// TOPP3-LP (maximises `sum w_k a_k`, a proxy of the time) or TOPP3-SOCP (minimises the
     /// time itself through reciprocal cones).
     pub solver: Topp3Solver,
@@ -454,6 +660,9 @@ impl Default for RateOptions {
             tolerance: 1e-5,
             coarse_factor: 5,
             coarse_min_points: 40,
+            window_slack: 0.05,
+            window_margin: 0.02,
+            window_max_fraction: 0.7,
             solver: Topp3Solver::Lp,
         }
     }

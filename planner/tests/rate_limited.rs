@@ -393,3 +393,35 @@ fn speed_limit_violation_is_verified_and_reported() {
         "{msg}"
     );
 }
+
+/// The shortcuts of the solve (the coarse start, the windowed re-solves) give the duration of the
+/// plain sequence (TOPP2 start, every solve on the whole grid) to 1e-6, on T1 and T2 with and
+/// without their speed limits.
+#[test]
+fn coarse_start_and_windows_give_the_plain_sequence_duration() {
+    let robot = robot();
+    for base in [t1(), t2()] {
+        for limit in [SpeedLimit::Auto, base.speed_limit] {
+            let mut req = base.clone();
+            req.speed_limit = limit;
+            let limits = taut_planner::optimal::optimal_limits(&robot, &req);
+            let solve = |opts: RateOptions| {
+                taut_planner::rate_limited::rate_limited(&robot, &req.path, &limits, 2000.0, &opts)
+                    .unwrap()
+                    .profile
+                    .duration()
+            };
+            let fast = solve(RateOptions {
+                grid_points: 400,
+                ..Default::default()
+            });
+            let plain = solve(RateOptions {
+                grid_points: 400,
+                coarse_factor: 1,
+                window_slack: 0.0,
+                ..Default::default()
+            });
+            assert!((fast - plain).abs() < 1e-6 * plain, "{fast} s against {plain} s");
+        }
+    }
+}
