@@ -130,9 +130,12 @@ fn fail(what: &str, e: impl std::fmt::Display) -> Topp3Failure {
 /// near its limit: 3 fine solves instead of 5-6 on T1 and T2 (the coarse ones cost a tenth each).
 /// If anything fails on the way, the fine sequence starts from its TOPP2 profile as without.
 ///
-/// Only the first solve of a grid is on all its stations: the later ones re-solve only the
-/// windows around stations whose rate rows were nearly active (`opts.window_slack`), the rest of
-/// the profile held (a quarter of T1's stations, a fifth of T2's).
+/// The first fine solve from a coarse start keeps only the rows nearly active on the carried
+/// profile (`opts.prune_slack`; a third of T1's and a quarter of T2's at 1000 points), checking
+/// afterwards that every row left out holds (else the whole problem is solved). Only the first
+/// solve of a grid is on all its stations: the later ones re-solve only the windows around
+/// stations whose rate rows were nearly active (`opts.window_slack`), the rest of the profile
+/// held (a quarter of T1's stations, a fifth of T2's).
 ///
 /// The rows are built by copp and solved by Clarabel, not on Clarabel directly: copp's assembly
 /// (TOPP2-RA, linearisation, the sparse matrices) is under 1 % of the time, all the rest is
@@ -149,11 +152,16 @@ fn solve_scaled(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, T
     if let Some(idx) = coarse {
         let sub = rows.subset(&idx);
         if let Ok(c) = solve_scaled(&sub, opts) {
-            let (a, _) = carry(&sub.s, &c.a, &c.b, &rows.s);
+            let (a, b) = carry(&sub.s, &c.a, &c.b, &rows.s);
+            let presolved = if opts.prune_slack > 0.0 {
+                stage.pruned_first(rows, (&a, &b), opts, &lp)
+            } else {
+                None
+            };
             // the first fine solve anchored at the carried `a` itself (copp's `Direct`): the
             // carried profile is not a solution of the fine rows, and the adaptive anchors
             // (made for one) cost a fine solve more
-            if let Ok(mut sol) = stage.iterate(a, None, opts, &lp) {
+            if let Ok(mut sol) = stage.iterate(a, None, presolved, opts, &lp) {
                 let mut d = c.durations_s;
                 d.append(&mut sol.durations_s);
                 sol.durations_s = d;
@@ -162,7 +170,7 @@ fn solve_scaled(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, T
         }
     }
     let reference = stage.topp2.clone();
-    stage.iterate(reference, None, opts, &lp)
+    stage.iterate(reference, None, None, opts, &lp)
 }
 
 /// Clarabel's settings for the LP or SOCP.
@@ -282,6 +290,132 @@ impl Topp3Rows {
     }
 }
 
+/// A solution `(a, b, num_stationary)` on a whole grid.
+type Solved = (Vec<f64>, Vec<f64>, (usize, usize));
+
+/// Which rows of a [`Topp3Rows`] to keep, station by station (second-, third-order kinds).
+type Keep = (Vec<Vec<bool>>, Vec<Vec<bool>>);
+
+/// The runs `[r0, r1)` of `true` in `mask` (the whole grid without a mask).
+fn runs(mask: Option<&[bool]>, n: usize) -> Vec<(usize, usize)> {
+    let Some(m) = mask else { return vec![(0, n)] };
+    let mut out = Vec::new();
+    let mut start = None;
+    for (k, &on) in m.iter().enumerate() {
+        match (on, start) {
+            (true, None) => start = Some(k),
+            (false, Some(r0)) => {
+                out.push((r0, k));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(r0) = start {
+        out.push((r0, n));
+    }
+    out
+}
+
+/// copp's constraints of `rows` (only the kept stations of each row with `keep`).
+fn constraints(rows: &Topp3Rows, keep: Option<&Keep>) -> Result<Constraints, Topp3Failure> {
+    let s = &rows.s;
+    let n = s.len();
+    let mut cons = Constraints::with_capacity(1, n);
+    cons.with_s(s.as_slice()).map_err(|e| fail("grid", e))?;
+    cons.with_constraint_1order(rows.a_max.as_slice(), 0)
+        .map_err(|e| fail("speed rows", e))?;
+    // a side that is infinite everywhere is left out; a side infinite at some stations only is
+    // made large there
+    let side = |v: &[f64], big: f64| -> Option<Vec<f64>> {
+        v.iter()
+            .any(|x| x.is_finite())
+            .then(|| v.iter().map(|x| if x.is_finite() { *x } else { big }).collect())
+    };
+    for (i, r) in rows.second.iter().enumerate() {
+        for (bound, neg) in [(side(&r.hi, 1e12), false), (side(&r.lo, -1e12), true)] {
+            let Some(bound) = bound else { continue };
+            for (r0, r1) in runs(keep.map(|k| k.0[i].as_slice()), n) {
+                let len = r1 - r0;
+                let (a, b) = (matrix(&[&r.a[r0..r1]], len), matrix(&[&r.b[r0..r1]], len));
+                let m = matrix(&[&bound[r0..r1]], len);
+                cons.with_constraint_2order(&a.as_view(), &b.as_view(), &m.as_view(), r0, neg)
+                    .map_err(|e| fail("second-order rows", e))?;
+            }
+        }
+    }
+    for (i, r) in rows.third.iter().enumerate() {
+        for (bound, neg) in [(&r.hi, false), (&r.lo, true)] {
+            for (r0, r1) in runs(keep.map(|k| k.1[i].as_slice()), n) {
+                let len = r1 - r0;
+                let (a, b, c, d) = (
+                    matrix(&[&r.a[r0..r1]], len),
+                    matrix(&[&r.b[r0..r1]], len),
+                    matrix(&[&r.c[r0..r1]], len),
+                    matrix(&[&r.d[r0..r1]], len),
+                );
+                let m = matrix(&[&bound[r0..r1]], len);
+                cons.with_constraint_3order(
+                    &a.as_view(),
+                    &b.as_view(),
+                    &c.as_view(),
+                    &d.as_view(),
+                    &m.as_view(),
+                    r0,
+                    neg,
+                )
+                .map_err(|e| fail("third-order rows", e))?;
+            }
+        }
+    }
+    Ok(cons)
+}
+
+/// How close to its bounds a row is at the state `(a, b)` of station `k`, as the smallest
+/// fraction of its (scaled, O(1)) bound left: the second-order rows as they are, the third-order
+/// ones in their nonlinear form with both stencils of `c`.
+fn slack2(r: &SecondOrderRow, k: usize, a: &[f64], b: &[f64]) -> f64 {
+    let v = r.a[k] * a[k] + r.b[k] * b[k];
+    let mut m = f64::INFINITY;
+    if r.hi[k].is_finite() {
+        m = m.min(r.hi[k] - v);
+    }
+    if r.lo[k].is_finite() {
+        m = m.min(v - r.lo[k]);
+    }
+    m
+}
+
+fn slack3(r: &ThirdOrderRow, k: usize, s: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    let n = s.len();
+    let mut m = f64::INFINITY;
+    for (ok, c) in [
+        (
+            k + 1 < n,
+            if k + 1 < n {
+                (b[k + 1] - b[k]) / (s[k + 1] - s[k])
+            } else {
+                0.0
+            },
+        ),
+        (
+            k > 0,
+            if k > 0 {
+                (b[k] - b[k - 1]) / (s[k] - s[k - 1])
+            } else {
+                0.0
+            },
+        ),
+    ] {
+        if !ok {
+            continue;
+        }
+        let v = a[k].max(0.0).sqrt() * (r.a[k] * a[k] + r.b[k] * b[k] + r.c[k] * c + r.d[k]);
+        m = m.min(r.hi[k] - v).min(v - r.lo[k]);
+    }
+    m
+}
+
 /// copp's constraints of one grid, with the TOPP2 profile (and the bound `a <= a_TOPP2` set).
 struct Stage {
     s: Vec<f64>,
@@ -296,47 +430,7 @@ impl Stage {
     fn new(rows: &Topp3Rows) -> Result<Stage, Topp3Failure> {
         let s = &rows.s;
         let n = s.len();
-        let mut cons = Constraints::with_capacity(1, n);
-        cons.with_s(s.as_slice()).map_err(|e| fail("grid", e))?;
-        cons.with_constraint_1order(rows.a_max.as_slice(), 0)
-            .map_err(|e| fail("speed rows", e))?;
-        // a side that is infinite everywhere is left out; a side infinite at some stations only is
-        // made large there
-        let side = |v: &[f64], big: f64| -> Option<Vec<f64>> {
-            v.iter()
-                .any(|x| x.is_finite())
-                .then(|| v.iter().map(|x| if x.is_finite() { *x } else { big }).collect())
-        };
-        for r in &rows.second {
-            let (a, b) = (matrix(&[&r.a], n), matrix(&[&r.b], n));
-            for (bound, neg) in [(side(&r.hi, 1e12), false), (side(&r.lo, -1e12), true)] {
-                let Some(bound) = bound else { continue };
-                let m = matrix(&[&bound], n);
-                cons.with_constraint_2order(&a.as_view(), &b.as_view(), &m.as_view(), 0, neg)
-                    .map_err(|e| fail("second-order rows", e))?;
-            }
-        }
-        for r in &rows.third {
-            let (a, b, c, d) = (
-                matrix(&[&r.a], n),
-                matrix(&[&r.b], n),
-                matrix(&[&r.c], n),
-                matrix(&[&r.d], n),
-            );
-            for (bound, neg) in [(&r.hi, false), (&r.lo, true)] {
-                let m = matrix(&[bound], n);
-                cons.with_constraint_3order(
-                    &a.as_view(),
-                    &b.as_view(),
-                    &c.as_view(),
-                    &d.as_view(),
-                    &m.as_view(),
-                    0,
-                    neg,
-                )
-                .map_err(|e| fail("third-order rows", e))?;
-            }
-        }
+        let mut cons = constraints(rows, None)?;
         // TOPP2 on the same rows: the first linearisation point, and an upper bound on a
         let topp2 = {
             let problem = Topp2ProblemBuilder::with_constraint(&cons, (0, n - 1), (0.0, 0.0))
@@ -358,6 +452,87 @@ impl Stage {
             topp2,
             topp2_duration_s,
         })
+    }
+
+    /// The first solve of a grid from a carried coarse solution `(a, b)` with only the rows within
+    /// `opts.prune_slack` of a bound at `(a, b)` (widened by `opts.window_margin`, both ends kept
+    /// whole): `(a, b, num_stationary)`, or `None` unless every row left out holds at the solution
+    /// with half that slack (then the whole grid is solved as usual).
+    fn pruned_first(
+        &self,
+        rows: &Topp3Rows,
+        (a, b): (&[f64], &[f64]),
+        opts: &RateOptions,
+        lp: &copp::solver::topp3_lp::ClarabelOptions,
+    ) -> Option<Solved> {
+        let n = self.s.len();
+        let s = &self.s;
+        let margin = ((opts.window_margin * n as f64).ceil() as usize).max(4);
+        let widen = |near: Vec<bool>| -> Vec<bool> {
+            let mut m = vec![false; n];
+            for k in 0..n {
+                if near[k] || k <= margin || k + margin >= n - 1 {
+                    m[k.saturating_sub(margin)..(k + margin + 1).min(n)].fill(true);
+                }
+            }
+            m
+        };
+        let th = opts.prune_slack;
+        let keep: Keep = (
+            rows.second
+                .iter()
+                .map(|r| widen((0..n).map(|k| slack2(r, k, a, b) <= th).collect()))
+                .collect(),
+            rows.third
+                .iter()
+                .map(|r| widen((0..n).map(|k| slack3(r, k, s, a, b) <= th).collect()))
+                .collect(),
+        );
+        let mut cons = constraints(rows, Some(&keep)).ok()?;
+        let bound: Vec<f64> = self.topp2.iter().map(|v| v.max(1e-12)).collect();
+        cons.amax_substitute(&bound, 0).ok()?;
+        let mut reference = a.to_vec();
+        let top = reference.iter().fold(0.0f64, |m, v| m.max(*v));
+        for v in reference[1..n - 1].iter_mut() {
+            *v = v.max(1e-12 * top);
+        }
+        let problem = Topp3ProblemBuilder::with_constraint(&mut cons, 0, &reference, (0.0, 0.0), (0.0, 0.0))
+            .with_num_stationary_max(1)
+            .build_with_linearization()
+            .ok()?;
+        let (prof, sol) = match opts.solver {
+            Topp3Solver::Lp => topp3_lp_expert(&problem, lp).ok()?,
+            Topp3Solver::Socp => topp3_socp_expert(&problem, lp).ok()?,
+        };
+        if std::env::var_os("TAUT_RATE_DEBUG").is_some() {
+            let kept: usize = keep
+                .0
+                .iter()
+                .chain(&keep.1)
+                .map(|m| m.iter().filter(|x| **x).count())
+                .sum();
+            eprintln!(
+                "TOPP3-LP (pruned, {kept} of {} row-stations, of {n}): {:?}, {} iterations, {:.4} s",
+                n * (keep.0.len() + keep.1.len()),
+                sol.status,
+                sol.iterations,
+                sol.solve_time
+            );
+        }
+        let prof = prof.filter(|_| sol.status == SolverStatus::Solved)?;
+        // every row left out holds with half the slack
+        let (pa, pb) = (&prof.a, &prof.b);
+        let ok2 = rows
+            .second
+            .iter()
+            .zip(&keep.0)
+            .all(|(r, m)| (0..n).all(|k| m[k] || slack2(r, k, pa, pb) >= 0.5 * th));
+        let ok3 = rows
+            .third
+            .iter()
+            .zip(&keep.1)
+            .all(|(r, m)| (0..n).all(|k| m[k] || slack3(r, k, s, pa, pb) >= 0.5 * th));
+        (ok2 && ok3).then(|| (prof.a.clone(), prof.b.clone(), prof.num_stationary))
     }
 
     /// One TOPP3-LP (or SOCP) on the stations `i0..=i1`, linearised around `(reference,
@@ -488,6 +663,7 @@ impl Stage {
         &mut self,
         mut reference: Vec<f64>,
         mut reference_b: Option<Vec<f64>>,
+        mut presolved: Option<Solved>,
         opts: &RateOptions,
         lp: &copp::solver::topp3_lp::ClarabelOptions,
     ) -> Result<Topp3Solution, Topp3Failure> {
@@ -521,7 +697,12 @@ impl Stage {
             }
             let (mut a_new, mut b_new) = current.clone().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
             let mut failed = false;
-            for &(i0, i1) in &windows {
+            let done_already = presolved.is_some();
+            if let Some((a, b, st)) = presolved.take() {
+                // the first solve, done already ([`Stage::pruned_first`])
+                (a_new, b_new, stationary) = (a, b, st);
+            }
+            for &(i0, i1) in windows.iter().filter(|_| !done_already) {
                 let boundary = match &current {
                     Some((a, b)) => ((a[i0], a[i1]), (b[i0], b[i1])),
                     None => ((0.0, 0.0), (0.0, 0.0)),
@@ -638,6 +819,9 @@ pub struct RateOptions {
     pub window_margin: f64,
     /// ... unless the windows cover more than this fraction of the grid.
     pub window_max_fraction: f64,
+    /// The first solve from a coarse start keeps only the rows within this fraction of a bound at
+    /// the carried profile (0: all rows), see [`Stage::pruned_first`].
+    pub prune_slack: f64,
     /// TOPP3-LP (maximises `sum w_k a_k`, a proxy of the time) or TOPP3-SOCP (minimises the
     /// time itself through reciprocal cones).
     pub solver: Topp3Solver,
@@ -663,6 +847,7 @@ impl Default for RateOptions {
             window_slack: 0.05,
             window_margin: 0.02,
             window_max_fraction: 0.7,
+            prune_slack: 0.15,
             solver: Topp3Solver::Lp,
         }
     }
