@@ -154,7 +154,7 @@ fn solve_scaled(rows: &Topp3Rows, opts: &RateOptions) -> Result<Topp3Solution, T
         if let Ok(c) = solve_scaled(&sub, opts) {
             let (a, b) = carry(&sub.s, &c.a, &c.b, &rows.s);
             let presolved = if opts.prune_slack > 0.0 {
-                stage.pruned_first(rows, (&a, &b), opts, &lp)
+                stage.pruned_first((&a, &b), opts, &lp)
             } else {
                 None
             };
@@ -192,6 +192,53 @@ fn clarabel_options(opts: &RateOptions) -> Result<copp::solver::topp3_lp::Clarab
         .allow_almost_solved(true)
         .build()
         .map_err(|e| fail("Clarabel options", e))
+}
+
+/// [`Stage::solve_window`] on each window, spliced into the current solution (zero at first):
+/// `(a, b, num_stationary if the whole grid was solved)`, or `None` when a window's solve was
+/// not accepted and there is an earlier solution to keep.
+#[allow(clippy::too_many_arguments)]
+fn run_windows(
+    cons: &mut Constraints,
+    n: usize,
+    windows: &[(usize, usize)],
+    current: &Option<(Vec<f64>, Vec<f64>)>,
+    reference: &[f64],
+    reference_b: Option<&[f64]>,
+    have_best: bool,
+    opts: &RateOptions,
+    lp: &copp::solver::topp3_lp::ClarabelOptions,
+    debug: bool,
+) -> Result<Option<Spliced>, Topp3Failure> {
+    let (mut a_new, mut b_new) = current.clone().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
+    let mut stationary = None;
+    for &(i0, i1) in windows {
+        let held = |v: &[f64], k: usize| if k == 0 || k == n - 1 { 0.0 } else { v[k] };
+        let boundary = match current {
+            Some((a, b)) => ((held(a, i0), held(a, i1)), (held(b, i0), held(b, i1))),
+            None => ((0.0, 0.0), (0.0, 0.0)),
+        };
+        let (prof, status) =
+            Stage::solve_window(cons, (i0, i1), reference, reference_b, boundary, opts, lp, debug)?;
+        let prof = match prof {
+            Some(p) if status == SolverStatus::Solved || !have_best => p,
+            _ if have_best => return Ok(None),
+            _ => {
+                return Err(fail(
+                    "TOPP3-LP",
+                    format!("Clarabel ended with {status:?} on the first linearisation"),
+                ))
+            }
+        };
+        if (i0, i1) == (0, n - 1) {
+            stationary = Some(prof.num_stationary);
+        }
+        // the window's inner stations (its ends stay at the values it was held to)
+        let (k0, k1) = (if i0 == 0 { 0 } else { i0 + 1 }, if i1 == n - 1 { n } else { i1 });
+        a_new[k0..k1].copy_from_slice(&prof.a[k0 - i0..k1 - i0]);
+        b_new[k0..k1].copy_from_slice(&prof.b[k0 - i0..k1 - i0]);
+    }
+    Ok(Some((a_new, b_new, stationary)))
 }
 
 /// copp's anchor of one third-order row `(j_a, j_b, j_c, j_d, j_max)` linearised adaptively at the
@@ -289,6 +336,9 @@ impl Topp3Rows {
         }
     }
 }
+
+/// The windows' solutions spliced in: `(a, b, num_stationary if the whole grid was solved)`.
+type Spliced = (Vec<f64>, Vec<f64>, Option<(usize, usize)>);
 
 /// A solution `(a, b, num_stationary)` on a whole grid.
 type Solved = (Vec<f64>, Vec<f64>, (usize, usize));
@@ -419,7 +469,8 @@ fn slack3(r: &ThirdOrderRow, k: usize, s: &[f64], a: &[f64], b: &[f64]) -> f64 {
 /// copp's constraints of one grid, with the TOPP2 profile (and the bound `a <= a_TOPP2` set).
 struct Stage {
     s: Vec<f64>,
-    /// The (scaled) third-order rows, for [`Stage::windows`].
+    /// The (scaled) rows, for [`Stage::windows`] and the pruned solves.
+    rows: Topp3Rows,
     third: Vec<ThirdOrderRow>,
     cons: Constraints,
     topp2: Vec<f64>,
@@ -447,6 +498,7 @@ impl Stage {
             .map_err(|e| fail("speed rows", e))?;
         Ok(Stage {
             s: s.clone(),
+            rows: rows.clone(),
             third: rows.third.clone(),
             cons,
             topp2,
@@ -454,17 +506,9 @@ impl Stage {
         })
     }
 
-    /// The first solve of a grid from a carried coarse solution `(a, b)` with only the rows within
-    /// `opts.prune_slack` of a bound at `(a, b)` (widened by `opts.window_margin`, both ends kept
-    /// whole): `(a, b, num_stationary)`, or `None` unless every row left out holds at the solution
-    /// with half that slack (then the whole grid is solved as usual).
-    fn pruned_first(
-        &self,
-        rows: &Topp3Rows,
-        (a, b): (&[f64], &[f64]),
-        opts: &RateOptions,
-        lp: &copp::solver::topp3_lp::ClarabelOptions,
-    ) -> Option<Solved> {
+    /// The rows within `opts.prune_slack` of a bound at `(a, b)`, station by station, widened by
+    /// `opts.window_margin` (both ends of the grid kept whole).
+    fn keep_mask(&self, (a, b): (&[f64], &[f64]), opts: &RateOptions) -> Keep {
         let n = self.s.len();
         let s = &self.s;
         let margin = ((opts.window_margin * n as f64).ceil() as usize).max(4);
@@ -478,61 +522,93 @@ impl Stage {
             m
         };
         let th = opts.prune_slack;
-        let keep: Keep = (
-            rows.second
+        (
+            self.rows
+                .second
                 .iter()
                 .map(|r| widen((0..n).map(|k| slack2(r, k, a, b) <= th).collect()))
                 .collect(),
-            rows.third
+            self.rows
+                .third
                 .iter()
                 .map(|r| widen((0..n).map(|k| slack3(r, k, s, a, b) <= th).collect()))
                 .collect(),
-        );
-        let mut cons = constraints(rows, Some(&keep)).ok()?;
+        )
+    }
+
+    /// copp's constraints with only the rows of [`Stage::keep_mask`], and that mask.
+    fn pruned_constraints(
+        &self,
+        (a, b): (&[f64], &[f64]),
+        opts: &RateOptions,
+    ) -> Option<(Constraints, Keep)> {
+        let keep = self.keep_mask((a, b), opts);
+        let mut cons = constraints(&self.rows, Some(&keep)).ok()?;
         let bound: Vec<f64> = self.topp2.iter().map(|v| v.max(1e-12)).collect();
         cons.amax_substitute(&bound, 0).ok()?;
+        Some((cons, keep))
+    }
+
+    /// Does every row left out by `keep` hold at `(a, b)` on the `windows` with half the slack
+    /// it was left out with?
+    fn left_out_hold(
+        &self,
+        keep: &Keep,
+        windows: &[(usize, usize)],
+        (a, b): (&[f64], &[f64]),
+        opts: &RateOptions,
+    ) -> bool {
+        let th = 0.5 * opts.prune_slack;
+        let s = &self.s;
+        windows.iter().all(|&(i0, i1)| {
+            (i0..=i1).all(|k| {
+                self.rows
+                    .second
+                    .iter()
+                    .zip(&keep.0)
+                    .all(|(r, m)| m[k] || slack2(r, k, a, b) >= th)
+                    && self
+                        .rows
+                        .third
+                        .iter()
+                        .zip(&keep.1)
+                        .all(|(r, m)| m[k] || slack3(r, k, s, a, b) >= th)
+            })
+        })
+    }
+
+    /// The first solve of a grid from a carried coarse solution `(a, b)` with only the rows within
+    /// `opts.prune_slack` of a bound at `(a, b)` ([`Stage::keep_mask`]): `(a, b, num_stationary)`,
+    /// or `None` unless every row left out holds at the solution with half that slack (then the
+    /// whole grid is solved as usual).
+    fn pruned_first(
+        &self,
+        (a, b): (&[f64], &[f64]),
+        opts: &RateOptions,
+        lp: &copp::solver::topp3_lp::ClarabelOptions,
+    ) -> Option<Solved> {
+        let n = self.s.len();
+        let (mut cons, keep) = self.pruned_constraints((a, b), opts)?;
         let mut reference = a.to_vec();
         let top = reference.iter().fold(0.0f64, |m, v| m.max(*v));
         for v in reference[1..n - 1].iter_mut() {
             *v = v.max(1e-12 * top);
         }
-        let problem = Topp3ProblemBuilder::with_constraint(&mut cons, 0, &reference, (0.0, 0.0), (0.0, 0.0))
-            .with_num_stationary_max(1)
-            .build_with_linearization()
-            .ok()?;
-        let (prof, sol) = match opts.solver {
-            Topp3Solver::Lp => topp3_lp_expert(&problem, lp).ok()?,
-            Topp3Solver::Socp => topp3_socp_expert(&problem, lp).ok()?,
-        };
-        if std::env::var_os("TAUT_RATE_DEBUG").is_some() {
-            let kept: usize = keep
-                .0
-                .iter()
-                .chain(&keep.1)
-                .map(|m| m.iter().filter(|x| **x).count())
-                .sum();
-            eprintln!(
-                "TOPP3-LP (pruned, {kept} of {} row-stations, of {n}): {:?}, {} iterations, {:.4} s",
-                n * (keep.0.len() + keep.1.len()),
-                sol.status,
-                sol.iterations,
-                sol.solve_time
-            );
-        }
-        let prof = prof.filter(|_| sol.status == SolverStatus::Solved)?;
-        // every row left out holds with half the slack
-        let (pa, pb) = (&prof.a, &prof.b);
-        let ok2 = rows
-            .second
-            .iter()
-            .zip(&keep.0)
-            .all(|(r, m)| (0..n).all(|k| m[k] || slack2(r, k, pa, pb) >= 0.5 * th));
-        let ok3 = rows
-            .third
-            .iter()
-            .zip(&keep.1)
-            .all(|(r, m)| (0..n).all(|k| m[k] || slack3(r, k, s, pa, pb) >= 0.5 * th));
-        (ok2 && ok3).then(|| (prof.a.clone(), prof.b.clone(), prof.num_stationary))
+        let debug = std::env::var_os("TAUT_RATE_DEBUG").is_some();
+        let (prof, status) = Stage::solve_window(
+            &mut cons,
+            (0, n - 1),
+            &reference,
+            None,
+            ((0.0, 0.0), (0.0, 0.0)),
+            opts,
+            lp,
+            debug,
+        )
+        .ok()?;
+        let prof = prof.filter(|_| status == SolverStatus::Solved)?;
+        self.left_out_hold(&keep, &[(0, n - 1)], (&prof.a, &prof.b), opts)
+            .then(|| (prof.a.clone(), prof.b.clone(), prof.num_stationary))
     }
 
     /// One TOPP3-LP (or SOCP) on the stations `i0..=i1`, linearised around `(reference,
@@ -540,7 +616,7 @@ impl Stage {
     /// path's ends: copp's stationary intervals; elsewhere the current solution's values).
     #[allow(clippy::too_many_arguments)]
     fn solve_window(
-        &mut self,
+        cons: &mut Constraints,
         (i0, i1): (usize, usize),
         reference: &[f64],
         reference_b: Option<&[f64]>,
@@ -550,9 +626,8 @@ impl Stage {
         debug: bool,
     ) -> Result<(Option<Topp3Profile>, SolverStatus), Topp3Failure> {
         let reference = &reference[i0..=i1];
-        let builder =
-            Topp3ProblemBuilder::with_constraint(&mut self.cons, i0, reference, boundary.0, boundary.1)
-                .with_num_stationary_max(1);
+        let builder = Topp3ProblemBuilder::with_constraint(cons, i0, reference, boundary.0, boundary.1)
+            .with_num_stationary_max(1);
         let builder = match reference_b {
             Some(b) => {
                 builder.with_linearization_mode(LinearizationModeTopp3::GivenFeasibleAdaptive(&b[i0..=i1]))
@@ -569,7 +644,7 @@ impl Stage {
         if debug {
             eprintln!(
                 "TOPP3-LP (stations {i0}..={i1} of {}): {:?}, {} iterations, {:.4} s",
-                self.s.len(),
+                cons.len(),
                 sol.status,
                 sol.iterations,
                 sol.solve_time
@@ -702,50 +777,54 @@ impl Stage {
                 // the first solve, done already ([`Stage::pruned_first`])
                 (a_new, b_new, stationary) = (a, b, st);
             }
-            for &(i0, i1) in windows.iter().filter(|_| !done_already) {
-                let boundary = match &current {
-                    Some((a, b)) => ((a[i0], a[i1]), (b[i0], b[i1])),
-                    None => ((0.0, 0.0), (0.0, 0.0)),
+            if !done_already {
+                // rows far from their bounds at the current solution left out (checked after)
+                let mut pruned = match &current {
+                    Some((a, b)) if opts.prune_slack > 0.0 => self.pruned_constraints((a, b), opts),
+                    _ => None,
                 };
-                let boundary = (
-                    (
-                        if i0 == 0 { 0.0 } else { boundary.0 .0 },
-                        if i1 == n - 1 { 0.0 } else { boundary.0 .1 },
-                    ),
-                    (
-                        if i0 == 0 { 0.0 } else { boundary.1 .0 },
-                        if i1 == n - 1 { 0.0 } else { boundary.1 .1 },
-                    ),
-                );
-                let (prof, status) = self.solve_window(
-                    (i0, i1),
-                    &reference,
-                    reference_b.as_deref(),
-                    boundary,
-                    opts,
-                    lp,
-                    debug,
-                )?;
-                let prof = match prof {
-                    Some(p) if status == SolverStatus::Solved || best.is_none() => p,
-                    _ if best.is_some() => {
-                        failed = true;
-                        break;
+                let mut outcome = None;
+                if let Some((cons, keep)) = pruned.as_mut() {
+                    let o = run_windows(
+                        cons,
+                        n,
+                        &windows,
+                        &current,
+                        &reference,
+                        reference_b.as_deref(),
+                        best.is_some(),
+                        opts,
+                        lp,
+                        debug,
+                    )?;
+                    outcome = o.filter(|(a, b, _)| self.left_out_hold(keep, &windows, (a, b), opts));
+                    if outcome.is_none() && debug {
+                        eprintln!("  pruned windows rejected: solving them with every row");
                     }
-                    _ => {
-                        return Err(fail(
-                            "TOPP3-LP",
-                            format!("Clarabel ended with {status:?} on the first linearisation"),
-                        ))
-                    }
-                };
-                if (i0, i1) == (0, n - 1) {
-                    stationary = prof.num_stationary;
                 }
-                // the window's inner stations (its ends stay at the values it was held to)
-                let (k0, k1) = (if i0 == 0 { 0 } else { i0 + 1 }, if i1 == n - 1 { n } else { i1 });
-                a_new[k0..k1].copy_from_slice(&prof.a[k0 - i0..k1 - i0]);
-                b_new[k0..k1].copy_from_slice(&prof.b[k0 - i0..k1 - i0]);
+                if outcome.is_none() {
+                    outcome = run_windows(
+                        &mut self.cons,
+                        n,
+                        &windows,
+                        &current,
+                        &reference,
+                        reference_b.as_deref(),
+                        best.is_some(),
+                        opts,
+                        lp,
+                        debug,
+                    )?;
+                }
+                match outcome {
+                    Some((a, b, st)) => {
+                        (a_new, b_new) = (a, b);
+                        if let Some(st) = st {
+                            stationary = st;
+                        }
+                    }
+                    None => failed = true,
+                }
             }
             if failed {
                 break;
