@@ -9,11 +9,15 @@
 //!
 //! (using `da/ds = 2 b`, `db/ds = c`): the third-order row form
 //! `sqrt(a) (j_a a + j_b b + j_c c + j_d) <= j_max` of `copp`'s TOPP3 (Wang et al., IJMTM 215,
-//! 2026). The problem is solved by `copp`'s TOPP3-LP (Clarabel interior point, equilibration off,
-//! one thread): the rate rows are linearised around a reference `a(s)` (an inner approximation:
-//! the tangent of the convex `1/sqrt(a)` lies below it), first the TOPP2 (rigid time-optimal)
-//! profile of the same grid, then the last TOPP3 solution, until the duration changes by less
-//! than [`RateOptions::tolerance`]. The rest points at both ends (`a = b = 0`, where `c` is
+//! 2026). The problem is solved by `copp`'s TOPP3-LP (Clarabel interior point, rows scaled,
+//! equilibration on, no iterative refinement, one thread): the rate rows are linearised around a
+//! reference `a(s)` (an inner approximation: the tangent of the convex `1/sqrt(a)` lies below it),
+//! first the solution on a coarser grid (or the TOPP2, rigid time-optimal, profile), then the last
+//! TOPP3 solution, until the duration changes by less than [`RateOptions::tolerance`]; after the
+//! first solve only the windows where rate rows are nearly active are solved again, and rows far
+//! from their bounds are left out and checked afterwards ([`solve_topp3`]). With a speed limit
+//! the middle Bezier control point of `a(s)` on each interval is bounded too, so that the speed
+//! holds between the stations. The rest points at both ends (`a = b = 0`, where `c` is
 //! undefined) are copp's stationary intervals (constant `sddd`, `num_stationary = (1, 1)`, as
 //! copp recommends); the grid is refined geometrically towards both ends (first and last interval
 //! [`RateOptions::end_fraction`] of the path length) so that these intervals cost no time.
