@@ -899,7 +899,7 @@ pub struct RateOptions {
     /// ... unless the windows cover more than this fraction of the grid.
     pub window_max_fraction: f64,
     /// The first solve from a coarse start keeps only the rows within this fraction of a bound at
-    /// the carried profile (0: all rows), see [`Stage::pruned_first`].
+    /// the carried profile (0: all rows), see [`solve_topp3`].
     pub prune_slack: f64,
     /// TOPP3-LP (maximises `sum w_k a_k`, a proxy of the time) or TOPP3-SOCP (minimises the
     /// time itself through reciprocal cones).
