@@ -3,8 +3,13 @@
 //! says which with `kind` ([`params::PlanarKind`]); without `kind` it is the Padova machine
 //! ([`crate::Robot`]), whose model and results are unchanged.
 
+pub mod distribution;
 pub mod model;
 pub mod params;
+pub mod wrench;
+pub mod workspace;
 
 pub use model::{DistributionError, PlanarRobot};
 pub use params::{kind_of, PlanarKind, PlanarParams};
+pub use workspace::{PlanarWorkspace, PlanarWorkspacePoint};
+pub use wrench::WrenchRow;

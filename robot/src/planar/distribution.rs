@@ -1,0 +1,175 @@
+//! The exact tension distribution of a point-mass payload on `m >= 2` cables: the quadratic
+//! programme
+//!
+//! `min |T - T_mid|^2  s.t.  W(x) T = w,  t_min <= T_i <= t_max`            (QP)
+//!
+//! (`T_mid` the middle of the bounds), solved exactly by its active sets. Every cable is free,
+//! at `t_min` or at `t_max`; for a choice `S` of the fixed ones the free tensions solve the
+//! equality-constrained problem in closed form,
+//!
+//! `T_F = T_mid + W_F^T (W_F W_F^T)^-1 (w - W_S T_S - W_F T_mid)`           (rank W_F = 2)
+//!
+//! (the rank-1 case, all free cables parallel, in [`free_tensions`]). The optimum `T*` of (QP) is
+//! the candidate of its own active set (the problem restricted to that face is strictly convex and
+//! `T*` is interior to the box in the free cables), and every candidate within the bounds is
+//! feasible for (QP), so the feasible candidate of least cost is `T*`; if no candidate is within
+//! the bounds, (QP) is infeasible. With bounds common to all cables each fixed cable costs exactly
+//! `r^2`, `r = (t_max - t_min) / 2`, so a choice with `|S| r^2 >=` the best cost so far is skipped:
+//! when the plain minimum-norm solution (`S` empty, the first candidate) is within the bounds it is
+//! returned after one 2 x 2 solve. The cost is at most `3^m` such solves (81 for `m = 4`).
+//!
+//! Why not an interior-point solver (`clarabel`): this is exact (no iteration tolerance), needs no
+//! setup per call, and for the family's `m <= 4` costs about a microsecond, which the controller
+//! can afford at every 1 kHz tick.
+
+use super::model::{DistributionError, PlanarRobot};
+use nalgebra::{DVector, Vector2};
+
+/// `|a x b|` below this (unit vectors) counts as parallel.
+const PARALLEL: f64 = 1e-12;
+
+/// The free tensions of one active set: `T_F` minimising `sum_F (T_i - mid)^2` subject to
+/// `sum_F T_i u_i = rest`, written into `out` (indexed like `free`); `None` if no tensions of the
+/// free cables give `rest` (to `tol`, in N).
+///
+/// * rank 2: `T_i = mid + u_i . G^-1 (rest - mid sum_F u_i)`, `G = sum_F u_i u_i^T`;
+/// * rank 1 (all free `u_i = s_i d`, `s_i = +-1`): `rest` must be along `d`, and
+///   `T_i = mid + s_i (d . rest - mid sum_F s_j) / |F|`;
+/// * no free cable: `rest` must vanish.
+fn free_tensions(u: &[Vector2<f64>], free: &[usize], rest: Vector2<f64>, mid: f64, tol: f64, out: &mut [f64]) -> bool {
+    if free.is_empty() {
+        return rest.norm() <= tol;
+    }
+    let (mut g00, mut g01, mut g11) = (0.0, 0.0, 0.0);
+    let mut su = Vector2::zeros();
+    for &i in free {
+        let v = u[i];
+        g00 += v.x * v.x;
+        g01 += v.x * v.y;
+        g11 += v.y * v.y;
+        su += v;
+    }
+    let det = g00 * g11 - g01 * g01;
+    if det > PARALLEL * (g00 + g11).powi(2).max(1.0) {
+        let e = rest - mid * su;
+        let nu = Vector2::new(g11 * e.x - g01 * e.y, g00 * e.y - g01 * e.x) / det;
+        for (k, &i) in free.iter().enumerate() {
+            out[k] = mid + u[i].dot(&nu);
+        }
+        return true;
+    }
+    let d = u[free[0]];
+    if (d.x * rest.y - d.y * rest.x).abs() > tol {
+        return false;
+    }
+    let ssum: f64 = free.iter().map(|&i| u[i].dot(&d).signum()).sum();
+    let shift = (d.dot(&rest) - mid * ssum) / free.len() as f64;
+    for (k, &i) in free.iter().enumerate() {
+        out[k] = mid + u[i].dot(&d).signum() * shift;
+    }
+    true
+}
+
+impl PlanarRobot {
+    /// The unit vectors `u_i(x)` (the columns of [`PlanarRobot::structure_matrix`]).
+    pub fn unit_vectors(&self, x: Vector2<f64>) -> Vec<Vector2<f64>> {
+        (0..self.cable_count())
+            .map(|i| (self.exit_point(i) - x).normalize())
+            .collect()
+    }
+
+    /// Do the cables fail to span the plane at `x` (all `u_i` parallel, or the payload on an
+    /// exit)?
+    pub fn is_degenerate(&self, x: Vector2<f64>) -> bool {
+        let u = self.unit_vectors(x);
+        if u.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+            return true;
+        }
+        !(0..u.len()).any(|j| (0..j).any(|i| (u[i].x * u[j].y - u[i].y * u[j].x).abs() > PARALLEL.sqrt()))
+    }
+
+    /// Tensions in `[t_min, t_max]` with `W(x) T = w` closest to the middle of the bounds: the
+    /// exact solution of the QP `min |T - T_mid|^2 s.t. W T = w, t_min <= T <= t_max` by its
+    /// active sets (see the module [`crate::planar::distribution`]). Finds tensions wherever any
+    /// exist; [`DistributionError::Infeasible`] means none do (to 1e-9 of `t_max`).
+    pub fn distribute_exact(&self, x: Vector2<f64>, w: Vector2<f64>) -> Result<DVector<f64>, DistributionError> {
+        let b = self.params.limits;
+        self.distribute_exact_within(x, w, b.min_n(), b.max_n())
+    }
+
+    /// [`PlanarRobot::distribute_exact`] with other bounds `lo <= T_i <= hi` (`lo <= hi`).
+    pub fn distribute_exact_within(
+        &self,
+        x: Vector2<f64>,
+        w: Vector2<f64>,
+        lo: f64,
+        hi: f64,
+    ) -> Result<DVector<f64>, DistributionError> {
+        if self.is_degenerate(x) {
+            return Err(DistributionError::Degenerate { point: x });
+        }
+        let u = self.unit_vectors(x);
+        let m = u.len();
+        let mid = 0.5 * (lo + hi);
+        let r2 = (0.5 * (hi - lo)).powi(2);
+        let tol = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
+        let mut best = vec![0.0; m];
+        let mut best_cost = f64::INFINITY;
+        let mut state = vec![0u8; m]; // 0 free, 1 at lo, 2 at hi
+        let mut free = Vec::with_capacity(m);
+        let mut tf = vec![0.0; m];
+        let total = 3usize.pow(m as u32);
+        for code in 0..total {
+            let mut c = code;
+            let mut fixed = 0usize;
+            for s in state.iter_mut() {
+                *s = (c % 3) as u8;
+                c /= 3;
+                fixed += usize::from(*s != 0);
+            }
+            if fixed as f64 * r2 >= best_cost {
+                continue;
+            }
+            free.clear();
+            let mut rest = w;
+            for (i, &s) in state.iter().enumerate() {
+                match s {
+                    0 => free.push(i),
+                    1 => rest -= u[i] * lo,
+                    _ => rest -= u[i] * hi,
+                }
+            }
+            if !free_tensions(&u, &free, rest, mid, tol, &mut tf) {
+                continue;
+            }
+            let tf = &tf[..free.len()];
+            if tf.iter().any(|&t| t < lo - tol || t > hi + tol) {
+                continue;
+            }
+            let cost = fixed as f64 * r2 + tf.iter().map(|t| (t - mid).powi(2)).sum::<f64>();
+            if cost < best_cost {
+                best_cost = cost;
+                for (i, &s) in state.iter().enumerate() {
+                    best[i] = match s {
+                        1 => lo,
+                        2 => hi,
+                        _ => 0.0,
+                    };
+                }
+                for (k, &i) in free.iter().enumerate() {
+                    best[i] = tf[k].clamp(lo, hi);
+                }
+            }
+        }
+        if best_cost.is_finite() {
+            Ok(DVector::from_vec(best))
+        } else {
+            Err(DistributionError::Infeasible {
+                point: x,
+                wrench: w,
+                min_n: lo,
+                max_n: hi,
+            })
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! The wrench-feasible set of a point-mass payload and its rows along a path.
+//!
+//! The wrenches the cables can supply at `x` with tensions in `[t_min, t_max]` form the zonotope
+//! `Z(x) = { W T : T in [t_min, t_max]^m } = W T_mid + sum_i [-r, r] u_i`, `r = (t_max - t_min)/2`.
+//! In the plane a zonotope is the intersection of the slabs between its parallel facets, whose
+//! normals are `n_j = perp(u_j)`, with the support function
+//!
+//! `h(n) = n . W T_mid + r sum_i |n . u_i|`, so `w in Z(x)  <=>  -h(-n_j) <= n_j . w <= h(n_j)` for all `j`.
+//!
+//! (If all the `u_i` are parallel, `Z` is a segment along them and the slab along `u_1` is added.)
+//! Along a path `x(s)`, with `u = sdd` and `v = sd^2`, the required wrench is
+//! `w = m (x' u + x'' v - g)`, so each slab is one row linear in `(u, v)`:
+//!
+//! `lo_j <= m (n_j . x') u + m (n_j . x'') v - m n_j . g <= hi_j`,
+//!
+//! the form of the planner's TOPP-RA rows (`a u + b x + c` in `taut_planner::toppra`).
+
+use super::model::PlanarRobot;
+use crate::model::perp;
+use nalgebra::Vector2;
+
+/// One slab of the wrench-feasible set along a path: `lo <= a sdd + b sd^2 + c <= hi`, the
+/// component `n . w` of the required wrench `w = m (x' sdd + x'' sd^2 - g)` along `normal`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchRow {
+    /// The facet normal `n_j = perp(u_j)` (unit).
+    pub normal: Vector2<f64>,
+    /// The cable `j` whose direction the facets are parallel to (`m` for the extra slab along
+    /// `u_1` of a degenerate point).
+    pub cable: usize,
+    /// `m n . x'`, kg (times path units).
+    pub a: f64,
+    /// `m n . x''`.
+    pub b: f64,
+    /// `-m n . g`, N.
+    pub c: f64,
+    /// `-h(-n)` and `h(n)`, N.
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl WrenchRow {
+    /// `a sdd + b sd^2 + c` (that is `n . w`), N.
+    #[inline]
+    pub fn value(&self, sdd: f64, sd2: f64) -> f64 {
+        self.a * sdd + self.b * sd2 + self.c
+    }
+
+    /// By how much `n . w = value` leaves `[lo, hi]` (N; <= 0 inside).
+    #[inline]
+    pub fn excess(&self, value: f64) -> f64 {
+        (self.lo - value).max(value - self.hi)
+    }
+}
+
+impl PlanarRobot {
+    /// The support function of the wrench zonotope, `h(n) = n . W T_mid + r sum_i |n . u_i|`, N
+    /// (`u` the unit vectors at the point).
+    pub fn support(&self, u: &[Vector2<f64>], n: Vector2<f64>) -> f64 {
+        let b = self.params.limits;
+        let (mid, r) = (0.5 * (b.min_n() + b.max_n()), 0.5 * b.span_n());
+        u.iter().map(|ui| n.dot(ui) * mid + r * n.dot(ui).abs()).sum()
+    }
+
+    /// The facet normals of the zonotope at `x`: `perp(u_j)` for each cable, and `u_1` too if all
+    /// the `u_j` are parallel. `(normal, cable)`.
+    pub fn facet_normals(&self, x: Vector2<f64>) -> Vec<(Vector2<f64>, usize)> {
+        let u = self.unit_vectors(x);
+        let mut n: Vec<(Vector2<f64>, usize)> = u.iter().enumerate().map(|(j, v)| (perp(*v), j)).collect();
+        if self.is_degenerate(x) {
+            n.push((u[0], u.len()));
+        }
+        n
+    }
+
+    /// The slabs of the wrench-feasible set at `x` for a path through it with tangent
+    /// `dx_ds = x'(s)` and `d2x_ds2 = x''(s)` (see the module [`crate::planar::wrench`]):
+    /// `lo_j <= m (n_j . x') sdd + m (n_j . x'') sd^2 - m n_j . g <= hi_j`.
+    pub fn wrench_rows(&self, x: Vector2<f64>, dx_ds: Vector2<f64>, d2x_ds2: Vector2<f64>) -> Vec<WrenchRow> {
+        let mut out = Vec::with_capacity(self.cable_count() + 1);
+        self.wrench_rows_into(x, dx_ds, d2x_ds2, &mut out);
+        out
+    }
+
+    /// [`PlanarRobot::wrench_rows`] into a reused buffer (cleared first).
+    pub fn wrench_rows_into(&self, x: Vector2<f64>, dx_ds: Vector2<f64>, d2x_ds2: Vector2<f64>, out: &mut Vec<WrenchRow>) {
+        out.clear();
+        let u = self.unit_vectors(x);
+        let mass = self.params.payload.mass_kg;
+        let g = self.gravity();
+        for (n, cable) in self.facet_normals(x) {
+            out.push(WrenchRow {
+                normal: n,
+                cable,
+                a: mass * n.dot(&dx_ds),
+                b: mass * n.dot(&d2x_ds2),
+                c: -mass * n.dot(&g),
+                lo: -self.support(&u, -n),
+                hi: self.support(&u, n),
+            });
+        }
+    }
+
+    /// Is the wrench `w` in the zonotope at `x` (to `tol` N)? The facet test of the module
+    /// [`crate::planar::wrench`]; returns the most violated facet `(cable, excess in N)` if not.
+    pub fn wrench_feasible(&self, x: Vector2<f64>, w: Vector2<f64>, tol: f64) -> Result<(), (usize, f64)> {
+        let u = self.unit_vectors(x);
+        let mut worst: Option<(usize, f64)> = None;
+        for (n, cable) in self.facet_normals(x) {
+            let v = n.dot(&w);
+            let e = (-self.support(&u, -n) - v).max(v - self.support(&u, n));
+            if e > tol && worst.is_none_or(|(_, we)| e > we) {
+                worst = Some((cable, e));
+            }
+        }
+        match worst {
+            None => Ok(()),
+            Some(w) => Err(w),
+        }
+    }
+}
