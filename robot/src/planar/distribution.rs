@@ -85,7 +85,7 @@ impl PlanarRobot {
         if u.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
             return true;
         }
-        !(0..u.len()).any(|j| (0..j).any(|i| (u[i].x * u[j].y - u[i].y * u[j].x).abs() > PARALLEL.sqrt()))
+        !u.iter().any(|v| (u[0].x * v.y - u[0].y * v.x).abs() > PARALLEL.sqrt())
     }
 
     /// Tensions in `[t_min, t_max]` with `W(x) T = w` closest to the middle of the bounds: the

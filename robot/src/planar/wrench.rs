@@ -19,6 +19,9 @@ use super::model::PlanarRobot;
 use crate::model::perp;
 use nalgebra::Vector2;
 
+/// `|u_i x u_j|` below this for every pair: the cables are parallel (see [`PlanarRobot::is_degenerate`]).
+const PARALLEL: f64 = 1e-6;
+
 /// One slab of the wrench-feasible set along a path: `lo <= a sdd + b sd^2 + c <= hi`, the
 /// component `n . w` of the required wrench `w = m (x' sdd + x'' sd^2 - g)` along `normal`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,35 +85,56 @@ impl PlanarRobot {
         out
     }
 
-    /// [`PlanarRobot::wrench_rows`] into a reused buffer (cleared first).
+    /// [`PlanarRobot::wrench_rows`] into a reused buffer (cleared first; no allocation once the
+    /// buffer has room for `m + 1` rows).
     pub fn wrench_rows_into(&self, x: Vector2<f64>, dx_ds: Vector2<f64>, d2x_ds2: Vector2<f64>, out: &mut Vec<WrenchRow>) {
         out.clear();
-        let u = self.unit_vectors(x);
         let mass = self.params.payload.mass_kg;
         let g = self.gravity();
-        for (n, cable) in self.facet_normals(x) {
+        let m = self.cable_count();
+        let unit = |i: usize| (self.exit_point(i) - x).normalize();
+        let b = self.params.limits;
+        let (mid, r) = (0.5 * (b.min_n() + b.max_n()), 0.5 * b.span_n());
+        let mut push = |n: Vector2<f64>, cable: usize| {
+            // h(n) and -h(-n): centre n . W T_mid, half-width r sum |n . u_i|
+            let (mut centre, mut half) = (0.0, 0.0);
+            for i in 0..m {
+                let d = n.dot(&unit(i));
+                centre += d * mid;
+                half += r * d.abs();
+            }
             out.push(WrenchRow {
                 normal: n,
                 cable,
                 a: mass * n.dot(&dx_ds),
                 b: mass * n.dot(&d2x_ds2),
                 c: -mass * n.dot(&g),
-                lo: -self.support(&u, -n),
-                hi: self.support(&u, n),
+                lo: centre - half,
+                hi: centre + half,
             });
+        };
+        let mut spans = false;
+        let u0 = unit(0);
+        for j in 0..m {
+            let uj = unit(j);
+            spans |= (u0.x * uj.y - u0.y * uj.x).abs() > PARALLEL;
+            push(perp(uj), j);
+        }
+        if !spans {
+            push(u0, m);
         }
     }
 
     /// Is the wrench `w` in the zonotope at `x` (to `tol` N)? The facet test of the module
     /// [`crate::planar::wrench`]; returns the most violated facet `(cable, excess in N)` if not.
     pub fn wrench_feasible(&self, x: Vector2<f64>, w: Vector2<f64>, tol: f64) -> Result<(), (usize, f64)> {
-        let u = self.unit_vectors(x);
+        let mut rows = Vec::with_capacity(self.cable_count() + 1);
+        self.wrench_rows_into(x, Vector2::zeros(), Vector2::zeros(), &mut rows);
         let mut worst: Option<(usize, f64)> = None;
-        for (n, cable) in self.facet_normals(x) {
-            let v = n.dot(&w);
-            let e = (-self.support(&u, -n) - v).max(v - self.support(&u, n));
+        for row in &rows {
+            let e = row.excess(row.normal.dot(&w));
             if e > tol && worst.is_none_or(|(_, we)| e > we) {
-                worst = Some((cable, e));
+                worst = Some((row.cable, e));
             }
         }
         match worst {
