@@ -44,6 +44,7 @@ pub mod optimal;
 pub mod paper;
 pub mod path;
 pub mod path_spec;
+pub mod planar;
 pub mod pipeline;
 pub mod plan;
 pub mod profile;

@@ -40,21 +40,43 @@ fn free_tensions(u: &[Vector2<f64>], free: &[usize], rest: Vector2<f64>, mid: f6
     if free.is_empty() {
         return rest.norm() <= tol;
     }
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+    if free.len() == 2 {
+        // unique: Cramer's rule with cross products (accurate for nearly parallel cables)
+        let (ua, ub) = (u[free[0]], u[free[1]]);
+        let det = cross(ua, ub);
+        if det.abs() > PARALLEL.sqrt() * 1e-3 {
+            out[0] = cross(rest, ub) / det;
+            out[1] = cross(ua, rest) / det;
+            return true;
+        }
+    }
     let (mut g00, mut g01, mut g11) = (0.0, 0.0, 0.0);
     let mut su = Vector2::zeros();
-    for &i in free {
+    // det G = sum_{i<j} (u_i x u_j)^2 (Cauchy-Binet), free of the cancellation of g00 g11 - g01^2
+    let mut det = 0.0;
+    for (k, &i) in free.iter().enumerate() {
         let v = u[i];
         g00 += v.x * v.x;
         g01 += v.x * v.y;
         g11 += v.y * v.y;
         su += v;
+        for &j in &free[..k] {
+            det += cross(u[j], v).powi(2);
+        }
     }
-    let det = g00 * g11 - g01 * g01;
     if det > PARALLEL * (g00 + g11).powi(2).max(1.0) {
-        let e = rest - mid * su;
-        let nu = Vector2::new(g11 * e.x - g01 * e.y, g00 * e.y - g01 * e.x) / det;
+        let solve = |e: Vector2<f64>| Vector2::new(g11 * e.x - g01 * e.y, g00 * e.y - g01 * e.x) / det;
+        let nu = solve(rest - mid * su);
+        let mut back = Vector2::zeros();
         for (k, &i) in free.iter().enumerate() {
             out[k] = mid + u[i].dot(&nu);
+            back += u[i] * out[k];
+        }
+        // one step of iterative refinement of W_F T_F = rest (minimum-norm correction)
+        let dnu = solve(rest - back);
+        for (k, &i) in free.iter().enumerate() {
+            out[k] += u[i].dot(&dnu);
         }
         return true;
     }
