@@ -73,7 +73,11 @@ pub enum PlanarTiming {
 pub enum PlanarPlanError {
     /// A setting outside its range.
     #[error("`{key}` = {value}: {reason}")]
-    Setting { key: &'static str, value: String, reason: &'static str },
+    Setting {
+        key: &'static str,
+        value: String,
+        reason: &'static str,
+    },
     /// The cables do not span the plane at a path point (payload on an exit, or all cables
     /// parallel).
     #[error("path point at s = {s:.4}, ({x:.4}, {y:.4}) m: the cables do not span the plane there", x = point.x, y = point.y)]
@@ -89,14 +93,21 @@ pub enum PlanarPlanError {
         max_n: f64,
     },
     /// The quintic's single polynomial cannot pass a corner (tangent jump) of the path.
-    #[error("path has a corner at s = {s:.4}: a single quintic cannot stop there; use the time-optimal timing")]
+    #[error(
+        "path has a corner at s = {s:.4}: a single quintic cannot stop there; use the time-optimal timing"
+    )]
     Corner { s: f64 },
     /// The reachability analysis found no timing (`what` from [`Infeasibility`]).
     #[error("no time-optimal timing: {what}")]
     Toppra { what: String },
     /// The dense verification still fails after slowing the plan down.
     #[error("dense verification fails at t = {time_s:.4} s, s = {s:.4}: facet of cable {cable} exceeded by {excess_n:.3e} N", cable = cable + 1)]
-    Verification { time_s: f64, s: f64, cable: usize, excess_n: f64 },
+    Verification {
+        time_s: f64,
+        s: f64,
+        cable: usize,
+        excess_n: f64,
+    },
 }
 
 /// A sample of the dense verification that fails: where, and which facet.
@@ -162,7 +173,8 @@ impl<P: Path> PlanarPlan<P> {
     /// `w = m (xdd - g)` ([`PlanarRobot::distribute_exact`]).
     pub fn tensions_at(&self, time_s: f64) -> Result<DVector<f64>, DistributionError> {
         let p = self.sample(time_s);
-        self.robot.distribute_exact(p.x, self.robot.required_wrench(p.xdd))
+        self.robot
+            .distribute_exact(p.x, self.robot.required_wrench(p.xdd))
     }
 }
 
@@ -186,18 +198,34 @@ impl<P: Path> Reference for PlanarPlan<P> {
 fn check_settings(settings: &PlanarSettings) -> Result<(), PlanarPlanError> {
     let bad = |key, value: String, reason| Err(PlanarPlanError::Setting { key, value, reason });
     if settings.grid_points < 2 {
-        return bad("grid_points", settings.grid_points.to_string(), "must be at least 2");
+        return bad(
+            "grid_points",
+            settings.grid_points.to_string(),
+            "must be at least 2",
+        );
     }
     if settings.dense_samples < 2 {
-        return bad("dense_samples", settings.dense_samples.to_string(), "must be at least 2");
+        return bad(
+            "dense_samples",
+            settings.dense_samples.to_string(),
+            "must be at least 2",
+        );
     }
     if let Some(v) = settings.speed_limit {
         if !(v.is_finite() && v > 0.0) {
-            return bad("speed_limit", v.to_string(), "must be a finite number > 0 (path units/s)");
+            return bad(
+                "speed_limit",
+                v.to_string(),
+                "must be a finite number > 0 (path units/s)",
+            );
         }
     }
     if !(settings.margin.is_finite() && (0.0..0.5).contains(&settings.margin)) {
-        return bad("margin", settings.margin.to_string(), "must be in [0, 0.5) (a fraction of t_max - t_min)");
+        return bad(
+            "margin",
+            settings.margin.to_string(),
+            "must be in [0, 0.5) (a fraction of t_max - t_min)",
+        );
     }
     Ok(())
 }
@@ -218,7 +246,9 @@ fn corners<P: Path + ?Sized>(path: &P) -> Vec<f64> {
     let eps = 1e-9 * len.max(1.0);
     path.breakpoints()
         .into_iter()
-        .filter(|&b| (path.at(b - eps).dx - path.at(b + eps).dx).norm() > 1e-6 * path.at(b).dx.norm().max(1e-12))
+        .filter(|&b| {
+            (path.at(b - eps).dx - path.at(b + eps).dx).norm() > 1e-6 * path.at(b).dx.norm().max(1e-12)
+        })
         .collect()
 }
 
@@ -281,7 +311,9 @@ pub fn wrench_problem<P: Path + ?Sized>(
     let x_speed = settings.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
     let mut p = Problem::with_capacity(grid.len(), robot.cable_count() + 1, Discretization::Interpolation);
     for (&s, rows) in grid.iter().zip(&rows) {
-        let at_corner = corner.iter().any(|c| (c - s).abs() <= 1e-9 * path.length().max(1.0));
+        let at_corner = corner
+            .iter()
+            .any(|c| (c - s).abs() <= 1e-9 * path.length().max(1.0));
         p.push_point(s, if at_corner { 0.0 } else { x_speed });
         for r in rows {
             p.push_constraint(LinearConstraint {
@@ -299,12 +331,21 @@ pub fn wrench_problem<P: Path + ?Sized>(
 
 fn describe(e: Infeasibility, s: &[f64]) -> String {
     match e {
-        Infeasibility::Malformed { index } => format!("malformed problem at grid point {index} (s = {:.4})", s[index.min(s.len() - 1)]),
-        Infeasibility::Empty { index } => format!("no speed is controllable at grid point {index} (s = {:.4})", s[index]),
+        Infeasibility::Malformed { index } => format!(
+            "malformed problem at grid point {index} (s = {:.4})",
+            s[index.min(s.len() - 1)]
+        ),
+        Infeasibility::Empty { index } => format!(
+            "no speed is controllable at grid point {index} (s = {:.4})",
+            s[index]
+        ),
         Infeasibility::Start { x_start, lo, hi } => format!("start speed^2 {x_start} outside [{lo}, {hi}]"),
         Infeasibility::End { x_end, x_max } => format!("end speed^2 {x_end} above {x_max}"),
         Infeasibility::Unbounded { index } => {
-            format!("nothing bounds the path acceleration at grid point {index} (s = {:.4}): set a speed limit", s[index])
+            format!(
+                "nothing bounds the path acceleration at grid point {index} (s = {:.4}): set a speed limit",
+                s[index]
+            )
         }
     }
 }
@@ -314,7 +355,12 @@ fn describe(e: Infeasibility, s: &[f64]) -> String {
 /// with the exact bounds, no margin); the time scale `lambda` that makes each failing sample pass
 /// solves `lo <= n . w_0 + n . m xdd / lambda^2 <= hi` (`w_0 = -m g`), since slowing down by
 /// `lambda` keeps the points and divides `xdd` by `lambda^2`.
-pub fn verify_planar<P: Path + ?Sized>(robot: &PlanarRobot, path: &P, profile: &Profile, samples: usize) -> PlanarVerification {
+pub fn verify_planar<P: Path + ?Sized>(
+    robot: &PlanarRobot,
+    path: &P,
+    profile: &Profile,
+    samples: usize,
+) -> PlanarVerification {
     let tf = profile.duration();
     let mass = robot.params.payload.mass_kg;
     let mut rows = Vec::with_capacity(robot.cable_count() + 1);
@@ -463,7 +509,11 @@ fn quintic_tau(q: f64) -> f64 {
 /// The smallest `tf` of the rest-to-rest quintic whose `(sdd, sd^2)` keeps every wrench row and
 /// the speed limit at every grid point: `tf = 1 / sqrt(lambda_max)` (see the module doc), and the
 /// bounds on `lambda = 1/tf^2` of each row.
-pub fn quintic_min_time<P: Path + ?Sized>(robot: &PlanarRobot, path: &P, settings: &PlanarSettings) -> Result<f64, PlanarPlanError> {
+pub fn quintic_min_time<P: Path + ?Sized>(
+    robot: &PlanarRobot,
+    path: &P,
+    settings: &PlanarSettings,
+) -> Result<f64, PlanarPlanError> {
     check_settings(settings)?;
     if let Some(&s) = corners(path).first() {
         return Err(PlanarPlanError::Corner { s });

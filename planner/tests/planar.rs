@@ -7,13 +7,15 @@
 use std::path::Path as FsPath;
 use taut_planner::path::{Arc, Line, Path};
 use taut_planner::planar::{
-    plan_planar, plan_quintic, plan_time_optimal, quintic_min_time, PlanarPlanError, PlanarSettings, PlanarTiming,
+    plan_planar, plan_quintic, plan_time_optimal, quintic_min_time, PlanarPlanError, PlanarSettings,
+    PlanarTiming,
 };
 use taut_robot::planar::PlanarRobot;
 use taut_robot::Reference;
 
 fn load(name: &str) -> PlanarRobot {
-    PlanarRobot::load(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"))).unwrap()
+    PlanarRobot::load(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")))
+        .unwrap()
 }
 
 fn line(a: [f64; 2], b: [f64; 2]) -> Line {
@@ -56,28 +58,54 @@ fn vertical_line_under_two_symmetric_cables_is_the_closed_form_bang_bang() {
     let v: Vec<f64> = (0..=n).map(|k| fwd[k].min(bwd[k]).sqrt()).collect();
     let tf: f64 = (0..n).map(|k| 2.0 * h / (v[k] + v[k + 1])).sum();
     let rel = (plan.tf_s - tf).abs() / tf;
-    assert!(rel < 2e-3, "TOPP-RA {} s vs closed form {tf} s ({rel:e})", plan.tf_s);
+    assert!(
+        rel < 2e-3,
+        "TOPP-RA {} s vs closed form {tf} s ({rel:e})",
+        plan.tf_s
+    );
     assert!(plan.time_scale < 1.0 + 1e-3, "{}", plan.time_scale);
     // and the planned acceleration never exceeds the closed-form bound at any dense sample
     for k in 0..=2000 {
         let p = plan.sample(plan.tf_s * k as f64 / 2000.0);
         assert!(p.xdd.x.abs() < 1e-9);
-        assert!(p.xdd.y <= a_max(p.x.y) + 1e-3 * a_max(p.x.y) && p.xdd.y >= -g - 1e-6, "{p:?}");
+        assert!(
+            p.xdd.y <= a_max(p.x.y) + 1e-3 * a_max(p.x.y) && p.xdd.y >= -g - 1e-6,
+            "{p:?}"
+        );
     }
     // the start accelerates at the bound (tension limit active), the end at free fall
     let first = plan.sample(1e-6);
-    assert!((first.xdd.y - a_max(y0)).abs() < 1e-2 * a_max(y0), "{} vs {}", first.xdd.y, a_max(y0));
+    assert!(
+        (first.xdd.y - a_max(y0)).abs() < 1e-2 * a_max(y0),
+        "{} vs {}",
+        first.xdd.y,
+        a_max(y0)
+    );
     let last = plan.sample(plan.tf_s - 1e-6);
-    assert!((last.xdd.y - a_min(y1)).abs() < 1e-2 * g, "{} vs {}", last.xdd.y, a_min(y1));
+    assert!(
+        (last.xdd.y - a_min(y1)).abs() < 1e-2 * g,
+        "{} vs {}",
+        last.xdd.y,
+        a_min(y1)
+    );
 }
 
 fn cases() -> Vec<(PlanarRobot, PathCase)> {
     vec![
-        (load("point_mass_2cable"), PathCase::Line(line([-0.3, -0.3], [0.25, 0.1]))),
+        (
+            load("point_mass_2cable"),
+            PathCase::Line(line([-0.3, -0.3], [0.25, 0.1])),
+        ),
         (load("point_mass_2cable"), PathCase::Arc(arc(0.15))),
-        (load("point_mass_3cable"), PathCase::Line(line([-0.2, 0.2], [0.3, -0.3]))),
+        (
+            load("point_mass_3cable"),
+            PathCase::Line(line([-0.2, 0.2], [0.3, -0.3])),
+        ),
         (load("point_mass_3cable"), PathCase::Arc(arc(0.2))),
-        (load("point_mass_4cable"), PathCase::Line(line([-0.35, -0.4], [0.35, 0.4]))),
+        (
+            load("point_mass_4cable"),
+            PathCase::Line(line([-0.35, -0.4], [0.35, 0.4])),
+        ),
         (load("point_mass_4cable"), PathCase::Arc(arc(0.3))),
     ]
 }
@@ -103,11 +131,18 @@ fn assert_dense_tensions<P: Path + Clone>(plan: &taut_planner::planar::PlanarPla
     let b = r.params.limits;
     for k in 0..samples {
         let t = plan.tf_s * k as f64 / (samples - 1) as f64;
-        let tens = plan.tensions_at(t).unwrap_or_else(|e| panic!("{}: t = {t}: {e}", r.params.name));
+        let tens = plan
+            .tensions_at(t)
+            .unwrap_or_else(|e| panic!("{}: t = {t}: {e}", r.params.name));
         let p = plan.sample(t);
         let w = r.required_wrench(p.xdd);
         let res = r.structure_matrix(p.x) * &tens - nalgebra::DVector::from_column_slice(w.as_slice());
-        assert!(res.norm() < 1e-9 * b.max_n(), "{}: t = {t}: |W T - w| = {:e}, T = {tens}", r.params.name, res.norm());
+        assert!(
+            res.norm() < 1e-9 * b.max_n(),
+            "{}: t = {t}: |W T - w| = {:e}, T = {tens}",
+            r.params.name,
+            res.norm()
+        );
         assert!(tens.iter().all(|&v| v >= b.min_n() && v <= b.max_n()));
     }
 }
@@ -116,7 +151,13 @@ fn run<P: Path + Clone>(r: &PlanarRobot, path: &P) {
     let s = PlanarSettings::default();
     let q = plan_quintic(r, path, &s).unwrap();
     let o = plan_time_optimal(r, path, &s).unwrap();
-    assert!(o.tf_s <= q.tf_s * (1.0 + 1e-9), "{}: time-optimal {} > quintic {}", r.params.name, o.tf_s, q.tf_s);
+    assert!(
+        o.tf_s <= q.tf_s * (1.0 + 1e-9),
+        "{}: time-optimal {} > quintic {}",
+        r.params.name,
+        o.tf_s,
+        q.tf_s
+    );
     for plan in [&q, &o] {
         assert!(plan.verification.passed() && plan.verification.samples == 10_000);
         assert_dense_tensions(plan, 10_000);
@@ -154,7 +195,10 @@ fn quintic_time_is_tight_at_the_grid() {
             (0..s.grid_points).all(|k| {
                 let sk = len * k as f64 / (s.grid_points - 1) as f64;
                 // t with s(t) = sk by bisection on the quintic
-                let q = taut_planner::quintic::Quintic { length: len, tf_s: tf };
+                let q = taut_planner::quintic::Quintic {
+                    length: len,
+                    tf_s: tf,
+                };
                 let (mut lo, mut hi) = (0.0, tf);
                 for _ in 0..80 {
                     let mid = 0.5 * (lo + hi);
@@ -167,11 +211,16 @@ fn quintic_time_is_tight_at_the_grid() {
                 let (_, sd, sdd) = q.eval(0.5 * (lo + hi));
                 let pp = path.at(sk);
                 let w = r.required_wrench(pp.dx * sdd + pp.ddx * sd * sd);
-                r.distribute_exact_within(pp.x, w, b.min_n() + shrink * 0.999, b.max_n() - shrink * 0.999).is_ok()
+                r.distribute_exact_within(pp.x, w, b.min_n() + shrink * 0.999, b.max_n() - shrink * 0.999)
+                    .is_ok()
             })
         };
         assert!(feasible_at(tf), "{}: infeasible at tf = {tf}", r.params.name);
-        assert!(!feasible_at(tf * 0.999), "{}: feasible faster than tf = {tf}", r.params.name);
+        assert!(
+            !feasible_at(tf * 0.999),
+            "{}: feasible faster than tf = {tf}",
+            r.params.name
+        );
     }
 }
 
@@ -180,7 +229,9 @@ fn speed_limit_holds_and_binds() {
     let r = load("point_mass_4cable");
     let path = line([-0.35, -0.4], [0.35, 0.4]);
     let free = plan_time_optimal(&r, &path, &PlanarSettings::default()).unwrap();
-    let v_free = (0..=1000).map(|k| free.sample(free.tf_s * k as f64 / 1000.0).ld).fold(0.0, f64::max);
+    let v_free = (0..=1000)
+        .map(|k| free.sample(free.tf_s * k as f64 / 1000.0).ld)
+        .fold(0.0, f64::max);
     let v = 0.5 * v_free;
     for timing in [PlanarTiming::Quintic, PlanarTiming::TimeOptimal] {
         let s = PlanarSettings {
@@ -188,8 +239,13 @@ fn speed_limit_holds_and_binds() {
             ..PlanarSettings::default()
         };
         let p = plan_planar(&r, &path, timing, &s).unwrap();
-        let top = (0..=10_000).map(|k| p.sample(p.tf_s * k as f64 / 10_000.0).ld).fold(0.0, f64::max);
-        assert!(top <= v * (1.0 + 1e-9) && top > 0.99 * v, "{timing:?}: peak {top} vs limit {v}");
+        let top = (0..=10_000)
+            .map(|k| p.sample(p.tf_s * k as f64 / 10_000.0).ld)
+            .fold(0.0, f64::max);
+        assert!(
+            top <= v * (1.0 + 1e-9) && top > 0.99 * v,
+            "{timing:?}: peak {top} vs limit {v}"
+        );
     }
 }
 
@@ -213,6 +269,7 @@ fn bad_paths_and_settings_are_clear_errors() {
     let e = plan_quintic(&r, &line([0.0, 0.0], [0.1, 0.0]), &bad).unwrap_err();
     assert!(e.to_string().contains("speed_limit"), "{e}");
     // through an exit: degenerate
-    let e = plan_time_optimal(&r, &line([-0.2, 0.554], [0.2, 0.554]), &PlanarSettings::default()).unwrap_err();
+    let e =
+        plan_time_optimal(&r, &line([-0.2, 0.554], [0.2, 0.554]), &PlanarSettings::default()).unwrap_err();
     assert!(matches!(e, PlanarPlanError::Degenerate { .. }), "{e}");
 }

@@ -58,9 +58,17 @@ fn random_point(rng: &mut Rng) -> Vector2<f64> {
 fn check_solution(r: &PlanarRobot, x: Vector2<f64>, w: Vector2<f64>, t: &DVector<f64>) {
     let wm = r.structure_matrix(x);
     let res = &wm * t - DVector::from_column_slice(w.as_slice());
-    assert!(res.norm() < 1e-9 * r.params.limits.max_n(), "W T - w = {res} at {x:?}");
+    assert!(
+        res.norm() < 1e-9 * r.params.limits.max_n(),
+        "W T - w = {res} at {x:?}"
+    );
     let b = r.params.limits;
-    assert!(t.iter().all(|&v| v >= b.min_n() && v <= b.max_n()), "{t} outside [{}, {}]", b.min_n(), b.max_n());
+    assert!(
+        t.iter().all(|&v| v >= b.min_n() && v <= b.max_n()),
+        "{t} outside [{}, {}]",
+        b.min_n(),
+        b.max_n()
+    );
 }
 
 /// The zonotope facet test written out here: `-h(-n) <= n . w <= h(n)` for `n = perp(u_j)`;
@@ -106,7 +114,10 @@ fn two_cables_exact_and_closed_form_are_cramers_rule() {
             }
         } else if outside_by(t1) || outside_by(t2) {
             outside += 1;
-            assert!(r.distribute_exact(x, w).is_err(), "{x:?} {w:?}: Cramer gives {t1}, {t2}");
+            assert!(
+                r.distribute_exact(x, w).is_err(),
+                "{x:?} {w:?}: Cramer gives {t1}, {t2}"
+            );
         }
     }
     assert!(inside > 300 && outside > 300, "{inside} {outside}");
@@ -127,17 +138,29 @@ fn exact_distribution_finds_tensions_exactly_where_the_zonotope_holds_the_wrench
             let margin = zonotope_margin(&r.structure_matrix(x), b.min_n(), b.max_n(), w);
             match r.distribute_exact(x, w) {
                 Ok(t) => {
-                    assert!(margin > -1e-6, "{}: tensions found outside the zonotope ({margin})", r.params.name);
+                    assert!(
+                        margin > -1e-6,
+                        "{}: tensions found outside the zonotope ({margin})",
+                        r.params.name
+                    );
                     check_solution(&r, x, w, &t);
                     yes += 1;
                 }
                 Err(_) => {
-                    assert!(margin < 1e-6, "{}: zonotope holds {w:?} at {x:?} ({margin}) but no tensions", r.params.name);
+                    assert!(
+                        margin < 1e-6,
+                        "{}: zonotope holds {w:?} at {x:?} ({margin}) but no tensions",
+                        r.params.name
+                    );
                     no += 1;
                 }
             }
         }
-        assert!(yes > 200 && no > 200, "{}: {yes} feasible, {no} not", r.params.name);
+        assert!(
+            yes > 200 && no > 200,
+            "{}: {yes} feasible, {no} not",
+            r.params.name
+        );
     }
 }
 
@@ -170,7 +193,10 @@ fn exact_distribution_is_the_optimum_of_a_dense_search_of_the_null_space() {
     // Dense search over z (1-D for m = 3, 2-D for m = 4): the exact method must find tensions iff the
     // search does (away from the boundary) and its cost must not exceed the search's best.
     let mut rng = Rng(3);
-    for r in robots().into_iter().filter(|r| r.cable_count() == 3 || r.cable_count() == 4) {
+    for r in robots()
+        .into_iter()
+        .filter(|r| r.cable_count() == 3 || r.cable_count() == 4)
+    {
         let m = r.cable_count();
         let b = r.params.limits;
         let (lo, hi) = (b.min_n(), b.max_n());
@@ -194,7 +220,10 @@ fn exact_distribution_is_the_optimum_of_a_dense_search_of_the_null_space() {
             let mut strictly_inside = false;
             let mut visit = |z: &DVector<f64>| {
                 let t = &tp + &nb * z;
-                let slack = t.iter().map(|&v| (v - lo).min(hi - v)).fold(f64::INFINITY, f64::min);
+                let slack = t
+                    .iter()
+                    .map(|&v| (v - lo).min(hi - v))
+                    .fold(f64::INFINITY, f64::min);
                 if slack >= 0.0 {
                     best = best.min((&t - &tmid).norm_squared());
                 }
@@ -209,21 +238,36 @@ fn exact_distribution_is_the_optimum_of_a_dense_search_of_the_null_space() {
             } else {
                 for i in 0..steps {
                     for j in 0..steps {
-                        visit(&DVector::from_vec(vec![-zmax + h * i as f64, -zmax + h * j as f64]));
+                        visit(&DVector::from_vec(vec![
+                            -zmax + h * i as f64,
+                            -zmax + h * j as f64,
+                        ]));
                     }
                 }
             }
             match r.distribute_exact(x, w) {
                 Ok(t) => {
                     let cost = (&t - &tmid).norm_squared();
-                    assert!(cost <= best + 1e-6 * hi * hi, "{}: exact {cost} > search {best}", r.params.name);
+                    assert!(
+                        cost <= best + 1e-6 * hi * hi,
+                        "{}: exact {cost} > search {best}",
+                        r.params.name
+                    );
                     // and the search comes close to it (grid spacing h in z)
                     if best.is_finite() {
-                        assert!(best - cost < 2.0 * h * (cost.sqrt() + h) + 1e-9, "{}: {best} vs {cost}", r.params.name);
+                        assert!(
+                            best - cost < 2.0 * h * (cost.sqrt() + h) + 1e-9,
+                            "{}: {best} vs {cost}",
+                            r.params.name
+                        );
                     }
                     compared += 1;
                 }
-                Err(_) => assert!(!strictly_inside, "{}: search finds tensions at {x:?} for {w:?}", r.params.name),
+                Err(_) => assert!(
+                    !strictly_inside,
+                    "{}: search finds tensions at {x:?} for {w:?}",
+                    r.params.name
+                ),
             }
         }
         assert!(compared > 10, "{}: {compared}", r.params.name);
@@ -247,7 +291,9 @@ fn exact_distribution_satisfies_the_kkt_conditions_of_its_qp() {
             let Ok(t) = r.distribute_exact(x, w) else { continue };
             let wm = r.structure_matrix(x);
             let tol = 1e-7 * hi;
-            let free: Vec<usize> = (0..t.len()).filter(|&i| t[i] > lo + tol && t[i] < hi - tol).collect();
+            let free: Vec<usize> = (0..t.len())
+                .filter(|&i| t[i] > lo + tol && t[i] < hi - tol)
+                .collect();
             let wf = DMatrix::from_fn(2, free.len(), |rr, k| wm[(rr, free[k])]);
             let gram = &wf * wf.transpose();
             if free.len() < 2 || gram.determinant() < 1e-6 {
@@ -260,9 +306,17 @@ fn exact_distribution_satisfies_the_kkt_conditions_of_its_qp() {
                 if free.contains(&i) {
                     assert!(gi.abs() < 1e-6 * hi, "free cable {i}: {gi}");
                 } else if t[i] <= lo + tol {
-                    assert!(gi >= -1e-6 * hi, "{} cable {i} at t_min with multiplier {gi} (T = {t})", r.params.name);
+                    assert!(
+                        gi >= -1e-6 * hi,
+                        "{} cable {i} at t_min with multiplier {gi} (T = {t})",
+                        r.params.name
+                    );
                 } else {
-                    assert!(gi <= 1e-6 * hi, "{} cable {i} at t_max with multiplier {gi} (T = {t})", r.params.name);
+                    assert!(
+                        gi <= 1e-6 * hi,
+                        "{} cable {i} at t_max with multiplier {gi} (T = {t})",
+                        r.params.name
+                    );
                 }
             }
             checked += 1;
@@ -283,7 +337,11 @@ fn closed_form_agrees_with_exact_where_the_closed_form_succeeds() {
             match (r.distribute(x, w), r.distribute_exact(x, w)) {
                 (Ok(c), Ok(e)) => {
                     check_solution(&r, x, w, &c);
-                    assert!((&c - &e).amax() < 1e-7 * hi, "{}: closed form {c} vs exact {e}", r.params.name);
+                    assert!(
+                        (&c - &e).amax() < 1e-7 * hi,
+                        "{}: closed form {c} vs exact {e}",
+                        r.params.name
+                    );
                     agree += 1;
                 }
                 (Ok(c), Err(_)) => panic!("{}: closed form found {c} where exact says none", r.params.name),
@@ -313,14 +371,21 @@ fn wrench_rows_hold_exactly_where_tensions_exist_along_a_path() {
             let ddx = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let (sdd, sd2) = (rng.range(-60.0, 60.0), rng.range(0.0, 30.0));
             let rows = r.wrench_rows(x, dx, ddx);
-            let worst = rows.iter().map(|row| row.excess(row.value(sdd, sd2))).fold(f64::NEG_INFINITY, f64::max);
+            let worst = rows
+                .iter()
+                .map(|row| row.excess(row.value(sdd, sd2)))
+                .fold(f64::NEG_INFINITY, f64::max);
             let w = mass * (dx * sdd + ddx * sd2 - r.gravity());
             if worst.abs() < 1e-6 {
                 continue;
             }
             match r.distribute_exact(x, w) {
                 Ok(t) => {
-                    assert!(worst < 0.0, "{}: rows violated by {worst} N but tensions {t}", r.params.name);
+                    assert!(
+                        worst < 0.0,
+                        "{}: rows violated by {worst} N but tensions {t}",
+                        r.params.name
+                    );
                     yes += 1;
                 }
                 Err(_) => {
@@ -348,7 +413,9 @@ fn two_cable_wrench_rows_are_the_tension_rows() {
         let ddx = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
         let inv = {
             let wm = r.structure_matrix(x);
-            nalgebra::Matrix2::new(wm[(0, 0)], wm[(0, 1)], wm[(1, 0)], wm[(1, 1)]).try_inverse().unwrap()
+            nalgebra::Matrix2::new(wm[(0, 0)], wm[(0, 1)], wm[(1, 0)], wm[(1, 1)])
+                .try_inverse()
+                .unwrap()
         };
         // tension rows T_i = A_i sdd + B_i sd^2 + C_i
         let ta = inv * (mass * dx);
@@ -361,16 +428,29 @@ fn two_cable_wrench_rows_are_the_tension_rows() {
             let u_i = r.unit_vectors(x)[i];
             let k = row.normal.dot(&u_i);
             let scale = 1e-9 * (1.0 + ta[i].abs() + tb[i].abs() + tc[i].abs()) * mass;
-            assert!((row.a - k * ta[i]).abs() < scale && (row.b - k * tb[i]).abs() < scale && (row.c - k * tc[i]).abs() < 1e-9 * b.max_n());
-            let (blo, bhi) = if k > 0.0 { (k * b.min_n(), k * b.max_n()) } else { (k * b.max_n(), k * b.min_n()) };
+            assert!(
+                (row.a - k * ta[i]).abs() < scale
+                    && (row.b - k * tb[i]).abs() < scale
+                    && (row.c - k * tc[i]).abs() < 1e-9 * b.max_n()
+            );
+            let (blo, bhi) = if k > 0.0 {
+                (k * b.min_n(), k * b.max_n())
+            } else {
+                (k * b.max_n(), k * b.min_n())
+            };
             assert!((row.lo - blo).abs() < 1e-9 * b.max_n() && (row.hi - bhi).abs() < 1e-9 * b.max_n());
         }
         // and the feasible sets agree on random (sdd, sd^2)
         for _ in 0..20 {
             let (sdd, sd2) = (rng.range(-60.0, 60.0), rng.range(0.0, 30.0));
             let t = ta * sdd + tb * sd2 + tc;
-            let direct = (0..2).map(|i| (b.min_n() - t[i]).max(t[i] - b.max_n())).fold(f64::NEG_INFINITY, f64::max);
-            let via_rows = rows.iter().map(|row| row.excess(row.value(sdd, sd2))).fold(f64::NEG_INFINITY, f64::max);
+            let direct = (0..2)
+                .map(|i| (b.min_n() - t[i]).max(t[i] - b.max_n()))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let via_rows = rows
+                .iter()
+                .map(|row| row.excess(row.value(sdd, sd2)))
+                .fold(f64::NEG_INFINITY, f64::max);
             if direct.abs() > 1e-6 {
                 assert_eq!(direct < 0.0, via_rows < 0.0);
             }
@@ -434,12 +514,21 @@ fn static_workspace_points_by_hand() {
         let t = mg / (2.0 * dy / (0.25 + dy * dy).sqrt());
         let (class, tn) = r.classify_static(Vector2::new(0.0, y));
         assert_eq!(class, SewClass::Feasible);
-        assert!((tn[0] - t).abs() < 1e-9 && (tn[1] - t).abs() < 1e-9, "{tn:?} vs {t}");
+        assert!(
+            (tn[0] - t).abs() < 1e-9 && (tn[1] - t).abs() < 1e-9,
+            "{tn:?} vs {t}"
+        );
     }
     let s: f64 = mg / 400.0;
     let dy_star = 0.5 * s / (1.0 - s * s).sqrt();
-    assert_eq!(r.classify_static(Vector2::new(0.0, 0.554 - 1.01 * dy_star)).0, SewClass::Feasible);
-    assert_eq!(r.classify_static(Vector2::new(0.0, 0.554 - 0.99 * dy_star)).0, SewClass::Overload);
+    assert_eq!(
+        r.classify_static(Vector2::new(0.0, 0.554 - 1.01 * dy_star)).0,
+        SewClass::Feasible
+    );
+    assert_eq!(
+        r.classify_static(Vector2::new(0.0, 0.554 - 0.99 * dy_star)).0,
+        SewClass::Overload
+    );
     // a point right of both exits hangs from nothing: slack
     let mut wide = r.clone();
     wide.params.cables[1].exit_point_m = [0.2, 0.554];

@@ -8,16 +8,27 @@ use taut_robot::planar::{kind_of, PlanarRobot};
 
 fn load(name: &str) -> PlanarRobot {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"));
-    assert_eq!(kind_of(&std::fs::read_to_string(&p).unwrap()).as_deref(), Some("point_mass"));
+    assert_eq!(
+        kind_of(&std::fs::read_to_string(&p).unwrap()).as_deref(),
+        Some("point_mass")
+    );
     PlanarRobot::load(&p).unwrap()
 }
 
 #[test]
 fn static_tensions_satisfy_virtual_work_for_two_three_and_four_cables() {
-    for (name, m) in [("point_mass_2cable", 2), ("point_mass_3cable", 3), ("point_mass_4cable", 4)] {
+    for (name, m) in [
+        ("point_mass_2cable", 2),
+        ("point_mass_3cable", 3),
+        ("point_mass_4cable", 4),
+    ] {
         let r = load(name);
         assert_eq!(r.cable_count(), m);
-        for x in [Vector2::new(0.0, 0.0), Vector2::new(0.2, -0.1), Vector2::new(-0.3, 0.25)] {
+        for x in [
+            Vector2::new(0.0, 0.0),
+            Vector2::new(0.2, -0.1),
+            Vector2::new(-0.3, 0.25),
+        ] {
             let w = r.required_wrench(Vector2::zeros());
             let t = r.distribute(x, w).unwrap();
             // sum_i T_i dl_i/dx = m g (vector), dl_i/dx by central differences of |A_i - x|
@@ -26,10 +37,16 @@ fn static_tensions_satisfy_virtual_work_for_two_three_and_four_cables() {
                 let (lp, lm) = (r.lengths(x + h * axis), r.lengths(x - h * axis));
                 let work: f64 = (0..m).map(|i| t[i] * (lp[i] - lm[i]) / (2.0 * h)).sum();
                 let expected = r.params.payload.mass_kg * r.gravity().dot(&axis);
-                assert!((work - expected).abs() < 1e-6 * 200.0, "{name} at {x:?}: {work} vs {expected}");
+                assert!(
+                    (work - expected).abs() < 1e-6 * 200.0,
+                    "{name} at {x:?}: {work} vs {expected}"
+                );
             }
             let b = r.params.limits;
-            assert!(t.iter().all(|&v| v >= b.min_n() - 1e-9 && v <= b.max_n() + 1e-9), "{name}: {t}");
+            assert!(
+                t.iter().all(|&v| v >= b.min_n() - 1e-9 && v <= b.max_n() + 1e-9),
+                "{name}: {t}"
+            );
         }
     }
 }

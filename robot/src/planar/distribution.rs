@@ -36,7 +36,14 @@ const PARALLEL: f64 = 1e-12;
 /// * rank 1 (all free `u_i = s_i d`, `s_i = +-1`): `rest` must be along `d`, and
 ///   `T_i = mid + s_i (d . rest - mid sum_F s_j) / |F|`;
 /// * no free cable: `rest` must vanish.
-fn free_tensions(u: &[Vector2<f64>], free: &[usize], rest: Vector2<f64>, mid: f64, tol: f64, out: &mut [f64]) -> bool {
+fn free_tensions(
+    u: &[Vector2<f64>],
+    free: &[usize],
+    rest: Vector2<f64>,
+    mid: f64,
+    tol: f64,
+    out: &mut [f64],
+) -> bool {
     if free.is_empty() {
         return rest.norm() <= tol;
     }
@@ -107,14 +114,19 @@ impl PlanarRobot {
         if u.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
             return true;
         }
-        !u.iter().any(|v| (u[0].x * v.y - u[0].y * v.x).abs() > PARALLEL.sqrt())
+        !u.iter()
+            .any(|v| (u[0].x * v.y - u[0].y * v.x).abs() > PARALLEL.sqrt())
     }
 
     /// Tensions in `[t_min, t_max]` with `W(x) T = w` closest to the middle of the bounds: the
     /// exact solution of the QP `min |T - T_mid|^2 s.t. W T = w, t_min <= T <= t_max` by its
     /// active sets (see the module [`crate::planar::distribution`]). Finds tensions wherever any
     /// exist; [`DistributionError::Infeasible`] means none do (to 1e-9 of `t_max`).
-    pub fn distribute_exact(&self, x: Vector2<f64>, w: Vector2<f64>) -> Result<DVector<f64>, DistributionError> {
+    pub fn distribute_exact(
+        &self,
+        x: Vector2<f64>,
+        w: Vector2<f64>,
+    ) -> Result<DVector<f64>, DistributionError> {
         let b = self.params.limits;
         self.distribute_exact_within(x, w, b.min_n(), b.max_n())
     }

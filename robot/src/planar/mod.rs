@@ -6,8 +6,8 @@
 pub mod distribution;
 pub mod model;
 pub mod params;
-pub mod wrench;
 pub mod workspace;
+pub mod wrench;
 
 pub use model::{DistributionError, PlanarRobot};
 pub use params::{kind_of, PlanarKind, PlanarParams};

@@ -46,7 +46,8 @@ impl PlanarWorkspace {
 
     /// Fraction held by tensions `>= t_min` whatever their size (feasible or overload).
     pub fn fraction_without_max(&self) -> f64 {
-        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len().max(1) as f64
+        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64
+            / self.points.len().max(1) as f64
     }
 }
 
@@ -88,7 +89,9 @@ impl PlanarRobot {
         let w = self.required_wrench(Vector2::zeros());
         match self.distribute_exact(x, w) {
             Ok(t) => (SewClass::Feasible, t.iter().copied().collect()),
-            Err(_) if self.wrench_feasible_above(x, w, self.params.limits.min_n()) => (SewClass::Overload, Vec::new()),
+            Err(_) if self.wrench_feasible_above(x, w, self.params.limits.min_n()) => {
+                (SewClass::Overload, Vec::new())
+            }
             Err(_) => (SewClass::Slack, Vec::new()),
         }
     }

@@ -87,7 +87,13 @@ impl PlanarRobot {
 
     /// [`PlanarRobot::wrench_rows`] into a reused buffer (cleared first; no allocation once the
     /// buffer has room for `m + 1` rows).
-    pub fn wrench_rows_into(&self, x: Vector2<f64>, dx_ds: Vector2<f64>, d2x_ds2: Vector2<f64>, out: &mut Vec<WrenchRow>) {
+    pub fn wrench_rows_into(
+        &self,
+        x: Vector2<f64>,
+        dx_ds: Vector2<f64>,
+        d2x_ds2: Vector2<f64>,
+        out: &mut Vec<WrenchRow>,
+    ) {
         out.clear();
         let mass = self.params.payload.mass_kg;
         let g = self.gravity();

@@ -1,0 +1,109 @@
+//! The exact tension distribution of the point-mass family against a second solver of the same
+//! QP, `min |T - T_mid|^2 s.t. W T = w, t_min <= T <= t_max`: the interior-point solver `clarabel`
+//! (already a dependency of the planner). Where it solves, the exact method finds the same
+//! tensions; where it certifies infeasibility, the exact method finds none.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT};
+use nalgebra::Vector2;
+use std::path::Path as FsPath;
+use taut_robot::planar::PlanarRobot;
+
+fn load(name: &str) -> PlanarRobot {
+    PlanarRobot::load(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")))
+        .unwrap()
+}
+
+/// Solve the QP with clarabel: `1/2 T^T (2 I) T - 2 T_mid^T T`, rows `W T = w`, `T <= hi`, `-T <= -lo`.
+fn clarabel_qp(r: &PlanarRobot, x: Vector2<f64>, w: Vector2<f64>) -> (SolverStatus, Vec<f64>) {
+    let wm = r.structure_matrix(x);
+    let m = wm.ncols();
+    let b = r.params.limits;
+    let (lo, hi) = (b.min_n(), b.max_n());
+    let mid = 0.5 * (lo + hi);
+    let p_rows: Vec<Vec<f64>> = (0..m)
+        .map(|i| (0..m).map(|j| if i == j { 2.0 } else { 0.0 }).collect())
+        .collect();
+    let q = vec![-2.0 * mid; m];
+    let mut a_rows: Vec<Vec<f64>> = vec![
+        (0..m).map(|i| wm[(0, i)]).collect(),
+        (0..m).map(|i| wm[(1, i)]).collect(),
+    ];
+    for i in 0..m {
+        a_rows.push((0..m).map(|j| if i == j { 1.0 } else { 0.0 }).collect());
+    }
+    for i in 0..m {
+        a_rows.push((0..m).map(|j| if i == j { -1.0 } else { 0.0 }).collect());
+    }
+    let mut rhs = vec![w.x, w.y];
+    rhs.extend(std::iter::repeat_n(hi, m));
+    rhs.extend(std::iter::repeat_n(-lo, m));
+    let cones = [ZeroConeT(2), NonnegativeConeT(2 * m)];
+    let settings = DefaultSettings::<f64> {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        ..DefaultSettings::default()
+    };
+    let mut s = DefaultSolver::new(
+        &CscMatrix::from(&p_rows),
+        &q,
+        &CscMatrix::from(&a_rows),
+        &rhs,
+        &cones,
+        settings,
+    )
+    .unwrap();
+    s.solve();
+    (s.solution.status, s.solution.x.clone())
+}
+
+#[test]
+fn exact_distribution_matches_an_interior_point_qp_solver() {
+    let mut seed = 11u64;
+    let mut rnd = |a: f64, b: f64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        a + (b - a) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    for name in ["point_mass_2cable", "point_mass_3cable", "point_mass_4cable"] {
+        let r = load(name);
+        let hi = r.params.limits.max_n();
+        let (mut solved, mut infeasible) = (0, 0);
+        for _ in 0..400 {
+            let x = Vector2::new(rnd(-0.45, 0.45), rnd(-0.5, 0.5));
+            let w = Vector2::new(rnd(-250.0, 250.0), rnd(-150.0, 350.0));
+            // keep away from the zonotope's boundary, where either verdict is round-off
+            let rows = r.wrench_rows(x, Vector2::zeros(), Vector2::zeros());
+            let excess = rows
+                .iter()
+                .map(|row| row.excess(row.normal.dot(&w)))
+                .fold(f64::NEG_INFINITY, f64::max);
+            if excess.abs() < 1e-3 {
+                continue;
+            }
+            let (status, t) = clarabel_qp(&r, x, w);
+            match status {
+                SolverStatus::Solved => {
+                    let e = r
+                        .distribute_exact(x, w)
+                        .unwrap_or_else(|err| panic!("{name}: clarabel solved, exact: {err}"));
+                    let diff = (0..t.len()).map(|i| (t[i] - e[i]).abs()).fold(0.0, f64::max);
+                    assert!(diff < 1e-5 * hi, "{name}: clarabel {t:?} vs exact {e}");
+                    solved += 1;
+                }
+                SolverStatus::PrimalInfeasible => {
+                    assert!(
+                        r.distribute_exact(x, w).is_err(),
+                        "{name}: clarabel says infeasible"
+                    );
+                    infeasible += 1;
+                }
+                other => panic!("{name}: clarabel {other:?}"),
+            }
+        }
+        assert!(solved > 50 && infeasible > 50, "{name}: {solved} {infeasible}");
+    }
+}
