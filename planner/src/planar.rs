@@ -166,7 +166,7 @@ pub struct PlanarPlan<P> {
 impl<P: Path> PlanarPlan<P> {
     /// The trajectory at `time_s` (at rest outside `[0, tf]`).
     pub fn sample(&self, time_s: f64) -> TrajectoryPoint {
-        sample_with(&self.path, &self.profile, time_s, &mut Cursor::default())
+        sample_planar(&self.path, &self.profile, time_s, &mut Cursor::default())
     }
 
     /// The planned tensions at `time_s`: the exact distribution of the required wrench
@@ -262,12 +262,19 @@ fn grid_rows<P: Path + ?Sized>(
     let b = robot.params.limits;
     let shrink = margin * b.span_n();
     let mut out = Vec::with_capacity(grid.len());
+    let corner = corners(path);
+    let eps = 1e-9 * path.length().max(1.0);
     for &s in grid {
         let p = path.at(s);
         if robot.is_degenerate(p.x) {
             return Err(PlanarPlanError::Degenerate { s, point: p.x });
         }
         let mut rows = robot.wrench_rows(p.x, p.dx, p.ddx);
+        if corner.iter().any(|c| (c - s).abs() <= eps) {
+            // at a corner (at rest) the arriving motion has the earlier piece's tangent: its rows too
+            let before = path.at(s - eps);
+            rows.extend(robot.wrench_rows(p.x, before.dx, before.ddx));
+        }
         // the slabs of the zonotope of the tightened bounds [t_min + d, t_max - d]: same centre,
         // half-width (r - d) sum |n . u_i| = half-width x (1 - d / r)
         let keep = (1.0 - shrink / (0.5 * b.span_n())).max(0.0);
@@ -350,6 +357,32 @@ fn describe(e: Infeasibility, s: &[f64]) -> String {
     }
 }
 
+/// The timed path at `time_s`: `xd = x' sd`, `xdd = x' sdd + x'' sd^2`. A single profile over a
+/// path of pieces (a polyline planned as one, resting at its corners) is evaluated with
+/// [`Path::at`] on the whole path; a segmented profile piece by piece
+/// ([`crate::verify::sample_with`]).
+pub fn sample_planar<P: Path + ?Sized>(
+    path: &P,
+    profile: &Profile,
+    time_s: f64,
+    cursor: &mut Cursor,
+) -> TrajectoryPoint {
+    if matches!(profile, Profile::Segments(_)) {
+        return sample_with(path, profile, time_s, cursor);
+    }
+    let e = profile.eval_piece_with(time_s, cursor);
+    let pp = path.at(e.l);
+    TrajectoryPoint {
+        time_s,
+        l: e.l,
+        ld: e.ld,
+        ldd: e.ldd,
+        x: pp.x,
+        xd: pp.dx * e.ld,
+        xdd: pp.dx * e.ldd + pp.ddx * e.ld * e.ld,
+    }
+}
+
 /// Dense verification: at `samples` times over `[0, tf]`, the wrench `w = m (xdd - g)` of the
 /// timed path against the zonotope's slabs at the sample's point ([`PlanarRobot::wrench_rows`]
 /// with the exact bounds, no margin); the time scale `lambda` that makes each failing sample pass
@@ -378,7 +411,7 @@ pub fn verify_planar<P: Path + ?Sized>(
     let tol = 0.0;
     for k in 0..samples {
         let t = tf * k as f64 / (samples - 1).max(1) as f64;
-        let p = sample_with(path, profile, t, &mut cursor);
+        let p = sample_planar(path, profile, t, &mut cursor);
         robot.wrench_rows_into(p.x, Vector2::zeros(), Vector2::zeros(), &mut rows);
         let w = robot.required_wrench(p.xdd);
         let mut worst: Option<(usize, f64)> = None;

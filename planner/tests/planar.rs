@@ -273,3 +273,62 @@ fn bad_paths_and_settings_are_clear_errors() {
         plan_time_optimal(&r, &line([-0.2, 0.554], [0.2, 0.554]), &PlanarSettings::default()).unwrap_err();
     assert!(matches!(e, PlanarPlanError::Degenerate { .. }), "{e}");
 }
+
+#[test]
+fn too_fast_a_timing_is_reported_with_its_facet_and_the_closed_form_time_scale() {
+    // the time-optimal profile 10 % faster: the dense verification fails, names a facet whose
+    // slab the wrench leaves (checked here against the exact distribution: no tensions there),
+    // and its time scale makes the same samples pass again
+    use taut_planner::planar::verify_planar;
+    let r = load("point_mass_4cable");
+    let path = line([-0.35, -0.4], [0.35, 0.4]);
+    let plan = plan_time_optimal(&r, &path, &PlanarSettings::default()).unwrap();
+    let fast = plan.profile.time_scaled(0.9);
+    let v = verify_planar(&r, &path, &fast, 10_000);
+    assert!(!v.passed() && v.violation_count >= v.violations.len() && !v.violations.is_empty());
+    for f in &v.violations {
+        let p = taut_planner::planar::sample_planar(&path, &fast, f.time_s, &mut Default::default());
+        assert!(
+            r.distribute_exact(p.x, r.required_wrench(p.xdd)).is_err(),
+            "{f:?}"
+        );
+        assert!(f.excess_n > 0.0 && f.cable < 4);
+    }
+    assert!(
+        v.required_time_scale > 1.0 && v.required_time_scale < 1.0 / 0.9 + 1e-6,
+        "{}",
+        v.required_time_scale
+    );
+    let fixed = verify_planar(
+        &r,
+        &path,
+        &fast.time_scaled(v.required_time_scale * (1.0 + 1e-9)),
+        10_000,
+    );
+    assert!(fixed.passed(), "{:?}", fixed.violations.first());
+}
+
+#[test]
+fn time_optimal_stops_at_the_corners_of_a_polyline() {
+    use taut_planner::waypoints::Waypoints;
+    let r = load("point_mass_4cable");
+    let path = Waypoints::new(vec![[-0.3, -0.3], [0.2, -0.2], [0.0, 0.3]]).unwrap();
+    let corner = path.breakpoints()[0];
+    let plan = plan_time_optimal(&r, &path, &PlanarSettings::default()).unwrap();
+    let k = plan
+        .grid
+        .iter()
+        .position(|s| (s - corner).abs() < 1e-12)
+        .expect("corner on the grid");
+    let taut_planner::profile::Profile::Table(tp) = &plan.profile else {
+        panic!("a table profile")
+    };
+    assert_eq!(tp.ld[k], 0.0);
+    // the rows on both sides of the corner describe the motion: no repair needed beyond round-off
+    assert!(plan.time_scale < 1.0 + 1e-3, "{}", plan.time_scale);
+    assert_dense_tensions(&plan, 10_000);
+    assert!(matches!(
+        plan_quintic(&r, &path, &PlanarSettings::default()),
+        Err(PlanarPlanError::Corner { .. })
+    ));
+}
