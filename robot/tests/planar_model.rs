@@ -46,6 +46,7 @@ fn robots() -> Vec<PlanarRobot> {
         }
         r.params.cables[0].exit_point_m = [rng.range(-0.6, 0.6), 0.6];
         r.params.limits = taut_robot::TensionBounds::new(5.0, 150.0).unwrap();
+        r.params.name = format!("random_{m}cable");
         out.push(r);
     }
     out
@@ -539,4 +540,35 @@ fn static_workspace_points_by_hand() {
     assert_eq!(c, SewClass::Feasible);
     assert_eq!(t4.len(), 4);
     assert!(r4.static_workspace(20, 20).fraction() > 0.9);
+}
+
+#[test]
+fn static_workspace_classes_agree_with_the_distribution_with_and_without_the_upper_bound() {
+    // second formulation of the overload / slack split: the exact distribution with t_max raised
+    // to 1e7 N (instead of the cone test the map uses)
+    for r in robots() {
+        let map = r.static_workspace(25, 25);
+        let b = r.params.limits;
+        let w = r.required_wrench(Vector2::zeros());
+        let mut seen = std::collections::BTreeSet::new();
+        for p in &map.points {
+            let x = Vector2::new(p.x_m, p.y_m);
+            let within = r.distribute_exact(x, w).is_ok();
+            let above = r.distribute_exact_within(x, w, b.min_n(), 1e7).is_ok();
+            let expected = match (within, above) {
+                (true, _) => SewClass::Feasible,
+                (false, true) => SewClass::Overload,
+                (false, false) => SewClass::Slack,
+            };
+            if p.class != SewClass::Singular {
+                assert_eq!(p.class, expected, "{} at {x:?}", r.params.name);
+            }
+            seen.insert(format!("{:?}", p.class));
+        }
+        eprintln!(
+            "{}: fraction {:.3}, classes {seen:?}",
+            r.params.name,
+            map.fraction()
+        );
+    }
 }

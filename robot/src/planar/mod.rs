@@ -2,6 +2,15 @@
 //! vertical plane on `m >= 2` cables with exits anywhere, each cable its own drive. A robot file
 //! says which with `kind` ([`params::PlanarKind`]); without `kind` it is the Padova machine
 //! ([`crate::Robot`]), whose model and results are unchanged.
+//!
+//! * [`model`]: geometry, structure matrix, required wrench, the improved closed-form tension
+//!   distribution ([`PlanarRobot::distribute`]);
+//! * [`distribution`]: the exact distribution, the QP `min |T - T_mid|^2` solved by its active
+//!   sets ([`PlanarRobot::distribute_exact`], what the controller should use: complete, ~0.5 us
+//!   for 4 cables);
+//! * [`wrench`]: the wrench zonotope's facets, their rows linear in `(sdd, sd^2)` along a path
+//!   ([`PlanarRobot::wrench_rows`]) and the facet test;
+//! * [`workspace`]: the wrench-feasible static workspace map ([`PlanarRobot::static_workspace`]).
 
 pub mod distribution;
 pub mod model;
