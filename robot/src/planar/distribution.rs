@@ -9,7 +9,7 @@
 //!
 //! `T_F = T_mid + W_F^T (W_F W_F^T)^-1 (w - W_S T_S - W_F T_mid)`           (rank W_F = 2)
 //!
-//! (the rank-1 case, all free cables parallel, in [`free_tensions`]). The optimum `T*` of (QP) is
+//! (the rank-1 case, all free cables parallel, likewise in closed form). The optimum `T*` of (QP) is
 //! the candidate of its own active set (the problem restricted to that face is strictly convex and
 //! `T*` is interior to the box in the free cables), and every candidate within the bounds is
 //! feasible for (QP), so the feasible candidate of least cost is `T*`; if no candidate is within
