@@ -46,6 +46,7 @@ pub mod path;
 pub mod path_spec;
 pub mod pipeline;
 pub mod plan;
+pub mod planar;
 pub mod profile;
 pub mod quintic;
 pub mod rate_limited;
