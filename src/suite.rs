@@ -46,33 +46,81 @@ pub struct CaseSummary {
     pub status: String,
     /// The run (serialised as a few of its columns, each `null` without a run).
     #[serde(flatten, serialize_with = "run_columns")]
-    pub run: Option<RunSummary>,
+    pub run: Option<CaseRun>,
     pub wall_s: f64,
     pub failed_checks: Vec<String>,
     pub error: Option<String>,
     pub checks: Vec<crate::checks::CheckOutcome>,
 }
 
+/// What the summary shows of a run, for any robot of the family.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseRun {
+    pub tf_s: f64,
+    pub tracking_error_max_m: f64,
+    /// Per cable, N.
+    pub tension_min_n: Vec<f64>,
+    pub slack_events: usize,
+    pub passed: bool,
+    pub checks: Vec<crate::checks::CheckOutcome>,
+}
+
+impl CaseRun {
+    fn failed_checks(&self) -> Vec<String> {
+        self.checks
+            .iter()
+            .filter(|c| !c.passed)
+            .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
+            .collect()
+    }
+}
+
+impl From<RunSummary> for CaseRun {
+    fn from(r: RunSummary) -> Self {
+        CaseRun {
+            tf_s: r.tf_s,
+            tracking_error_max_m: r.tracking_error_max_m,
+            tension_min_n: r.tension_min_n.to_vec(),
+            slack_events: r.slack_events.len(),
+            passed: r.passed,
+            checks: r.checks,
+        }
+    }
+}
+
+impl From<crate::planar::PlanarRunSummary> for CaseRun {
+    fn from(r: crate::planar::PlanarRunSummary) -> Self {
+        CaseRun {
+            tf_s: r.tf_s,
+            tracking_error_max_m: r.tracking_error_max_m,
+            tension_min_n: r.tension_min_n,
+            slack_events: r.slack_events.len(),
+            passed: r.passed,
+            checks: r.checks,
+        }
+    }
+}
+
 /// The columns of the run in `taut check --json`.
-fn run_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S::Ok, S::Error> {
+fn run_columns<S: serde::Serializer>(run: &Option<CaseRun>, s: S) -> Result<S::Ok, S::Error> {
     #[derive(Serialize)]
-    struct Columns {
+    struct Columns<'a> {
         tf_s: Option<f64>,
         tracking_error_max_m: Option<f64>,
-        tension_min_n: Option<[f64; 2]>,
+        tension_min_n: Option<&'a [f64]>,
         slack_events: Option<usize>,
     }
     let r = run.as_ref();
     Columns {
         tf_s: r.map(|r| r.tf_s),
         tracking_error_max_m: r.map(|r| r.tracking_error_max_m),
-        tension_min_n: r.map(|r| r.tension_min_n),
-        slack_events: r.map(|r| r.slack_events.len()),
+        tension_min_n: r.map(|r| r.tension_min_n.as_slice()),
+        slack_events: r.map(|r| r.slack_events),
     }
     .serialize(s)
 }
 
-fn summarise(file: &Path, result: Result<(String, RunSummary), String>, wall_s: f64) -> CaseSummary {
+fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64) -> CaseSummary {
     let file_s = file.display().to_string();
     match result {
         Ok((scenario, run)) => CaseSummary {
@@ -101,6 +149,25 @@ fn summarise(file: &Path, result: Result<(String, RunSummary), String>, wall_s: 
     }
 }
 
+/// One scenario file: a planar robot of the family, or the Padova machine.
+fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
+    if crate::planar::robot_kind(f).is_some() {
+        let sc = crate::planar::PlanarScenario::load(f).map_err(|e| e.to_string())?;
+        let (_, _, run) = crate::planar::run(&sc).map_err(|e| e.to_string())?;
+        return Ok((sc.spec.name, run.into()));
+    }
+    let sc = Scenario::load(f).map_err(|e| e.to_string())?;
+    let mut run = run_scenario(&sc, &mut taut_sim::NullRecorder)
+        .map(|o| o.summary)
+        .map_err(|e| e.to_string())?;
+    // `checks.slack_probability_max`: a small study over the `[uncertainty]` table
+    if let Some(c) = crate::robust::check(f, &sc)? {
+        run.passed &= c.passed;
+        run.checks.push(c);
+    }
+    Ok((sc.spec.name, run.into()))
+}
+
 /// Run every file in parallel; `progress` is told after each one finishes.
 pub fn run_all(files: &[PathBuf], progress: &(dyn Fn(&CaseSummary) + Sync)) -> Vec<CaseSummary> {
     let mut out: Vec<(usize, CaseSummary)> = files
@@ -108,17 +175,7 @@ pub fn run_all(files: &[PathBuf], progress: &(dyn Fn(&CaseSummary) + Sync)) -> V
         .enumerate()
         .map(|(i, f)| {
             let t = Instant::now();
-            let r = Scenario::load(f).map_err(|e| e.to_string()).and_then(|sc| {
-                let mut run = run_scenario(&sc, &mut taut_sim::NullRecorder)
-                    .map(|o| o.summary)
-                    .map_err(|e| e.to_string())?;
-                // `checks.slack_probability_max`: a small study over the `[uncertainty]` table
-                if let Some(c) = crate::robust::check(f, &sc)? {
-                    run.passed &= c.passed;
-                    run.checks.push(c);
-                }
-                Ok((sc.spec.name, run))
-            });
+            let r = run_file(f);
             let s = summarise(f, r, t.elapsed().as_secs_f64());
             progress(&s);
             (i, s)
@@ -142,9 +199,13 @@ pub fn table(cases: &[CaseSummary]) -> String {
     );
     for c in cases {
         let r = c.run.as_ref();
-        let (t1, t2) = match r.map(|r| r.tension_min_n) {
-            Some([a, b]) => (format!("{a:.3}"), format!("{b:.3}")),
-            None => ("-".into(), "-".into()),
+        // cable 1, and the lowest of the other cables (cable 2 on a two-cable robot)
+        let (t1, t2) = match r.map(|r| r.tension_min_n.as_slice()) {
+            Some([a, rest @ ..]) if !rest.is_empty() => (
+                format!("{a:.3}"),
+                format!("{:.3}", rest.iter().copied().fold(f64::INFINITY, f64::min)),
+            ),
+            _ => ("-".into(), "-".into()),
         };
         s += &format!(
             "{:<w$}  {:>8}  {:>12}  {:>9}  {:>9}  {:>5}  {:>6}  {:>8.3}\n",
@@ -153,7 +214,7 @@ pub fn table(cases: &[CaseSummary]) -> String {
             opt(r.map(|r| r.tracking_error_max_m), 1e3, 4),
             t1,
             t2,
-            r.map(|r| r.slack_events.len().to_string())
+            r.map(|r| r.slack_events.to_string())
                 .unwrap_or_else(|| "-".into()),
             c.status.to_uppercase(),
             c.wall_s

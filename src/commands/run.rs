@@ -59,6 +59,12 @@ impl Args {
 /// Plan, simulate (recording what was asked for), write the files, print the report; exit 1
 /// if a check failed.
 pub fn run(a: Args) -> Result<ExitCode> {
+    if a.scenario
+        .as_deref()
+        .is_some_and(|p| crate::planar::robot_kind(p).is_some())
+    {
+        return planar(a);
+    }
     let sc = match (&a.scenario, a.set.is_empty()) {
         (Some(p), false) => {
             let mut sc = crate::robust::load_with_sets(p, &a.set)?;
@@ -136,6 +142,38 @@ pub fn run(a: Args) -> Result<ExitCode> {
         print!("{}", outcome.text(&sc));
     }
     Ok(if outcome.summary.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// `taut run` on a planar robot of the family (`kind = "point_mass"`).
+fn planar(a: Args) -> Result<ExitCode> {
+    let path = a.scenario.clone().unwrap_or_default();
+    let sc = crate::planar::PlanarScenario::load_with(&path, a.timing.map(Into::into))?;
+    let unsupported = [
+        ("--plots", a.plots.is_some()),
+        ("--rrd/--spawn/--connect", a.sink().is_some()),
+        ("--set", !a.set.is_empty()),
+    ];
+    if let Some((flag, _)) = unsupported.iter().find(|(_, used)| *used) {
+        anyhow::bail!(
+            "{}: {flag} is not available for a `kind = \"point_mass\"` robot yet",
+            sc.file
+        );
+    }
+    let (_, result, summary) = crate::planar::run(&sc)?;
+    if let Some(file) = &a.csv {
+        write_atomic(file, crate::planar::ticks_csv(&result).as_bytes())
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.text());
+    }
+    Ok(if summary.passed {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

@@ -33,12 +33,20 @@ pub fn robot_kind(scenario: &Path) -> Option<String> {
 impl PlanarScenario {
     /// Load a scenario file whose robot file has a `kind`.
     pub fn load(path: &Path) -> Result<PlanarScenario, ScenarioError> {
+        Self::load_with(path, None)
+    }
+
+    /// [`PlanarScenario::load`] with the timing replaced (`--timing`).
+    pub fn load_with(path: &Path, timing: Option<TimingMethod>) -> Result<PlanarScenario, ScenarioError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
             file: file.clone(),
             reason: e.to_string(),
         })?;
-        let spec = parse(&text, &file)?;
+        let mut spec = parse(&text, &file)?;
+        if let Some(t) = timing {
+            spec.planner.timing = t;
+        }
         let field = |field: FieldError| ScenarioError::Field {
             file: file.clone(),
             field,

@@ -133,11 +133,12 @@ pub fn multilaterate(exits: &[Vector2<f64>], lengths: &[f64], guess: Vector2<f64
     x
 }
 
-/// Tensions for the wrench `w` at `x`: the robot's distribution floored at `floor`, or (where it
-/// fails) the minimum-norm `T_mid + W^+ (w - W T_mid)` clamped to `[max(t_min, floor), t_max]`.
+/// Tensions for the wrench `w` at `x`: the exact distribution (the QP `min |T - T_mid|` on
+/// `W T = w` within the bounds, [`PlanarRobot::distribute_exact`], the planner's too) floored at
+/// `floor`, or (where no tensions exist) the minimum-norm `T_mid + W^+ (w - W T_mid)` clamped to `[max(t_min, floor), t_max]`.
 /// Returns the tensions and whether the fallback was used.
 pub fn tensions_for(robot: &PlanarRobot, x: Vector2<f64>, w: Vector2<f64>, floor: f64) -> (Vec<f64>, bool) {
-    match robot.distribute(x, w) {
+    match robot.distribute_exact(x, w) {
         Ok(t) => (t.iter().map(|v| v.max(floor)).collect(), false),
         Err(_) => {
             let b = robot.params.limits;
