@@ -13,9 +13,16 @@ use taut_planner::planar::{
 use taut_robot::planar::PlanarRobot;
 use taut_robot::Reference;
 
+/// The robot file with tension bounds [0, 200] N (the cases below were chosen for those; the
+/// library's 3- and 4-cable files use [5, 100] N).
 fn load(name: &str) -> PlanarRobot {
-    PlanarRobot::load(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")))
-        .unwrap()
+    let r = PlanarRobot::load(
+        &FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")),
+    )
+    .unwrap();
+    let mut p = r.params.clone();
+    p.limits = taut_robot::TensionBounds::new(0.0, 200.0).unwrap();
+    PlanarRobot::new(p)
 }
 
 fn line(a: [f64; 2], b: [f64; 2]) -> Line {

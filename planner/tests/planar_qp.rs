@@ -9,9 +9,16 @@ use nalgebra::Vector2;
 use std::path::Path as FsPath;
 use taut_robot::planar::PlanarRobot;
 
+/// The robot file with tension bounds [0, 200] N (the sampled wrenches below were chosen for
+/// those; the library's 3- and 4-cable files use [5, 100] N).
 fn load(name: &str) -> PlanarRobot {
-    PlanarRobot::load(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")))
-        .unwrap()
+    let r = PlanarRobot::load(
+        &FsPath::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")),
+    )
+    .unwrap();
+    let mut p = r.params.clone();
+    p.limits = taut_robot::TensionBounds::new(0.0, 200.0).unwrap();
+    PlanarRobot::new(p)
 }
 
 /// Solve the QP with clarabel: `1/2 T^T (2 I) T - 2 T_mid^T T`, rows `W T = w`, `T <= hi`, `-T <= -lo`.

@@ -9,9 +9,16 @@ use std::path::Path;
 use taut_robot::planar::PlanarRobot;
 use taut_robot::sew::SewClass;
 
+/// The robot file with tension bounds [0, 200] N (the sampled wrenches below were chosen for
+/// those; the library's 3- and 4-cable files use [5, 100] N).
 fn load(name: &str) -> PlanarRobot {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"));
-    PlanarRobot::load(&p).unwrap()
+    let r = PlanarRobot::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")),
+    )
+    .unwrap();
+    let mut p = r.params.clone();
+    p.limits = taut_robot::TensionBounds::new(0.0, 200.0).unwrap();
+    PlanarRobot::new(p)
 }
 
 /// A small deterministic generator (xorshift64*), uniform in [0, 1).
