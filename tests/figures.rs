@@ -529,7 +529,11 @@ fn every_figure_renders_to_pixels() {
         std::fs::create_dir_all(d).unwrap();
     }
     let dir = tmp("render");
-    for sc in ["paper_t1_line.toml", "paper_t2_circle.toml"] {
+    for sc in [
+        "paper_t1_line.toml",
+        "paper_t2_circle.toml",
+        "point_mass_4cable_circle.toml",
+    ] {
         let out = Command::new(env!("CARGO_BIN_EXE_taut"))
             .arg("run")
             .arg(root().join("scenarios").join(sc))
@@ -541,7 +545,12 @@ fn every_figure_renders_to_pixels() {
         for e in std::fs::read_dir(dir.join(sc)).unwrap() {
             let p = e.unwrap().path();
             let file = format!("{}_{}", &sc[..8], p.file_name().unwrap().to_string_lossy());
-            check_render(&file, &std::fs::read_to_string(&p).unwrap(), png.as_deref());
+            let text = std::fs::read_to_string(&p).unwrap();
+            if sc.starts_with("point_mass") {
+                // the planar family's figures: the same layout rules (legends off the data)
+                check_layout(&file, &layout(&text));
+            }
+            check_render(&file, &text, png.as_deref());
         }
     }
     for e in std::fs::read_dir(root().join("docs/figures")).unwrap() {

@@ -64,11 +64,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
 /// `taut plan` on a planar robot of the family (`kind = "point_mass"`).
 fn planar(a: Args) -> Result<ExitCode> {
     let sc = crate::planar::PlanarScenario::load_with(&a.scenario, a.timing.map(Into::into))?;
-    anyhow::ensure!(
-        a.plots.is_none(),
-        "{}: --plots is not available for a `kind = \"point_mass\"` robot yet",
-        sc.file
-    );
     let rate_hz = a.rate_hz;
     anyhow::ensure!(
         rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
@@ -76,6 +71,18 @@ fn planar(a: Args) -> Result<ExitCode> {
     );
     let plan = crate::planar::plan(&sc)?;
     let summary = crate::planar::PlanarPlanSummary::new(&sc, &plan);
+    if let Some(dir) = &a.plots {
+        let n = 400;
+        let path: Vec<(f64, f64)> = (0..=n)
+            .map(|k| {
+                let p = plan.sample(plan.tf_s * k as f64 / n as f64).x;
+                (p.x, p.y)
+            })
+            .collect();
+        let figs = crate::plots::planar_plan_figures(&sc.spec.name, &sc.robot, &path);
+        crate::plots::write_figures(dir, &figs)
+            .with_context(|| format!("writing figures into {}", dir.display()))?;
+    }
     if let Some(file) = &a.csv {
         write_atomic(file, crate::planar::timed_csv(&plan, rate_hz).as_bytes())
             .with_context(|| format!("writing {}", file.display()))?;

@@ -153,7 +153,6 @@ fn planar(a: Args) -> Result<ExitCode> {
     let path = a.scenario.clone().unwrap_or_default();
     let sc = crate::planar::PlanarScenario::load_with(&path, a.timing.map(Into::into))?;
     let unsupported = [
-        ("--plots", a.plots.is_some()),
         ("--rrd/--spawn/--connect", a.sink().is_some()),
         ("--set", !a.set.is_empty()),
     ];
@@ -167,6 +166,21 @@ fn planar(a: Args) -> Result<ExitCode> {
     if let Some(file) = &a.csv {
         write_atomic(file, crate::planar::ticks_csv(&result).as_bytes())
             .with_context(|| format!("writing {}", file.display()))?;
+    }
+    if let Some(dir) = &a.plots {
+        let path: Vec<(f64, f64)> = result
+            .samples
+            .iter()
+            .map(|s| (s.planned_x_m.x, s.planned_x_m.y))
+            .collect();
+        let mut figs = crate::plots::planar_plan_figures(&sc.spec.name, &sc.robot, &path);
+        figs.extend(crate::plots::planar_run_figures(
+            &sc.spec.name,
+            &sc.robot,
+            &result.samples,
+        ));
+        crate::plots::write_figures(dir, &figs)
+            .with_context(|| format!("writing figures into {}", dir.display()))?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

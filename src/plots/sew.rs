@@ -11,11 +11,77 @@ use std::fmt::Write as _;
 use taut_robot::prelude::*;
 use taut_telemetry::layout::SERIES_RGB;
 
+/// What a workspace figure shows: the base rectangle's grid of classes, the exits, the arm base
+/// (if any) and the legend's words.
+pub(super) struct WorkspaceView {
+    pub width_m: f64,
+    pub height_m: f64,
+    pub nx: usize,
+    pub ny: usize,
+    /// Row-major from the bottom-left corner: `(x_m, y_m, class)` of each cell centre.
+    pub cells: Vec<(f64, f64, SewClass)>,
+    pub exits: Vec<Vector2<f64>>,
+    pub arm_base: Option<Vector2<f64>>,
+    pub title: String,
+    pub exits_label: String,
+    pub feasible_label: String,
+    pub overload_label: String,
+    pub slack_label: String,
+}
+
 /// The static equilibrium workspace with the path drawn on it (equal scales on both axes).
 pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<String, String> {
     let (nx, ny) = (72, 112);
     let map = sew_map(robot, nx, ny);
-    let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
+    let (tmin, tmax) = tension_limits_n(robot);
+    let view = WorkspaceView {
+        width_m: robot.params.base.width_m,
+        height_m: robot.params.base.height_m,
+        nx,
+        ny,
+        cells: map.points.iter().map(|p| (p.x_m, p.y_m, p.class)).collect(),
+        exits: (0..2).map(|i| robot.exit_point(i)).collect(),
+        arm_base: Some(robot.base_joint()),
+        title: format!("{name}: static equilibrium workspace"),
+        exits_label: "cable exits A1, A2".into(),
+        feasible_label: format!("SEW: static tensions in ({tmin}, {tmax}] N"),
+        overload_label: format!("a static tension > {tmax} N"),
+        slack_label: format!("a static tension <= {tmin} N (slack)"),
+    };
+    Ok(workspace_svg(name, &view, path))
+}
+
+/// The wrench-feasible static workspace of a planar robot of the family with the path on it.
+pub fn planar_workspace_figure(
+    name: &str,
+    robot: &taut_robot::planar::PlanarRobot,
+    path: &[(f64, f64)],
+) -> String {
+    let (nx, ny) = (72, 112);
+    let map = robot.static_workspace(nx, ny);
+    let b = robot.params.limits;
+    let (tmin, tmax, m) = (b.min_n(), b.max_n(), robot.cable_count());
+    let view = WorkspaceView {
+        width_m: robot.params.base.width_m,
+        height_m: robot.params.base.height_m,
+        nx,
+        ny,
+        cells: map.points.iter().map(|p| (p.x_m, p.y_m, p.class)).collect(),
+        exits: (0..m).map(|i| robot.exit_point(i)).collect(),
+        arm_base: None,
+        title: format!("{name}: static workspace, {m} cables"),
+        exits_label: format!("cable exits A1..A{m}"),
+        feasible_label: format!("tensions in [{tmin}, {tmax}] N hold the payload"),
+        overload_label: format!("only with a tension > {tmax} N"),
+        slack_label: format!("not even with unbounded tensions >= {tmin} N"),
+    };
+    workspace_svg(name, &view, path)
+}
+
+/// Draw a [`WorkspaceView`] with `path` on it.
+fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> String {
+    let (nx, ny) = (view.nx, view.ny);
+    let (w, h) = (view.width_m, view.height_m);
     let (fw, left, right) = (560.0, 70.0, 24.0);
     let pw = fw - left - right;
     let ph = pw * h / w;
@@ -35,7 +101,6 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
         r1(pw),
         r1(ph)
     );
-    let (tmin, tmax) = tension_limits_n(robot);
     let feasible = Rgb(198, 230, 198);
     let overload = Rgb(250, 215, 160);
     let slack = Rgb(236, 236, 236);
@@ -50,14 +115,14 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
     for iy in 0..ny {
         let mut ix = 0;
         while ix < nx {
-            let c = map.points[iy * nx + ix].class;
+            let c = view.cells[iy * nx + ix].2;
             let start = ix;
-            while ix < nx && map.points[iy * nx + ix].class == c {
+            while ix < nx && view.cells[iy * nx + ix].2 == c {
                 ix += 1;
             }
-            let (p0, p1) = (&map.points[iy * nx + start], &map.points[iy * nx + ix - 1]);
-            let (xa, xb) = (px(p0.x_m - dx / 2.0), px(p1.x_m + dx / 2.0));
-            let (ya, yb) = (py(p0.y_m + dy / 2.0), py(p0.y_m - dy / 2.0));
+            let (p0, p1) = (view.cells[iy * nx + start], view.cells[iy * nx + ix - 1]);
+            let (xa, xb) = (px(p0.0 - dx / 2.0), px(p1.0 + dx / 2.0));
+            let (ya, yb) = (py(p0.1 + dy / 2.0), py(p0.1 - dy / 2.0));
             let _ = writeln!(
                 body,
                 r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
@@ -120,8 +185,7 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
             c = Rgb::of(SERIES_RGB[0]).hex()
         );
     }
-    for i in 0..2 {
-        let e = robot.exit_point(i);
+    for e in &view.exits {
         let _ = writeln!(
             body,
             r#"<circle cx="{}" cy="{}" r="5" fill="{}"/>"#,
@@ -130,13 +194,14 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
             RED.hex()
         );
     }
-    let o = robot.base_joint();
-    let _ = writeln!(
-        body,
-        r##"<circle cx="{}" cy="{}" r="5" fill="#000000"/>"##,
-        r1(px(o.x)),
-        r1(py(o.y))
-    );
+    if let Some(o) = view.arm_base {
+        let _ = writeln!(
+            body,
+            r##"<circle cx="{}" cy="{}" r="5" fill="#000000"/>"##,
+            r1(px(o.x)),
+            r1(py(o.y))
+        );
+    }
     let _ = writeln!(
         body,
         r#"<rect class="plot-area" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}"/></g>"#,
@@ -155,30 +220,28 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
         r1(top + ph / 2.0)
     );
     // legend below the plot area, outside it
-    let items = vec![
+    let mut items = vec![
         (
             Swatch::Line(Rgb::of(SERIES_RGB[0]), false, 3.0),
             "path (open dot: start)".to_string(),
         ),
-        (Swatch::Dot(RED), "cable exits A1, A2".to_string()),
-        (Swatch::Dot(Rgb(0, 0, 0)), "arm base O".to_string()),
-        (
-            Swatch::Fill(feasible),
-            format!("SEW: static tensions in ({tmin}, {tmax}] N"),
-        ),
-        (Swatch::Fill(overload), format!("a static tension > {tmax} N")),
-        (
-            Swatch::Fill(slack),
-            format!("a static tension <= {tmin} N (slack)"),
-        ),
+        (Swatch::Dot(RED), view.exits_label.clone()),
     ];
+    if view.arm_base.is_some() {
+        items.push((Swatch::Dot(Rgb(0, 0, 0)), "arm base O".to_string()));
+    }
+    items.extend([
+        (Swatch::Fill(feasible), view.feasible_label.clone()),
+        (Swatch::Fill(overload), view.overload_label.clone()),
+        (Swatch::Fill(slack), view.slack_label.clone()),
+    ]);
     let (leg, lh) = legend(&items, left, top + ph + 46.0, pw);
     body.push_str(&leg);
     let fh = top + ph + 46.0 + lh + 24.0;
     let mut s = header(fw, fh);
-    s.push_str(&title_svg(&format!("{name}: static equilibrium workspace"), fw));
+    s.push_str(&title_svg(&view.title, fw));
     s.push_str(&body);
     s.push_str(&small_print_svg(&small_print(name, "m, N"), fw, fh));
     s.push_str("</svg>\n");
-    Ok(s)
+    s
 }

@@ -25,8 +25,10 @@ impl Rgb {
 
 pub(super) const RED: Rgb = Rgb::of(LIMIT_RGB);
 
-/// Actual (solid, dark) and planned (dashed, light) colour of cable or axis `i` (0 or 1).
+/// Actual (solid, dark) and planned (dashed, light) colour of cable or axis `i` (0 to 3, then
+/// repeating).
 pub(super) fn colors(i: usize) -> (Rgb, Rgb) {
+    let i = i % SERIES_RGB.len();
     (Rgb::of(SERIES_RGB[i]), Rgb::of(PLANNED_RGB[i]))
 }
 

@@ -72,9 +72,9 @@ pub fn trace_piece(k: usize) -> String {
 
 /// sRGB of cable / motor / axis 1 and 2, actual values: the same in the recording and in the
 /// SVG figures of the `taut` CLI (one colour per cable; the plan is the lighter shade).
-pub const SERIES_RGB: [[u8; 3]; 2] = [[31, 119, 180], [255, 127, 14]];
-/// sRGB of the planned values of cable / axis 1 and 2 (lighter shades of [`SERIES_RGB`]).
-pub const PLANNED_RGB: [[u8; 3]; 2] = [[130, 190, 235], [255, 196, 130]];
+pub const SERIES_RGB: [[u8; 3]; 4] = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [148, 103, 189]];
+/// sRGB of the planned values of cable / axis 1 to 4 (lighter shades of [`SERIES_RGB`]).
+pub const PLANNED_RGB: [[u8; 3]; 4] = [[130, 190, 235], [255, 196, 130], [152, 223, 138], [197, 176, 213]];
 /// sRGB of the limit lines.
 pub const LIMIT_RGB: [u8; 3] = [220, 50, 47];
 
