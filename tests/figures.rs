@@ -596,7 +596,7 @@ fn the_readme_figures_are_current() {
         );
         n += 1;
     }
-    assert_eq!(n, 4, "the README shows four figures");
+    assert_eq!(n, 6, "the README shows six figures");
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     for e in std::fs::read_dir(&dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();

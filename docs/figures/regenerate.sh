@@ -19,8 +19,11 @@ trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out"
 "$taut" run "$root/scenarios/paper_t1_line.toml" --plots "$tmp/t1" >/dev/null
 "$taut" run "$root/scenarios/paper_t2_circle.toml" --plots "$tmp/t2" >/dev/null
+"$taut" run "$root/scenarios/point_mass_4cable_circle.toml" --plots "$tmp/pm4" >/dev/null
 # README name <- scenario's figure
 cp "$tmp/t1/envelope_acceleration.svg" "$out/t1_envelope_acceleration.svg"
 cp "$tmp/t1/tensions.svg" "$out/t1_tensions.svg"
 cp "$tmp/t1/sew.svg" "$out/t1_sew.svg"
 cp "$tmp/t2/tracking_error.svg" "$out/t2_tracking_error.svg"
+cp "$tmp/pm4/workspace.svg" "$out/point_mass_4cable_workspace.svg"
+cp "$tmp/pm4/tensions.svg" "$out/point_mass_4cable_tensions.svg"
