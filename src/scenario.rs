@@ -228,6 +228,22 @@ fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Ro
             file: file.to_string(),
         });
     }
+    if let Some(kind) = std::fs::read_to_string(&robot_path)
+        .ok()
+        .and_then(|t| taut_robot::planar::kind_of(&t))
+    {
+        return Err(ScenarioError::Field {
+            field: FieldError::new(
+                key,
+                format!("\"{target}\""),
+                format!(
+                    "is a `kind = \"{kind}\"` robot file: `taut plan`, `run`, `check` and `sew` take it; this command \
+                     (and a `plant_robot`) needs the Padova machine's kind of file so far"
+                ),
+            ),
+            file: file.to_string(),
+        });
+    }
     Robot::load(&robot_path).map_err(|source| ScenarioError::Robot {
         file: file.to_string(),
         source,
