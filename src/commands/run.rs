@@ -152,17 +152,17 @@ pub fn run(a: Args) -> Result<ExitCode> {
 fn planar(a: Args) -> Result<ExitCode> {
     let path = a.scenario.clone().unwrap_or_default();
     let sc = crate::planar::PlanarScenario::load_with(&path, a.timing.map(Into::into))?;
-    let unsupported = [
-        ("--rrd/--spawn/--connect", a.sink().is_some()),
-        ("--set", !a.set.is_empty()),
-    ];
-    if let Some((flag, _)) = unsupported.iter().find(|(_, used)| *used) {
+    if !a.set.is_empty() {
         anyhow::bail!(
-            "{}: {flag} is not available for a `kind = \"point_mass\"` robot yet",
+            "{}: --set is not available for a `kind = \"point_mass\"` robot yet",
             sc.file
         );
     }
-    let (_, result, summary) = crate::planar::run(&sc)?;
+    let (plan, result, summary) = crate::planar::run(&sc)?;
+    // post hoc, from the run's samples: the file appears only now, after a run that completed
+    if let Some(sink) = a.sink() {
+        taut_telemetry::planar::record_planar(sink, &sc.spec.name, &sc.robot, &plan, &result)?;
+    }
     if let Some(file) = &a.csv {
         write_atomic(file, crate::planar::ticks_csv(&result).as_bytes())
             .with_context(|| format!("writing {}", file.display()))?;

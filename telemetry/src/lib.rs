@@ -66,6 +66,7 @@
 mod columns;
 mod error;
 pub mod layout;
+pub mod planar;
 mod recorder;
 mod sink;
 mod statics;
