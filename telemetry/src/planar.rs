@@ -406,12 +406,18 @@ fn scene_statics<P: Path>(
             .with_radii([0.0045f32])
             .with_draw_order(0.0),
     )?;
+    // a closed path (a full circle) has one end: two labels on one point would overprint
     let (s, e) = (plan.path.at(0.0).x, plan.path.at(plan.path.length()).x);
+    let (ends, labels) = if (e - s).norm() < 1e-6 {
+        (vec![p2(s.x, s.y)], vec!["start = end"])
+    } else {
+        (vec![p2(s.x, s.y), p2(e.x, e.y)], vec!["start", "end"])
+    };
     put(
         rec,
         PATH_ENDS,
-        &Points2D::new([p2(s.x, s.y), p2(e.x, e.y)])
-            .with_labels(["start", "end"])
+        &Points2D::new(ends)
+            .with_labels(labels)
             .with_colors([PATH_COLOR])
             .with_radii([0.008f32])
             .with_draw_order(0.5),
