@@ -73,12 +73,15 @@ fn exits_of(scenario: &str) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// Rows of line strips: (time ns, the strips of the row).
+type StripRows = Vec<(i64, Vec<Vec<[f32; 2]>>)>;
+
 /// What the test reads back: per entity, the rows of scalars and of strips with their time (ns on
 /// the timeline `time`; static rows have none), and the static points of the exits.
 #[derive(Default)]
 struct Decoded {
     scalars: BTreeMap<String, Vec<(i64, Vec<f64>)>>,
-    strips: BTreeMap<String, Vec<(i64, Vec<Vec<[f32; 2]>>)>>,
+    strips: BTreeMap<String, StripRows>,
     exits: Vec<[f32; 2]>,
 }
 
@@ -165,7 +168,12 @@ fn check(scenario: &str) -> usize {
         assert_eq!(*t, ns(cols["time_s"][k]), "{scenario}: time of row {k}");
         assert_eq!(row.len(), 2 * m, "{scenario}: row {k} has {} values", row.len());
         for i in 0..m {
-            assert_eq!(row[i], cols[&format!("tension{}_n", i + 1)][k], "{scenario}: row {k} cable {}", i + 1);
+            assert_eq!(
+                row[i],
+                cols[&format!("tension{}_n", i + 1)][k],
+                "{scenario}: row {k} cable {}",
+                i + 1
+            );
             assert_eq!(
                 row[m + i],
                 cols[&format!("planned_tension{}_n", i + 1)][k],
@@ -177,29 +185,50 @@ fn check(scenario: &str) -> usize {
 
     // every cable of the scene runs from its exit to the payload: one strip when taut, dashes along
     // that segment when the CSV says slack at that tick
-    let tick_of: BTreeMap<i64, usize> = cols["time_s"].iter().enumerate().map(|(k, t)| (ns(*t), k)).collect();
+    let tick_of: BTreeMap<i64, usize> = cols["time_s"]
+        .iter()
+        .enumerate()
+        .map(|(k, t)| (ns(*t), k))
+        .collect();
     let mut slack_rows = 0;
     for (i, exit) in exits.iter().enumerate() {
         let entity = format!("/world/cable{}", i + 1);
         let scene = &rec.strips[&entity];
         assert!(scene.len() >= 2, "{entity}: {} scene rows", scene.len());
-        assert_eq!(scene.last().unwrap().0, ns(*cols["time_s"].last().unwrap()), "{entity}: last tick missing");
+        assert_eq!(
+            scene.last().unwrap().0,
+            ns(*cols["time_s"].last().unwrap()),
+            "{entity}: last tick missing"
+        );
         for (t, strips) in scene {
             let k = tick_of[t];
             let payload = [cols["true_x_m"][k], cols["true_y_m"][k]];
             let slack = cols[&format!("slack{}", i + 1)][k] == 1.0;
             let (first, last) = (strips[0][0], *strips.last().unwrap().last().unwrap());
-            let near = |a: [f32; 2], b: [f64; 2], tol: f64| ((a[0] as f64 - b[0]).hypot(a[1] as f64 - b[1])) <= tol;
-            assert!(near(first, *exit, 1e-6), "{entity} at tick {k} starts at {first:?}, not {exit:?}");
+            let near =
+                |a: [f32; 2], b: [f64; 2], tol: f64| ((a[0] as f64 - b[0]).hypot(a[1] as f64 - b[1])) <= tol;
+            assert!(
+                near(first, *exit, 1e-6),
+                "{entity} at tick {k} starts at {first:?}, not {exit:?}"
+            );
             if slack {
                 slack_rows += 1;
-                assert!(strips.len() > 1, "{entity} at tick {k}: slack but drawn as one strip");
+                assert!(
+                    strips.len() > 1,
+                    "{entity} at tick {k}: slack but drawn as one strip"
+                );
                 // the last dash ends 0.45 / 12 of the cable short of the payload
                 let len = (payload[0] - exit[0]).hypot(payload[1] - exit[1]);
-                assert!(near(last, payload, 0.05 * len), "{entity} at tick {k}: dashes end at {last:?}");
+                assert!(
+                    near(last, payload, 0.05 * len),
+                    "{entity} at tick {k}: dashes end at {last:?}"
+                );
             } else {
                 assert_eq!(strips.len(), 1, "{entity} at tick {k}: taut but dashed");
-                assert!(near(last, payload, 1e-6), "{entity} at tick {k} ends at {last:?}, not {payload:?}");
+                assert!(
+                    near(last, payload, 1e-6),
+                    "{entity} at tick {k} ends at {last:?}, not {payload:?}"
+                );
             }
         }
     }

@@ -29,7 +29,9 @@
 use crate::layout::*;
 use crate::sink::{self, Opened, Sink};
 use crate::statics::{p2, put, send_scalars};
-use crate::{columns::LogColumns, TelemetryError, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS};
+use crate::{
+    columns::LogColumns, TelemetryError, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS,
+};
 use nalgebra::Vector2;
 use re_sdk::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial2DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
@@ -132,7 +134,9 @@ pub fn record_planar<P: Path>(
         .iter()
         .flat_map(|s| s.planned_tension_n.iter().copied())
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     let planned = if planned.0 <= planned.1 {
         planned
     } else {
@@ -256,7 +260,11 @@ fn send_cols(
 }
 
 /// The 2-D scene at the scene rate: cables, payload, planned payload, trace.
-fn scene(rec: &RecordingStream, robot: &PlanarRobot, samples: &[PlanarTickSample]) -> Result<(), TelemetryError> {
+fn scene(
+    rec: &RecordingStream,
+    robot: &PlanarRobot,
+    samples: &[PlanarTickSample],
+) -> Result<(), TelemetryError> {
     let Some(last) = samples.len().checked_sub(1) else {
         return Ok(());
     };
@@ -566,7 +574,10 @@ fn styles(
         .map(|i| format!("tension {i} [N]"))
         .chain((1..=m).map(|i| format!("tension {i} planned [N]")))
         .collect();
-    let tension_colors: Vec<Color> = (0..m).map(series_color).chain((0..m).map(planned_color)).collect();
+    let tension_colors: Vec<Color> = (0..m)
+        .map(series_color)
+        .chain((0..m).map(planned_color))
+        .collect();
     let widths: Vec<f32> = (0..2 * m).map(|k| if k < m { 2.0 } else { 1.0 }).collect();
     style(rec, TENSION, &tension_names, &tension_colors, &widths)?;
     style(
@@ -588,7 +599,12 @@ fn styles(
         names(&["+torque limit [N m]", "-torque limit [N m]"])
     } else {
         (1..=m)
-            .flat_map(|i| [format!("+torque limit {i} [N m]"), format!("-torque limit {i} [N m]")])
+            .flat_map(|i| {
+                [
+                    format!("+torque limit {i} [N m]"),
+                    format!("-torque limit {i} [N m]"),
+                ]
+            })
             .collect()
     };
     style(
@@ -648,7 +664,14 @@ fn envelopes<P: Path>(rec: &RecordingStream, plan: &PlanarPlan<P>) -> Result<(),
             &[RED],
             &[1.0],
         )?;
-        send_scalars(rec, SPEED_LIMIT, PATH_COORD, &[0.0, plan.path.length()], &[v; 2], 1)?;
+        send_scalars(
+            rec,
+            SPEED_LIMIT,
+            PATH_COORD,
+            &[0.0, plan.path.length()],
+            &[v; 2],
+            1,
+        )?;
     }
     Ok(())
 }
