@@ -23,10 +23,23 @@
 //!          + K_pb (beta_r,i - beta_enc,i) + K_db (betad_f,i - betad^_i)`,
 //!   `betad^_i` from an alpha-beta observer on encoder `i` driven by `betadd_f,i`.
 //!
+//! * **Integral action** (`ki_per_s3 > 0`) as the Padova controller: `a_i = a + K_I z`,
+//!   `z = sum T (x_d - x_p)`, each component of `K_I z` clamped to `+-integral_limit_mps2` (and `z`
+//!   with it); `a_i` sets the wrench, the observer is still driven by `a` (the integral balances an
+//!   unmodelled force, not an acceleration the observer should expect).
+//! * **Friction feed-forward** (`friction_compensation_nm = F > 0`): `u_i += F sgn(betad_f,i)` where
+//!   `|betad_f,i| > friction_deadband_radps`, nothing inside the band.
+//! * **Delay compensation** (`delay_compensation_s = L > 0`) as the Padova controller: the law is
+//!   evaluated for `t_a = t_k + L` (feed-forward, planned tensions and pulley angles at `t_a`,
+//!   `t_a + T/2`, `t_a + T`), with the states predicted to it from the observers,
+//!   `x_p = x^ + L xd^ + L^2/2 a`, `xd_p = xd^ + L a` (and so for every pulley with `betadd_f`);
+//!   the observers are fed the command that acts now (a queue of the last `round(L / T)`
+//!   commanded accelerations). The output's `planned` and planned tensions stay those at `t_k`.
+//!
 //! Of `[controller]` these are used: `feedback`, `kp_per_s2`, `kd_per_s`, `payload_mass_kg`,
-//! `pulley_kp_nm_per_rad`, `pulley_kd_nms_per_rad`, both observer bandwidths, `tension_floor_n`.
-//! Not (yet) for this family: motor-encoder fusion (there are no link encoders), integral action,
-//! friction feed-forward, delay compensation.
+//! `pulley_kp_nm_per_rad`, `pulley_kd_nms_per_rad`, both observer bandwidths, `tension_floor_n`,
+//! `ki_per_s3`, `integral_limit_mps2`, `friction_compensation_nm`, `friction_deadband_radps`,
+//! `delay_compensation_s`. Not for this family: motor-encoder fusion (there are no link encoders).
 
 use crate::cable::Cable;
 use crate::config::{ControllerConfig, Quantise, RunConfig, SensorConfig};
@@ -205,9 +218,14 @@ pub struct PlanarController {
     pulleys: Vec<Observer<1>>,
     accel_prev: [f64; 2],
     pulley_accel_prev: Vec<f64>,
+    /// The last `round(L / T)` (payload, pulley) accelerations commanded, oldest first: with a
+    /// compensated delay `L` the observers propagate with the command that acts now (empty at `L = 0`).
+    accel_queue: std::collections::VecDeque<([f64; 2], Vec<f64>)>,
     next: Option<Feedforward>,
     started: bool,
     stretch_tension: Vec<f64>,
+    /// `z = sum T (x_d - x_p)`, m s (integral action, `ki_per_s3 > 0` only).
+    integral: Vector2<f64>,
 }
 
 impl PlanarController {
@@ -254,9 +272,15 @@ impl PlanarController {
             pulleys: vec![Observer::new(cfg.pulley_observer_bandwidth_rad_per_s, period_s, [0.0]); m],
             accel_prev: [0.0; 2],
             pulley_accel_prev: vec![0.0; m],
+            accel_queue: std::iter::repeat_n(
+                ([0.0; 2], vec![0.0; m]),
+                (cfg.delay_compensation_s / period_s).round() as usize,
+            )
+            .collect(),
             next: None,
             started: false,
             stretch_tension: t0.iter().copied().collect(),
+            integral: Vector2::zeros(),
         })
     }
 
@@ -313,6 +337,16 @@ impl PlanarController {
         }
     }
 
+    /// Integral action with anti-windup (the Padova controller's): `z += T e`, then each
+    /// component of `K_I z` clamped to `+-integral_limit_mps2` (and `z` with it, so the integrator
+    /// stops at the clamp); returns `K_I z`, m/s^2.
+    fn integral_term(&mut self, error_m: Vector2<f64>) -> Vector2<f64> {
+        let (ki, lim) = (self.cfg.ki_per_s3, self.cfg.integral_limit_mps2);
+        self.integral += self.period_s * error_m;
+        self.integral = self.integral.map(|z| (ki * z).clamp(-lim, lim) / ki);
+        ki * self.integral
+    }
+
     /// One control tick at `time_s` with the motor encoder readings `pulley_angle_rad`.
     pub fn update(
         &mut self,
@@ -322,12 +356,16 @@ impl PlanarController {
     ) -> PlanarControlOutput {
         let t = self.period_s;
         let m = self.drives.len();
+        // the law is evaluated for the moment the torque acts, t_a = t_k + L (L = 0 unless the
+        // controller compensates a delay)
+        let lead_s = self.cfg.delay_compensation_s;
+        let t_a = time_s + lead_s;
         let ff_k = match self.next.take() {
-            Some(f) if (f.time_s - time_s).abs() < 1e-9 * t => f,
-            _ => self.feedforward(reference, time_s),
+            Some(f) if (f.time_s - t_a).abs() < 1e-9 * t => f,
+            _ => self.feedforward(reference, t_a),
         };
-        let ff_m = self.feedforward(reference, time_s + 0.5 * t);
-        let ff_n = self.feedforward(reference, time_s + t);
+        let ff_m = self.feedforward(reference, t_a + 0.5 * t);
+        let ff_n = self.feedforward(reference, t_a + t);
         let half = 0.5 * t;
         let betad_f: Vec<f64> = (0..m)
             .map(|i| (ff_n.beta_rad[i] - ff_k.beta_rad[i]) / t)
@@ -336,12 +374,28 @@ impl PlanarController {
             .map(|i| (ff_n.beta_rad[i] - 2.0 * ff_m.beta_rad[i] + ff_k.beta_rad[i]) / (half * half))
             .collect();
 
-        self.stretch_tension.clone_from(&ff_k.tension_n);
+        // the reference at t_k itself (what the measurements are compared with)
+        let (planned_now, planned_tension_now) = if lead_s > 0.0 {
+            let now = self.feedforward(reference, time_s);
+            (now.sample, now.tension_n)
+        } else {
+            (ff_k.sample, ff_k.tension_n.clone())
+        };
+
+        self.stretch_tension.clone_from(&planned_tension_now);
         let y = self.motor_position(pulley_angle_rad, Vector2::from(self.tcp.position));
         if self.started {
-            self.tcp.update(self.accel_prev, [y.x, y.y]);
+            let (a, pa) = match self.accel_queue.pop_front() {
+                Some(acting) => {
+                    self.accel_queue
+                        .push_back((self.accel_prev, self.pulley_accel_prev.clone()));
+                    acting
+                }
+                None => (self.accel_prev, self.pulley_accel_prev.clone()),
+            };
+            self.tcp.update(a, [y.x, y.y]);
             for (i, o) in self.pulleys.iter_mut().enumerate() {
-                o.update([self.pulley_accel_prev[i]], [pulley_angle_rad[i]]);
+                o.update([pa[i]], [pulley_angle_rad[i]]);
             }
         } else {
             self.tcp.position = [y.x, y.y];
@@ -352,31 +406,66 @@ impl PlanarController {
         }
         let x_hat = Vector2::from(self.tcp.position);
         let xd_hat = Vector2::from(self.tcp.rate);
+        // states predicted to t_a with the accelerations the observers expect (identity at L = 0)
+        let (x_p, xd_p, pulley_p, pulley_rate_p): (_, _, Vec<f64>, Vec<f64>) = if lead_s > 0.0 {
+            let a = Vector2::from(self.accel_prev);
+            let pa = &self.pulley_accel_prev;
+            (
+                x_hat + lead_s * xd_hat + 0.5 * lead_s * lead_s * a,
+                xd_hat + lead_s * a,
+                (0..m)
+                    .map(|i| {
+                        let o = &self.pulleys[i];
+                        o.position[0] + lead_s * o.rate[0] + 0.5 * lead_s * lead_s * pa[i]
+                    })
+                    .collect(),
+                (0..m).map(|i| self.pulleys[i].rate[0] + lead_s * pa[i]).collect(),
+            )
+        } else {
+            (
+                x_hat,
+                xd_hat,
+                pulley_angle_rad.to_vec(),
+                self.pulleys.iter().map(|o| o.rate[0]).collect(),
+            )
+        };
 
         let planned = ff_k.sample;
         let floor = self.cfg.tension_floor_n;
         let (tension_c, accel, failed) = if self.cfg.feedback {
             let a = planned.xdd_mps2
-                + self.cfg.kd_per_s * (planned.xd_mps - xd_hat)
-                + self.cfg.kp_per_s2 * (planned.x_m - x_hat);
-            let (tc, failed) = tensions_for(&self.model, x_hat, self.model.required_wrench(a), floor);
+                + self.cfg.kd_per_s * (planned.xd_mps - xd_p)
+                + self.cfg.kp_per_s2 * (planned.x_m - x_p);
+            // the integral term balances an unmodelled force: it is not an acceleration the
+            // observer should expect, so it is left out of `accel`
+            let a_i = if self.cfg.ki_per_s3 > 0.0 {
+                a + self.integral_term(planned.x_m - x_p)
+            } else {
+                a
+            };
+            let (tc, failed) = tensions_for(&self.model, x_p, self.model.required_wrench(a_i), floor);
             (tc, a, failed)
         } else {
             let tc = ff_k.tension_n.iter().map(|v| v.max(floor)).collect();
             (tc, planned.xdd_mps2, false)
         };
 
+        let fc = self.cfg.friction_compensation_nm;
         let torque_nm = (0..m)
             .map(|i| {
                 let d = &self.drives[i];
                 let r = d.cable.radius_m;
                 let beta_r = self.beta_for(i, ff_k.length_m[i], tension_c[i]);
                 let lead = ff_m.tension_n[i].max(floor) - ff_k.tension_n[i].max(floor);
-                r * (tension_c[i] + lead)
+                let mut u = r * (tension_c[i] + lead)
                     + d.inertia_kgm2 * betadd_f[i]
                     + d.damping_nms * betad_f[i]
-                    + self.cfg.pulley_kp_nm_per_rad * (beta_r - pulley_angle_rad[i])
-                    + self.cfg.pulley_kd_nms_per_rad * (betad_f[i] - self.pulleys[i].rate[0])
+                    + self.cfg.pulley_kp_nm_per_rad * (beta_r - pulley_p[i])
+                    + self.cfg.pulley_kd_nms_per_rad * (betad_f[i] - pulley_rate_p[i]);
+                if fc > 0.0 && betad_f[i].abs() > self.cfg.friction_deadband_radps {
+                    u += fc.copysign(betad_f[i]);
+                }
+                u
             })
             .collect();
         // the acceleration expected over the hold interval, at its middle
@@ -386,8 +475,8 @@ impl PlanarController {
         let out = PlanarControlOutput {
             torque_nm,
             commanded_tension_n: tension_c,
-            planned_tension_n: ff_k.tension_n.clone(),
-            planned,
+            planned_tension_n: planned_tension_now,
+            planned: planned_now,
             motor_x_m: y,
             estimated_x_m: x_hat,
             estimated_xd_mps: xd_hat,

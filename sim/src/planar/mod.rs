@@ -30,5 +30,5 @@ pub mod run;
 pub mod world;
 
 pub use control::{multilaterate, tensions_for, PlanarControlOutput, PlanarController, PlanarSensors};
-pub use run::{check_planar_config, simulate_planar, PlanarRunResult, PlanarTickSample};
+pub use run::{check_planar_config, simulate_planar, simulate_planar_plant, PlanarRunResult, PlanarTickSample};
 pub use world::{PlanarState, PlanarWorld};

@@ -1,6 +1,7 @@
 //! The run loop of a point-mass planar robot: world, motor encoders and controller in the loop,
 //! statistics, and every control tick as a [`PlanarTickSample`] in the result.
 
+use crate::actuator::{Delay, FirstOrderLag};
 use crate::config::RunConfig;
 use crate::error::SimError;
 use crate::planar::control::{PlanarController, PlanarSensors};
@@ -28,8 +29,14 @@ pub struct PlanarTickSample {
     pub commanded_tension_n: Vec<f64>,
     /// Planned tensions `T_d`, N.
     pub planned_tension_n: Vec<f64>,
-    /// Motor torques applied until the next tick (saturated), N m.
+    /// Motor torques applied until the next tick (the command of `sim.actuation_delay_ticks`
+    /// ticks ago, saturated), N m.
     pub motor_torque_nm: Vec<f64>,
+    /// Torques the drives deliver at the tick (the current loop's output, `= motor_torque_nm` of
+    /// the tick before without a lag), N m.
+    pub drive_torque_nm: Vec<f64>,
+    /// Drive friction torques of the last physics step, N m (`f_i`, viscous part included).
+    pub friction_torque_nm: Vec<f64>,
     /// True pulley angles, rad.
     pub pulley_angle_rad: Vec<f64>,
     /// Cables transmitting no force at the tick.
@@ -118,39 +125,43 @@ impl CableStats {
     }
 }
 
-/// Refuse the run settings a point-mass run does not model yet (each must keep its default 0):
+/// Refuse the run settings a point-mass run does not model. Every key of `[sim]` and
+/// `[controller]` is modelled or (documented) ignored today, so nothing is refused here:
 /// `sim.actuation_delay_ticks`, `sim.torque_time_constant_s`, `controller.ki_per_s3`,
-/// `controller.friction_compensation_nm`, `controller.delay_compensation_s`.
+/// `controller.friction_compensation_nm` and `controller.delay_compensation_s` act as for the
+/// Padova machine. (What stays refused is in the robot file: guide pulleys,
+/// [`PlanarWorld::new`].) Kept so that callers keep one place to check.
 pub fn check_planar_config(cfg: &RunConfig) -> Result<(), SimError> {
-    let (sim, c) = (cfg.sim(), cfg.controller());
-    for (key, v) in [
-        ("sim.actuation_delay_ticks", sim.actuation_delay_ticks as f64),
-        ("sim.torque_time_constant_s", sim.torque_time_constant_s),
-        ("controller.ki_per_s3", c.ki_per_s3),
-        ("controller.friction_compensation_nm", c.friction_compensation_nm),
-        ("controller.delay_compensation_s", c.delay_compensation_s),
-    ] {
-        if v != 0.0 {
-            return Err(SimError::config(
-                key,
-                v,
-                "not modelled for kind = \"point_mass\" robots yet: must be 0 (the default)",
-            ));
-        }
-    }
+    let _ = cfg;
     Ok(())
 }
 
-/// Run `reference` on the point-mass robot `robot`, controlled with `robot` as its model: start in
-/// static equilibrium at the reference's start ([`PlanarWorld::start_at_rest`]), simulate its
-/// duration plus `cfg.sim().settle_s`, control at `cfg.sim().control_rate_hz` with zero-order hold
-/// of the motor torques ([`PlanarController`]), encoders as `[sensors]` says ([`PlanarSensors`]).
-/// The keys this family does not model yet are refused ([`check_planar_config`]); `pulley_layout`
-/// and `payload_joint` are the same physics for a point mass on rotors and are ignored, as are
-/// the link-encoder keys (`motor_encoder_fusion`, `fusion_time_constant_s`, `link_noise_counts`:
-/// there are no link encoders).
+/// Run `reference` on the point-mass robot `robot`, controlled with `robot` as its model:
+/// [`simulate_planar_plant`] with the same robot for both.
 pub fn simulate_planar(
     robot: &PlanarRobot,
+    reference: &dyn Reference,
+    cfg: &RunConfig,
+) -> Result<PlanarRunResult, SimError> {
+    simulate_planar_plant(robot, robot, reference, cfg)
+}
+
+/// Run `reference` on the world and encoders built from `plant`, with the controller built from
+/// `model` (the nominal robot: it never sees `plant`): start in static equilibrium of the plant at
+/// the reference's start ([`PlanarWorld::start_at_rest`]), simulate its duration plus
+/// `cfg.sim().settle_s`, control at `cfg.sim().control_rate_hz` with zero-order hold of the motor
+/// torques ([`PlanarController`], calibrated with its own model), encoders as `[sensors]` says
+/// ([`PlanarSensors`]). The command is delayed by `sim.actuation_delay_ticks` periods
+/// ([`Delay`], one per drive; the plant's static holding torques act until the first delayed
+/// command arrives) and passed through the current loop `tau yd = u - y`
+/// (`sim.torque_time_constant_s`, [`FirstOrderLag`], every physics step); the motor limit is the
+/// plant's. `pulley_layout` and `payload_joint` are the same physics for a point mass on rotors
+/// and are ignored, as are the link-encoder keys (`motor_encoder_fusion`,
+/// `fusion_time_constant_s`, `link_noise_counts`: there are no link encoders). The plant and the
+/// model must have the same number of cables.
+pub fn simulate_planar_plant(
+    plant: &PlanarRobot,
+    model: &PlanarRobot,
     reference: &dyn Reference,
     cfg: &RunConfig,
 ) -> Result<PlanarRunResult, SimError> {
@@ -161,14 +172,24 @@ pub fn simulate_planar(
             "duration {duration} s must be a finite number >= 0"
         )));
     }
+    if plant.cable_count() != model.cable_count() {
+        return Err(SimError::config(
+            "plant cables",
+            plant.cable_count(),
+            format!(
+                "the plant must have as many cables as the controller's model ({})",
+                model.cable_count()
+            ),
+        ));
+    }
     let start = reference.start_m();
-    let mut world = PlanarWorld::new(robot, cfg)?;
+    let mut world = PlanarWorld::new(plant, cfg)?;
     let (_, mut torque) = world.start_at_rest(start)?;
     let m = world.cable_count();
     let s0 = world.state();
-    let mut sensors = PlanarSensors::new(robot, cfg.sensors(), &s0.pulley_angle_rad);
-    let mut controller = PlanarController::new(robot, cfg, start)?;
-    let limit: Vec<f64> = robot
+    let mut sensors = PlanarSensors::new(plant, cfg.sensors(), &s0.pulley_angle_rad);
+    let mut controller = PlanarController::new(model, cfg, start)?;
+    let limit: Vec<f64> = plant
         .params
         .cables
         .iter()
@@ -176,6 +197,16 @@ pub fn simulate_planar(
         .collect();
 
     let sim = cfg.sim();
+    // the static holding torques act until the first delayed command arrives
+    let mut delay: Vec<Delay<f64>> = torque
+        .iter()
+        .map(|&u| Delay::new(sim.actuation_delay_ticks, u))
+        .collect();
+    let mut lag = torque
+        .iter()
+        .map(|&u| FirstOrderLag::new(sim.torque_time_constant_s, sim.dt_s, u))
+        .collect::<Result<Vec<_>, SimError>>()?;
+    let mut drive = vec![0.0; m];
     let per_tick = sim.steps_per_tick();
     let tick_s = per_tick as f64 * sim.dt_s;
     let total_s = duration + sim.settle_s;
@@ -204,7 +235,9 @@ pub fn simulate_planar(
         let out = controller.update(s.time_s, reference, &meas);
         let last = k == ticks;
         if !last {
-            torque.clone_from(&out.torque_nm);
+            for (i, d) in delay.iter_mut().enumerate() {
+                torque[i] = d.push(out.torque_nm[i]);
+            }
         }
         failed += out.distribution_failed as u64;
         let applied: Vec<f64> = (0..m).map(|i| torque[i].clamp(-limit[i], limit[i])).collect();
@@ -231,6 +264,8 @@ pub fn simulate_planar(
             commanded_tension_n: out.commanded_tension_n,
             planned_tension_n: out.planned_tension_n,
             motor_torque_nm: applied.clone(),
+            drive_torque_nm: lag.iter().map(|l| l.output()).collect(),
+            friction_torque_nm: world.last_friction_nm().to_vec(),
             pulley_angle_rad: s.pulley_angle_rad.clone(),
             slack: s.cables.iter().map(|c| c.slack).collect(),
         });
@@ -242,7 +277,10 @@ pub fn simulate_planar(
         }
         for _ in 0..per_tick {
             let t = world.time_s();
-            let c = world.step(&applied);
+            for (i, l) in lag.iter_mut().enumerate() {
+                drive[i] = l.step(applied[i]);
+            }
+            let c = world.step(&drive);
             for (i, r) in c.iter().enumerate() {
                 cs.record(t, i, r.tension_n, r.slack);
             }

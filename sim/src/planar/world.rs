@@ -6,10 +6,14 @@
 //!   while `e_i > 0`, `k_i = E A / l_free,i`, `l_free,i = l0_i - r_i beta_i`), evaluated at the state at the
 //!   start of each physics step (explicit); the force `sum_i tau_i u_i` is applied to the body, and
 //!   rapier integrates `M xdd = sum_i tau_i u_i + M g` (semi-implicit Euler, `substeps` substeps).
-//! * Drive `i`: a 1-dof rotor `J_i betadd_i = sat(u_i) - r_i tau_i - cv_i betad_i`, the torque held over
+//! * Drive `i`: a 1-dof rotor `J_i betadd_i = sat(u_i) - r_i tau_i - f_i`, the torque held over
 //!   the step and integrated like the Padova world's locked pulleys (per substep `h = dt / n`:
 //!   `betad += (torque / J) h`, then `beta += betad h`), on the continuous angle itself (no unit
-//!   complex: no wrap to undo). `sat` clamps at `motor_torque_max_nm`.
+//!   complex: no wrap to undo). `sat` clamps at `motor_torque_max_nm`. The drive friction `f_i` is
+//!   `cv_i betad_i` (explicit) unless the cable has `drive_coulomb_friction_nm` or
+//!   `drive_stiction_nm` above 0; then it is the implicit stick-slip step of [`crate::friction`]
+//!   (Coulomb `F_c`, breakaway `F_s = max(drive_stiction_nm, F_c)`, viscous `cv_i` inside), as in
+//!   the Padova world: a drive it holds gets exactly zero speed and its angle does not move.
 //! * [`PlanarWorld::set_drives_locked`] holds every pulley still (an ideal brake), for tests.
 //! * No collider, nothing sleeps; the body's rotation carries no torque (all forces act at its centre).
 
@@ -17,6 +21,7 @@ use crate::cable::{Cable, CableReading};
 use crate::config::RunConfig;
 use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
+use crate::friction::{DriveFriction, FrictionState};
 use nalgebra::{DVector, Vector2};
 use rapier2d_f64::prelude::{
     BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
@@ -72,6 +77,9 @@ struct Drive {
     rate_radps: f64,
     /// Net torque of the current step, N m.
     torque_nm: f64,
+    /// Stick-slip friction (viscous term inside); `None`: viscous only, explicit.
+    friction: Option<DriveFriction>,
+    friction_state: FrictionState,
 }
 
 /// The true state of a planar world at one instant (what no controller may see).
@@ -102,6 +110,7 @@ pub struct PlanarWorld {
     steps: u64,
     last_cables: Vec<CableReading>,
     last_torque_nm: Vec<f64>,
+    last_friction_nm: Vec<f64>,
 }
 
 impl PlanarWorld {
@@ -109,16 +118,14 @@ impl PlanarWorld {
     /// `stiffness_scale`, `cable_damping_scale`; the Padova-only keys are not used). The payload
     /// starts at the origin at rest, the pulleys at `beta = 0`, every cable just taut (zero tension).
     ///
-    /// Drive friction and guide pulleys are not modelled for this family yet: a cable with
-    /// `drive_coulomb_friction_nm`, `drive_stiction_nm` or `guide_pulley_radius_m` above 0, or
-    /// `guide_pulley_efficiency` below 1, is refused with its key.
+    /// Drive friction (`drive_coulomb_friction_nm`, `drive_stiction_nm`) is modelled as in the
+    /// Padova world. Guide pulleys are not modelled for this family yet: a cable with
+    /// `guide_pulley_radius_m` above 0 or `guide_pulley_efficiency` below 1 is refused with its key.
     pub fn new(robot: &PlanarRobot, cfg: &RunConfig) -> Result<PlanarWorld, SimError> {
         let sim = cfg.sim();
         let p = &robot.params;
         for (i, c) in p.cables.iter().enumerate() {
             for (key, v, off) in [
-                ("drive_coulomb_friction_nm", c.drive_coulomb_friction_nm, 0.0),
-                ("drive_stiction_nm", c.drive_stiction_nm, 0.0),
                 ("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0),
                 ("guide_pulley_efficiency", c.guide_pulley_efficiency, 1.0),
             ] {
@@ -127,7 +134,7 @@ impl PlanarWorld {
                         &format!("cables[{i}].{key}"),
                         v,
                         format!(
-                            "not modelled for kind = \"point_mass\" robots yet: must be {off} (drive friction and guide pulleys exist for the Padova machine only)"
+                            "not modelled for kind = \"point_mass\" robots yet: must be {off} (guide pulleys exist for the Padova machine only)"
                         ),
                     ));
                 }
@@ -177,15 +184,34 @@ impl PlanarWorld {
         let drives = p
             .cables
             .iter()
-            .map(|c| Drive {
-                inertia_kgm2: c.pulley_inertia_kgm2,
-                damping_nms: c.pulley_damping_nms,
-                torque_max_nm: c.motor_torque_max_nm,
-                angle_rad: 0.0,
-                rate_radps: 0.0,
-                torque_nm: 0.0,
+            .enumerate()
+            .map(|(i, c)| {
+                // stiction 0: breakaway at the Coulomb level (as the Padova world)
+                let friction = (c.drive_coulomb_friction_nm > 0.0 || c.drive_stiction_nm > 0.0)
+                    .then(|| {
+                        let fs = c.drive_stiction_nm.max(c.drive_coulomb_friction_nm);
+                        DriveFriction::new(c.drive_coulomb_friction_nm, fs, c.pulley_damping_nms)
+                    })
+                    .transpose()
+                    .map_err(|e| match e {
+                        SimError::Config(mut f) => {
+                            f.key = format!("cables[{i}].{}", f.key);
+                            SimError::Config(f)
+                        }
+                        other => other,
+                    })?;
+                Ok(Drive {
+                    inertia_kgm2: c.pulley_inertia_kgm2,
+                    damping_nms: c.pulley_damping_nms,
+                    torque_max_nm: c.motor_torque_max_nm,
+                    angle_rad: 0.0,
+                    rate_radps: 0.0,
+                    torque_nm: 0.0,
+                    friction,
+                    friction_state: FrictionState::Stick,
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>, SimError>>()?;
         let m = cables.len();
         let mut world = PlanarWorld {
             robot: robot.clone(),
@@ -199,6 +225,7 @@ impl PlanarWorld {
             steps: 0,
             last_cables: vec![CableReading::default(); m],
             last_torque_nm: vec![0.0; m],
+            last_friction_nm: vec![0.0; m],
         };
         world.set_rest_lengths_for_tensions(&vec![0.0; m]);
         Ok(world)
@@ -242,6 +269,12 @@ impl PlanarWorld {
     /// The saturated motor torques of the last step, N m.
     pub fn last_motor_torque_nm(&self) -> &[f64] {
         &self.last_torque_nm
+    }
+
+    /// The drive friction torque of the last step, N m (`f_i` of
+    /// `J_i betadd_i = sat(u_i) - r_i tau_i - f_i`, the viscous part included).
+    pub fn last_friction_nm(&self) -> &[f64] {
+        &self.last_friction_nm
     }
 
     /// Hold every pulley still (`true`: an ideal brake, the motor torques are ignored) or release them.
@@ -345,13 +378,34 @@ impl PlanarWorld {
     #[inline]
     pub fn step(&mut self, motor_torque_nm: &[f64]) -> &[CableReading] {
         let (x, xd) = self.payload();
+        let dt = self.engine.params.dt;
         let mut force = Vector2::zeros();
         for (i, c) in self.cables.iter().enumerate() {
             let d = &mut self.drives[i];
             let r = c.evaluate(x, xd, d.angle_rad, d.rate_radps);
             force += r.tension_n * r.unit;
             let u = motor_torque_nm[i].clamp(-d.torque_max_nm, d.torque_max_nm);
-            d.torque_nm = u - c.radius_m * r.tension_n - d.damping_nms * d.rate_radps;
+            let load = u - c.radius_m * r.tension_n;
+            d.torque_nm = match d.friction {
+                None => {
+                    let f = d.damping_nms * d.rate_radps;
+                    self.last_friction_nm[i] = f;
+                    load - f
+                }
+                Some(fr) if !self.drives_locked => {
+                    let st = fr.step(d.inertia_kgm2, dt, load, d.rate_radps, d.friction_state);
+                    d.friction_state = st.state;
+                    self.last_friction_nm[i] = st.torque_nm;
+                    if st.speed_radps == 0.0 {
+                        // held: zero speed and zero net torque, so the step moves nothing
+                        d.rate_radps = 0.0;
+                        0.0
+                    } else {
+                        load - st.torque_nm
+                    }
+                }
+                Some(_) => 0.0,
+            };
             self.last_torque_nm[i] = u;
             self.last_cables[i] = r;
         }
@@ -359,7 +413,6 @@ impl PlanarWorld {
         b.reset_forces(false);
         b.add_force(to_rapier(force), false);
         self.engine.step();
-        let dt = self.engine.params.dt;
         if !self.drives_locked {
             let n = self.substeps;
             let h = dt / n as f64;
