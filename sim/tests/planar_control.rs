@@ -227,20 +227,13 @@ fn edge_encoders_with_noise_and_determinism() {
     assert!(a.tracking_error_max_m < 2e-4, "{} m", a.tracking_error_max_m);
 }
 
-/// Settings and robot keys this family does not model are refused with the key, not ignored.
+/// Robot keys this family does not model (guide pulleys) are refused with the key, not ignored
+/// (the run keys of the plant are modelled: sim/tests/planar_plant.rs).
 #[test]
 fn unmodelled_keys_are_refused() {
     let hold = taut_robot::Hold {
         x_m: Vector2::new(0.0, -0.1),
     };
-    let mut t = RunTables::default();
-    t.sim.actuation_delay_ticks = 2;
-    let err = simulate_planar(&robot(3), &hold, &t.validate().expect("config")).expect_err("delay");
-    assert!(
-        err.to_string()
-            .starts_with("sim.actuation_delay_ticks = 2: not modelled"),
-        "{err}"
-    );
     let mut r = robot(2);
     r.params.cables[1].guide_pulley_radius_m = 0.01;
     let err = simulate_planar(&r, &hold, &cfg(0.1)).expect_err("guide");

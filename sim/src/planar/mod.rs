@@ -3,15 +3,20 @@
 //! elastic unilateral cables with exits anywhere, each wound on its own drive.
 //!
 //! * [`world`]: one dynamic rapier body for the payload, `m` cables ([`crate::cable::Cable`]) and
-//!   `m` 1-dof drive rotors.
+//!   `m` 1-dof drive rotors, with the Padova world's stick-slip drive friction
+//!   ([`crate::friction`]) where the robot file sets it.
 //! * [`control`]: motor encoders, the payload located from the cable lengths, the computed-torque
-//!   law `w = M (xdd_d + K_D (xd_d - xd^) + K_P (x_d - x^) - g)`, `T_c = distribute(x^, w)`, and
-//!   the Padova drive loop per cable.
-//! * [`run`]: [`simulate_planar`], per-tick samples and statistics in a [`PlanarRunResult`].
+//!   law `w = M (xdd_d + K_D (xd_d - xd^) + K_P (x_d - x^) + K_I z - g)`, `T_c = distribute(x^, w)`,
+//!   and the Padova drive loop per cable, with the Padova controller's integral action, friction
+//!   feed-forward and delay compensation.
+//! * [`run`]: [`simulate_planar_plant`] (world and encoders from the plant, controller from the
+//!   model, the command delayed and lagged by [`crate::actuator`]), [`simulate_planar`] (the
+//!   same robot for both), per-tick samples and statistics in a [`PlanarRunResult`].
 //!
 //! The Padova world ([`crate::world`]), controller and run loop are untouched: this module only
-//! reuses [`crate::cable`], [`crate::observer`], [`crate::encoder`], [`crate::config`] and
-//! [`crate::controller::trilaterate`].
+//! reuses [`crate::cable`], [`crate::observer`], [`crate::encoder`], [`crate::config`],
+//! [`crate::friction`], [`crate::actuator`] and [`crate::controller::trilaterate`]. Guide pulleys
+//! are not modelled for this family (refused with their key by [`PlanarWorld::new`]).
 //!
 //! ```no_run
 //! use taut_robot::planar::PlanarRobot;
@@ -30,5 +35,7 @@ pub mod run;
 pub mod world;
 
 pub use control::{multilaterate, tensions_for, PlanarControlOutput, PlanarController, PlanarSensors};
-pub use run::{check_planar_config, simulate_planar, simulate_planar_plant, PlanarRunResult, PlanarTickSample};
+pub use run::{
+    check_planar_config, simulate_planar, simulate_planar_plant, PlanarRunResult, PlanarTickSample,
+};
 pub use world::{PlanarState, PlanarWorld};
