@@ -6,7 +6,7 @@ use crate::scenario::ScenarioError;
 use serde::Serialize;
 use taut_planner::planar::{plan_planar, PlanarPlan, PlanarSettings, PlanarTiming};
 use taut_planner::prelude::*;
-use taut_sim::planar::{simulate_planar, PlanarRunResult};
+use taut_sim::planar::{simulate_planar_plant, PlanarRunResult};
 
 /// The scenario's path as an owned [`Path`] (the planar planner keeps its path).
 #[derive(Debug, Clone, PartialEq)]
@@ -187,10 +187,11 @@ pub struct PlanarRunSummary {
 /// Plan, simulate and check a planar scenario.
 pub fn run(sc: &PlanarScenario) -> Result<(ScenarioPlan, PlanarRunResult, PlanarRunSummary), ScenarioError> {
     let plan = plan(sc)?;
-    let result = simulate_planar(&sc.robot, &plan, &sc.run).map_err(|source| ScenarioError::Sim {
-        file: sc.file.clone(),
-        source,
-    })?;
+    let result =
+        simulate_planar_plant(&sc.plant, &sc.robot, &plan, &sc.run).map_err(|source| ScenarioError::Sim {
+            file: sc.file.clone(),
+            source,
+        })?;
     let planned = PlanarPlanSummary::new(sc, &plan);
     let encoder_max = result
         .samples

@@ -13,8 +13,10 @@ use taut_robot::FieldError;
 pub struct PlanarScenario {
     pub file: String,
     pub spec: ScenarioFile,
-    /// The robot with the scenario's tension bounds.
+    /// The planner's and the controller's robot, with the scenario's tension bounds.
     pub robot: PlanarRobot,
+    /// The simulated machine: `plant_robot` (default: `robot`), with the same bounds.
+    pub plant: PlanarRobot,
     pub path: PathSpec,
     pub speed_limit: SpeedLimit,
     pub bounds: TensionBounds,
@@ -58,9 +60,45 @@ impl PlanarScenario {
         })?;
         unsupported(&spec).map_err(field)?;
         let bounds = spec.limits.bounds(robot.params.limits).map_err(field)?;
-        let mut params = robot.params.clone();
-        params.limits = bounds;
-        let robot = PlanarRobot::new(params);
+        let with_bounds = |r: &PlanarRobot| {
+            let mut params = r.params.clone();
+            params.limits = bounds;
+            PlanarRobot::new(params)
+        };
+        let plant = match &spec.plant_robot {
+            Some(target) => {
+                let plant_path = resolve(path, target);
+                let text = std::fs::read_to_string(&plant_path).ok();
+                if text.as_deref().and_then(kind_of).is_none() {
+                    return Err(field(FieldError::new(
+                        "plant_robot",
+                        format!("\"{target}\""),
+                        format!(
+                            "must be a `kind = \"point_mass\"` robot file like `robot` (read {})",
+                            plant_path.display()
+                        ),
+                    )));
+                }
+                let p = PlanarRobot::load(&plant_path).map_err(|source| ScenarioError::Robot {
+                    file: file.clone(),
+                    source,
+                })?;
+                if p.cable_count() != robot.cable_count() {
+                    return Err(field(FieldError::new(
+                        "plant_robot",
+                        format!("\"{target}\""),
+                        format!(
+                            "has {} cables, the robot file {}: the controller drives one motor per cable",
+                            p.cable_count(),
+                            robot.cable_count()
+                        ),
+                    )));
+                }
+                with_bounds(&p)
+            }
+            None => with_bounds(&robot),
+        };
+        let robot = with_bounds(&robot);
         let path_spec = spec.path.to_spec().map_err(field)?;
         let speed_limit = spec.limits.speed_limit(&path_spec).map_err(field)?;
         let run = taut_sim::RunConfig::new(spec.sim.clone(), spec.controller.clone(), spec.sensors.clone())
@@ -73,6 +111,7 @@ impl PlanarScenario {
             file,
             spec,
             robot,
+            plant,
             path: path_spec,
             speed_limit,
             bounds,
@@ -84,18 +123,11 @@ impl PlanarScenario {
 /// The keys a planar robot of the family does not take (yet): named, with what to do instead.
 fn unsupported(spec: &ScenarioFile) -> Result<(), FieldError> {
     let why = "is not supported for a `kind = \"point_mass\"` robot file";
-    if let Some(p) = &spec.plant_robot {
-        return Err(FieldError::new(
-            "plant_robot",
-            format!("\"{p}\""),
-            format!("{why}: the simulated machine is the robot file itself"),
-        ));
-    }
     if !spec.plant.is_empty() {
         return Err(FieldError::new(
             "plant",
             "(set)",
-            format!("{why}: edit the robot file instead"),
+            format!("{why}: give the simulated machine its own robot file with `plant_robot`"),
         ));
     }
     if spec.overrides != Overrides::default() {
