@@ -160,12 +160,13 @@ pub(crate) fn tension_lines(bounds: (f64, f64), planned: (f64, f64)) -> (Vec<(St
 }
 
 /// The layout described in the module documentation. `unit` is the path unit (m or rad);
-/// `tension_note` is appended to the tension panel's title (limits left off scale).
-pub(crate) fn blueprint(unit: &str, tension_note: &str) -> Blueprint {
+/// `scene` the scene view's title, `subject` what the position panels follow (`TCP`,
+/// `payload`); `tension_note` is appended to the tension panel's title (limits left off scale).
+pub(crate) fn blueprint(unit: &str, scene: &str, subject: &str, tension_note: &str) -> Blueprint {
     let ts =
         |name: &str, origin: &str| -> ContainerLike { TimeSeriesView::new(name).with_origin(origin).into() };
     let left: ContainerLike = Vertical::new([
-        Spatial2DView::new("scene (+Y up)")
+        Spatial2DView::new(scene)
             .with_origin("/")
             .with_contents(["/world/**"])
             .into(),
@@ -174,8 +175,8 @@ pub(crate) fn blueprint(unit: &str, tension_note: &str) -> Blueprint {
     .with_row_shares([3.0, 1.0])
     .into();
     let vs_time: ContainerLike = Vertical::new([
-        ts("TCP position [m]", "/plots/position"),
-        ts("TCP velocity [m/s]", "/plots/velocity"),
+        ts(&format!("{subject} position [m]"), "/plots/position"),
+        ts(&format!("{subject} velocity [m/s]"), "/plots/velocity"),
         ts("tracking error [mm]", "/plots/error"),
         ts(&format!("cable tensions [N]{tension_note}"), "/plots/tension"),
         ts("motor torques [N m]", "/plots/torque"),

@@ -28,30 +28,23 @@
 
 use crate::layout::*;
 use crate::sink::{self, Opened, Sink};
-use crate::statics::{p2, put, send_scalars};
+use crate::statics::{
+    self, class_image, names, p2, payload_styles, put, rectangle, send_scalars, sew_cells, style,
+    torque_limit_values, PROFILE_SAMPLES,
+};
 use crate::{
     columns::LogColumns, TelemetryError, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS,
 };
 use nalgebra::Vector2;
-use re_sdk::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial2DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
-    Vertical,
-};
 use re_sdk::log::TimeColumn;
 use re_sdk::RecordingStream;
-use re_sdk_types::archetypes::{Image, LineStrips2D, Points2D, SeriesLines, Transform3D};
-use re_sdk_types::blueprint::components::PlayState;
+use re_sdk_types::archetypes::{LineStrips2D, Points2D, Transform3D};
 use re_sdk_types::components::{Color, TextLogLevel};
 use taut_planner::path::Path;
 use taut_planner::planar::PlanarPlan;
 use taut_robot::planar::PlanarRobot;
-use taut_robot::prelude::SewClass;
 use taut_sim::planar::{PlanarRunResult, PlanarTickSample};
 
-/// Target size of a cell of the workspace image, m (as the Padova recording's).
-const SEW_CELL_M: f64 = 0.005;
-/// Samples of the planned profile against `l`.
-const PROFILE_SAMPLES: usize = 2000;
 /// Dashes of a slack cable, and the strip radii (as the Padova recording's).
 const SLACK_DASHES: usize = 12;
 const CABLE_RADIUS: f32 = 0.003;
@@ -146,7 +139,12 @@ pub fn record_planar<P: Path>(
     let guard = Guard(Some(sink::open(
         &sink,
         scenario_name,
-        blueprint(plan.path.unit(), m, &note),
+        blueprint(
+            plan.path.unit(),
+            &format!("scene (+Y up), {m} cables"),
+            "payload",
+            &note,
+        ),
     )?));
     let rec = guard.rec();
     rec.set_log_time_enabled(false);
@@ -157,7 +155,12 @@ pub fn record_planar<P: Path>(
     if end_s > plan.tf_s + 1e-9 {
         limit_times.push(end_s);
     }
-    limits(rec, robot, &tension_lines, &limit_times)?;
+    statics::limits(
+        rec,
+        &tension_lines,
+        &torque_limit_values(&robot.params.cables),
+        &limit_times,
+    )?;
     envelopes(rec, plan)?;
     for chunk in samples.chunks(DEFAULT_BATCH_TICKS) {
         series(rec, m, chunk)?;
@@ -351,11 +354,6 @@ fn scene(
     Ok(())
 }
 
-/// The closed outline of the rectangle `|x| <= hw`, `|y| <= hh`.
-fn rectangle(hw: f64, hh: f64) -> Vec<[f32; 2]> {
-    vec![p2(-hw, -hh), p2(hw, -hh), p2(hw, hh), p2(-hw, hh), p2(-hw, -hh)]
-}
-
 /// The Y flip, base, frame, workspace image, exits, path and the styles of the scene entities.
 fn scene_statics<P: Path>(
     rec: &RecordingStream,
@@ -387,7 +385,10 @@ fn scene_statics<P: Path>(
             .with_colors([Color::TRANSPARENT])
             .with_radii([0.0005f32]),
     )?;
-    workspace_image(rec, robot)?;
+    let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
+    let (nx, ny) = sew_cells(w, h);
+    let map = robot.static_workspace(nx, ny);
+    class_image(rec, w, h, nx, ny, map.points.iter().map(|p| p.class))?;
     let labels: Vec<String> = (1..=m).map(|i| format!("A{i}")).collect();
     put(
         rec,
@@ -437,93 +438,7 @@ fn scene_statics<P: Path>(
             &LineStrips2D::update_fields().with_draw_order(3.0),
         )?;
     }
-    put(
-        rec,
-        PAYLOAD,
-        &Points2D::update_fields()
-            .with_colors([PAYLOAD_COLOR])
-            .with_radii([robot.params.payload.disk_radius_m as f32])
-            .with_draw_order(4.0),
-    )?;
-    put(
-        rec,
-        PLANNED_TCP,
-        &Points2D::update_fields()
-            .with_colors([MAGENTA])
-            .with_radii([0.008f32])
-            .with_draw_order(5.0),
-    )
-}
-
-/// The wrench-feasible static workspace as an image behind the scene, one pixel per grid cell,
-/// in the Padova image's colours: green where tensions in `[t_min, t_max]` hold the payload at
-/// rest, dark red where only a tension above `t_max` would, brown where not even that.
-fn workspace_image(rec: &RecordingStream, robot: &PlanarRobot) -> Result<(), TelemetryError> {
-    let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
-    let cells = |len: f64| ((len / SEW_CELL_M).ceil() as usize).clamp(2, 1000);
-    let (nx, ny) = (cells(w), cells(h));
-    let map = robot.static_workspace(nx, ny);
-    let mut rgba = Vec::with_capacity(4 * nx * ny);
-    // row-major from the bottom-left corner: under the Y flip image row 0 is drawn at the bottom
-    for p in &map.points {
-        rgba.extend_from_slice(&match p.class {
-            SewClass::Feasible => [22, 62, 40, 255],
-            SewClass::Overload => [80, 28, 28, 255],
-            SewClass::Slack => [52, 40, 30, 255],
-            SewClass::Unreachable => [24, 24, 28, 255],
-            SewClass::Singular => [70, 70, 70, 255],
-        });
-    }
-    let (cw, ch) = (w / nx as f64, h / ny as f64);
-    put(
-        rec,
-        SEW,
-        &Transform3D::from_translation_scale(
-            [(-w / 2.0) as f32, (-h / 2.0) as f32, 0.0],
-            [cw as f32, ch as f32, 1.0],
-        ),
-    )?;
-    put(
-        rec,
-        SEW,
-        &Image::from_rgba32(rgba, [nx as u32, ny as u32]).with_draw_order(-10.0),
-    )
-}
-
-fn style(
-    rec: &RecordingStream,
-    entity: &str,
-    names: &[String],
-    colors: &[Color],
-    widths: &[f32],
-) -> Result<(), TelemetryError> {
-    put(
-        rec,
-        entity,
-        &SeriesLines::new()
-            .with_names(names.iter().map(String::as_str))
-            .with_colors(colors.iter().copied())
-            .with_widths(widths.iter().copied()),
-    )
-}
-
-fn names(list: &[&str]) -> Vec<String> {
-    list.iter().map(|s| s.to_string()).collect()
-}
-
-/// `+u_max, -u_max` once if every motor has the same limit, else per motor.
-fn torque_limit_values(robot: &PlanarRobot) -> Vec<f64> {
-    let u: Vec<f64> = robot
-        .params
-        .cables
-        .iter()
-        .map(|c| c.motor_torque_max_nm)
-        .collect();
-    if u.iter().all(|v| *v == u[0]) {
-        vec![u[0], -u[0]]
-    } else {
-        u.iter().flat_map(|v| [*v, -*v]).collect()
-    }
+    payload_styles(rec, robot.params.payload.disk_radius_m)
 }
 
 fn styles(
@@ -594,7 +509,7 @@ fn styles(
         &(0..m).map(series_color).collect::<Vec<_>>(),
         &vec![2.0; m],
     )?;
-    let lim = torque_limit_values(robot);
+    let lim = torque_limit_values(&robot.params.cables);
     let lim_names: Vec<String> = if lim.len() == 2 {
         names(&["+torque limit [N m]", "-torque limit [N m]"])
     } else {
@@ -614,20 +529,6 @@ fn styles(
         &vec![RED; lim.len()],
         &vec![1.0; lim.len()],
     )
-}
-
-/// Points of the limit lines at `times`.
-fn limits(
-    rec: &RecordingStream,
-    robot: &PlanarRobot,
-    tension: &[(String, f64)],
-    times: &[f64],
-) -> Result<(), TelemetryError> {
-    let flat: Vec<f64> = times.iter().flat_map(|_| tension.iter().map(|l| l.1)).collect();
-    send_scalars(rec, TENSION_LIMITS, TIME, times, &flat, tension.len())?;
-    let lim = torque_limit_values(robot);
-    let flat: Vec<f64> = times.iter().flat_map(|_| lim.iter().copied()).collect();
-    send_scalars(rec, TORQUE_LIMITS, TIME, times, &flat, lim.len())
 }
 
 /// `ld_lim` (if the plan has one) and the planned `ld`, `ldd` against `l` on the timeline `l`.
@@ -755,47 +656,4 @@ fn logs<P: Path>(
     }
     slack_log.send(rec, LOG_SLACK)?;
     run.send(rec, LOG_RUN)
-}
-
-/// The Padova layout with `m` cables: the scene with the log under it on the left (60 %), tabs
-/// "vs time" (position, velocity, error, tensions, torques) and "vs l" on the right.
-fn blueprint(unit: &str, m: usize, tension_note: &str) -> Blueprint {
-    let ts =
-        |name: &str, origin: &str| -> ContainerLike { TimeSeriesView::new(name).with_origin(origin).into() };
-    let left: ContainerLike = Vertical::new([
-        Spatial2DView::new(format!("scene (+Y up), {m} cables"))
-            .with_origin("/")
-            .with_contents(["/world/**"])
-            .into(),
-        TextLogView::new("log (slack events)").with_origin("/log").into(),
-    ])
-    .with_row_shares([3.0, 1.0])
-    .into();
-    let vs_time: ContainerLike = Vertical::new([
-        ts("payload position [m]", "/plots/position"),
-        ts("payload velocity [m/s]", "/plots/velocity"),
-        ts("tracking error [mm]", "/plots/error"),
-        ts(&format!("cable tensions [N]{tension_note}"), "/plots/tension"),
-        ts("motor torques [N m]", "/plots/torque"),
-    ])
-    .with_name("vs time")
-    .into();
-    let vs_l: ContainerLike = Vertical::new([
-        ts(
-            &format!("path speed [{unit}/s] vs l (timeline l: 1 s = 1 {unit})"),
-            "/envelope/speed",
-        ),
-        ts(
-            &format!("path acceleration [{unit}/s^2] vs l (timeline l: 1 s = 1 {unit})"),
-            "/envelope/acceleration",
-        ),
-    ])
-    .with_name("vs l (select timeline l)")
-    .into();
-    let right: ContainerLike = Tabs::new([vs_time, vs_l]).into();
-    Blueprint::new(Horizontal::new([left, right]).with_column_shares([3.0, 2.0])).with_time_panel(
-        TimePanel::new()
-            .with_timeline(TIME)
-            .with_play_state(PlayState::Following),
-    )
 }

@@ -79,7 +79,11 @@ impl RerunRecorder {
             v.tension_max_n[0].max(v.tension_max_n[1]),
         );
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
-        let opened = sink::open(&sink, scenario_name, blueprint(plan.request.path.unit(), &note))?;
+        let opened = sink::open(
+            &sink,
+            scenario_name,
+            blueprint(plan.request.path.unit(), "scene (+Y up)", "TCP", &note),
+        )?;
         opened.stream().set_log_time_enabled(false);
         // owned by `this` at once: an error below drops it, which removes a temporary file
         let mut this = RerunRecorder {
@@ -88,7 +92,7 @@ impl RerunRecorder {
             plan_tf_s: plan.tf_s,
             tension_range: (b.min_n(), b.max_n()),
             tension_lines: tension_lines.clone(),
-            torque_limits: statics::torque_limit_values(robot),
+            torque_limits: statics::torque_limit_values(&robot.params.cables),
             scene_rate_hz: DEFAULT_SCENE_RATE_HZ,
             batch_ticks: DEFAULT_BATCH_TICKS,
             ticks: 0,

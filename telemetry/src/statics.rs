@@ -9,20 +9,21 @@ use re_sdk_types::archetypes::{Image, LineStrips2D, Points2D, Scalars, SeriesLin
 use re_sdk_types::components::Color;
 use taut_planner::path::Path as _;
 use taut_planner::Plan;
+use taut_robot::params::CableParams;
 use taut_robot::prelude::{sew_map, SewClass};
 use taut_robot::Robot;
 
 /// Target size of a cell of the workspace image, m.
-const SEW_CELL_M: f64 = 0.005;
+pub(crate) const SEW_CELL_M: f64 = 0.005;
 /// Samples of the planned profile against `l`.
-const PROFILE_SAMPLES: usize = 2000;
+pub(crate) const PROFILE_SAMPLES: usize = 2000;
 
 pub(crate) fn p2(x: f64, y: f64) -> [f32; 2] {
     [x as f32, y as f32]
 }
 
 /// The closed outline of the rectangle `|x| <= hw`, `|y| <= hh` centred on the origin.
-fn rectangle(hw: f64, hh: f64) -> Vec<[f32; 2]> {
+pub(crate) fn rectangle(hw: f64, hh: f64) -> Vec<[f32; 2]> {
     vec![p2(-hw, -hh), p2(hw, -hh), p2(hw, hh), p2(-hw, hh), p2(-hw, -hh)]
 }
 
@@ -37,7 +38,7 @@ pub(crate) fn put(
 }
 
 /// The style of the `names.len()` series of a Scalars entity.
-fn style(
+pub(crate) fn style(
     rec: &RecordingStream,
     entity: &str,
     names: &[String],
@@ -74,17 +75,17 @@ pub(crate) fn send_scalars(
         .map_err(|e| TelemetryError::log(entity, e))
 }
 
-fn names(list: &[&str]) -> Vec<String> {
+pub(crate) fn names(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()
 }
 
 /// The torque limits as series values: `[+u1, -u1]`, plus `[+u2, -u2]` if motor 2 differs.
-pub(crate) fn torque_limit_values(robot: &Robot) -> Vec<f64> {
-    let u = [0, 1].map(|i| robot.params.cables[i].motor_torque_max_nm);
-    if u[0] == u[1] {
+pub(crate) fn torque_limit_values(cables: &[CableParams]) -> Vec<f64> {
+    let u: Vec<f64> = cables.iter().map(|c| c.motor_torque_max_nm).collect();
+    if u.iter().all(|v| *v == u[0]) {
         vec![u[0], -u[0]]
     } else {
-        vec![u[0], -u[0], u[1], -u[1]]
+        u.iter().flat_map(|v| [*v, -*v]).collect()
     }
 }
 
@@ -100,7 +101,7 @@ pub(crate) fn log_all(
     limits(
         rec,
         tension_lines,
-        &torque_limit_values(robot),
+        &torque_limit_values(&robot.params.cables),
         &[0.0, plan.tf_s.max(0.0)],
     )?;
     envelopes(rec, plan)
@@ -179,12 +180,17 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
     for c in CABLES {
         put(rec, c, &LineStrips2D::update_fields().with_draw_order(3.0))?;
     }
+    payload_styles(rec, robot.params.payload.disk_radius_m)
+}
+
+/// The payload disk (radius `radius_m`) and the planned payload point, drawn over the cables.
+pub(crate) fn payload_styles(rec: &RecordingStream, radius_m: f64) -> Result<(), TelemetryError> {
     put(
         rec,
         PAYLOAD,
         &Points2D::update_fields()
             .with_colors([PAYLOAD_COLOR])
-            .with_radii([robot.params.payload.disk_radius_m as f32])
+            .with_radii([radius_m as f32])
             .with_draw_order(4.0),
     )?;
     put(
@@ -202,13 +208,31 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
 /// `tension_max`, brown where gravity cannot keep a cable taut, background elsewhere.
 fn sew_image(rec: &RecordingStream, robot: &Robot) -> Result<(), TelemetryError> {
     let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
-    let cells = |len: f64| ((len / SEW_CELL_M).ceil() as usize).clamp(2, 1000);
-    let (nx, ny) = (cells(w), cells(h));
+    let (nx, ny) = sew_cells(w, h);
     let map = sew_map(robot, nx, ny);
+    class_image(rec, w, h, nx, ny, map.points.iter().map(|p| p.class))
+}
+
+/// Grid cells of [`SEW_CELL_M`] over a `w` x `h` m base (2 to 1000 per side).
+pub(crate) fn sew_cells(w: f64, h: f64) -> (usize, usize) {
+    let cells = |len: f64| ((len / SEW_CELL_M).ceil() as usize).clamp(2, 1000);
+    (cells(w), cells(h))
+}
+
+/// A workspace map (`nx` x `ny` classes, row-major from the bottom-left corner, over the base
+/// rectangle `w` x `h` m centred at the origin) as an image behind the scene, one pixel per cell.
+pub(crate) fn class_image(
+    rec: &RecordingStream,
+    w: f64,
+    h: f64,
+    nx: usize,
+    ny: usize,
+    classes: impl Iterator<Item = SewClass>,
+) -> Result<(), TelemetryError> {
     let mut rgba = Vec::with_capacity(4 * nx * ny);
     // row-major from the bottom-left corner: under the Y flip image row 0 is drawn at the bottom
-    for p in &map.points {
-        rgba.extend_from_slice(&match p.class {
+    for c in classes {
+        rgba.extend_from_slice(&match c {
             SewClass::Feasible => [22, 62, 40, 255],
             SewClass::Overload => [80, 28, 28, 255],
             SewClass::Slack => [52, 40, 30, 255],
@@ -296,7 +320,7 @@ fn series_styles(
         &[BLUE, ORANGE],
         &[2.0, 2.0],
     )?;
-    let lim = torque_limit_values(robot);
+    let lim = torque_limit_values(&robot.params.cables);
     let lim_names: Vec<String> = if lim.len() == 2 {
         names(&["+torque limit [N m]", "-torque limit [N m]"])
     } else {
