@@ -226,3 +226,39 @@ impl ChecksSpec {
         out
     }
 }
+
+/// The checks as the text reports print them, then the verdict line.
+pub fn checks_text(checks: &[CheckOutcome], passed: bool) -> String {
+    let mut s = String::new();
+    if checks.is_empty() {
+        s += "checks       none configured\n";
+    } else {
+        s += "checks\n";
+        for c in checks {
+            s += &format!(
+                "  {}  {:<30} value {}  limit {}\n",
+                if c.passed { "pass" } else { "FAIL" },
+                c.name,
+                c.value,
+                c.limit
+            );
+        }
+    }
+    let failed = checks.iter().filter(|c| !c.passed).count();
+    s += &format!(
+        "result       {} ({} of {} checks passed)\n",
+        if passed { "PASS" } else { "FAIL" },
+        checks.len() - failed,
+        checks.len()
+    );
+    s
+}
+
+/// The checks that failed, one line each: `name: value V limit L`.
+pub fn failed_lines(checks: &[CheckOutcome]) -> Vec<String> {
+    checks
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
+        .collect()
+}

@@ -114,27 +114,7 @@ impl RunOutcome {
                 );
             }
         }
-        if r.checks.is_empty() {
-            s += "checks       none configured\n";
-        } else {
-            s += "checks\n";
-            for c in &r.checks {
-                s += &format!(
-                    "  {}  {:<30} value {}  limit {}\n",
-                    if c.passed { "pass" } else { "FAIL" },
-                    c.name,
-                    c.value,
-                    c.limit
-                );
-            }
-        }
-        let failed = r.checks.iter().filter(|c| !c.passed).count();
-        s += &format!(
-            "result       {} ({} of {} checks passed)\n",
-            if r.passed { "PASS" } else { "FAIL" },
-            r.checks.len() - failed,
-            r.checks.len()
-        );
+        s += &crate::checks::checks_text(&r.checks, r.passed);
         s
     }
 }

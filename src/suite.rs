@@ -67,11 +67,7 @@ pub struct CaseRun {
 
 impl CaseRun {
     fn failed_checks(&self) -> Vec<String> {
-        self.checks
-            .iter()
-            .filter(|c| !c.passed)
-            .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
-            .collect()
+        crate::checks::failed_lines(&self.checks)
     }
 }
 

@@ -79,11 +79,7 @@ impl RunSummary {
 
     /// The checks that failed, one line each: `name: value V limit L`.
     pub fn failed_checks(&self) -> Vec<String> {
-        self.checks
-            .iter()
-            .filter(|c| !c.passed)
-            .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
-            .collect()
+        crate::checks::failed_lines(&self.checks)
     }
 }
 

@@ -273,23 +273,7 @@ impl PlanarRunSummary {
                 );
             }
         }
-        s += "checks\n";
-        for c in &self.checks {
-            s += &format!(
-                "  {}  {:<30} value {}  limit {}\n",
-                if c.passed { "pass" } else { "FAIL" },
-                c.name,
-                c.value,
-                c.limit
-            );
-        }
-        let failed = self.checks.iter().filter(|c| !c.passed).count();
-        s += &format!(
-            "result       {} ({} of {} checks passed)\n",
-            if self.passed { "PASS" } else { "FAIL" },
-            self.checks.len() - failed,
-            self.checks.len()
-        );
+        s += &crate::checks::checks_text(&self.checks, self.passed);
         s
     }
 }
