@@ -73,13 +73,19 @@ pub fn text(robot: &Robot, map: &SewMap) -> String {
 /// A coarse picture of the map, top row first: `#` feasible, `.` slack, `^` overload,
 /// ` ` unreachable, `x` singular.
 pub fn ascii_map(map: &SewMap) -> String {
-    let step_x = (map.nx / 36).max(1);
-    let step_y = (map.ny / 28).max(1);
+    ascii_classes(map.nx, map.ny, &|k| map.points[k].class)
+}
+
+/// The picture of an `nx` x `ny` map whose cell `k` (row-major from the bottom-left) has class
+/// `class(k)`: at most 36 x 28 characters, top row first.
+fn ascii_classes(nx: usize, ny: usize, class: &dyn Fn(usize) -> SewClass) -> String {
+    let step_x = (nx / 36).max(1);
+    let step_y = (ny / 28).max(1);
     let mut s = String::new();
-    for iy in (0..map.ny).rev().step_by(step_y) {
+    for iy in (0..ny).rev().step_by(step_y) {
         s.push_str("  |");
-        for ix in (0..map.nx).step_by(step_x) {
-            s.push(match map.points[iy * map.nx + ix].class {
+        for ix in (0..nx).step_by(step_x) {
+            s.push(match class(iy * nx + ix) {
                 SewClass::Feasible => '#',
                 SewClass::Slack => '.',
                 SewClass::Overload => '^',
@@ -172,21 +178,6 @@ pub mod planar {
         for (k, v) in counts(map) {
             s += &format!("  {k:<12}{v:>7} points\n");
         }
-        let step_x = (map.nx / 36).max(1);
-        let step_y = (map.ny / 28).max(1);
-        for iy in (0..map.ny).rev().step_by(step_y) {
-            s.push_str("  |");
-            for ix in (0..map.nx).step_by(step_x) {
-                s.push(match map.points[iy * map.nx + ix].class {
-                    SewClass::Feasible => '#',
-                    SewClass::Slack => '.',
-                    SewClass::Overload => '^',
-                    SewClass::Unreachable => ' ',
-                    SewClass::Singular => 'x',
-                });
-            }
-            s.push_str("|\n");
-        }
-        s
+        s + &super::ascii_classes(map.nx, map.ny, &|k| map.points[k].class)
     }
 }
