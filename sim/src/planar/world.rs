@@ -22,50 +22,10 @@ use crate::config::RunConfig;
 use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
+use crate::world::build::Engine;
 use nalgebra::{DVector, Vector2};
-use rapier2d_f64::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
-    MassProperties, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RigidBodyBuilder, RigidBodyHandle,
-    RigidBodySet, SoftBodySet, Vector,
-};
+use rapier2d_f64::prelude::{MassProperties, RigidBodyBuilder, RigidBodyHandle, Vector};
 use taut_robot::planar::PlanarRobot;
-
-/// The rapier sets `PhysicsPipeline::step` needs (most stay empty); a copy of the Padova world's
-/// private engine.
-struct Engine {
-    pipeline: PhysicsPipeline,
-    params: IntegrationParameters,
-    gravity: Vector,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
-}
-
-impl Engine {
-    fn step(&mut self) {
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-}
 
 /// One drive pulley with its motor: constants and the rotor state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,30 +100,8 @@ impl PlanarWorld {
                 }
             }
         }
-        let params = IntegrationParameters {
-            dt: sim.dt_s,
-            num_solver_iterations: sim.substeps,
-            max_ccd_substeps: 0,
-            num_internal_stabilization_iterations: 0,
-            num_internal_pgs_iterations: 0,
-            ..IntegrationParameters::default()
-        };
-        let mut pipeline = PhysicsPipeline::new();
-        pipeline.counters.disable();
-        let mut engine = Engine {
-            pipeline,
-            params,
-            gravity: Vector::new(0.0, -p.gravity_mps2),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-        };
+        // the Padova world's engine, stepped through rapier's full pipeline (no multibody)
+        let mut engine = Engine::new(sim, p.gravity_mps2);
         let mass = p.payload.mass_kg;
         let inertia = 0.5 * mass * p.payload.disk_radius_m.powi(2);
         let payload = engine.bodies.insert(

@@ -3,7 +3,7 @@
 
 use super::{Dof, Drive, Rotor, Stepper, World};
 use crate::cable::{Cable, CableReading};
-use crate::config::{PayloadJoint, PulleyLayout, RunConfig};
+use crate::config::{PayloadJoint, PulleyLayout, RunConfig, SimConfig};
 use crate::convert::to_rapier;
 use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
@@ -35,6 +35,39 @@ pub(crate) struct Engine {
 }
 
 impl Engine {
+    /// An empty world of `[sim]`'s step and substeps under gravity `g` (along -Y): nothing can
+    /// collide (no colliders) and no constraint needs stabilising, so CCD and the (empty)
+    /// stabilization and PGS passes are off; rapier's full pipeline until a stepper is chosen.
+    pub(crate) fn new(sim: &SimConfig, gravity_mps2: f64) -> Engine {
+        let params = IntegrationParameters {
+            dt: sim.dt_s,
+            // the number of substeps per step
+            num_solver_iterations: sim.substeps,
+            max_ccd_substeps: 0,
+            num_internal_stabilization_iterations: 0,
+            num_internal_pgs_iterations: 0,
+            ..IntegrationParameters::default()
+        };
+        let mut pipeline = PhysicsPipeline::new();
+        pipeline.counters.disable();
+        Engine {
+            pipeline,
+            params,
+            gravity: Vector::new(0.0, -gravity_mps2),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            multibodies: Vec::new(),
+            stepper: Stepper::Pipeline,
+        }
+    }
+
     /// One step: [`Engine::step_direct`] or rapier's full pipeline, as [`Engine::stepper`] says.
     #[inline]
     pub(crate) fn step(&mut self) {
@@ -116,35 +149,7 @@ impl World {
         let p = &robot.params;
         let a = &p.arm;
         let base = robot.base_joint();
-        let params = IntegrationParameters {
-            dt: sim.dt_s,
-            // the number of substeps per step
-            num_solver_iterations: sim.substeps,
-            // nothing can collide (no colliders) and no constraint needs stabilising: CCD and
-            // the (empty) stabilization and PGS passes off
-            max_ccd_substeps: 0,
-            num_internal_stabilization_iterations: 0,
-            num_internal_pgs_iterations: 0,
-            ..IntegrationParameters::default()
-        };
-        let mut pipeline = PhysicsPipeline::new();
-        pipeline.counters.disable();
-        let mut engine = Engine {
-            pipeline,
-            params,
-            gravity: Vector::new(0.0, -p.gravity_mps2),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-            multibodies: Vec::new(),
-            stepper: Stepper::Pipeline,
-        };
+        let mut engine = Engine::new(sim, p.gravity_mps2);
         let e = &mut engine;
         let ground = e
             .bodies

@@ -26,7 +26,7 @@
 //! multibodies' own dynamics alone, exactly as rapier's pipeline computes it ([`Stepper::Direct`],
 //! `world/direct.rs`), or the full `PhysicsPipeline::step` ([`Stepper::Pipeline`]).
 
-mod build;
+pub(crate) mod build;
 mod direct;
 mod pose;
 
