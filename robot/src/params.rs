@@ -233,6 +233,16 @@ fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> std::result:
     )
 }
 
+/// A robot file's text and its name for messages.
+pub(crate) fn read_robot_file(path: &Path) -> Result<(String, String)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
+        file: file.clone(),
+        reason: e.to_string(),
+    })?;
+    Ok((text, file))
+}
+
 /// Every key of the `i`-th `[[cables]]` table (shared by every robot kind of the family).
 pub(crate) fn check_cable(i: usize, c: &CableParams) -> std::result::Result<(), FieldError> {
     let k = |s: &str| format!("cables[{i}].{s}");
@@ -283,11 +293,7 @@ impl RobotParams {
 
     /// Read and validate a robot file.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
+        let (text, file) = read_robot_file(path)?;
         Self::from_toml_str(&text, &file)
     }
 

@@ -23,7 +23,7 @@
 use crate::bounds::{RawBounds, TensionBounds};
 use crate::error::{Result, RobotError};
 use crate::field::FieldError;
-use crate::params::{check_cable, positive, BaseParams, CableParams, PayloadParams};
+use crate::params::{check_cable, positive, read_robot_file, BaseParams, CableParams, PayloadParams};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -90,11 +90,7 @@ impl PlanarParams {
 
     /// Read and validate a planar robot file.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
+        let (text, file) = read_robot_file(path)?;
         Self::from_toml_str(&text, &file)
     }
 
