@@ -116,6 +116,40 @@ impl CableColumn {
     }
 }
 
+impl CableColumn {
+    /// Send the rows to `entity` against `time`.
+    pub(crate) fn send(
+        self,
+        rec: &RecordingStream,
+        entity: &str,
+        time: TimeColumn,
+    ) -> Result<(), TelemetryError> {
+        send_cols(
+            rec,
+            entity,
+            time,
+            LineStrips2D::update_fields()
+                .with_strips(self.strips)
+                .with_colors(self.colors)
+                .with_radii(self.radii)
+                .columns(self.lengths)
+                .map(Iterator::collect),
+        )
+    }
+}
+
+/// Send serialised columns to `entity` against `time` (errors name the entity).
+pub(crate) fn send_cols(
+    rec: &RecordingStream,
+    entity: &str,
+    time: TimeColumn,
+    cols: Result<Vec<re_sdk::SerializedComponentColumn>, re_sdk::SerializationError>,
+) -> Result<(), TelemetryError> {
+    let cols = cols.map_err(|e| TelemetryError::log(entity, e))?;
+    rec.send_columns(entity, [time], cols)
+        .map_err(|e| TelemetryError::log(entity, e))
+}
+
 /// Rows of one trace piece: its index, the times and the strip so far at each.
 struct TracePiece {
     piece: usize,
@@ -158,14 +192,7 @@ impl SceneColumns {
             return Ok(());
         }
         let time = || TimeColumn::new_duration_secs(TIME, self.time.iter().copied());
-        let send =
-            |entity: &str,
-             time: TimeColumn,
-             cols: Result<Vec<re_sdk::SerializedComponentColumn>, re_sdk::SerializationError>| {
-                let cols = cols.map_err(|e| TelemetryError::log(entity, e))?;
-                rec.send_columns(entity, [time], cols)
-                    .map_err(|e| TelemetryError::log(entity, e))
-            };
+        let send = |entity: &str, time: TimeColumn, cols| send_cols(rec, entity, time, cols);
         send(
             ARM,
             time(),
@@ -175,16 +202,7 @@ impl SceneColumns {
                 .map(Iterator::collect),
         )?;
         for (entity, c) in CABLES.iter().zip(self.cables) {
-            send(
-                entity,
-                time(),
-                LineStrips2D::update_fields()
-                    .with_strips(c.strips)
-                    .with_colors(c.colors)
-                    .with_radii(c.radii)
-                    .columns(c.lengths)
-                    .map(Iterator::collect),
-            )?;
+            c.send(rec, entity, time())?;
         }
         send(
             PAYLOAD,

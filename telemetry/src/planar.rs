@@ -33,7 +33,8 @@ use crate::statics::{
     torque_limit_values, PROFILE_SAMPLES,
 };
 use crate::{
-    columns::LogColumns, TelemetryError, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS,
+    columns::{send_cols, CableColumn, LogColumns},
+    TelemetryError, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS,
 };
 use nalgebra::Vector2;
 use re_sdk::log::TimeColumn;
@@ -44,11 +45,6 @@ use taut_planner::path::Path;
 use taut_planner::planar::PlanarPlan;
 use taut_robot::planar::PlanarRobot;
 use taut_sim::planar::{PlanarRunResult, PlanarTickSample};
-
-/// Dashes of a slack cable, and the strip radii (as the Padova recording's).
-const SLACK_DASHES: usize = 12;
-const CABLE_RADIUS: f32 = 0.003;
-const SLACK_RADIUS: f32 = 0.002;
 
 /// The scene entity of cable `i` (0-based): `/world/cable{i+1}`, the Padova paths for 1 and 2.
 pub fn planar_cable(i: usize) -> String {
@@ -201,40 +197,6 @@ fn series(rec: &RecordingStream, m: usize, ticks: &[PlanarTickSample]) -> Result
     send_scalars(rec, TORQUE, TIME, &time, &torque, m)
 }
 
-/// One cable of the scene: per row one strip from the exit to the payload, or dashes when slack.
-#[derive(Default)]
-struct CableColumn {
-    strips: Vec<Vec<[f32; 2]>>,
-    colors: Vec<Color>,
-    radii: Vec<f32>,
-    /// Strips per row (1 when taut, `SLACK_DASHES` when slack).
-    lengths: Vec<usize>,
-}
-
-impl CableColumn {
-    fn push_taut(&mut self, a: Vector2<f64>, p: Vector2<f64>, color: Color) {
-        self.strips.push(vec![p2(a.x, a.y), p2(p.x, p.y)]);
-        self.colors.push(color);
-        self.radii.push(CABLE_RADIUS);
-        self.lengths.push(1);
-    }
-
-    fn push_slack(&mut self, a: Vector2<f64>, p: Vector2<f64>) {
-        for k in 0..SLACK_DASHES {
-            let f0 = k as f64 / SLACK_DASHES as f64;
-            let f1 = (k as f64 + 0.55) / SLACK_DASHES as f64;
-            let at = |f: f64| {
-                let v = a + (p - a) * f;
-                p2(v.x, v.y)
-            };
-            self.strips.push(vec![at(f0), at(f1)]);
-            self.colors.push(SLACK_GREY);
-            self.radii.push(SLACK_RADIUS);
-        }
-        self.lengths.push(SLACK_DASHES);
-    }
-}
-
 /// Ticks per scene row: `round(1 / (scene rate * control period))`, at least 1.
 fn decimation(samples: &[PlanarTickSample]) -> usize {
     match samples {
@@ -249,17 +211,6 @@ fn decimation(samples: &[PlanarTickSample]) -> usize {
         }
         _ => 1,
     }
-}
-
-fn send_cols(
-    rec: &RecordingStream,
-    entity: &str,
-    time: TimeColumn,
-    cols: Result<Vec<re_sdk::SerializedComponentColumn>, re_sdk::SerializationError>,
-) -> Result<(), TelemetryError> {
-    let cols = cols.map_err(|e| TelemetryError::log(entity, e))?;
-    rec.send_columns(entity, [time], cols)
-        .map_err(|e| TelemetryError::log(entity, e))
 }
 
 /// The 2-D scene at the scene rate: cables, payload, planned payload, trace.
@@ -293,17 +244,7 @@ fn scene(
     let time = || TimeColumn::new_duration_secs(TIME, times.iter().copied());
     for (i, c) in cables.into_iter().enumerate() {
         let entity = planar_cable(i);
-        send_cols(
-            rec,
-            &entity,
-            time(),
-            LineStrips2D::update_fields()
-                .with_strips(c.strips)
-                .with_colors(c.colors)
-                .with_radii(c.radii)
-                .columns(c.lengths)
-                .map(Iterator::collect),
-        )?;
+        c.send(rec, &entity, time())?;
     }
     let at = |f: fn(&PlanarTickSample) -> Vector2<f64>| -> Vec<[f32; 2]> {
         rows.iter()
