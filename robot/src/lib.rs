@@ -1,18 +1,21 @@
 //! # taut-robot
 //!
-//! The model of a planar cable-driven robot whose payload is pulled by two cables from above and
-//! carried by a passive two-link arm (MODEL.md sections 1-3): parameters from a robot TOML file,
-//! kinematics of the arm, cable geometry, inverse dynamics (eq. 2-4), the per-direction tension
-//! coefficients of eq. 6 and the static equilibrium workspace. No physics engine lives here.
+//! The model of a planar cable-driven robot (docs/model.md sections 1-3): a point payload on `m`
+//! cables, free or carried by a passive two-link arm (the paper's machine). Parameters from a
+//! robot TOML file ([`params`]), kinematics of the arm, cable geometry, inverse dynamics
+//! (eq. 2-4, [`model`]), tension distribution ([`distribution`]), the wrench-feasible set and its
+//! rows along a path ([`wrench`]) and the static equilibrium workspace ([`sew`]). No physics
+//! engine lives here.
 //!
 //! ```
 //! use taut_robot::prelude::*;
 //! let robot = Robot::load(std::path::Path::new("../assets/robots/padova_2cable.toml")).unwrap();
 //! let d = robot.static_tensions(Vector2::new(0.0, -0.554)).unwrap();
-//! assert!(d.x > 0.0 && d.y > 0.0);
+//! assert!(d[0] > 0.0 && d[1] > 0.0);
 //! ```
 
 pub mod bounds;
+pub mod distribution;
 pub mod error;
 pub mod field;
 pub mod model;
@@ -21,11 +24,14 @@ pub mod planar;
 pub mod reference;
 pub mod scalar;
 pub mod sew;
+pub mod wrench;
 
 pub use bounds::TensionBounds;
 pub use error::{Result, RobotError};
 pub use field::FieldError;
-pub use model::{CableGeometry, DirectionCoefficients, DynamicTerms, PathCoefficients, Robot};
+pub use distribution::DistributionError;
+pub use model::{Arm, CableGeometry, DynamicTerms, PathCoefficients, PathWrench, Robot};
+pub use wrench::WrenchRow;
 pub use params::RobotParams;
 pub use reference::{Hold, Reference, ReferenceSample};
 
@@ -64,11 +70,11 @@ pub mod prelude {
     pub use crate::bounds::TensionBounds;
     pub use crate::error::{Result as RobotResult, RobotError};
     pub use crate::field::FieldError;
-    pub use crate::model::{
-        perp, CableGeometry, DirectionCoefficients, DynamicTerms, PathCoefficients, Robot,
-    };
-    pub use crate::params::{CableParams, ElbowBranch, RobotParams};
+    pub use crate::distribution::DistributionError;
+    pub use crate::model::{perp, Arm, CableGeometry, DynamicTerms, PathCoefficients, PathWrench, Robot};
+    pub use crate::params::{CableParams, ElbowBranch, Gravity, RobotParams};
+    pub use crate::wrench::WrenchRow;
     pub use crate::reference::{Hold, Reference, ReferenceSample};
     pub use crate::sew::{sew_map, SewClass, SewMap};
-    pub use nalgebra::{Matrix2, Vector2};
+    pub use nalgebra::{DVector, Matrix2, Vector2};
 }

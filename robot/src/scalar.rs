@@ -3,18 +3,20 @@
 //! change a robot through [`RobotParams::with_scalar`], so no caller renames keys by matching
 //! strings.
 //!
-//! Keys (robot-file spelling): `gravity_mps2`, `base.width_m`, `base.height_m`,
-//! `arm.base_joint_m[0]` / `[1]`, every `f64` key of `[arm]` and `[payload]`,
-//! `limits.tension_min_n`, `limits.tension_max_n`, and per cable `cables[i].KEY` (`i` = 0 or 1)
-//! or `cables[*].KEY` (both cables), where `KEY` is `exit_point_m[0]`, `exit_point_m[1]` or any
-//! `f64` key of a `[[cables]]` table ([`CABLE_KEYS`]).
+//! Keys (robot-file spelling): `gravity_mps2[0]` / `[1]` (the components of the gravity vector),
+//! `base.width_m`, `base.height_m`, `arm.base_joint_m[0]` / `[1]` and every `f64` key of `[arm]`
+//! (robots with an arm), every `f64` key of `[payload]`, `limits.tension_min_n`,
+//! `limits.tension_max_n`, and per cable `cables[i].KEY` (`0 <= i < m`) or `cables[*].KEY` (every
+//! cable), where `KEY` is `exit_point_m[0]`, `exit_point_m[1]` or any `f64` key of a `[[cables]]`
+//! table ([`CABLE_KEYS`]).
 
 use crate::field::FieldError;
 use crate::params::{CableParams, RobotParams};
 
 /// The scalar keys outside `[limits]` and `[[cables]]` ([`RobotParams::with_scalar`]).
 pub const ROBOT_KEYS: &[&str] = &[
-    "gravity_mps2",
+    "gravity_mps2[0]",
+    "gravity_mps2[1]",
     "base.width_m",
     "base.height_m",
     "arm.base_joint_m[0]",
@@ -55,12 +57,26 @@ pub const CABLE_KEYS: &[&str] = &[
     "guide_pulley_efficiency",
 ];
 
-fn robot_slot<'a>(p: &'a mut RobotParams, key: &str) -> Option<&'a mut f64> {
-    let a = &mut p.arm;
-    Some(match key {
-        "gravity_mps2" => &mut p.gravity_mps2,
+/// Where `key` lives: `Ok(None)` for a key that is not a robot scalar, `Err` for an `[arm]` key
+/// of a robot without an arm.
+fn robot_slot<'a>(p: &'a mut RobotParams, key: &str) -> Result<Option<&'a mut f64>, ()> {
+    Ok(Some(match key {
+        "gravity_mps2[0]" => &mut p.gravity_mps2.0[0],
+        "gravity_mps2[1]" => &mut p.gravity_mps2.0[1],
         "base.width_m" => &mut p.base.width_m,
         "base.height_m" => &mut p.base.height_m,
+        "payload.mass_kg" => &mut p.payload.mass_kg,
+        "payload.disk_radius_m" => &mut p.payload.disk_radius_m,
+        _ if key.starts_with("arm.") => match p.arm.as_mut() {
+            Some(a) => return Ok(arm_slot(a, key)),
+            None => return Err(()),
+        },
+        _ => return Ok(None),
+    }))
+}
+
+fn arm_slot<'a>(a: &'a mut crate::params::ArmParams, key: &str) -> Option<&'a mut f64> {
+    Some(match key {
         "arm.base_joint_m[0]" => &mut a.base_joint_m[0],
         "arm.base_joint_m[1]" => &mut a.base_joint_m[1],
         "arm.link1_length_m" => &mut a.link1_length_m,
@@ -72,8 +88,6 @@ fn robot_slot<'a>(p: &'a mut RobotParams, key: &str) -> Option<&'a mut f64> {
         "arm.elbow_encoder_mass_kg" => &mut a.elbow_encoder_mass_kg,
         "arm.link1_inertia_o_kgm2" => &mut a.link1_inertia_o_kgm2,
         "arm.link2_inertia_g_kgm2" => &mut a.link2_inertia_g_kgm2,
-        "payload.mass_kg" => &mut p.payload.mass_kg,
-        "payload.disk_radius_m" => &mut p.payload.disk_radius_m,
         _ => return None,
     })
 }
@@ -101,14 +115,22 @@ fn cable_slot<'a>(c: &'a mut CableParams, key: &str) -> Option<&'a mut f64> {
     })
 }
 
-/// `cables[0].diameter_m` -> (`[0]`, `diameter_m`); `cables[*].diameter_m` -> (`[0, 1]`, ...).
-fn cable_key(key: &str) -> Option<(&'static [usize], &str)> {
+/// Which cables a `cables[...]` key names.
+enum Cables {
+    /// `cables[*]`: every cable.
+    All,
+    /// `cables[i]`.
+    One(usize),
+}
+
+/// `cables[3].diameter_m` -> (`One(3)`, `diameter_m`); `cables[*].diameter_m` -> (`All`, ...).
+fn cable_key(key: &str) -> Option<(Cables, &str)> {
     let rest = key.strip_prefix("cables[")?;
     let (index, field) = rest.split_once("].")?;
-    let which: &'static [usize] = match index {
-        "0" => &[0],
-        "1" => &[1],
-        "*" => &[0, 1],
+    let which = match index {
+        "*" => Cables::All,
+        // at most 9 digits: a cable count is small, and no index can overflow
+        i if !i.is_empty() && i.len() <= 9 && i.bytes().all(|b| b.is_ascii_digit()) => Cables::One(i.parse().ok()?),
         _ => return None,
     };
     Some((which, field))
@@ -126,7 +148,7 @@ fn unknown(key: &str, value: f64, user_key: &str) -> FieldError {
         user_key,
         value,
         format!(
-            "`{key}` is not a scalar robot key; valid: {}, or cables[0|1|*].{{{}}}",
+            "`{key}` is not a scalar robot key; valid: {}, or cables[i|*].{{{}}} (i a cable index from 0)",
             ROBOT_KEYS.join(", "),
             CABLE_KEYS.join(", ")
         ),
@@ -156,18 +178,44 @@ impl RobotParams {
                 p.limits = p.limits.with_max_n(value).map_err(|e| rename(e, &[key.into()]))?;
             }
             _ => {
-                if let Some(slot) = robot_slot(&mut p, key) {
-                    *slot = value;
-                    set_keys.push(checked_key(key).to_string());
-                } else if let Some((which, field)) = cable_key(key) {
-                    for &i in which {
-                        let slot = cable_slot(&mut p.cables[i], field)
-                            .ok_or_else(|| unknown(key, value, user_key))?;
-                        *slot = value;
-                        set_keys.push(format!("cables[{i}].{}", checked_key(field)));
+                let m = p.cables.len();
+                match robot_slot(&mut p, key) {
+                    Err(()) => {
+                        return Err(FieldError::new(
+                            user_key,
+                            value,
+                            format!("`{key}` is a key of the [arm] table, and this robot has no arm"),
+                        ))
                     }
-                } else {
-                    return Err(unknown(key, value, user_key));
+                    Ok(Some(slot)) => {
+                        *slot = value;
+                        set_keys.push(checked_key(key).to_string());
+                    }
+                    Ok(None) => {
+                        let Some((which, field)) = cable_key(key) else {
+                            return Err(unknown(key, value, user_key));
+                        };
+                        let indices: Vec<usize> = match which {
+                            Cables::All => (0..m).collect(),
+                            Cables::One(i) if i < m => vec![i],
+                            Cables::One(i) => {
+                                return Err(FieldError::new(
+                                    user_key,
+                                    value,
+                                    format!(
+                                        "`{key}` names cable index {i}, but the robot has {m} cables (indices 0 to {})",
+                                        m - 1
+                                    ),
+                                ))
+                            }
+                        };
+                        for i in indices {
+                            let slot = cable_slot(&mut p.cables[i], field)
+                                .ok_or_else(|| unknown(key, value, user_key))?;
+                            *slot = value;
+                            set_keys.push(format!("cables[{i}].{}", checked_key(field)));
+                        }
+                    }
                 }
             }
         }

@@ -1,6 +1,17 @@
-//! The static equilibrium workspace (SEW): the points of the base polygon where the arm is
-//! regular and both static tensions `d = -S^-1 (p_S + p_E)` are positive.
+//! The static equilibrium workspace (SEW): the points of the base polygon where tensions in
+//! `[t_min, t_max]` hold the payload at rest, `W(x) T = w_0` (the weight of the payload and of
+//! the arm felt at the tip, docs/model.md section 2), for every robot.
+//!
+//! * Cables spanning exactly the payload's freedom: the static tensions `d = W^-1 w_0` are
+//!   unique; a point is [`SewClass::Slack`] if some `d_i <= t_min` (gravity alone cannot keep that
+//!   cable taut), [`SewClass::Overload`] if some `d_i > t_max`.
+//! * More cables: the exact distribution ([`crate::distribution`]) decides; if no tensions in the
+//!   bounds exist but some `T >= t_min` do (no upper bound), only `t_max` is in the way
+//!   ([`SewClass::Overload`]); otherwise [`SewClass::Slack`]. `{W T : T >= t_min} = W t_min 1 +
+//!   cone(u_1..u_m)`, and in the plane a point of a cone lies in the cone of at most two of its
+//!   generators (Caratheodory), so that test is a 2 x 2 solve per pair of cables.
 
+use crate::error::RobotError;
 use crate::model::Robot;
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -9,26 +20,27 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SewClass {
-    /// Both static tensions in `(0, tension_max]`.
+    /// Tensions in `[t_min, t_max]` hold the payload at rest.
     Feasible,
-    /// Some static tension is `<= 0`: gravity alone cannot keep that cable taut.
+    /// Gravity alone cannot keep every cable at `t_min` or above.
     Slack,
-    /// Some static tension exceeds `tension_max`.
+    /// Tensions `>= t_min` hold it, but not below `t_max`.
     Overload,
     /// The arm cannot reach the point.
     Unreachable,
-    /// The arm is singular there (or both cables are parallel).
+    /// The arm is singular there, or the cables do not span the plane.
     Singular,
 }
 
 /// One grid point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SewPoint {
     pub x_m: f64,
     pub y_m: f64,
     pub class: SewClass,
-    /// Static tensions, N (NaN where the model is undefined).
-    pub tension_n: [f64; 2],
+    /// Static tensions, N, one per cable: the unique ones, or the exact distribution's where
+    /// feasible and the minimum-norm ones elsewhere (NaN where the model is undefined).
+    pub tension_n: Vec<f64>,
 }
 
 /// The map over an `nx` x `ny` grid of the base polygon (points at cell centres).
@@ -41,15 +53,15 @@ pub struct SewMap {
 }
 
 impl SewMap {
-    /// Fraction of the grid (hence of the polygon's area) in the SEW: both static tensions > 0
-    /// (MODEL.md section 2), whatever their size.
+    /// Fraction of the grid (hence of the polygon's area) held at rest by tensions `>= t_min`,
+    /// whatever their size (feasible or overload).
     pub fn fraction(&self) -> f64 {
-        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len() as f64
+        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len().max(1) as f64
     }
 
-    /// Fraction where both static tensions are in `(0, tension_max]`.
+    /// Fraction held by tensions in `[t_min, t_max]`.
     pub fn fraction_within_limits(&self) -> f64 {
-        self.count(SewClass::Feasible) as f64 / self.points.len() as f64
+        self.count(SewClass::Feasible) as f64 / self.points.len().max(1) as f64
     }
 
     /// Number of points in a class.
@@ -58,23 +70,67 @@ impl SewMap {
     }
 }
 
-/// Classify one point.
-pub fn classify(robot: &Robot, x: Vector2<f64>) -> (SewClass, [f64; 2]) {
-    use crate::error::RobotError as E;
-    match robot.dynamics(x) {
-        Ok(t) => {
-            let d = [t.d.x, t.d.y];
-            let class = if d.iter().any(|&v| v <= 0.0) {
-                SewClass::Slack
-            } else if d.iter().any(|&v| v > robot.params.limits.max_n()) {
+/// Classify one point for the payload at rest; the static tensions with it.
+pub fn classify(robot: &Robot, x: Vector2<f64>) -> (SewClass, Vec<f64>) {
+    let m = robot.cable_count();
+    let terms = match robot.dynamics(x) {
+        Ok(t) => t,
+        Err(RobotError::Unreachable { .. }) => return (SewClass::Unreachable, vec![f64::NAN; m]),
+        Err(_) => return (SewClass::Singular, vec![f64::NAN; m]),
+    };
+    let b = robot.params.limits;
+    if !terms.redundant {
+        let d: Vec<f64> = terms.d.iter().copied().collect();
+        let class = if d.iter().any(|&v| v <= b.min_n()) {
+            SewClass::Slack
+        } else if d.iter().any(|&v| v > b.max_n()) {
+            SewClass::Overload
+        } else {
+            SewClass::Feasible
+        };
+        return (class, d);
+    }
+    match robot.distribute_exact(x, terms.weight) {
+        Ok(t) => (SewClass::Feasible, t.iter().copied().collect()),
+        Err(_) => {
+            let class = if robot.wrench_feasible_above(x, terms.weight, b.min_n()) {
                 SewClass::Overload
             } else {
-                SewClass::Feasible
+                SewClass::Slack
             };
-            (class, d)
+            (class, terms.d.iter().copied().collect())
         }
-        Err(E::Unreachable { .. }) => (SewClass::Unreachable, [f64::NAN; 2]),
-        Err(_) => (SewClass::Singular, [f64::NAN; 2]),
+    }
+}
+
+impl Robot {
+    /// Can tensions `T_i >= lo` (no upper bound) give the wrench `w` at `x`? `w - lo sum u_i` in
+    /// the cone of the `u_i`, tested on every single cable and every pair (Caratheodory in 2-D).
+    pub fn wrench_feasible_above(&self, x: Vector2<f64>, w: Vector2<f64>, lo: f64) -> bool {
+        let u = self.unit_vectors(x);
+        let rest = u.iter().fold(w, |acc, ui| acc - lo * ui);
+        let tol = 1e-9 * rest.norm().max(1.0);
+        if rest.norm() <= tol {
+            return true;
+        }
+        for (i, ui) in u.iter().enumerate() {
+            // along u_i alone
+            if (ui.x * rest.y - ui.y * rest.x).abs() <= tol && ui.dot(&rest) >= 0.0 {
+                return true;
+            }
+            for uj in &u[i + 1..] {
+                let det = ui.x * uj.y - ui.y * uj.x;
+                if det.abs() < 1e-12 {
+                    continue;
+                }
+                let a = (rest.x * uj.y - rest.y * uj.x) / det;
+                let b = (ui.x * rest.y - ui.y * rest.x) / det;
+                if a >= -tol && b >= -tol {
+                    return true;
+                }
+            }
+        }
+        false
     }
 }
 

@@ -21,7 +21,7 @@ fn u(a: f64) -> Vector2<f64> {
 
 /// Kinetic energy of arm + payload from the velocities of the centres of gravity.
 fn kinetic_energy(r: &Robot, q: Vector2<f64>, qd: Vector2<f64>) -> f64 {
-    let a = &r.params.arm;
+    let a = r.params.arm.as_ref().expect("a robot with an arm");
     let v_e = a.link1_length_m * qd.x * perp(u(q.x));
     let v_g2 = v_e + a.link2_cog_m * qd.y * perp(u(q.y));
     let v_p = v_e + a.link2_length_m * qd.y * perp(u(q.y));
@@ -34,13 +34,13 @@ fn kinetic_energy(r: &Robot, q: Vector2<f64>, qd: Vector2<f64>) -> f64 {
 
 /// Potential energy of arm + payload from the heights of the centres of gravity.
 fn potential_energy(r: &Robot, q: Vector2<f64>) -> f64 {
-    let a = &r.params.arm;
-    let o = r.base_joint();
+    let a = r.params.arm.as_ref().expect("a robot with an arm");
+    let o = r.arm().expect("a robot with an arm").base_joint();
     let g1 = o + a.link1_cog_m * u(q.x);
     let e = o + a.link1_length_m * u(q.x);
     let g2 = e + a.link2_cog_m * u(q.y);
     let p = e + a.link2_length_m * u(q.y);
-    r.params.gravity_mps2
+    -r.params.gravity_mps2.0[1]
         * (a.link1_mass_kg * g1.y
             + a.elbow_encoder_mass_kg * e.y
             + a.link2_mass_kg * g2.y
@@ -65,12 +65,12 @@ fn jacobian_matches_finite_differences_of_fk() {
     let r = robot();
     for &(a, b) in &[(-1.9, -1.2), (-2.3, -0.4), (-1.2, -2.0)] {
         let q = Vector2::new(a, b);
-        let j = r.jacobian(q);
+        let j = r.arm().expect("a robot with an arm").jacobian(q);
         let h = 1e-6;
         for k in 0..2 {
             let mut dq = Vector2::zeros();
             dq[k] = h;
-            let fd = (r.fk(q + dq) - r.fk(q - dq)) / (2.0 * h);
+            let fd = (r.arm().expect("a robot with an arm").fk(q + dq) - r.arm().expect("a robot with an arm").fk(q - dq)) / (2.0 * h);
             assert!(
                 (fd - j.column(k)).norm() < 1e-8,
                 "column {k}: fd {fd} vs {}",
@@ -86,8 +86,8 @@ fn jd_qd_matches_finite_differences_of_the_jacobian() {
     let q = Vector2::new(-1.9, -1.1);
     let qd = Vector2::new(0.7, -1.3);
     let h = 1e-6;
-    let jd = (r.jacobian(q + qd * h) - r.jacobian(q - qd * h)) / (2.0 * h);
-    assert!((jd * qd - r.jd_qd(q, qd)).norm() < 1e-7);
+    let jd = (r.arm().expect("a robot with an arm").jacobian(q + qd * h) - r.arm().expect("a robot with an arm").jacobian(q - qd * h)) / (2.0 * h);
+    assert!((jd * qd - r.arm().expect("a robot with an arm").jd_qd(q, qd)).norm() < 1e-7);
 }
 
 #[test]
@@ -95,7 +95,7 @@ fn mass_matrix_is_the_hessian_of_the_kinetic_energy() {
     // T = 1/2 qd^T M qd for the arm alone (payload mass removed): M = d2T/dqd2.
     let r = robot().with_payload_mass(1e-300);
     let q = Vector2::new(-1.7, -0.9);
-    let m = r.arm_mass_matrix(q);
+    let m = r.arm().expect("a robot with an arm").mass_matrix(q);
     let h = 1e-3;
     for i in 0..2 {
         for j in 0..2 {
@@ -140,7 +140,7 @@ fn velocity_and_gravity_torques_follow_from_the_lagrangian() {
             let dvdq = (potential_energy(&r, q + h * e(i)) - potential_energy(&r, q - h * e(i))) / (2.0 * h);
             ddt - dtdq + dvdq
         });
-        let rhs = r.arm_velocity_torques(q, qd) + r.arm_gravity_torques(q);
+        let rhs = r.arm().expect("a robot with an arm").velocity_torques(q, qd) + r.arm().expect("a robot with an arm").gravity_torques(q);
         assert!(
             (lhs - rhs).norm() < 1e-5 * (1.0 + rhs.norm()),
             "at q {q}, qd {qd}: {lhs} vs {rhs}"
@@ -156,17 +156,17 @@ fn static_tensions_satisfy_virtual_work() {
     for &(x, y) in &[(0.0, -0.554), (0.3, 0.046), (0.1, -0.1), (-0.1, -0.3)] {
         let p = Vector2::new(x, y);
         let d = r.static_tensions(p).unwrap();
-        let s = r.cables(p).s;
+        let s = r.cables(p).structure_matrix();
         let h = 1e-6;
-        let v = |p: Vector2<f64>| potential_energy(&r, r.ik(p).unwrap());
+        let v = |p: Vector2<f64>| potential_energy(&r, r.arm().expect("a robot with an arm").ik(p).unwrap());
         let grad = Vector2::new(
             (v(p + Vector2::new(h, 0.0)) - v(p - Vector2::new(h, 0.0))) / (2.0 * h),
             (v(p + Vector2::new(0.0, h)) - v(p - Vector2::new(0.0, h))) / (2.0 * h),
         );
         assert!(
-            (s * d - grad).norm() < 1e-6 * grad.norm(),
+            (&s * &d - grad).norm() < 1e-6 * grad.norm(),
             "at {p}: S d = {} vs grad V = {grad}",
-            s * d
+            &s * &d
         );
     }
 }
@@ -176,8 +176,8 @@ fn cable_power_equals_rate_of_energy_along_a_random_smooth_trajectory() {
     let r = robot();
     let energy = |t: f64| {
         let (x, xd, _) = lissajous(t);
-        let q = r.ik(x).unwrap();
-        let qd = r.jacobian(q).try_inverse().unwrap() * xd;
+        let q = r.arm().expect("a robot with an arm").ik(x).unwrap();
+        let qd = r.arm().expect("a robot with an arm").jacobian(q).try_inverse().unwrap() * xd;
         kinetic_energy(&r, q, qd) + potential_energy(&r, q)
     };
     let mut worst: f64 = 0.0;
@@ -186,7 +186,7 @@ fn cable_power_equals_rate_of_energy_along_a_random_smooth_trajectory() {
         let t = k as f64 * 0.005;
         let (x, xd, xdd) = lissajous(t);
         let tau = r.tensions(x, xd, xdd).unwrap();
-        let power = (r.cables(x).s * tau).dot(&xd);
+        let power = (r.cables(x).structure_matrix() * tau).dot(&xd);
         let h = 1e-4;
         let de_dt = (energy(t + h) - energy(t - h)) / (2.0 * h);
         worst = worst.max((power - de_dt).abs());
@@ -203,8 +203,9 @@ fn cable_power_equals_rate_of_energy_along_a_random_smooth_trajectory() {
 }
 
 #[test]
-fn direction_coefficients_reproduce_eq4() {
-    // eq. 6 (per-direction coefficients) against eq. 4 for a curved motion.
+fn path_coefficients_reproduce_eq4() {
+    // eq. 6's form `tau = p at + (q / gamma - c) v^2 + d` (the path coefficients of a circle of
+    // radius gamma through x with tangent t: x' = t, x'' = n / gamma) against eq. 4.
     let r = robot();
     let x = Vector2::new(0.05, -0.2);
     let terms = r.dynamics(x).unwrap();
@@ -212,10 +213,10 @@ fn direction_coefficients_reproduce_eq4() {
     let t = Vector2::new(a.cos(), a.sin());
     let n = perp(t);
     let (v, at, gamma) = (0.8, -2.5, 0.15);
-    let k = terms.direction_coefficients(t);
-    let tau6 = k.p * at + (k.q / gamma - k.c) * v * v + k.d;
+    let k = terms.path_coefficients(t, n / gamma);
+    let tau6 = &k.a * at + &k.b * (v * v) + &k.d;
     let tau4 = terms.tensions(v * t, at * t + v * v / gamma * n);
-    assert!((tau6 - tau4).norm() < 1e-9 * tau4.norm());
+    assert!((&tau6 - &tau4).norm() < 1e-9 * tau4.norm());
 }
 
 #[test]
@@ -223,15 +224,15 @@ fn paper_geometry_start_and_end_points_are_in_the_sew() {
     let r = robot();
     for &(x, y) in &[(0.0, -0.554), (0.3, 0.046), (0.2, -0.1)] {
         let d = r.static_tensions(Vector2::new(x, y)).unwrap();
-        assert!(d.x > 0.0 && d.y > 0.0, "static tensions at ({x}, {y}): {d}");
+        assert!(d[0] > 0.0 && d[1] > 0.0, "static tensions at ({x}, {y}): {d}");
     }
 }
 
 #[test]
 fn elbow_lies_on_the_minus_x_side_for_the_positive_branch() {
     let r = robot();
-    let q = r.ik(Vector2::new(0.0, -0.4)).unwrap();
-    assert!(r.elbow(q).x < 0.0);
+    let q = r.arm().expect("a robot with an arm").ik(Vector2::new(0.0, -0.4)).unwrap();
+    assert!(r.arm().expect("a robot with an arm").elbow(q).x < 0.0);
     assert!(q.y - q.x > 0.0);
 }
 
@@ -252,9 +253,9 @@ proptest! {
     #[test]
     fn ik_then_fk_returns_the_point(rad in 0.05f64..1.2, ang in -3.1f64..0.0) {
         let r = robot();
-        let p = r.base_joint() + rad * u(ang);
-        let q = r.ik(p).unwrap();
-        prop_assert!((r.fk(q) - p).norm() < 1e-12);
+        let p = r.arm().expect("a robot with an arm").base_joint() + rad * u(ang);
+        let q = r.arm().expect("a robot with an arm").ik(p).unwrap();
+        prop_assert!((r.arm().expect("a robot with an arm").fk(q) - p).norm() < 1e-12);
         prop_assert!(q.y - q.x >= 0.0);
     }
 
@@ -268,14 +269,14 @@ proptest! {
         let p = Vector2::new(x, y);
         let (xd, xdd) = (Vector2::new(vx, vy), Vector2::new(ax, ay));
         let tau = r.tensions(p, xd, xdd).unwrap();
-        let q = r.ik(p).unwrap();
-        let j = r.jacobian(q);
+        let q = r.arm().expect("a robot with an arm").ik(p).unwrap();
+        let j = r.arm().expect("a robot with an arm").jacobian(q);
         let ji = j.try_inverse().unwrap();
         let qd = ji * xd;
-        let qdd = ji * (xdd - r.jd_qd(q, qd));
-        let f_s = -ji.transpose() * (r.arm_mass_matrix(q) * qdd + r.arm_velocity_torques(q, qd) + r.arm_gravity_torques(q));
+        let qdd = ji * (xdd - r.arm().expect("a robot with an arm").jd_qd(q, qd));
+        let f_s = -ji.transpose() * (r.arm().expect("a robot with an arm").mass_matrix(q) * qdd + r.arm().expect("a robot with an arm").velocity_torques(q, qd) + r.arm().expect("a robot with an arm").gravity_torques(q));
         let m = r.params.payload.mass_kg;
-        let resid = r.cables(p).s * tau + f_s + Vector2::new(0.0, -m * 9.81) - m * xdd;
+        let resid = r.cables(p).structure_matrix() * &tau + f_s + Vector2::new(0.0, -m * 9.81) - m * xdd;
         prop_assert!(resid.norm() < 1e-9 * (1.0 + tau.norm()));
     }
 }

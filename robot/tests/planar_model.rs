@@ -1,4 +1,4 @@
-//! The point-mass family's model (issue 14), each fact by a route independent of the code under
+//! The model of the point-mass robots, each fact by a route independent of the code under
 //! test: the exact tension distribution against Cramer's rule (m = 2), against a dense search of
 //! the null space of W (m = 3, 4), against the KKT conditions of its QP and against the zonotope
 //! facet test; the wrench rows against the distribution and, for m = 2, against the tension rows
@@ -6,19 +6,19 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::path::Path;
-use taut_robot::planar::PlanarRobot;
+use taut_robot::Robot;
 use taut_robot::sew::SewClass;
 
 /// The robot file with tension bounds [0, 200] N (the sampled wrenches below were chosen for
 /// those; the library's 3- and 4-cable files use [5, 100] N).
-fn load(name: &str) -> PlanarRobot {
-    let r = PlanarRobot::load(
+fn load(name: &str) -> Robot {
+    let r = Robot::load(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")),
     )
     .unwrap();
     let mut p = r.params.clone();
     p.limits = taut_robot::TensionBounds::new(0.0, 200.0).unwrap();
-    PlanarRobot::new(p)
+    Robot::new(p)
 }
 
 /// A small deterministic generator (xorshift64*), uniform in [0, 1).
@@ -36,8 +36,8 @@ impl Rng {
 }
 
 /// The four robot files' robots plus robots with `m` exits at random places (3, 4, 5 cables).
-fn robots() -> Vec<PlanarRobot> {
-    let mut out: Vec<PlanarRobot> = ["point_mass_2cable", "point_mass_3cable", "point_mass_4cable"]
+fn robots() -> Vec<Robot> {
+    let mut out: Vec<Robot> = ["point_mass_2cable", "point_mass_3cable", "point_mass_4cable"]
         .iter()
         .map(|n| load(n))
         .collect();
@@ -63,7 +63,7 @@ fn random_point(rng: &mut Rng) -> Vector2<f64> {
     Vector2::new(rng.range(-0.45, 0.45), rng.range(-0.5, 0.5))
 }
 
-fn check_solution(r: &PlanarRobot, x: Vector2<f64>, w: Vector2<f64>, t: &DVector<f64>) {
+fn check_solution(r: &Robot, x: Vector2<f64>, w: Vector2<f64>, t: &DVector<f64>) {
     let wm = r.structure_matrix(x);
     let res = &wm * t - DVector::from_column_slice(w.as_slice());
     assert!(
@@ -378,7 +378,7 @@ fn wrench_rows_hold_exactly_where_tensions_exist_along_a_path() {
             let dx = Vector2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
             let ddx = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let (sdd, sd2) = (rng.range(-60.0, 60.0), rng.range(0.0, 30.0));
-            let rows = r.wrench_rows(x, dx, ddx);
+            let rows = rows_of(&r, x, dx, ddx);
             let worst = rows
                 .iter()
                 .map(|row| row.excess(row.value(sdd, sd2)))
@@ -429,7 +429,7 @@ fn two_cable_wrench_rows_are_the_tension_rows() {
         let ta = inv * (mass * dx);
         let tb = inv * (mass * ddx);
         let tc = inv * (-mass * r.gravity());
-        let rows = r.wrench_rows(x, dx, ddx);
+        let rows = rows_of(&r, x, dx, ddx);
         assert_eq!(rows.len(), 2);
         for row in &rows {
             let i = 1 - row.cable; // the facet along u_j bounds the other cable's tension
@@ -476,7 +476,7 @@ fn two_cable_static_workspace_is_below_and_between_the_exits_up_to_the_overload_
     r.params.cables[0].exit_point_m = [-0.3, 0.2];
     r.params.cables[1].exit_point_m = [0.35, 0.3];
     r.params.limits = taut_robot::TensionBounds::new(0.0, 60.0).unwrap();
-    let mg = r.params.payload.mass_kg * r.params.gravity_mps2;
+    let mg = r.params.payload.mass_kg * r.params.gravity_mps2.magnitude();
     let map = r.static_workspace(41, 45);
     let (a1, a2) = (Vector2::new(-0.3, 0.2), Vector2::new(0.35, 0.3));
     let mut counts = [0usize; 3];
@@ -507,7 +507,8 @@ fn two_cable_static_workspace_is_below_and_between_the_exits_up_to_the_overload_
         }] += 1;
     }
     assert!(counts.iter().all(|&c| c > 20), "{counts:?}");
-    assert!((map.fraction() - counts[0] as f64 / map.points.len() as f64).abs() < 1e-15);
+    assert!((map.fraction_within_limits() - counts[0] as f64 / map.points.len() as f64).abs() < 1e-15);
+    assert!((map.fraction() - (counts[0] + counts[1]) as f64 / map.points.len() as f64).abs() < 1e-15);
 }
 
 #[test]
@@ -520,7 +521,7 @@ fn static_workspace_points_by_hand() {
     for y in [-0.5, 0.0, 0.4, 0.5] {
         let dy: f64 = 0.554 - y;
         let t = mg / (2.0 * dy / (0.25 + dy * dy).sqrt());
-        let (class, tn) = r.classify_static(Vector2::new(0.0, y));
+        let (class, tn) = r.classify_static_point(Vector2::new(0.0, y));
         assert_eq!(class, SewClass::Feasible);
         assert!(
             (tn[0] - t).abs() < 1e-9 && (tn[1] - t).abs() < 1e-9,
@@ -530,20 +531,20 @@ fn static_workspace_points_by_hand() {
     let s: f64 = mg / 400.0;
     let dy_star = 0.5 * s / (1.0 - s * s).sqrt();
     assert_eq!(
-        r.classify_static(Vector2::new(0.0, 0.554 - 1.01 * dy_star)).0,
+        r.classify_static_point(Vector2::new(0.0, 0.554 - 1.01 * dy_star)).0,
         SewClass::Feasible
     );
     assert_eq!(
-        r.classify_static(Vector2::new(0.0, 0.554 - 0.99 * dy_star)).0,
+        r.classify_static_point(Vector2::new(0.0, 0.554 - 0.99 * dy_star)).0,
         SewClass::Overload
     );
     // a point right of both exits hangs from nothing: slack
     let mut wide = r.clone();
     wide.params.cables[1].exit_point_m = [0.2, 0.554];
-    assert_eq!(wide.classify_static(Vector2::new(0.4, 0.0)).0, SewClass::Slack);
+    assert_eq!(wide.classify_static_point(Vector2::new(0.4, 0.0)).0, SewClass::Slack);
     // four cables from the corners: feasible at the centre with all four in bounds
     let r4 = load("point_mass_4cable");
-    let (c, t4) = r4.classify_static(Vector2::zeros());
+    let (c, t4) = r4.classify_static_point(Vector2::zeros());
     assert_eq!(c, SewClass::Feasible);
     assert_eq!(t4.len(), 4);
     assert!(r4.static_workspace(20, 20).fraction() > 0.9);
@@ -556,7 +557,7 @@ fn static_workspace_classes_agree_with_the_distribution_with_and_without_the_upp
     for r in robots() {
         let map = r.static_workspace(25, 25);
         let b = r.params.limits;
-        let w = r.required_wrench(Vector2::zeros());
+        let w = r.payload_wrench(Vector2::zeros());
         let mut seen = std::collections::BTreeSet::new();
         for p in &map.points {
             let x = Vector2::new(p.x_m, p.y_m);
@@ -577,5 +578,27 @@ fn static_workspace_classes_agree_with_the_distribution_with_and_without_the_upp
             r.params.name,
             map.fraction()
         );
+    }
+}
+
+/// The wrench rows of a free point payload along a path with `x'`, `x''`: the required wrench
+/// `w = M (x' sdd + x'' sd^2 - g)` written out here, not taken from the model's dynamics.
+fn rows_of(r: &Robot, x: Vector2<f64>, dx: Vector2<f64>, ddx: Vector2<f64>) -> Vec<taut_robot::WrenchRow> {
+    let m = r.params.payload.mass_kg;
+    let pw = taut_robot::PathWrench {
+        a: m * dx,
+        b: m * ddx,
+        c: -m * r.gravity(),
+    };
+    r.wrench_rows(x, &pw)
+}
+
+trait ClassifyPoint {
+    fn classify_static_point(&self, x: Vector2<f64>) -> (SewClass, Vec<f64>);
+}
+
+impl ClassifyPoint for Robot {
+    fn classify_static_point(&self, x: Vector2<f64>) -> (SewClass, Vec<f64>) {
+        taut_robot::sew::classify(self, x)
     }
 }

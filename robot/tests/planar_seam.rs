@@ -1,18 +1,16 @@
-//! The planar family's seam (issue 14): the three point-mass robot files load, and the tension
-//! distribution balances the static wrench, checked by virtual work (finite differences of the
-//! cable lengths, not the unit vectors the distribution uses).
+//! The point-mass robot files load, and the tension distribution balances the static wrench,
+//! checked by virtual work (finite differences of the cable lengths, not the unit vectors the
+//! distribution uses).
 
 use nalgebra::Vector2;
 use std::path::Path;
-use taut_robot::planar::{kind_of, PlanarRobot};
+use taut_robot::Robot;
 
-fn load(name: &str) -> PlanarRobot {
+fn load(name: &str) -> Robot {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"));
-    assert_eq!(
-        kind_of(&std::fs::read_to_string(&p).unwrap()).as_deref(),
-        Some("point_mass")
-    );
-    PlanarRobot::load(&p).unwrap()
+    let r = Robot::load(&p).unwrap();
+    assert!(r.arm().is_none());
+    r
 }
 
 #[test]
@@ -29,7 +27,7 @@ fn static_tensions_satisfy_virtual_work_for_two_three_and_four_cables() {
             Vector2::new(0.2, -0.1),
             Vector2::new(-0.3, 0.25),
         ] {
-            let w = r.required_wrench(Vector2::zeros());
+            let w = r.payload_wrench(Vector2::zeros());
             let t = r.distribute(x, w).unwrap();
             // sum_i T_i dl_i/dx = m g (vector), dl_i/dx by central differences of |A_i - x|
             let h = 1e-6;

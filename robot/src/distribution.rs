@@ -1,5 +1,5 @@
-//! The exact tension distribution of a point-mass payload on `m >= 2` cables: the quadratic
-//! programme
+//! Tension distribution: tensions within the bounds that give a wrench, for any number of cables.
+//! The exact distribution solves the quadratic programme
 //!
 //! `min |T - T_mid|^2  s.t.  W(x) T = w,  t_min <= T_i <= t_max`            (QP)
 //!
@@ -22,8 +22,24 @@
 //! setup per call, and for the family's `m <= 4` costs about a microsecond, which the controller
 //! can afford at every 1 kHz tick.
 
-use super::model::{DistributionError, PlanarRobot};
-use nalgebra::{DVector, Vector2};
+use crate::model::Robot;
+use nalgebra::{DMatrix, DVector, Vector2};
+
+/// Why no tensions within the bounds balance a wrench.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DistributionError {
+    /// The structure matrix does not span the plane (all cables parallel at this point).
+    #[error("point ({x:.4}, {y:.4}) m: the cables do not span the plane (rank of W < 2)", x = point.x, y = point.y)]
+    Degenerate { point: Vector2<f64> },
+    /// No tensions in `[t_min, t_max]` balance the wrench (the method's verdict).
+    #[error("point ({x:.4}, {y:.4}) m: no tensions in [{min_n}, {max_n}] N balance the wrench ({wx:.3}, {wy:.3}) N", x = point.x, y = point.y, wx = wrench.x, wy = wrench.y)]
+    Infeasible {
+        point: Vector2<f64>,
+        wrench: Vector2<f64>,
+        min_n: f64,
+        max_n: f64,
+    },
+}
 
 /// `|a x b|` below this (unit vectors) counts as parallel.
 const PARALLEL: f64 = 1e-12;
@@ -99,8 +115,8 @@ fn free_tensions(
     true
 }
 
-impl PlanarRobot {
-    /// The unit vectors `u_i(x)` (the columns of [`PlanarRobot::structure_matrix`]).
+impl Robot {
+    /// The unit vectors `u_i(x)` (the columns of [`Robot::structure_matrix`]).
     pub fn unit_vectors(&self, x: Vector2<f64>) -> Vec<Vector2<f64>> {
         (0..self.cable_count())
             .map(|i| (self.exit_point(i) - x).normalize())
@@ -120,7 +136,7 @@ impl PlanarRobot {
 
     /// Tensions in `[t_min, t_max]` with `W(x) T = w` closest to the middle of the bounds: the
     /// exact solution of the QP `min |T - T_mid|^2 s.t. W T = w, t_min <= T <= t_max` by its
-    /// active sets (see the module [`crate::planar::distribution`]). Finds tensions wherever any
+    /// active sets (see the module [`crate::distribution`]). Finds tensions wherever any
     /// exist; [`DistributionError::Infeasible`] means none do (to 1e-9 of `t_max`).
     pub fn distribute_exact(
         &self,
@@ -131,7 +147,7 @@ impl PlanarRobot {
         self.distribute_exact_within(x, w, b.min_n(), b.max_n())
     }
 
-    /// [`PlanarRobot::distribute_exact`] with other bounds `lo <= T_i <= hi` (`lo <= hi`).
+    /// [`Robot::distribute_exact`] with other bounds `lo <= T_i <= hi` (`lo <= hi`).
     pub fn distribute_exact_within(
         &self,
         x: Vector2<f64>,
@@ -204,6 +220,75 @@ impl PlanarRobot {
                 min_n: lo,
                 max_n: hi,
             })
+        }
+    }
+
+    /// The structure matrix `W(x) = [u_1 ... u_m]`, `u_i = (A_i - x) / |A_i - x|` (2 x m).
+    pub fn structure_matrix(&self, x: Vector2<f64>) -> DMatrix<f64> {
+        let m = self.cable_count();
+        DMatrix::from_fn(2, m, |r, i| {
+            let d = self.exit_point(i) - x;
+            d[r] / d.norm()
+        })
+    }
+
+    /// Tensions `T` in `[t_min, t_max]` with `W(x) T = w`: the improved closed-form method (Pott,
+    /// Bruckmann, Mikelsons, "Closed-form force distribution for parallel wire robots",
+    /// Computational Kinematics 2009): `T = T_m + W^+ (w - W T_m)` with `T_m` the middle of the
+    /// bounds and `W^+ = W^T (W W^T)^-1` (the tensions nearest to the middle in the 2-norm); a
+    /// tension outside the bounds is fixed at the bound it violates most, its force moved to `w`,
+    /// and the rest re-solved, until all are within or fewer than 2 cables are free. Exact for
+    /// `m = 2` (`T = W^-1 w`); for `m > 2` it can fail where a solution exists.
+    pub fn distribute(&self, x: Vector2<f64>, w: Vector2<f64>) -> Result<DVector<f64>, DistributionError> {
+        let wm = self.structure_matrix(x);
+        let m = wm.ncols();
+        let b = self.params.limits;
+        let (lo, hi) = (b.min_n(), b.max_n());
+        let mid = 0.5 * (lo + hi);
+        let mut t = DVector::from_element(m, mid);
+        let mut free: Vec<usize> = (0..m).collect();
+        let tol = 1e-9 * hi;
+        loop {
+            // wrench left for the free cables
+            let mut rest = w;
+            for i in (0..m).filter(|i| !free.contains(i)) {
+                rest -= wm.column(i) * t[i];
+            }
+            let wf = DMatrix::from_fn(2, free.len(), |r, k| wm[(r, free[k])]);
+            let gram = &wf * wf.transpose();
+            let inv = gram.try_inverse().filter(|g| g.iter().all(|v| v.is_finite()));
+            let Some(inv) = inv.filter(|_| free.len() >= 2) else {
+                return Err(if free.len() == m {
+                    DistributionError::Degenerate { point: x }
+                } else {
+                    DistributionError::Infeasible {
+                        point: x,
+                        wrench: w,
+                        min_n: lo,
+                        max_n: hi,
+                    }
+                });
+            };
+            let tm = DVector::from_element(free.len(), mid);
+            let r = DVector::from_column_slice(rest.as_slice()) - &wf * &tm;
+            let tf = tm + wf.transpose() * (inv * r);
+            // the worst violation among the free cables
+            let worst = (0..free.len())
+                .map(|k| (k, (lo - tf[k]).max(tf[k] - hi)))
+                .filter(|&(_, v)| v > tol)
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match worst {
+                None => {
+                    for (k, &i) in free.iter().enumerate() {
+                        t[i] = tf[k].clamp(lo, hi);
+                    }
+                    return Ok(t);
+                }
+                Some((k, _)) => {
+                    t[free[k]] = if tf[k] < lo { lo } else { hi };
+                    free.remove(k);
+                }
+            }
         }
     }
 }

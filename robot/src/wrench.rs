@@ -1,4 +1,4 @@
-//! The wrench-feasible set of a point-mass payload and its rows along a path.
+//! The wrench-feasible set of a payload on `m` cables and its rows along a path.
 //!
 //! The wrenches the cables can supply at `x` with tensions in `[t_min, t_max]` form the zonotope
 //! `Z(x) = { W T : T in [t_min, t_max]^m } = W T_mid + sum_i [-r, r] u_i`, `r = (t_max - t_min)/2`.
@@ -9,21 +9,22 @@
 //!
 //! (If all the `u_i` are parallel, `Z` is a segment along them and the slab along `u_1` is added.)
 //! Along a path `x(s)`, with `u = sdd` and `v = sd^2`, the required wrench is
-//! `w = m (x' u + x'' v - g)`, so each slab is one row linear in `(u, v)`:
+//! `w = a u + b v + c` ([`crate::model::PathWrench`]: for a free payload `a = M x'`, `b = M x''`,
+//! `c = -M g`; with the arm its inertia, velocity terms and weight felt at the tip), so each slab
+//! is one row linear in `(u, v)`:
 //!
-//! `lo_j <= m (n_j . x') u + m (n_j . x'') v - m n_j . g <= hi_j`,
+//! `lo_j <= (n_j . a) u + (n_j . b) v + n_j . c <= hi_j`,
 //!
 //! the form of the planner's TOPP-RA rows (`a u + b x + c` in `taut_planner::toppra`).
 
-use super::model::PlanarRobot;
-use crate::model::perp;
+use crate::model::{perp, PathWrench, Robot};
 use nalgebra::Vector2;
 
-/// `|u_i x u_j|` below this for every pair: the cables are parallel (see [`PlanarRobot::is_degenerate`]).
+/// `|u_i x u_j|` below this for every pair: the cables are parallel (see [`Robot::is_degenerate`]).
 const PARALLEL: f64 = 1e-6;
 
 /// One slab of the wrench-feasible set along a path: `lo <= a sdd + b sd^2 + c <= hi`, the
-/// component `n . w` of the required wrench `w = m (x' sdd + x'' sd^2 - g)` along `normal`.
+/// component `n . w` of the required wrench `w = a sdd + b sd^2 + c` along `normal`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WrenchRow {
     /// The facet normal `n_j = perp(u_j)` (unit).
@@ -31,11 +32,11 @@ pub struct WrenchRow {
     /// The cable `j` whose direction the facets are parallel to (`m` for the extra slab along
     /// `u_1` of a degenerate point).
     pub cable: usize,
-    /// `m n . x'`, kg (times path units).
+    /// `n . a`, N per unit of `sdd`.
     pub a: f64,
-    /// `m n . x''`.
+    /// `n . b`, N per unit of `sd^2`.
     pub b: f64,
-    /// `-m n . g`, N.
+    /// `n . c`: the static part, N.
     pub c: f64,
     /// `-h(-n)` and `h(n)`, N.
     pub lo: f64,
@@ -56,7 +57,7 @@ impl WrenchRow {
     }
 }
 
-impl PlanarRobot {
+impl Robot {
     /// The support function of the wrench zonotope, `h(n) = n . W T_mid + r sum_i |n . u_i|`, N
     /// (`u` the unit vectors at the point).
     pub fn support(&self, u: &[Vector2<f64>], n: Vector2<f64>) -> f64 {
@@ -76,27 +77,19 @@ impl PlanarRobot {
         n
     }
 
-    /// The slabs of the wrench-feasible set at `x` for a path through it with tangent
-    /// `dx_ds = x'(s)` and `d2x_ds2 = x''(s)` (see the module [`crate::planar::wrench`]):
-    /// `lo_j <= m (n_j . x') sdd + m (n_j . x'') sd^2 - m n_j . g <= hi_j`.
-    pub fn wrench_rows(&self, x: Vector2<f64>, dx_ds: Vector2<f64>, d2x_ds2: Vector2<f64>) -> Vec<WrenchRow> {
+    /// The slabs of the wrench-feasible set at `x` for a path whose required wrench is `pw`
+    /// ([`crate::model::DynamicTerms::path_wrench`], see the module [`crate::wrench`]):
+    /// `lo_j <= (n_j . a) sdd + (n_j . b) sd^2 + n_j . c <= hi_j`.
+    pub fn wrench_rows(&self, x: Vector2<f64>, pw: &PathWrench) -> Vec<WrenchRow> {
         let mut out = Vec::with_capacity(self.cable_count() + 1);
-        self.wrench_rows_into(x, dx_ds, d2x_ds2, &mut out);
+        self.wrench_rows_into(x, pw, &mut out);
         out
     }
 
-    /// [`PlanarRobot::wrench_rows`] into a reused buffer (cleared first; no allocation once the
+    /// [`Robot::wrench_rows`] into a reused buffer (cleared first; no allocation once the
     /// buffer has room for `m + 1` rows).
-    pub fn wrench_rows_into(
-        &self,
-        x: Vector2<f64>,
-        dx_ds: Vector2<f64>,
-        d2x_ds2: Vector2<f64>,
-        out: &mut Vec<WrenchRow>,
-    ) {
+    pub fn wrench_rows_into(&self, x: Vector2<f64>, pw: &PathWrench, out: &mut Vec<WrenchRow>) {
         out.clear();
-        let mass = self.params.payload.mass_kg;
-        let g = self.gravity();
         let m = self.cable_count();
         let unit = |i: usize| (self.exit_point(i) - x).normalize();
         let b = self.params.limits;
@@ -112,9 +105,9 @@ impl PlanarRobot {
             out.push(WrenchRow {
                 normal: n,
                 cable,
-                a: mass * n.dot(&dx_ds),
-                b: mass * n.dot(&d2x_ds2),
-                c: -mass * n.dot(&g),
+                a: n.dot(&pw.a),
+                b: n.dot(&pw.b),
+                c: n.dot(&pw.c),
                 lo: centre - half,
                 hi: centre + half,
             });
@@ -132,10 +125,15 @@ impl PlanarRobot {
     }
 
     /// Is the wrench `w` in the zonotope at `x` (to `tol` N)? The facet test of the module
-    /// [`crate::planar::wrench`]; returns the most violated facet `(cable, excess in N)` if not.
+    /// [`crate::wrench`]; returns the most violated facet `(cable, excess in N)` if not.
     pub fn wrench_feasible(&self, x: Vector2<f64>, w: Vector2<f64>, tol: f64) -> Result<(), (usize, f64)> {
         let mut rows = Vec::with_capacity(self.cable_count() + 1);
-        self.wrench_rows_into(x, Vector2::zeros(), Vector2::zeros(), &mut rows);
+        let zero = PathWrench {
+            a: Vector2::zeros(),
+            b: Vector2::zeros(),
+            c: Vector2::zeros(),
+        };
+        self.wrench_rows_into(x, &zero, &mut rows);
         let mut worst: Option<(usize, f64)> = None;
         for row in &rows {
             let e = row.excess(row.normal.dot(&w));

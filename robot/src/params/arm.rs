@@ -1,0 +1,124 @@
+//! The `[arm]` table: the passive two-link arm that carries the payload (the paper's machine).
+
+use super::{finite_point, BaseParams};
+use crate::field::FieldError;
+use serde::{Deserialize, Serialize};
+
+/// Which of the two inverse-kinematics solutions the passive arm takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ElbowBranch {
+    /// `phi2r = phi2 - phi1 = +acos(...) > 0`: the elbow lies clockwise of the line O->P
+    /// (on the -X side when P is below O).
+    Positive,
+    /// `phi2r < 0`: the mirror branch.
+    Negative,
+}
+
+impl ElbowBranch {
+    /// `+1` or `-1`, the sign of `phi2r`.
+    pub fn sign(self) -> f64 {
+        match self {
+            ElbowBranch::Positive => 1.0,
+            ElbowBranch::Negative => -1.0,
+        }
+    }
+}
+
+/// The passive two-link arm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmParams {
+    /// Base joint O, m.
+    pub base_joint_m: [f64; 2],
+    pub elbow_branch: ElbowBranch,
+    /// `z1`, m.
+    pub link1_length_m: f64,
+    /// `z2`, m.
+    pub link2_length_m: f64,
+    /// `zG1`, distance of link 1's centre of gravity from O, m.
+    pub link1_cog_m: f64,
+    /// `zG2`, distance of link 2's centre of gravity from the elbow E, m.
+    pub link2_cog_m: f64,
+    /// `m1`, kg.
+    pub link1_mass_kg: f64,
+    /// `m2`, kg.
+    pub link2_mass_kg: f64,
+    /// `m_enc2`, point mass at the elbow, kg.
+    pub elbow_encoder_mass_kg: f64,
+    /// `I1_O`, link 1 about O, kg m^2.
+    pub link1_inertia_o_kgm2: f64,
+    /// `I2_G2`, link 2 about its centre of gravity, kg m^2.
+    pub link2_inertia_g_kgm2: f64,
+    /// Counts per revolution of the link encoders (on `phi1` and on `phi2r`).
+    pub link_encoder_counts_per_rev: u32,
+}
+
+fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> FieldError {
+    FieldError::new(key, value, reason)
+}
+
+impl ArmParams {
+    /// Every physical constraint of the arm on a base polygon `base`.
+    pub(crate) fn check(&self, base: &BaseParams) -> Result<(), FieldError> {
+        let a = self;
+        finite_point("arm.base_joint_m", a.base_joint_m)?;
+        FieldError::positive("arm.link1_length_m", a.link1_length_m)?;
+        FieldError::positive("arm.link2_length_m", a.link2_length_m)?;
+        FieldError::non_negative("arm.link1_cog_m", a.link1_cog_m)?;
+        FieldError::non_negative("arm.link2_cog_m", a.link2_cog_m)?;
+        for (n, cog, length) in [
+            (1, a.link1_cog_m, a.link1_length_m),
+            (2, a.link2_cog_m, a.link2_length_m),
+        ] {
+            if cog > length {
+                return Err(bad(
+                    &format!("arm.link{n}_cog_m"),
+                    cog,
+                    format!("must lie on link {n}: 0 <= link{n}_cog_m <= link{n}_length_m = {length}"),
+                ));
+            }
+        }
+        FieldError::positive("arm.link1_mass_kg", a.link1_mass_kg)?;
+        FieldError::positive("arm.link2_mass_kg", a.link2_mass_kg)?;
+        FieldError::non_negative("arm.elbow_encoder_mass_kg", a.elbow_encoder_mass_kg)?;
+        FieldError::positive("arm.link1_inertia_o_kgm2", a.link1_inertia_o_kgm2)?;
+        FieldError::positive("arm.link2_inertia_g_kgm2", a.link2_inertia_g_kgm2)?;
+        // Parallel-axis theorem: the inertia about O is at least m1 zG1^2.
+        let i1_min = a.link1_mass_kg * a.link1_cog_m * a.link1_cog_m;
+        if a.link1_inertia_o_kgm2 < i1_min {
+            return Err(bad(
+                "arm.link1_inertia_o_kgm2",
+                a.link1_inertia_o_kgm2,
+                format!(
+                    "the inertia about O cannot be below m1 zG1^2 = {i1_min:.5} kg m^2 (parallel-axis theorem)"
+                ),
+            ));
+        }
+        if a.link_encoder_counts_per_rev == 0 {
+            return Err(bad("arm.link_encoder_counts_per_rev", 0, "must be >= 1"));
+        }
+        let (hw, hh) = (base.width_m / 2.0, base.height_m / 2.0);
+        let inside = |p: [f64; 2]| p[0].abs() <= hw * (1.0 + 1e-9) && p[1].abs() <= hh * (1.0 + 1e-9);
+        if !inside(a.base_joint_m) {
+            return Err(bad(
+                "arm.base_joint_m",
+                format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
+                format!("the base joint must lie on or inside the base polygon |x| <= {hw}, |y| <= {hh}"),
+            ));
+        }
+        // The arm must reach the polygon's centre region: at least the centroid.
+        let reach = a.link1_length_m + a.link2_length_m;
+        let dist = (a.base_joint_m[0].powi(2) + a.base_joint_m[1].powi(2)).sqrt();
+        if dist >= reach {
+            return Err(bad(
+                "arm.base_joint_m",
+                format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
+                format!(
+                    "the arm (reach {reach} m) cannot reach the base polygon's centroid, {dist:.4} m away"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

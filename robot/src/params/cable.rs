@@ -1,0 +1,140 @@
+//! One `[[cables]]` table: the cable's exit, its elastic properties, its drive pulley and motor,
+//! and the non-ideal drive and guide keys of the simulated machine.
+
+use crate::field::FieldError;
+use serde::{Deserialize, Serialize};
+
+/// One cable with its guide point, drive pulley and motor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CableParams {
+    pub name: String,
+    /// `A_i`, the cable exit (guide pulley), m.
+    pub exit_point_m: [f64; 2],
+    /// `l_route_i`, fixed run from the drive pulley to `A_i`, m.
+    pub route_length_m: f64,
+    /// Young's modulus E, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Cable diameter, m.
+    pub diameter_m: f64,
+    /// Cable damping `c_i` in `tau = k e + c ed`, N s/m.
+    pub damping_ns_per_m: f64,
+    /// `r_i`, m.
+    pub pulley_radius_m: f64,
+    /// `J_i`, kg m^2.
+    pub pulley_inertia_kgm2: f64,
+    /// `cv_i`, N m s.
+    pub pulley_damping_nms: f64,
+    /// `|u_i| <= motor_torque_max_nm`, N m.
+    pub motor_torque_max_nm: f64,
+    /// Rated (continuous) torque, N m, reported only.
+    pub motor_rated_torque_nm: f64,
+    /// Rated speed, rpm, reported only.
+    pub motor_rated_speed_rpm: f64,
+    /// Counts per revolution of the motor encoder.
+    pub motor_encoder_counts_per_rev: u32,
+    /// Dry (Coulomb) friction of the drive (pulley, motor, bearings), N m (default 0: none;
+    /// valid [0, 100]). Simulated world only (taut-sim `friction.rs`); the controller never sees it.
+    #[serde(default)]
+    pub drive_coulomb_friction_nm: f64,
+    /// Breakaway (static) friction of the drive, N m (default 0: breakaway at the Coulomb level;
+    /// valid 0 or [drive_coulomb_friction_nm, 100]). World only.
+    #[serde(default)]
+    pub drive_stiction_nm: f64,
+    /// Radius `rho` of the guide pulley centred at `exit_point_m`, m (default 0: today's point
+    /// exit; valid [0, 0.1]). World only: the cable wraps it and leaves at the tangent point.
+    #[serde(default)]
+    pub guide_pulley_radius_m: f64,
+    /// Direction in which the cable from the drive arrives onto the guide pulley, degrees from +X
+    /// (default -90: straight down, from a drive above the guide; valid [-180, 180]). The cable
+    /// turns around the guide towards the base centroid (the sense is derived, not a key).
+    #[serde(default = "default_guide_arrival_deg")]
+    pub guide_arrival_deg: f64,
+    /// Tension ratio across the guide pulley, flipping with the direction of cable motion
+    /// (default 1: lossless; valid (0, 1]). World only.
+    #[serde(default = "one")]
+    pub guide_pulley_efficiency: f64,
+}
+
+fn default_guide_arrival_deg() -> f64 {
+    -90.0
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl CableParams {
+    /// Cross-section `A = pi d^2 / 4`, m^2.
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0
+    }
+    /// Axial rigidity `E A`, N.
+    pub fn axial_rigidity_n(&self) -> f64 {
+        self.youngs_modulus_pa * self.area_m2()
+    }
+    /// Stiffness `k = E A / l_free` of a free length, N/m.
+    pub fn stiffness_npm(&self, free_length_m: f64) -> f64 {
+        self.axial_rigidity_n() / free_length_m
+    }
+}
+
+/// The non-ideal drive and guide keys of one cable (units and ranges on [`CableParams`]).
+fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> Result<(), FieldError> {
+    let within = |key: &str, v: f64, lo: f64, hi: f64, open_lo: bool| {
+        let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
+        let l = if open_lo { "(" } else { "[" };
+        if ok {
+            Ok(())
+        } else {
+            Err(FieldError::new(k(key), v, format!("must be in {l}{lo}, {hi}]")))
+        }
+    };
+    within(
+        "drive_coulomb_friction_nm",
+        c.drive_coulomb_friction_nm,
+        0.0,
+        100.0,
+        false,
+    )?;
+    within("drive_stiction_nm", c.drive_stiction_nm, 0.0, 100.0, false)?;
+    if c.drive_stiction_nm != 0.0 && c.drive_stiction_nm < c.drive_coulomb_friction_nm {
+        return Err(FieldError::new(
+            k("drive_stiction_nm"),
+            c.drive_stiction_nm,
+            format!(
+                "the breakaway friction must be 0 (none above Coulomb) or >= drive_coulomb_friction_nm = {} N m",
+                c.drive_coulomb_friction_nm
+            ),
+        ));
+    }
+    within("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0, 0.1, false)?;
+    within("guide_arrival_deg", c.guide_arrival_deg, -180.0, 180.0, false)?;
+    within(
+        "guide_pulley_efficiency",
+        c.guide_pulley_efficiency,
+        0.0,
+        1.0,
+        true,
+    )
+}
+
+/// Every key of the `i`-th `[[cables]]` table.
+pub(crate) fn check_cable(i: usize, c: &CableParams) -> Result<(), FieldError> {
+    let k = |s: &str| format!("cables[{i}].{s}");
+    super::finite_point(&k("exit_point_m"), c.exit_point_m)?;
+    FieldError::non_negative(&k("route_length_m"), c.route_length_m)?;
+    FieldError::positive(&k("youngs_modulus_pa"), c.youngs_modulus_pa)?;
+    FieldError::positive(&k("diameter_m"), c.diameter_m)?;
+    FieldError::non_negative(&k("damping_ns_per_m"), c.damping_ns_per_m)?;
+    FieldError::positive(&k("pulley_radius_m"), c.pulley_radius_m)?;
+    FieldError::positive(&k("pulley_inertia_kgm2"), c.pulley_inertia_kgm2)?;
+    FieldError::non_negative(&k("pulley_damping_nms"), c.pulley_damping_nms)?;
+    FieldError::positive(&k("motor_torque_max_nm"), c.motor_torque_max_nm)?;
+    FieldError::positive(&k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
+    FieldError::positive(&k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
+    if c.motor_encoder_counts_per_rev == 0 {
+        return Err(FieldError::new(k("motor_encoder_counts_per_rev"), 0, "must be >= 1"));
+    }
+    check_plant_keys(c, &k)
+}

@@ -1,0 +1,242 @@
+//! Robot parameters as written in a robot TOML file (every key carries its unit), and their
+//! validation. One format for every robot: a payload, an optional passive arm (`[arm]`, the
+//! paper's two-link chain) and `m` cables, each with its exit, its elastic properties and its
+//! drive. See `assets/robots/padova_2cable.toml` (the paper's machine) and
+//! `assets/robots/point_mass_*.toml` (no arm) and `docs/scenarios.md`.
+
+mod arm;
+mod cable;
+
+pub use arm::{ArmParams, ElbowBranch};
+pub use cable::CableParams;
+pub(crate) use cable::check_cable;
+
+use crate::bounds::{RawBounds, TensionBounds};
+use crate::error::{Result, RobotError};
+use crate::field::FieldError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The rectangular base polygon, centred at the origin: where the workspace is mapped and, with
+/// an arm, where its base joint lies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseParams {
+    /// `L_B`, extent along X, m.
+    pub width_m: f64,
+    /// `L_A`, extent along Y, m.
+    pub height_m: f64,
+}
+
+/// The payload: a point mass at the tool centre point (drawn as a disk).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadParams {
+    /// `M`, kg.
+    pub mass_kg: f64,
+    /// Disk radius, m (drawing and spin inertia only).
+    pub disk_radius_m: f64,
+}
+
+/// Gravity in the plane of the robot, m/s^2: written as a number `g` (along -Y, a vertical robot)
+/// or as a vector `[g_x, g_y]` (`[0.0, 0.0]`: a horizontal robot, gravity out of the plane).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(from = "GravitySpec", into = "GravitySpec")]
+pub struct Gravity(pub [f64; 2]);
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+enum GravitySpec {
+    Down(f64),
+    Vector([f64; 2]),
+}
+
+impl From<GravitySpec> for Gravity {
+    fn from(g: GravitySpec) -> Self {
+        match g {
+            GravitySpec::Down(g) => Gravity([0.0, -g]),
+            GravitySpec::Vector(v) => Gravity(v),
+        }
+    }
+}
+
+impl From<Gravity> for GravitySpec {
+    fn from(g: Gravity) -> Self {
+        GravitySpec::Vector(g.0)
+    }
+}
+
+impl Gravity {
+    /// The vector, m/s^2.
+    pub fn vector(&self) -> nalgebra::Vector2<f64> {
+        nalgebra::Vector2::from(self.0)
+    }
+    /// Its magnitude, m/s^2.
+    pub fn magnitude(&self) -> f64 {
+        self.vector().norm()
+    }
+}
+
+/// Every parameter of a robot file. `L` is the type of the `[limits]` table: the validated
+/// [`TensionBounds`] (the default, and the only one outside this module) or, while a file is read,
+/// the table as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotParams<L = TensionBounds> {
+    pub name: String,
+    /// Gravity in the plane, m/s^2 (a number: along -Y).
+    pub gravity_mps2: Gravity,
+    pub base: BaseParams,
+    /// The passive two-link arm carrying the payload, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<ArmParams>,
+    pub payload: PayloadParams,
+    /// The admissible tensions (docs/model.md eq. 5), the same for every cable.
+    pub limits: L,
+    /// `m >= 2` cables (at least the payload's two degrees of freedom).
+    pub cables: Vec<CableParams>,
+}
+
+fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> FieldError {
+    FieldError::new(key, value, reason)
+}
+
+pub(crate) fn finite_point(key: &str, p: [f64; 2]) -> std::result::Result<(), FieldError> {
+    if !p[0].is_finite() || !p[1].is_finite() {
+        return Err(bad(
+            key,
+            format!("[{}, {}]", p[0], p[1]),
+            "coordinates must be finite numbers",
+        ));
+    }
+    Ok(())
+}
+
+/// A robot file's text and its name for messages.
+pub(crate) fn read_robot_file(path: &Path) -> Result<(String, String)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
+        file: file.clone(),
+        reason: e.to_string(),
+    })?;
+    Ok((text, file))
+}
+
+/// Largest `|g|` a robot file may give, m/s^2.
+pub const GRAVITY_MAX_MPS2: f64 = 1000.0;
+
+impl RobotParams<RawBounds> {
+    /// The parameters with the `[limits]` table checked into [`TensionBounds`].
+    fn checked(self) -> std::result::Result<RobotParams, FieldError> {
+        let limits = self.limits.bounds()?;
+        Ok(RobotParams {
+            name: self.name,
+            gravity_mps2: self.gravity_mps2,
+            base: self.base,
+            arm: self.arm,
+            payload: self.payload,
+            limits,
+            cables: self.cables,
+        })
+    }
+}
+
+/// A file of the earlier point-mass format names its structure with `kind`; the structure now
+/// follows from the tables (an `[arm]` or none), so the key is refused with the mend.
+fn refuse_kind(text: &str, file: &str) -> Result<()> {
+    let Ok(v) = toml::from_str::<toml::Table>(text) else {
+        return Ok(()); // the real parse reports the syntax error
+    };
+    if let Some(kind) = v.get("kind") {
+        return Err(RobotError::param(
+            file,
+            bad(
+                "kind",
+                kind,
+                "robot files no longer name a kind: a robot is a payload, an optional [arm] and its \
+                 [[cables]]; remove the key (a file without [arm] is a point-mass payload on its cables)",
+            ),
+        ));
+    }
+    Ok(())
+}
+
+impl RobotParams {
+    /// Parse a robot file's text; `file` names it in error messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        refuse_kind(text, file)?;
+        let raw: RobotParams<RawBounds> = toml::from_str(text).map_err(|e| RobotError::Syntax {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        let params = raw.checked().map_err(|field| RobotError::param(file, field))?;
+        params.validate(file)?;
+        Ok(params)
+    }
+
+    /// Read and validate a robot file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let (text, file) = read_robot_file(path)?;
+        Self::from_toml_str(&text, &file)
+    }
+
+    /// Check every physical constraint; the error names the file, the key, the value and what is
+    /// valid. (The tension bounds are valid by construction.)
+    pub fn validate(&self, file: &str) -> Result<()> {
+        self.check().map_err(|field| RobotError::param(file, field))
+    }
+
+    /// The degrees of freedom of the payload the cables must control: 2 (a point in the plane,
+    /// free or carried by the passive arm).
+    pub fn dof(&self) -> usize {
+        2
+    }
+
+    /// Check every physical constraint but the tension bounds (valid by construction).
+    pub fn check(&self) -> std::result::Result<(), FieldError> {
+        let g = self.gravity_mps2.0;
+        finite_point("gravity_mps2", g)?;
+        if self.gravity_mps2.magnitude() > GRAVITY_MAX_MPS2 {
+            return Err(bad(
+                "gravity_mps2",
+                format!("[{}, {}]", g[0], g[1]),
+                format!("|g| must not exceed {GRAVITY_MAX_MPS2} m/s^2"),
+            ));
+        }
+        FieldError::positive("base.width_m", self.base.width_m)?;
+        FieldError::positive("base.height_m", self.base.height_m)?;
+        if let Some(arm) = &self.arm {
+            arm.check(&self.base)?;
+        }
+        FieldError::positive("payload.mass_kg", self.payload.mass_kg)?;
+        FieldError::positive("payload.disk_radius_m", self.payload.disk_radius_m)?;
+        let n = self.dof();
+        if self.cables.len() < n {
+            return Err(bad(
+                "cables",
+                format!("{} entries", self.cables.len()),
+                format!(
+                    "the payload has {n} degrees of freedom (a point in the plane{}): at least {n} [[cables]] \
+                     tables are needed to control them",
+                    if self.arm.is_some() { ", carried by a passive arm" } else { "" }
+                ),
+            ));
+        }
+        for (i, c) in self.cables.iter().enumerate() {
+            check_cable(i, c)?;
+        }
+        for j in 1..self.cables.len() {
+            for i in 0..j {
+                let (p, q) = (self.cables[i].exit_point_m, self.cables[j].exit_point_m);
+                if ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt() < 1e-6 {
+                    return Err(bad(
+                        &format!("cables[{j}].exit_point_m"),
+                        format!("[{}, {}]", q[0], q[1]),
+                        format!("coincides with cables[{i}].exit_point_m: cable exits must be distinct points"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
