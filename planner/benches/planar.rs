@@ -45,14 +45,14 @@ fn bench(c: &mut Criterion) {
         });
         // a wrench of a moving payload, where some tensions sit at a bound
         let x = Vector2::new(0.1, -0.1);
-        let w = r.required_wrench(Vector2::new(30.0, 20.0));
+        let w = r.payload_wrench(Vector2::new(30.0, 20.0));
         c.bench_function(&format!("planar/{m}cable/distribute_closed_form"), |b| {
             b.iter(|| r.distribute(black_box(x), black_box(w)))
         });
         c.bench_function(&format!("planar/{m}cable/distribute_exact"), |b| {
             b.iter(|| r.distribute_exact(black_box(x), black_box(w)))
         });
-        let w0 = r.required_wrench(Vector2::zeros());
+        let w0 = r.payload_wrench(Vector2::zeros());
         c.bench_function(&format!("planar/{m}cable/distribute_exact_static"), |b| {
             b.iter(|| r.distribute_exact(black_box(x), black_box(w0)))
         });

@@ -1,4 +1,4 @@
-//! The rigid-cable pulley model along a path (MODEL.md section 2, actuation).
+//! The rigid-cable pulley model along a path (docs/model.md section 2, actuation).
 //!
 //! With rigid cables `l_i + l_route_i = l0_i - r_i beta_i`, so `beta_i = -l_i / r_i + const`.
 //! Along a path `x(s)`, with `e_i = (A_i - x)/l_i`:
@@ -29,38 +29,40 @@ pub struct Drive {
 }
 
 impl Drive {
-    /// The two drives of a robot, in cable order.
-    pub fn of(robot: &Robot) -> [Drive; 2] {
-        let d = |i: usize| {
-            let c = &robot.params.cables[i];
-            Drive {
+    /// The drives of a robot, in cable order.
+    pub fn of(robot: &Robot) -> Vec<Drive> {
+        robot
+            .params
+            .cables
+            .iter()
+            .map(|c| Drive {
                 radius_m: c.pulley_radius_m,
                 inertia_kgm2: c.pulley_inertia_kgm2,
                 damping_nms: c.pulley_damping_nms,
                 torque_max_nm: c.motor_torque_max_nm,
-            }
-        };
-        [d(0), d(1)]
+            })
+            .collect()
     }
 }
 
-/// Derivatives of both cable lengths with respect to the path coordinate.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Derivatives of every cable length with respect to the path coordinate.
+#[derive(Debug, Clone, PartialEq)]
 pub struct CableRates {
     /// `l_i' = -e_i . x'`.
-    pub dl: [f64; 2],
+    pub dl: Vec<f64>,
     /// `l_i'' = (|x'|^2 - (e_i . x')^2) / l_i - e_i . x''`.
-    pub ddl: [f64; 2],
+    pub ddl: Vec<f64>,
 }
 
 /// `l_i'` and `l_i''` at a path point with geometry `geom` and derivatives `x'`, `x''`.
 pub fn cable_rates(geom: &CableGeometry, dx: Vector2<f64>, ddx: Vector2<f64>) -> CableRates {
+    let m = geom.len();
     let mut r = CableRates {
-        dl: [0.0; 2],
-        ddl: [0.0; 2],
+        dl: vec![0.0; m],
+        ddl: vec![0.0; m],
     };
     let v2 = dx.norm_squared();
-    for i in 0..2 {
+    for i in 0..m {
         let e = geom.unit[i];
         let ex = e.dot(&dx);
         r.dl[i] = -ex;

@@ -18,14 +18,24 @@ pub enum PlanError {
         point: Vector2<f64>,
         source: RobotError,
     },
-    /// A path point where gravity alone cannot keep a cable within its tension bounds.
-    #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m is outside the static equilibrium workspace: static tension of cable {cable} is {tension_n:.3} N, outside [{min_n}, {max_n}] N; {hint}", x = point.x, y = point.y, hint = sew_hint(*cable, *tension_n, *min_n, *max_n))]
+    /// A path point where gravity alone cannot keep a cable within its tension bounds: a point
+    /// where the payload rests (the path's ends), or any point for the quintic rule of eq. 9-10.
+    #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m is outside the static equilibrium workspace: {what}; {hint}{why}", x = point.x, y = point.y,
+        what = sew_what(*cable, *tension_n, *min_n, *max_n, *facet),
+        hint = sew_hint(*cable, *tension_n, *min_n, *max_n, *facet),
+        why = if *interior { "; the quintic rule (eq. 9-10) needs every point of the path inside it, while timing = \"time-optimal\" can pass points outside it" } else { "" })]
     OutsideSew {
         l: f64,
         unit: &'static str,
         point: Vector2<f64>,
         cable: usize,
+        /// The static tension of the cable (a facet row: the weight's component along the facet
+        /// normal), N.
         tension_n: f64,
+        /// Whether the row is a facet of the wrench zonotope (more cables than degrees of freedom).
+        facet: bool,
+        /// Whether the point lies inside the path (not where the payload rests).
+        interior: bool,
         min_n: f64,
         max_n: f64,
     },
@@ -95,9 +105,24 @@ pub enum PlanError {
     },
 }
 
+/// What fails at a point outside the static equilibrium workspace.
+fn sew_what(cable: usize, d: f64, min_n: f64, max_n: f64, facet: bool) -> String {
+    if facet {
+        format!(
+            "at rest the weight leaves the wrench facet of cable {cable} ({d:.3} N outside [{min_n:.3}, {max_n:.3}] N): \
+             no tensions within the bounds hold it"
+        )
+    } else {
+        format!("static tension of cable {cable} is {d:.3} N, outside [{min_n}, {max_n}] N")
+    }
+}
+
 /// The nearest change that would put a point with static tension `d` back inside the bounds.
-fn sew_hint(cable: usize, d: f64, min_n: f64, max_n: f64) -> String {
-    if !d.is_finite() {
+fn sew_hint(cable: usize, d: f64, min_n: f64, max_n: f64, facet: bool) -> String {
+    if facet {
+        "move the path into the static equilibrium workspace (see `taut sew`), or widen the tension bounds"
+            .to_string()
+    } else if !d.is_finite() {
         "the model is undefined there; move the path".to_string()
     } else if d >= max_n {
         format!("raise tension_max_n above {d:.3} N or move the path where cable {cable} carries less")

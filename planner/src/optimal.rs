@@ -2,9 +2,14 @@
 //!
 //! At each grid point, with `x = sd^2` and `u = sdd`:
 //!
-//! * tensions (eq. 4 along the path): `tension_min <= a_i u + b_i x + d_i <= tension_max`, `i = 1, 2`;
+//! * tensions (eq. 4 along the path): the grid point's tension rows ([`crate::constraints::TensionRow`]):
+//!   `tension_min <= a_i u + b_i x + d_i <= tension_max` per cable, or the wrench zonotope's facets
+//!   for a robot with more cables than degrees of freedom;
 //! * motor torques (rigid-cable pulley model, [`crate::actuation`]):
-//!   `|A_i u + B_i x + C_i + k_i sd| <= motor_torque_max_nm`. The viscous term `k_i sd = k_i sqrt(x)`
+//!   `|A_i u + B_i x + C_i + k_i sd| <= motor_torque_max_nm` (with more cables than degrees of
+//!   freedom, for the minimum-norm tensions about the middle of the bounds, which the exact
+//!   distribution equals wherever no cable is at a bound; the dense verification checks the torques
+//!   of the exact distribution). The viscous term `k_i sd = k_i sqrt(x)`
 //!   is not linear in `x`; it is replaced by sound linear bounds valid on `0 <= x <= x_m` (chord
 //!   below, tangent above, [`TorqueCoefficients::viscous_envelope`]), where `x_m` is the tension-only
 //!   maximum velocity curve at that point (capped by the speed limit): every feasible profile has
@@ -33,12 +38,26 @@ use crate::toppra::{self, Discretization, Infeasibility, LinearConstraint, Probl
 use serde::Serialize;
 use taut_robot::{Robot, TensionBounds};
 
+/// A row's tag is `kind | index`: the kind in the bits above [`TAG_INDEX_BITS`].
+pub const TAG_INDEX_BITS: u32 = 24;
 /// Tag of the tension row of cable `i` is `TAG_TENSION + i`.
 pub const TAG_TENSION: u32 = 0;
 /// Tag of the torque rows of motor `i` is `TAG_TORQUE + i`.
-pub const TAG_TORQUE: u32 = 2;
+pub const TAG_TORQUE: u32 = 1 << TAG_INDEX_BITS;
 /// Tag of the path acceleration row.
-pub const TAG_ACCELERATION: u32 = 4;
+pub const TAG_ACCELERATION: u32 = 2 << TAG_INDEX_BITS;
+/// Tag of the wrench-facet row of cable `j` (a robot with more cables than degrees of freedom) is
+/// `TAG_FACET + j`.
+pub const TAG_FACET: u32 = 3 << TAG_INDEX_BITS;
+
+/// The tag of tension row `row` of a grid point.
+pub fn tension_tag(row: &crate::constraints::TensionRow, facets: bool) -> u32 {
+    if facets {
+        TAG_FACET + row.cable as u32
+    } else {
+        TAG_TENSION + row.cable as u32
+    }
+}
 
 /// The tension and torque bounds of the problem are tightened by this fraction of their range: the
 /// interpolation scheme meets every bound at both ends of each grid interval, and inside an
@@ -64,13 +83,21 @@ pub enum Limit {
     AccelerationMax,
     /// `ldd = -acceleration_limit`.
     AccelerationMin,
+    /// The wrench reaches the lower side of the zonotope facet parallel to cable `cable`
+    /// (1-based; the other cables at their bounds).
+    FacetLow { cable: usize },
+    /// The upper side of that facet.
+    FacetHigh { cable: usize },
 }
 
 impl Limit {
     /// The coarse class reported as a plan's `binding`.
     pub fn binding(&self) -> Binding {
         match self {
-            Limit::TensionMin { .. } | Limit::TensionMax { .. } => Binding::Tension,
+            Limit::TensionMin { .. }
+            | Limit::TensionMax { .. }
+            | Limit::FacetLow { .. }
+            | Limit::FacetHigh { .. } => Binding::Tension,
             Limit::TorqueMax { .. } | Limit::TorqueMin { .. } => Binding::Torque,
             Limit::Speed => Binding::Velocity,
             Limit::AccelerationMax | Limit::AccelerationMin => Binding::Acceleration,
@@ -78,21 +105,17 @@ impl Limit {
     }
 
     fn from_tag(tag: u32, at_hi: bool) -> Option<Limit> {
-        Some(match (tag, at_hi) {
-            (t, false) if t < TAG_TORQUE => Limit::TensionMin {
-                cable: t as usize + 1,
-            },
-            (t, true) if t < TAG_TORQUE => Limit::TensionMax {
-                cable: t as usize + 1,
-            },
-            (t, true) if t < TAG_ACCELERATION => Limit::TorqueMax {
-                motor: (t - TAG_TORQUE) as usize + 1,
-            },
-            (t, false) if t < TAG_ACCELERATION => Limit::TorqueMin {
-                motor: (t - TAG_TORQUE) as usize + 1,
-            },
+        let kind = tag & !((1 << TAG_INDEX_BITS) - 1);
+        let index = (tag & ((1 << TAG_INDEX_BITS) - 1)) as usize + 1;
+        Some(match (kind, at_hi) {
+            (TAG_TENSION, false) => Limit::TensionMin { cable: index },
+            (TAG_TENSION, true) => Limit::TensionMax { cable: index },
+            (TAG_TORQUE, true) => Limit::TorqueMax { motor: index },
+            (TAG_TORQUE, false) => Limit::TorqueMin { motor: index },
             (TAG_ACCELERATION, true) => Limit::AccelerationMax,
             (TAG_ACCELERATION, false) => Limit::AccelerationMin,
+            (TAG_FACET, false) => Limit::FacetLow { cable: index },
+            (TAG_FACET, true) => Limit::FacetHigh { cable: index },
             _ => return None,
         })
     }
@@ -108,6 +131,10 @@ impl std::fmt::Display for Limit {
             Limit::Speed => f.write_str("speed limit"),
             Limit::AccelerationMax => f.write_str("+acceleration_limit"),
             Limit::AccelerationMin => f.write_str("-acceleration_limit"),
+            Limit::FacetLow { cable } | Limit::FacetHigh { cable } => write!(
+                f,
+                "the wrench facet parallel to cable {cable} (the other cables at their tension bounds)"
+            ),
         }
     }
 }
@@ -123,7 +150,7 @@ pub struct ActiveLimit {
 }
 
 /// What the time-optimal problem includes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OptimalLimits {
     pub bounds: TensionBounds,
     /// `ld <= ld_lim` (path units/s), if any.
@@ -131,7 +158,7 @@ pub struct OptimalLimits {
     /// `|ldd| <= acceleration_limit` (path units/s^2), if any.
     pub acceleration_limit: Option<f64>,
     /// Motor torque limits, if included.
-    pub drives: Option<[Drive; 2]>,
+    pub drives: Option<Vec<Drive>>,
 }
 
 /// The limits of the time-optimal problem for a request.
@@ -160,32 +187,18 @@ pub struct Optimal {
 /// The constraints of the robot at the grid points as a [`Problem`] (without the curvature rows,
 /// which [`time_optimal`] adds where its solution needs them).
 pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalLimits) -> Problem {
-    let rows =
-        2 + if limits.drives.is_some() { 4 } else { 0 } + usize::from(limits.acceleration_limit.is_some());
+    let m = grid.first().map_or(0, |g| g.coeff.d.len());
+    let n_rows = grid.first().map_or(0, |g| g.rows.len());
+    let rows = n_rows
+        + if limits.drives.is_some() { 2 * m } else { 0 }
+        + usize::from(limits.acceleration_limit.is_some());
     let mut p = Problem::with_capacity(grid.len(), rows, Discretization::Interpolation);
-    let margin = GRID_MARGIN * limits.bounds.span_n();
-    let (tmin, tmax) = (limits.bounds.min_n() + margin, limits.bounds.max_n() - margin);
     let x_speed = limits.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
     let mut proj = toppra::Projector::default();
-    let mut tension = [LinearConstraint {
-        a: 0.0,
-        b: 0.0,
-        c: 0.0,
-        lo: tmin,
-        hi: tmax,
-        tag: 0,
-    }; 2];
+    let mut tension: Vec<LinearConstraint> = Vec::with_capacity(n_rows + 1);
     for (g, r) in grid.iter().zip(rates) {
-        for (i, t) in tension.iter_mut().enumerate() {
-            *t = LinearConstraint {
-                a: g.coeff.a[i],
-                b: g.coeff.b[i],
-                c: g.coeff.d[i],
-                lo: tmin,
-                hi: tmax,
-                tag: TAG_TENSION + i as u32,
-            };
-        }
+        tension.clear();
+        tension.extend(g.rows.iter().map(|row| tightened(row, g.facets)));
         // the tension-only maximum velocity curve bounds x for the viscous envelope
         let mut x_max = x_speed;
         if let Some(drives) = &limits.drives {
@@ -242,6 +255,19 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
     p
 }
 
+/// A tension row as a constraint of the problem, tightened by [`GRID_MARGIN`] of its range.
+fn tightened(row: &crate::constraints::TensionRow, facets: bool) -> LinearConstraint {
+    let margin = GRID_MARGIN * (row.hi - row.lo);
+    LinearConstraint {
+        a: row.a,
+        b: row.b,
+        c: row.c,
+        lo: row.lo + margin,
+        hi: row.hi - margin,
+        tag: tension_tag(row, facets),
+    }
+}
+
 /// Time-optimal, rest-to-rest timing of the grid's path.
 pub fn time_optimal(
     grid: &[GridPoint],
@@ -253,30 +279,36 @@ pub fn time_optimal(
     let mut problem = build_problem(grid, rates, limits);
     let mut sol = toppra::solve(&problem, 0.0, 0.0).map_err(|e| diagnose(&problem, grid, limits, unit, e))?;
     // between grid points: add the curvature-corrected rows where the solution needs them, re-solve
-    let curvature = Curvature::new(grid, rates, limits.drives.as_ref(), problem.s(), breakpoints);
-    let t_margin = GRID_MARGIN * limits.bounds.span_n();
-    let torque = |i: usize| limits.drives.as_ref().map(|d| d[i].torque_max_nm).unwrap_or(0.0);
-    let margins = [
-        t_margin,
-        t_margin,
-        GRID_MARGIN * torque(0),
-        GRID_MARGIN * torque(1),
-    ];
-    let (tmin, tmax) = (limits.bounds.min_n() + t_margin, limits.bounds.max_n() - t_margin);
-    let tq = |i: usize| torque(i) * (1.0 - GRID_MARGIN);
-    let bounds = [
-        (tmin, tmax, TAG_TENSION),
-        (tmin, tmax, TAG_TENSION + 1),
-        (-tq(0), tq(0), TAG_TORQUE),
-        (-tq(1), tq(1), TAG_TORQUE + 1),
-    ];
+    let curvature = Curvature::new(grid, rates, limits.drives.as_deref(), problem.s(), breakpoints);
+    // the margin and bounds of each quantity of the curvature rows (tension rows, then torques) on
+    // the interval starting at grid point k (the facet rows' bounds change along the path)
+    let quantity_bounds = |k: usize| -> (Vec<f64>, Vec<(f64, f64, u32)>) {
+        let g = &grid[k];
+        let mut margins = Vec::new();
+        let mut bounds = Vec::new();
+        for row in &g.rows {
+            let c = tightened(row, g.facets);
+            margins.push(GRID_MARGIN * (row.hi - row.lo));
+            bounds.push((c.lo, c.hi, c.tag));
+        }
+        for (i, d) in limits.drives.iter().flatten().enumerate() {
+            let tq = d.torque_max_nm * (1.0 - GRID_MARGIN);
+            margins.push(GRID_MARGIN * d.torque_max_nm);
+            bounds.push((-tq, tq, TAG_TORQUE + i as u32));
+        }
+        (margins, bounds)
+    };
     let mut with_rows = vec![false; sol.u.len()];
     let s = problem.s().to_vec();
     for _ in 0..4 {
         let mut highest = None;
         for k in 0..sol.u.len() {
             let h = s[k + 1] - s[k];
-            if !with_rows[k] && curvature.needed(k, h, sol.u[k], sol.x[k], &margins) {
+            if with_rows[k] {
+                continue;
+            }
+            let (margins, bounds) = quantity_bounds(k);
+            if curvature.needed(k, h, sol.u[k], sol.x[k], &margins) {
                 curvature.add_rows(&mut problem, k, h, &bounds);
                 with_rows[k] = true;
                 highest = Some(k);

@@ -83,6 +83,8 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
     let (grid, rates) = constraints::grid_with_rates(robot, &req.path, req.settings.grid_points, req.bounds)?;
     let (raw, parts) = match req.settings.timing {
         TimingMethod::Quintic => {
+            // eq. 7-10 assume every point can be held at rest
+            constraints::check_inside_sew(&grid, req.path.unit(), req.bounds)?;
             let ld_lim = match req.speed_limit {
                 SpeedLimit::Value(v) => v,
                 SpeedLimit::Auto => auto_speed_limit(&grid, req)?,
@@ -159,8 +161,15 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
             let samples = req.settings.grid_points * req.settings.dense_factor;
             let model = FastModel::new(robot);
             let check = |p: &JerkProfile| {
-                let c = rate_limited::check_rate(&model, &req.path, &Profile::Jerk(p.clone()), samples, rate);
-                c.rate_abs_max_n_per_s[0].max(c.rate_abs_max_n_per_s[1])
+                let c = rate_limited::check_rate(
+                    &model,
+                    &req.path,
+                    &Profile::Jerk(p.clone()),
+                    samples,
+                    rate,
+                    req.bounds,
+                );
+                c.worst().0
             };
             let worst = check(&timing.profile);
             if worst > rate * (1.0 + 1e-3) {
@@ -243,7 +252,7 @@ fn finish(
     let (raw, rate_scale) = match (req.settings.timing, req.settings.tension_rate_max_n_per_s) {
         (TimingMethod::RateLimited, Some(limit)) => {
             let rate = rate_limited::rate_value(robot, &req.path, req.bounds, limit)?;
-            rate_limited::rate_repair(model, &req.path, raw, opts.samples, rate)
+            rate_limited::rate_repair(model, &req.path, raw, opts.samples, rate, opts.bounds)
         }
         _ => (raw, 1.0),
     };
@@ -281,13 +290,10 @@ fn finish(
     let mut plan = plan;
     if let Some(limit) = rate_setting(req) {
         let rate = rate_limited::rate_value(robot, &req.path, req.bounds, limit)?;
-        let check = rate_limited::check_rate(model, &req.path, &plan.profile, opts.samples, rate);
+        let check =
+            rate_limited::check_rate(model, &req.path, &plan.profile, opts.samples, rate, opts.bounds);
         if !check.ok && !req.settings.allow_violation {
-            let i = if check.rate_abs_max_n_per_s[0] >= check.rate_abs_max_n_per_s[1] {
-                0
-            } else {
-                1
-            };
+            let i = check.worst().1;
             return Err(PlanError::RateViolation {
                 cable: i + 1,
                 rate_n_per_s: check.rate_abs_max_n_per_s[i],

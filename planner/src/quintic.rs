@@ -1,4 +1,4 @@
-//! Rest-to-rest quintic timing (MODEL.md section 4, eq. 9-10):
+//! Rest-to-rest quintic timing (docs/model.md section 4, eq. 9-10):
 //! `l(t) = b3 t^3 + b4 t^4 + b5 t^5`, `b3 = 10 L/tf^3`, `b4 = -15 L/tf^4`, `b5 = 6 L/tf^5`,
 //! and the search for the speed limit that minimises its time ([`auto_speed_limit`]).
 
@@ -106,7 +106,7 @@ pub(crate) fn quintic_for(
     req: &PlanRequest,
     ld_lim: f64,
 ) -> Result<(Envelope, CriticalAcceleration, f64, Binding), PlanError> {
-    let env = constraints::envelope(grid, ld_lim, req.bounds, &req.path)?;
+    let env = constraints::envelope(grid, ld_lim, &req.path)?;
     let length = req.path.length();
     let crit = constraints::quintic_acceleration_bound(&env, length);
     let (tf, binding) = Quintic::min_time(length, effective_ldd(&crit, req), ld_lim);
@@ -117,7 +117,7 @@ pub(crate) fn quintic_for(
 /// non-decreasing and `t_vel` decreasing in `v`, so the optimum is where they meet (bisection),
 /// or just below the largest admissible limit.
 pub fn auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) -> Result<f64, PlanError> {
-    let sup = constraints::speed_bound(grid, req.bounds).ld_sup;
+    let sup = constraints::speed_bound(grid).ld_sup;
     let length = req.path.length();
     // An unbounded speed limit: only acceleration matters, cap at a generous value.
     let hi0 = if sup.is_finite() {
@@ -150,19 +150,30 @@ pub fn auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) -> Result<f64, Pl
 
 /// The quintic's envelope used as a reference by the other timings: at the requested speed limit
 /// if eq. 7-8 admit it, else just below the largest admissible one; at the quintic's automatic
-/// limit for `SpeedLimit::Auto`.
+/// limit for `SpeedLimit::Auto`. On a path that leaves the static equilibrium workspace (where
+/// eq. 7-8 admit no speed limit at all) the envelope at the requested limit, unchecked (for a
+/// figure; its acceleration bound then means nothing).
 pub(crate) fn reference_envelope(
     grid: &[GridPoint],
     req: &PlanRequest,
 ) -> Result<(Envelope, CriticalAcceleration), PlanError> {
-    let sup = constraints::speed_bound(grid, req.bounds).ld_sup;
-    let ld = match req.speed_limit {
-        SpeedLimit::Value(v) if v < sup => v,
-        SpeedLimit::Value(v) if !sup.is_finite() => v,
-        SpeedLimit::Value(_) => sup * (1.0 - 1e-9),
-        SpeedLimit::Auto => auto_speed_limit(grid, req)?,
+    let inside = constraints::check_inside_sew(grid, req.path.unit(), req.bounds).is_ok();
+    let env = if inside {
+        let sup = constraints::speed_bound(grid).ld_sup;
+        let ld = match req.speed_limit {
+            SpeedLimit::Value(v) if v < sup => v,
+            SpeedLimit::Value(v) if !sup.is_finite() => v,
+            SpeedLimit::Value(_) => sup * (1.0 - 1e-9),
+            SpeedLimit::Auto => auto_speed_limit(grid, req)?,
+        };
+        constraints::envelope(grid, ld, &req.path)?
+    } else {
+        let ld = match req.speed_limit {
+            SpeedLimit::Value(v) => v,
+            SpeedLimit::Auto => 0.0,
+        };
+        constraints::envelope_unchecked(grid, ld)
     };
-    let env = constraints::envelope(grid, ld, req.bounds, &req.path)?;
     let crit = constraints::quintic_acceleration_bound(&env, req.path.length());
     Ok((env, crit))
 }

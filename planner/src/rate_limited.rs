@@ -27,7 +27,7 @@
 //! time-optimal timing ([`crate::optimal`]).
 
 use crate::actuation::{cable_rates, Drive, TorqueCoefficients};
-use crate::constraints::grid_coordinates;
+use crate::constraints::{grid_coordinates, tension_rows, TensionRow};
 use crate::error::PlanError;
 use crate::fastmodel::FastModel;
 use crate::jerk_profile::JerkProfile;
@@ -136,20 +136,32 @@ pub fn rate_grid(len: f64, grid_points: usize, breakpoints: &[f64], end_fraction
 struct Point {
     x: Vector2<f64>,
     coeff: PathCoefficients,
-    torque: [TorqueCoefficients; 2],
+    /// The tension rows (one per cable, or the wrench facets of a redundant robot).
+    rows: Vec<TensionRow>,
+    torque: Vec<TorqueCoefficients>,
 }
 
-fn point<P: Path + ?Sized>(robot: &Robot, drives: &[Drive; 2], path: &P, l: f64) -> Result<Point, PlanError> {
+fn point<P: Path + ?Sized>(
+    robot: &Robot,
+    drives: &[Drive],
+    path: &P,
+    l: f64,
+    bounds: TensionBounds,
+) -> Result<Point, PlanError> {
     let (pp, terms) = crate::constraints::dynamics_at(robot, path, l)?;
     let coeff = terms.path_coefficients(pp.dx, pp.ddx);
+    let rows = tension_rows(robot, &terms, &coeff, pp.dx, pp.ddx, bounds);
     let rates = cable_rates(&terms.cables, pp.dx, pp.ddx);
+    let torque = drives
+        .iter()
+        .enumerate()
+        .map(|(i, d)| TorqueCoefficients::new(d, &coeff, &rates, i))
+        .collect();
     Ok(Point {
         x: pp.x,
         coeff,
-        torque: [
-            TorqueCoefficients::new(&drives[0], &coeff, &rates, 0),
-            TorqueCoefficients::new(&drives[1], &coeff, &rates, 1),
-        ],
+        rows,
+        torque,
     })
 }
 
@@ -165,57 +177,68 @@ pub fn rate_limited<P: Path + ?Sized>(
     let len = path.length();
     let s = rate_grid(len, opts.grid_points, &path.breakpoints(), opts.end_fraction);
     let n = s.len();
-    let drives = limits.drives.unwrap_or_else(|| Drive::of(robot));
-    let margin = TENSION_MARGIN * limits.bounds.span_n();
-    let (tmin, tmax) = (limits.bounds.min_n() + margin, limits.bounds.max_n() - margin);
+    let drives = limits.drives.clone().unwrap_or_else(|| Drive::of(robot));
     let x_speed = limits.speed_limit.map(|v| v * v).unwrap_or(f64::INFINITY);
     let r = rate_n_per_s * (1.0 - RATE_MARGIN);
     let h = 1e-6 * len;
     let mut a_max = vec![0.0; n];
-    let mut tension: [SecondOrderRow; 2] = Default::default();
-    let mut torque_hi: [SecondOrderRow; 2] = Default::default();
-    let mut torque_lo: [SecondOrderRow; 2] = Default::default();
-    let mut rate: [ThirdOrderRow; 2] = Default::default();
+    let m_cables = robot.cable_count();
+    let mut tension: Vec<SecondOrderRow> = Vec::new();
+    let mut torque_hi: Vec<SecondOrderRow> = vec![Default::default(); m_cables];
+    let mut torque_lo: Vec<SecondOrderRow> = vec![Default::default(); m_cables];
+    let mut rate: Vec<ThirdOrderRow> = vec![Default::default(); m_cables];
     let mut proj = Projector::default();
     for (k, &l) in s.iter().enumerate() {
-        let p = point(robot, &drives, path, l)?;
-        for i in 0..2 {
-            let g = p.coeff.d[i];
-            if !(g > limits.bounds.min_n() && g < limits.bounds.max_n()) {
-                return Err(PlanError::OutsideSew {
-                    l,
-                    unit: path.unit(),
-                    point: p.x,
-                    cable: i + 1,
-                    tension_n: g,
-                    min_n: limits.bounds.min_n(),
-                    max_n: limits.bounds.max_n(),
-                });
-            }
+        let p = point(robot, &drives, path, l, limits.bounds)?;
+        // the payload rests at both ends: there the static tensions must be within the bounds
+        if k == 0 || k + 1 == n {
+            let g = crate::constraints::GridPoint {
+                l,
+                x: p.x,
+                coeff: p.coeff.clone(),
+                rows: p.rows.clone(),
+                facets: robot.is_redundant(),
+            };
+            crate::constraints::check_at_rest(&g, path.unit(), limits.bounds)?;
         }
         // derivatives along s by central differences (one-sided at the ends)
         let (la, lb) = ((l - h).max(0.0), (l + h).min(len));
-        let (pa, pb) = (point(robot, &drives, path, la)?, point(robot, &drives, path, lb)?);
+        let (pa, pb) = (
+            point(robot, &drives, path, la, limits.bounds)?,
+            point(robot, &drives, path, lb, limits.bounds)?,
+        );
         let w = 1.0 / (lb - la);
-        let rows: [LinearConstraint; 2] = std::array::from_fn(|i| LinearConstraint {
-            a: p.coeff.a[i],
-            b: p.coeff.b[i],
-            c: p.coeff.d[i],
-            lo: tmin,
-            hi: tmax,
-            tag: i as u32,
-        });
+        let rows: Vec<LinearConstraint> = p
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, row)| {
+                let margin = TENSION_MARGIN * (row.hi - row.lo);
+                LinearConstraint {
+                    a: row.a,
+                    b: row.b,
+                    c: row.c,
+                    lo: row.lo + margin,
+                    hi: row.hi - margin,
+                    tag: i as u32,
+                }
+            })
+            .collect();
         let mvc = proj.max_x(&rows, x_speed).unwrap_or(0.0).min(x_speed);
         let x_m = if mvc.is_finite() { mvc } else { 1e8 };
         a_max[k] = x_m.max(1e-12);
-        for i in 0..2 {
-            let (m, nn, g) = (p.coeff.a[i], p.coeff.b[i], p.coeff.d[i]);
-            // tension: tmin <= n A + m B + g <= tmax
-            let t = &mut tension[i];
-            t.a.push(nn);
-            t.b.push(m);
-            t.lo.push(tmin - g);
-            t.hi.push(tmax - g);
+        if tension.is_empty() {
+            tension = vec![Default::default(); rows.len()];
+        }
+        for (t, row) in tension.iter_mut().zip(&rows) {
+            // tension row: lo <= n A + m B + g <= hi
+            t.a.push(row.b);
+            t.b.push(row.a);
+            t.lo.push(row.lo - row.c);
+            t.hi.push(row.hi - row.c);
+        }
+        for i in 0..m_cables {
+            let (m, nn) = (p.coeff.a[i], p.coeff.b[i]);
             // torque with the viscous envelope on [0, x_m]: the upper bound with the upper
             // envelope, the lower with the lower one (sound on both sides)
             let tc = &p.torque[i];
@@ -240,7 +263,7 @@ pub fn rate_limited<P: Path + ?Sized>(
             z.hi.push(r);
         }
     }
-    let mut second: Vec<SecondOrderRow> = tension.to_vec();
+    let mut second: Vec<SecondOrderRow> = tension;
     if limits.drives.is_some() {
         second.extend(torque_hi);
         second.extend(torque_lo);
@@ -272,7 +295,7 @@ pub fn rate_limited<P: Path + ?Sized>(
         s: s.clone(),
         a_max,
         second,
-        third: rate.to_vec(),
+        third: rate,
     };
     let sol = solve_topp3(&problem, opts).map_err(|e| match e {
         Topp3Failure::Solver(m) => PlanError::Infeasible {
@@ -309,11 +332,25 @@ pub struct RateCheck {
     /// The bound checked against, N/s.
     pub rate_max_n_per_s: f64,
     /// Largest `|dT_i/dt|` per cable, N/s, with its time and path coordinate.
-    pub rate_abs_max_n_per_s: [f64; 2],
-    pub time_of_max_s: [f64; 2],
-    pub l_of_max: [f64; 2],
+    pub rate_abs_max_n_per_s: Vec<f64>,
+    pub time_of_max_s: Vec<f64>,
+    pub l_of_max: Vec<f64>,
     /// Every difference within `R (1 + RATE_TOLERANCE)`?
     pub ok: bool,
+}
+
+impl RateCheck {
+    /// The largest rate over the cables, N/s, and its cable (0-based; the first of equals; a NaN
+    /// rate is passed over, as `f64::max` does).
+    pub fn worst(&self) -> (f64, usize) {
+        self.rate_abs_max_n_per_s
+            .iter()
+            .enumerate()
+            .fold(
+                (f64::NEG_INFINITY, 0),
+                |(w, wi), (i, &r)| if r > w { (r, i) } else { (w, wi) },
+            )
+    }
 }
 
 /// [`RateCheck`] of a profile on `samples` evenly spaced times.
@@ -323,28 +360,31 @@ pub fn check_rate<P: Path + ?Sized>(
     profile: &Profile,
     samples: usize,
     rate_max_n_per_s: f64,
+    bounds: TensionBounds,
 ) -> RateCheck {
     let n = samples.max(2);
     let tf = profile.duration();
     let dt = tf / (n - 1) as f64;
+    let m = model.cable_count();
     let mut c = RateCheck {
         samples: n,
         rate_max_n_per_s,
-        rate_abs_max_n_per_s: [0.0; 2],
-        time_of_max_s: [0.0; 2],
-        l_of_max: [0.0; 2],
+        rate_abs_max_n_per_s: vec![0.0; m],
+        time_of_max_s: vec![0.0; m],
+        l_of_max: vec![0.0; m],
         ok: true,
     };
     let mut cursor = Cursor::default();
-    let mut prev: Option<[f64; 2]> = None;
+    let mut prev: Option<Vec<f64>> = None;
+    let mut loads = model.loads_buffer();
     for k in 0..n {
         let t = if k == n - 1 { tf } else { dt * k as f64 };
         let p = sample_with(path, profile, t, &mut cursor);
-        let Ok(loads) = model.loads(p.x, p.xd, p.xdd) else {
+        if model.loads_into(p.x, p.xd, p.xdd, bounds, &mut loads).is_err() {
             c.ok = false;
             break;
-        };
-        if let Some(pt) = prev {
+        }
+        if let Some(pt) = &prev {
             for (i, before) in pt.iter().enumerate() {
                 let rate = ((loads.tension_n[i] - before) / dt).abs();
                 if rate > c.rate_abs_max_n_per_s[i] {
@@ -354,7 +394,10 @@ pub fn check_rate<P: Path + ?Sized>(
                 }
             }
         }
-        prev = Some(loads.tension_n);
+        match &mut prev {
+            Some(pt) => pt.copy_from_slice(&loads.tension_n),
+            None => prev = Some(loads.tension_n.clone()),
+        }
     }
     let lim = rate_max_n_per_s * (1.0 + RATE_TOLERANCE);
     if c.rate_abs_max_n_per_s.iter().any(|r| r.is_nan() || *r > lim) {
@@ -373,12 +416,13 @@ pub fn rate_repair<P: Path + ?Sized>(
     raw: Profile,
     samples: usize,
     rate_max_n_per_s: f64,
+    bounds: TensionBounds,
 ) -> (Profile, f64) {
     let mut p = raw;
     let mut scale = 1.0;
     for _ in 0..8 {
-        let c = check_rate(model, path, &p, samples, rate_max_n_per_s);
-        let worst = c.rate_abs_max_n_per_s[0].max(c.rate_abs_max_n_per_s[1]);
+        let c = check_rate(model, path, &p, samples, rate_max_n_per_s, bounds);
+        let worst = c.worst().0;
         if c.ok || !worst.is_finite() {
             break;
         }

@@ -18,7 +18,8 @@ const PERIOD_SAMPLES: usize = 33;
 
 /// The longest natural period of the payload on its elastic cables along the path, s: at each of
 /// 33 evenly spaced points the slowest mode of `K v = omega^2 M v`, with the stiffness
-/// `K = sum_i k_i e_i e_i^T`, `k_i = E A_i / (l_i + l_route_i)` (drive pulleys held still) and the
+/// `K = sum_i k_i e_i e_i^T` over the cables, `k_i = E A_i / (l_i + l_route_i)` (drive pulleys
+/// held still; the pretension's geometric stiffness left out) and the
 /// payload's apparent mass `M = M_payload I - I_S` (eq. 2, the arm's inertia felt at the tip).
 /// `None` if the model is undefined somewhere.
 pub fn natural_period<P: Path + ?Sized>(robot: &Robot, path: &P) -> Option<f64> {
@@ -28,7 +29,7 @@ pub fn natural_period<P: Path + ?Sized>(robot: &Robot, path: &P) -> Option<f64> 
         let t = robot.dynamics(path.at(s).x).ok()?;
         let mass = Matrix2::identity() * robot.params.payload.mass_kg - t.i_s;
         let mut stiff = Matrix2::zeros();
-        for i in 0..2 {
+        for i in 0..robot.cable_count() {
             let c = &robot.params.cables[i];
             let ki = c.axial_rigidity_n() / (t.cables.length_m[i] + c.route_length_m);
             stiff += t.cables.unit[i] * t.cables.unit[i].transpose() * ki;

@@ -1,5 +1,6 @@
-//! Dense verification: recompute both tensions from the model (eq. 4, not the planner's
-//! coefficients) along the timed trajectory, and optionally the motor torques, and report their
+//! Dense verification: recompute every tension from the model (eq. 4, not the planner's
+//! coefficients or rows; with more cables than degrees of freedom the exact distribution within
+//! the bounds) along the timed trajectory, and optionally the motor torques, and report their
 //! extremes per cable, and the path speed against the speed limit if there is one.
 //!
 //! The evaluation is [`FastModel`], an independent implementation of eq. 1-4 and of the pulley model
@@ -63,25 +64,25 @@ pub fn sample_with<P: Path + ?Sized>(
 pub struct Verification {
     /// Number of time samples.
     pub samples: usize,
-    pub tension_min_n: [f64; 2],
-    pub tension_max_n: [f64; 2],
+    pub tension_min_n: Vec<f64>,
+    pub tension_max_n: Vec<f64>,
     /// Times of the extremes, s.
-    pub time_of_min_s: [f64; 2],
-    pub time_of_max_s: [f64; 2],
+    pub time_of_min_s: Vec<f64>,
+    pub time_of_max_s: Vec<f64>,
     /// Path coordinates of the extremes.
-    pub l_of_min: [f64; 2],
-    pub l_of_max: [f64; 2],
+    pub l_of_min: Vec<f64>,
+    pub l_of_max: Vec<f64>,
     /// Bounds checked against, N.
     pub bound_min_n: f64,
     pub bound_max_n: f64,
     /// Were the motor torques checked against their limits?
     pub torque_checked: bool,
     /// Largest `|u_i|`, N m, with time and path coordinate.
-    pub torque_max_abs_nm: [f64; 2],
-    pub time_of_torque_max_s: [f64; 2],
-    pub l_of_torque_max: [f64; 2],
+    pub torque_max_abs_nm: Vec<f64>,
+    pub time_of_torque_max_s: Vec<f64>,
+    pub l_of_torque_max: Vec<f64>,
     /// `motor_torque_max_nm` of each drive.
-    pub torque_limit_nm: [f64; 2],
+    pub torque_limit_nm: Vec<f64>,
     /// The speed limit `ld <= ld_lim` checked against (path units/s), if any.
     pub speed_limit: Option<f64>,
     /// Largest `|ld|` over the samples, path units/s, with its time and path coordinate.
@@ -102,8 +103,8 @@ pub struct Verification {
     /// `D2_j = tau_{j+1} - 2 tau_j + tau_{j-1}` (a quadratic passes its samples by `|D2| / 8`, a kink
     /// by at most a quarter of the slope jump times the spacing). Meaningful for the quintic and
     /// smooth timings; across the time-optimal profile's acceleration jumps these are loose.
-    pub tension_min_between_n: [f64; 2],
-    pub tension_max_between_n: [f64; 2],
+    pub tension_min_between_n: Vec<f64>,
+    pub tension_max_between_n: Vec<f64>,
     /// The largest such allowance `(|D2_j| + |D2_{j+1}|) / 4` over the intervals whose bounds leave
     /// `[bound_min_n, bound_max_n]`, N (0 if none does).
     pub between_excursion_n: f64,
@@ -113,7 +114,7 @@ impl Verification {
     /// Do the between-samples bounds stay within the tension bounds (up to round-off)?
     pub fn between_ok(&self) -> bool {
         let tol = 1e-9 * self.bound_max_n.abs().max(1.0);
-        (0..2).all(|i| {
+        (0..self.tension_min_between_n.len()).all(|i| {
             self.tension_min_between_n[i] >= self.bound_min_n - tol
                 && self.tension_max_between_n[i] <= self.bound_max_n + tol
         })
@@ -216,22 +217,23 @@ pub fn verify_with<P: Path + ?Sized>(
 ) -> Verification {
     let (min_n, max_n) = (opts.bounds.min_n(), opts.bounds.max_n());
     let drives = model.drives();
+    let m = drives.len();
     let samples = opts.samples;
     let mut v = Verification {
         samples,
-        tension_min_n: [f64::INFINITY; 2],
-        tension_max_n: [f64::NEG_INFINITY; 2],
-        time_of_min_s: [0.0; 2],
-        time_of_max_s: [0.0; 2],
-        l_of_min: [0.0; 2],
-        l_of_max: [0.0; 2],
+        tension_min_n: vec![f64::INFINITY; m],
+        tension_max_n: vec![f64::NEG_INFINITY; m],
+        time_of_min_s: vec![0.0; m],
+        time_of_max_s: vec![0.0; m],
+        l_of_min: vec![0.0; m],
+        l_of_max: vec![0.0; m],
         bound_min_n: min_n,
         bound_max_n: max_n,
         torque_checked: opts.torque,
-        torque_max_abs_nm: [0.0; 2],
-        time_of_torque_max_s: [0.0; 2],
-        l_of_torque_max: [0.0; 2],
-        torque_limit_nm: [drives[0].torque_max_nm, drives[1].torque_max_nm],
+        torque_max_abs_nm: vec![0.0; m],
+        time_of_torque_max_s: vec![0.0; m],
+        l_of_torque_max: vec![0.0; m],
+        torque_limit_nm: drives.iter().map(|d| d.torque_max_nm).collect(),
         speed_limit: opts.speed_limit,
         speed_max: 0.0,
         time_of_speed_max_s: 0.0,
@@ -239,14 +241,15 @@ pub fn verify_with<P: Path + ?Sized>(
         ok: true,
         model_error: None,
         min_time_scale: Some(1.0),
-        tension_min_between_n: [f64::INFINITY; 2],
-        tension_max_between_n: [f64::NEG_INFINITY; 2],
+        tension_min_between_n: vec![f64::INFINITY; m],
+        tension_max_between_n: vec![f64::NEG_INFINITY; m],
         between_excursion_n: 0.0,
     };
     let (aim_lo, aim_hi) = (min_n + opts.margin_n, max_n - opts.margin_n);
     // the last three tensions per cable (oldest first) and the last second difference
-    let mut prev = [[f64::NAN; 3]; 2];
-    let mut last_dd = [f64::NAN; 2];
+    let mut prev = vec![[f64::NAN; 3]; m];
+    let mut last_dd = vec![f64::NAN; m];
+    let mut loads = model.loads_buffer();
     let tf = profile.duration();
     let n = samples.max(2);
     // the smallest mu = 1/lambda over the samples
@@ -268,15 +271,12 @@ pub fn verify_with<P: Path + ?Sized>(
                 mu_min = mu_min.min(lim / p.ld.abs());
             }
         }
-        let loads = match model.loads(p.x, p.xd, p.xdd) {
-            Ok(l) => l,
-            Err(e) => {
-                v.ok = false;
-                v.model_error = Some(format!("t = {t:.4} s: {e}"));
-                hopeless = true;
-                break;
-            }
-        };
+        if let Err(e) = model.loads_into(p.x, p.xd, p.xdd, opts.bounds, &mut loads) {
+            v.ok = false;
+            v.model_error = Some(format!("t = {t:.4} s: {e}"));
+            hopeless = true;
+            break;
+        }
         for (i, drive) in drives.iter().enumerate() {
             let tau = loads.tension_n[i];
             if tau < v.tension_min_n[i] {
@@ -329,7 +329,7 @@ pub fn verify_with<P: Path + ?Sized>(
         }
     }
     // the last interval: only one second difference
-    for i in 0..2 {
+    for i in 0..m {
         let [_, t1, t2] = prev[i];
         if last_dd[i].is_finite() {
             between(&mut v, i, t1, t2, last_dd[i] / 2.0);
@@ -337,7 +337,7 @@ pub fn verify_with<P: Path + ?Sized>(
     }
     // A tiny tolerance for round-off where a bound is met exactly.
     let tol = 1e-9 * max_n.abs().max(1.0);
-    for i in 0..2 {
+    for i in 0..m {
         if v.tension_min_n[i] < min_n - tol || v.tension_max_n[i] > max_n + tol {
             v.ok = false;
         }

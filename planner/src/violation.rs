@@ -28,7 +28,7 @@ pub fn violation(plan: &Plan) -> PlanError {
     };
     // the worst tension violation over both cables and both bounds
     let mut worst = (0usize, 0.0f64, 0.0, 0.0, f64::NEG_INFINITY);
-    for i in 0..2 {
+    for i in 0..v.tension_min_n.len() {
         let below = v.bound_min_n - v.tension_min_n[i];
         if below > worst.4 {
             worst = (i, v.tension_min_n[i], v.time_of_min_s[i], v.l_of_min[i], below);
@@ -39,8 +39,9 @@ pub fn violation(plan: &Plan) -> PlanError {
         }
     }
     let tol = 1e-9 * v.bound_max_n.abs().max(1.0);
-    let torque_fails =
-        v.torque_checked && (0..2).any(|i| v.torque_max_abs_nm[i] > v.torque_limit_nm[i] * (1.0 + 1e-9));
+    let torque_fails = v.torque_checked
+        && (0..v.torque_max_abs_nm.len())
+            .any(|i| v.torque_max_abs_nm[i] > v.torque_limit_nm[i] * (1.0 + 1e-9));
     let speed_fails = v
         .speed_limit
         .is_some_and(|lim| v.speed_max > lim * (1.0 + crate::verify::SPEED_TOLERANCE));
@@ -57,13 +58,16 @@ pub fn violation(plan: &Plan) -> PlanError {
     }
     if worst.4 <= tol && v.torque_checked {
         // the tensions pass: a motor torque does not
-        let i = if v.torque_max_abs_nm[0] - v.torque_limit_nm[0]
-            >= v.torque_max_abs_nm[1] - v.torque_limit_nm[1]
-        {
-            0
-        } else {
-            1
-        };
+        // the motor furthest over its limit (the first of equals)
+        let i = (0..v.torque_max_abs_nm.len()).fold(0, |best, i| {
+            if v.torque_max_abs_nm[i] - v.torque_limit_nm[i]
+                > v.torque_max_abs_nm[best] - v.torque_limit_nm[best]
+            {
+                i
+            } else {
+                best
+            }
+        });
         return PlanError::TorqueViolation {
             motor: i + 1,
             torque_nm: v.torque_max_abs_nm[i],

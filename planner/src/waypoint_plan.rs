@@ -48,13 +48,14 @@ pub fn plan_waypoints(
     let mut rate_check: Option<RateCheck> = None;
     for (k, p) in parts.iter().enumerate() {
         let l0 = offsets[k];
-        grid.extend(p.grid.iter().map(|g| GridPoint { l: g.l + l0, ..*g }));
-        env_points.extend(
-            p.envelope
-                .points
-                .iter()
-                .map(|e| EnvelopePoint { l: e.l + l0, ..*e }),
-        );
+        grid.extend(p.grid.iter().map(|g| GridPoint {
+            l: g.l + l0,
+            ..g.clone()
+        }));
+        env_points.extend(p.envelope.points.iter().map(|e| EnvelopePoint {
+            l: e.l + l0,
+            ..e.clone()
+        }));
         active.extend(p.active_limits.iter().map(|a| ActiveLimit {
             l_from: a.l_from + l0,
             l_to: a.l_to + l0,
@@ -80,8 +81,8 @@ pub fn plan_waypoints(
             let ok = c.ok && rate_check.as_ref().is_none_or(|w| w.ok);
             if worse {
                 let mut c = c.clone();
-                c.time_of_max_s = c.time_of_max_s.map(|t| t + t0);
-                c.l_of_max = c.l_of_max.map(|l| l + l0);
+                c.time_of_max_s.iter_mut().for_each(|t| *t += t0);
+                c.l_of_max.iter_mut().for_each(|l| *l += l0);
                 rate_check = Some(c);
             }
             if let Some(w) = rate_check.as_mut() {
@@ -126,14 +127,14 @@ pub fn plan_waypoints(
 }
 
 fn shift_verification(v: &Verification, t0: f64, l0: f64) -> Verification {
-    let add = |a: [f64; 2], d: f64| [a[0] + d, a[1] + d];
+    let add = |a: &[f64], d: f64| a.iter().map(|v| v + d).collect::<Vec<f64>>();
     Verification {
-        time_of_min_s: add(v.time_of_min_s, t0),
-        time_of_max_s: add(v.time_of_max_s, t0),
-        time_of_torque_max_s: add(v.time_of_torque_max_s, t0),
-        l_of_min: add(v.l_of_min, l0),
-        l_of_max: add(v.l_of_max, l0),
-        l_of_torque_max: add(v.l_of_torque_max, l0),
+        time_of_min_s: add(&v.time_of_min_s, t0),
+        time_of_max_s: add(&v.time_of_max_s, t0),
+        time_of_torque_max_s: add(&v.time_of_torque_max_s, t0),
+        l_of_min: add(&v.l_of_min, l0),
+        l_of_max: add(&v.l_of_max, l0),
+        l_of_torque_max: add(&v.l_of_torque_max, l0),
         time_of_speed_max_s: v.time_of_speed_max_s + t0,
         l_of_speed_max: v.l_of_speed_max + l0,
         ..v.clone()
@@ -143,7 +144,7 @@ fn shift_verification(v: &Verification, t0: f64, l0: f64) -> Verification {
 /// Extremes over two verifications of consecutive pieces.
 fn merge_verification(mut a: Verification, b: &Verification) -> Verification {
     a.samples += b.samples;
-    for i in 0..2 {
+    for i in 0..a.tension_min_n.len() {
         if b.tension_min_n[i] < a.tension_min_n[i] {
             a.tension_min_n[i] = b.tension_min_n[i];
             a.time_of_min_s[i] = b.time_of_min_s[i];

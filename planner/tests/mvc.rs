@@ -16,7 +16,7 @@ fn accel_range(r: &Robot, path: &PathSpec, s: f64, x: f64) -> Option<(f64, f64)>
     let v = x.max(0.0).sqrt();
     let xd = pp.dx * v;
     let tau0 = r.tensions(pp.x, xd, pp.ddx * x).ok()?;
-    let tau1 = r.tensions(pp.x, xd, pp.ddx * x + pp.dx).ok()? - tau0;
+    let tau1 = r.tensions(pp.x, xd, pp.ddx * x + pp.dx).ok()? - &tau0;
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     for i in 0..2 {
         let (a, b) = ((0.0 - tau0[i]) / tau1[i], (200.0 - tau0[i]) / tau1[i]);

@@ -42,7 +42,7 @@ fn vertical_line_under_two_symmetric_cables_is_the_closed_form_bang_bang() {
     let b = r.params.limits;
     let shrink = settings.margin * b.span_n();
     let (t_lo, t_hi) = (b.min_n() + shrink, b.max_n() - shrink);
-    let (mass, g) = (r.params.payload.mass_kg, r.params.gravity_mps2);
+    let (mass, g) = (r.params.payload.mass_kg, r.params.gravity_mps2.magnitude());
     let sin = |y: f64| {
         let dy = 0.554 - y;
         dy / (0.25 + dy * dy).sqrt()
@@ -142,7 +142,7 @@ fn assert_dense_tensions<P: Path + Clone>(plan: &taut_planner::planar::PlanarPla
             .tensions_at(t)
             .unwrap_or_else(|e| panic!("{}: t = {t}: {e}", r.params.name));
         let p = plan.sample(t);
-        let w = r.required_wrench(p.xdd);
+        let w = r.payload_wrench(p.xdd);
         let res = r.structure_matrix(p.x) * &tens - nalgebra::DVector::from_column_slice(w.as_slice());
         assert!(
             res.norm() < 1e-9 * b.max_n(),
@@ -217,7 +217,7 @@ fn quintic_time_is_tight_at_the_grid() {
                 }
                 let (_, sd, sdd) = q.eval(0.5 * (lo + hi));
                 let pp = path.at(sk);
-                let w = r.required_wrench(pp.dx * sdd + pp.ddx * sd * sd);
+                let w = r.payload_wrench(pp.dx * sdd + pp.ddx * sd * sd);
                 r.distribute_exact_within(pp.x, w, b.min_n() + shrink * 0.999, b.max_n() - shrink * 0.999)
                     .is_ok()
             })
@@ -295,10 +295,7 @@ fn too_fast_a_timing_is_reported_with_its_facet_and_the_closed_form_time_scale()
     assert!(!v.passed() && v.violation_count >= v.violations.len() && !v.violations.is_empty());
     for f in &v.violations {
         let p = taut_planner::planar::sample_planar(&path, &fast, f.time_s, &mut Default::default());
-        assert!(
-            r.distribute_exact(p.x, r.required_wrench(p.xdd)).is_err(),
-            "{f:?}"
-        );
+        assert!(r.distribute_exact(p.x, r.payload_wrench(p.xdd)).is_err(), "{f:?}");
         assert!(f.excess_n > 0.0 && f.cable < 4);
     }
     assert!(

@@ -83,7 +83,12 @@ fn exact_distribution_matches_an_interior_point_qp_solver() {
             let x = Vector2::new(rnd(-0.45, 0.45), rnd(-0.5, 0.5));
             let w = Vector2::new(rnd(-250.0, 250.0), rnd(-150.0, 350.0));
             // keep away from the zonotope's boundary, where either verdict is round-off
-            let rows = r.wrench_rows(x, Vector2::zeros(), Vector2::zeros());
+            let zero = taut_robot::PathWrench {
+                a: Vector2::zeros(),
+                b: Vector2::zeros(),
+                c: Vector2::zeros(),
+            };
+            let rows = r.wrench_rows(x, &zero);
             let excess = rows
                 .iter()
                 .map(|row| row.excess(row.normal.dot(&w)))

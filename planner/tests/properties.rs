@@ -29,7 +29,7 @@ proptest! {
                     let s = p.sample(t);
                     let tau = r.tensions(s.x, s.xd, s.xdd).unwrap();
                     // the sufficient condition holds between grid points only up to the grid's resolution
-                    prop_assert!(tau.x >= -0.5 && tau.y >= -0.5 && tau.x <= 200.5 && tau.y <= 200.5, "tau {} at t {}", tau, t);
+                    prop_assert!(tau[0] >= -0.5 && tau[1] >= -0.5 && tau[0] <= 200.5 && tau[1] <= 200.5, "tau {} at t {}", tau, t);
                 }
             }
             Err(e) => {

@@ -27,13 +27,13 @@ pub mod sew;
 pub mod wrench;
 
 pub use bounds::TensionBounds;
+pub use distribution::DistributionError;
 pub use error::{Result, RobotError};
 pub use field::FieldError;
-pub use distribution::DistributionError;
 pub use model::{Arm, CableGeometry, DynamicTerms, PathCoefficients, PathWrench, Robot};
-pub use wrench::WrenchRow;
 pub use params::RobotParams;
 pub use reference::{Hold, Reference, ReferenceSample};
+pub use wrench::WrenchRow;
 
 impl Robot {
     /// Read, validate and wrap a robot file.
@@ -68,13 +68,13 @@ impl Robot {
 /// The usual imports.
 pub mod prelude {
     pub use crate::bounds::TensionBounds;
+    pub use crate::distribution::DistributionError;
     pub use crate::error::{Result as RobotResult, RobotError};
     pub use crate::field::FieldError;
-    pub use crate::distribution::DistributionError;
     pub use crate::model::{perp, Arm, CableGeometry, DynamicTerms, PathCoefficients, PathWrench, Robot};
     pub use crate::params::{CableParams, ElbowBranch, Gravity, RobotParams};
-    pub use crate::wrench::WrenchRow;
     pub use crate::reference::{Hold, Reference, ReferenceSample};
     pub use crate::sew::{sew_map, SewClass, SewMap};
+    pub use crate::wrench::WrenchRow;
     pub use nalgebra::{DVector, Matrix2, Vector2};
 }

@@ -130,7 +130,9 @@ fn cable_key(key: &str) -> Option<(Cables, &str)> {
     let which = match index {
         "*" => Cables::All,
         // at most 9 digits: a cable count is small, and no index can overflow
-        i if !i.is_empty() && i.len() <= 9 && i.bytes().all(|b| b.is_ascii_digit()) => Cables::One(i.parse().ok()?),
+        i if !i.is_empty() && i.len() <= 9 && i.bytes().all(|b| b.is_ascii_digit()) => {
+            Cables::One(i.parse().ok()?)
+        }
         _ => return None,
     };
     Some((which, field))

@@ -56,7 +56,8 @@ impl SewMap {
     /// Fraction of the grid (hence of the polygon's area) held at rest by tensions `>= t_min`,
     /// whatever their size (feasible or overload).
     pub fn fraction(&self) -> f64 {
-        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len().max(1) as f64
+        (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64
+            / self.points.len().max(1) as f64
     }
 
     /// Fraction held by tensions in `[t_min, t_max]`.

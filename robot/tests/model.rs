@@ -70,7 +70,9 @@ fn jacobian_matches_finite_differences_of_fk() {
         for k in 0..2 {
             let mut dq = Vector2::zeros();
             dq[k] = h;
-            let fd = (r.arm().expect("a robot with an arm").fk(q + dq) - r.arm().expect("a robot with an arm").fk(q - dq)) / (2.0 * h);
+            let fd = (r.arm().expect("a robot with an arm").fk(q + dq)
+                - r.arm().expect("a robot with an arm").fk(q - dq))
+                / (2.0 * h);
             assert!(
                 (fd - j.column(k)).norm() < 1e-8,
                 "column {k}: fd {fd} vs {}",
@@ -86,7 +88,9 @@ fn jd_qd_matches_finite_differences_of_the_jacobian() {
     let q = Vector2::new(-1.9, -1.1);
     let qd = Vector2::new(0.7, -1.3);
     let h = 1e-6;
-    let jd = (r.arm().expect("a robot with an arm").jacobian(q + qd * h) - r.arm().expect("a robot with an arm").jacobian(q - qd * h)) / (2.0 * h);
+    let jd = (r.arm().expect("a robot with an arm").jacobian(q + qd * h)
+        - r.arm().expect("a robot with an arm").jacobian(q - qd * h))
+        / (2.0 * h);
     assert!((jd * qd - r.arm().expect("a robot with an arm").jd_qd(q, qd)).norm() < 1e-7);
 }
 
@@ -140,7 +144,8 @@ fn velocity_and_gravity_torques_follow_from_the_lagrangian() {
             let dvdq = (potential_energy(&r, q + h * e(i)) - potential_energy(&r, q - h * e(i))) / (2.0 * h);
             ddt - dtdq + dvdq
         });
-        let rhs = r.arm().expect("a robot with an arm").velocity_torques(q, qd) + r.arm().expect("a robot with an arm").gravity_torques(q);
+        let rhs = r.arm().expect("a robot with an arm").velocity_torques(q, qd)
+            + r.arm().expect("a robot with an arm").gravity_torques(q);
         assert!(
             (lhs - rhs).norm() < 1e-5 * (1.0 + rhs.norm()),
             "at q {q}, qd {qd}: {lhs} vs {rhs}"
@@ -177,7 +182,13 @@ fn cable_power_equals_rate_of_energy_along_a_random_smooth_trajectory() {
     let energy = |t: f64| {
         let (x, xd, _) = lissajous(t);
         let q = r.arm().expect("a robot with an arm").ik(x).unwrap();
-        let qd = r.arm().expect("a robot with an arm").jacobian(q).try_inverse().unwrap() * xd;
+        let qd = r
+            .arm()
+            .expect("a robot with an arm")
+            .jacobian(q)
+            .try_inverse()
+            .unwrap()
+            * xd;
         kinetic_energy(&r, q, qd) + potential_energy(&r, q)
     };
     let mut worst: f64 = 0.0;
@@ -231,7 +242,11 @@ fn paper_geometry_start_and_end_points_are_in_the_sew() {
 #[test]
 fn elbow_lies_on_the_minus_x_side_for_the_positive_branch() {
     let r = robot();
-    let q = r.arm().expect("a robot with an arm").ik(Vector2::new(0.0, -0.4)).unwrap();
+    let q = r
+        .arm()
+        .expect("a robot with an arm")
+        .ik(Vector2::new(0.0, -0.4))
+        .unwrap();
     assert!(r.arm().expect("a robot with an arm").elbow(q).x < 0.0);
     assert!(q.y - q.x > 0.0);
 }

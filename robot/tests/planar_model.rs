@@ -6,16 +6,14 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::path::Path;
-use taut_robot::Robot;
 use taut_robot::sew::SewClass;
+use taut_robot::Robot;
 
 /// The robot file with tension bounds [0, 200] N (the sampled wrenches below were chosen for
 /// those; the library's 3- and 4-cable files use [5, 100] N).
 fn load(name: &str) -> Robot {
-    let r = Robot::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")),
-    )
-    .unwrap();
+    let r = Robot::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml")))
+        .unwrap();
     let mut p = r.params.clone();
     p.limits = taut_robot::TensionBounds::new(0.0, 200.0).unwrap();
     Robot::new(p)
@@ -531,17 +529,22 @@ fn static_workspace_points_by_hand() {
     let s: f64 = mg / 400.0;
     let dy_star = 0.5 * s / (1.0 - s * s).sqrt();
     assert_eq!(
-        r.classify_static_point(Vector2::new(0.0, 0.554 - 1.01 * dy_star)).0,
+        r.classify_static_point(Vector2::new(0.0, 0.554 - 1.01 * dy_star))
+            .0,
         SewClass::Feasible
     );
     assert_eq!(
-        r.classify_static_point(Vector2::new(0.0, 0.554 - 0.99 * dy_star)).0,
+        r.classify_static_point(Vector2::new(0.0, 0.554 - 0.99 * dy_star))
+            .0,
         SewClass::Overload
     );
     // a point right of both exits hangs from nothing: slack
     let mut wide = r.clone();
     wide.params.cables[1].exit_point_m = [0.2, 0.554];
-    assert_eq!(wide.classify_static_point(Vector2::new(0.4, 0.0)).0, SewClass::Slack);
+    assert_eq!(
+        wide.classify_static_point(Vector2::new(0.4, 0.0)).0,
+        SewClass::Slack
+    );
     // four cables from the corners: feasible at the centre with all four in bounds
     let r4 = load("point_mass_4cable");
     let (c, t4) = r4.classify_static_point(Vector2::zeros());

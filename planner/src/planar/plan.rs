@@ -43,8 +43,7 @@ impl<P: Path> PlanarPlan<P> {
     /// `w = m (xdd - g)` ([`PlanarRobot::distribute_exact`]).
     pub fn tensions_at(&self, time_s: f64) -> Result<DVector<f64>, DistributionError> {
         let p = self.sample(time_s);
-        self.robot
-            .distribute_exact(p.x, self.robot.required_wrench(p.xdd))
+        self.robot.distribute_exact(p.x, self.robot.payload_wrench(p.xdd))
     }
 }
 

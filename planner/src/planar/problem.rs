@@ -18,6 +18,20 @@ pub fn planar_grid<P: Path + ?Sized>(path: &P, n: usize) -> Vec<f64> {
     s
 }
 
+/// The wrench along a path of a free point payload: `M (x' sdd + x'' sd^2 - g)`.
+pub(super) fn point_mass_wrench(
+    robot: &PlanarRobot,
+    dx: nalgebra::Vector2<f64>,
+    ddx: nalgebra::Vector2<f64>,
+) -> taut_robot::PathWrench {
+    let m = robot.params.payload.mass_kg;
+    taut_robot::PathWrench {
+        a: m * dx,
+        b: m * ddx,
+        c: -m * robot.gravity(),
+    }
+}
+
 /// Breakpoints where the tangent `x'` jumps (corners).
 pub(super) fn corners<P: Path + ?Sized>(path: &P) -> Vec<f64> {
     let len = path.length();
@@ -47,11 +61,11 @@ pub(super) fn grid_rows<P: Path + ?Sized>(
         if robot.is_degenerate(p.x) {
             return Err(PlanarPlanError::Degenerate { s, point: p.x });
         }
-        let mut rows = robot.wrench_rows(p.x, p.dx, p.ddx);
+        let mut rows = robot.wrench_rows(p.x, &point_mass_wrench(robot, p.dx, p.ddx));
         if corner.iter().any(|c| (c - s).abs() <= eps) {
             // at a corner (at rest) the arriving motion has the earlier piece's tangent: its rows too
             let before = path.at(s - eps);
-            rows.extend(robot.wrench_rows(p.x, before.dx, before.ddx));
+            rows.extend(robot.wrench_rows(p.x, &point_mass_wrench(robot, before.dx, before.ddx)));
         }
         // the slabs of the zonotope of the tightened bounds [t_min + d, t_max - d]: same centre,
         // half-width (r - d) sum |n . u_i| = half-width x (1 - d / r)

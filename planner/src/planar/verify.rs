@@ -97,8 +97,12 @@ pub fn verify_planar<P: Path + ?Sized>(
     for k in 0..samples {
         let t = tf * k as f64 / (samples - 1).max(1) as f64;
         let p = sample_planar(path, profile, t, &mut cursor);
-        robot.wrench_rows_into(p.x, Vector2::zeros(), Vector2::zeros(), &mut rows);
-        let w = robot.required_wrench(p.xdd);
+        robot.wrench_rows_into(
+            p.x,
+            &super::problem::point_mass_wrench(robot, Vector2::zeros(), Vector2::zeros()),
+            &mut rows,
+        );
+        let w = robot.payload_wrench(p.xdd);
         let mut worst: Option<(usize, f64)> = None;
         for r in &rows {
             let e = r.excess(r.normal.dot(&w));

@@ -283,7 +283,9 @@ impl Robot {
             if det.abs() < 1e-9 || !det.is_finite() {
                 return Err(RobotError::CablesParallel { point: x, det });
             }
-            let s_inv = s.try_inverse().ok_or(RobotError::CablesParallel { point: x, det })?;
+            let s_inv = s
+                .try_inverse()
+                .ok_or(RobotError::CablesParallel { point: x, det })?;
             let b = s_inv * inertia;
             let c = s_inv * n_s;
             let d = -s_inv * (p_s + p_e);

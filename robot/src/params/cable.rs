@@ -134,7 +134,11 @@ pub(crate) fn check_cable(i: usize, c: &CableParams) -> Result<(), FieldError> {
     FieldError::positive(&k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
     FieldError::positive(&k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
     if c.motor_encoder_counts_per_rev == 0 {
-        return Err(FieldError::new(k("motor_encoder_counts_per_rev"), 0, "must be >= 1"));
+        return Err(FieldError::new(
+            k("motor_encoder_counts_per_rev"),
+            0,
+            "must be >= 1",
+        ));
     }
     check_plant_keys(c, &k)
 }

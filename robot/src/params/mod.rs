@@ -8,8 +8,8 @@ mod arm;
 mod cable;
 
 pub use arm::{ArmParams, ElbowBranch};
-pub use cable::CableParams;
 pub(crate) use cable::check_cable;
+pub use cable::CableParams;
 
 use crate::bounds::{RawBounds, TensionBounds};
 use crate::error::{Result, RobotError};
@@ -232,7 +232,9 @@ impl RobotParams {
                     return Err(bad(
                         &format!("cables[{j}].exit_point_m"),
                         format!("[{}, {}]", q[0], q[1]),
-                        format!("coincides with cables[{i}].exit_point_m: cable exits must be distinct points"),
+                        format!(
+                            "coincides with cables[{i}].exit_point_m: cable exits must be distinct points"
+                        ),
                     ));
                 }
             }
