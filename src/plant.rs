@@ -2,10 +2,12 @@
 //! the scenario's `robot` (with `[overrides]`); the world and the encoders are built from
 //! `plant_robot` (default: the same file) with `[overrides]` and then `[plant]` applied.
 //!
-//! Every key is a scalar, so `taut sweep --vary plant.KEY=a..b:n` can vary it. [`PLANT_KEYS`] is
-//! the one table of (plant key -> robot-file key(s)); every value is set and validated through
-//! [`RobotParams::with_scalar`] under the plant key (`` `plant.payload_mass_kg` = -1: must be a
-//! finite number > 0 ``). See `docs/scenarios.md`.
+//! Every key is a scalar, so `taut sweep --vary plant.KEY=a..b:n` can vary it: a payload or arm
+//! key ([`plant_keys`]), a cable key for every cable (`cable_KEY`), or for one cable by its index
+//! in the robot file (`cables.I.KEY`, `0 <= I < m`; on the command line also `cables[I].KEY`).
+//! [`plant_keys`] and [`CABLE_FIELDS`] are the one table of (plant key -> robot-file key(s));
+//! every value is set and validated through [`RobotParams::with_scalar`] under the plant key
+//! (`` `plant.payload_mass_kg` = -1: must be a finite number > 0 ``). See `docs/scenarios.md`.
 
 use std::collections::BTreeMap;
 use taut_robot::params::RobotParams;
@@ -62,33 +64,6 @@ const fn offset(name: &'static str, robot_key: &'static str, meaning: &'static s
         op: PlantOp::Offset,
         meaning,
     }
-}
-
-/// Per-cable keys: `(suffix, unit, valid, robot-file cable key, meaning)`. Each gives three plant
-/// keys: `cable_SUFFIX` (both cables), `cable1_SUFFIX` (`cables[0]`), `cable2_SUFFIX` (`cables[1]`).
-macro_rules! cable_keys {
-    ($( ($suffix:literal, $unit:literal, $valid:literal, $key:literal, $op:ident, $meaning:literal) ),* $(,)?) => {
-        [$(
-            cable_key!("cable_", $suffix, $unit, $valid, "cables[*].", $key, $op, $meaning),
-            cable_key!("cable1_", $suffix, $unit, $valid, "cables[0].", $key, $op, $meaning),
-            cable_key!("cable2_", $suffix, $unit, $valid, "cables[1].", $key, $op, $meaning),
-        )*]
-    };
-}
-
-macro_rules! cable_key {
-    ($prefix:literal, $suffix:literal, $unit:literal, $valid:literal, $cable:literal, $key:literal, Set, $meaning:literal) => {
-        set(
-            concat!($prefix, $suffix),
-            $unit,
-            $valid,
-            concat!($cable, $key),
-            $meaning,
-        )
-    };
-    ($prefix:literal, $suffix:literal, $unit:literal, $valid:literal, $cable:literal, $key:literal, Offset, $meaning:literal) => {
-        offset(concat!($prefix, $suffix), concat!($cable, $key), $meaning)
-    };
 }
 
 const ARM_KEYS: [PlantKey; 10] = [
@@ -164,123 +139,240 @@ const ARM_KEYS: [PlantKey; 10] = [
     ),
 ];
 
-const CABLE_PLANT_KEYS: [PlantKey; 30] = cable_keys![
-    (
-        "youngs_modulus_pa",
-        "Pa",
-        "finite > 0",
-        "youngs_modulus_pa",
-        Set,
-        "Young's modulus `E`"
-    ),
-    (
-        "damping_ns_per_m",
-        "N s/m",
-        "finite ≥ 0",
-        "damping_ns_per_m",
-        Set,
-        "cable damping `c_i`"
-    ),
-    (
-        "route_length_m",
-        "m",
-        "finite ≥ 0",
-        "route_length_m",
-        Set,
-        "fixed run from the drive pulley to the exit point"
-    ),
-    (
-        "exit_offset_x_m",
-        "m",
-        "finite",
-        "exit_point_m[0]",
-        Offset,
-        "added to the exit point's x (a mounting tolerance)"
-    ),
-    (
-        "exit_offset_y_m",
-        "m",
-        "finite",
-        "exit_point_m[1]",
-        Offset,
-        "added to the exit point's y (a mounting tolerance)"
-    ),
-    (
-        "pulley_radius_m",
-        "m",
-        "finite > 0",
-        "pulley_radius_m",
-        Set,
-        "drive pulley radius `r_i`"
-    ),
-    (
-        "pulley_inertia_kgm2",
-        "kg m^2",
-        "finite > 0",
-        "pulley_inertia_kgm2",
-        Set,
-        "drive pulley and rotor inertia `J_i`"
-    ),
-    (
-        "drive_coulomb_friction_nm",
-        "N m",
-        "[0, 100]",
-        "drive_coulomb_friction_nm",
-        Set,
-        "dry (Coulomb) friction of the drive"
-    ),
-    (
-        "drive_stiction_nm",
-        "N m",
-        "0 or [drive_coulomb_friction_nm, 100]",
-        "drive_stiction_nm",
-        Set,
-        "breakaway friction of the drive (0: at the Coulomb level)"
-    ),
-    (
-        "guide_pulley_radius_m",
-        "m",
-        "[0, 0.1]",
-        "guide_pulley_radius_m",
-        Set,
-        "guide pulley radius at the exit point (0: a point exit)"
-    ),
+/// The keys of one cable: `cable_FIELD` in `[plant]` sets it on every cable, `cables.I.FIELD` on
+/// cable `I` (the robot file's `cables[I]`), which wins over `cable_FIELD` for that cable.
+pub const CABLE_FIELDS: [CableField; 10] = [
+    CableField {
+        field: "youngs_modulus_pa",
+        unit: "Pa",
+        valid: "finite > 0",
+        robot_key: "youngs_modulus_pa",
+        op: PlantOp::Set,
+        meaning: "Young's modulus `E`",
+    },
+    CableField {
+        field: "damping_ns_per_m",
+        unit: "N s/m",
+        valid: "finite ≥ 0",
+        robot_key: "damping_ns_per_m",
+        op: PlantOp::Set,
+        meaning: "cable damping `c_i`",
+    },
+    CableField {
+        field: "route_length_m",
+        unit: "m",
+        valid: "finite ≥ 0",
+        robot_key: "route_length_m",
+        op: PlantOp::Set,
+        meaning: "fixed run from the drive pulley to the exit point",
+    },
+    CableField {
+        field: "exit_offset_x_m",
+        unit: "m",
+        valid: "finite",
+        robot_key: "exit_point_m[0]",
+        op: PlantOp::Offset,
+        meaning: "added to the exit point's x (a mounting tolerance)",
+    },
+    CableField {
+        field: "exit_offset_y_m",
+        unit: "m",
+        valid: "finite",
+        robot_key: "exit_point_m[1]",
+        op: PlantOp::Offset,
+        meaning: "added to the exit point's y (a mounting tolerance)",
+    },
+    CableField {
+        field: "pulley_radius_m",
+        unit: "m",
+        valid: "finite > 0",
+        robot_key: "pulley_radius_m",
+        op: PlantOp::Set,
+        meaning: "drive pulley radius `r_i`",
+    },
+    CableField {
+        field: "pulley_inertia_kgm2",
+        unit: "kg m^2",
+        valid: "finite > 0",
+        robot_key: "pulley_inertia_kgm2",
+        op: PlantOp::Set,
+        meaning: "drive pulley and rotor inertia `J_i`",
+    },
+    CableField {
+        field: "drive_coulomb_friction_nm",
+        unit: "N m",
+        valid: "[0, 100]",
+        robot_key: "drive_coulomb_friction_nm",
+        op: PlantOp::Set,
+        meaning: "dry (Coulomb) friction of the drive",
+    },
+    CableField {
+        field: "drive_stiction_nm",
+        unit: "N m",
+        valid: "0 or [drive_coulomb_friction_nm, 100]",
+        robot_key: "drive_stiction_nm",
+        op: PlantOp::Set,
+        meaning: "breakaway friction of the drive (0: at the Coulomb level)",
+    },
+    CableField {
+        field: "guide_pulley_radius_m",
+        unit: "m",
+        valid: "[0, 0.1]",
+        robot_key: "guide_pulley_radius_m",
+        op: PlantOp::Set,
+        meaning: "guide pulley radius at the exit point (0: a point exit)",
+    },
 ];
 
-/// `drive_coulomb_friction_nm` without a cable prefix: both drives.
-const BOTH_DRIVES: PlantKey = set(
+/// One per-cable key of the `[plant]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CableField {
+    /// The field name (`cable_` + it sets every cable, `cables.I.` + it cable `I`).
+    pub field: &'static str,
+    /// SI unit of the value.
+    pub unit: &'static str,
+    /// The valid range as the robot file checks it.
+    pub valid: &'static str,
+    /// The robot-file key within `cables[i]` (`with_scalar` spelling).
+    pub robot_key: &'static str,
+    pub op: PlantOp,
+    /// What it is, for the documentation.
+    pub meaning: &'static str,
+}
+
+/// The per-cable field `field`, if it is one.
+pub fn cable_field(field: &str) -> Option<&'static CableField> {
+    CABLE_FIELDS.iter().find(|f| f.field == field)
+}
+
+/// `drive_coulomb_friction_nm` without a cable prefix: every drive.
+const EVERY_DRIVE: PlantKey = set(
     "drive_coulomb_friction_nm",
     "N m",
     "[0, 100]",
     "cables[*].drive_coulomb_friction_nm",
-    "dry (Coulomb) friction of both drives (as `cable_drive_coulomb_friction_nm`)",
+    "dry (Coulomb) friction of every drive (as `cable_drive_coulomb_friction_nm`)",
 );
 
-/// Every key of the `[plant]` table, in the order they are applied: the arm and payload, then per
-/// cable (both-cable keys before the per-cable keys, which win over them).
+/// The scalar keys of the `[plant]` table that are not `cables.I.FIELD`, in the order they are
+/// applied: the arm and payload, then the every-cable keys (`cable_FIELD`, robot key
+/// `cables[*].FIELD`).
 pub fn plant_keys() -> &'static [PlantKey] {
     static KEYS: std::sync::OnceLock<Vec<PlantKey>> = std::sync::OnceLock::new();
     KEYS.get_or_init(|| {
         let mut v: Vec<PlantKey> = ARM_KEYS.to_vec();
-        v.push(BOTH_DRIVES);
-        // both-cable keys first, then cable 1, then cable 2
-        for prefix in ["cable_", "cable1_", "cable2_"] {
-            v.extend(CABLE_PLANT_KEYS.iter().filter(|k| k.name.starts_with(prefix)));
+        v.push(EVERY_DRIVE);
+        for f in &CABLE_FIELDS {
+            let name: &'static str = Box::leak(format!("cable_{}", f.field).into_boxed_str());
+            let robot_key: &'static str = Box::leak(format!("cables[*].{}", f.robot_key).into_boxed_str());
+            v.push(PlantKey {
+                name,
+                unit: f.unit,
+                valid: f.valid,
+                robot_key,
+                op: f.op,
+                meaning: f.meaning,
+            });
         }
         v
     })
 }
 
-/// The plant key `name`, if it is one.
+/// Why `name` is not a `[plant]` key, with the valid ones (and the spelling of an earlier
+/// per-cable key).
+fn unknown_reason(name: &str) -> String {
+    for (prefix, i) in [("cable1_", 0), ("cable2_", 1)] {
+        if let Some(field) = name.strip_prefix(prefix) {
+            if cable_field(field).is_some() {
+                return format!(
+                    "one cable's key is spelt `cables.{i}.{field}` (the robot file's cables[{i}]; indices from 0)"
+                );
+            }
+        }
+    }
+    format!(
+        "not a [plant] key; valid: {}, and cables.I.{{{}}} for cable index I",
+        plant_keys().iter().map(|k| k.name).collect::<Vec<_>>().join(", "),
+        CABLE_FIELDS
+            .iter()
+            .map(|f| f.field)
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// The plant key `name`, if it is one: a key of [`plant_keys`], or `cables.I.FIELD` with a
+/// per-cable field (any index; the robot's cable count is checked when the table is applied).
 pub fn plant_key(name: &str) -> Option<&'static PlantKey> {
-    plant_keys().iter().find(|k| k.name == name)
+    if let Some(k) = plant_keys().iter().find(|k| k.name == name) {
+        return Some(k);
+    }
+    let (_, field) = cable_index_key(name)?;
+    plant_keys()
+        .iter()
+        .find(|k| k.name.strip_prefix("cable_") == Some(field.field))
+}
+
+/// `cables.I.FIELD` (or `cables[I].FIELD`) -> `(I, FIELD)`.
+pub fn cable_index_key(name: &str) -> Option<(usize, &'static CableField)> {
+    let rest = name.strip_prefix("cables")?;
+    let (index, field) = if let Some(r) = rest.strip_prefix('.') {
+        r.split_once('.')?
+    } else {
+        let r = rest.strip_prefix('[')?;
+        let (i, f) = r.split_once(']')?;
+        (i, f.strip_prefix('.')?)
+    };
+    if index.is_empty() || index.len() > 9 || !index.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((index.parse().ok()?, cable_field(field)?))
 }
 
 /// The `[plant]` table as written: plant key -> value. Unknown keys are reported by
-/// [`PlantSpec::apply`] with the list of valid ones.
-#[derive(Debug, Clone, PartialEq, Default, serde::Deserialize)]
-#[serde(transparent)]
+/// [`PlantSpec::apply`] with the list of valid ones. Nested tables (`cables.2.FIELD = v`,
+/// `[plant.cables.2]`) are read as their dotted keys.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct PlantSpec(pub BTreeMap<String, f64>);
+
+impl<'de> serde::Deserialize<'de> for PlantSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        fn walk<E: serde::de::Error>(
+            prefix: &str,
+            t: &toml::Table,
+            depth: usize,
+            out: &mut BTreeMap<String, f64>,
+        ) -> Result<(), E> {
+            for (k, v) in t {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                match v {
+                    toml::Value::Float(x) => {
+                        out.insert(key, *x);
+                    }
+                    toml::Value::Integer(i) => {
+                        out.insert(key, *i as f64);
+                    }
+                    toml::Value::Table(inner) if depth < 2 => walk(&key, inner, depth + 1, out)?,
+                    other => {
+                        return Err(E::custom(format!(
+                            "plant.{key}: expected a number, found {}",
+                            other.type_str()
+                        )))
+                    }
+                }
+            }
+            Ok(())
+        }
+        let t = toml::Table::deserialize(d)?;
+        let mut out = BTreeMap::new();
+        walk("", &t, 0, &mut out)?;
+        Ok(PlantSpec(out))
+    }
+}
 
 impl PlantSpec {
     /// Nothing set: the plant is the robot.
@@ -297,44 +389,68 @@ impl PlantSpec {
     /// tried, the ones that fail are tried again once another one has gone in, and if none goes in
     /// the first failure (in [`plant_keys`] order) is the error.
     pub fn apply(&self, params: &RobotParams) -> Result<RobotParams, FieldError> {
+        let m = params.cables.len();
         // unknown keys first, with the list of valid ones
         if let Some((name, v)) = self.0.iter().find(|(n, _)| plant_key(n).is_none()) {
-            return Err(FieldError::new(
-                format!("plant.{name}"),
-                v,
-                format!(
-                    "not a [plant] key; valid: {}",
-                    plant_keys().iter().map(|k| k.name).collect::<Vec<_>>().join(", ")
-                ),
-            ));
+            return Err(FieldError::new(format!("plant.{name}"), v, unknown_reason(name)));
         }
-        // one assignment per concrete robot-file key: (robot key, value, plant key)
-        let mut assign: Vec<(String, f64, String)> = Vec::new();
+        // then keys the robot cannot take: an arm key without an arm, a cable index beyond m
+        for (name, v) in &self.0 {
+            if let Some((i, _)) = cable_index_key(name) {
+                if i >= m {
+                    return Err(FieldError::new(
+                        format!("plant.{name}"),
+                        v,
+                        format!(
+                            "cable index {i}, but the plant robot has {m} cables (indices 0 to {})",
+                            m - 1
+                        ),
+                    ));
+                }
+            } else if params.arm.is_none() && plant_key(name).is_some_and(|k| k.robot_key.starts_with("arm."))
+            {
+                return Err(FieldError::new(
+                    format!("plant.{name}"),
+                    v,
+                    "is a key of the passive arm, and the plant robot has no [arm]",
+                ));
+            }
+        }
+        // one assignment per concrete robot-file key: (robot key, value, plant key), the
+        // every-cable keys before the per-cable ones (which win for their cable)
+        let per_cable = self
+            .0
+            .iter()
+            .filter_map(|(name, v)| cable_index_key(name).map(|(i, f)| (name.clone(), *v, i, f)));
+        let mut keyed: Vec<(String, f64, Vec<(Option<usize>, String)>, PlantOp)> = Vec::new();
         for key in plant_keys() {
             let Some(&v) = self.0.get(key.name) else {
                 continue;
             };
-            let user = format!("plant.{}", key.name);
+            let cables: Vec<(Option<usize>, String)> = match key.robot_key.strip_prefix("cables[*].") {
+                Some(field) => (0..m)
+                    .map(|i| (Some(i), format!("cables[{i}].{field}")))
+                    .collect(),
+                None => vec![(None, key.robot_key.to_string())],
+            };
+            keyed.push((key.name.to_string(), v, cables, key.op));
+        }
+        for (name, v, i, f) in per_cable {
+            keyed.push((
+                name,
+                v,
+                vec![(Some(i), format!("cables[{i}].{}", f.robot_key))],
+                f.op,
+            ));
+        }
+        let mut assign: Vec<(String, f64, String)> = Vec::new();
+        for (name, v, cables, op) in keyed {
+            let user = format!("plant.{name}");
             if !v.is_finite() {
                 return Err(FieldError::new(user, v, "must be a finite number"));
             }
-            let cables: Vec<(Option<usize>, String)> = match key.robot_key.strip_prefix("cables[*].") {
-                Some(field) => (0..2)
-                    .map(|i| (Some(i), format!("cables[{i}].{field}")))
-                    .collect(),
-                None => {
-                    let i = if key.robot_key.starts_with("cables[0].") {
-                        Some(0)
-                    } else if key.robot_key.starts_with("cables[1].") {
-                        Some(1)
-                    } else {
-                        None
-                    };
-                    vec![(i, key.robot_key.to_string())]
-                }
-            };
             for (i, robot_key) in cables {
-                let value = match key.op {
+                let value = match op {
                     PlantOp::Set => v,
                     PlantOp::Offset => {
                         let c = &params.cables[i.expect("offsets are cable keys")];
@@ -397,8 +513,9 @@ mod tests {
         names.sort();
         names.dedup();
         assert_eq!(names.len(), keys.len());
-        // 10 arm/payload keys, 10 per-cable fields x 3 prefixes, the unprefixed drive friction
-        assert_eq!(keys.len(), 10 + 30 + 1);
+        // 10 arm/payload keys, the unprefixed drive friction, 10 every-cable keys
+        assert_eq!(keys.len(), 10 + 1 + CABLE_FIELDS.len());
+        assert_eq!(CABLE_FIELDS.len(), 10);
         let p = padova();
         for k in keys {
             // the robot's own value (or a zero offset) is accepted and changes nothing
@@ -433,8 +550,8 @@ mod tests {
         let q = spec(&[
             ("payload_mass_kg", 2.1747),
             ("cable_damping_ns_per_m", 10.0),
-            ("cable2_damping_ns_per_m", 20.0),
-            ("cable1_exit_offset_x_m", 1e-3),
+            ("cables.1.damping_ns_per_m", 20.0),
+            ("cables.0.exit_offset_x_m", 1e-3),
             ("cable_exit_offset_y_m", -2e-3),
         ])
         .apply(&p)
@@ -470,10 +587,15 @@ mod tests {
         let e = spec(&[("payload_mass", 1.0)]).apply(&p).unwrap_err();
         assert_eq!(e.key, "plant.payload_mass");
         assert!(e.reason.contains("link2_cog_m"), "{e}");
-        let e = spec(&[("cable2_exit_offset_y_m", f64::NAN)])
+        let e = spec(&[("cables.1.exit_offset_y_m", f64::NAN)])
             .apply(&p)
             .unwrap_err();
-        assert_eq!(e.key, "plant.cable2_exit_offset_y_m");
+        assert_eq!(e.key, "plant.cables.1.exit_offset_y_m");
+        // an index beyond the robot's cables, and the earlier spelling
+        let e = spec(&[("cables.2.damping_ns_per_m", 1.0)]).apply(&p).unwrap_err();
+        assert!(e.reason.contains("has 2 cables"), "{e}");
+        let e = spec(&[("cable2_damping_ns_per_m", 1.0)]).apply(&p).unwrap_err();
+        assert!(e.reason.contains("cables.1.damping_ns_per_m"), "{e}");
         let e = spec(&[("cable_pulley_radius_m", 0.0)]).apply(&p).unwrap_err();
         assert_eq!(e.key, "plant.cable_pulley_radius_m");
     }
@@ -483,12 +605,14 @@ mod tests {
         let p = padova();
         // a shorter link 1 with its centre of gravity moved onto it: the length alone is invalid
         // (the old cog lies beyond it), the cog alone is valid; together they are
-        let l1 = p.arm.link1_cog_m * 0.9;
+        let arm = p.arm.as_ref().unwrap();
+        let l1 = arm.link1_cog_m * 0.9;
         let cog = l1 * 0.5;
         assert!(spec(&[("link1_length_m", l1)]).apply(&p).is_err());
         let q = spec(&[("link1_length_m", l1), ("link1_cog_m", cog)])
             .apply(&p)
             .unwrap();
-        assert_eq!((q.arm.link1_length_m, q.arm.link1_cog_m), (l1, cog));
+        let qa = q.arm.as_ref().unwrap();
+        assert_eq!((qa.link1_length_m, qa.link1_cog_m), (l1, cog));
     }
 }

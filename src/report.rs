@@ -23,8 +23,8 @@ pub struct PlanSummary {
     pub ldd_max: f64,
     pub critical_l: f64,
     pub critical_ldd: f64,
-    pub tension_min_n: [f64; 2],
-    pub tension_max_n: [f64; 2],
+    pub tension_min_n: Vec<f64>,
+    pub tension_max_n: Vec<f64>,
     pub tension_bounds_n: [f64; 2],
     pub verified: bool,
     pub verification_samples: usize,
@@ -57,8 +57,8 @@ impl PlanSummary {
             ldd_max: plan.critical.ldd_max,
             critical_l: plan.critical.l,
             critical_ldd: plan.critical.ldd,
-            tension_min_n: plan.verification.tension_min_n,
-            tension_max_n: plan.verification.tension_max_n,
+            tension_min_n: plan.verification.tension_min_n.clone(),
+            tension_max_n: plan.verification.tension_max_n.clone(),
             tension_bounds_n: [plan.verification.bound_min_n, plan.verification.bound_max_n],
             verified: plan.verification.ok,
             verification_samples: plan.verification.samples,
@@ -101,9 +101,9 @@ impl PlanSummary {
             },
             self.critical_ldd
         );
-        for i in 0..2 {
+        for i in 0..self.tension_min_n.len() {
             s += &format!(
-                "cable {}      tension {:8.3} .. {:8.3} N\n",
+                "cable {:<6} tension {:8.3} .. {:8.3} N\n",
                 i + 1,
                 self.tension_min_n[i],
                 self.tension_max_n[i]
@@ -124,50 +124,47 @@ impl PlanSummary {
     }
 }
 
-/// Constraint envelopes along the path: `l, ld_lim, ldd_inf, ldd_sup`, plus `u_i`, `s_i`.
+/// Constraint envelopes along the path: `l, ld_lim, ldd_inf, ldd_sup`, plus `u_i`, `s_i` of
+/// every tension row (one per cable, or per wrench facet of a redundant robot).
 pub fn envelope_csv(plan: &Plan) -> Csv {
-    let mut csv = Csv::new(&[
-        "l", "ld_lim", "ldd_inf", "ldd_sup", "u1_n", "u2_n", "s1_n", "s2_n",
-    ]);
+    let rows = plan.envelope.points.first().map_or(0, |e| e.u.len());
+    let mut header: Vec<String> = ["l", "ld_lim", "ldd_inf", "ldd_sup"].map(String::from).to_vec();
+    header.extend((1..=rows).map(|i| format!("u{i}_n")));
+    header.extend((1..=rows).map(|i| format!("s{i}_n")));
+    let mut csv = Csv::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let mut row = Vec::with_capacity(4 + 2 * rows);
     for e in &plan.envelope.points {
-        csv.row(&[
-            e.l,
-            plan.envelope.ld_lim,
-            e.ldd_inf,
-            e.ldd_sup,
-            e.u[0],
-            e.u[1],
-            e.s[0],
-            e.s[1],
-        ]);
+        row.clear();
+        row.extend([e.l, plan.envelope.ld_lim, e.ldd_inf, e.ldd_sup]);
+        row.extend(&e.u);
+        row.extend(&e.s);
+        csv.row(&row);
     }
     csv
 }
 
-/// The timed plan sampled at `rate_hz`, with the model's tensions.
+/// The timed plan sampled at `rate_hz`, with the model's tensions (the exact distribution within
+/// the plan's bounds for a redundant robot; NaN where the model gives none).
 pub fn timed_csv(robot: &Robot, plan: &Plan, rate_hz: f64) -> Csv {
-    let mut csv = Csv::new(&[
-        "time_s",
-        "l",
-        "ld",
-        "ldd",
-        "x_m",
-        "y_m",
-        "xd_mps",
-        "yd_mps",
-        "xdd_mps2",
-        "ydd_mps2",
-        "tension1_n",
-        "tension2_n",
-    ]);
+    let m = robot.cable_count();
+    let mut header: Vec<String> = [
+        "time_s", "l", "ld", "ldd", "x_m", "y_m", "xd_mps", "yd_mps", "xdd_mps2", "ydd_mps2",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend((1..=m).map(|i| format!("tension{i}_n")));
+    let mut csv = Csv::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let mut row = Vec::with_capacity(10 + m);
     for p in plan.sample_at_rate(rate_hz) {
-        let tau = robot
-            .tensions(p.x, p.xd, p.xdd)
-            .map(|t| [t.x, t.y])
-            .unwrap_or([f64::NAN; 2]);
-        csv.row(&[
-            p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y, tau[0], tau[1],
+        row.clear();
+        row.extend([
+            p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y,
         ]);
+        match robot.motion_tensions(p.x, p.xd, p.xdd, plan.request.bounds) {
+            Ok(Some(t)) => row.extend(t.iter()),
+            _ => row.extend(std::iter::repeat_n(f64::NAN, m)),
+        }
+        csv.row(&row);
     }
     csv
 }

@@ -161,6 +161,9 @@ impl Scenario {
             file: file.clone(),
             field,
         };
+        if let Some(p) = &plant_robot {
+            check_plant_matches(&robot, p, spec.plant_robot.as_deref().unwrap_or("")).map_err(field)?;
+        }
         let params = spec.overrides.apply(&robot.params).map_err(field)?;
         let bounds = spec.limits.bounds(params.limits).map_err(field)?;
         let plant_params = match &plant_robot {
@@ -228,26 +231,35 @@ fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Ro
             file: file.to_string(),
         });
     }
-    if let Some(kind) = std::fs::read_to_string(&robot_path)
-        .ok()
-        .and_then(|t| taut_robot::planar::kind_of(&t))
-    {
-        return Err(ScenarioError::Field {
-            field: FieldError::new(
-                key,
-                format!("\"{target}\""),
-                format!(
-                    "is a `kind = \"{kind}\"` robot file: `taut plan`, `run`, `check` and `sew` take it; this command \
-                     (and a `plant_robot`) needs the Padova machine's kind of file so far"
-                ),
-            ),
-            file: file.to_string(),
-        });
-    }
     Robot::load(&robot_path).map_err(|source| ScenarioError::Robot {
         file: file.to_string(),
         source,
     })
+}
+
+/// The simulated machine must be the same kind of robot as the model the controller drives: as
+/// many cables (one motor each) and an arm where the model has one.
+fn check_plant_matches(robot: &Robot, plant: &Robot, target: &str) -> Result<(), FieldError> {
+    let bad = |reason: String| FieldError::new("plant_robot", format!("\"{target}\""), reason);
+    if plant.cable_count() != robot.cable_count() {
+        return Err(bad(format!(
+            "has {} cables, the robot file {}: the controller drives one motor per cable",
+            plant.cable_count(),
+            robot.cable_count()
+        )));
+    }
+    if plant.arm().is_some() != robot.arm().is_some() {
+        return Err(bad(format!(
+            "{} a passive arm and the robot file {}: the plant must have the model's structure",
+            if plant.arm().is_some() { "has" } else { "has no" },
+            if robot.arm().is_some() {
+                "has one"
+            } else {
+                "has none"
+            }
+        )));
+    }
+    Ok(())
 }
 
 pub(crate) fn resolve(scenario: &Path, target: &str) -> PathBuf {

@@ -66,7 +66,7 @@ fn a_plant_equal_to_the_robot_gives_bit_identical_runs() {
     // the same file named as the plant, and a [plant] table restating the file's values
     let sc = t1_with(
         "plant_robot = \"../assets/robots/padova_2cable.toml\"",
-        "\n[plant]\npayload_mass_kg = 1.977\ncable_damping_ns_per_m = 150.0\ncable1_exit_offset_x_m = 0.0\n",
+        "\n[plant]\npayload_mass_kg = 1.977\ncable_damping_ns_per_m = 150.0\ncables.0.exit_offset_x_m = 0.0\n",
     );
     assert_eq!(sc.plant, sc.robot);
     let same = run_scenario(&sc, &mut NullRecorder).unwrap().summary;

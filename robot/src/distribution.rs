@@ -292,3 +292,26 @@ impl Robot {
         }
     }
 }
+
+impl Robot {
+    /// The tensions that move the payload along `(x, xd, xdd)`: the unique ones of eq. 4 when
+    /// the cables span exactly the payload's freedom, else the exact distribution of the required
+    /// wrench within `bounds` (`Ok(None)` where no tensions within the bounds give it). Errors: the
+    /// model undefined at `x`.
+    pub fn motion_tensions(
+        &self,
+        x: Vector2<f64>,
+        xd: Vector2<f64>,
+        xdd: Vector2<f64>,
+        bounds: crate::TensionBounds,
+    ) -> crate::Result<Option<DVector<f64>>> {
+        let terms = self.dynamics(x)?;
+        if !terms.redundant {
+            return Ok(Some(terms.tensions(xd, xdd)));
+        }
+        let w = terms.required_wrench(xd, xdd);
+        Ok(self
+            .distribute_exact_within(x, w, bounds.min_n(), bounds.max_n())
+            .ok())
+    }
+}

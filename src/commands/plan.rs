@@ -30,9 +30,6 @@ pub struct Args {
 
 /// Plan, write the requested files, print the summary.
 pub fn run(a: Args) -> Result<ExitCode> {
-    if crate::planar::robot_kind(&a.scenario).is_some() {
-        return planar(a);
-    }
     let sc = load(Some(&a.scenario), a.timing)?;
     let rate_hz = a.rate_hz;
     anyhow::ensure!(
@@ -52,40 +49,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
         let figs = crate::plots::plan_figures(&sc.spec.name, &sc.robot, &plan).map_err(anyhow::Error::msg)?;
         crate::plots::write_figures(dir, &figs)
             .with_context(|| format!("writing figures into {}", dir.display()))?;
-    }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", summary.text());
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// `taut plan` on a planar robot of the family (`kind = "point_mass"`).
-fn planar(a: Args) -> Result<ExitCode> {
-    let sc = crate::planar::PlanarScenario::load_with(&a.scenario, a.timing.map(Into::into))?;
-    let rate_hz = a.rate_hz;
-    anyhow::ensure!(
-        rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
-        "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
-    );
-    let plan = crate::planar::plan(&sc)?;
-    let summary = crate::planar::PlanarPlanSummary::new(&sc, &plan);
-    if let Some(dir) = &a.plots {
-        let n = 400;
-        let path: Vec<(f64, f64)> = (0..=n)
-            .map(|k| {
-                let p = plan.sample(plan.tf_s * k as f64 / n as f64).x;
-                (p.x, p.y)
-            })
-            .collect();
-        let figs = crate::plots::planar_plan_figures(&sc.spec.name, &sc.robot, &path);
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
-    }
-    if let Some(file) = &a.csv {
-        write_atomic(file, crate::planar::timed_csv(&plan, rate_hz).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

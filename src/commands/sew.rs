@@ -13,7 +13,7 @@ pub struct Args {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
-    /// Write one row per grid point (x_m, y_m, class, tension1_n, tension2_n).
+    /// Write one row per grid point (x_m, y_m, class, tension1_n, ..., tensionM_n).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
     /// Grid points along X.
@@ -29,27 +29,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let (nx, ny) = (a.nx, a.ny);
     anyhow::ensure!((2..=2000).contains(&nx), "--nx {nx}: must be between 2 and 2000");
     anyhow::ensure!((2..=2000).contains(&ny), "--ny {ny}: must be between 2 and 2000");
-    if std::fs::read_to_string(&a.robot)
-        .ok()
-        .and_then(|t| taut_robot::planar::kind_of(&t))
-        .is_some()
-    {
-        let robot = taut_robot::planar::PlanarRobot::load(&a.robot)?;
-        let map = robot.static_workspace(nx, ny);
-        if let Some(file) = &a.csv {
-            write_atomic(file, crate::sew::planar::csv(&robot, &map).as_bytes())
-                .with_context(|| format!("writing {}", file.display()))?;
-        }
-        if a.json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&crate::sew::planar::json(&robot, &map))?
-            );
-        } else {
-            print!("{}", crate::sew::planar::text(&robot, &map));
-        }
-        return Ok(ExitCode::SUCCESS);
-    }
     let robot = Robot::load(&a.robot)?;
     let map = sew_map(&robot, nx, ny);
     if let Some(file) = &a.csv {

@@ -34,33 +34,20 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
     let (nx, ny) = (72, 112);
     let map = sew_map(robot, nx, ny);
     let (tmin, tmax) = tension_limits_n(robot);
-    let view = WorkspaceView {
-        width_m: robot.params.base.width_m,
-        height_m: robot.params.base.height_m,
-        nx,
-        ny,
-        cells: map.points.iter().map(|p| (p.x_m, p.y_m, p.class)).collect(),
-        exits: (0..2).map(|i| robot.exit_point(i)).collect(),
-        arm_base: Some(robot.base_joint()),
-        title: format!("{name}: static equilibrium workspace"),
-        exits_label: "cable exits A1, A2".into(),
-        feasible_label: format!("SEW: static tensions in ({tmin}, {tmax}] N"),
-        overload_label: format!("a static tension > {tmax} N"),
-        slack_label: format!("a static tension <= {tmin} N (slack)"),
+    let m = robot.cable_count();
+    let (feasible_label, overload_label, slack_label) = if robot.is_redundant() {
+        (
+            format!("tensions in [{tmin}, {tmax}] N hold the payload"),
+            format!("only with a tension > {tmax} N"),
+            format!("not even with unbounded tensions >= {tmin} N"),
+        )
+    } else {
+        (
+            format!("SEW: static tensions in ({tmin}, {tmax}] N"),
+            format!("a static tension > {tmax} N"),
+            format!("a static tension <= {tmin} N (slack)"),
+        )
     };
-    Ok(workspace_svg(name, &view, path))
-}
-
-/// The wrench-feasible static workspace of a planar robot of the family with the path on it.
-pub fn planar_workspace_figure(
-    name: &str,
-    robot: &taut_robot::planar::PlanarRobot,
-    path: &[(f64, f64)],
-) -> String {
-    let (nx, ny) = (72, 112);
-    let map = robot.static_workspace(nx, ny);
-    let b = robot.params.limits;
-    let (tmin, tmax, m) = (b.min_n(), b.max_n(), robot.cable_count());
     let view = WorkspaceView {
         width_m: robot.params.base.width_m,
         height_m: robot.params.base.height_m,
@@ -68,14 +55,18 @@ pub fn planar_workspace_figure(
         ny,
         cells: map.points.iter().map(|p| (p.x_m, p.y_m, p.class)).collect(),
         exits: (0..m).map(|i| robot.exit_point(i)).collect(),
-        arm_base: None,
-        title: format!("{name}: static workspace, {m} cables"),
-        exits_label: format!("cable exits A1..A{m}"),
-        feasible_label: format!("tensions in [{tmin}, {tmax}] N hold the payload"),
-        overload_label: format!("only with a tension > {tmax} N"),
-        slack_label: format!("not even with unbounded tensions >= {tmin} N"),
+        arm_base: robot.arm().map(|a| a.base_joint()),
+        title: format!("{name}: static equilibrium workspace"),
+        exits_label: if m == 2 {
+            "cable exits A1, A2".into()
+        } else {
+            format!("cable exits A1..A{m}")
+        },
+        feasible_label,
+        overload_label,
+        slack_label,
     };
-    workspace_svg(name, &view, path)
+    Ok(workspace_svg(name, &view, path))
 }
 
 /// Draw a [`WorkspaceView`] with `path` on it.

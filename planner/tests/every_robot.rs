@@ -1,0 +1,212 @@
+//! Every timing on every robot file of `assets/robots/` (the feature matrix of the planner): a
+//! short line through the middle of each robot's static workspace is planned with the quintic,
+//! time-optimal, smooth and rate-limited timings, and each plan's tensions are recomputed at
+//! off-grid times by a route independent of the planner's rows and of its verification: the
+//! robot crate's eq. 3-4 (`Robot::tensions`, Jacobian form) for robots whose cables span exactly
+//! the payload's freedom, and the exact QP distribution of the required wrench
+//! (`Robot::distribute_exact`) for redundant ones, which must exist at every sample.
+
+use std::path::Path as FsPath;
+use taut_planner::prelude::*;
+use taut_planner::settings::TensionRateLimit;
+use taut_robot::sew::{sew_map, SewClass};
+use taut_robot::Robot;
+
+fn robots() -> Vec<(String, Robot)> {
+    let dir = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 7, "{files:?}");
+    files
+        .into_iter()
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().to_string();
+            (name, Robot::load(&p).unwrap())
+        })
+        .collect()
+}
+
+/// A short line inside the static workspace: from the feasible grid cell nearest to the centroid
+/// of the feasible cells, 0.08 m in the first of eight directions whose end and midpoint are
+/// feasible too.
+fn line_for(r: &Robot) -> PathSpec {
+    let map = sew_map(r, 40, 40);
+    let feasible: Vec<_> = map
+        .points
+        .iter()
+        .filter(|p| p.class == SewClass::Feasible)
+        .collect();
+    assert!(feasible.len() > 20, "{}", r.params.name);
+    let (cx, cy) = feasible
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p.x_m, y + p.y_m));
+    let (cx, cy) = (cx / feasible.len() as f64, cy / feasible.len() as f64);
+    let start = feasible
+        .iter()
+        .min_by(|a, b| {
+            let da = (a.x_m - cx).powi(2) + (a.y_m - cy).powi(2);
+            let db = (b.x_m - cx).powi(2) + (b.y_m - cy).powi(2);
+            da.total_cmp(&db)
+        })
+        .unwrap();
+    let ok =
+        |x: f64, y: f64| taut_robot::sew::classify(r, nalgebra::Vector2::new(x, y)).0 == SewClass::Feasible;
+    for k in 0..8 {
+        let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
+        let (ex, ey) = (start.x_m + 0.08 * a.cos(), start.y_m + 0.08 * a.sin());
+        let (mx, my) = (0.5 * (start.x_m + ex), 0.5 * (start.y_m + ey));
+        if ok(ex, ey) && ok(mx, my) {
+            return PathSpec::Line(Line {
+                start_m: [start.x_m, start.y_m],
+                end_m: [ex, ey],
+            });
+        }
+    }
+    panic!("{}: no short line inside the static workspace", r.params.name);
+}
+
+fn request(r: &Robot, timing: TimingMethod) -> PlanRequest {
+    let mut settings = PlannerSettings {
+        timing,
+        grid_points: 200,
+        ..Default::default()
+    };
+    if timing == TimingMethod::RateLimited {
+        settings.tension_rate_max_n_per_s = Some(TensionRateLimit::Value(2000.0));
+        settings.rate_grid_points = Some(60);
+    }
+    PlanRequest {
+        path: line_for(r),
+        speed_limit: SpeedLimit::Value(0.5),
+        bounds: r.params.limits,
+        settings,
+    }
+}
+
+/// The tensions at `t` by the independent route of the module doc; `None` for a redundant robot
+/// where no tensions within the bounds exist.
+fn tensions(r: &Robot, p: &Plan, t: f64) -> Option<Vec<f64>> {
+    let s = p.sample(t);
+    let terms = r.dynamics(s.x).unwrap();
+    if !terms.redundant {
+        return Some(terms.tensions(s.xd, s.xdd).iter().copied().collect());
+    }
+    let w = terms.required_wrench(s.xd, s.xdd);
+    r.distribute_exact_within(s.x, w, p.request.bounds.min_n(), p.request.bounds.max_n())
+        .ok()
+        .map(|t| t.iter().copied().collect())
+}
+
+#[test]
+fn every_timing_plans_every_robot_within_its_bounds() {
+    for (name, r) in robots() {
+        for timing in [
+            TimingMethod::Quintic,
+            TimingMethod::TimeOptimal,
+            TimingMethod::Smooth,
+            TimingMethod::RateLimited,
+        ] {
+            let req = request(&r, timing);
+            let p = plan(&r, &req).unwrap_or_else(|e| panic!("{name} {timing}: {e}"));
+            assert!(p.verification.ok, "{name} {timing}");
+            assert_eq!(p.verification.tension_min_n.len(), r.cable_count(), "{name}");
+            assert!(p.tf_s > 0.0 && p.tf_s.is_finite());
+            let b = p.request.bounds;
+            let tol = 1e-6 * b.max_n();
+            for k in 0..997 {
+                let t = p.tf_s * ((k as f64 * 0.618_033_988_749_895 + 0.1) % 1.0);
+                let tau = tensions(&r, &p, t)
+                    .unwrap_or_else(|| panic!("{name} {timing}: no tensions within the bounds at t = {t}"));
+                for (i, v) in tau.iter().enumerate() {
+                    assert!(
+                        *v >= b.min_n() - tol && *v <= b.max_n() + tol,
+                        "{name} {timing}: cable {} at {v} N at t = {t} outside [{}, {}]",
+                        i + 1,
+                        b.min_n(),
+                        b.max_n()
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_time_optimal_timing_is_never_slower_than_the_quintic() {
+    for (name, r) in robots() {
+        let q = plan(&r, &request(&r, TimingMethod::Quintic)).unwrap();
+        let o = plan(&r, &request(&r, TimingMethod::TimeOptimal)).unwrap();
+        assert!(
+            o.tf_s <= q.tf_s * (1.0 + 1e-6),
+            "{name}: {} vs {}",
+            o.tf_s,
+            q.tf_s
+        );
+    }
+}
+
+/// The suspended two-cable robot swinging over the line of its exits: the top of the arc (0.65 m,
+/// above the exits at 0.554 m) is outside the static workspace (both cables pull down there), but
+/// at a speed with `v^2 / r > g` the motion needs a downward force, which the cables can give.
+/// The time-optimal timing finds it; an independent tension solve (Cramer's rule on the cable
+/// directions with `w = M (xdd - g)`) confirms every sample; the quintic (eq. 9-10) refuses the
+/// path and says why.
+#[test]
+fn a_swing_beyond_the_static_workspace_is_timed_and_holds() {
+    let r = robots()
+        .into_iter()
+        .find(|(n, _)| n == "point_mass_2cable")
+        .unwrap()
+        .1;
+    let arc = PathSpec::Arc(Arc {
+        center_m: [0.0, 0.2],
+        radius_m: 0.45,
+        start_angle_rad: 210f64.to_radians(),
+        sweep_rad: -240f64.to_radians(),
+    });
+    let top = nalgebra::Vector2::new(0.0, 0.65);
+    assert_eq!(taut_robot::sew::classify(&r, top).0, SewClass::Slack);
+    let mut req = PlanRequest {
+        path: arc,
+        speed_limit: SpeedLimit::Value(12.0),
+        bounds: r.params.limits,
+        settings: PlannerSettings {
+            timing: TimingMethod::TimeOptimal,
+            ..Default::default()
+        },
+    };
+    let p = plan(&r, &req).unwrap();
+    assert!(p.verification.ok);
+    let (mass, g) = (r.params.payload.mass_kg, r.gravity());
+    let mut fastest_at_top = 0.0f64;
+    for k in 0..20_011 {
+        let t = p.tf_s * k as f64 / 20_010.0;
+        let s = p.sample(t);
+        let w = mass * (s.xdd - g);
+        let (u1, u2) = (
+            (r.exit_point(0) - s.x).normalize(),
+            (r.exit_point(1) - s.x).normalize(),
+        );
+        let det = u1.x * u2.y - u1.y * u2.x;
+        let t1 = (w.x * u2.y - w.y * u2.x) / det;
+        let t2 = (u1.x * w.y - u1.y * w.x) / det;
+        let tol = 1e-6 * r.params.limits.max_n();
+        assert!(t1 >= -tol && t2 >= -tol, "t = {t}: {t1} {t2} N");
+        assert!(t1 <= r.params.limits.max_n() + tol && t2 <= r.params.limits.max_n() + tol);
+        if s.x.y > 0.554 {
+            fastest_at_top = fastest_at_top.max(s.xd.norm());
+        }
+    }
+    // above the exits the speed must exceed sqrt(g r) = 2.1 m/s
+    assert!(fastest_at_top > (9.81f64 * 0.45).sqrt(), "{fastest_at_top}");
+    req.settings.timing = TimingMethod::Quintic;
+    let e = plan(&r, &req).unwrap_err().to_string();
+    assert!(
+        e.contains("outside the static equilibrium workspace") && e.contains("time-optimal"),
+        "{e}"
+    );
+}
