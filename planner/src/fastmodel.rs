@@ -37,6 +37,11 @@ pub struct Loads {
     /// Motor torque split for time scaling: `u_i = r_i d_i + visc_i + rest_i` where `visc_i` is the
     /// viscous part (scales as `1/lambda`) and `rest_i` the part scaling as `1/lambda^2`.
     pub torque_viscous_nm: Vec<f64>,
+    /// The wrench the cables supply, N, and its static part (at rest at the same point).
+    pub wrench_n: Vector2<f64>,
+    pub static_wrench_n: Vector2<f64>,
+    /// The cables' unit vectors `e_i` (the columns of `W`).
+    pub unit: Vec<Vector2<f64>>,
 }
 
 impl Loads {
@@ -47,7 +52,42 @@ impl Loads {
             static_n: vec![0.0; m],
             torque_nm: vec![0.0; m],
             torque_viscous_nm: vec![0.0; m],
+            wrench_n: Vector2::zeros(),
+            static_wrench_n: Vector2::zeros(),
+            unit: vec![Vector2::zeros(); m],
         }
+    }
+
+    /// The largest `mu = 1/lambda` in `(0, 1]` up to which the wrench stays inside the zonotope of
+    /// tensions in `[lo, hi]` when the motion is slowed down by `lambda` (the static part stays,
+    /// the rest scales by `mu^2`), by the facet test: each facet normal `n_j = perp(e_j)` bounds
+    /// `n_j . w` between `-h(-n_j)` and `h(n_j)`, `h(n) = sum_i (n . e_i) mid + r |n . e_i|`. `None`
+    /// if the static wrench alone leaves it.
+    pub fn facet_rate(&self, lo: f64, hi: f64) -> Option<f64> {
+        let (mid, r) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let dynamic = self.wrench_n - self.static_wrench_n;
+        let mut mu = 1.0f64;
+        for ej in &self.unit {
+            let n = Vector2::new(-ej.y, ej.x);
+            let (mut centre, mut half) = (0.0, 0.0);
+            for ei in &self.unit {
+                let d = n.dot(ei);
+                centre += d * mid;
+                half += r * d.abs();
+            }
+            let (s, v) = (n.dot(&self.static_wrench_n), n.dot(&dynamic));
+            let (a, b) = (centre - half, centre + half);
+            if !(s >= a && s <= b) {
+                return None;
+            }
+            // s + v mu^2 within [a, b]
+            if v > 0.0 && s + v > b {
+                mu = mu.min(((b - s) / v).sqrt());
+            } else if v < 0.0 && s + v < a {
+                mu = mu.min(((a - s) / v).sqrt());
+            }
+        }
+        Some(mu)
     }
 }
 
@@ -135,6 +175,11 @@ impl FastModel {
     /// The number of cables.
     pub fn cable_count(&self) -> usize {
         self.exits.len()
+    }
+
+    /// More cables than the payload's degrees of freedom (the tensions are distributed)?
+    pub fn is_redundant(&self) -> bool {
+        self.robot.is_redundant()
     }
 
     /// A buffer for [`FastModel::loads_into`].
@@ -253,6 +298,8 @@ impl FastModel {
         out: &mut Loads,
     ) -> Result<(), Fault> {
         let (rhs_dyn, rhs_static) = self.wrenches(x, xd, xdd)?;
+        out.wrench_n = rhs_dyn;
+        out.static_wrench_n = rhs_static;
         let m = self.exits.len();
         // cables: unit vectors and inverse lengths (on the stack for up to 8 cables)
         let mut e_buf = [Vector2::zeros(); 8];
@@ -270,8 +317,9 @@ impl FastModel {
             let v = self.exits[i] - x;
             inv_len[i] = 1.0 / v.norm();
             e[i] = v * inv_len[i];
+            out.unit[i] = e[i];
         }
-        if m == 2 {
+        if !self.robot.is_redundant() {
             let det_s = cross(e[0], e[1]);
             if det_s.abs() < 1e-9 || !det_s.is_finite() {
                 return Err(Fault::Parallel(det_s));

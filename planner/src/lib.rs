@@ -46,7 +46,6 @@ pub mod path;
 pub mod path_spec;
 pub mod pipeline;
 pub mod plan;
-pub mod planar;
 pub mod profile;
 pub mod quintic;
 pub mod rate_limited;

@@ -218,6 +218,7 @@ pub fn verify_with<P: Path + ?Sized>(
     let (min_n, max_n) = (opts.bounds.min_n(), opts.bounds.max_n());
     let drives = model.drives();
     let m = drives.len();
+    let redundant = model.is_redundant();
     let samples = opts.samples;
     let mut v = Verification {
         samples,
@@ -303,8 +304,15 @@ pub fn verify_with<P: Path + ?Sized>(
             }
             prev[i] = [t1, t2, tau];
             if tau < aim_lo || tau > aim_hi {
-                let d = loads.static_n[i];
-                match largest_rate(d, 0.0, tau - d, aim_lo, aim_hi) {
+                // with more cables than degrees of freedom the tensions are distributed: the
+                // zonotope's facets give the scale in closed form instead
+                let mu = if redundant {
+                    loads.facet_rate(aim_lo, aim_hi)
+                } else {
+                    let d = loads.static_n[i];
+                    largest_rate(d, 0.0, tau - d, aim_lo, aim_hi)
+                };
+                match mu {
                     Some(mu) => mu_min = mu_min.min(mu),
                     None => hopeless = true,
                 }

@@ -19,8 +19,14 @@
 //! returned after one 2 x 2 solve. The cost is at most `3^m` such solves (81 for `m = 4`).
 //!
 //! Why not an interior-point solver (`clarabel`): this is exact (no iteration tolerance), needs no
-//! setup per call, and for the family's `m <= 4` costs about a microsecond, which the controller
-//! can afford at every 1 kHz tick.
+//! setup per call, and for `m <= 4` costs about a microsecond, which the controller can afford at
+//! every 1 kHz tick. Its cost grows as `3^m`, so above [`ENUMERATION_MAX_CABLES`] cables the same
+//! QP is solved through its dual ([`Robot::distribute_dual`]): `T(nu) = clamp(T_mid + W^T nu)` for
+//! the multipliers `nu` of `W T = w`, which minimise the convex, piecewise quadratic
+//! `phi(nu) = sum_i h(T_mid + u_i . nu) - w . nu` (`h' = clamp`); a semismooth Newton step on
+//! `grad phi = W T(nu) - w` (Jacobian `sum_free u_i u_i^T`) with a backtracking line search on `phi`,
+//! a few steps of `O(m)` each. Whether any tensions exist is decided first by the zonotope's facet
+//! test ([`Robot::wrench_feasible`], `O(m^2)`).
 
 use crate::model::Robot;
 use nalgebra::{DMatrix, DVector, Vector2};
@@ -43,6 +49,10 @@ pub enum DistributionError {
 
 /// `|a x b|` below this (unit vectors) counts as parallel.
 const PARALLEL: f64 = 1e-12;
+
+/// Up to this many cables the exact distribution enumerates active sets (at most `3^m` 2 x 2
+/// solves, 729 for 6 cables); above, it solves the dual ([`Robot::distribute_dual`]).
+pub const ENUMERATION_MAX_CABLES: usize = 6;
 
 /// The free tensions of one active set: `T_F` minimising `sum_F (T_i - mid)^2` subject to
 /// `sum_F T_i u_i = rest`, written into `out` (indexed like `free`); `None` if no tensions of the
@@ -157,6 +167,9 @@ impl Robot {
     ) -> Result<DVector<f64>, DistributionError> {
         if self.is_degenerate(x) {
             return Err(DistributionError::Degenerate { point: x });
+        }
+        if self.cable_count() > ENUMERATION_MAX_CABLES {
+            return self.distribute_dual(x, w, lo, hi);
         }
         let u = self.unit_vectors(x);
         let m = u.len();
@@ -313,5 +326,122 @@ impl Robot {
         Ok(self
             .distribute_exact_within(x, w, bounds.min_n(), bounds.max_n())
             .ok())
+    }
+}
+
+/// `h(z)` with `h' = clamp(z, lo, hi)`: `z^2 / 2` inside, continued linearly outside.
+#[inline]
+fn clamp_potential(z: f64, lo: f64, hi: f64) -> f64 {
+    if z < lo {
+        lo * z - 0.5 * lo * lo
+    } else if z > hi {
+        hi * z - 0.5 * hi * hi
+    } else {
+        0.5 * z * z
+    }
+}
+
+impl Robot {
+    /// The exact distribution of [`Robot::distribute_exact_within`] through the QP's dual, for any
+    /// number of cables (see the module [`crate::distribution`]): `T = clamp(T_mid + W^T nu)`
+    /// with `W T = w` to `1e-9` of the bounds. The facet test decides feasibility first.
+    pub fn distribute_dual(
+        &self,
+        x: Vector2<f64>,
+        w: Vector2<f64>,
+        lo: f64,
+        hi: f64,
+    ) -> Result<DVector<f64>, DistributionError> {
+        if self.is_degenerate(x) {
+            return Err(DistributionError::Degenerate { point: x });
+        }
+        let infeasible = DistributionError::Infeasible {
+            point: x,
+            wrench: w,
+            min_n: lo,
+            max_n: hi,
+        };
+        if self.with_bounds_n(lo, hi).wrench_feasible(x, w, 0.0).is_err() {
+            return Err(infeasible);
+        }
+        let u = self.unit_vectors(x);
+        let mid = 0.5 * (lo + hi);
+        let tol = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
+        let phi = |nu: Vector2<f64>| -> f64 {
+            u.iter()
+                .map(|ui| clamp_potential(mid + ui.dot(&nu), lo, hi))
+                .sum::<f64>()
+                - w.dot(&nu)
+        };
+        let residual = |nu: Vector2<f64>| -> Vector2<f64> {
+            u.iter()
+                .fold(-w, |acc, ui| acc + ui * (mid + ui.dot(&nu)).clamp(lo, hi))
+        };
+        // start from the unconstrained minimum-norm multipliers
+        let (mut g00, mut g01, mut g11) = (0.0, 0.0, 0.0);
+        let mut su = Vector2::zeros();
+        for ui in &u {
+            g00 += ui.x * ui.x;
+            g01 += ui.x * ui.y;
+            g11 += ui.y * ui.y;
+            su += ui;
+        }
+        let det = g00 * g11 - g01 * g01;
+        let r0 = w - mid * su;
+        let mut nu = Vector2::new(g11 * r0.x - g01 * r0.y, g00 * r0.y - g01 * r0.x) / det;
+        let scale = (hi - lo).max(1.0);
+        for _ in 0..200 {
+            let f = residual(nu);
+            if f.norm() <= tol {
+                break;
+            }
+            // Newton direction on the free cables (regularised), else steepest descent
+            let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+            for ui in &u {
+                let z = mid + ui.dot(&nu);
+                if z > lo && z < hi {
+                    a += ui.x * ui.x;
+                    b += ui.x * ui.y;
+                    c += ui.y * ui.y;
+                }
+            }
+            let eps = 1e-12 * (a + c).max(1.0) + 1e-14;
+            let (a, c) = (a + eps, c + eps);
+            let det = a * c - b * b;
+            let dir = if det > 1e-18 {
+                -Vector2::new(c * f.x - b * f.y, a * f.y - b * f.x) / det
+            } else {
+                -f / scale
+            };
+            // backtracking on phi (convex and C1, so this descends)
+            let (p0, slope) = (phi(nu), f.dot(&dir));
+            let mut t = 1.0;
+            let mut next = nu + dir;
+            for _ in 0..60 {
+                next = nu + t * dir;
+                if phi(next) <= p0 + 1e-4 * t * slope {
+                    break;
+                }
+                t *= 0.5;
+            }
+            nu = next;
+        }
+        let t: Vec<f64> = u.iter().map(|ui| (mid + ui.dot(&nu)).clamp(lo, hi)).collect();
+        let back = u.iter().zip(&t).fold(-w, |acc, (ui, ti)| acc + ui * *ti);
+        // on the zonotope's boundary the multipliers run off to infinity: accept the tensions when
+        // they give the wrench to a relative 1e-7
+        if back.norm() <= 1e-7 * scale.max(w.norm()) {
+            Ok(DVector::from_vec(t))
+        } else {
+            Err(infeasible)
+        }
+    }
+
+    /// The same robot with tension bounds `[lo, hi]` (for tests of a distribution's bounds).
+    fn with_bounds_n(&self, lo: f64, hi: f64) -> Robot {
+        match crate::TensionBounds::new(lo, hi) {
+            Ok(b) => self.with_bounds(b),
+            Err(_) => self.clone(),
+        }
     }
 }
