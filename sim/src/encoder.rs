@@ -66,10 +66,13 @@ impl EdgeEncoder {
     }
 }
 
-/// `n` encoder phases in `[0, 1)` drawn from `seed` (reproducible, independent of the noise stream).
-pub fn encoder_phases<const N: usize>(seed: u64) -> [f64; N] {
+/// `n` encoder phases in `[0, 1)` drawn from `seed` (reproducible, independent of the noise
+/// stream; the first `k` of `n + 1` phases are the `k` of `n`).
+pub fn encoder_phases(seed: u64, n: usize) -> Vec<f64> {
     let mut rng = Rng::new(seed ^ PHASE_STREAM);
-    [0.0; N].map(|_| (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+    (0..n)
+        .map(|_| (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+        .collect()
 }
 
 #[cfg(test)]
@@ -150,9 +153,10 @@ mod tests {
 
     #[test]
     fn phases_are_reproducible_from_the_seed() {
-        let a: [f64; 4] = encoder_phases(42);
-        assert_eq!(a, encoder_phases::<4>(42));
-        assert_ne!(a, encoder_phases::<4>(43));
+        let a = encoder_phases(42, 4);
+        assert_eq!(a, encoder_phases(42, 4));
+        assert_eq!(a[..3], encoder_phases(42, 3)[..]);
+        assert_ne!(a, encoder_phases(43, 4));
         assert!(a.iter().all(|&p| (0.0..1.0).contains(&p)));
         // the first phase by a second route: SplitMix64's first output for seed ^ stream
         let z = Rng::new(42 ^ PHASE_STREAM).next_u64();

@@ -1,59 +1,75 @@
 //! The logging interface. The physics and the controller never log; the run loop hands one
 //! [`TickSample`] per control tick and every [`SimEvent`] to a [`Recorder`].
+//!
+//! The sample's per-cable fields are `Vec`s with one entry per cable. The run loop owns one
+//! sample and refills it in place every tick (the vectors keep their storage), so a run allocates
+//! nothing per tick for its samples; a recorder that keeps samples clones them
+//! ([`MemoryRecorder`]).
 
 use crate::result::RunResult;
 pub use crate::result::SlackEvent;
+use crate::world::ArmState;
 use nalgebra::Vector2;
+use std::fmt::Write as _;
 use std::io::Write;
 
-/// Everything worth plotting at one control tick. Stable public layout.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Everything worth plotting at one control tick. Stable public layout; the per-cable fields
+/// have one entry per cable, in the robot file's order.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct TickSample {
     /// Simulated time, s.
     pub time_s: f64,
-    /// Planned TCP position, m, and velocity, m/s.
+    /// Planned payload position, m, and velocity, m/s.
     pub planned_x_m: Vector2<f64>,
     pub planned_xd_mps: Vector2<f64>,
-    /// True TCP position, m, and velocity, m/s.
+    /// True payload position, m, and velocity, m/s.
     pub true_x_m: Vector2<f64>,
     pub true_xd_mps: Vector2<f64>,
-    /// TCP by direct kinematics of the link encoders, m.
+    /// The payload from the encoders alone: the link encoders' direct kinematics where the robot
+    /// has an arm, the motor encoders' location where it has none, m.
     pub encoder_x_m: Vector2<f64>,
     /// The controller's velocity estimate, m/s.
     pub estimated_xd_mps: Vector2<f64>,
     /// True cable tensions at `time_s`, N.
-    pub tension_n: [f64; 2],
+    pub tension_n: Vec<f64>,
     /// True cable tensions averaged over the physics steps of the control period that ends at
     /// `time_s` (steps at `time_s - T + j dt`, `j = 0..T/dt`; at `time_s = 0` the instantaneous
     /// value), N. The held motor torque makes the tension ripple at the control rate; a sample taken
     /// always at the same phase of that ripple is biased, the period mean is not.
-    pub tension_mean_n: [f64; 2],
+    pub tension_mean_n: Vec<f64>,
     /// Tensions the controller commands, N.
-    pub commanded_tension_n: [f64; 2],
-    /// Model tensions along the plan (eq. 4), N.
-    pub planned_tension_n: [f64; 2],
+    pub commanded_tension_n: Vec<f64>,
+    /// Model tensions along the plan, N.
+    pub planned_tension_n: Vec<f64>,
     /// Motor torques applied until the next tick (saturated), N m.
-    pub motor_torque_nm: [f64; 2],
+    pub motor_torque_nm: Vec<f64>,
     /// True pulley angles, rad.
-    pub pulley_angle_rad: [f64; 2],
-    /// True arm angles: `phi1` and `phi2r = phi2 - phi1`, rad.
-    pub phi1_rad: f64,
-    pub phi2r_rad: f64,
+    pub pulley_angle_rad: Vec<f64>,
+    /// The true arm joints: `phi1` and `phi2r = phi2 - phi1`, rad, and their rates, rad/s
+    /// (`None`: the robot has no arm).
+    pub arm: Option<ArmState>,
     /// Is each cable slack (no tension)?
-    pub slack: [bool; 2],
+    pub slack: Vec<bool>,
     /// The torque the current loop delivers at `time_s` (after the actuation delay and the lag;
     /// `motor_torque_nm` is the delayed command it follows), N m.
-    pub drive_torque_nm: [f64; 2],
+    pub drive_torque_nm: Vec<f64>,
     /// Drive friction torque of the last physics step (viscous part included), N m.
-    pub friction_torque_nm: [f64; 2],
+    pub friction_torque_nm: Vec<f64>,
     /// Wrap angle of each cable on its guide pulley, rad (0 for a point exit).
-    pub wrap_angle_rad: [f64; 2],
+    pub wrap_angle_rad: Vec<f64>,
+}
+
+impl TickSample {
+    /// The number of cables.
+    pub fn cable_count(&self) -> usize {
+        self.tension_n.len()
+    }
 }
 
 /// Something that happened between ticks (detected at physics-step resolution).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SimEvent {
-    /// Cable `cable` (1 or 2) went slack at `time_s`.
+    /// Cable `cable` (1-based) went slack at `time_s`.
     SlackStart { cable: usize, time_s: f64 },
     /// A slack interval ended.
     SlackEnd(SlackEvent),
@@ -80,7 +96,7 @@ pub struct NullRecorder;
 
 impl Recorder for NullRecorder {}
 
-/// Keeps every sample and event in memory.
+/// Keeps every sample and event in memory (for tests and CSV; a long run's samples grow with it).
 #[derive(Debug, Clone, Default)]
 pub struct MemoryRecorder {
     pub samples: Vec<TickSample>,
@@ -88,23 +104,75 @@ pub struct MemoryRecorder {
     pub result: Option<RunResult>,
 }
 
+/// The per-cable columns of the CSV before the arm's, as (prefix, suffix): `tension1_n`, ...
+const CABLE_COLUMNS: [(&str, &str); 6] = [
+    ("tension", "_n"),
+    ("tension_mean", "_n"),
+    ("commanded_tension", "_n"),
+    ("planned_tension", "_n"),
+    ("motor_torque", "_nm"),
+    ("pulley_angle", "_rad"),
+];
+
+/// The per-cable columns after the slack flags.
+const EXTRA_COLUMNS: [(&str, &str); 3] = [
+    ("drive_torque", "_nm"),
+    ("friction_torque", "_nm"),
+    ("wrap_angle", "_rad"),
+];
+
 impl MemoryRecorder {
     /// An empty recorder.
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// The CSV header matching [`MemoryRecorder::write_csv`].
+    /// The CSV header of the paper's machine (two cables and the arm), [`MemoryRecorder::csv_header`]`(2, true)`.
     pub const CSV_HEADER: &'static str = "time_s,planned_x_m,planned_y_m,planned_xd_mps,planned_yd_mps,\
 true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_mps,estimated_yd_mps,\
 tension1_n,tension2_n,tension_mean1_n,tension_mean2_n,commanded_tension1_n,commanded_tension2_n,planned_tension1_n,planned_tension2_n,\
 motor_torque1_nm,motor_torque2_nm,pulley_angle1_rad,pulley_angle2_rad,phi1_rad,phi2r_rad,slack1,slack2,\
 drive_torque1_nm,drive_torque2_nm,friction_torque1_nm,friction_torque2_nm,wrap_angle1_rad,wrap_angle2_rad";
 
-    /// Write all samples as CSV (header, then one row per tick, full f64 precision).
+    /// The CSV header for `cables` cables, with the arm's `phi1_rad,phi2r_rad` columns if `arm`:
+    /// time, planned, true and encoder position, velocities, then per cable `i = 1..m` the
+    /// tensions, mean, commanded and planned tensions, motor torques, pulley angles, (the arm's
+    /// angles,) the slack flags, drive and friction torques and wrap angles.
+    pub fn csv_header(cables: usize, arm: bool) -> String {
+        let mut h = String::from(
+            "time_s,planned_x_m,planned_y_m,planned_xd_mps,planned_yd_mps,\
+true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_mps,estimated_yd_mps",
+        );
+        let group = |h: &mut String, prefix: &str, suffix: &str| {
+            for i in 1..=cables {
+                let _ = write!(h, ",{prefix}{i}{suffix}");
+            }
+        };
+        for (p, s) in CABLE_COLUMNS {
+            group(&mut h, p, s);
+        }
+        if arm {
+            h.push_str(",phi1_rad,phi2r_rad");
+        }
+        group(&mut h, "slack", "");
+        for (p, s) in EXTRA_COLUMNS {
+            group(&mut h, p, s);
+        }
+        h
+    }
+
+    /// Write all samples as CSV (the header of [`MemoryRecorder::csv_header`] for the first
+    /// sample's cable count and arm, or [`MemoryRecorder::CSV_HEADER`] without samples; then one
+    /// row per tick, full f64 precision).
     pub fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        writeln!(w, "{}", Self::CSV_HEADER)?;
+        let (m, arm) = self
+            .samples
+            .first()
+            .map_or((2, true), |s| (s.cable_count(), s.arm.is_some()));
+        writeln!(w, "{}", Self::csv_header(m, arm))?;
+        let mut line = String::with_capacity(512);
         for s in &self.samples {
+            line.clear();
             let v = [
                 s.time_s,
                 s.planned_x_m.x,
@@ -119,36 +187,33 @@ drive_torque1_nm,drive_torque2_nm,friction_torque1_nm,friction_torque2_nm,wrap_a
                 s.encoder_x_m.y,
                 s.estimated_xd_mps.x,
                 s.estimated_xd_mps.y,
-                s.tension_n[0],
-                s.tension_n[1],
-                s.tension_mean_n[0],
-                s.tension_mean_n[1],
-                s.commanded_tension_n[0],
-                s.commanded_tension_n[1],
-                s.planned_tension_n[0],
-                s.planned_tension_n[1],
-                s.motor_torque_nm[0],
-                s.motor_torque_nm[1],
-                s.pulley_angle_rad[0],
-                s.pulley_angle_rad[1],
-                s.phi1_rad,
-                s.phi2r_rad,
             ];
-            let mut line = String::with_capacity(512);
             for x in v {
-                line.push_str(&format!("{x},"));
+                let _ = write!(line, "{x},");
             }
-            line.push_str(&format!("{},{}", s.slack[0] as u8, s.slack[1] as u8));
-            let extra = [
-                s.drive_torque_nm[0],
-                s.drive_torque_nm[1],
-                s.friction_torque_nm[0],
-                s.friction_torque_nm[1],
-                s.wrap_angle_rad[0],
-                s.wrap_angle_rad[1],
-            ];
-            for x in extra {
-                line.push_str(&format!(",{x}"));
+            for group in [
+                &s.tension_n,
+                &s.tension_mean_n,
+                &s.commanded_tension_n,
+                &s.planned_tension_n,
+                &s.motor_torque_nm,
+                &s.pulley_angle_rad,
+            ] {
+                for x in group {
+                    let _ = write!(line, "{x},");
+                }
+            }
+            if let Some(a) = s.arm {
+                let _ = write!(line, "{},{},", a.phi1_rad, a.phi2r_rad);
+            }
+            for (i, b) in s.slack.iter().enumerate() {
+                let sep = if i == 0 { "" } else { "," };
+                let _ = write!(line, "{sep}{}", *b as u8);
+            }
+            for group in [&s.drive_torque_nm, &s.friction_torque_nm, &s.wrap_angle_rad] {
+                for x in group {
+                    let _ = write!(line, ",{x}");
+                }
             }
             writeln!(w, "{line}")?;
         }
@@ -158,7 +223,7 @@ drive_torque1_nm,drive_torque2_nm,friction_torque1_nm,friction_torque2_nm,wrap_a
 
 impl Recorder for MemoryRecorder {
     fn tick(&mut self, sample: &TickSample) {
-        self.samples.push(*sample);
+        self.samples.push(sample.clone());
     }
     fn event(&mut self, event: &SimEvent) {
         self.events.push(*event);
@@ -172,20 +237,60 @@ impl Recorder for MemoryRecorder {
 mod tests {
     use super::*;
 
-    #[test]
-    fn csv_rows_match_the_header() {
-        let mut r = MemoryRecorder::new();
-        r.tick(&TickSample {
+    fn sample(m: usize, arm: bool) -> TickSample {
+        let v = |k: f64| (0..m).map(|i| k + i as f64 / 8.0).collect::<Vec<f64>>();
+        TickSample {
             time_s: 0.5,
-            slack: [false, true],
+            tension_n: v(10.0),
+            tension_mean_n: v(11.0),
+            commanded_tension_n: v(12.0),
+            planned_tension_n: v(13.0),
+            motor_torque_nm: v(14.0),
+            pulley_angle_rad: v(15.0),
+            arm: arm.then(|| ArmState {
+                phi1_rad: -1.25,
+                phi2r_rad: 2.5,
+                ..Default::default()
+            }),
+            slack: (0..m).map(|i| i % 2 == 1).collect(),
+            drive_torque_nm: v(16.0),
+            friction_torque_nm: v(17.0),
+            wrap_angle_rad: v(18.0),
             ..Default::default()
-        });
-        let mut out = Vec::new();
-        r.write_csv(&mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 2);
-        assert_eq!(lines[0].split(',').count(), lines[1].split(',').count());
-        assert!(lines[1].starts_with("0.5,") && lines[1].contains(",0,1,"));
+        }
+    }
+
+    #[test]
+    fn the_header_of_the_paper_machine_is_the_published_one() {
+        assert_eq!(MemoryRecorder::csv_header(2, true), MemoryRecorder::CSV_HEADER);
+        let h = MemoryRecorder::csv_header(3, false);
+        assert!(h.contains(",pulley_angle3_rad,slack1,slack2,slack3,drive_torque1_nm,"), "{h}");
+        assert!(!h.contains("phi1"));
+    }
+
+    #[test]
+    fn csv_rows_match_the_header_and_name_each_value() {
+        for (m, arm) in [(2, true), (3, false), (4, false), (2, false)] {
+            let mut r = MemoryRecorder::new();
+            r.tick(&sample(m, arm));
+            let mut out = Vec::new();
+            r.write_csv(&mut out).unwrap();
+            let text = String::from_utf8(out).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            assert_eq!(lines.len(), 2);
+            let (head, row): (Vec<&str>, Vec<&str>) = (lines[0].split(',').collect(), lines[1].split(',').collect());
+            assert_eq!(head.len(), row.len(), "m = {m}, arm {arm}");
+            let at = |name: &str| row[head.iter().position(|h| *h == name).unwrap()];
+            // each column carries the value of its name
+            assert_eq!(at("time_s"), "0.5");
+            assert_eq!(at(&format!("tension{m}_n")), format!("{}", 10.0 + (m - 1) as f64 / 8.0));
+            assert_eq!(at("commanded_tension1_n"), "12");
+            assert_eq!(at(&format!("pulley_angle{m}_rad")), format!("{}", 15.0 + (m - 1) as f64 / 8.0));
+            assert_eq!((at("slack1"), at("slack2")), ("0", "1"));
+            assert_eq!(at(&format!("wrap_angle{m}_rad")), format!("{}", 18.0 + (m - 1) as f64 / 8.0));
+            if arm {
+                assert_eq!((at("phi1_rad"), at("phi2r_rad")), ("-1.25", "2.5"));
+            }
+        }
     }
 }

@@ -5,7 +5,7 @@ use serde::Serialize;
 /// A slack interval of one cable.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SlackEvent {
-    /// 1 or 2.
+    /// The cable, 1-based (the robot file's order).
     pub cable: usize,
     /// Start of the interval, s.
     pub start_s: f64,
@@ -14,7 +14,8 @@ pub struct SlackEvent {
 }
 
 /// Summary of one run. Everything except `wall_s`, `real_time_factor` and `us_per_step` is
-/// deterministic (see [`RunResult::without_timing`]).
+/// deterministic (see [`RunResult::without_timing`]). The per-cable fields have one entry per
+/// cable.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
     /// Physics steps and control ticks taken.
@@ -28,27 +29,31 @@ pub struct RunResult {
     pub wall_s: f64,
     pub real_time_factor: f64,
     pub us_per_step: f64,
-    /// `|x_planned(t) - x(t)|` of the true TCP over motion and settle time, sampled at every
+    /// `|x_planned(t) - x(t)|` of the true payload over motion and settle time, sampled at every
     /// control tick: maximum and RMS, m; time of the maximum, s.
     pub tracking_error_max_m: f64,
     pub tracking_error_rms_m: f64,
     pub time_of_max_error_s: f64,
-    /// The same for the TCP from the link encoders (what the paper judges), m.
+    /// The same for the payload from the encoders alone (the link encoders with an arm: what the
+    /// paper judges; the motor encoders without), m.
     pub encoder_tracking_error_max_m: f64,
     pub encoder_tracking_error_rms_m: f64,
-    /// True TCP error at the end of the run, m.
+    /// True payload error at the end of the run, m.
     pub final_error_m: f64,
     /// Extremes of the true tensions over every physics step, N, and their times, s.
-    pub tension_min_n: [f64; 2],
-    pub tension_max_n: [f64; 2],
-    pub time_of_tension_min_s: [f64; 2],
-    pub time_of_tension_max_s: [f64; 2],
+    pub tension_min_n: Vec<f64>,
+    pub tension_max_n: Vec<f64>,
+    pub time_of_tension_min_s: Vec<f64>,
+    pub time_of_tension_max_s: Vec<f64>,
     /// Slack intervals, in order of their start.
     pub slack_events: Vec<SlackEvent>,
     /// Largest applied motor torque magnitude, N m.
-    pub torque_max_nm: [f64; 2],
+    pub torque_max_nm: Vec<f64>,
     /// Control ticks at which a motor torque was saturated.
     pub saturated_ticks: u64,
+    /// Control ticks at which the tension distribution found no tensions within the bounds for
+    /// the commanded wrench (redundant robots; always 0 for unique tensions).
+    pub distribution_failed_ticks: u64,
 }
 
 impl RunResult {

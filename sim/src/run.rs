@@ -1,106 +1,51 @@
-//! The run loop: world, sensors and controller in the loop, statistics, telemetry.
+//! The run loop, one for every robot: world, sensors and controller in the loop, statistics and
+//! telemetry streamed to a [`Recorder`] tick by tick (nothing of the run is kept but its
+//! statistics and slack intervals; nothing is allocated per tick).
 
 use crate::actuator::{Delay, FirstOrderLag};
-use crate::config::RunConfig;
+use crate::config::{check_for_robot, RunConfig};
 use crate::controller::Controller;
 use crate::error::SimError;
-use crate::recorder::{Recorder, SimEvent, SlackEvent, TickSample};
+use crate::recorder::{Recorder, TickSample};
 use crate::result::RunResult;
 use crate::sensors::{Measurement, Sensors};
-use crate::world::{TrueState, World};
+use crate::stats::Stats;
+use crate::world::World;
 use std::time::Instant;
 use taut_robot::{Reference, Robot};
 
-/// Running statistics.
-struct Stats {
-    err_max: f64,
-    err_sq: f64,
-    err_time: f64,
-    enc_max: f64,
-    enc_sq: f64,
-    samples: u64,
-    t_min: [f64; 2],
-    t_max: [f64; 2],
-    t_min_at: [f64; 2],
-    t_max_at: [f64; 2],
-    torque_max: [f64; 2],
-    saturated: u64,
-    slack_since: [Option<f64>; 2],
-    slack_events: Vec<SlackEvent>,
-}
+/// Most physics steps one run may take (about 8 h of wall time at 3 us per step): a reference
+/// or settle time longer than that is refused before the run starts ([`planned_steps`]).
+pub const MAX_STEPS: u64 = 10_000_000_000;
 
-impl Stats {
-    fn new() -> Self {
-        Stats {
-            err_max: 0.0,
-            err_sq: 0.0,
-            err_time: 0.0,
-            enc_max: 0.0,
-            enc_sq: 0.0,
-            samples: 0,
-            t_min: [f64::INFINITY; 2],
-            t_max: [f64::NEG_INFINITY; 2],
-            t_min_at: [0.0; 2],
-            t_max_at: [0.0; 2],
-            torque_max: [0.0; 2],
-            saturated: 0,
-            slack_since: [None; 2],
-            slack_events: Vec::new(),
-        }
+/// The control ticks and physics steps a run of `reference` with `cfg` takes: `ceil((duration +
+/// settle_s) / T)` ticks of `steps_per_tick` steps. An error if the reference's duration is not a
+/// finite number >= 0 or the run would exceed [`MAX_STEPS`].
+pub fn planned_steps(reference: &dyn Reference, cfg: &RunConfig) -> Result<(u64, u64), SimError> {
+    let duration = reference.duration_s();
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(SimError::Reference(format!(
+            "duration {duration} s must be a finite number >= 0"
+        )));
     }
-
-    #[inline]
-    fn cables(&mut self, time_s: f64, tension: [f64; 2], slack: [bool; 2], recorder: &mut dyn Recorder) {
-        for i in 0..2 {
-            let v = tension[i];
-            if v < self.t_min[i] {
-                self.t_min[i] = v;
-                self.t_min_at[i] = time_s;
-            }
-            if v > self.t_max[i] {
-                self.t_max[i] = v;
-                self.t_max_at[i] = time_s;
-            }
-            match (slack[i], self.slack_since[i]) {
-                (true, None) => {
-                    self.slack_since[i] = Some(time_s);
-                    recorder.event(&SimEvent::SlackStart { cable: i + 1, time_s });
-                }
-                (false, Some(_)) => self.end_slack(i, time_s, recorder),
-                _ => {}
-            }
-        }
+    let sim = cfg.sim();
+    let per_tick = sim.steps_per_tick();
+    let tick_s = per_tick as f64 * sim.dt_s;
+    let total_s = duration + sim.settle_s;
+    let ticks = ((total_s / tick_s) * (1.0 - 1e-12)).ceil().max(0.0);
+    let steps = ticks * per_tick as f64;
+    if steps > MAX_STEPS as f64 {
+        return Err(SimError::config(
+            "sim.dt_s",
+            sim.dt_s,
+            format!(
+                "the run ({duration} s of motion + sim.settle_s = {} s) would take {steps:.3e} physics steps, \
+                 more than the cap of {MAX_STEPS:.0e}: use a larger sim.dt_s or a shorter run",
+                sim.settle_s
+            ),
+        ));
     }
-
-    /// End the slack interval of cable `i` (if one is open) at `end_s`.
-    fn end_slack(&mut self, i: usize, end_s: f64, recorder: &mut dyn Recorder) {
-        if let Some(start) = self.slack_since[i].take() {
-            let e = SlackEvent {
-                cable: i + 1,
-                start_s: start,
-                duration_s: end_s - start,
-            };
-            self.slack_events.push(e);
-            recorder.event(&SimEvent::SlackEnd(e));
-        }
-    }
-
-    fn close_slack(&mut self, end_s: f64, recorder: &mut dyn Recorder) {
-        for i in 0..2 {
-            self.end_slack(i, end_s, recorder);
-        }
-        self.slack_events
-            .sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then(a.cable.cmp(&b.cable)));
-    }
-}
-
-fn finite(s: &TrueState) -> bool {
-    let a = &s.arm;
-    [a.phi1_rad, a.phi2r_rad, a.phi1d_radps, a.phi2rd_radps]
-        .iter()
-        .chain(&s.pulley_angle_rad)
-        .chain(&s.pulley_rate_radps)
-        .all(|v| v.is_finite())
+    Ok((ticks as u64, ticks as u64 * per_tick as u64))
 }
 
 /// Run `reference` on the testbed built from `true_robot`, controlled with `true_robot` as its
@@ -114,12 +59,42 @@ pub fn simulate(
     simulate_plant(true_robot, true_robot, reference, cfg, recorder)
 }
 
+/// The plant and the model must be the same kind of machine: as many cables, an arm in both or
+/// in neither.
+fn check_plant(plant: &Robot, model: &Robot) -> Result<(), SimError> {
+    if plant.cable_count() != model.cable_count() {
+        return Err(SimError::config(
+            "plant cables",
+            plant.cable_count(),
+            format!(
+                "the plant must have as many cables as the controller's model ({})",
+                model.cable_count()
+            ),
+        ));
+    }
+    if plant.arm().is_some() != model.arm().is_some() {
+        let has = |r: &Robot| if r.arm().is_some() { "has" } else { "has no" };
+        return Err(SimError::config(
+            "plant arm",
+            has(plant),
+            format!(
+                "the plant {} [arm] and the controller's model {}: both must, or neither",
+                has(plant),
+                has(model)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Run `reference` on the testbed (world and encoders) built from `plant`, with the controller
 /// built from `model` (the nominal robot: it never sees `plant`): start in static equilibrium at
 /// the reference's start, simulate its duration plus `cfg.sim().settle_s`, control at
 /// `cfg.sim().control_rate_hz` with zero-order hold, the command delayed by
 /// `sim.actuation_delay_ticks` periods and passed through the current loop
-/// (`sim.torque_time_constant_s`, every physics step), and report to `recorder`.
+/// (`sim.torque_time_constant_s`, every physics step), and report every tick to `recorder`
+/// (asked at every tick whether to stop). The run keys must mean something for the robot
+/// ([`check_for_robot`]); plant and model must have the same cables and both an arm or neither.
 pub fn simulate_plant(
     plant: &Robot,
     model: &Robot,
@@ -127,117 +102,97 @@ pub fn simulate_plant(
     cfg: &RunConfig,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, SimError> {
-    let true_robot = plant;
+    check_plant(plant, model)?;
+    check_for_robot(cfg, plant)?;
+    let (ticks, _) = planned_steps(reference, cfg)?;
     let duration = reference.duration_s();
-    if !(duration.is_finite() && duration >= 0.0) {
-        return Err(SimError::Reference(format!(
-            "duration {duration} s must be a finite number >= 0"
-        )));
-    }
     let start = reference.start_m();
-    let mut world = World::new(true_robot, cfg, true)?;
+    let m = plant.cable_count();
+    let mut world = World::new(plant, cfg, true)?;
     let mut torque = world.start_at_rest(start)?;
     let s0 = world.state();
-    let home = Measurement {
-        phi1_rad: s0.arm.phi1_rad,
-        phi2r_rad: s0.arm.phi2r_rad,
-        pulley_angle_rad: s0.pulley_angle_rad,
-    };
-    let mut sensors = Sensors::new(true_robot, cfg.sensors(), home);
+    let mut meas = Measurement::of(s0);
+    let mut sensors = Sensors::new(plant, cfg.sensors(), &meas);
     let mut controller = Controller::new(model, cfg, start)?;
-    let torque_limit = [0, 1].map(|i| true_robot.params.cables[i].motor_torque_max_nm);
+    let torque_limit: Vec<f64> = plant.params.cables.iter().map(|c| c.motor_torque_max_nm).collect();
 
     let sim = cfg.sim();
     // the static holding torques act until the first delayed command arrives
-    let mut delay = Delay::new(sim.actuation_delay_ticks, torque);
+    let mut delay: Vec<Delay<f64>> = torque
+        .iter()
+        .map(|&u| Delay::new(sim.actuation_delay_ticks, u))
+        .collect();
     let tau_s = sim.torque_time_constant_s;
-    let mut lag = [
-        FirstOrderLag::new(tau_s, sim.dt_s, torque[0])?,
-        FirstOrderLag::new(tau_s, sim.dt_s, torque[1])?,
-    ];
+    let mut lag = torque
+        .iter()
+        .map(|&u| FirstOrderLag::new(tau_s, sim.dt_s, u))
+        .collect::<Result<Vec<_>, SimError>>()?;
     let per_tick = sim.steps_per_tick();
-    let tick_s = per_tick as f64 * sim.dt_s;
-    let total_s = duration + sim.settle_s;
-    let ticks = ((total_s / tick_s) * (1.0 - 1e-12)).ceil().max(0.0) as u64;
-    let mut st = Stats::new();
-    let mut tension_mean = [s0.cables[0].tension_n, s0.cables[1].tension_n];
+    let mut st = Stats::new(m);
+    let mut sample = TickSample {
+        tension_mean_n: s0.cables.iter().map(|c| c.tension_n).collect(),
+        ..TickSample::default()
+    };
+    let mut applied = vec![0.0; m];
+    let mut drive = vec![0.0; m];
+    let mut sum = vec![0.0; m];
     let wall = Instant::now();
 
     for k in 0..=ticks {
         let s = world.state();
-        if !finite(&s) {
+        if !s.is_finite() {
             return Err(SimError::Diverged {
                 time_s: s.time_s,
-                what: "non-finite arm or pulley state".into(),
+                what: "non-finite payload, arm or pulley state".into(),
             });
         }
-        let m = sensors.read(&s);
-        let out = controller.update(s.time_s, reference, &m)?;
+        sensors.read_into(s, &mut meas);
+        let out = controller.update(s.time_s, reference, &meas)?;
         let last = k == ticks;
         if !last {
-            torque = delay.push(out.torque_nm);
+            for (i, d) in delay.iter_mut().enumerate() {
+                torque[i] = d.push(out.torque_nm[i]);
+            }
         }
-        let applied = [0, 1].map(|i| torque[i].clamp(-torque_limit[i], torque_limit[i]));
+        for i in 0..m {
+            applied[i] = torque[i].clamp(-torque_limit[i], torque_limit[i]);
+        }
         if applied != torque {
             st.saturated += 1;
         }
+        st.failed += u64::from(out.distribution_failed);
         let err = (out.planned.x_m - s.x_m).norm();
         let enc = (out.planned.x_m - out.encoder_x_m).norm();
-        if err > st.err_max {
-            st.err_max = err;
-            st.err_time = s.time_s;
+        st.errors(s.time_s, err, enc);
+        for (mx, u) in st.torque_max.iter_mut().zip(&applied) {
+            *mx = mx.max(u.abs());
         }
-        st.err_sq += err * err;
-        st.enc_max = st.enc_max.max(enc);
-        st.enc_sq += enc * enc;
-        st.samples += 1;
-        for (m, u) in st.torque_max.iter_mut().zip(applied) {
-            *m = m.max(u.abs());
-        }
-        recorder.tick(&TickSample {
-            time_s: s.time_s,
-            planned_x_m: out.planned.x_m,
-            planned_xd_mps: out.planned.xd_mps,
-            true_x_m: s.x_m,
-            true_xd_mps: s.xd_mps,
-            encoder_x_m: out.encoder_x_m,
-            estimated_xd_mps: out.estimated_xd_mps,
-            tension_n: [s.cables[0].tension_n, s.cables[1].tension_n],
-            tension_mean_n: tension_mean,
-            commanded_tension_n: out.commanded_tension_n,
-            planned_tension_n: out.planned_tension_n,
-            motor_torque_nm: applied,
-            pulley_angle_rad: s.pulley_angle_rad,
-            phi1_rad: s.arm.phi1_rad,
-            phi2r_rad: s.arm.phi2r_rad,
-            slack: [s.cables[0].slack, s.cables[1].slack],
-            drive_torque_nm: [lag[0].output(), lag[1].output()],
-            friction_torque_nm: world.last_friction_nm(),
-            wrap_angle_rad: [s.cables[0].wrap_angle_rad, s.cables[1].wrap_angle_rad],
-        });
+        fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
+        recorder.tick(&sample);
         if recorder.stop_requested() {
             return Err(SimError::Interrupted { time_s: s.time_s });
         }
         if last {
-            st.cables(
-                s.time_s,
-                [s.cables[0].tension_n, s.cables[1].tension_n],
-                [s.cables[0].slack, s.cables[1].slack],
-                recorder,
-            );
+            for (i, c) in s.cables.iter().enumerate() {
+                st.cable(s.time_s, i, c.tension_n, c.slack, recorder);
+            }
             break;
         }
-        let mut sum = [0.0; 2];
+        sum.fill(0.0);
         for _ in 0..per_tick {
             let t = world.time_s();
-            let drive = [lag[0].step(applied[0]), lag[1].step(applied[1])];
-            let c = world.step(drive);
-            let (tension, slack) = ([c[0].tension_n, c[1].tension_n], [c[0].slack, c[1].slack]);
-            sum[0] += tension[0];
-            sum[1] += tension[1];
-            st.cables(t, tension, slack, recorder);
+            for (i, l) in lag.iter_mut().enumerate() {
+                drive[i] = l.step(applied[i]);
+            }
+            let c = world.step(&drive);
+            for (i, r) in c.iter().enumerate() {
+                sum[i] += r.tension_n;
+                st.cable(t, i, r.tension_n, r.slack, recorder);
+            }
         }
-        tension_mean = sum.map(|v| v / per_tick as f64);
+        for (mean, total) in sample.tension_mean_n.iter_mut().zip(&sum) {
+            *mean = total / per_tick as f64;
+        }
     }
     let wall_s = wall.elapsed().as_secs_f64();
     let end = world.state();
@@ -269,7 +224,42 @@ pub fn simulate_plant(
         slack_events: st.slack_events,
         torque_max_nm: st.torque_max,
         saturated_ticks: st.saturated,
+        distribution_failed_ticks: st.failed,
     };
     recorder.finish(&result);
     Ok(result)
+}
+
+/// Refill the loop's sample in place for the tick of state `s` (its vectors keep their storage;
+/// `tension_mean_n` is the loop's own, filled after each control period).
+fn fill_sample(
+    sample: &mut TickSample,
+    s: &crate::world::TrueState,
+    out: &crate::controller::ControlOutput,
+    applied: &[f64],
+    lag: &[FirstOrderLag],
+    friction_nm: &[f64],
+) {
+    sample.time_s = s.time_s;
+    sample.planned_x_m = out.planned.x_m;
+    sample.planned_xd_mps = out.planned.xd_mps;
+    sample.true_x_m = s.x_m;
+    sample.true_xd_mps = s.xd_mps;
+    sample.encoder_x_m = out.encoder_x_m;
+    sample.estimated_xd_mps = out.estimated_xd_mps;
+    let refill = |v: &mut Vec<f64>, it: &mut dyn Iterator<Item = f64>| {
+        v.clear();
+        v.extend(it);
+    };
+    refill(&mut sample.tension_n, &mut s.cables.iter().map(|c| c.tension_n));
+    refill(&mut sample.commanded_tension_n, &mut out.commanded_tension_n.iter().copied());
+    refill(&mut sample.planned_tension_n, &mut out.planned_tension_n.iter().copied());
+    refill(&mut sample.motor_torque_nm, &mut applied.iter().copied());
+    refill(&mut sample.pulley_angle_rad, &mut s.pulley_angle_rad.iter().copied());
+    refill(&mut sample.drive_torque_nm, &mut lag.iter().map(|l| l.output()));
+    refill(&mut sample.friction_torque_nm, &mut friction_nm.iter().copied());
+    refill(&mut sample.wrap_angle_rad, &mut s.cables.iter().map(|c| c.wrap_angle_rad));
+    sample.arm = s.arm;
+    sample.slack.clear();
+    sample.slack.extend(s.cables.iter().map(|c| c.slack));
 }

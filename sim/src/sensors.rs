@@ -1,14 +1,18 @@
-//! The only things the controller sees: incremental link encoders on `phi1` and `phi2r` and motor
-//! encoders on the pulleys.
+//! The only things the controller sees: a motor encoder on every drive pulley and, where the
+//! robot has an arm, incremental link encoders on `phi1` and `phi2r`.
 //!
 //! Each encoder is zeroed at the start pose (homing), so it reads
 //! `q_home + res round((q - q_home) / res + n)`, `res = 2 pi / counts_per_rev`, `n ~ N(0, sigma^2)`
-//! in counts (drawn only when `sigma > 0`). Rounding to the nearest count keeps the error of a
-//! noise-free reading within +-1/2 count and exactly zero at the start pose. With
+//! in counts (drawn only when `sigma > 0`: `link_noise_counts` for the link encoders,
+//! `motor_noise_counts` for the motor encoders). Rounding to the nearest count keeps the error of
+//! a noise-free reading within +-1/2 count and exactly zero at the start pose. With
 //! `quantise = false` the rounding is skipped (ideal encoders, for numerical studies). With
 //! `quantise = "edges"` each encoder counts the lines it crosses ([`crate::encoder::EdgeEncoder`],
 //! its line phase drawn from the seed by [`crate::encoder::encoder_phases`]): the reading is
 //! `edge.read(q + res n)`, off by up to one count and biased by the phase.
+//!
+//! Order of the noise draws and of the line phases: `phi1`, `phi2r` (with an arm), then the motor
+//! encoders in cable order.
 
 use crate::config::{Quantise, SensorConfig};
 use crate::encoder::{encoder_phases, EdgeEncoder};
@@ -18,107 +22,142 @@ use crate::world::TrueState;
 use std::f64::consts::TAU;
 use taut_robot::Robot;
 
-/// One reading of all four encoders.
+/// The link encoders' reading (robots with an arm).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measurement {
+pub struct LinkReading {
     /// `phi1`, rad.
     pub phi1_rad: f64,
     /// `phi2r = phi2 - phi1`, rad.
     pub phi2r_rad: f64,
-    /// `beta_i`, rad.
-    pub pulley_angle_rad: [f64; 2],
+}
+
+/// One reading of every encoder.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Measurement {
+    /// The link encoders (`None`: the robot has no arm).
+    pub link: Option<LinkReading>,
+    /// `beta_i`, rad, one per cable.
+    pub pulley_angle_rad: Vec<f64>,
+}
+
+impl Measurement {
+    /// What the encoders read at the true state `s` (the homing pose of [`Sensors::new`]).
+    pub fn of(s: &TrueState) -> Measurement {
+        Measurement {
+            link: s.arm.map(|a| LinkReading {
+                phi1_rad: a.phi1_rad,
+                phi2r_rad: a.phi2r_rad,
+            }),
+            pulley_angle_rad: s.pulley_angle_rad.clone(),
+        }
+    }
+}
+
+/// One encoder: resolution, homing angle, its edge model.
+#[derive(Debug, Clone, Copy)]
+struct Encoder {
+    res_rad: f64,
+    home_rad: f64,
+    edge: EdgeEncoder,
+}
+
+impl Encoder {
+    fn new(counts_per_rev: u32, home_rad: f64, phase: f64) -> Self {
+        Encoder {
+            res_rad: TAU / counts_per_rev as f64,
+            home_rad,
+            edge: EdgeEncoder::new(counts_per_rev, home_rad, phase),
+        }
+    }
 }
 
 /// The encoder set with its noise source.
 #[derive(Debug, Clone)]
 pub struct Sensors {
-    link_res_rad: f64,
-    motor_res_rad: [f64; 2],
-    home: Measurement,
+    /// `phi1`, `phi2r`.
+    link: Option<[Encoder; 2]>,
+    motors: Vec<Encoder>,
     link_noise: f64,
     motor_noise: f64,
     quantise: Quantise,
-    /// `phi1`, `phi2r`, pulley 1, pulley 2 (used with [`Quantise::Edges`]).
-    edges: [EdgeEncoder; 4],
     rng: Rng,
 }
 
 impl Sensors {
-    /// Encoders of `robot`, homed at `home` (the true start pose).
-    pub fn new(robot: &Robot, cfg: &SensorConfig, home: Measurement) -> Self {
+    /// Encoders of `robot`, homed at `home` (the true start pose; its link reading must be
+    /// present exactly when the robot has an arm).
+    pub fn new(robot: &Robot, cfg: &SensorConfig, home: &Measurement) -> Self {
         let p = &robot.params;
-        let phase: [f64; 4] = encoder_phases(cfg.seed);
-        let (lc, mc) = (
-            p.arm.link_encoder_counts_per_rev,
+        let m = p.cables.len();
+        let link_counts = p.arm.as_ref().map(|a| a.link_encoder_counts_per_rev);
+        let n = m + if link_counts.is_some() { 2 } else { 0 };
+        let phase = encoder_phases(cfg.seed, n);
+        let link = link_counts.zip(home.link).map(|(lc, h)| {
             [
-                p.cables[0].motor_encoder_counts_per_rev,
-                p.cables[1].motor_encoder_counts_per_rev,
-            ],
-        );
-        let edges = [
-            EdgeEncoder::new(lc, home.phi1_rad, phase[0]),
-            EdgeEncoder::new(lc, home.phi2r_rad, phase[1]),
-            EdgeEncoder::new(mc[0], home.pulley_angle_rad[0], phase[2]),
-            EdgeEncoder::new(mc[1], home.pulley_angle_rad[1], phase[3]),
-        ];
+                Encoder::new(lc, h.phi1_rad, phase[0]),
+                Encoder::new(lc, h.phi2r_rad, phase[1]),
+            ]
+        });
+        let first_motor = n - m;
+        let motors = (0..m)
+            .map(|i| {
+                Encoder::new(
+                    p.cables[i].motor_encoder_counts_per_rev,
+                    home.pulley_angle_rad[i],
+                    phase[first_motor + i],
+                )
+            })
+            .collect();
         Sensors {
-            link_res_rad: TAU / p.arm.link_encoder_counts_per_rev as f64,
-            motor_res_rad: [0, 1].map(|i| TAU / p.cables[i].motor_encoder_counts_per_rev as f64),
-            home,
+            link,
+            motors,
             link_noise: cfg.link_noise_counts,
             motor_noise: cfg.motor_noise_counts,
             quantise: cfg.quantise,
-            edges,
             rng: Rng::new(cfg.seed),
         }
     }
 
-    /// Radians per count of the link encoders.
-    pub fn link_resolution_rad(&self) -> f64 {
-        self.link_res_rad
+    /// Radians per count of the link encoders (`None` without an arm).
+    pub fn link_resolution_rad(&self) -> Option<f64> {
+        self.link.map(|l| l[0].res_rad)
     }
 
-    fn quantise(&mut self, which: usize, q: f64, home: f64, res: f64, sigma: f64) -> f64 {
-        let noise = if sigma > 0.0 {
-            sigma * self.rng.normal()
-        } else {
-            0.0
-        };
-        if self.quantise == Quantise::Edges {
-            return self.edges[which].read(q + res * noise);
+    fn quantise(rng: &mut Rng, quantise: Quantise, e: &Encoder, q: f64, sigma: f64) -> f64 {
+        let noise = if sigma > 0.0 { sigma * rng.normal() } else { 0.0 };
+        let (home, res) = (e.home_rad, e.res_rad);
+        if quantise == Quantise::Edges {
+            return e.edge.read(q + res * noise);
         }
         let counts = (q - home) / res + noise;
         home + res
-            * if self.quantise == Quantise::Round {
+            * if quantise == Quantise::Round {
                 counts.round()
             } else {
                 counts
             }
     }
 
-    /// Read all encoders.
-    pub fn read(&mut self, s: &TrueState) -> Measurement {
-        let (lr, ln, mn) = (self.link_res_rad, self.link_noise, self.motor_noise);
-        let h = self.home;
-        Measurement {
-            phi1_rad: self.quantise(0, s.arm.phi1_rad, h.phi1_rad, lr, ln),
-            phi2r_rad: self.quantise(1, s.arm.phi2r_rad, h.phi2r_rad, lr, ln),
-            pulley_angle_rad: [
-                self.quantise(
-                    2,
-                    s.pulley_angle_rad[0],
-                    h.pulley_angle_rad[0],
-                    self.motor_res_rad[0],
-                    mn,
-                ),
-                self.quantise(
-                    3,
-                    s.pulley_angle_rad[1],
-                    h.pulley_angle_rad[1],
-                    self.motor_res_rad[1],
-                    mn,
-                ),
-            ],
+    /// Read every encoder into `out` (which keeps its storage: no allocation once sized).
+    pub fn read_into(&mut self, s: &TrueState, out: &mut Measurement) {
+        let (q, ln, mn) = (self.quantise, self.link_noise, self.motor_noise);
+        out.link = match (&self.link, s.arm) {
+            (Some(l), Some(a)) => Some(LinkReading {
+                phi1_rad: Self::quantise(&mut self.rng, q, &l[0], a.phi1_rad, ln),
+                phi2r_rad: Self::quantise(&mut self.rng, q, &l[1], a.phi2r_rad, ln),
+            }),
+            _ => None,
+        };
+        out.pulley_angle_rad.resize(self.motors.len(), 0.0);
+        for (i, e) in self.motors.iter().enumerate() {
+            out.pulley_angle_rad[i] = Self::quantise(&mut self.rng, q, e, s.pulley_angle_rad[i], mn);
         }
+    }
+
+    /// Read every encoder.
+    pub fn read(&mut self, s: &TrueState) -> Measurement {
+        let mut m = Measurement::default();
+        self.read_into(s, &mut m);
+        m
     }
 }

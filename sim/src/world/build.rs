@@ -1,17 +1,20 @@
-//! Building the world: the rapier sets, bodies with the arm's mass properties, the multibody
-//! joints of the arm and the pulleys, their degrees of freedom.
+//! Building the world: the rapier sets, the payload (the arm's bodies with their mass properties
+//! and multibody joints, or one free body), the pulleys, their degrees of freedom.
 
-use super::{Dof, Drive, Rotor, Stepper, World};
+use super::rotor::{Pulley, Rotor};
+use super::{ArmBodies, Carrier, Dof, Drive, Stepper, TrueState, World};
 use crate::cable::{Cable, CableReading};
 use crate::config::{PayloadJoint, PulleyLayout, RunConfig, SimConfig};
 use crate::convert::to_rapier;
 use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
+use nalgebra::Vector2;
 use rapier2d_f64::prelude::{
     BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
     MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder,
     RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
 };
+use taut_robot::params::ArmParams;
 use taut_robot::Robot;
 
 /// The rapier sets (all required by `PhysicsPipeline::step`, most stay empty).
@@ -30,15 +33,19 @@ pub(crate) struct Engine {
     pub(crate) ccd: CCDSolver,
     /// The world's multibodies (the arm's, and the pulleys' own in the Separate layout).
     pub(crate) multibodies: Vec<MultibodyIndex>,
+    /// The dynamic bodies on no joint (the free payload).
+    pub(crate) free_bodies: Vec<RigidBodyHandle>,
+    /// Scratch of the direct multibody step, one entry per dof of the largest multibody.
+    pub(crate) increment: Vec<f64>,
     /// How [`Engine::step`] advances them.
     pub(crate) stepper: Stepper,
 }
 
 impl Engine {
-    /// An empty world of `[sim]`'s step and substeps under gravity `g` (along -Y): nothing can
-    /// collide (no colliders) and no constraint needs stabilising, so CCD and the (empty)
-    /// stabilization and PGS passes are off; rapier's full pipeline until a stepper is chosen.
-    pub(crate) fn new(sim: &SimConfig, gravity_mps2: f64) -> Engine {
+    /// An empty world of `[sim]`'s step and substeps under gravity `g`: nothing can collide (no
+    /// colliders) and no constraint needs stabilising, so CCD and the (empty) stabilization and
+    /// PGS passes are off; rapier's full pipeline until a stepper is chosen.
+    pub(crate) fn new(sim: &SimConfig, gravity_mps2: Vector2<f64>) -> Engine {
         let params = IntegrationParameters {
             dt: sim.dt_s,
             // the number of substeps per step
@@ -53,7 +60,7 @@ impl Engine {
         Engine {
             pipeline,
             params,
-            gravity: Vector::new(0.0, -gravity_mps2),
+            gravity: to_rapier(gravity_mps2),
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),
@@ -64,6 +71,8 @@ impl Engine {
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
             multibodies: Vec::new(),
+            free_bodies: Vec::new(),
+            increment: Vec::new(),
             stepper: Stepper::Pipeline,
         }
     }
@@ -95,24 +104,39 @@ impl Engine {
             &(),
         );
     }
+
+    fn dof(&self, h: RigidBodyHandle) -> Result<Dof, SimError> {
+        let id = *self
+            .multibody_joints
+            .rigid_body_link(h)
+            .ok_or_else(|| world_err("link"))?;
+        let mb = self
+            .multibody_joints
+            .get_multibody(id.multibody)
+            .ok_or_else(|| world_err("multibody"))?;
+        let link = mb.link(id.id).ok_or_else(|| world_err("link id"))?;
+        Ok(Dof {
+            mb: id.multibody,
+            link: id.id,
+            index: link.assembly_id(),
+        })
+    }
 }
 
 /// `MassProperties` of link 1 with the elbow point mass folded in: `(com along the link, mass, inertia about com)`.
-pub fn link1_mass_properties(robot: &Robot) -> (f64, f64, f64) {
-    let a = &robot.params.arm;
+pub fn link1_mass_properties(a: &ArmParams) -> (f64, f64, f64) {
     let m = a.link1_mass_kg + a.elbow_encoder_mass_kg;
     let c = (a.link1_mass_kg * a.link1_cog_m + a.elbow_encoder_mass_kg * a.link1_length_m) / m;
     let i_o = a.link1_inertia_o_kgm2 + a.elbow_encoder_mass_kg * a.link1_length_m.powi(2);
     (c, m, i_o - m * c * c)
 }
 
-/// `MassProperties` of link 2 with the payload folded in as a point mass `M` at P
-/// ([`PayloadJoint::Folded`]: the disk spins freely about P, its own inertia never enters the arm's equations):
-/// `(com along the link, mass, inertia about com)`, `c = (m2 zG2 + M z2) / (m2 + M)`,
+/// `MassProperties` of link 2 with a payload of `payload_kg` folded in as a point mass at P
+/// ([`PayloadJoint::Folded`]: the disk spins freely about P, its own inertia never enters the arm's
+/// equations): `(com along the link, mass, inertia about com)`, `c = (m2 zG2 + M z2) / (m2 + M)`,
 /// `I = I2_G2 + m2 (zG2 - c)^2 + M (z2 - c)^2` (parallel-axis theorem).
-pub fn link2_mass_properties(robot: &Robot) -> (f64, f64, f64) {
-    let a = &robot.params.arm;
-    let mp = robot.params.payload.mass_kg;
+pub fn link2_mass_properties(a: &ArmParams, payload_kg: f64) -> (f64, f64, f64) {
+    let mp = payload_kg;
     let m = a.link2_mass_kg + mp;
     let c = (a.link2_mass_kg * a.link2_cog_m + mp * a.link2_length_m) / m;
     let i = a.link2_inertia_g_kgm2
@@ -140,54 +164,81 @@ fn world_err(what: &str) -> SimError {
     SimError::World(what.to_string())
 }
 
+/// The arm's bodies before their dofs are known: (link 1, link 2, disk, link 2's com, disk inertia).
+type ArmHandles = (RigidBodyHandle, RigidBodyHandle, Option<RigidBodyHandle>, f64, f64);
+
+/// The arm's bodies and joints on the fixed `ground` at O.
+fn insert_arm(
+    e: &mut Engine,
+    robot: &Robot,
+    a: &ArmParams,
+    ground: RigidBodyHandle,
+    folded: bool,
+) -> Result<ArmHandles, SimError> {
+    let p = &robot.params;
+    let base = to_rapier(Vector2::from(a.base_joint_m));
+    let (c1, m1, i1) = link1_mass_properties(a);
+    let link1 = e
+        .bodies
+        .insert(dynamic_body(Vector::new(c1, 0.0), m1, i1).translation(base));
+    let (c2, m2, i2) = if folded {
+        link2_mass_properties(a, p.payload.mass_kg)
+    } else {
+        (a.link2_cog_m, a.link2_mass_kg, a.link2_inertia_g_kgm2)
+    };
+    let link2 = e.bodies.insert(dynamic_body(Vector::new(c2, 0.0), m2, i2));
+    let m = p.payload.mass_kg;
+    let disk_inertia = 0.5 * m * p.payload.disk_radius_m.powi(2);
+    let disk = (!folded).then(|| e.bodies.insert(dynamic_body(Vector::ZERO, m, disk_inertia)));
+    let mbs = &mut e.multibody_joints;
+    mbs.insert(ground, link1, revolute(Vector::ZERO), true)
+        .ok_or_else(|| world_err("joint O"))?;
+    mbs.insert(link1, link2, revolute(Vector::new(a.link1_length_m, 0.0)), true)
+        .ok_or_else(|| world_err("joint E"))?;
+    if let Some(disk) = disk {
+        mbs.insert(link2, disk, revolute(Vector::new(a.link2_length_m, 0.0)), true)
+            .ok_or_else(|| world_err("joint P"))?;
+    }
+    Ok((link1, link2, disk, c2, disk_inertia))
+}
+
 impl World {
-    /// Build the world for `robot` (the *true* robot) with the physics settings of `cfg.sim()`; without
-    /// cables (`with_cables = false`) the arm is passive and the pulleys free. The arm starts at
-    /// `phi1 = phi2r = 0` at rest; the cables (if any) are just taut with zero tension there.
+    /// Build the world for `robot` (the *true* robot) with the physics settings of `cfg.sim()`;
+    /// without cables (`with_cables = false`) the payload is passive (the arm a double pendulum,
+    /// a free payload falls) and the pulleys free. The arm starts at `phi1 = phi2r = 0`, a free
+    /// payload at the origin, at rest; the cables (if any) are just taut with zero tension there.
+    /// `sim.payload_joint = "folded"` needs an arm (checked by [`crate::config::check_for_robot`]).
     pub fn new(robot: &Robot, cfg: &RunConfig, with_cables: bool) -> Result<World, SimError> {
         let sim = cfg.sim();
         let p = &robot.params;
-        let a = &p.arm;
-        let base = robot.base_joint();
-        let mut engine = Engine::new(sim, p.gravity_mps2);
+        let mut engine = Engine::new(sim, robot.gravity());
         let e = &mut engine;
+        // the ground: the arm's base joint O (the origin without an arm)
+        let origin = p.arm.as_ref().map_or(Vector2::zeros(), |a| Vector2::from(a.base_joint_m));
         let ground = e
             .bodies
-            .insert(RigidBodyBuilder::fixed().translation(to_rapier(base)));
-        let (c1, m1, i1) = link1_mass_properties(robot);
-        let link1 = e
-            .bodies
-            .insert(dynamic_body(Vector::new(c1, 0.0), m1, i1).translation(to_rapier(base)));
+            .insert(RigidBodyBuilder::fixed().translation(to_rapier(origin)));
         let folded = sim.payload_joint == PayloadJoint::Folded;
-        let (c2, m2, i2) = if folded {
-            link2_mass_properties(robot)
-        } else {
-            (a.link2_cog_m, a.link2_mass_kg, a.link2_inertia_g_kgm2)
+        let arm = match &p.arm {
+            Some(a) => Some((a, insert_arm(e, robot, a, ground, folded)?)),
+            None => None,
         };
-        let link2 = e.bodies.insert(dynamic_body(Vector::new(c2, 0.0), m2, i2));
-        let m = p.payload.mass_kg;
-        let disk_inertia = 0.5 * m * p.payload.disk_radius_m.powi(2);
-        let disk = (!folded).then(|| e.bodies.insert(dynamic_body(Vector::ZERO, m, disk_inertia)));
-        let mbs = &mut e.multibody_joints;
-        mbs.insert(ground, link1, revolute(Vector::ZERO), true)
-            .ok_or_else(|| world_err("joint O"))?;
-        mbs.insert(link1, link2, revolute(Vector::new(a.link1_length_m, 0.0)), true)
-            .ok_or_else(|| world_err("joint E"))?;
-        if let Some(disk) = disk {
-            mbs.insert(link2, disk, revolute(Vector::new(a.link2_length_m, 0.0)), true)
-                .ok_or_else(|| world_err("joint P"))?;
-        }
-        let mut pulleys = [link1; 2];
-        for (i, c) in p.cables.iter().enumerate() {
+        let free = arm.is_none().then(|| {
+            let m = p.payload.mass_kg;
+            let inertia = 0.5 * m * p.payload.disk_radius_m.powi(2);
+            e.bodies.insert(dynamic_body(Vector::ZERO, m, inertia))
+        });
+        let mut pulley_bodies = Vec::with_capacity(p.cables.len());
+        for c in &p.cables {
             let at = Vector::new(c.exit_point_m[0], c.exit_point_m[1]);
             let body = dynamic_body(Vector::ZERO, PULLEY_BODY_MASS_KG, c.pulley_inertia_kgm2).translation(at);
-            pulleys[i] = match sim.pulley_layout {
-                // a rotor integrated by the world, no rapier body (the handle is a placeholder)
-                PulleyLayout::Locked => link1,
+            pulley_bodies.push(match sim.pulley_layout {
+                // a rotor integrated by the world, no rapier body
+                PulleyLayout::Locked => None,
                 PulleyLayout::Shared | PulleyLayout::Separate => {
                     let pulley = e.bodies.insert(body);
                     let (parent, anchor1) = if sim.pulley_layout == PulleyLayout::Shared {
-                        (ground, at - to_rapier(base))
+                        (ground, at - to_rapier(origin))
                     } else {
                         (
                             e.bodies.insert(RigidBodyBuilder::fixed().translation(at)),
@@ -197,9 +248,9 @@ impl World {
                     e.multibody_joints
                         .insert(parent, pulley, revolute(anchor1), true)
                         .ok_or_else(|| world_err("pulley joint"))?;
-                    pulley
+                    Some(pulley)
                 }
-            };
+            });
         }
         // A zero-dt step applies the user changes (mass properties) and resolves the fixed
         // multibody roots without simulating anything; then the dof indices are final.
@@ -208,13 +259,15 @@ impl World {
         e.step_pipeline();
         e.params.dt = dt;
         let mut indices = Vec::new();
-        for h in [link1, pulleys[0], pulleys[1]] {
+        let roots = arm.iter().map(|(_, h)| h.0).chain(pulley_bodies.iter().flatten().copied());
+        for h in roots {
             if let Some(id) = e.multibody_joints.rigid_body_link(h) {
                 if !indices.contains(&id.multibody) {
                     indices.push(id.multibody);
                 }
             }
         }
+        let mut max_dofs = 0;
         for &mb_index in &indices {
             let mb = e
                 .multibody_joints
@@ -222,86 +275,104 @@ impl World {
                 .ok_or_else(|| world_err("multibody"))?;
             mb.forward_kinematics(&e.bodies, true);
             mb.damping_mut().fill(0.0); // the default is 0.1 N m s/rad per dof
+            max_dofs = max_dofs.max(mb.ndofs());
         }
         e.multibodies = indices;
+        e.free_bodies = free.into_iter().collect();
+        e.increment = vec![0.0; max_dofs];
         // the direct step where nothing can collide (`sim.stepper` may ask for the pipeline)
         e.stepper = if e.can_step_direct() {
             sim.stepper
         } else {
             Stepper::Pipeline
         };
-        let dof = |e: &Engine, h: RigidBodyHandle| -> Result<Dof, SimError> {
-            let id = *e
-                .multibody_joints
-                .rigid_body_link(h)
-                .ok_or_else(|| world_err("link"))?;
-            let mb = e
-                .multibody_joints
-                .get_multibody(id.multibody)
-                .ok_or_else(|| world_err("multibody"))?;
-            let link = mb.link(id.id).ok_or_else(|| world_err("link id"))?;
-            Ok(Dof {
-                mb: id.multibody,
-                link: id.id,
-                index: link.assembly_id(),
+        let carrier = match (arm, free) {
+            (Some((a, (link1, link2, disk, c2, disk_inertia))), _) => Carrier::Arm(ArmBodies {
+                base: Vector2::from(a.base_joint_m),
+                z1: a.link1_length_m,
+                z2: a.link2_length_m,
+                c2,
+                link1,
+                link2,
+                disk: disk.map(|h| e.dof(h).map(|d| (h, d))).transpose()?,
+                disk_inertia_kgm2: disk_inertia,
+                disk_spin_radps: 0.0,
+                dofs: [e.dof(link1)?, e.dof(link2)?],
+            }),
+            (None, Some(h)) => Carrier::Free(h),
+            (None, None) => return Err(world_err("payload")),
+        };
+        let pulleys = pulley_bodies
+            .iter()
+            .zip(&p.cables)
+            .map(|(b, c)| match b {
+                Some(body) => Ok(Pulley::Body {
+                    body: *body,
+                    dof: e.dof(*body)?,
+                }),
+                None => Ok(Pulley::Rotor(Rotor::new(c.pulley_inertia_kgm2))),
             })
-        };
-        let arm_dofs = [dof(e, link1)?, dof(e, link2)?];
-        let disk = disk.map(|h| dof(e, h).map(|d| (h, d))).transpose()?;
-        let pulley_dofs = match sim.pulley_layout {
-            PulleyLayout::Locked => [None, None],
-            _ => [Some(dof(e, pulleys[0])?), Some(dof(e, pulleys[1])?)],
-        };
-        let mut drives = [Drive::default(); 2];
-        for (d, c) in drives.iter_mut().zip(&p.cables) {
-            *d = Drive {
-                damping_nms: c.pulley_damping_nms,
-                torque_max_nm: c.motor_torque_max_nm,
-                inertia_kgm2: c.pulley_inertia_kgm2,
+            .collect::<Result<Vec<_>, SimError>>()?;
+        let drives = p
+            .cables
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
                 // stiction 0: breakaway at the Coulomb level
-                friction: (c.drive_coulomb_friction_nm > 0.0 || c.drive_stiction_nm > 0.0)
+                let friction = (c.drive_coulomb_friction_nm > 0.0 || c.drive_stiction_nm > 0.0)
                     .then(|| {
                         let fs = c.drive_stiction_nm.max(c.drive_coulomb_friction_nm);
                         DriveFriction::new(c.drive_coulomb_friction_nm, fs, c.pulley_damping_nms)
                     })
-                    .transpose()?,
-                guide_efficiency: c.guide_pulley_efficiency,
-            };
-        }
-        let cables = with_cables.then(|| {
-            [0, 1].map(|i| {
-                Cable::from_params(&p.cables[i], sim.stiffness_scale, sim.cable_damping_scale, 0.0)
-                    .with_guide(&p.cables[i])
+                    .transpose()
+                    .map_err(|e| match e {
+                        SimError::Config(mut f) => {
+                            f.key = format!("cables[{i}].{}", f.key);
+                            SimError::Config(f)
+                        }
+                        other => other,
+                    })?;
+                Ok(Drive {
+                    damping_nms: c.pulley_damping_nms,
+                    torque_max_nm: c.motor_torque_max_nm,
+                    inertia_kgm2: c.pulley_inertia_kgm2,
+                    friction,
+                    friction_state: FrictionState::Stick,
+                    guide_efficiency: c.guide_pulley_efficiency,
+                })
             })
+            .collect::<Result<Vec<_>, SimError>>()?;
+        let cables = with_cables.then(|| {
+            p.cables
+                .iter()
+                .map(|c| {
+                    Cable::from_params(c, sim.stiffness_scale, sim.cable_damping_scale, 0.0).with_guide(c)
+                })
+                .collect()
         });
+        let m = p.cables.len();
         let mut world = World {
             engine,
             robot: robot.clone(),
-            base,
-            z1: a.link1_length_m,
-            z2: a.link2_length_m,
-            c2,
-            link1,
-            link2,
-            disk,
-            disk_inertia_kgm2: disk_inertia,
-            disk_spin_radps: 0.0,
+            carrier,
             pulleys,
-            rotors: [0, 1].map(|i| Rotor::new(p.cables[i].pulley_inertia_kgm2)),
-            arm_dofs,
-            pulley_dofs,
-            pulley_unwrap: [(0.0, 0.0); 2],
             cables,
             drives,
+            drives_locked: false,
             time_s: 0.0,
             steps: 0,
-            last_cables: [CableReading::default(); 2],
-            last_torque_nm: [0.0; 2],
-            friction_state: [FrictionState::Stick; 2],
-            last_friction_nm: [0.0; 2],
+            state: TrueState {
+                pulley_angle_rad: vec![0.0; m],
+                pulley_rate_radps: vec![0.0; m],
+                cables: vec![CableReading::default(); m],
+                ..TrueState::default()
+            },
+            last_cables: vec![CableReading::default(); m],
+            last_torque_nm: vec![0.0; m],
+            last_friction_nm: vec![0.0; m],
         };
-        let x = world.state().x_m;
-        world.set_rest_lengths_for_tensions(x, [0.0; 2]);
+        world.placed();
+        world.set_rest_lengths_for_tensions(&vec![0.0; m]);
         Ok(world)
     }
 }

@@ -1,45 +1,53 @@
-//! The physical testbed: a rapier2d-f64 world with the passive arm, the payload disk, two drive
-//! pulleys and two elastic cables computed here every physics step.
+//! The physical testbed, one world for every robot: a rapier2d-f64 world with the payload (carried
+//! by the passive two-link arm where the robot has one, else a free body), `m` drive pulleys and
+//! `m` elastic cables computed here every physics step.
 //!
-//! * Link 1: origin at O, +x along the link. Mass `m1 + m_enc2` (the elbow encoder is a point mass at
-//!   E riding on link 1, folded in exactly), centre of gravity `(m1 zG1 + m_enc2 z1) / (m1 + m_enc2)`,
-//!   inertia about it `I1_O + m_enc2 z1^2 - (m1 + m_enc2) c1^2` (parallel-axis theorem).
-//! * Link 2: origin at E, centre of gravity `zG2`, inertia `I2_G2`.
-//! * Payload disk: at P, mass `M`, inertia `M r^2 / 2`, on a free revolute joint (its spin carries
-//!   no torque to the arm); or, with `sim.payload_joint = "folded"`, folded into link 2 as the
-//!   point mass `M` at P ([`link2_mass_properties`]; its constant absolute spin then only enters
-//!   [`World::arm_energy_j`]).
-//! * Reduced-coordinate multibody revolute joints ground-O-link 1, link 1-E-link 2 (and link 2-P-disk);
-//!   joint 1 coordinate = `phi1`, joint 2 = `phi2r`; multibody damping zeroed; nothing sleeps.
-//! * Pulleys: inertias `J_i` turning about a fixed axis (see [`PulleyLayout`](crate::config::PulleyLayout): Locked, 1-dof
-//!   rotors integrated here exactly as rapier integrates a body with locked translations
-//!   ([`Rotor`]), or rapier bodies on a multibody revolute joint to the ground); viscous torque `-cv_i betad_i` added each
-//!   step, or with `drive_coulomb_friction_nm` / `drive_stiction_nm` the implicit stick-slip
-//!   friction of [`crate::friction`] (viscous part inside); their (continuous, multi-turn) angle is
-//!   `beta_i`.
+//! * With an arm ([`taut_robot::Arm`]): link 1 with origin at O, +x along the link, mass
+//!   `m1 + m_enc2` (the elbow encoder is a point mass at E riding on link 1, folded in exactly),
+//!   centre of gravity `(m1 zG1 + m_enc2 z1) / (m1 + m_enc2)`, inertia about it
+//!   `I1_O + m_enc2 z1^2 - (m1 + m_enc2) c1^2` (parallel-axis theorem); link 2 with origin at E,
+//!   centre of gravity `zG2`, inertia `I2_G2`; the payload disk at P, mass `M`, inertia `M r^2 / 2`,
+//!   on a free revolute joint (its spin carries no torque to the arm); or, with
+//!   `sim.payload_joint = "folded"`, folded into link 2 as the point mass `M` at P
+//!   ([`link2_mass_properties`]; its constant absolute spin then only enters
+//!   [`World::body_energy_j`]). Reduced-coordinate multibody revolute joints ground-O-link 1,
+//!   link 1-E-link 2 (and link 2-P-disk); joint 1 coordinate = `phi1`, joint 2 = `phi2r`;
+//!   multibody damping zeroed; nothing sleeps.
+//! * Without an arm: the payload is one dynamic body (mass `M`, inertia `M r^2 / 2`) at P, all
+//!   forces acting at its centre.
+//! * Pulleys: inertias `J_i` turning about a fixed axis (see
+//!   [`PulleyLayout`](crate::config::PulleyLayout): Locked, 1-dof rotors integrated here exactly
+//!   as rapier integrates a body with locked translations, or rapier bodies on multibody revolute
+//!   joints to the ground); viscous torque `-cv_i betad_i` added each step, or with
+//!   `drive_coulomb_friction_nm` / `drive_stiction_nm` the implicit stick-slip friction of
+//!   [`crate::friction`] (viscous part inside); their (continuous, multi-turn) angle is `beta_i`.
 //! * Guide pulleys (`guide_pulley_radius_m > 0`): the cable wraps them ([`Cable::with_guide`]);
 //!   their efficiency scales the drive-side tension with the direction of cable motion.
 //!
-//! Each [`World::step`]: read the joint coordinates and generalized velocities, evaluate both
-//! cables ([`Cable::evaluate`], explicit in the step), apply `sum tau_i e_i` at P (the disk centre) and
-//! `sat(u_i) - r_i tau_i - cv_i betad_i` on pulley i, then one rapier step: by default the
-//! multibodies' own dynamics alone, exactly as rapier's pipeline computes it ([`Stepper::Direct`],
-//! `world/direct.rs`), or the full `PhysicsPipeline::step` ([`Stepper::Pipeline`]).
+//! Each [`World::step`]: with the state at the start of the step (held in the world, [`World::state`]),
+//! evaluate every cable ([`Cable::evaluate`], explicit in the step), apply `sum tau_i e_i` at P
+//! and `sat(u_i) - r_i tau_i - f_i` on pulley i, then one rapier step: by default the bodies'
+//! own dynamics alone, exactly as rapier's pipeline computes them ([`Stepper::Direct`],
+//! `world/direct.rs`: the multibodies and the free payload body), or the full
+//! `PhysicsPipeline::step` ([`Stepper::Pipeline`]); then the state of the end of the step.
 
 pub(crate) mod build;
 mod direct;
+mod energy;
 mod pose;
+mod rotor;
 
 pub use build::{link1_mass_properties, link2_mass_properties};
 pub use direct::Stepper;
 
 use crate::cable::{Cable, CableReading};
-use crate::convert::{to_na, to_rapier};
+use crate::convert::to_rapier;
 use crate::friction::{DriveFriction, FrictionState};
 use crate::guide::guide_drive_side_tension;
 use ::nalgebra::Vector2;
 use build::Engine;
-use rapier2d_f64::prelude::{MassProperties, MultibodyIndex, RigidBodyHandle, Rotation, Vector};
+use rapier2d_f64::prelude::{MultibodyIndex, RigidBodyHandle};
+use rotor::Pulley;
 use taut_robot::Robot;
 
 /// Arm joint state: `phi1` (absolute) and `phi2r = phi2 - phi1` (relative elbow angle).
@@ -51,19 +59,39 @@ pub struct ArmState {
     pub phi2rd_radps: f64,
 }
 
-/// The true state of the testbed at one instant (what no controller may see).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// The true state of the testbed at one instant (what no controller may see). Its per-cable
+/// fields have one entry per cable.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct TrueState {
     pub time_s: f64,
-    pub arm: ArmState,
-    /// TCP P, m, and its velocity, m/s (from the joint coordinates and generalized velocities).
+    /// The arm's joints (`None`: the robot has no arm).
+    pub arm: Option<ArmState>,
+    /// Payload P, m, and its velocity, m/s (from the joint coordinates and generalized velocities
+    /// with an arm, from the payload body without).
     pub x_m: Vector2<f64>,
     pub xd_mps: Vector2<f64>,
     /// `beta_i`, rad (continuous), and `betad_i`, rad/s.
-    pub pulley_angle_rad: [f64; 2],
-    pub pulley_rate_radps: [f64; 2],
-    /// Both cables (all zero when the world has no cables).
-    pub cables: [CableReading; 2],
+    pub pulley_angle_rad: Vec<f64>,
+    pub pulley_rate_radps: Vec<f64>,
+    /// Every cable (all zero when the world has no cables).
+    pub cables: Vec<CableReading>,
+}
+
+impl TrueState {
+    /// Every coordinate and rate finite?
+    pub fn is_finite(&self) -> bool {
+        let arm = self.arm.is_none_or(|a| {
+            [a.phi1_rad, a.phi2r_rad, a.phi1d_radps, a.phi2rd_radps]
+                .iter()
+                .all(|v| v.is_finite())
+        });
+        arm && self.x_m.iter().chain(&self.xd_mps).all(|v| v.is_finite())
+            && self
+                .pulley_angle_rad
+                .iter()
+                .chain(&self.pulley_rate_radps)
+                .all(|v| v.is_finite())
+    }
 }
 
 /// Where a body's joint lives: multibody, link id, index of its dof in the generalized vectors.
@@ -74,62 +102,21 @@ pub(crate) struct Dof {
     index: usize,
 }
 
-/// Drive pulley and motor constants.
-#[derive(Debug, Clone, Copy, Default)]
+/// Drive pulley and motor constants, and the friction state.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Drive {
     damping_nms: f64,
     torque_max_nm: f64,
     inertia_kgm2: f64,
     /// Stick-slip friction (with the viscous term inside); `None`: viscous only, explicit.
     friction: Option<DriveFriction>,
+    friction_state: FrictionState,
     /// Guide-pulley efficiency `eta` (1: lossless).
     guide_efficiency: f64,
 }
 
-/// A drive pulley on a fixed axis (Locked layout), integrated in taut exactly as rapier
-/// integrates a free body whose translations are locked (rapier 0.36 staged solver, one
-/// island body): per step `dw = (1/J) u h` with the substep `h = dt / n`; per substep
-/// `w += dw`, then the linearised rotation `z <- normalize(z (1 + i w h))` of the unit complex
-/// `z = (cos, sin)`. The angle is `atan2` of `z` (unwrapped by the world).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Rotor {
-    rotation: Rotation,
-    rate_radps: f64,
-    inv_inertia: f64,
-    torque_nm: f64,
-}
-
-impl Rotor {
-    fn new(inertia_kgm2: f64) -> Self {
-        Rotor {
-            rotation: Rotation::IDENTITY,
-            rate_radps: 0.0,
-            // the same inverse as rapier's mass properties
-            inv_inertia: MassProperties::new(Vector::ZERO, 1.0, inertia_kgm2).inv_principal_inertia,
-            torque_nm: 0.0,
-        }
-    }
-
-    /// One step of `J betadd = torque` in `substeps` substeps of `dt / substeps` (semi-implicit Euler).
-    #[inline]
-    fn step(&mut self, dt: f64, substeps: usize) {
-        let h = dt / substeps as f64;
-        let incr = self.inv_inertia * self.torque_nm * h;
-        for _ in 0..substeps {
-            self.rate_radps += incr;
-            let dang = self.rate_radps * h;
-            let z = self.rotation;
-            self.rotation = Rotation::from_cos_sin_unchecked(z.re - dang * z.im, z.im + dang * z.re);
-            self.rotation.normalize_mut();
-        }
-    }
-}
-
-/// The testbed world. Build it with [`World::new`], place it with [`World::start_at_rest`] or
-/// [`World::set_arm_state`], advance it with [`World::step`].
-pub struct World {
-    engine: Engine,
-    robot: Robot,
+/// The passive arm's bodies and joints.
+pub(crate) struct ArmBodies {
     base: Vector2<f64>,
     z1: f64,
     z2: f64,
@@ -144,25 +131,34 @@ pub struct World {
     /// it turns freely about P, no torque acts on it), for the energy only.
     disk_inertia_kgm2: f64,
     disk_spin_radps: f64,
-    /// Multibody pulley bodies (Shared / Separate layouts; unused for Locked).
-    pulleys: [RigidBodyHandle; 2],
-    /// Locked layout: the pulleys as 1-dof rotors integrated here ([`Rotor`]), not rapier bodies.
-    rotors: [Rotor; 2],
     /// phi1, phi2r.
-    arm_dofs: [Dof; 2],
-    /// Multibody pulley joints (`None`: Locked layout, a [`Rotor`], see `pulley_unwrap`).
-    pulley_dofs: [Option<Dof>; 2],
-    /// For locked pulleys: `(last wrapped rotor angle, continuous angle)`; the rotor angle is
-    /// wrapped to (-pi, pi], the continuous one is updated after every change of the body.
-    pulley_unwrap: [(f64, f64); 2],
-    cables: Option<[Cable; 2]>,
-    drives: [Drive; 2],
+    dofs: [Dof; 2],
+}
+
+/// What carries the payload.
+pub(crate) enum Carrier {
+    Arm(ArmBodies),
+    /// The payload as one free dynamic body.
+    Free(RigidBodyHandle),
+}
+
+/// The testbed world. Build it with [`World::new`], place it with [`World::start_at_rest`],
+/// [`World::set_payload`] or [`World::set_arm_state`], advance it with [`World::step`].
+pub struct World {
+    engine: Engine,
+    robot: Robot,
+    carrier: Carrier,
+    pulleys: Vec<Pulley>,
+    cables: Option<Vec<Cable>>,
+    drives: Vec<Drive>,
+    drives_locked: bool,
     time_s: f64,
     steps: u64,
-    last_cables: [CableReading; 2],
-    last_torque_nm: [f64; 2],
-    friction_state: [FrictionState; 2],
-    last_friction_nm: [f64; 2],
+    /// The state now (the start of the next step).
+    state: TrueState,
+    last_cables: Vec<CableReading>,
+    last_torque_nm: Vec<f64>,
+    last_friction_nm: Vec<f64>,
 }
 
 impl World {
@@ -171,14 +167,24 @@ impl World {
         &self.robot
     }
 
+    /// The number of cables (and drives) `m`.
+    pub fn cable_count(&self) -> usize {
+        self.drives.len()
+    }
+
+    /// Is the payload carried by the passive arm?
+    pub fn has_arm(&self) -> bool {
+        matches!(self.carrier, Carrier::Arm(_))
+    }
+
     /// Does the world have cables?
     pub fn has_cables(&self) -> bool {
         self.cables.is_some()
     }
 
     /// The cables (with their rest lengths), if any.
-    pub fn cables(&self) -> Option<&[Cable; 2]> {
-        self.cables.as_ref()
+    pub fn cables(&self) -> Option<&[Cable]> {
+        self.cables.as_deref()
     }
 
     /// Simulated time, s.
@@ -210,204 +216,148 @@ impl World {
         self.engine.params.dt
     }
 
-    /// Both cables as evaluated at the start of the last step (the force that acted during it).
-    pub fn last_cables(&self) -> &[CableReading; 2] {
+    /// Every cable as evaluated at the start of the last step (the force that acted during it).
+    pub fn last_cables(&self) -> &[CableReading] {
         &self.last_cables
     }
 
     /// The (saturated) motor torques applied during the last step, N m.
-    pub fn last_motor_torque_nm(&self) -> [f64; 2] {
-        self.last_torque_nm
+    pub fn last_motor_torque_nm(&self) -> &[f64] {
+        &self.last_torque_nm
     }
 
     /// The drive friction torque of the last step, N m (`f` of `J betadd = u - r tau - f`,
     /// the viscous part included; `cv betad` alone for a drive without dry friction).
-    pub fn last_friction_nm(&self) -> [f64; 2] {
-        self.last_friction_nm
+    pub fn last_friction_nm(&self) -> &[f64] {
+        &self.last_friction_nm
     }
 
-    /// The true state, from rapier's joint coordinates and generalized velocities:
-    /// `P = O + z1 u(phi1) + z2 u(phi1 + phi2r)`,
-    /// `Pd = z1 phi1d perp(u(phi1)) + z2 (phi1d + phi2rd) perp(u(phi1 + phi2r))`.
-    #[inline]
-    pub fn state(&self) -> TrueState {
-        let (q1, w1) = self.coord(self.arm_dofs[0]);
-        let (q2, w2) = self.coord(self.arm_dofs[1]);
-        let (b1, bd1) = self.pulley(0);
-        let (b2, bd2) = self.pulley(1);
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = (q1 + q2).sin_cos();
-        let x = self.base + Vector2::new(self.z1 * c1 + self.z2 * c2, self.z1 * s1 + self.z2 * s2);
-        let w2a = w1 + w2;
-        let xd = Vector2::new(
-            -self.z1 * w1 * s1 - self.z2 * w2a * s2,
-            self.z1 * w1 * c1 + self.z2 * w2a * c2,
-        );
-        let beta = [b1, b2];
-        let betad = [bd1, bd2];
-        let cables = match &self.cables {
-            Some(c) => [
-                c[0].evaluate(x, xd, beta[0], betad[0]),
-                c[1].evaluate(x, xd, beta[1], betad[1]),
-            ],
-            None => [CableReading::default(); 2],
-        };
-        TrueState {
-            time_s: self.time_s,
-            arm: ArmState {
-                phi1_rad: q1,
-                phi2r_rad: q2,
-                phi1d_radps: w1,
-                phi2rd_radps: w2,
-            },
-            x_m: x,
-            xd_mps: xd,
-            pulley_angle_rad: beta,
-            pulley_rate_radps: betad,
-            cables,
+    /// Hold every pulley still (`true`: an ideal brake; the motor torques, cable reactions and
+    /// friction then act on nothing) or release them.
+    pub fn set_drives_locked(&mut self, locked: bool) {
+        self.drives_locked = locked;
+        if locked {
+            for i in 0..self.pulleys.len() {
+                self.set_pulley_rate(i, 0.0);
+            }
+            self.placed();
         }
     }
 
-    /// One physics step with motor torques `u_i` (saturated here at `motor_torque_max_nm`):
-    /// cable forces from the state at the start of the step,
+    /// The true state now: with an arm from rapier's joint coordinates and generalized velocities,
+    /// `P = O + z1 u(phi1) + z2 u(phi1 + phi2r)`,
+    /// `Pd = z1 phi1d perp(u(phi1)) + z2 (phi1d + phi2rd) perp(u(phi1 + phi2r))`; without one
+    /// from the payload body; every cable evaluated there.
+    #[inline]
+    pub fn state(&self) -> &TrueState {
+        &self.state
+    }
+
+    /// One physics step with motor torques `u_i` (one per cable, saturated here at
+    /// `motor_torque_max_nm`): cable forces from the state at the start of the step,
     /// `J_i betadd_i = sat(u_i) - r_i tau_d,i - f_i`, where `tau_d,i` is the drive-side tension
     /// (`tau_i`, or `tau_i / eta` hauling in and `tau_i eta` paying out over a guide pulley of
     /// efficiency `eta`, [`guide_drive_side_tension`]) and `f_i` the drive friction: `cv_i betad_i`
     /// (explicit) without dry friction, else the implicit stick-slip step of
     /// [`crate::friction`]; a drive it holds gets exactly zero speed (its angle does not move).
-    /// Returns the cables as evaluated for this step.
+    /// Returns the cables as evaluated for this step. Panics if `motor_torque_nm` does not have
+    /// one entry per cable.
     #[inline]
-    pub fn step(&mut self, motor_torque_nm: [f64; 2]) -> &[CableReading; 2] {
-        let s = self.state();
+    pub fn step(&mut self, motor_torque_nm: &[f64]) -> &[CableReading] {
+        let m = self.drives.len();
+        assert_eq!(motor_torque_nm.len(), m, "one motor torque per cable");
         let mut force = Vector2::zeros();
         if self.cables.is_some() {
-            for c in &s.cables {
+            for c in &self.state.cables {
                 force += c.tension_n * c.unit;
             }
         }
-        match self.disk {
-            Some((disk, _)) => {
-                let disk = &mut self.engine.bodies[disk];
-                disk.reset_forces(false);
-                disk.add_force(to_rapier(force), false);
-            }
-            None => {
-                // the cable forces act at P on link 2, which carries the payload's mass there: the
-                // force at its centre of mass and the moment `(P - G2) x F`, `P - G2 = (z2 - c2) u(phi1 + phi2r)`
-                let (sn, cs) = (s.arm.phi1_rad + s.arm.phi2r_rad).sin_cos();
-                let moment = (self.z2 - self.c2) * (cs * force.y - sn * force.x);
-                let link2 = &mut self.engine.bodies[self.link2];
-                link2.reset_forces(false);
-                link2.reset_torques(false);
-                link2.add_force(to_rapier(force), false);
-                link2.add_torque(moment, false);
-            }
-        }
+        self.apply_payload_force(force);
         let dt = self.engine.params.dt;
-        for i in 0..2 {
+        for i in 0..m {
             let d = self.drives[i];
             let u = motor_torque_nm[i].clamp(-d.torque_max_nm, d.torque_max_nm);
             let r = self.cables.as_ref().map_or(0.0, |c| c[i].radius_m);
-            let rate = s.pulley_rate_radps[i];
-            let mut tension = s.cables[i].tension_n;
+            let rate = self.state.pulley_rate_radps[i];
+            let mut tension = self.state.cables[i].tension_n;
             if d.guide_efficiency != 1.0 {
                 tension = guide_drive_side_tension(tension, d.guide_efficiency, r * rate);
             }
-            let torque = match d.friction {
-                None => {
-                    let f = d.damping_nms * rate;
-                    self.last_friction_nm[i] = f;
-                    u - r * tension - f
-                }
-                Some(fr) => {
-                    let st = fr.step(d.inertia_kgm2, dt, u - r * tension, rate, self.friction_state[i]);
-                    self.friction_state[i] = st.state;
-                    self.last_friction_nm[i] = st.torque_nm;
-                    if st.speed_radps == 0.0 {
-                        // held: zero speed and zero net torque, so the step moves nothing
-                        self.set_pulley_rate(i, 0.0);
-                        0.0
-                    } else {
-                        u - r * tension - st.torque_nm
+            let torque = if self.drives_locked {
+                // braked: no speed, no net torque
+                self.set_pulley_rate(i, 0.0);
+                self.last_friction_nm[i] = 0.0;
+                0.0
+            } else {
+                match d.friction {
+                    None => {
+                        let f = d.damping_nms * rate;
+                        self.last_friction_nm[i] = f;
+                        u - r * tension - f
+                    }
+                    Some(fr) => {
+                        let st = fr.step(d.inertia_kgm2, dt, u - r * tension, rate, d.friction_state);
+                        self.drives[i].friction_state = st.state;
+                        self.last_friction_nm[i] = st.torque_nm;
+                        if st.speed_radps == 0.0 {
+                            // held: zero speed and zero net torque, so the step moves nothing
+                            self.set_pulley_rate(i, 0.0);
+                            0.0
+                        } else {
+                            u - r * tension - st.torque_nm
+                        }
                     }
                 }
             };
-            if self.pulley_dofs[i].is_some() {
-                let pulley = &mut self.engine.bodies[self.pulleys[i]];
-                pulley.reset_torques(false);
-                pulley.add_torque(torque, false);
-            } else {
-                self.rotors[i].torque_nm = torque;
+            match &mut self.pulleys[i] {
+                Pulley::Body { body, .. } => {
+                    let pulley = &mut self.engine.bodies[*body];
+                    pulley.reset_torques(false);
+                    pulley.add_torque(torque, false);
+                }
+                Pulley::Rotor(rotor) => rotor.torque_nm = torque,
             }
             self.last_torque_nm[i] = u;
         }
-        self.last_cables = s.cables;
+        // the cables of this step become the last ones; the state is refreshed below
+        std::mem::swap(&mut self.last_cables, &mut self.state.cables);
         self.engine.step();
-        for i in 0..2 {
-            if self.pulley_dofs[i].is_none() {
-                self.rotors[i].step(dt, self.engine.params.num_solver_iterations);
+        let substeps = self.engine.params.num_solver_iterations;
+        for p in &mut self.pulleys {
+            if let Pulley::Rotor(rotor) = p {
+                rotor.step(dt, substeps);
             }
         }
-        self.unwrap_pulleys();
         self.steps += 1;
-        self.time_s = self.steps as f64 * self.engine.params.dt;
+        self.time_s = self.steps as f64 * dt;
+        self.refresh();
         &self.last_cables
     }
 
-    /// Mechanical energy of the arm (links, encoder mass, payload disk), J, computed from rapier's
-    /// body poses, masses and inertias and the generalized velocities (not from the robot crate):
-    /// `sum 1/2 m |v_c|^2 + 1/2 I w^2 + m g y_c`, with `w1 = phi1d`, `w2 = w1 + phi2rd`,
-    /// `w3 = w2 + spin`, `v_c` by rigid-body kinematics from O through E and P; with the payload
-    /// folded into link 2, the free disk's spin energy `1/2 (M r^2 / 2) w_d^2` is added (`w_d` its
-    /// constant absolute spin, set with the arm state).
-    pub fn arm_energy_j(&self) -> f64 {
-        let b = &self.engine.bodies;
-        let w1 = self.coord(self.arm_dofs[0]).1;
-        let w2 = w1 + self.coord(self.arm_dofs[1]).1;
-        let g = -self.engine.gravity.y;
-        let cross = |w: f64, r: Vector2<f64>| Vector2::new(-w * r.y, w * r.x);
-        let o = to_na(b[self.link1].translation());
-        let e = to_na(b[self.link2].translation());
-        let v_e = cross(w1, e - o);
-        let mut parts = vec![(self.link1, w1, o, Vector2::zeros()), (self.link2, w2, e, v_e)];
-        let mut energy = 0.0;
-        match self.disk {
-            Some((disk, dof)) => {
-                let w3 = w2 + self.coord(dof).1;
-                let p = to_na(b[disk].translation());
-                parts.push((disk, w3, p, v_e + cross(w2, p - e)));
-            }
-            None => {
-                energy += 0.5 * self.disk_inertia_kgm2 * self.disk_spin_radps * self.disk_spin_radps;
-            }
-        }
-        for (h, w, origin, v_origin) in parts {
-            let rb = &b[h];
-            let c = to_na(rb.center_of_mass());
-            let v = v_origin + cross(w, c - origin);
-            let mp = &rb.mass_properties().local_mprops;
-            energy += 0.5 * rb.mass() * v.norm_squared()
-                + 0.5 * mp.principal_inertia() * w * w
-                + rb.mass() * g * c.y;
-        }
-        energy
-    }
-
-    /// The TCP as rapier places it (the disk body, or the point `(z2, 0)` of the link-2 body when
-    /// the payload is folded), m (for cross-checks of [`World::state`]).
-    pub fn disk_position_m(&self) -> Vector2<f64> {
-        match self.disk {
-            Some((disk, _)) => to_na(self.engine.bodies[disk].translation()),
-            None => {
-                let pose = self.engine.bodies[self.link2].position();
-                to_na(*pose * Vector::new(self.z2, 0.0))
-            }
-        }
-    }
-
-    /// The link-1 and link-2 body angles as rapier poses them (absolute, wrapped), rad.
-    pub fn link_body_angles_rad(&self) -> [f64; 2] {
-        let b = &self.engine.bodies;
-        [b[self.link1].rotation().angle(), b[self.link2].rotation().angle()]
+    /// The cable force at P on the payload: on the disk or free body, or (payload folded into
+    /// link 2, which carries its mass there) the force at link 2's centre of mass and the moment
+    /// `(P - G2) x F`, `P - G2 = (z2 - c2) u(phi1 + phi2r)`.
+    #[inline]
+    fn apply_payload_force(&mut self, force: Vector2<f64>) {
+        let body = match &self.carrier {
+            Carrier::Free(h) => *h,
+            Carrier::Arm(arm) => match arm.disk {
+                Some((disk, _)) => disk,
+                None => {
+                    let a = self.state.arm.unwrap_or_default();
+                    let (sn, cs) = (a.phi1_rad + a.phi2r_rad).sin_cos();
+                    let moment = (arm.z2 - arm.c2) * (cs * force.y - sn * force.x);
+                    let link2 = &mut self.engine.bodies[arm.link2];
+                    link2.reset_forces(false);
+                    link2.reset_torques(false);
+                    link2.add_force(to_rapier(force), false);
+                    link2.add_torque(moment, false);
+                    return;
+                }
+            },
+        };
+        let b = &mut self.engine.bodies[body];
+        b.reset_forces(false);
+        b.add_force(to_rapier(force), false);
     }
 }

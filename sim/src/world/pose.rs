@@ -1,93 +1,128 @@
-//! Placing the world: static equilibrium, joint and pulley states, and reading the joint
-//! coordinates back (with the locked pulleys' angles kept continuous).
+//! Placing the world: static equilibrium, payload, joint and pulley states, and reading the
+//! state back from rapier (the locked pulleys' angles kept continuous by their rotors).
 
-use super::{ArmState, Dof, World};
+use super::rotor::Pulley;
+use super::{ArmState, Carrier, Dof, World};
+use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
+use crate::tension::static_tensions;
 use ::nalgebra::Vector2;
-use rapier2d_f64::prelude::Rotation;
-use std::f64::consts::{PI, TAU};
 
 impl World {
-    /// Static equilibrium at `x0`: the arm at the inverse kinematics of `x0`, at rest; pulleys at
-    /// `beta = 0` at rest; each cable's rest length `l0_i` chosen so that `beta = 0` pre-stretches
-    /// it to its static tension `d_i` (eq. 4): `l0_i = (l_i + l_route_i) / (1 + d_i / (E A))`.
-    /// Returns the motor torques that hold it, `r_i d_i`, N m.
-    pub fn start_at_rest(&mut self, x0: Vector2<f64>) -> Result<[f64; 2], SimError> {
-        let q = self.robot.ik(x0)?;
-        let d = if self.cables.is_some() {
-            self.robot.static_tensions(x0)?
+    /// Static equilibrium at `x0`: the payload there at rest (the arm at the inverse kinematics of
+    /// `x0`); pulleys at `beta = 0` at rest; each cable's rest length `l0_i` chosen so that
+    /// `beta = 0` pre-stretches it to its static tension `T0_i`:
+    /// `l0_i = (l_i + l_route_i) / (1 + T0_i / (E A))`. `T0` is `d` of eq. 4 for a robot with
+    /// as many cables as degrees of freedom, the exact distribution of the static wrench for a
+    /// redundant one ([`static_tensions`]). Returns the motor torques that hold it, `r_i T0_i`, N m.
+    pub fn start_at_rest(&mut self, x0: Vector2<f64>) -> Result<Vec<f64>, SimError> {
+        let m = self.cable_count();
+        let t0 = if self.cables.is_some() {
+            static_tensions(&self.robot, x0)?
         } else {
-            Vector2::zeros()
+            // the arm must still reach x0
+            self.robot.configuration(x0)?;
+            vec![0.0; m]
         };
-        if d.x < 0.0 || d.y < 0.0 {
-            return Err(SimError::Reference(format!(
-                "start point ({:.4}, {:.4}) m is outside the static equilibrium workspace: static tensions \
-                 ({:.3}, {:.3}) N, so no taut cables can hold it at rest",
-                x0.x, x0.y, d.x, d.y
-            )));
+        self.set_payload(x0, Vector2::zeros())?;
+        let zero = vec![0.0; m];
+        self.set_pulleys(&zero, &zero);
+        for d in &mut self.drives {
+            d.friction_state = Default::default();
         }
-        self.set_arm_state(ArmState {
-            phi1_rad: q.x,
-            phi2r_rad: q.y - q.x,
-            phi1d_radps: 0.0,
-            phi2rd_radps: 0.0,
-        });
-        self.set_pulleys([0.0; 2], [0.0; 2]);
-        self.friction_state = Default::default();
-        let x = self.state().x_m;
-        self.set_rest_lengths_for_tensions(x, [d.x, d.y]);
-        let r = [0, 1].map(|i| self.robot.params.cables[i].pulley_radius_m);
-        Ok([r[0] * d.x, r[1] * d.y])
+        self.set_rest_lengths_for_tensions(&t0);
+        Ok((0..m)
+            .map(|i| self.robot.params.cables[i].pulley_radius_m * t0[i])
+            .collect())
     }
 
-    /// Choose `l0_i` so that at TCP `x` with the current pulley angles the cables carry `tension_n` statically.
-    pub(super) fn set_rest_lengths_for_tensions(&mut self, x: Vector2<f64>, tension_n: [f64; 2]) {
-        let beta = self.pulley_angles();
+    /// Choose every `l0_i` so that at the current payload position and pulley angles the cables
+    /// carry `tension_n` statically (one entry per cable):
+    /// `l0_i = (l_i + l_route,i) / (1 + tau_i / (E A)) + r_i beta_i`.
+    pub fn set_rest_lengths_for_tensions(&mut self, tension_n: &[f64]) {
+        let x = self.state.x_m;
         if let Some(cables) = self.cables.as_mut() {
             for (i, c) in cables.iter_mut().enumerate() {
                 let l = c.geometry(x).0;
-                c.rest_length_m = c.free_length_for(l, tension_n[i]) + c.radius_m * beta[i];
+                c.rest_length_m = c.free_length_for(l, tension_n[i]) + c.radius_m * self.state.pulley_angle_rad[i];
             }
         }
-        self.refresh_cables();
+        self.placed();
     }
 
-    fn refresh_cables(&mut self) {
-        let s = self.state();
-        self.last_cables = s.cables;
+    /// Place the payload at `x_m` with velocity `xd_mps`: the free body there, or the arm at the
+    /// inverse kinematics of `x_m` with the joint rates `J^-1 xd` (the disk without spin relative
+    /// to link 2). An error where the arm cannot reach `x_m` or is singular.
+    pub fn set_payload(&mut self, x_m: Vector2<f64>, xd_mps: Vector2<f64>) -> Result<(), SimError> {
+        match &self.carrier {
+            Carrier::Free(h) => {
+                let b = &mut self.engine.bodies[*h];
+                b.set_translation(to_rapier(x_m), false);
+                b.set_linvel(to_rapier(xd_mps), false);
+                b.set_angvel(0.0, false);
+                self.placed();
+                Ok(())
+            }
+            Carrier::Arm(_) => {
+                let q = self.robot.configuration(x_m)?;
+                let qd = if xd_mps == Vector2::zeros() {
+                    Vector2::zeros()
+                } else {
+                    self.robot.dynamics(x_m)?.joint_rates(xd_mps)
+                };
+                self.set_arm_state(ArmState {
+                    phi1_rad: q.x,
+                    phi2r_rad: q.y - q.x,
+                    phi1d_radps: qd.x,
+                    phi2rd_radps: qd.y - qd.x,
+                })
+            }
+        }
     }
 
-    /// Set the arm's joint state (the disk gets zero spin relative to link 2).
-    pub fn set_arm_state(&mut self, s: ArmState) {
+    /// Set the arm's joint state (the disk gets zero spin relative to link 2). An error for a
+    /// robot without an arm.
+    pub fn set_arm_state(&mut self, s: ArmState) -> Result<(), SimError> {
+        let Carrier::Arm(arm) = &mut self.carrier else {
+            return Err(SimError::World(format!(
+                "robot {:?} has no arm: place its payload with set_payload",
+                self.robot.params.name
+            )));
+        };
         let targets = [
             (s.phi1_rad, s.phi1d_radps),
             (s.phi2r_rad, s.phi2rd_radps),
             (0.0, 0.0),
         ];
         // the disk gets zero spin relative to link 2 at this instant
-        self.disk_spin_radps = s.phi1d_radps + s.phi2rd_radps;
-        let dofs = self.arm_dofs;
-        match self.disk {
+        arm.disk_spin_radps = s.phi1d_radps + s.phi2rd_radps;
+        let dofs = arm.dofs;
+        match arm.disk {
             Some((_, spin)) => self.set_dofs(&[dofs[0], dofs[1], spin], &targets),
             None => self.set_dofs(&dofs, &targets[..2]),
         }
-        self.refresh_cables();
+        self.placed();
+        Ok(())
     }
 
-    /// Set both pulley angles, rad, and rates, rad/s.
-    pub fn set_pulleys(&mut self, angle_rad: [f64; 2], rate_radps: [f64; 2]) {
-        for i in 0..2 {
-            match self.pulley_dofs[i] {
-                Some(dof) => self.set_dofs(&[dof], &[(angle_rad[i], rate_radps[i])]),
-                None => {
-                    let r = &mut self.rotors[i];
-                    r.rotation = Rotation::new(angle_rad[i]);
-                    r.rate_radps = rate_radps[i];
-                    self.pulley_unwrap[i] = (r.rotation.angle(), angle_rad[i]);
+    /// Set every pulley angle, rad, and rate, rad/s (one entry per cable).
+    pub fn set_pulleys(&mut self, angle_rad: &[f64], rate_radps: &[f64]) {
+        for i in 0..self.pulleys.len() {
+            match &mut self.pulleys[i] {
+                Pulley::Body { dof, .. } => {
+                    let dof = *dof;
+                    self.set_dofs(&[dof], &[(angle_rad[i], rate_radps[i])]);
                 }
+                Pulley::Rotor(r) => r.set(angle_rad[i], rate_radps[i]),
             }
         }
-        self.refresh_cables();
+        self.placed();
+    }
+
+    /// After placing: the state read again, and the last cables are the current ones.
+    pub(super) fn placed(&mut self) {
+        self.refresh();
+        self.last_cables.clone_from(&self.state.cables);
     }
 
     fn set_dofs(&mut self, dofs: &[Dof], targets: &[(f64, f64)]) {
@@ -119,45 +154,66 @@ impl World {
 
     /// Continuous angle and rate of pulley `i`.
     #[inline]
-    pub(super) fn pulley(&self, i: usize) -> (f64, f64) {
-        match self.pulley_dofs[i] {
-            Some(d) => self.coord(d),
-            None => (self.pulley_unwrap[i].1, self.rotors[i].rate_radps),
+    fn pulley(&self, i: usize) -> (f64, f64) {
+        match &self.pulleys[i] {
+            Pulley::Body { dof, .. } => self.coord(*dof),
+            Pulley::Rotor(r) => r.state(),
         }
     }
 
-    /// Set the rate of pulley `i` alone, rad/s (its angle unchanged).
+    /// Set the rate of pulley `i` alone, rad/s (its angle unchanged; the state is not refreshed).
     pub(super) fn set_pulley_rate(&mut self, i: usize, rate_radps: f64) {
-        match self.pulley_dofs[i] {
-            Some(d) => {
+        match &mut self.pulleys[i] {
+            Pulley::Body { dof, .. } => {
+                let d = *dof;
                 let e = &mut self.engine;
                 if let Some(mb) = e.multibody_joints.get_multibody_mut(d.mb) {
                     mb.generalized_velocity_mut()[d.index] = rate_radps;
                     mb.update_rigid_bodies(&mut e.bodies, true);
                 }
             }
-            None => self.rotors[i].rate_radps = rate_radps,
+            Pulley::Rotor(r) => r.set_rate(rate_radps),
         }
     }
 
-    fn pulley_angles(&self) -> [f64; 2] {
-        [self.pulley(0).0, self.pulley(1).0]
-    }
-
-    /// Keep the locked pulleys' (rotors') angles continuous across the +-pi wrap: add the wrapped
-    /// change of the body angle (the rotation per step stays far below pi).
-    pub(super) fn unwrap_pulleys(&mut self) {
-        for i in 0..2 {
-            if self.pulley_dofs[i].is_none() {
-                let raw = self.rotors[i].rotation.angle();
-                let (last, angle) = self.pulley_unwrap[i];
-                let mut change = raw - last;
-                if change > PI {
-                    change -= TAU;
-                } else if change < -PI {
-                    change += TAU;
-                }
-                self.pulley_unwrap[i] = (raw, angle + change);
+    /// Read the state from rapier and the rotors, and evaluate every cable there.
+    #[inline]
+    pub(super) fn refresh(&mut self) {
+        let (x, xd, arm) = match &self.carrier {
+            Carrier::Free(h) => {
+                let b = &self.engine.bodies[*h];
+                (to_na(b.translation()), to_na(b.linvel()), None)
+            }
+            Carrier::Arm(a) => {
+                let (q1, w1) = self.coord(a.dofs[0]);
+                let (q2, w2) = self.coord(a.dofs[1]);
+                let (s1, c1) = q1.sin_cos();
+                let (s2, c2) = (q1 + q2).sin_cos();
+                let x = a.base + Vector2::new(a.z1 * c1 + a.z2 * c2, a.z1 * s1 + a.z2 * s2);
+                let w2a = w1 + w2;
+                let xd = Vector2::new(-a.z1 * w1 * s1 - a.z2 * w2a * s2, a.z1 * w1 * c1 + a.z2 * w2a * c2);
+                let arm = ArmState {
+                    phi1_rad: q1,
+                    phi2r_rad: q2,
+                    phi1d_radps: w1,
+                    phi2rd_radps: w2,
+                };
+                (x, xd, Some(arm))
+            }
+        };
+        for i in 0..self.pulleys.len() {
+            let (b, bd) = self.pulley(i);
+            self.state.pulley_angle_rad[i] = b;
+            self.state.pulley_rate_radps[i] = bd;
+        }
+        let s = &mut self.state;
+        s.time_s = self.time_s;
+        s.arm = arm;
+        s.x_m = x;
+        s.xd_mps = xd;
+        if let Some(cables) = &self.cables {
+            for (i, c) in cables.iter().enumerate() {
+                s.cables[i] = c.evaluate(x, xd, s.pulley_angle_rad[i], s.pulley_rate_radps[i]);
             }
         }
     }

@@ -3,11 +3,17 @@
 //! (the observer bandwidths are bounded by the control rate), into a [`RunConfig`], which cannot
 //! be invalid: the world, the controller and the run loop take it and check nothing again.
 
+mod quantise;
+mod robot;
+
+pub use quantise::{Quantise, QuantiseRepr};
+pub use robot::check_for_robot;
+
 use crate::error::SimError;
 use serde::{Deserialize, Serialize};
 use taut_robot::FieldError;
 
-/// How the two drive pulleys are jointed to the ground in rapier.
+/// How the drive pulleys are jointed to the ground in rapier.
 ///
 /// All three are the same physics (a rotor of inertia `J_i` about a fixed axis, semi-implicit Euler);
 /// they differ in cost. Measured with `benches/step.rs` and instruction counts (callgrind, 20k steps,
@@ -20,14 +26,16 @@ pub enum PulleyLayout {
     /// ground built into the body (rapier's rigid-body solver, no multibody). Fastest: the default.
     #[default]
     Locked,
-    /// Each pulley on a reduced-coordinate revolute joint to its own fixed anchor: two 1-dof
-    /// multibodies next to the 3-dof arm.
+    /// Each pulley on a reduced-coordinate revolute joint to its own fixed anchor: one 1-dof
+    /// multibody per cable next to the arm's.
     Separate,
-    /// Both pulleys on revolute joints to the arm's ground body: one 5-dof multibody.
+    /// Every pulley on a revolute joint to the ground body (the arm's, at O; at the origin without
+    /// an arm): one multibody of `m` (plus the arm's 3) dofs.
     Shared,
 }
 
-/// How the payload disk is attached at P in rapier.
+/// How the payload disk is attached at P in rapier (robots with an arm; a free payload is one
+/// body, and `folded` is refused for it).
 ///
 /// The disk turns freely about P, so no torque reaches it and its own inertia `M r^2 / 2` never
 /// enters the arm's equations: both are the same physics. They differ in cost and, through
@@ -50,7 +58,8 @@ pub enum PayloadJoint {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Stepper {
-    /// The multibodies' own dynamics only (`Engine::step_direct`, `world/direct.rs`): the default;
+    /// The bodies' own dynamics only (the multibodies' and the free payload's, `Engine::step_direct`,
+    /// `world/direct.rs`): the default;
     /// used where the world cannot collide (no collider, no impulse joint, always so today),
     /// bit-identical to `Pipeline` (tests/stepper.rs), about 2.5x faster.
     #[default]
@@ -464,50 +473,4 @@ impl From<RunConfig> for RunTables {
 }
 
 #[cfg(test)]
-#[path = "config_tests.rs"]
 mod tests;
-
-/// How the encoders quantise (`[sensors] quantise`): `true`, `false` or `"edges"`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(try_from = "QuantiseRepr", into = "QuantiseRepr")]
-pub enum Quantise {
-    /// `false`: ideal encoders (exact angles plus the configured noise).
-    Off,
-    /// `true` (default): round to the nearest count from the homing pose.
-    #[default]
-    Round,
-    /// `"edges"`: edge counting with a seeded line phase per encoder.
-    Edges,
-}
-
-/// The TOML spelling of [`Quantise`].
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum QuantiseRepr {
-    Bool(bool),
-    Name(String),
-}
-
-impl TryFrom<QuantiseRepr> for Quantise {
-    type Error = String;
-    fn try_from(r: QuantiseRepr) -> Result<Self, String> {
-        match r {
-            QuantiseRepr::Bool(true) => Ok(Quantise::Round),
-            QuantiseRepr::Bool(false) => Ok(Quantise::Off),
-            QuantiseRepr::Name(n) if n == "edges" => Ok(Quantise::Edges),
-            QuantiseRepr::Name(n) => Err(format!(
-                "sensors.quantise = \"{n}\": must be true (round to the nearest count), false (ideal) or \"edges\""
-            )),
-        }
-    }
-}
-
-impl From<Quantise> for QuantiseRepr {
-    fn from(q: Quantise) -> Self {
-        match q {
-            Quantise::Off => QuantiseRepr::Bool(false),
-            Quantise::Round => QuantiseRepr::Bool(true),
-            Quantise::Edges => QuantiseRepr::Name("edges".into()),
-        }
-    }
-}
