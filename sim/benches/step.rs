@@ -1,10 +1,11 @@
 //! Cost of the testbed: microseconds per physics step of the world alone (cables and pulleys
-//! included) for each pulley layout, and of the whole closed loop (world, sensors, observer,
-//! controller at 1 kHz) over T1 with a `NullRecorder`, with its real-time factor (free and folded
-//! payload joint).
+//! included) for every robot file (the Padova machine for each pulley layout), and of the whole
+//! closed loop (world, sensors, observers, controller at 1 kHz) with a `NullRecorder`: the Padova
+//! machine over T1 (free and folded payload joint), every robot file over the 1 s quintic line of
+//! the tests, with their real-time factors.
 //!
 //! `cargo bench -p taut-sim --bench step` (`TAUT_STEPPER=pipeline cargo bench ...`: the same through
-//! rapier's full pipeline instead of the world's direct multibody step).
+//! rapier's full pipeline instead of the world's direct step).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
@@ -23,23 +24,51 @@ fn stepper_from_env() -> Stepper {
     }
 }
 
-fn robot() -> Robot {
-    Robot::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../assets/robots/padova_2cable.toml"
-    )))
-    .expect("robot file")
+fn load(name: &str) -> Robot {
+    let path = format!("{}/../assets/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Robot::load(Path::new(&path)).expect("robot file")
 }
 
-fn t1(robot: &Robot) -> Plan {
-    plan(robot, &t1_request()).expect("T1 plans")
+/// The straight line `(-0.15, -0.1) -> (0.15, -0.25)` m in 1 s with the quintic time law.
+struct Line;
+
+impl Reference for Line {
+    fn duration_s(&self) -> f64 {
+        1.0
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        Vector2::new(-0.15, -0.1)
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let t = time_s.clamp(0.0, 1.0);
+        let (s, sd, sdd) = (
+            t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
+            30.0 * t * t * (1.0 - t) * (1.0 - t),
+            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
+        );
+        let d = Vector2::new(0.3, -0.15);
+        ReferenceSample {
+            x_m: self.start_m() + s * d,
+            xd_mps: sd * d,
+            xdd_mps2: sdd * d,
+        }
+    }
 }
+
+const ROBOTS: [&str; 4] = ["padova_2cable", "point_mass_2cable", "point_mass_3cable", "point_mass_4cable"];
 
 fn world_step(c: &mut Criterion) {
-    let robot = robot();
     let mut group = c.benchmark_group("world_step");
     group.throughput(Throughput::Elements(STEPS));
-    for layout in [PulleyLayout::Locked, PulleyLayout::Separate, PulleyLayout::Shared] {
+    let padova = load("padova_2cable");
+    let mut cases: Vec<(String, Robot, PulleyLayout)> = [PulleyLayout::Locked, PulleyLayout::Separate, PulleyLayout::Shared]
+        .into_iter()
+        .map(|l| (format!("{l:?}").to_lowercase(), padova.clone(), l))
+        .collect();
+    for name in &ROBOTS[1..] {
+        cases.push((name.to_string(), load(name), PulleyLayout::Locked));
+    }
+    for (label, robot, layout) in cases {
         let sim = SimConfig {
             pulley_layout: layout,
             stepper: stepper_from_env(),
@@ -47,10 +76,10 @@ fn world_step(c: &mut Criterion) {
         };
         let mut world = World::new(&robot, &RunConfig::with_sim(sim).expect("world"), true).expect("world");
         let hold = world.start_at_rest(Vector2::new(0.1, -0.2)).expect("start");
-        group.bench_function(format!("{layout:?}").to_lowercase(), |b| {
+        group.bench_function(label, |b| {
             b.iter(|| {
                 for _ in 0..STEPS {
-                    black_box(world.step(black_box(hold)));
+                    black_box(world.step(black_box(&hold)));
                 }
             })
         });
@@ -58,9 +87,24 @@ fn world_step(c: &mut Criterion) {
     group.finish();
 }
 
+/// The best of 7 runs of `reference` on `robot` (the box may be shared): us per step, real-time
+/// factor, steps.
+fn best_of_7(robot: &Robot, reference: &dyn Reference, cfg: &RunConfig) -> (f64, f64, u64) {
+    let mut best = f64::INFINITY;
+    let (mut sim_s, mut steps) = (0.0, 0);
+    for _ in 0..7 {
+        let t = Instant::now();
+        let r = simulate(robot, reference, cfg, &mut NullRecorder).expect("runs");
+        best = best.min(t.elapsed().as_secs_f64());
+        sim_s = r.sim_time_s;
+        steps = r.steps;
+    }
+    (best * 1e6 / steps as f64, sim_s / best, steps)
+}
+
 fn closed_loop(c: &mut Criterion) {
-    let robot = robot();
-    let plan = t1(&robot);
+    let robot = load("padova_2cable");
+    let plan = plan(&robot, &t1_request()).expect("T1 plans");
     let cfg = RunConfig::default();
     let steps = simulate(&robot, &plan, &cfg, &mut NullRecorder)
         .expect("T1 runs")
@@ -71,36 +115,35 @@ fn closed_loop(c: &mut Criterion) {
     group.bench_function("t1_null_recorder", |b| {
         b.iter(|| simulate(&robot, black_box(&plan), &cfg, &mut NullRecorder).expect("T1 runs"))
     });
+    let pm = load("point_mass_3cable");
+    group.bench_function("point_mass_3cable_line", |b| {
+        b.iter(|| simulate(&pm, black_box(&Line), &cfg, &mut NullRecorder).expect("runs"))
+    });
     group.finish();
 
-    // A plain summary: the best of a few runs (the box may be shared), for both payload joints.
+    // A plain summary: the best of a few runs, for both payload joints and every robot.
     for payload_joint in [PayloadJoint::Free, PayloadJoint::Folded] {
         let mut t = RunTables::default();
         t.sim.payload_joint = payload_joint;
         t.sim.stepper = stepper_from_env();
         let cfg = t.validate().expect("config");
-        let mut best = f64::INFINITY;
-        let mut sim_s = 0.0;
-        for _ in 0..7 {
-            let t = Instant::now();
-            let r = simulate(&robot, &plan, &cfg, &mut NullRecorder).expect("T1 runs");
-            best = best.min(t.elapsed().as_secs_f64());
-            sim_s = r.sim_time_s;
-        }
+        let (us, rtf, steps) = best_of_7(&robot, &plan, &cfg);
         println!(
-            "T1 closed loop (dt {} s, {} Hz control, {} substep(s), {:?} pulleys, {:?} payload): {:.2} us/step, \
-             {:.1}x real time ({} steps, {:.3} s simulated, best of 7: {:.1} ms)",
+            "T1 closed loop (dt {} s, {} Hz control, {} substep(s), {:?} pulleys, {:?} payload): {us:.2} us/step, \
+             {rtf:.1}x real time ({steps} steps)",
             cfg.sim().dt_s,
             cfg.sim().control_rate_hz,
             cfg.sim().substeps,
             cfg.sim().pulley_layout,
             payload_joint,
-            best * 1e6 / steps as f64,
-            sim_s / best,
-            steps,
-            sim_s,
-            best * 1e3
         );
+    }
+    let mut t = RunTables::default();
+    t.sim.stepper = stepper_from_env();
+    let cfg = t.validate().expect("config");
+    for name in ROBOTS {
+        let (us, rtf, steps) = best_of_7(&load(name), &Line, &cfg);
+        println!("{name}, 1 s quintic line closed loop: {us:.2} us/step, {rtf:.1}x real time ({steps} steps)");
     }
 }
 

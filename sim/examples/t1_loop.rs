@@ -2,6 +2,8 @@
 //!
 //! * `cargo run --release -p taut-sim --example t1_loop -- once`: one T1 run with the default
 //!   configuration (for `valgrind --tool=callgrind`; prints the result).
+//! * `... -- line ROBOT`: the 1 s quintic line `(-0.15, -0.1) -> (0.15, -0.25)` m of the tests on the
+//!   robot file `assets/robots/ROBOT.toml`, default configuration (the same for callgrind).
 //! * `... -- dump FILE [ideal]`: T1 with the settings of `tests/plant_loop.rs` (today's pinned numbers;
 //!   `ideal [DT_S]`: the default settings with unquantised encoders, optionally at step DT_S),
 //!   every tick's tensions and true TCP written to FILE (`time tau1 tau2 x y`, 17 digits).
@@ -20,11 +22,38 @@ use taut_planner::prelude::*;
 use taut_sim::prelude::*;
 
 fn robot() -> Robot {
-    Robot::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../assets/robots/padova_2cable.toml"
-    )))
-    .expect("robot file")
+    load("padova_2cable")
+}
+
+fn load(name: &str) -> Robot {
+    let path = format!("{}/../assets/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Robot::load(Path::new(&path)).expect("robot file")
+}
+
+/// The straight line `(-0.15, -0.1) -> (0.15, -0.25)` m in 1 s with the quintic time law.
+struct Line;
+
+impl Reference for Line {
+    fn duration_s(&self) -> f64 {
+        1.0
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        Vector2::new(-0.15, -0.1)
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let t = time_s.clamp(0.0, 1.0);
+        let (s, sd, sdd) = (
+            t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
+            30.0 * t * t * (1.0 - t) * (1.0 - t),
+            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
+        );
+        let d = Vector2::new(0.3, -0.15);
+        ReferenceSample {
+            x_m: self.start_m() + s * d,
+            xd_mps: sd * d,
+            xdd_mps2: sdd * d,
+        }
+    }
 }
 
 fn t1(robot: &Robot, time_scale: f64) -> Plan {
@@ -90,6 +119,13 @@ fn main() {
             let r = simulate(&robot, &plan, &cfg, &mut NullRecorder).expect("T1 runs");
             println!("{:?}", r.without_timing());
         }
+        Some("line") => {
+            let r = load(args.get(1).map_or("point_mass_3cable", String::as_str));
+            let mut t = RunTables::default();
+            t.sim.stepper = stepper_from_env();
+            let res = simulate(&r, &Line, &t.validate().expect("config"), &mut NullRecorder).expect("runs");
+            println!("{:?}", res.without_timing());
+        }
         Some("dump") => {
             let plan = t1(&robot, 1.0);
             let mut rec = MemoryRecorder::new();
@@ -130,7 +166,7 @@ fn main() {
             );
         }
         Some("conv") => conv(&robot, args.get(1).map(String::as_str) == Some("ideal")),
-        _ => eprintln!("usage: t1_loop once | dump FILE | diff A B | conv"),
+        _ => eprintln!("usage: t1_loop once | line ROBOT | dump FILE | diff A B | conv"),
     }
 }
 

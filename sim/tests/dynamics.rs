@@ -10,13 +10,18 @@ use taut_sim::prelude::*;
 /// `xdd` over one step from the change of the generalized velocities:
 /// `xdd = J qdd + Jd qd` with `qdd = (qd1 - qd0) / dt` (absolute angle rates).
 fn xdd_one_step(robot: &Robot, w: &mut World, dt: f64) -> (TrueState, Vector2<f64>) {
-    let s0 = w.state();
-    w.step([0.0; 2]);
-    let s1 = w.state();
-    let qd = |s: &TrueState| Vector2::new(s.arm.phi1d_radps, s.arm.phi1d_radps + s.arm.phi2rd_radps);
-    let q = Vector2::new(s0.arm.phi1_rad, s0.arm.phi1_rad + s0.arm.phi2r_rad);
+    let s0 = w.state().clone();
+    w.step(&[0.0; 2]);
+    let s1 = w.state().clone();
+    let qd = |s: &TrueState| {
+        let a = s.arm.unwrap();
+        Vector2::new(a.phi1d_radps, a.phi1d_radps + a.phi2rd_radps)
+    };
+    let a0 = s0.arm.unwrap();
+    let q = Vector2::new(a0.phi1_rad, a0.phi1_rad + a0.phi2r_rad);
     let qdd = (qd(&s1) - qd(&s0)) / dt;
-    (s0, robot.jacobian(q) * qdd + robot.jd_qd(q, qd(&s0)))
+    let arm = robot.arm().unwrap();
+    (s0, arm.jacobian(q) * qdd + arm.jd_qd(q, qd(&s0)))
 }
 
 /// Both ways of attaching the payload (a free disk, or folded into link 2) must pass every test.
@@ -36,10 +41,10 @@ fn world(robot: &Robot, dt: f64, cables: bool, payload_joint: PayloadJoint) -> W
 fn passive_arm_accelerations_match_the_model() {
     let robot = common::robot();
     let x = Vector2::new(0.15, -0.25);
-    let q = robot.ik(x).unwrap();
+    let q = robot.configuration(x).unwrap();
     let d = robot.dynamics(x).unwrap();
     let m = robot.params.payload.mass_kg;
-    let p_e = Vector2::new(0.0, -m * robot.params.gravity_mps2);
+    let p_e = m * robot.gravity();
     let lhs = (Matrix2::identity() * m - d.i_s).try_inverse().unwrap();
     for (joint, (w1, w2)) in JOINTS
         .iter()
@@ -53,7 +58,8 @@ fn passive_arm_accelerations_match_the_model() {
                 phi2r_rad: q.y - q.x,
                 phi1d_radps: w1,
                 phi2rd_radps: w2 - w1,
-            });
+            })
+            .unwrap();
             let (s0, xdd) = xdd_one_step(&robot, &mut w, dt);
             let rates = d.j_inv * s0.xd_mps;
             let model = lhs * (d.n_s * rates.component_mul(&rates) + d.p_s + p_e);
@@ -81,7 +87,7 @@ fn cable_forces_act_as_eq_4_says() {
         let mut w = world(&robot, dt, true, joint);
         let x = Vector2::new(0.15, -0.25);
         w.start_at_rest(x).unwrap();
-        let q = robot.ik(x).unwrap();
+        let q = robot.configuration(x).unwrap();
         let r = [0, 1].map(|i| robot.params.cables[i].pulley_radius_m);
         for (w1, w2, beta) in [
             (0.0, 0.0, [0.01, 0.005]),
@@ -93,11 +99,12 @@ fn cable_forces_act_as_eq_4_says() {
                 phi2r_rad: q.y - q.x,
                 phi1d_radps: w1,
                 phi2rd_radps: w2 - w1,
-            });
+            })
+            .unwrap();
             // pulley rates with zero stretch rate, so the tension is the spring's
             let s = w.state();
             let rate = [0, 1].map(|i| s.cables[i].unit.dot(&s.xd_mps) / r[i]);
-            w.set_pulleys(beta, rate);
+            w.set_pulleys(&beta, &rate);
             let (s0, xdd) = xdd_one_step(&robot, &mut w, dt);
             let model = robot.tensions(s0.x_m, s0.xd_mps, xdd).unwrap();
             for i in 0..2 {

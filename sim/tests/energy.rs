@@ -4,7 +4,7 @@
 //! implicitly into the mass matrix, see the notes): the drift is measured and must scale with the
 //! substep `dt / substeps`.
 //!
-//! The energy is `World::arm_energy_j` (rapier poses, masses, generalized velocities); it is first
+//! The energy is `World::body_energy_j` (rapier poses, masses, generalized velocities); it is first
 //! checked against the robot crate's mass matrix and gravity torques, an independent route.
 
 mod common;
@@ -14,21 +14,22 @@ use taut_sim::prelude::*;
 /// Energy from the robot crate: `1/2 qd' M(q) qd + 1/2 M |J qd|^2 + 1/2 I_disk phi2d^2 + V`, with
 /// `V = g [(m1 zG1 + (m_enc2 + m2) z1) sin phi1 + m2 zG2 sin phi2 + (m1 + m_enc2 + m2) y_O + M y_P]`.
 fn model_energy(robot: &Robot, s: &ArmState) -> f64 {
-    let a = &robot.params.arm;
+    let arm = robot.arm().expect("an arm");
+    let a = arm.params;
     let m = robot.params.payload.mass_kg;
     let q = Vector2::new(s.phi1_rad, s.phi1_rad + s.phi2r_rad);
     let qd = Vector2::new(s.phi1d_radps, s.phi1d_radps + s.phi2rd_radps);
-    let kinetic = 0.5 * qd.dot(&(robot.arm_mass_matrix(q) * qd))
-        + 0.5 * m * (robot.jacobian(q) * qd).norm_squared()
+    let kinetic = 0.5 * qd.dot(&(arm.mass_matrix(q) * qd))
+        + 0.5 * m * (arm.jacobian(q) * qd).norm_squared()
         + 0.5 * (0.5 * m * robot.params.payload.disk_radius_m.powi(2)) * qd.y * qd.y;
-    let y_o = robot.base_joint().y;
-    let potential = robot.params.gravity_mps2
+    let y_o = arm.base_joint().y;
+    let potential = -robot.gravity().y
         * ((a.link1_mass_kg * a.link1_cog_m
             + (a.elbow_encoder_mass_kg + a.link2_mass_kg) * a.link1_length_m)
             * q.x.sin()
             + a.link2_mass_kg * a.link2_cog_m * q.y.sin()
             + (a.link1_mass_kg + a.elbow_encoder_mass_kg + a.link2_mass_kg) * y_o
-            + m * robot.fk(q).y);
+            + m * arm.fk(q).y);
     kinetic + potential
 }
 
@@ -46,8 +47,8 @@ fn swing(robot: &Robot, dt_s: f64, substeps: usize, seconds: f64) -> (f64, f64, 
         phi1d_radps: 0.0,
         phi2rd_radps: 0.0,
     };
-    world.set_arm_state(start);
-    let e0 = world.arm_energy_j();
+    world.set_arm_state(start).unwrap();
+    let e0 = world.body_energy_j();
     let hanging = ArmState {
         phi1_rad: -std::f64::consts::FRAC_PI_2,
         ..Default::default()
@@ -56,10 +57,10 @@ fn swing(robot: &Robot, dt_s: f64, substeps: usize, seconds: f64) -> (f64, f64, 
     let n = (seconds / dt_s).round() as usize;
     let mut worst: f64 = 0.0;
     for _ in 0..n {
-        world.step([0.0; 2]);
-        worst = worst.max((world.arm_energy_j() - e0).abs());
+        world.step(&[0.0; 2]);
+        worst = worst.max((world.body_energy_j() - e0).abs());
     }
-    ((world.arm_energy_j() - e0) / scale, worst / scale, scale)
+    ((world.body_energy_j() - e0) / scale, worst / scale, scale)
 }
 
 #[test]
@@ -85,8 +86,8 @@ fn energy_function_matches_the_robot_model() {
                 phi2rd_radps: 0.4,
             },
         ] {
-            world.set_arm_state(s);
-            let (e_world, e_model) = (world.arm_energy_j(), model_energy(&robot, &s));
+            world.set_arm_state(s).unwrap();
+            let (e_world, e_model) = (world.body_energy_j(), model_energy(&robot, &s));
             assert!(
                 (e_world - e_model).abs() < 1e-11 * e_model.abs().max(1.0),
                 "{e_world} vs {e_model}"

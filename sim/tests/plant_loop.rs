@@ -1,4 +1,4 @@
-//! The plant in the closed loop (issue 10): nothing set reproduces today's numbers bit for bit,
+//! The plant in the closed loop: nothing set reproduces today's numbers bit for bit,
 //! the actuation delay shifts the world's response by exactly N ticks, a payload the controller
 //! does not know leaves a tracking error (which integral action removes at rest).
 
@@ -30,8 +30,8 @@ fn nothing_set_reproduces_todays_t1_bit_for_bit() {
     let cfg = t.validate().unwrap();
     let plan = common::t1(&nominal);
     let r = simulate_plant(&plant, &nominal, &plan, &cfg, &mut NullRecorder).unwrap();
-    // today's numbers (`taut run scenarios/paper_t1_line.toml --json` before issue 10,
-    // /work/snap/before/run_paper_t1_line.json), pinned to the last bit
+    // the numbers of the code before the plant keys existed (`taut run
+    // scenarios/paper_t1_line.toml --json`), pinned to the last bit
     assert_eq!(r.tracking_error_max_m, 3.529637090277241e-05);
     assert_eq!(r.tracking_error_rms_m, 1.8715696439526277e-05);
     assert_eq!(r.encoder_tracking_error_max_m, 0.00024434643427129443);
@@ -41,38 +41,10 @@ fn nothing_set_reproduces_todays_t1_bit_for_bit() {
     assert_eq!(r.steps, 14540);
 }
 
-/// A step of the reference: at `x0` until `at_s`, then at `x0 + jump` (velocity and
-/// acceleration zero): a closed-loop step response.
-struct Step {
-    x0: Vector2<f64>,
-    jump: Vector2<f64>,
-    at_s: f64,
-}
-
-impl Reference for Step {
-    fn duration_s(&self) -> f64 {
-        self.at_s + 0.05
-    }
-    fn start_m(&self) -> Vector2<f64> {
-        self.x0
-    }
-    fn reference_at(&self, time_s: f64) -> ReferenceSample {
-        let x_m = if time_s >= self.at_s {
-            self.x0 + self.jump
-        } else {
-            self.x0
-        };
-        ReferenceSample {
-            x_m,
-            ..Default::default()
-        }
-    }
-}
-
 #[test]
 fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
     let robot = common::robot();
-    let step = Step {
+    let step = common::Step {
         x0: Vector2::new(0.0, -0.35),
         jump: Vector2::new(1e-3, 0.0),
         at_s: 0.02,
@@ -86,7 +58,7 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
         rec.samples
     };
     let base = run(0);
-    let beta0 = base[0].pulley_angle_rad;
+    let beta0 = base[0].pulley_angle_rad.clone();
     // the first tick at which a pulley has left its rest angle (the world's response)
     let moved = |s: &[TickSample]| {
         s.iter()

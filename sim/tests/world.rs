@@ -39,9 +39,9 @@ fn pulley_layouts_give_the_same_motion() {
         // a torque pulse winds the pulleys several turns in each direction
         for k in 0..20_000 {
             let f = if k < 10_000 { 1.3 } else { 0.8 };
-            w.step([u[0] * f, u[1] * (2.0 - f)]);
+            w.step(&[u[0] * f, u[1] * (2.0 - f)]);
         }
-        w.state()
+        w.state().clone()
     };
     let a = run(PulleyLayout::Locked);
     let b = run(PulleyLayout::Separate);
@@ -113,7 +113,7 @@ fn bad_inputs_are_errors_not_panics() {
         .flat_map(|i| {
             (0..=40).map(move |j| Vector2::new(-0.35 + 0.0175 * i as f64, -0.54 + 0.027 * j as f64))
         })
-        .find(|&x| robot.static_tensions(x).is_ok_and(|d| d.x < -1.0 || d.y < -1.0))
+        .find(|&x| robot.static_tensions(x).is_ok_and(|d| d[0] < -1.0 || d[1] < -1.0))
         .expect("the base polygon is not all static equilibrium workspace");
     let e = simulate(&robot, &Hold { x_m: x }, &RunConfig::default(), &mut NullRecorder).unwrap_err();
     assert!(e.to_string().contains("static equilibrium workspace"), "{e}");

@@ -207,8 +207,9 @@ impl World {
     /// without cables (`with_cables = false`) the payload is passive (the arm a double pendulum,
     /// a free payload falls) and the pulleys free. The arm starts at `phi1 = phi2r = 0`, a free
     /// payload at the origin, at rest; the cables (if any) are just taut with zero tension there.
-    /// `sim.payload_joint = "folded"` needs an arm (checked by [`crate::config::check_for_robot`]).
+    /// The keys of `cfg` must mean something for the robot ([`crate::config::check_for_robot`]).
     pub fn new(robot: &Robot, cfg: &RunConfig, with_cables: bool) -> Result<World, SimError> {
+        crate::config::check_for_robot(cfg, robot)?;
         let sim = cfg.sim();
         let p = &robot.params;
         let mut engine = Engine::new(sim, robot.gravity());

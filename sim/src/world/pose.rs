@@ -68,7 +68,11 @@ impl World {
                 let qd = if xd_mps == Vector2::zeros() {
                     Vector2::zeros()
                 } else {
-                    self.robot.dynamics(x_m)?.joint_rates(xd_mps)
+                    let arm = self.robot.arm().expect("a world with an arm has a robot with one");
+                    let j_inv = arm.jacobian(q).try_inverse().ok_or_else(|| {
+                        SimError::World(format!("the arm is singular at ({:.4}, {:.4}) m", x_m.x, x_m.y))
+                    })?;
+                    j_inv * xd_mps
                 };
                 self.set_arm_state(ArmState {
                     phi1_rad: q.x,

@@ -1,17 +1,41 @@
 //! Shared fixtures: the reference robot and the paper's two plans, built as
-//! planner/tests/common/mod.rs does.
+//! planner/tests/common/mod.rs does; every robot file of `assets/robots/`; a quintic line.
 #![allow(dead_code)]
 
+use nalgebra::Vector2;
 use std::path::Path;
 use taut_planner::prelude::*;
-use taut_robot::Robot;
+use taut_robot::{Reference, ReferenceSample, Robot};
 
 pub fn robot() -> Robot {
-    Robot::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../assets/robots/padova_2cable.toml"
-    )))
-    .expect("the reference robot file loads")
+    load("padova_2cable")
+}
+
+/// The robot file `assets/robots/{name}.toml`.
+pub fn load(name: &str) -> Robot {
+    let path = format!("{}/../assets/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Robot::load(Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Every robot file of `assets/robots/` (name without `.toml`, robot), sorted by name.
+pub fn robots() -> Vec<(String, Robot)> {
+    let dir = format!("{}/../assets/robots", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("assets/robots")
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            name.strip_suffix(".toml").map(str::to_string)
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 7, "{names:?}");
+    names.into_iter().map(|n| (n.clone(), load(&n))).collect()
+}
+
+/// The nominal robot of a robot file: `*_realistic` and `*_guided` files describe a plant (or a
+/// calibrated model) of the file without the suffix.
+pub fn nominal_name(name: &str) -> String {
+    name.trim_end_matches("_realistic").trim_end_matches("_guided").to_string()
 }
 
 /// T1 (MODEL.md section 6, [`taut_planner::paper::t1_request`]) with `settings`.
@@ -44,5 +68,89 @@ pub fn plan_tension(robot: &Robot, plan: &Plan, time_s: f64) -> [f64; 2] {
     let tau = robot
         .tensions(p.x, p.xd, p.xdd)
         .expect("the plan stays in the model's domain");
-    [tau.x, tau.y]
+    [tau[0], tau[1]]
+}
+
+/// The straight line from `a` to `b` in `duration_s` with the quintic time law
+/// `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`, `tau = t / T` (at rest at both ends).
+#[derive(Debug, Clone, Copy)]
+pub struct QuinticLine {
+    pub a: Vector2<f64>,
+    pub b: Vector2<f64>,
+    pub duration_s: f64,
+}
+
+impl QuinticLine {
+    /// `(s, s', s'')` in `tau`.
+    pub fn law(tau: f64) -> (f64, f64, f64) {
+        let t = tau.clamp(0.0, 1.0);
+        (
+            t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
+            30.0 * t * t * (1.0 - t) * (1.0 - t),
+            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
+        )
+    }
+}
+
+impl Reference for QuinticLine {
+    fn duration_s(&self) -> f64 {
+        self.duration_s
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        self.a
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let big_t = self.duration_s;
+        let (s, sd, sdd) = Self::law(time_s / big_t);
+        let d = self.b - self.a;
+        ReferenceSample {
+            x_m: self.a + s * d,
+            xd_mps: sd / big_t * d,
+            xdd_mps2: sdd / (big_t * big_t) * d,
+        }
+    }
+}
+
+/// The 1 s quintic line of the point-mass tests, `(-0.15, -0.1) -> (0.15, -0.25)` m: inside the
+/// static equilibrium workspace of every robot file, its tensions inside the bounds.
+pub fn line() -> QuinticLine {
+    QuinticLine {
+        a: Vector2::new(-0.15, -0.1),
+        b: Vector2::new(0.15, -0.25),
+        duration_s: 1.0,
+    }
+}
+
+/// A step of the reference: at `x0` until `at_s`, then at `x0 + jump` (velocity and
+/// acceleration zero): a closed-loop step response.
+pub struct Step {
+    pub x0: Vector2<f64>,
+    pub jump: Vector2<f64>,
+    pub at_s: f64,
+}
+
+impl Reference for Step {
+    fn duration_s(&self) -> f64 {
+        self.at_s + 0.05
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        self.x0
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let x_m = if time_s >= self.at_s {
+            self.x0 + self.jump
+        } else {
+            self.x0
+        };
+        ReferenceSample {
+            x_m,
+            ..Default::default()
+        }
+    }
+}
+
+/// `robot` with the scalar keys set (`cables[*].drive_stiction_nm`, ...).
+pub fn with(robot: &Robot, keys: &[(&str, f64)]) -> Robot {
+    keys.iter()
+        .fold(robot.clone(), |r, &(k, v)| r.with_scalar(k, v, k).unwrap())
 }
