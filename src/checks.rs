@@ -152,15 +152,16 @@ impl ChecksSpec {
         Ok(())
     }
 
-    /// Evaluate every configured check on a run of the Padova machine.
+    /// Evaluate every configured check on a run.
     pub fn evaluate(&self, m: &RunResult) -> Vec<CheckOutcome> {
+        let fold = |v: &[f64], f: fn(f64, f64) -> f64, init: f64| v.iter().copied().fold(init, f);
         self.evaluate_inputs(&CheckInputs {
             tracking_error_max_m: m.tracking_error_max_m,
             encoder_tracking_error_max_m: m.encoder_tracking_error_max_m,
-            tension_min_n: m.tension_min_n[0].min(m.tension_min_n[1]),
-            tension_max_n: m.tension_max_n[0].max(m.tension_max_n[1]),
+            tension_min_n: fold(&m.tension_min_n, f64::min, f64::INFINITY),
+            tension_max_n: fold(&m.tension_max_n, f64::max, f64::NEG_INFINITY),
             slack_events: &m.slack_events,
-            torque_max_nm: m.torque_max_nm[0].max(m.torque_max_nm[1]),
+            torque_max_nm: fold(&m.torque_max_nm, f64::max, 0.0),
             real_time_factor: m.real_time_factor,
         })
     }

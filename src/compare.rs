@@ -24,14 +24,14 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
     #[derive(Serialize)]
     struct Columns {
         tracking_error_max_m: Option<f64>,
-        tension_min_sim_n: Option<[f64; 2]>,
+        tension_min_sim_n: Option<Vec<f64>>,
         slack_events: Option<usize>,
         passed: Option<bool>,
     }
     let r = run.as_ref();
     Columns {
         tracking_error_max_m: r.map(|r| r.tracking_error_max_m),
-        tension_min_sim_n: r.map(|r| r.tension_min_n),
+        tension_min_sim_n: r.map(|r| r.tension_min_n.clone()),
         slack_events: r.map(|r| r.slack_events.len()),
         passed: r.map(|r| r.passed),
     }
@@ -85,7 +85,8 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
     let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
         rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
     };
-    let lines: Vec<(String, Vec<String>)> = vec![
+    let m = sc.robot.cable_count();
+    let mut lines: Vec<(String, Vec<String>)> = vec![
         ("".into(), rows.iter().map(|r| r.timing.clone()).collect()),
         (
             "tf [s]".into(),
@@ -103,28 +104,28 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
             format!("peak accel [{u}/s^2]"),
             cell(&|r| r.plan.as_ref().map(|p| format!("{:.3}", p.peak_ldd))),
         ),
-        (
-            "planned tension 1 [N]".into(),
+    ];
+    for i in 0..m {
+        lines.push((
+            format!("planned tension {} [N]", i + 1),
             cell(&|r| {
                 r.plan
                     .as_ref()
-                    .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[0], p.tension_max_n[0]))
+                    .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[i], p.tension_max_n[i]))
             }),
-        ),
-        (
-            "planned tension 2 [N]".into(),
-            cell(&|r| {
-                r.plan
-                    .as_ref()
-                    .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[1], p.tension_max_n[1]))
-            }),
-        ),
+        ));
+    }
+    lines.extend([
         (
             "sim min tension [N]".into(),
             cell(&|r| {
-                r.run
-                    .as_ref()
-                    .map(|o| format!("{:.2} / {:.2}", o.tension_min_n[0], o.tension_min_n[1]))
+                r.run.as_ref().map(|o| {
+                    o.tension_min_n
+                        .iter()
+                        .map(|t| format!("{t:.2}"))
+                        .collect::<Vec<_>>()
+                        .join(" / ")
+                })
             }),
         ),
         (
@@ -147,7 +148,7 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
                     .map(|o| if o.passed { "pass" } else { "FAIL" }.to_string())
             }),
         ),
-    ];
+    ]);
     let w0 = lines.iter().map(|(h, _)| h.len()).max().unwrap_or(0);
     let w = lines
         .iter()

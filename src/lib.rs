@@ -9,7 +9,6 @@ pub mod compare;
 pub mod interrupt;
 pub mod long_run;
 pub mod output;
-pub mod planar;
 pub mod plant;
 pub mod plots;
 pub mod progress;

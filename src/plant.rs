@@ -55,17 +55,6 @@ const fn set(
     }
 }
 
-const fn offset(name: &'static str, robot_key: &'static str, meaning: &'static str) -> PlantKey {
-    PlantKey {
-        name,
-        unit: "m",
-        valid: "finite",
-        robot_key,
-        op: PlantOp::Offset,
-        meaning,
-    }
-}
-
 const ARM_KEYS: [PlantKey; 10] = [
     set(
         "payload_mass_kg",

@@ -91,9 +91,9 @@ impl RunOutcome {
             r.encoder_tracking_error_max_m * mm,
             r.encoder_tracking_error_rms_m * mm
         );
-        for i in 0..2 {
+        for i in 0..r.tension_min_n.len() {
             s += &format!(
-                "cable {}      tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
+                "cable {:<6} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
                 i + 1,
                 r.tension_min_n[i],
                 r.tension_max_n[i],

@@ -31,11 +31,6 @@ pub enum ScenarioError {
     },
     #[error("{file}: cannot plan: {source}")]
     Plan { file: String, source: Box<PlanError> },
-    #[error("{file}: cannot plan: {source}")]
-    PlanarPlan {
-        file: String,
-        source: taut_planner::planar::PlanarPlanError,
-    },
 }
 
 /// A scenario file as written.

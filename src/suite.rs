@@ -76,20 +76,7 @@ impl From<RunSummary> for CaseRun {
         CaseRun {
             tf_s: r.tf_s,
             tracking_error_max_m: r.tracking_error_max_m,
-            tension_min_n: r.tension_min_n.to_vec(),
-            slack_events: r.slack_events.len(),
-            passed: r.passed,
-            checks: r.checks,
-        }
-    }
-}
-
-impl From<crate::planar::PlanarRunSummary> for CaseRun {
-    fn from(r: crate::planar::PlanarRunSummary) -> Self {
-        CaseRun {
-            tf_s: r.tf_s,
-            tracking_error_max_m: r.tracking_error_max_m,
-            tension_min_n: r.tension_min_n,
+            tension_min_n: r.tension_min_n.clone(),
             slack_events: r.slack_events.len(),
             passed: r.passed,
             checks: r.checks,
@@ -145,13 +132,8 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
     }
 }
 
-/// One scenario file: a planar robot of the family, or the Padova machine.
+/// One scenario file.
 fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
-    if crate::planar::robot_kind(f).is_some() {
-        let sc = crate::planar::PlanarScenario::load(f).map_err(|e| e.to_string())?;
-        let (_, _, run) = crate::planar::run(&sc).map_err(|e| e.to_string())?;
-        return Ok((sc.spec.name, run.into()));
-    }
     let sc = Scenario::load(f).map_err(|e| e.to_string())?;
     let mut run = run_scenario(&sc, &mut taut_sim::NullRecorder)
         .map(|o| o.summary)

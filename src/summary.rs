@@ -20,13 +20,13 @@ pub struct RunSummary {
     pub encoder_tracking_error_max_m: f64,
     pub encoder_tracking_error_rms_m: f64,
     /// Extremes of the simulated tensions, N.
-    pub tension_min_n: [f64; 2],
-    pub tension_max_n: [f64; 2],
+    pub tension_min_n: Vec<f64>,
+    pub tension_max_n: Vec<f64>,
     /// Extremes of the model's tensions along the plan (dense verification), N.
-    pub planned_tension_min_n: [f64; 2],
-    pub planned_tension_max_n: [f64; 2],
+    pub planned_tension_min_n: Vec<f64>,
+    pub planned_tension_max_n: Vec<f64>,
     pub slack_events: Vec<SlackEvent>,
-    pub torque_max_nm: [f64; 2],
+    pub torque_max_nm: Vec<f64>,
     pub steps: u64,
     pub sim_time_s: f64,
     /// Physics step, s.
@@ -51,12 +51,12 @@ impl RunSummary {
             tracking_error_rms_m: result.tracking_error_rms_m,
             encoder_tracking_error_max_m: result.encoder_tracking_error_max_m,
             encoder_tracking_error_rms_m: result.encoder_tracking_error_rms_m,
-            tension_min_n: result.tension_min_n,
-            tension_max_n: result.tension_max_n,
-            planned_tension_min_n: v.tension_min_n,
-            planned_tension_max_n: v.tension_max_n,
+            tension_min_n: result.tension_min_n.clone(),
+            tension_max_n: result.tension_max_n.clone(),
+            planned_tension_min_n: v.tension_min_n.clone(),
+            planned_tension_max_n: v.tension_max_n.clone(),
             slack_events: result.slack_events.clone(),
-            torque_max_nm: result.torque_max_nm,
+            torque_max_nm: result.torque_max_nm.clone(),
             steps: result.steps,
             sim_time_s: result.sim_time_s,
             dt_s,
@@ -67,14 +67,12 @@ impl RunSummary {
         }
     }
 
-    /// The lower of the two cables' minimum tensions, N, and its cable (1 or 2).
+    /// The lowest of the cables' minimum tensions, N, and its cable (1-based; the first of equals).
     pub fn lowest_tension(&self) -> (f64, usize) {
-        let [a, b] = self.tension_min_n;
-        if a <= b {
-            (a, 1)
-        } else {
-            (b, 2)
-        }
+        self.tension_min_n
+            .iter()
+            .enumerate()
+            .fold((f64::INFINITY, 1), |(lo, c), (i, &t)| if t < lo { (t, i + 1) } else { (lo, c) })
     }
 
     /// The checks that failed, one line each: `name: value V limit L`.

@@ -200,6 +200,8 @@ pub struct SweepRow {
 pub struct Sweep {
     base: toml::Table,
     path: PathBuf,
+    /// The number of cables of the scenario's robot (the CSV's per-cable columns).
+    cables: usize,
     pub vary: Vec<Vary>,
 }
 
@@ -216,7 +218,7 @@ impl Sweep {
             file: file.clone(),
             reason: e.to_string(),
         })?;
-        Scenario::load_text(&text, path)?;
+        let cables = Scenario::load_text(&text, path)?.robot.cable_count();
         let base = toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError::Syntax {
             file,
             message: e.to_string(),
@@ -224,6 +226,7 @@ impl Sweep {
         let sweep = Sweep {
             base,
             path: path.to_path_buf(),
+            cables,
             vary,
         };
         let corners = [
@@ -292,23 +295,13 @@ impl Sweep {
     pub fn csv(&self, rows: &[SweepRow], header: bool) -> Csv {
         let mut cols = vec!["run".to_string()];
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
-        cols.extend(
-            [
-                "passed",
-                "tf_s",
-                "tracking_error_max_m",
-                "tracking_error_rms_m",
-                "tension_min1_n",
-                "tension_min2_n",
-                "tension_max1_n",
-                "tension_max2_n",
-                "slack_events",
-                "torque_max1_nm",
-                "torque_max2_nm",
-                "error",
-            ]
-            .map(String::from),
-        );
+        let m = self.cables;
+        cols.extend(["passed", "tf_s", "tracking_error_max_m", "tracking_error_rms_m"].map(String::from));
+        cols.extend((1..=m).map(|i| format!("tension_min{i}_n")));
+        cols.extend((1..=m).map(|i| format!("tension_max{i}_n")));
+        cols.push("slack_events".into());
+        cols.extend((1..=m).map(|i| format!("torque_max{i}_nm")));
+        cols.push("error".into());
         let mut c = if header {
             Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
         } else {
@@ -322,22 +315,21 @@ impl Sweep {
             match &r.outcome {
                 Ok(o) => {
                     line += &format!(
-                        ",{},{},{},{},{},{},{},{},{},{},{},",
-                        o.passed,
-                        o.tf_s,
-                        o.tracking_error_max_m,
-                        o.tracking_error_rms_m,
-                        o.tension_min_n[0],
-                        o.tension_min_n[1],
-                        o.tension_max_n[0],
-                        o.tension_max_n[1],
-                        o.slack_events.len(),
-                        o.torque_max_nm[0],
-                        o.torque_max_nm[1]
+                        ",{},{},{},{}",
+                        o.passed, o.tf_s, o.tracking_error_max_m, o.tracking_error_rms_m
                     );
+                    for v in o.tension_min_n.iter().chain(&o.tension_max_n) {
+                        line += &format!(",{v}");
+                    }
+                    line += &format!(",{}", o.slack_events.len());
+                    for v in &o.torque_max_nm {
+                        line += &format!(",{v}");
+                    }
+                    line.push(',');
                 }
                 Err(e) => {
-                    line += ",false,,,,,,,,,,,";
+                    line += ",false";
+                    line += &",".repeat(3 + 3 * m + 2);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }
             }

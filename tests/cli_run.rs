@@ -290,18 +290,13 @@ fn sweep_shards_concatenate_to_the_whole_sweep() {
 #[test]
 fn the_scenario_library_covers_the_paths_and_plans_within_bounds() {
     let mut kinds = std::collections::BTreeSet::new();
-    let mut planar_cables = std::collections::BTreeSet::new();
+    let mut free_cables = std::collections::BTreeSet::new();
     for e in std::fs::read_dir(root().join("scenarios")).unwrap() {
         let p = e.unwrap().path();
-        if taut::planar::robot_kind(&p).is_some() {
-            // a robot of the planar family: its own planner, verified densely the same way
-            let sc = taut::planar::PlanarScenario::load(&p).unwrap();
-            let plan = taut::planar::plan(&sc).unwrap();
-            assert!(plan.verification.passed(), "{}", p.display());
-            planar_cables.insert(sc.robot.cable_count());
-            continue;
-        }
         let sc = taut::Scenario::load(&p).unwrap();
+        if sc.robot.arm().is_none() {
+            free_cables.insert(sc.robot.cable_count());
+        }
         kinds.insert(sc.request.path.kind());
         let plan = sc.plan().unwrap();
         if !sc.request.settings.allow_violation {
@@ -312,8 +307,8 @@ fn the_scenario_library_covers_the_paths_and_plans_within_bounds() {
     for k in ["line", "arc", "waypoints", "spline"] {
         assert!(kinds.contains(k), "no scenario with a {k} path");
     }
-    // the point-mass family with 2, 3 and 4 cables
-    assert_eq!(planar_cables.into_iter().collect::<Vec<_>>(), vec![2, 3, 4]);
+    // point payloads without an arm on 2, 3 and 4 cables
+    assert_eq!(free_cables.into_iter().collect::<Vec<_>>(), vec![2, 3, 4]);
 }
 
 #[test]

@@ -78,7 +78,7 @@ fn the_plan_and_its_verification_use_the_scenario_bounds() {
     for k in 0..=n {
         let p = plan.sample(plan.tf_s * k as f64 / n as f64);
         let tau = sc.robot.tensions(p.x, p.xd, p.xdd).unwrap();
-        for t in [tau.x, tau.y] {
+        for &t in tau.iter() {
             assert!((MIN_N - 1e-6..=MAX_N + 1e-6).contains(&t), "{t} N at sample {k}");
         }
     }
@@ -96,11 +96,11 @@ fn the_sew_map_of_a_scenario_uses_its_tension_max() {
         let Ok(t) = sc.robot.static_tensions(Vector2::new(p.x_m, p.y_m)) else {
             continue;
         };
-        if t.x <= 0.0 || t.y <= 0.0 {
+        if t[0] <= 0.0 || t[1] <= 0.0 {
             assert_eq!(p.class, SewClass::Slack, "({}, {})", p.x_m, p.y_m);
             continue;
         }
-        let max = t.x.max(t.y);
+        let max = t[0].max(t[1]);
         if max > MAX_N && max <= 200.0 {
             between += 1;
         }

@@ -59,12 +59,6 @@ impl Args {
 /// Plan, simulate (recording what was asked for), write the files, print the report; exit 1
 /// if a check failed.
 pub fn run(a: Args) -> Result<ExitCode> {
-    if a.scenario
-        .as_deref()
-        .is_some_and(|p| crate::planar::robot_kind(p).is_some())
-    {
-        return planar(a);
-    }
     let sc = match (&a.scenario, a.set.is_empty()) {
         (Some(p), false) => {
             let mut sc = crate::robust::load_with_sets(p, &a.set)?;
@@ -142,52 +136,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
         print!("{}", outcome.text(&sc));
     }
     Ok(if outcome.summary.passed {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
-}
-
-/// `taut run` on a planar robot of the family (`kind = "point_mass"`).
-fn planar(a: Args) -> Result<ExitCode> {
-    let path = a.scenario.clone().unwrap_or_default();
-    let sc = crate::planar::PlanarScenario::load_with(&path, a.timing.map(Into::into))?;
-    if !a.set.is_empty() {
-        anyhow::bail!(
-            "{}: --set is not available for a `kind = \"point_mass\"` robot yet",
-            sc.file
-        );
-    }
-    let (plan, result, summary) = crate::planar::run(&sc)?;
-    // post hoc, from the run's samples: the file appears only now, after a run that completed
-    if let Some(sink) = a.sink() {
-        taut_telemetry::planar::record_planar(sink, &sc.spec.name, &sc.robot, &plan, &result)?;
-    }
-    if let Some(file) = &a.csv {
-        write_atomic(file, crate::planar::ticks_csv(&result).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
-    }
-    if let Some(dir) = &a.plots {
-        let path: Vec<(f64, f64)> = result
-            .samples
-            .iter()
-            .map(|s| (s.planned_x_m.x, s.planned_x_m.y))
-            .collect();
-        let mut figs = crate::plots::planar_plan_figures(&sc.spec.name, &sc.robot, &path);
-        figs.extend(crate::plots::planar_run_figures(
-            &sc.spec.name,
-            &sc.robot,
-            &result.samples,
-        ));
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
-    }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", summary.text());
-    }
-    Ok(if summary.passed {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

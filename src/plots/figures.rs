@@ -196,8 +196,9 @@ pub fn run_figures(
         .svg(),
     ));
     let (tmin, tmax) = tension_limits_n(robot);
+    let m = robot.cable_count();
     let mut tension_series = Vec::new();
-    for i in 0..2 {
+    for i in 0..m {
         let dark = colors(i).0;
         tension_series.push(Series::solid(
             &format!("cable {}", i + 1),
@@ -205,7 +206,7 @@ pub fn run_figures(
             ser(&|s| s.tension_n[i]),
         ));
     }
-    for i in 0..2 {
+    for i in 0..m {
         tension_series.push(Series::dashed(
             &format!("cable {} planned", i + 1),
             colors(i).1,
@@ -261,7 +262,7 @@ pub fn run_figures(
             format!("{name}: motor torques"),
             "torque [N m]",
             Panel {
-                series: (0..2)
+                series: (0..m)
                     .map(|i| {
                         Series::solid(
                             &format!("motor {}", i + 1),

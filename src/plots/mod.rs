@@ -31,7 +31,6 @@ mod axes;
 mod figures;
 mod model;
 mod panels;
-mod planar;
 mod sew;
 mod svg;
 
@@ -41,7 +40,6 @@ pub use sew::sew_figure;
 pub use svg::{today, Rgb};
 
 use crate::output::write_atomic;
-pub use planar::{planar_plan_figures, planar_run_figures};
 use std::path::{Path, PathBuf};
 use taut_planner::Plan;
 use taut_robot::Robot;

@@ -73,34 +73,35 @@ fn print_summary(meta: &Meta, records: &[Record], json: bool) -> Result<()> {
     Ok(())
 }
 
-/// One CSV row per sample.
+/// One CSV row per sample: its parameters, each cable's minimum tension, each cable's slack
+/// flag, the tracking error, and why the sample could not run (if it could not).
 fn csv(keys: &[String], records: &[Record]) -> Csv {
+    let m = records.iter().map(|r| r.slack.len()).max().unwrap_or(0);
     let mut cols = vec!["sample".to_string()];
     cols.extend(keys.iter().cloned());
-    cols.extend(
-        [
-            "tension_min1_n",
-            "tension_min2_n",
-            "slack1",
-            "slack2",
-            "tracking_error_max_m",
-            "error",
-        ]
-        .map(String::from),
-    );
+    cols.extend((1..=m).map(|i| format!("tension_min{i}_n")));
+    cols.extend((1..=m).map(|i| format!("slack{i}")));
+    cols.extend(["tracking_error_max_m", "error"].map(String::from));
     let mut c = Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     for r in records {
         let mut line = r.index.to_string();
         for v in &r.params {
             line += &format!(",{v:?}");
         }
-        match (r.tension_min_n, r.tracking_error_max_m) {
+        match (&r.tension_min_n, r.tracking_error_max_m) {
             (Some(t), Some(e)) => {
-                line += &format!(",{:?},{:?},{},{},{e:?},", t[0], t[1], r.slack[0], r.slack[1]);
+                for v in t {
+                    line += &format!(",{v:?}");
+                }
+                for s in &r.slack {
+                    line += &format!(",{s}");
+                }
+                line += &format!(",{e:?},");
             }
             _ => {
+                line += &",".repeat(2 * m + 1);
                 line += &format!(
-                    ",,,,,,\"{}\"",
+                    ",\"{}\"",
                     r.error
                         .as_deref()
                         .unwrap_or("")

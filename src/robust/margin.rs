@@ -76,7 +76,7 @@ pub fn tune(
         // a sample that cannot run counts as slack (conservative)
         let k = recs
             .iter()
-            .filter(|(r, _)| r.error.is_some() || r.slack[0] || r.slack[1])
+            .filter(|(r, _)| r.error.is_some() || r.slack.iter().any(|&s| s))
             .count();
         let ci = stats::wilson_interval(k, samples, stats::Z95);
         steps.push(MarginStep {

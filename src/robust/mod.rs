@@ -204,8 +204,10 @@ impl Study {
                     Ok(s) => Record {
                         index: k,
                         params: values,
+                        slack: (1..=s.tension_min_n.len())
+                            .map(|c| s.slack_events.iter().any(|e| e.cable == c))
+                            .collect(),
                         tension_min_n: Some(s.tension_min_n),
-                        slack: [1, 2].map(|c| s.slack_events.iter().any(|e| e.cable == c)),
                         tracking_error_max_m: Some(s.tracking_error_max_m),
                         error: None,
                     },
@@ -213,7 +215,7 @@ impl Study {
                         index: k,
                         params: values,
                         tension_min_n: None,
-                        slack: [false; 2],
+                        slack: vec![false; self.base.robot.cable_count()],
                         tracking_error_max_m: None,
                         error: Some(cause(&e)),
                     },
@@ -265,7 +267,6 @@ impl Recorder for ErrorSeries {
 /// `str::parse` (exact): a JSON number read by serde_json can be one ulp off, and a merged
 /// study must give the unsharded summary bit for bit.
 mod exact {
-    use serde::de::Error as _;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
     fn text(x: f64) -> String {
@@ -292,16 +293,17 @@ mod exact {
             Option::<String>::deserialize(d)?.map(|x| num(&x)).transpose()
         }
     }
-    pub mod opt_pair {
+    pub mod opt_vec {
         use super::*;
-        pub fn serialize<S: Serializer>(v: &Option<[f64; 2]>, s: S) -> Result<S::Ok, S::Error> {
-            v.map(|p| p.map(text)).serialize(s)
+        pub fn serialize<S: Serializer>(v: &Option<Vec<f64>>, s: S) -> Result<S::Ok, S::Error> {
+            v.as_ref()
+                .map(|p| p.iter().map(|x| text(*x)).collect::<Vec<_>>())
+                .serialize(s)
         }
-        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
             match Option::<Vec<String>>::deserialize(d)? {
                 None => Ok(None),
-                Some(v) if v.len() == 2 => Ok(Some([num(&v[0])?, num(&v[1])?])),
-                Some(_) => Err(D::Error::custom("expected two numbers")),
+                Some(v) => v.iter().map(|x| num(x)).collect::<Result<Vec<f64>, _>>().map(Some),
             }
         }
     }
@@ -316,10 +318,10 @@ pub struct Record {
     #[serde(with = "exact::vec")]
     pub params: Vec<f64>,
     /// Minimum simulated tension of each cable, N (none if the sample could not run).
-    #[serde(with = "exact::opt_pair")]
-    pub tension_min_n: Option<[f64; 2]>,
+    #[serde(with = "exact::opt_vec")]
+    pub tension_min_n: Option<Vec<f64>>,
     /// Whether each cable went slack.
-    pub slack: [bool; 2],
+    pub slack: Vec<bool>,
     #[serde(with = "exact::opt")]
     pub tracking_error_max_m: Option<f64>,
     /// Why the sample could not run.
@@ -448,7 +450,7 @@ pub fn check(path: &Path, sc: &Scenario) -> Result<Option<crate::checks::CheckOu
 pub fn slack_check(records: &[Record], limit: f64) -> crate::checks::CheckOutcome {
     let k = records
         .iter()
-        .filter(|r| r.error.is_some() || r.slack[0] || r.slack[1])
+        .filter(|r| r.error.is_some() || r.slack.iter().any(|&s| s))
         .count();
     let hi = stats::wilson_interval(k, records.len(), stats::Z95)[1];
     crate::checks::CheckOutcome {

@@ -71,10 +71,11 @@ pub fn figures(
     dt_s: f64,
 ) -> Result<Vec<(String, String)>, String> {
     let mut figs = Vec::new();
-    for i in 0..2 {
+    let m = records.iter().map(|r| r.slack.len()).max().unwrap_or(0);
+    for i in 0..m {
         let mins: Vec<f64> = records
             .iter()
-            .filter_map(|r| r.tension_min_n.map(|t| t[i]))
+            .filter_map(|r| r.tension_min_n.as_ref().and_then(|t| t.get(i).copied()))
             .collect();
         figs.push((
             format!("robust_min_tension_cable{}.svg", i + 1),

@@ -90,12 +90,16 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
     recs.sort_by_key(|r| r.index);
     let ok: Vec<&Record> = recs.iter().copied().filter(|r| r.error.is_none()).collect();
     let n = ok.len();
-    let any = ok.iter().filter(|r| r.slack[0] || r.slack[1]).count();
+    let any = ok.iter().filter(|r| r.slack.iter().any(|&s| s)).count();
     let frac = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };
-    let per_cable = (0..2)
+    let cables = recs.iter().map(|r| r.slack.len()).max().unwrap_or(0);
+    let per_cable = (0..cables)
         .map(|i| {
-            let k = ok.iter().filter(|r| r.slack[i]).count();
-            let mins: Vec<f64> = ok.iter().filter_map(|r| r.tension_min_n.map(|t| t[i])).collect();
+            let k = ok.iter().filter(|r| r.slack.get(i) == Some(&true)).count();
+            let mins: Vec<f64> = ok
+                .iter()
+                .filter_map(|r| r.tension_min_n.as_ref().and_then(|t| t.get(i).copied()))
+                .collect();
             CableStats {
                 cable: i + 1,
                 slack_probability: frac(k),
@@ -107,9 +111,13 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
     let errs: Vec<f64> = ok.iter().filter_map(|r| r.tracking_error_max_m).collect();
     let worst = ok
         .iter()
-        .filter_map(|r| r.tension_min_n.map(|t| (r, t)))
+        .filter_map(|r| r.tension_min_n.as_ref().map(|t| (r, t)))
         .map(|(r, t)| {
-            let (m, c) = if t[0] <= t[1] { (t[0], 1) } else { (t[1], 2) };
+            // the lowest cable; the first among equals
+            let (m, c) = t
+                .iter()
+                .enumerate()
+                .fold((f64::INFINITY, 1), |(lo, c), (i, &v)| if v < lo { (v, i + 1) } else { (lo, c) });
             (r, m, c)
         })
         // lowest tension; the first index among equals

@@ -59,7 +59,7 @@ impl TickColumns {
             s.planned_tension_n[0],
             s.planned_tension_n[1],
         ]);
-        self.torque.extend(s.motor_torque_nm);
+        self.torque.extend(&s.motor_torque_nm);
         self.plant.extend(
             s.drive_torque_nm
                 .iter()

@@ -66,7 +66,6 @@
 mod columns;
 mod error;
 pub mod layout;
-pub mod planar;
 mod recorder;
 mod sink;
 mod statics;

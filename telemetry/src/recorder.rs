@@ -216,22 +216,26 @@ impl RerunRecorder {
 
     /// Add the last tick to the scene if the decimation skipped it.
     fn close_scene(&mut self) {
-        if let Some((k, s)) = self.last {
+        if let Some((k, s)) = self.last.take() {
             if self.last_scene_tick != Some(k) {
                 self.scene_row(k, &s);
             }
+            self.last = Some((k, s));
         }
     }
 
     fn scene_row(&mut self, tick: usize, s: &TickSample) {
         let r = &self.robot;
-        let q = Vector2::new(s.phi1_rad, s.phi1_rad + s.phi2r_rad);
-        let (o, e, p) = (r.base_joint(), r.elbow(q), s.true_x_m);
+        let p = s.true_x_m;
         let pp = p2(p.x, p.y);
         let sc = &mut self.scene;
         sc.time.push(s.time_s);
-        sc.arm.push(vec![p2(o.x, o.y), p2(e.x, e.y), pp]);
-        for i in 0..2 {
+        if let (Some(arm), Some(a)) = (r.arm(), &s.arm) {
+            let q = Vector2::new(a.phi1_rad, a.phi1_rad + a.phi2r_rad);
+            let (o, e) = (arm.base_joint(), arm.elbow(q));
+            sc.arm.push(vec![p2(o.x, o.y), p2(e.x, e.y), pp]);
+        }
+        for i in 0..2.min(r.cable_count()) {
             let a = r.exit_point(i);
             let c = &mut sc.cables[i];
             if s.slack[i] {
@@ -279,7 +283,7 @@ impl Recorder for RerunRecorder {
         if k % self.decimation.unwrap_or(1) == 0 {
             self.scene_row(k, s);
         }
-        self.last = Some((k, *s));
+        self.last = Some((k, s.clone()));
         if self.cols.len() >= self.batch_ticks {
             self.flush_now();
         }

@@ -139,7 +139,7 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
             .with_radii([0.012f32])
             .with_draw_order(6.0),
     )?;
-    let o = robot.base_joint();
+    let o = robot.arm().map(|a| a.base_joint()).unwrap_or_default();
     put(
         rec,
         ARM_BASE,
