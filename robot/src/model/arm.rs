@@ -130,11 +130,14 @@ impl Arm<'_> {
     /// Gravity torques `g_k = K_k (g_x sin phi_k - g_y cos phi_k)` with the first moments `K_k`
     /// ([`Arm::first_moments`]), N m: `K_k g cos phi_k` for gravity `(0, -g)`.
     pub fn gravity_torques(&self, q: Vector2<f64>) -> Vector2<f64> {
-        let k = self.first_moments();
+        let a = self.params;
+        let k1 = self.first_moments().x;
         let (gx, gy) = (self.gravity.x, self.gravity.y);
+        // the products in the order `g m2 zG2 cos phi2` (not `(m2 zG2) g`): the same bits as the
+        // formula for gravity along -Y the simulator's pinned runs were made with
         Vector2::new(
-            k.x * -gy * q.x.cos() + k.x * gx * q.x.sin(),
-            k.y * -gy * q.y.cos() + k.y * gx * q.y.sin(),
+            -gy * k1 * q.x.cos() + gx * k1 * q.x.sin(),
+            -gy * a.link2_mass_kg * a.link2_cog_m * q.y.cos() + gx * a.link2_mass_kg * a.link2_cog_m * q.y.sin(),
         )
     }
 }
