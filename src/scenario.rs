@@ -175,6 +175,11 @@ impl Scenario {
             file: file.clone(),
             source,
         })?;
+        // a run key that means nothing for this robot is an error for every command, not only `run`
+        taut_sim::config::check_for_robot(&run, &robot).map_err(|source| ScenarioError::Sim {
+            file: file.clone(),
+            source,
+        })?;
         spec.checks.validate().map_err(field)?;
         let mut settings = spec.planner.clone();
         settings.tension_rate_max_n_per_s = spec.limits.tension_rate_max_n_per_s;

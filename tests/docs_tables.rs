@@ -324,18 +324,20 @@ fn documented_ranges_are_the_validators_ranges() {
     assert!(checked >= 40, "only {checked} bounds checked");
 }
 
-/// `[plant]`: the documented keys (`cable_KEY` rows stand for `cable_`, `cable1_`, `cable2_`) are
-/// exactly `taut::plant::plant_keys()`, with the same valid ranges, and every numeric bound is fed
-/// just inside (accepted) and just outside (rejected naming `plant.KEY`).
+/// `[plant]`: the documented keys are exactly `taut::plant::plant_keys()`, with the same valid
+/// ranges, and every numeric bound is fed just inside (accepted) and just outside (rejected naming
+/// `plant.KEY`), for a `cable_KEY` row also in its one-cable spelling `cables.1.KEY`.
 #[test]
 fn documented_plant_keys_are_the_code_keys() {
     let doc = doc();
     let robot = Robot::load(&root().join("assets/robots/padova_2cable.toml")).unwrap();
     let file = root().join("scenarios/docs_check.toml");
     let mut documented = Vec::new();
+    let mut doc_names: Vec<String> = Vec::new();
     for r in table(&doc, "plant") {
+        doc_names.push(r.key.clone());
         let names = match r.key.strip_prefix("cable_") {
-            Some(k) => vec![r.key.clone(), format!("cable1_{k}"), format!("cable2_{k}")],
+            Some(k) => vec![r.key.clone(), format!("cables.1.{k}")],
             None => vec![r.key.clone()],
         };
         for name in names {
@@ -343,7 +345,7 @@ fn documented_plant_keys_are_the_code_keys() {
         }
     }
     let mut code: Vec<&str> = taut::plant::plant_keys().iter().map(|k| k.name).collect();
-    let mut doc_names: Vec<&str> = documented.iter().map(|(n, _)| n.as_str()).collect();
+    let mut doc_names: Vec<&str> = doc_names.iter().map(String::as_str).collect();
     code.sort();
     doc_names.sort();
     assert_eq!(doc_names, code);
