@@ -55,16 +55,22 @@ impl Reference for Line {
     }
 }
 
-const ROBOTS: [&str; 4] = ["padova_2cable", "point_mass_2cable", "point_mass_3cable", "point_mass_4cable"];
+const ROBOTS: [&str; 4] = [
+    "padova_2cable",
+    "point_mass_2cable",
+    "point_mass_3cable",
+    "point_mass_4cable",
+];
 
 fn world_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("world_step");
     group.throughput(Throughput::Elements(STEPS));
     let padova = load("padova_2cable");
-    let mut cases: Vec<(String, Robot, PulleyLayout)> = [PulleyLayout::Locked, PulleyLayout::Separate, PulleyLayout::Shared]
-        .into_iter()
-        .map(|l| (format!("{l:?}").to_lowercase(), padova.clone(), l))
-        .collect();
+    let mut cases: Vec<(String, Robot, PulleyLayout)> =
+        [PulleyLayout::Locked, PulleyLayout::Separate, PulleyLayout::Shared]
+            .into_iter()
+            .map(|l| (format!("{l:?}").to_lowercase(), padova.clone(), l))
+            .collect();
     for name in &ROBOTS[1..] {
         cases.push((name.to_string(), load(name), PulleyLayout::Locked));
     }
@@ -143,7 +149,9 @@ fn closed_loop(c: &mut Criterion) {
     let cfg = t.validate().expect("config");
     for name in ROBOTS {
         let (us, rtf, steps) = best_of_7(&load(name), &Line, &cfg);
-        println!("{name}, 1 s quintic line closed loop: {us:.2} us/step, {rtf:.1}x real time ({steps} steps)");
+        println!(
+            "{name}, 1 s quintic line closed loop: {us:.2} us/step, {rtf:.1}x real time ({steps} steps)"
+        );
     }
 }
 

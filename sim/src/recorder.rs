@@ -264,7 +264,10 @@ mod tests {
     fn the_header_of_the_paper_machine_is_the_published_one() {
         assert_eq!(MemoryRecorder::csv_header(2, true), MemoryRecorder::CSV_HEADER);
         let h = MemoryRecorder::csv_header(3, false);
-        assert!(h.contains(",pulley_angle3_rad,slack1,slack2,slack3,drive_torque1_nm,"), "{h}");
+        assert!(
+            h.contains(",pulley_angle3_rad,slack1,slack2,slack3,drive_torque1_nm,"),
+            "{h}"
+        );
         assert!(!h.contains("phi1"));
     }
 
@@ -278,16 +281,26 @@ mod tests {
             let text = String::from_utf8(out).unwrap();
             let lines: Vec<&str> = text.lines().collect();
             assert_eq!(lines.len(), 2);
-            let (head, row): (Vec<&str>, Vec<&str>) = (lines[0].split(',').collect(), lines[1].split(',').collect());
+            let (head, row): (Vec<&str>, Vec<&str>) =
+                (lines[0].split(',').collect(), lines[1].split(',').collect());
             assert_eq!(head.len(), row.len(), "m = {m}, arm {arm}");
             let at = |name: &str| row[head.iter().position(|h| *h == name).unwrap()];
             // each column carries the value of its name
             assert_eq!(at("time_s"), "0.5");
-            assert_eq!(at(&format!("tension{m}_n")), format!("{}", 10.0 + (m - 1) as f64 / 8.0));
+            assert_eq!(
+                at(&format!("tension{m}_n")),
+                format!("{}", 10.0 + (m - 1) as f64 / 8.0)
+            );
             assert_eq!(at("commanded_tension1_n"), "12");
-            assert_eq!(at(&format!("pulley_angle{m}_rad")), format!("{}", 15.0 + (m - 1) as f64 / 8.0));
+            assert_eq!(
+                at(&format!("pulley_angle{m}_rad")),
+                format!("{}", 15.0 + (m - 1) as f64 / 8.0)
+            );
             assert_eq!((at("slack1"), at("slack2")), ("0", "1"));
-            assert_eq!(at(&format!("wrap_angle{m}_rad")), format!("{}", 18.0 + (m - 1) as f64 / 8.0));
+            assert_eq!(
+                at(&format!("wrap_angle{m}_rad")),
+                format!("{}", 18.0 + (m - 1) as f64 / 8.0)
+            );
             if arm {
                 assert_eq!((at("phi1_rad"), at("phi2r_rad")), ("-1.25", "2.5"));
             }

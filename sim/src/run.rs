@@ -114,7 +114,12 @@ pub fn simulate_plant(
     let mut meas = Measurement::of(s0);
     let mut sensors = Sensors::new(plant, cfg.sensors(), &meas);
     let mut controller = Controller::new(model, cfg, start)?;
-    let torque_limit: Vec<f64> = plant.params.cables.iter().map(|c| c.motor_torque_max_nm).collect();
+    let torque_limit: Vec<f64> = plant
+        .params
+        .cables
+        .iter()
+        .map(|c| c.motor_torque_max_nm)
+        .collect();
 
     let sim = cfg.sim();
     // the static holding torques act until the first delayed command arrives
@@ -252,13 +257,25 @@ fn fill_sample(
         v.extend(it);
     };
     refill(&mut sample.tension_n, &mut s.cables.iter().map(|c| c.tension_n));
-    refill(&mut sample.commanded_tension_n, &mut out.commanded_tension_n.iter().copied());
-    refill(&mut sample.planned_tension_n, &mut out.planned_tension_n.iter().copied());
+    refill(
+        &mut sample.commanded_tension_n,
+        &mut out.commanded_tension_n.iter().copied(),
+    );
+    refill(
+        &mut sample.planned_tension_n,
+        &mut out.planned_tension_n.iter().copied(),
+    );
     refill(&mut sample.motor_torque_nm, &mut applied.iter().copied());
-    refill(&mut sample.pulley_angle_rad, &mut s.pulley_angle_rad.iter().copied());
+    refill(
+        &mut sample.pulley_angle_rad,
+        &mut s.pulley_angle_rad.iter().copied(),
+    );
     refill(&mut sample.drive_torque_nm, &mut lag.iter().map(|l| l.output()));
     refill(&mut sample.friction_torque_nm, &mut friction_nm.iter().copied());
-    refill(&mut sample.wrap_angle_rad, &mut s.cables.iter().map(|c| c.wrap_angle_rad));
+    refill(
+        &mut sample.wrap_angle_rad,
+        &mut s.cables.iter().map(|c| c.wrap_angle_rad),
+    );
     sample.arm = s.arm;
     sample.slack.clear();
     sample.slack.extend(s.cables.iter().map(|c| c.slack));

@@ -59,7 +59,14 @@ impl Stats {
 
     /// Cable `i` at `time_s`: its tension, N, and whether it is slack.
     #[inline]
-    pub(crate) fn cable(&mut self, time_s: f64, i: usize, tension_n: f64, slack: bool, recorder: &mut dyn Recorder) {
+    pub(crate) fn cable(
+        &mut self,
+        time_s: f64,
+        i: usize,
+        tension_n: f64,
+        slack: bool,
+        recorder: &mut dyn Recorder,
+    ) {
         if tension_n < self.t_min[i] {
             self.t_min[i] = tension_n;
             self.t_min_at[i] = time_s;

@@ -33,7 +33,9 @@ pub fn static_tensions(robot: &Robot, x0: Vector2<f64>) -> Result<Vec<f64>, SimE
     };
     if robot.is_redundant() {
         let w = required_wrench(robot, x0, Vector2::zeros(), Vector2::zeros())?;
-        let t = robot.distribute_exact(x0, w).map_err(|e| outside(e.to_string()))?;
+        let t = robot
+            .distribute_exact(x0, w)
+            .map_err(|e| outside(e.to_string()))?;
         return Ok(t.iter().copied().collect());
     }
     let d = robot.static_tensions(x0)?;

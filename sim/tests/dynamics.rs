@@ -21,7 +21,8 @@ fn xdd_one_step(robot: &Robot, w: &mut World, dt: f64) -> (TrueState, Vector2<f6
     let q = Vector2::new(a0.phi1_rad, a0.phi1_rad + a0.phi2r_rad);
     let qdd = (qd(&s1) - qd(&s0)) / dt;
     let arm = robot.arm().unwrap();
-    (s0, arm.jacobian(q) * qdd + arm.jd_qd(q, qd(&s0)))
+    let xdd = arm.jacobian(q) * qdd + arm.jd_qd(q, qd(&s0));
+    (s0, xdd)
 }
 
 /// Both ways of attaching the payload (a free disk, or folded into link 2) must pass every test.

@@ -4,23 +4,35 @@
 
 mod common;
 
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use taut_sim::prelude::*;
 use taut_sim::tension::static_tensions;
 
 /// Points inside every robot's static equilibrium workspace (and the arm's reach).
 fn points(robot: &Robot) -> Vec<Vector2<f64>> {
     let p: &[[f64; 2]] = if robot.arm().is_some() {
-        &[[0.0, -0.554], [0.15, -0.2], [-0.2, -0.45], [0.25, -0.05], [-0.1, 0.1]]
+        &[
+            [0.0, -0.554],
+            [0.15, -0.2],
+            [-0.2, -0.45],
+            [0.25, -0.05],
+            [-0.1, 0.1],
+        ]
     } else {
         &[[0.0, -0.3], [0.15, -0.2], [-0.2, -0.1], [0.25, 0.05], [-0.1, 0.1]]
     };
     p.iter().map(|&x| Vector2::from(x)).collect()
 }
 
+/// Robot files whose cables wrap guide pulleys start close to, not exactly at, rest: the start
+/// tensions are the model's (point exits), the world pulls along the guides' tangents.
+fn point_exits(robot: &Robot) -> bool {
+    robot.params.cables.iter().all(|c| c.guide_pulley_radius_m == 0.0)
+}
+
 #[test]
 fn a_drive_below_breakaway_stays_still_in_the_world() {
-    for (name, nominal) in common::robots() {
+    for (name, nominal) in common::robots().into_iter().filter(|(_, r)| point_exits(r)) {
         // stiction 0.05 N m, Coulomb 0.03 N m on every drive; the motors hold the static torque
         // r T plus an imbalance of 0.045 N m (> Coulomb, < breakaway) on drive 1 and -0.045 on
         // drive 2
@@ -66,13 +78,23 @@ fn a_drive_below_breakaway_stays_still_in_the_world() {
         }
         assert!(world.state().pulley_angle_rad[0] > 0.0, "{name}");
         // and without friction a tenth of the breakaway turns it
-        let mut w = World::new(&nominal, &cfg, true).unwrap();
+        let frictionless = common::with(
+            &nominal,
+            &[
+                ("cables[*].drive_stiction_nm", 0.0),
+                ("cables[*].drive_coulomb_friction_nm", 0.0),
+            ],
+        );
+        let mut w = World::new(&frictionless, &cfg, true).unwrap();
         let mut u = w.start_at_rest(points(&robot)[1]).unwrap();
         u[0] += 0.005;
         for _ in 0..100 {
             w.step(&u);
         }
-        assert!(w.state().pulley_angle_rad[0] > 0.0, "{name}: frictionless drive held");
+        assert!(
+            w.state().pulley_angle_rad[0] > 0.0,
+            "{name}: frictionless drive held"
+        );
         println!("{name}: held by stiction, friction = imbalance to {worst:.2e} N m ({m} drives)");
     }
 }
@@ -91,7 +113,9 @@ fn slip_energy_equals_friction_work_in_the_world() {
         );
         let m = robot.cable_count();
         let mut world = World::new(&robot, &RunConfig::default(), false).unwrap();
-        let w0: Vec<f64> = (0..m).map(|i| [40.0, -25.0][i % 2] * (1.0 + 0.1 * i as f64)).collect();
+        let w0: Vec<f64> = (0..m)
+            .map(|i| [40.0, -25.0][i % 2] * (1.0 + 0.1 * i as f64))
+            .collect();
         world.set_pulleys(&vec![0.0; m], &w0);
         let mut work = vec![0.0; m];
         let dt = world.dt_s();
@@ -106,7 +130,10 @@ fn slip_energy_equals_friction_work_in_the_world() {
             }
             w = w1;
         }
-        assert!(w.iter().all(|&v| v == 0.0), "{name}: every drive came to rest and sticks");
+        assert!(
+            w.iter().all(|&v| v == 0.0),
+            "{name}: every drive came to rest and sticks"
+        );
         for i in 0..m {
             let j = robot.params.cables[i].pulley_inertia_kgm2;
             let ke0 = 0.5 * j * w0[i] * w0[i];
@@ -120,29 +147,42 @@ fn slip_energy_equals_friction_work_in_the_world() {
 }
 
 /// The closed-form free length around a guide of radius `rho` centred at `c`, the cable arriving
-/// straight down and turning counter-clockwise (`ccw`) or clockwise: with `q = P - C`,
+/// along the angle `arrival` and turning counter-clockwise (`ccw`) or clockwise: with `q = P - C`,
 /// straight part `s = sqrt(|q|^2 - rho^2)`, the leaving direction is at
-/// `angle(q) + sgn atan2(rho, s)` and the wrap is the turn from straight down to it.
-fn closed_form(c: Vector2<f64>, rho: f64, ccw: bool, p: Vector2<f64>) -> (f64, f64) {
+/// `angle(q) + sgn atan2(rho, s)` and the wrap is the turn from the arrival direction to it.
+fn closed_form(c: Vector2<f64>, rho: f64, arrival: f64, ccw: bool, p: Vector2<f64>) -> (f64, f64) {
     let q = p - c;
     let s = (q.norm_squared() - rho * rho).sqrt();
     let sgn = if ccw { 1.0 } else { -1.0 };
     let leave = q.y.atan2(q.x) + sgn * rho.atan2(s);
-    let wrap = (sgn * (leave + FRAC_PI_2)).rem_euclid(TAU);
+    let wrap = (sgn * (leave - arrival)).rem_euclid(TAU);
     (rho * wrap + s, wrap)
+}
+
+/// How a cable arrives on the guide at the exit `c`, as the robot files do: straight down from a
+/// drive above an exit in the upper half (`guide_arrival_deg = -90`), horizontally from the
+/// outside at an exit in the lower half; and the sense in which it then turns towards the base
+/// centroid (the origin): counter-clockwise iff `d x (O - C) > 0`, `d` the arrival direction.
+fn arrival(c: Vector2<f64>) -> (f64, bool) {
+    if c.y > 0.0 {
+        (-FRAC_PI_2, c.x < 0.0)
+    } else if c.x >= 0.0 {
+        // d = (-1, 0): d x (-C) = c.y
+        (PI, c.y > 0.0)
+    } else {
+        // d = (1, 0): d x (-C) = -c.y
+        (0.0, c.y < 0.0)
+    }
 }
 
 #[test]
 fn guide_free_length_matches_the_tangent_geometry() {
     let rho = 0.015;
     for (name, nominal) in common::robots() {
-        let robot = common::with(
-            &nominal,
-            &[
-                ("cables[*].guide_pulley_radius_m", rho),
-                ("cables[*].guide_arrival_deg", -90.0),
-            ],
-        );
+        let mut robot = common::with(&nominal, &[("cables[*].guide_pulley_radius_m", rho)]);
+        for c in &mut robot.params.cables {
+            c.guide_arrival_deg = arrival(Vector2::from(c.exit_point_m)).0.to_degrees();
+        }
         let mut world = World::new(&robot, &RunConfig::default(), true).unwrap();
         for p in points(&robot) {
             world.set_payload(p, Vector2::zeros()).unwrap();
@@ -150,9 +190,8 @@ fn guide_free_length_matches_the_tangent_geometry() {
             assert!((s.x_m - p).norm() < 1e-12, "{name}");
             for (i, r) in s.cables.iter().enumerate() {
                 let c = Vector2::from(robot.params.cables[i].exit_point_m);
-                // a cable arriving straight down turns towards the base centroid: counter-clockwise
-                // at an exit left of it
-                let (length, wrap) = closed_form(c, rho, c.x < 0.0, p);
+                let (a, ccw) = arrival(c);
+                let (length, wrap) = closed_form(c, rho, a, ccw, p);
                 assert!(
                     (r.length_m - length).abs() < 1e-12,
                     "{name} cable {i} at {p:?}: {} vs {length}",
@@ -165,7 +204,10 @@ fn guide_free_length_matches_the_tangent_geometry() {
                 assert!((t - c).dot(&r.unit).abs() < 1e-12, "{name} cable {i}");
                 // longer than the point exit by less than the arc
                 let point = (c - p).norm();
-                assert!(r.length_m > point && r.length_m < point + rho * wrap, "{name} cable {i}");
+                assert!(
+                    r.length_m > point && r.length_m < point + rho * wrap,
+                    "{name} cable {i}"
+                );
             }
         }
     }

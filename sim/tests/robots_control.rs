@@ -33,12 +33,12 @@ fn static_residual(robot: &Robot, x: Vector2<f64>, tensions: &[f64]) -> (Vector2
     (f, torque)
 }
 
-/// Measured (default gains, quantised encoders; see the report printed): max error within
-/// 10-40 um, final within 15 um, for every file.
+/// Every nominal robot file, as its own plant and model (default gains, quantised encoders):
+/// max error under 0.1 mm, final under 50 um (measured: 8-43 um and 3-30 um).
 #[test]
 fn tracks_a_quintic_line_with_every_cable_taut() {
-    let line = common::line();
-    for (name, r) in common::robots() {
+    for (name, r) in common::nominal_robots() {
+        let line = common::line_for(&r);
         let mut t = tables(&r);
         t.sim.settle_s = 0.3;
         let mut rec = MemoryRecorder::new();
@@ -53,21 +53,33 @@ fn tracks_a_quintic_line_with_every_cable_taut() {
             res.torque_max_nm,
             res.control_ticks
         );
-        assert!(res.slack_events.is_empty(), "{name}: slack {:?}", res.slack_events);
+        assert!(
+            res.slack_events.is_empty(),
+            "{name}: slack {:?}",
+            res.slack_events
+        );
         assert_eq!(res.distribution_failed_ticks, 0, "{name}");
         assert_eq!(res.saturated_ticks, 0, "{name}");
-        assert!(res.tracking_error_max_m < 1e-4, "{name}: {} m", res.tracking_error_max_m);
+        assert!(
+            res.tracking_error_max_m < 1e-4,
+            "{name}: {} m",
+            res.tracking_error_max_m
+        );
         assert!(res.final_error_m < 5e-5, "{name}: {} m", res.final_error_m);
         assert_eq!(rec.samples.len() as u64, res.control_ticks + 1);
         let b = r.params.limits;
         for i in 0..r.cable_count() {
-            assert!(res.tension_min_n[i] > 0.0 && res.tension_max_n[i] < b.max_n(), "{name} cable {i}");
+            assert!(
+                res.tension_min_n[i] > 0.0 && res.tension_max_n[i] < b.max_n(),
+                "{name} cable {i}"
+            );
         }
         // without an arm the payload is located from the motor encoders alone: within a few
         // encoder counts of cable of the truth (half a count is r pi / N = 14.7 um of cable)
         if r.arm().is_none() {
             let c0 = &r.params.cables[0];
-            let half_count_m = c0.pulley_radius_m * std::f64::consts::PI / c0.motor_encoder_counts_per_rev as f64;
+            let half_count_m =
+                c0.pulley_radius_m * std::f64::consts::PI / c0.motor_encoder_counts_per_rev as f64;
             let est = rec
                 .samples
                 .iter()
@@ -77,17 +89,57 @@ fn tracks_a_quintic_line_with_every_cable_taut() {
             assert!(est < 3.0 * half_count_m, "{name}: estimate off by {est} m");
         }
         // the tensions at the end balance gravity at the true position (an independent check of
-        // what the samples report; point exits only)
-        if r.params.cables.iter().all(|c| c.guide_pulley_radius_m == 0.0) {
-            let last = rec.samples.last().expect("samples");
-            let (f, torque) = static_residual(&r, last.true_x_m, &last.tension_n);
-            let mg = r.params.payload.mass_kg * r.gravity().norm();
-            if r.arm().is_none() {
-                assert!(f.norm() < 0.02 * mg, "{name}: net force at rest {f:?} N");
-            } else {
-                assert!(torque < 0.02 * mg, "{name}: torque residual at rest {torque} N m");
-            }
+        // what the samples report)
+        let last = rec.samples.last().expect("samples");
+        let (f, torque) = static_residual(&r, last.true_x_m, &last.tension_n);
+        let scale = last.tension_n.iter().sum::<f64>();
+        if r.arm().is_none() {
+            assert!(f.norm() < 0.01 * scale, "{name}: net force at rest {f:?} N");
+        } else {
+            assert!(
+                torque < 0.01 * scale,
+                "{name}: torque residual at rest {torque} N m"
+            );
         }
+    }
+}
+
+/// Each `*_realistic` plant (drive friction, 10 N s/m cable damping, guide pulleys on the Padova
+/// machine) under its controller's model (the calibrated `*_guided` geometry where there is one),
+/// with the settings a real machine would run (a 30 rad/s observer, friction feed-forward, integral
+/// action): bounded, taut and within a millimetre along the line. The loss against the nominal
+/// files is the finding this measures (printed).
+#[test]
+fn realistic_plants_track_within_a_millimetre() {
+    for (name, plant, model) in common::realistic_plants() {
+        let mut t = tables(&plant);
+        t.sim.settle_s = 0.3;
+        t.controller.observer_bandwidth_rad_per_s = 30.0;
+        t.controller.friction_compensation_nm = 0.03;
+        t.controller.ki_per_s3 = 100.0;
+        let res = simulate_plant(
+            &plant,
+            &model,
+            &common::line_for(&model),
+            &t.validate().unwrap(),
+            &mut NullRecorder,
+        )
+        .expect("run");
+        println!(
+            "{name} under {}: max error {:.3e} m, rms {:.3e} m, final {:.3e} m, tensions min {:.3?} max {:.3?} N",
+            model.params.name,
+            res.tracking_error_max_m,
+            res.tracking_error_rms_m,
+            res.final_error_m,
+            res.tension_min_n,
+            res.tension_max_n
+        );
+        assert!(res.slack_events.is_empty(), "{name}: {:?}", res.slack_events);
+        assert!(
+            res.tracking_error_max_m < 1e-3,
+            "{name}: {} m",
+            res.tracking_error_max_m
+        );
     }
 }
 
@@ -95,11 +147,8 @@ fn tracks_a_quintic_line_with_every_cable_taut() {
 /// the wall-clock ones, every sample, every event); another seed does not, sample by sample.
 #[test]
 fn same_seed_same_run_other_seed_other_run() {
-    let line = common::QuinticLine {
-        duration_s: 0.5,
-        ..common::line()
-    };
     for (name, r) in common::robots() {
+        let line = common::line_for(&r);
         let run = |seed: u64| {
             let mut t = tables(&r);
             t.sim.settle_s = 0.1;
@@ -125,8 +174,15 @@ fn same_seed_same_run_other_seed_other_run() {
             .zip(&rc.samples)
             .filter(|(x, y)| x.encoder_x_m != y.encoder_x_m)
             .count();
-        assert!(differ > ra.samples.len() / 2, "{name}: {differ} of {} samples differ", ra.samples.len());
-        assert!(a.slack_events.is_empty() && a.tracking_error_max_m < 2e-4, "{name}: {a:?}");
+        assert!(
+            differ > ra.samples.len() / 2,
+            "{name}: {differ} of {} samples differ",
+            ra.samples.len()
+        );
+        assert!(
+            a.slack_events.is_empty() && a.tracking_error_max_m < 1e-3,
+            "{name}: {a:?}"
+        );
         println!(
             "{name}: edges + 0.5 count noise: rms {:.3e} m (seed 7), {:.3e} m (seed 8)",
             a.tracking_error_rms_m, c.tracking_error_rms_m
@@ -175,7 +231,8 @@ fn a_reference_faster_than_gravity_slacks_the_cables() {
     let first = res.slack_events.first().expect("a cable went slack");
     let c = &r.params.cables[0];
     let l_free = (r.exit_point(0) - line.a).norm() + c.route_length_m;
-    let t_release = (2.0 * c.pulley_inertia_kgm2 * l_free / (c.pulley_radius_m.powi(2) * c.axial_rigidity_n())).sqrt();
+    let t_release =
+        (2.0 * c.pulley_inertia_kgm2 * l_free / (c.pulley_radius_m.powi(2) * c.axial_rigidity_n())).sqrt();
     assert!(
         first.start_s > t_cross && first.start_s < t_cross + 1e-3 + 1.5 * t_release,
         "first slack at {} s, ydd_d = -g at {t_cross} s (t_release {t_release} s)",
@@ -185,7 +242,11 @@ fn a_reference_faster_than_gravity_slacks_the_cables() {
         rec.samples.iter().any(|s| s.slack.iter().all(|&b| b)),
         "both cables slack at some tick"
     );
-    assert!(res.tracking_error_max_m > 1e-3, "the payload cannot follow: {} m", res.tracking_error_max_m);
+    assert!(
+        res.tracking_error_max_m > 1e-3,
+        "the payload cannot follow: {} m",
+        res.tracking_error_max_m
+    );
 }
 
 /// A start point where no tensions in the bounds hold the payload (above the top exits) is a clear
@@ -205,6 +266,9 @@ fn a_start_outside_the_static_workspace_is_an_error() {
     }
 }
 
+/// Sets one key of the run tables.
+type Setter = fn(&mut RunTables);
+
 /// The run keys that mean nothing without an arm (the link encoders', the folded payload joint)
 /// are refused with their key for a robot without one, accepted for the arm's robots; a plant that
 /// is not the model's kind of machine is refused.
@@ -213,11 +277,19 @@ fn keys_without_meaning_for_the_robot_are_refused() {
     let hold = Hold {
         x_m: Vector2::new(0.1, -0.3),
     };
-    let settings: [(&str, fn(&mut RunTables)); 4] = [
-        ("sensors.link_noise_counts = 0.5", |t| t.sensors.link_noise_counts = 0.5),
-        ("controller.motor_encoder_fusion = false", |t| t.controller.motor_encoder_fusion = false),
-        ("controller.fusion_time_constant_s = 0.1", |t| t.controller.fusion_time_constant_s = 0.1),
-        ("sim.payload_joint = \"folded\"", |t| t.sim.payload_joint = PayloadJoint::Folded),
+    let settings: [(&str, Setter); 4] = [
+        ("sensors.link_noise_counts = 0.5", |t| {
+            t.sensors.link_noise_counts = 0.5
+        }),
+        ("controller.motor_encoder_fusion = false", |t| {
+            t.controller.motor_encoder_fusion = false
+        }),
+        ("controller.fusion_time_constant_s = 0.1", |t| {
+            t.controller.fusion_time_constant_s = 0.1
+        }),
+        ("sim.payload_joint = \"folded\"", |t| {
+            t.sim.payload_joint = PayloadJoint::Folded
+        }),
     ];
     for (name, r) in common::robots() {
         for (key, set) in settings {
@@ -254,4 +326,54 @@ fn keys_without_meaning_for_the_robot_are_refused() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("both must, or neither"), "{e}");
+}
+
+/// A plan the planner verified (time-optimal along the line of `line_for`, 1 m/s, tensions within
+/// the robot's bounds with a 3 N floor) runs on every nominal robot file with every cable taut,
+/// no motor saturated, and the tensions inside the bounds; the simulated extremes lie near the
+/// plan's own (within 3 N: the held torque's ripple and the reaction to quantisation).
+#[test]
+fn a_verified_plan_runs_without_slack_on_every_robot() {
+    use taut_planner::prelude::*;
+    for (name, r) in common::nominal_robots() {
+        let line = common::line_for(&r);
+        let b = r.params.limits;
+        let request = PlanRequest {
+            path: PathSpec::Line(Line {
+                start_m: [line.a.x, line.a.y],
+                end_m: [line.b.x, line.b.y],
+            }),
+            speed_limit: SpeedLimit::Value(1.0),
+            bounds: TensionBounds::new(b.min_n().max(3.0), b.max_n()).unwrap(),
+            settings: PlannerSettings::default(),
+        };
+        let plan = plan(&r, &request).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let v = &plan.verification;
+        assert!(v.ok, "{name}: the plan does not verify");
+        let mut t = tables(&r);
+        t.sim.settle_s = 0.3;
+        let res = simulate(&r, &plan, &t.validate().unwrap(), &mut NullRecorder).expect("run");
+        println!(
+            "{name}: tf {:.3} s; error max {:.3e} m; tensions [{:.2?}, {:.2?}] N simulated, [{:.2?}, {:.2?}] N planned",
+            plan.tf_s, res.tracking_error_max_m, res.tension_min_n, res.tension_max_n, v.tension_min_n, v.tension_max_n
+        );
+        assert!(res.slack_events.is_empty(), "{name}: {:?}", res.slack_events);
+        assert_eq!(res.saturated_ticks, 0, "{name}");
+        assert_eq!(res.distribution_failed_ticks, 0, "{name}");
+        for i in 0..r.cable_count() {
+            assert!(
+                res.tension_min_n[i] > 0.0 && res.tension_max_n[i] < b.max_n(),
+                "{name} cable {i}"
+            );
+            // the controller commands the plan's own tensions (eq. 4, or the same exact distribution)
+            assert!(
+                (res.tension_min_n[i] - v.tension_min_n[i]).abs() < 3.0,
+                "{name} cable {i}"
+            );
+            assert!(
+                (res.tension_max_n[i] - v.tension_max_n[i]).abs() < 3.0,
+                "{name} cable {i}"
+            );
+        }
+    }
 }

@@ -10,14 +10,6 @@ mod common;
 use nalgebra::Vector2;
 use taut_sim::prelude::*;
 
-/// The robot files that are nominal machines (no `_realistic` plant, no `_guided` model).
-fn nominal_robots() -> Vec<(String, Robot)> {
-    common::robots()
-        .into_iter()
-        .filter(|(n, _)| common::nominal_name(n) == *n)
-        .collect()
-}
-
 fn hold_point(robot: &Robot) -> Vector2<f64> {
     if robot.arm().is_some() {
         Vector2::new(0.1, -0.3)
@@ -35,11 +27,11 @@ fn hold_point(robot: &Robot) -> Vector2<f64> {
 /// stands still, is biased at rest (fixed point of the alpha-beta recursion of `crate::observer`
 /// with `p = exp(-w T)`): `x^ - x = c_x a`, `xd^ = c_v a`, `c_x = p^2 T^2 / (1 - p)^2`,
 /// `c_v = T ((1 + p) / (1 - p) - 1/2)`, so `a = K_P (e - c_x a) - K_D c_v a` and
-/// `e = a (1 + K_P c_x + K_D c_v) / K_P`. Integral action (`ki_per_s3 = 8000`) leaves < 1 % of it,
-/// with the default pulley loop too.
+/// `e = a (1 + K_P c_x + K_D c_v) / K_P`. Integral action leaves < 1 % of it (`ki_per_s3 = 2000`
+/// without the pulley-angle loop, 8000 with the default one).
 #[test]
 fn a_heavier_payload_leaves_the_closed_form_offset_that_integral_action_removes() {
-    for (name, nominal) in nominal_robots() {
+    for (name, nominal) in common::nominal_robots() {
         let hold = Hold {
             x_m: hold_point(&nominal),
         };
@@ -73,9 +65,21 @@ fn a_heavier_payload_leaves_the_closed_form_offset_that_integral_action_removes(
             e * 1e3,
             closed * 1e3
         );
-        assert!((e - closed).norm() < 0.01 * closed.norm(), "{name}: {e:?} vs {closed:?} m");
-        let (with_ki, _) = run(0.0, 8000.0);
-        assert!(with_ki.norm() < 0.01 * e.norm(), "{name}: {with_ki:?} with integral action");
+        if nominal.gravity() == Vector2::zeros() {
+            // a horizontal robot: the payload's mass has no weight to leave an offset
+            assert!(e.norm() < 1e-9, "{name}: {e:?} m");
+            continue;
+        }
+        assert!(
+            (e - closed).norm() < 0.01 * closed.norm(),
+            "{name}: {e:?} vs {closed:?} m"
+        );
+        // (with the pulley-angle loop off, 8000 s^-3 rings on the arm's robot: +-0.4 mm after 3 s)
+        let (with_ki, _) = run(0.0, 2000.0);
+        assert!(
+            with_ki.norm() < 0.01 * e.norm(),
+            "{name}: {with_ki:?} with integral action"
+        );
         // the default drive loop (pulley-angle stiffness on): smaller, but an offset all the same
         let (e5, _) = run(5.0, 0.0);
         let (e5_ki, _) = run(5.0, 8000.0);
@@ -95,7 +99,7 @@ fn a_heavier_payload_leaves_the_closed_form_offset_that_integral_action_removes(
 /// static holding torques act.
 #[test]
 fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
-    for (name, r) in nominal_robots() {
+    for (name, r) in common::nominal_robots() {
         let m = r.cable_count();
         let step = common::Step {
             x0: hold_point(&r),
@@ -118,21 +122,34 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
                 .unwrap()
         };
         let k0 = moved(&base);
-        assert!(k0 >= 20, "{name}: nothing moves before the step at tick 20 ({k0})");
+        assert!(
+            k0 >= 20,
+            "{name}: nothing moves before the step at tick 20 ({k0})"
+        );
         for n in [1usize, 3, 7] {
             let delayed = run(n);
             assert_eq!(moved(&delayed), k0 + n, "{name}, delay {n}");
             for i in 0..m {
                 let (a, b) = (base[k0].pulley_angle_rad[i], delayed[k0 + n].pulley_angle_rad[i]);
-                assert!((a - b).abs() < 1e-12 * a.abs().max(1e-3), "{name}, delay {n}: {a} vs {b}");
+                assert!(
+                    (a - b).abs() < 1e-12 * a.abs().max(1e-3),
+                    "{name}, delay {n}: {a} vs {b}"
+                );
             }
             for k in 1..n {
                 assert_eq!(delayed[k].motor_torque_nm, delayed[0].motor_torque_nm, "{name}");
             }
-            assert_eq!(delayed[n].motor_torque_nm, base[0].motor_torque_nm, "{name}, delay {n}");
+            assert_eq!(
+                delayed[n].motor_torque_nm, base[0].motor_torque_nm,
+                "{name}, delay {n}"
+            );
             // without a current-loop lag the drive delivers the (delayed) command of the tick before
             for k in 25..40 {
-                assert_eq!(delayed[k].motor_torque_nm, delayed[k + 1].drive_torque_nm, "{name}");
+                assert_eq!(
+                    delayed[k].motor_torque_nm,
+                    delayed[k + 1].drive_torque_nm,
+                    "{name}"
+                );
             }
         }
     }
@@ -143,13 +160,13 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
 #[test]
 fn the_current_loop_is_the_first_order_lag_at_the_ticks() {
     let tau = 2e-3;
-    for (name, r) in nominal_robots() {
+    for (name, r) in common::nominal_robots() {
         let mut t = RunTables::default();
         t.sim.settle_s = 0.3;
         t.sim.torque_time_constant_s = tau;
         let cfg = t.validate().unwrap();
         let mut rec = MemoryRecorder::new();
-        let res = simulate(&r, &common::line(), &cfg, &mut rec).unwrap();
+        let res = simulate(&r, &common::line_for(&r), &cfg, &mut rec).unwrap();
         let decay = (-1.0 / (cfg.sim().control_rate_hz * tau)).exp();
         let mut worst = 0.0f64;
         for w in rec.samples.windows(2) {
@@ -174,7 +191,7 @@ fn the_current_loop_is_the_first_order_lag_at_the_ticks() {
 /// undelayed ones. The reference of the check is the undelayed loop itself.
 #[test]
 fn delay_compensation_restores_the_undelayed_tracking() {
-    for (name, r) in nominal_robots() {
+    for (name, r) in common::nominal_robots() {
         let run = |n: usize, lead_s: f64| {
             let mut t = RunTables::default();
             t.sim.settle_s = 0.3;
@@ -182,7 +199,7 @@ fn delay_compensation_restores_the_undelayed_tracking() {
             t.sim.actuation_delay_ticks = n;
             t.controller.delay_compensation_s = lead_s;
             let mut rec = MemoryRecorder::new();
-            let res = simulate(&r, &common::line(), &t.validate().unwrap(), &mut rec).unwrap();
+            let res = simulate(&r, &common::line_for(&r), &t.validate().unwrap(), &mut rec).unwrap();
             (res, rec)
         };
         let ((base, rb), (delayed, _), (comp, rc)) = (run(0, 0.0), run(3, 0.0), run(3, 3e-3));
@@ -195,9 +212,18 @@ fn delay_compensation_restores_the_undelayed_tracking() {
             comp.tracking_error_max_m,
             comp.tracking_error_rms_m
         );
-        assert!(delayed.tracking_error_max_m > 3.0 * base.tracking_error_max_m, "{name}");
-        assert!(comp.tracking_error_max_m < 1.1 * base.tracking_error_max_m, "{name}");
-        assert!(comp.tracking_error_rms_m < 1.1 * base.tracking_error_rms_m, "{name}");
+        assert!(
+            delayed.tracking_error_max_m > 3.0 * base.tracking_error_max_m,
+            "{name}"
+        );
+        assert!(
+            comp.tracking_error_max_m < 1.1 * base.tracking_error_max_m,
+            "{name}"
+        );
+        assert!(
+            comp.tracking_error_rms_m < 1.1 * base.tracking_error_rms_m,
+            "{name}"
+        );
         // the output still compares with the reference at t_k, not t_k + L
         assert_eq!(rc.samples[400].planned_x_m, rb.samples[400].planned_x_m, "{name}");
     }
@@ -209,7 +235,7 @@ fn delay_compensation_restores_the_undelayed_tracking() {
 /// level.
 #[test]
 fn friction_feed_forward_recovers_tracking_on_a_plant_with_drive_friction() {
-    for (name, nominal) in nominal_robots() {
+    for (name, nominal) in common::nominal_robots() {
         let plant = common::with(
             &nominal,
             &[
@@ -222,7 +248,14 @@ fn friction_feed_forward_recovers_tracking_on_a_plant_with_drive_friction() {
             t.sim.settle_s = 0.3;
             t.controller.friction_compensation_nm = fc;
             let mut rec = MemoryRecorder::new();
-            let res = simulate_plant(plant, &nominal, &common::line(), &t.validate().unwrap(), &mut rec).unwrap();
+            let res = simulate_plant(
+                plant,
+                &nominal,
+                &common::line_for(&nominal),
+                &t.validate().unwrap(),
+                &mut rec,
+            )
+            .unwrap();
             (res, rec)
         };
         let ((ideal, _), (off, _), (on, rec)) = (run(&nominal, 0.0), run(&plant, 0.0), run(&plant, 0.03));
@@ -249,7 +282,7 @@ fn friction_feed_forward_recovers_tracking_on_a_plant_with_drive_friction() {
 /// each effect shows in what it reports.
 #[test]
 fn every_plant_effect_runs_on_every_robot() {
-    for (name, nominal) in nominal_robots() {
+    for (name, nominal) in common::nominal_robots() {
         let guides = [("cables[*].guide_pulley_radius_m", 0.015)];
         let model = common::with(&nominal, &guides);
         let mut plant = common::with(
@@ -277,7 +310,14 @@ fn every_plant_effect_runs_on_every_robot() {
         t.controller.ki_per_s3 = 100.0;
         t.controller.delay_compensation_s = 1e-3;
         let mut rec = MemoryRecorder::new();
-        let res = simulate_plant(&plant, &model, &common::line(), &t.validate().unwrap(), &mut rec).unwrap();
+        let res = simulate_plant(
+            &plant,
+            &model,
+            &common::line_for(&nominal),
+            &t.validate().unwrap(),
+            &mut rec,
+        )
+        .unwrap();
         println!(
             "{name}, every effect: error max {:.3e} m, final {:.3e} m, tensions [{:.2?}, {:.2?}] N, {} slack events",
             res.tracking_error_max_m,
@@ -287,13 +327,25 @@ fn every_plant_effect_runs_on_every_robot() {
             res.slack_events.len()
         );
         assert!(res.slack_events.is_empty(), "{name}: {:?}", res.slack_events);
-        assert!(res.tracking_error_max_m < 2e-3, "{name}: {} m", res.tracking_error_max_m);
+        assert!(
+            res.tracking_error_max_m < 2e-3,
+            "{name}: {} m",
+            res.tracking_error_max_m
+        );
         let m = nominal.cable_count();
-        let any = |f: &dyn Fn(&TickSample, usize) -> bool| {
-            (0..m).all(|i| rec.samples.iter().any(|s| f(s, i)))
-        };
-        assert!(any(&|s, i| s.wrap_angle_rad[i] > 0.01), "{name}: every cable wraps its guide");
-        assert!(any(&|s, i| s.friction_torque_nm[i].abs() > 0.02), "{name}: every drive has dry friction");
-        assert!(any(&|s, i| (s.drive_torque_nm[i] - s.motor_torque_nm[i]).abs() > 1e-4), "{name}: lag");
+        let any =
+            |f: &dyn Fn(&TickSample, usize) -> bool| (0..m).all(|i| rec.samples.iter().any(|s| f(s, i)));
+        assert!(
+            any(&|s, i| s.wrap_angle_rad[i] > 0.01),
+            "{name}: every cable wraps its guide"
+        );
+        assert!(
+            any(&|s, i| s.friction_torque_nm[i].abs() > 0.02),
+            "{name}: every drive has dry friction"
+        );
+        assert!(
+            any(&|s, i| (s.drive_torque_nm[i] - s.motor_torque_nm[i]).abs() > 1e-4),
+            "{name}: lag"
+        );
     }
 }

@@ -61,15 +61,23 @@ fn static_hang_balances_gravity() {
             .collect();
         w.set_rest_lengths_for_tensions(&pre);
         w.set_drives_locked(true);
-        // realistic cable damping (10 N s/m) settles more slowly
-        let seconds = if r.params.cables[0].damping_ns_per_m < 50.0 { 20.0 } else { 5.0 };
+        // realistic cable damping (10 N s/m) settles more slowly: with the guides of the realistic
+        // Padova file a slow mode (~4 s period) decays with a time constant of ~5 s
+        let seconds = if r.params.cables[0].damping_ns_per_m < 50.0 {
+            40.0
+        } else {
+            5.0
+        };
         let zero = vec![0.0; m];
         for _ in 0..(seconds / 1e-4) as usize {
             w.step(&zero);
         }
         let s = w.state();
         assert!(s.xd_mps.norm() < 1e-9, "{name}: still moving {:?}", s.xd_mps);
-        assert!((s.x_m - x0).norm() > 1e-5, "{name}: the payload should have moved");
+        assert!(
+            (s.x_m - x0).norm() > 1e-5,
+            "{name}: the payload should have moved"
+        );
         let guided = r.params.cables.iter().any(|c| c.guide_pulley_radius_m > 0.0);
         let u = if guided {
             s.cables.iter().map(|c| c.unit).collect()
@@ -83,18 +91,31 @@ fn static_hang_balances_gravity() {
             f += t[i] * u[i];
             assert!(t[i] > 0.0, "{name}: cable {i} slack at rest");
         }
-        let scale = mg.norm();
+        // (a horizontal robot has no weight: its tensions balance each other)
+        let scale = mg.norm().max(t.iter().sum());
         match r.arm() {
             None => {
                 if m == 2 {
                     let det = u[0].x * u[1].y - u[1].x * u[0].y;
-                    let closed = [(-mg.x * u[1].y + mg.y * u[1].x) / det, (-mg.y * u[0].x + mg.x * u[0].y) / det];
+                    let closed = [
+                        (-mg.x * u[1].y + mg.y * u[1].x) / det,
+                        (-mg.y * u[0].x + mg.x * u[0].y) / det,
+                    ];
                     for i in 0..2 {
-                        assert!((t[i] - closed[i]).abs() < 1e-7 * scale, "{name} cable {i}: {} vs {}", t[i], closed[i]);
+                        assert!(
+                            (t[i] - closed[i]).abs() < 1e-7 * scale,
+                            "{name} cable {i}: {} vs {}",
+                            t[i],
+                            closed[i]
+                        );
                     }
                 }
                 assert!(f.norm() < 1e-7 * scale, "{name}: residual {f:?} N");
-                println!("{name}: x* = {:?}, T = {t:.4?} N, |sum T u + M g| = {:.2e} N", s.x_m, f.norm());
+                println!(
+                    "{name}: x* = {:?}, T = {t:.4?} N, |sum T u + M g| = {:.2e} N",
+                    s.x_m,
+                    f.norm()
+                );
             }
             Some(arm) => {
                 let a = s.arm.unwrap();
@@ -105,7 +126,12 @@ fn static_hang_balances_gravity() {
                 if m == 2 && !guided {
                     let d = r.static_tensions(s.x_m).unwrap();
                     for i in 0..2 {
-                        assert!((t[i] - d[i]).abs() < 1e-7 * scale, "{name} cable {i}: {} vs d {}", t[i], d[i]);
+                        assert!(
+                            (t[i] - d[i]).abs() < 1e-7 * scale,
+                            "{name} cable {i}: {} vs d {}",
+                            t[i],
+                            d[i]
+                        );
                     }
                 }
                 println!(
@@ -121,22 +147,29 @@ fn static_hang_balances_gravity() {
 /// Zero cable damping, drives locked: the payload vibrates on taut cables and the mechanical
 /// energy (`World::energy_j`: bodies from rapier's poses and velocities, cables
 /// `sum 1/2 k e^2`) is conserved up to the first-order error of the symplectic step, which halves
-/// with dt. Soft cables (`stiffness_scale = 1e-2`) make it a real swing.
+/// with dt. Soft cables (`stiffness_scale` 1e-3 for a free payload, 1e-2 under the arm, whose
+/// cable 2 carries only ~11 N) make it a real swing.
 #[test]
 fn energy_is_conserved_without_damping() {
     for (name, r) in common::robots() {
         let m = r.cable_count();
         let mut drift = Vec::new();
+        let soft = if r.arm().is_some() { 1e-2 } else { 1e-3 };
         for dt in [2e-4, 1e-4, 5e-5] {
-            let mut w = World::new(&r, &cfg(dt, 1e-2, 0.0), true).expect("world");
+            let mut w = World::new(&r, &cfg(dt, soft, 0.0), true).expect("world");
             let x0 = start(&r);
             w.start_at_rest(x0).expect("start");
             w.set_drives_locked(true);
-            let v0 = Vector2::new(0.2, 0.1);
+            // the arm's robot carries cable 2 at ~11 N: a smaller kick keeps it taut
+            let v0 = if r.arm().is_some() {
+                Vector2::new(0.05, 0.025)
+            } else {
+                Vector2::new(0.2, 0.1)
+            };
             w.set_payload(x0, v0).unwrap();
             let e0 = w.energy_j();
             let kinetic = w.body_energy_j() - {
-                let mut rest = World::new(&r, &cfg(dt, 1e-2, 0.0), true).unwrap();
+                let mut rest = World::new(&r, &cfg(dt, soft, 0.0), true).unwrap();
                 rest.start_at_rest(x0).unwrap();
                 rest.body_energy_j()
             };
@@ -145,7 +178,10 @@ fn energy_is_conserved_without_damping() {
             let zero = vec![0.0; m];
             for _ in 0..steps {
                 let c = w.step(&zero);
-                assert!(c.iter().all(|c| !c.slack), "{name}, dt = {dt}: a cable went slack");
+                assert!(
+                    c.iter().all(|c| !c.slack),
+                    "{name}, dt = {dt}: a cable went slack"
+                );
                 let x = w.state().x_m;
                 span = (span.0.min(x.x), span.1.max(x.x));
                 dev = dev.max((w.energy_j() - e0).abs());
@@ -154,14 +190,20 @@ fn energy_is_conserved_without_damping() {
                 "{name}, dt = {dt}: max |E - E0| = {dev:.3e} J (kinetic at start {kinetic:.3e} J), x in [{:.4}, {:.4}] m",
                 span.0, span.1
             );
-            assert!(span.1 - span.0 > 0.005, "{name}: the payload should swing, x span {span:?}");
+            assert!(
+                span.1 - span.0 > 0.002,
+                "{name}: the payload should swing, x span {span:?}"
+            );
             // first order: |E - E0| <= C dt E_kin
             assert!(dev < 50.0 * dt * kinetic, "{name}, dt = {dt}: {dev} J");
             drift.push(dev);
         }
         for k in 1..drift.len() {
             let ratio = drift[k - 1] / drift[k];
-            assert!((1.6..2.4).contains(&ratio), "{name}: halving dt divides the drift by {ratio}");
+            assert!(
+                (1.6..2.4).contains(&ratio),
+                "{name}: halving dt divides the drift by {ratio}"
+            );
         }
     }
 }
@@ -177,17 +219,24 @@ fn free_fall_with_slack_cables() {
         let mut w = World::new(&r, &cfg(dt, 1.0, 1.0), true).expect("world");
         let x0 = Vector2::new(-0.05, 0.0);
         w.start_at_rest(x0).expect("start");
-        w.set_pulleys(&vec![0.0; m], &vec![-100.0; m]);
+        // fast enough that the damping term cancels the spring even at 10 N s/m
+        w.set_pulleys(&vec![0.0; m], &vec![-1000.0; m]);
         let g = r.gravity();
         let zero = vec![0.0; m];
         let mut worst = 0.0f64;
         for n in 1..=3000 {
             let c = w.step(&zero);
-            assert!(c.iter().all(|c| c.slack && c.tension_n == 0.0), "{name}: step {n} taut");
+            assert!(
+                c.iter().all(|c| c.slack && c.tension_n == 0.0),
+                "{name}: step {n} taut"
+            );
             let t = n as f64 * dt;
             let s = w.state();
             let dev = (s.x_m - (x0 + 0.5 * g * t * t)).norm();
-            assert!(dev <= 0.5 * g.norm() * t * dt * (1.0 + 1e-9) + 1e-12, "{name}: t = {t}: {dev} m");
+            assert!(
+                dev <= 0.5 * g.norm() * t * dt * (1.0 + 1e-9) + 1e-12,
+                "{name}: t = {t}: {dev} m"
+            );
             assert!((s.xd_mps - g * t).norm() < 1e-9, "{name}: t = {t}");
             worst = worst.max(dev);
         }

@@ -137,7 +137,8 @@ impl Arm<'_> {
         // formula for gravity along -Y the simulator's pinned runs were made with
         Vector2::new(
             -gy * k1 * q.x.cos() + gx * k1 * q.x.sin(),
-            -gy * a.link2_mass_kg * a.link2_cog_m * q.y.cos() + gx * a.link2_mass_kg * a.link2_cog_m * q.y.sin(),
+            -gy * a.link2_mass_kg * a.link2_cog_m * q.y.cos()
+                + gx * a.link2_mass_kg * a.link2_cog_m * q.y.sin(),
         )
     }
 }

@@ -153,7 +153,8 @@ impl Controller {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let cable = Cable::from_params(c, sim.stiffness_scale, sim.cable_damping_scale, 0.0).with_guide(c);
+                let cable =
+                    Cable::from_params(c, sim.stiffness_scale, sim.cable_damping_scale, 0.0).with_guide(c);
                 let mut d = DriveModel {
                     cable,
                     inertia_kgm2: c.pulley_inertia_kgm2,
@@ -248,15 +249,15 @@ impl Controller {
         };
         match x_enc {
             None => {
-                let x_mot = self
-                    .locator
-                    .locate(&self.drives, &m.pulley_angle_rad, &self.stretch_tension, guess);
+                let x_mot =
+                    self.locator
+                        .locate(&self.drives, &m.pulley_angle_rad, &self.stretch_tension, guess);
                 (x_mot, x_mot)
             }
             Some(x_enc) if self.cfg.motor_encoder_fusion => {
-                let x_mot = self
-                    .locator
-                    .locate(&self.drives, &m.pulley_angle_rad, &self.stretch_tension, guess);
+                let x_mot =
+                    self.locator
+                        .locate(&self.drives, &m.pulley_angle_rad, &self.stretch_tension, guess);
                 if self.started {
                     self.fusion_bias += self.fusion_gain * (x_enc - x_mot - self.fusion_bias);
                 } else {
@@ -286,7 +287,11 @@ impl Controller {
         self.feedforwards(reference, t_a)?;
         let half = 0.5 * t;
         for i in 0..n {
-            let (k, mid, next) = (self.ff[0].beta_rad[i], self.ff[1].beta_rad[i], self.ff[2].beta_rad[i]);
+            let (k, mid, next) = (
+                self.ff[0].beta_rad[i],
+                self.ff[1].beta_rad[i],
+                self.ff[2].beta_rad[i],
+            );
             self.betad_f[i] = (next - k) / t;
             self.betadd_f[i] = (next - 2.0 * mid + k) / (half * half);
         }
@@ -366,7 +371,9 @@ impl Controller {
             let out = &mut self.out.commanded_tension_n;
             (a, model_tensions(&self.model, x_p, xd_p, a_i, floor, out)?)
         } else {
-            self.out.commanded_tension_n.copy_from_slice(&self.ff[0].tension_n);
+            self.out
+                .commanded_tension_n
+                .copy_from_slice(&self.ff[0].tension_n);
             (planned.xdd_mps2, false)
         };
         for v in &mut self.out.commanded_tension_n {

@@ -165,7 +165,13 @@ fn world_err(what: &str) -> SimError {
 }
 
 /// The arm's bodies before their dofs are known: (link 1, link 2, disk, link 2's com, disk inertia).
-type ArmHandles = (RigidBodyHandle, RigidBodyHandle, Option<RigidBodyHandle>, f64, f64);
+type ArmHandles = (
+    RigidBodyHandle,
+    RigidBodyHandle,
+    Option<RigidBodyHandle>,
+    f64,
+    f64,
+);
 
 /// The arm's bodies and joints on the fixed `ground` at O.
 fn insert_arm(
@@ -215,7 +221,10 @@ impl World {
         let mut engine = Engine::new(sim, robot.gravity());
         let e = &mut engine;
         // the ground: the arm's base joint O (the origin without an arm)
-        let origin = p.arm.as_ref().map_or(Vector2::zeros(), |a| Vector2::from(a.base_joint_m));
+        let origin = p
+            .arm
+            .as_ref()
+            .map_or(Vector2::zeros(), |a| Vector2::from(a.base_joint_m));
         let ground = e
             .bodies
             .insert(RigidBodyBuilder::fixed().translation(to_rapier(origin)));
@@ -260,7 +269,10 @@ impl World {
         e.step_pipeline();
         e.params.dt = dt;
         let mut indices = Vec::new();
-        let roots = arm.iter().map(|(_, h)| h.0).chain(pulley_bodies.iter().flatten().copied());
+        let roots = arm
+            .iter()
+            .map(|(_, h)| h.0)
+            .chain(pulley_bodies.iter().flatten().copied());
         for h in roots {
             if let Some(id) = e.multibody_joints.rigid_body_link(h) {
                 if !indices.contains(&id.multibody) {

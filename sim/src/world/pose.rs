@@ -44,7 +44,8 @@ impl World {
         if let Some(cables) = self.cables.as_mut() {
             for (i, c) in cables.iter_mut().enumerate() {
                 let l = c.geometry(x).0;
-                c.rest_length_m = c.free_length_for(l, tension_n[i]) + c.radius_m * self.state.pulley_angle_rad[i];
+                c.rest_length_m =
+                    c.free_length_for(l, tension_n[i]) + c.radius_m * self.state.pulley_angle_rad[i];
             }
         }
         self.placed();
@@ -68,7 +69,10 @@ impl World {
                 let qd = if xd_mps == Vector2::zeros() {
                     Vector2::zeros()
                 } else {
-                    let arm = self.robot.arm().expect("a world with an arm has a robot with one");
+                    let arm = self
+                        .robot
+                        .arm()
+                        .expect("a world with an arm has a robot with one");
                     let j_inv = arm.jacobian(q).try_inverse().ok_or_else(|| {
                         SimError::World(format!("the arm is singular at ({:.4}, {:.4}) m", x_m.x, x_m.y))
                     })?;
@@ -195,7 +199,10 @@ impl World {
                 let (s2, c2) = (q1 + q2).sin_cos();
                 let x = a.base + Vector2::new(a.z1 * c1 + a.z2 * c2, a.z1 * s1 + a.z2 * s2);
                 let w2a = w1 + w2;
-                let xd = Vector2::new(-a.z1 * w1 * s1 - a.z2 * w2a * s2, a.z1 * w1 * c1 + a.z2 * w2a * c2);
+                let xd = Vector2::new(
+                    -a.z1 * w1 * s1 - a.z2 * w2a * s2,
+                    a.z1 * w1 * c1 + a.z2 * w2a * c2,
+                );
                 let arm = ArmState {
                     phi1_rad: q1,
                     phi2r_rad: q2,

@@ -35,7 +35,38 @@ pub fn robots() -> Vec<(String, Robot)> {
 /// The nominal robot of a robot file: `*_realistic` and `*_guided` files describe a plant (or a
 /// calibrated model) of the file without the suffix.
 pub fn nominal_name(name: &str) -> String {
-    name.trim_end_matches("_realistic").trim_end_matches("_guided").to_string()
+    name.trim_end_matches("_realistic")
+        .trim_end_matches("_guided")
+        .to_string()
+}
+
+/// The robot files that are nominal machines (no `_realistic` plant, no `_guided` model).
+pub fn nominal_robots() -> Vec<(String, Robot)> {
+    robots()
+        .into_iter()
+        .filter(|(n, _)| nominal_name(n) == *n)
+        .collect()
+}
+
+/// The `*_realistic` plant files with the controller's model of each: the `*_guided` file where
+/// there is one (the calibrated geometry), else the nominal file.
+pub fn realistic_plants() -> Vec<(String, Robot, Robot)> {
+    let all = robots();
+    all.iter()
+        .filter(|(n, _)| n.ends_with("_realistic"))
+        .map(|(n, plant)| {
+            let nominal = nominal_name(n);
+            let guided = format!("{nominal}_guided");
+            let model = all
+                .iter()
+                .find(|(m, _)| *m == guided)
+                .or_else(|| all.iter().find(|(m, _)| *m == nominal))
+                .expect("the nominal file of a realistic one")
+                .1
+                .clone();
+            (n.clone(), plant.clone(), model)
+        })
+        .collect()
 }
 
 /// T1 (MODEL.md section 6, [`taut_planner::paper::t1_request`]) with `settings`.
@@ -111,8 +142,24 @@ impl Reference for QuinticLine {
     }
 }
 
-/// The 1 s quintic line of the point-mass tests, `(-0.15, -0.1) -> (0.15, -0.25)` m: inside the
-/// static equilibrium workspace of every robot file, its tensions inside the bounds.
+/// The 1 s quintic line of the tests on `robot`: `(-0.15, -0.1) -> (0.15, -0.25)` m for a free
+/// payload, `(0.1, -0.25) -> (-0.1, -0.45)` m on the arm's robots (the first starts outside the
+/// Padova machine's static equilibrium workspace); both inside the static workspace of every file,
+/// their tensions inside the bounds.
+pub fn line_for(robot: &Robot) -> QuinticLine {
+    let (a, b) = if robot.arm().is_some() {
+        (Vector2::new(0.1, -0.25), Vector2::new(-0.1, -0.45))
+    } else {
+        (Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25))
+    };
+    QuinticLine {
+        a,
+        b,
+        duration_s: 1.0,
+    }
+}
+
+/// The line of the point-mass tests, `(-0.15, -0.1) -> (0.15, -0.25)` m in 1 s.
 pub fn line() -> QuinticLine {
     QuinticLine {
         a: Vector2::new(-0.15, -0.1),
