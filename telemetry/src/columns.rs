@@ -16,9 +16,9 @@ const SLACK_DASHES: usize = 12;
 const CABLE_RADIUS: f32 = 0.003;
 const SLACK_RADIUS: f32 = 0.002;
 
-/// The time series of the plots, one row per control tick.
-#[derive(Default)]
+/// The time series of the plots, one row per control tick, for `m` cables.
 pub(crate) struct TickColumns {
+    m: usize,
     time: Vec<f64>,
     /// Per tick: x planned, x actual, y planned, y actual (m).
     position: Vec<f64>,
@@ -26,21 +26,35 @@ pub(crate) struct TickColumns {
     velocity: Vec<f64>,
     /// planned - true (X, Y), planned - encoders (X, Y), mm.
     error: Vec<f64>,
-    /// tension 1, 2, planned 1, 2 (N).
+    /// tension 1..m, planned 1..m (N).
     tension: Vec<f64>,
-    /// motor 1, 2 (N m).
+    /// motor 1..m (N m).
     torque: Vec<f64>,
-    /// Plant (issue 10): drive torque 1, 2 and friction 1, 2 (N m), guide wrap 1, 2 (rad).
+    /// Plant: drive torque 1..m and friction 1..m (N m), guide wrap 1..m (rad).
     plant: Vec<f64>,
 }
 
 impl TickColumns {
+    /// Empty buffers for `m` cables.
+    pub(crate) fn new(m: usize) -> Self {
+        TickColumns {
+            m,
+            time: Vec::new(),
+            position: Vec::new(),
+            velocity: Vec::new(),
+            error: Vec::new(),
+            tension: Vec::new(),
+            torque: Vec::new(),
+            plant: Vec::new(),
+        }
+    }
+
     /// Ticks buffered.
     pub(crate) fn len(&self) -> usize {
         self.time.len()
     }
 
-    /// Append the row of tick `s`.
+    /// Append the row of tick `s` (its per-cable fields have `m` entries each).
     pub(crate) fn push(&mut self, s: &TickSample) {
         self.time.push(s.time_s);
         let (px, tx, ex) = (s.planned_x_m, s.true_x_m, s.encoder_x_m);
@@ -53,13 +67,9 @@ impl TickColumns {
             1e3 * (px.x - ex.x),
             1e3 * (px.y - ex.y),
         ]);
-        self.tension.extend([
-            s.tension_n[0],
-            s.tension_n[1],
-            s.planned_tension_n[0],
-            s.planned_tension_n[1],
-        ]);
-        self.torque.extend(s.motor_torque_nm);
+        self.tension
+            .extend(s.tension_n.iter().chain(&s.planned_tension_n));
+        self.torque.extend(&s.motor_torque_nm);
         self.plant.extend(
             s.drive_torque_nm
                 .iter()
@@ -68,15 +78,28 @@ impl TickColumns {
         );
     }
 
-    /// Send every series against the timeline `time`.
-    pub(crate) fn send(&self, rec: &RecordingStream) -> Result<(), TelemetryError> {
-        let t = &self.time;
-        send_scalars(rec, POSITION, TIME, t, &self.position, 4)?;
-        send_scalars(rec, VELOCITY, TIME, t, &self.velocity, 4)?;
-        send_scalars(rec, ERROR, TIME, t, &self.error, 4)?;
-        send_scalars(rec, TENSION, TIME, t, &self.tension, 4)?;
-        send_scalars(rec, TORQUE, TIME, t, &self.torque, 2)?;
-        send_scalars(rec, PLANT, TIME, t, &self.plant, 6)
+    /// Send every series against the timeline `time`, then empty the buffers (keeping their
+    /// storage).
+    pub(crate) fn send(&mut self, rec: &RecordingStream) -> Result<(), TelemetryError> {
+        let (t, m) = (&self.time, self.m);
+        let sent = send_scalars(rec, POSITION, TIME, t, &self.position, 4)
+            .and_then(|_| send_scalars(rec, VELOCITY, TIME, t, &self.velocity, 4))
+            .and_then(|_| send_scalars(rec, ERROR, TIME, t, &self.error, 4))
+            .and_then(|_| send_scalars(rec, TENSION, TIME, t, &self.tension, 2 * m))
+            .and_then(|_| send_scalars(rec, TORQUE, TIME, t, &self.torque, m))
+            .and_then(|_| send_scalars(rec, PLANT, TIME, t, &self.plant, 3 * m));
+        for v in [
+            &mut self.time,
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.error,
+            &mut self.tension,
+            &mut self.torque,
+            &mut self.plant,
+        ] {
+            v.clear();
+        }
+        sent
     }
 }
 
@@ -161,8 +184,10 @@ struct TracePiece {
 #[derive(Default)]
 pub(crate) struct SceneColumns {
     pub(crate) time: Vec<f64>,
+    /// The links O-E-P per row (empty: the robot has no arm).
     pub(crate) arm: Vec<Vec<[f32; 2]>>,
-    pub(crate) cables: [CableColumn; 2],
+    /// One column per cable.
+    pub(crate) cables: Vec<CableColumn>,
     pub(crate) payload: Vec<[f32; 2]>,
     pub(crate) planned: Vec<[f32; 2]>,
     /// The trace pieces touched since the last flush.
@@ -170,6 +195,14 @@ pub(crate) struct SceneColumns {
 }
 
 impl SceneColumns {
+    /// Empty buffers for `m` cables.
+    pub(crate) fn new(m: usize) -> Self {
+        SceneColumns {
+            cables: (0..m).map(|_| CableColumn::default()).collect(),
+            ..Default::default()
+        }
+    }
+
     /// Add `strip` (the trace so far) at `time_s` to trace piece `piece`, opening the piece
     /// if it is not the last one.
     pub(crate) fn push_trace(&mut self, piece: usize, time_s: f64, strip: Vec<[f32; 2]>) {
@@ -193,16 +226,18 @@ impl SceneColumns {
         }
         let time = || TimeColumn::new_duration_secs(TIME, self.time.iter().copied());
         let send = |entity: &str, time: TimeColumn, cols| send_cols(rec, entity, time, cols);
-        send(
-            ARM,
-            time(),
-            LineStrips2D::update_fields()
-                .with_strips(self.arm)
-                .columns_of_unit_batches()
-                .map(Iterator::collect),
-        )?;
-        for (entity, c) in CABLES.iter().zip(self.cables) {
-            c.send(rec, entity, time())?;
+        if !self.arm.is_empty() {
+            send(
+                ARM,
+                time(),
+                LineStrips2D::update_fields()
+                    .with_strips(self.arm)
+                    .columns_of_unit_batches()
+                    .map(Iterator::collect),
+            )?;
+        }
+        for (i, c) in self.cables.into_iter().enumerate() {
+            c.send(rec, &cable(i), time())?;
         }
         send(
             PAYLOAD,

@@ -13,7 +13,11 @@
 //!        60 %                                 40 %
 //! ```
 //! The "vs l" tab holds the envelopes on the timeline `l` (`/envelope/speed`,
-//! `/envelope/acceleration`); the time panel starts on the timeline `time`, following the data.
+//! `/envelope/acceleration`, `/envelope/rows`); the time panel starts on the timeline `time`,
+//! following the data.
+//!
+//! Every per-cable series has one value per cable, in the robot file's order, coloured by
+//! [`series_rgb`] (the plan in the lighter [`planned_rgb`]).
 
 use re_sdk::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial2DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
@@ -38,7 +42,8 @@ pub const ARM_BASE: &str = "/world/arm_base";
 pub const PATH: &str = "/world/path";
 pub const PATH_ENDS: &str = "/world/path_ends";
 pub const ARM: &str = "/world/arm";
-pub const CABLES: [&str; 2] = ["/world/cable1", "/world/cable2"];
+/// Prefix of the cables `/world/cable1` .. `/world/cableM` ([`cable`]).
+pub const CABLE: &str = "/world/cable";
 pub const PAYLOAD: &str = "/world/payload";
 pub const PLANNED_TCP: &str = "/world/planned_tcp";
 /// Prefix of the TCP trace pieces `/world/trace/0000`, `/world/trace/0001`, ...
@@ -51,14 +56,18 @@ pub const TENSION: &str = "/plots/tension/cables";
 pub const TENSION_LIMITS: &str = "/plots/tension/limits";
 pub const TORQUE: &str = "/plots/torque/motors";
 pub const TORQUE_LIMITS: &str = "/plots/torque/limits";
-/// Plant signals (issue 10): drive torque applied after delay and lag, friction torque and guide wrap
-/// angle of each cable.
+/// Plant signals: drive torque applied after delay and lag, friction torque and guide wrap angle of
+/// each cable.
 pub const PLANT: &str = "/plots/plant/drive_friction_wrap";
 
 pub const SPEED_LIMIT: &str = "/envelope/speed/limit";
 pub const SPEED_PLANNED: &str = "/envelope/speed/planned";
 pub const ACC_BOUNDS: &str = "/envelope/acceleration/bounds";
 pub const ACC_PLANNED: &str = "/envelope/acceleration/planned";
+/// `u_i(l)` of eq. 7, one series per tension row (a cable, or a facet of the wrench zonotope).
+pub const ROWS_U: &str = "/envelope/rows/u";
+/// `s_i(l)` of eq. 8, one series per tension row.
+pub const ROWS_S: &str = "/envelope/rows/s";
 
 /// Slack start and end (WARN).
 pub const LOG_SLACK: &str = "/log/slack";
@@ -70,11 +79,81 @@ pub fn trace_piece(k: usize) -> String {
     format!("{TRACE}/{k:04}")
 }
 
-/// sRGB of cable / motor / axis 1 and 2, actual values: the same in the recording and in the
-/// SVG figures of the `taut` CLI (one colour per cable; the plan is the lighter shade).
-pub const SERIES_RGB: [[u8; 3]; 4] = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [148, 103, 189]];
-/// sRGB of the planned values of cable / axis 1 to 4 (lighter shades of [`SERIES_RGB`]).
-pub const PLANNED_RGB: [[u8; 3]; 4] = [[130, 190, 235], [255, 196, 130], [152, 223, 138], [197, 176, 213]];
+/// The scene entity of cable `i` (0-based): `/world/cable{i+1}`.
+pub fn cable(i: usize) -> String {
+    format!("{CABLE}{}", i + 1)
+}
+
+/// sRGB of cable / motor / axis 1 to 8, actual values: the same in the recording and in the
+/// SVG figures of the `taut` CLI (one colour per cable; the plan is the lighter shade). No red
+/// (the limits) and no grey (slack); [`series_rgb`] continues past eight.
+pub const SERIES_RGB: [[u8; 3]; 8] = [
+    [31, 119, 180],
+    [255, 127, 14],
+    [44, 160, 44],
+    [148, 103, 189],
+    [140, 86, 75],
+    [227, 119, 194],
+    [188, 189, 34],
+    [23, 190, 207],
+];
+/// sRGB of the planned values of cable / axis 1 to 8 (lighter shades of [`SERIES_RGB`]).
+pub const PLANNED_RGB: [[u8; 3]; 8] = [
+    [130, 190, 235],
+    [255, 196, 130],
+    [152, 223, 138],
+    [197, 176, 213],
+    [196, 156, 148],
+    [247, 182, 210],
+    [219, 219, 141],
+    [158, 218, 229],
+];
+
+/// The colour of cable / series `i` (0-based): [`SERIES_RGB`] for the first eight, then hues a
+/// golden angle apart (so that neighbours differ for any number of cables).
+pub fn series_rgb(i: usize) -> [u8; 3] {
+    match SERIES_RGB.get(i) {
+        Some(c) => *c,
+        None => golden_hue(i, 0.0),
+    }
+}
+
+/// The lighter shade of [`series_rgb`] for the plan of cable / series `i`.
+pub fn planned_rgb(i: usize) -> [u8; 3] {
+    match PLANNED_RGB.get(i) {
+        Some(c) => *c,
+        None => golden_hue(i, 0.45),
+    }
+}
+
+/// The colour of series `i` past the palette: hues a golden angle apart, kept out of the limits'
+/// red (hue 30 to 330 degrees), saturation and value alternating every eight; mixed with `white`
+/// (0 to 1) of white.
+fn golden_hue(i: usize, white: f64) -> [u8; 3] {
+    let h = (30.0 + 300.0 * (0.45 + 0.618_033_988_75 * i as f64).fract()) / 60.0;
+    let (sat, val) = if (i / 8) % 2 == 0 {
+        (0.75, 0.8)
+    } else {
+        (0.55, 0.95)
+    };
+    // HSV to RGB
+    let c = val * sat;
+    let x = c * (1.0 - (h % 2.0 - 1.0).abs());
+    let (r, g, b) = match h as usize {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let to_u8 = |v: f64| {
+        let v = v + val - c;
+        (255.0 * (v + white * (1.0 - v))).round().clamp(0.0, 255.0) as u8
+    };
+    [to_u8(r), to_u8(g), to_u8(b)]
+}
+
 /// sRGB of the limit lines.
 pub const LIMIT_RGB: [u8; 3] = [220, 50, 47];
 
@@ -91,6 +170,16 @@ pub(crate) const BLUE: Color = rgb3(SERIES_RGB[0]);
 pub(crate) const LIGHT_BLUE: Color = rgb3(PLANNED_RGB[0]);
 pub(crate) const ORANGE: Color = rgb3(SERIES_RGB[1]);
 pub(crate) const LIGHT_ORANGE: Color = rgb3(PLANNED_RGB[1]);
+
+/// [`series_rgb`] as a colour.
+pub(crate) fn series_color(i: usize) -> Color {
+    rgb3(series_rgb(i))
+}
+
+/// [`planned_rgb`] as a colour.
+pub(crate) fn planned_color(i: usize) -> Color {
+    rgb3(planned_rgb(i))
+}
 pub(crate) const GREEN: Color = rgb(44, 190, 80);
 pub(crate) const RED: Color = rgb3(LIMIT_RGB);
 pub(crate) const MAGENTA: Color = rgb(200, 80, 200);
@@ -160,13 +249,12 @@ pub(crate) fn tension_lines(bounds: (f64, f64), planned: (f64, f64)) -> (Vec<(St
 }
 
 /// The layout described in the module documentation. `unit` is the path unit (m or rad);
-/// `scene` the scene view's title, `subject` what the position panels follow (`TCP`,
-/// `payload`); `tension_note` is appended to the tension panel's title (limits left off scale).
-pub(crate) fn blueprint(unit: &str, scene: &str, subject: &str, tension_note: &str) -> Blueprint {
+/// `tension_note` is appended to the tension panel's title (limits left off scale).
+pub(crate) fn blueprint(unit: &str, tension_note: &str) -> Blueprint {
     let ts =
         |name: &str, origin: &str| -> ContainerLike { TimeSeriesView::new(name).with_origin(origin).into() };
     let left: ContainerLike = Vertical::new([
-        Spatial2DView::new(scene)
+        Spatial2DView::new("scene (+Y up)")
             .with_origin("/")
             .with_contents(["/world/**"])
             .into(),
@@ -175,8 +263,8 @@ pub(crate) fn blueprint(unit: &str, scene: &str, subject: &str, tension_note: &s
     .with_row_shares([3.0, 1.0])
     .into();
     let vs_time: ContainerLike = Vertical::new([
-        ts(&format!("{subject} position [m]"), "/plots/position"),
-        ts(&format!("{subject} velocity [m/s]"), "/plots/velocity"),
+        ts("TCP position [m]", "/plots/position"),
+        ts("TCP velocity [m/s]", "/plots/velocity"),
         ts("tracking error [mm]", "/plots/error"),
         ts(&format!("cable tensions [N]{tension_note}"), "/plots/tension"),
         ts("motor torques [N m]", "/plots/torque"),
@@ -191,6 +279,10 @@ pub(crate) fn blueprint(unit: &str, scene: &str, subject: &str, tension_note: &s
         ts(
             &format!("path acceleration [{unit}/s^2] vs l (timeline l: 1 s = 1 {unit})"),
             "/envelope/acceleration",
+        ),
+        ts(
+            &format!("tension rows: u_i <= p_i ldd <= s_i [N] at ld_lim (eq. 7-8) vs l (1 s = 1 {unit})"),
+            "/envelope/rows",
         ),
     ])
     .with_name("vs l (select timeline l)")
@@ -217,6 +309,29 @@ mod tests {
         assert_eq!(c(f64::NAN), c(0.0));
         assert_eq!(tension_color(5.0, 1.0, 1.0).to_array(), c(0.0));
         assert_eq!(BLUE.to_array(), [31, 119, 180, 255]);
+    }
+
+    #[test]
+    fn every_cable_of_a_large_robot_has_its_own_colour() {
+        // sRGB distance between any two of the first 24 colours, and to the limits' red
+        let d = |a: [u8; 3], b: [u8; 3]| {
+            (0..3)
+                .map(|k| (a[k] as f64 - b[k] as f64).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        for i in 0..24 {
+            assert!(d(series_rgb(i), LIMIT_RGB) > 40.0, "{i}: {:?}", series_rgb(i));
+            for j in 0..i {
+                assert!(d(series_rgb(i), series_rgb(j)) > 20.0, "{i} {j}");
+            }
+            // the planned shade is lighter
+            let sum = |c: [u8; 3]| c.iter().map(|v| *v as u32).sum::<u32>();
+            assert!(sum(planned_rgb(i)) > sum(series_rgb(i)), "{i}");
+        }
+        assert_eq!(series_rgb(1), SERIES_RGB[1]);
+        assert_eq!(cable(0), "/world/cable1");
+        assert_eq!(cable(15), "/world/cable16");
     }
 
     #[test]

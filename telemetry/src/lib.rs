@@ -2,7 +2,8 @@
 //!
 //! The Rerun recording of taut runs, behind one small boundary: the physics and the controller
 //! never call Rerun, they hand [`taut_sim::TickSample`]s and [`taut_sim::SimEvent`]s to a
-//! [`taut_sim::Recorder`], and [`RerunRecorder`] is one.
+//! [`taut_sim::Recorder`], and [`RerunRecorder`] is one, for every robot (`m` cables, with or
+//! without the arm), streaming: it sends the run in batches as it goes, in constant memory.
 //!
 //! ```no_run
 //! use taut_telemetry::prelude::*;
@@ -33,43 +34,52 @@
 //! |---|---|---|
 //! | `/world` | `Transform3D` scale (1, -1, 1): the 2-D view draws +Y up | 1 static |
 //! | `/world/base` | base polygon (`LineStrips2D`) | 1 static |
-//! | `/world/frame` | an invisible rectangle around it (margin of the view's default bounds) | 1 static |
-//! | `/world/sew` | static equilibrium workspace (`Image` + `Transform3D`, 5 mm cells, green = both static tensions within limits) | 2 static |
-//! | `/world/exits`, `/world/arm_base` | cable exits A1, A2 and the arm's base joint O (`Points2D`, labelled) | 1 static each |
-//! | `/world/path`, `/world/path_ends` | the planned path and its ends | 1 static each |
-//! | `/world/arm` | links O-E-P (`LineStrips2D`) | scene rows + 1 style |
-//! | `/world/cable1`, `/world/cable2` | A_i-P coloured by tension (cyan 0 N ... red `tension_max`), 12 grey dashes when slack | scene rows + 1 style |
+//! | `/world/frame` | an invisible rectangle around it and the exits (margin of the view's default bounds) | 1 static |
+//! | `/world/sew` | static equilibrium workspace ([`taut_robot::sew::sew_map`]: `Image` + `Transform3D`, 5 mm cells; green = tensions within the limits hold the payload at rest, dark red = only with a tension above `tension_max`, brown = not with every tension at `tension_min` or more) | 2 static |
+//! | `/world/exits` | the `m` cable exits A1..Am (`Points2D`, labelled; a cable the robot file names otherwise than "cable i" adds its name) | 1 static |
+//! | `/world/arm_base` | the arm's base joint O (only a robot with an arm) | 1 static |
+//! | `/world/path`, `/world/path_ends` | the planned path and its ends (one "start = end" on a closed path) | 1 static each |
+//! | `/world/arm` | links O-E-P (`LineStrips2D`; only a robot with an arm) | scene rows + 1 style |
+//! | `/world/cable1` .. `/world/cableM` | A_i-P coloured by tension (cyan `tension_min` ... red `tension_max`), 12 grey dashes when slack | scene rows + 1 style |
 //! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
 //! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
 //! | `/world/trace/NNNN` | TCP trace, piece `NNNN` of [`TRACE_PIECE_ROWS`] scene rows (each row: the piece so far) | up to 50 each |
 //! | `/plots/position/tcp` | x, y planned / actual `[m]` (`Scalars`, 4 series) | ticks + 1 style |
 //! | `/plots/velocity/tcp` | xd, yd planned / actual `[m/s]` | ticks + 1 |
 //! | `/plots/error/tcp` | planned - actual X, Y of the true TCP and of the encoder TCP `[mm]` | ticks + 1 |
-//! | `/plots/tension/cables` | tension 1, 2 and planned tension 1, 2 `[N]` | ticks + 1 |
+//! | `/plots/tension/cables` | tension 1..m, then planned tension 1..m `[N]` | ticks + 1 |
 //! | `/plots/tension/limits` | the slack line (0 N), and tension_min (if above 0), tension_max `[N]` only when near the planned tensions (else named in the panel's title, "off scale"), at t = 0, tf and the run's end | 3 + 1 |
-//! | `/plots/torque/motors` | applied motor torques 1, 2 `[N m]` | ticks + 1 |
-//! | `/plots/torque/limits` | +- motor torque limit `[N m]`, same times | 3 + 1 |
+//! | `/plots/torque/motors` | applied motor torques 1..m `[N m]` | ticks + 1 |
+//! | `/plots/torque/limits` | +- motor torque limit `[N m]` (one pair per cable if they differ), same times | 3 + 1 |
+//! | `/plots/plant/drive_friction_wrap` | drive torque 1..m, friction torque 1..m `[N m]`, guide wrap angle 1..m `[rad]` (not in a panel) | ticks + 1 |
 //! | `/envelope/speed/limit` | `ld_lim` at l = 0 and l = L (timeline `l`) | 2 + 1 |
 //! | `/envelope/speed/planned` | planned `ld` vs `l` (2001 samples) | 2001 + 1 |
 //! | `/envelope/acceleration/bounds` | `ldd_inf(l)`, `ldd_sup(l)` on the planning grid (clipped at 4x the binding bound) | grid + 1 |
 //! | `/envelope/acceleration/planned` | planned `ldd` vs `l` | 2001 + 1 |
+//! | `/envelope/rows/u`, `/envelope/rows/s` | `u_i(l)`, `s_i(l)` of eq. 7-8 `[N]`, one series per tension row (a cable; for a redundant robot a facet of the wrench zonotope), coloured by its cable | grid + 1 each |
 //! | `/log/slack` | `TextLog` WARN at every slack start and end ([`taut_sim::SimEvent`]) | 2 per slack interval |
-//! | `/log/run` | INFO at t = 0 (plan, colour legend) and the run summary at the end | 2 |
+//! | `/log/run` | INFO at t = 0 (plan, colour legend) and the run summary at the end (every cable's tension extremes) | 2 |
+//!
+//! Per-cable series are coloured by cable ([`layout::series_rgb`]; the plan in the lighter
+//! [`layout::planned_rgb`]).
 //!
 //! "ticks" = calls of `Recorder::tick` = `RunResult::control_ticks + 1`; "scene rows" = every
 //! `d = round(control rate / scene rate)`-th tick starting with the first, plus the last tick.
 //!
 //! The blueprint (see [`layout`]): the 2-D scene with the log under it on the left (60 %), tabs
-//! "vs time" (position, velocity, error, tensions, torques) and "vs l" (envelopes) on the right;
-//! the time panel on `time`, following the data.
+//! "vs time" (position, velocity, error, tensions, torques) and "vs l" (envelopes, tension rows)
+//! on the right; the time panel on `time`, following the data.
 
 mod columns;
+mod envelopes;
 mod error;
 pub mod layout;
-pub mod planar;
+mod logs;
 mod recorder;
+mod scene;
 mod sink;
 mod statics;
+mod styles;
 
 pub use error::TelemetryError;
 pub use recorder::{RerunRecorder, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS};

@@ -1,12 +1,11 @@
 //! [`RerunRecorder`]: a [`taut_sim::Recorder`] that buffers every control tick in columns and
 //! sends them to Rerun in batches.
 
-use crate::columns::{LogColumns, SceneColumns, TickColumns};
+use crate::columns::{LogColumns, TickColumns};
 use crate::layout::*;
+use crate::scene::{Scene, SceneTick};
 use crate::sink::{self, Opened, Sink};
-use crate::statics::{self, p2};
-use crate::TelemetryError;
-use nalgebra::Vector2;
+use crate::{logs, statics, TelemetryError};
 use re_sdk::RecordingStream;
 use re_sdk_types::components::TextLogLevel;
 use taut_planner::path::Path as _;
@@ -21,8 +20,9 @@ pub const DEFAULT_BATCH_TICKS: usize = 1000;
 /// Scene rows per piece of the TCP trace (1 s at 50 Hz).
 pub const TRACE_PIECE_ROWS: usize = 50;
 
-/// Records a run to Rerun: create it with [`RerunRecorder::new`], pass it to
-/// [`taut_sim::simulate`], then call [`RerunRecorder::finish_recording`].
+/// Records a run of any robot to Rerun (`m` cables, the arm where the robot has one): create it
+/// with [`RerunRecorder::new`], pass it to [`taut_sim::simulate`], then call
+/// [`RerunRecorder::finish_recording`].
 ///
 /// Per control tick it buffers the time series in columns and, every
 /// [`DEFAULT_BATCH_TICKS`] ticks and at the end, sends them with `send_columns`; the 2-D scene is
@@ -34,7 +34,6 @@ pub struct RerunRecorder {
     opened: Option<Opened>,
     robot: Robot,
     plan_tf_s: f64,
-    tension_range: (f64, f64),
     /// The tension panel's limit lines (name, N): see [`crate::layout::tension_lines`].
     tension_lines: Vec<(String, f64)>,
     torque_limits: Vec<f64>,
@@ -45,12 +44,10 @@ pub struct RerunRecorder {
     first_time_s: Option<f64>,
     /// Ticks per scene row, known from the second tick on.
     decimation: Option<usize>,
-    last: Option<(usize, TickSample)>,
-    last_scene_tick: Option<usize>,
-    scene_rows: usize,
-    trace_points: Vec<[f32; 2]>,
+    /// The scene's part of the last tick.
+    last: Option<SceneTick>,
     cols: TickColumns,
-    scene: SceneColumns,
+    scene: Scene,
     slack_log: LogColumns,
     run_log: LogColumns,
     finished: bool,
@@ -62,35 +59,35 @@ impl std::fmt::Debug for RerunRecorder {
         f.debug_struct("RerunRecorder")
             .field("destination", &self.destination())
             .field("ticks", &self.ticks)
-            .field("scene_rows", &self.scene_rows)
+            .field("scene_rows", &self.scene.rows)
             .finish_non_exhaustive()
     }
 }
 
 impl RerunRecorder {
     /// Open the stream (application id `taut`, recording named `scenario_name`), send the
-    /// blueprint, and log the static content: base polygon, cable exits, arm base joint, planned
-    /// path, static equilibrium workspace, the limit lines and the plan's envelopes against `l`.
+    /// blueprint, and log the static content: base polygon, cable exits, the arm's base joint
+    /// (where the robot has an arm), planned path, static equilibrium workspace, the limit lines
+    /// and the plan's envelopes against `l`.
     pub fn new(sink: Sink, scenario_name: &str, robot: &Robot, plan: &Plan) -> Result<Self, TelemetryError> {
         let b = plan.request.bounds;
         let v = &plan.verification;
-        let planned = (
-            v.tension_min_n[0].min(v.tension_min_n[1]),
-            v.tension_max_n[0].max(v.tension_max_n[1]),
-        );
+        let extreme = |v: &[f64], f: fn(f64, f64) -> f64| v.iter().copied().reduce(f);
+        let planned = match (
+            extreme(&v.tension_min_n, f64::min),
+            extreme(&v.tension_max_n, f64::max),
+        ) {
+            (Some(lo), Some(hi)) if lo <= hi => (lo, hi),
+            _ => (b.min_n(), b.max_n()),
+        };
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
-        let opened = sink::open(
-            &sink,
-            scenario_name,
-            blueprint(plan.request.path.unit(), "scene (+Y up)", "TCP", &note),
-        )?;
+        let opened = sink::open(&sink, scenario_name, blueprint(plan.request.path.unit(), &note))?;
         opened.stream().set_log_time_enabled(false);
         // owned by `this` at once: an error below drops it, which removes a temporary file
         let mut this = RerunRecorder {
             opened: Some(opened),
             robot: robot.clone(),
             plan_tf_s: plan.tf_s,
-            tension_range: (b.min_n(), b.max_n()),
             tension_lines: tension_lines.clone(),
             torque_limits: statics::torque_limit_values(&robot.params.cables),
             scene_rate_hz: DEFAULT_SCENE_RATE_HZ,
@@ -99,11 +96,8 @@ impl RerunRecorder {
             first_time_s: None,
             decimation: None,
             last: None,
-            last_scene_tick: None,
-            scene_rows: 0,
-            trace_points: Vec::new(),
-            cols: TickColumns::default(),
-            scene: SceneColumns::default(),
+            cols: TickColumns::new(robot.cable_count()),
+            scene: Scene::new(robot, (b.min_n(), b.max_n())),
             slack_log: LogColumns::default(),
             run_log: LogColumns::default(),
             finished: false,
@@ -112,22 +106,8 @@ impl RerunRecorder {
         if let Some(rec) = this.rec() {
             statics::log_all(rec, robot, plan, &tension_lines)?;
         }
-        this.run_log.push(
-            0.0,
-            TextLogLevel::INFO,
-            format!(
-                "{scenario_name}: plan tf = {:.4} s (minimum {:.4} s), path {:.4} {} ({:.4} m). Scene: cables \
-                 cyan at {:.0} N to red at {:.0} N, grey dashed when slack; magenta dot = planned TCP; \
-                 yellow = TCP trace; green = static equilibrium workspace.",
-                plan.tf_s,
-                plan.tf_min_s,
-                plan.length,
-                plan.request.path.unit(),
-                plan.length_m,
-                b.min_n(),
-                b.max_n()
-            ),
-        );
+        this.run_log
+            .push(0.0, TextLogLevel::INFO, logs::legend(scenario_name, plan));
         Ok(this)
     }
 
@@ -169,7 +149,7 @@ impl RerunRecorder {
 
     /// Control ticks recorded so far, and scene rows.
     pub fn counts(&self) -> (usize, usize) {
-        (self.ticks, self.scene_rows)
+        (self.ticks, self.scene.rows)
     }
 
     /// Send what is buffered, flush and close the stream. For [`Sink::File`] the temporary file
@@ -201,65 +181,57 @@ impl RerunRecorder {
 
     /// Send every buffer as columns and clear it (also after an error).
     fn flush(&mut self) -> Result<(), TelemetryError> {
-        let cols = std::mem::take(&mut self.cols);
-        let scene = std::mem::take(&mut self.scene);
-        let mut slack = std::mem::take(&mut self.slack_log);
-        let mut run = std::mem::take(&mut self.run_log);
-        let Some(rec) = self.rec() else {
+        let scene = self.scene.take();
+        let Some(rec) = self.opened.as_ref().map(Opened::stream) else {
+            self.cols = TickColumns::new(self.robot.cable_count());
+            self.slack_log = LogColumns::default();
+            self.run_log = LogColumns::default();
             return Ok(());
         };
-        cols.send(rec)?;
-        scene.send(rec)?;
-        slack.send(rec, LOG_SLACK)?;
-        run.send(rec, LOG_RUN)
+        let sent = self.cols.send(rec);
+        let scene = scene.send(rec);
+        let slack = self.slack_log.send(rec, LOG_SLACK);
+        let run = self.run_log.send(rec, LOG_RUN);
+        sent.and(scene).and(slack).and(run)
     }
 
     /// Add the last tick to the scene if the decimation skipped it.
     fn close_scene(&mut self) {
-        if let Some((k, s)) = self.last {
-            if self.last_scene_tick != Some(k) {
-                self.scene_row(k, &s);
+        if let Some(last) = &self.last {
+            if self.scene.last_tick != Some(last.tick) {
+                self.scene.row(&self.robot, last);
             }
         }
-    }
-
-    fn scene_row(&mut self, tick: usize, s: &TickSample) {
-        let r = &self.robot;
-        let q = Vector2::new(s.phi1_rad, s.phi1_rad + s.phi2r_rad);
-        let (o, e, p) = (r.base_joint(), r.elbow(q), s.true_x_m);
-        let pp = p2(p.x, p.y);
-        let sc = &mut self.scene;
-        sc.time.push(s.time_s);
-        sc.arm.push(vec![p2(o.x, o.y), p2(e.x, e.y), pp]);
-        for i in 0..2 {
-            let a = r.exit_point(i);
-            let c = &mut sc.cables[i];
-            if s.slack[i] {
-                c.push_slack(a, p);
-            } else {
-                let (lo, hi) = self.tension_range;
-                c.push_taut(a, p, tension_color(s.tension_n[i], lo, hi));
-            }
-        }
-        sc.payload.push(pp);
-        sc.planned.push(p2(s.planned_x_m.x, s.planned_x_m.y));
-        // the trace in pieces of TRACE_PIECE_ROWS rows: each row of a piece holds the piece so far
-        // (continuing from the previous piece's last point), so that scrubbing shows the history
-        let piece = self.scene_rows / TRACE_PIECE_ROWS;
-        if self.scene_rows % TRACE_PIECE_ROWS == 0 {
-            let keep = self.trace_points.last().copied();
-            self.trace_points.clear();
-            self.trace_points.extend(keep);
-        }
-        self.trace_points.push(pp);
-        sc.push_trace(piece, s.time_s, self.trace_points.clone());
-        self.scene_rows += 1;
-        self.last_scene_tick = Some(tick);
     }
 }
 
 impl Recorder for RerunRecorder {
     fn tick(&mut self, s: &TickSample) {
+        let m = self.robot.cable_count();
+        if [
+            s.tension_n.len(),
+            s.planned_tension_n.len(),
+            s.motor_torque_nm.len(),
+            s.slack.len(),
+            s.drive_torque_nm.len(),
+            s.friction_torque_nm.len(),
+            s.wrap_angle_rad.len(),
+        ] != [m; 7]
+        {
+            // another robot's run: its rows would not match the series; record nothing more
+            self.error.get_or_insert_with(|| {
+                TelemetryError::log(
+                    TENSION,
+                    format!(
+                        "tick {} at {} s carries {} tensions for the robot's {m} cables",
+                        self.ticks,
+                        s.time_s,
+                        s.tension_n.len()
+                    ),
+                )
+            });
+            return;
+        }
         let k = self.ticks;
         self.ticks += 1;
         match (self.first_time_s, self.decimation) {
@@ -276,32 +248,19 @@ impl Recorder for RerunRecorder {
             _ => {}
         }
         self.cols.push(s);
+        let last = self.last.get_or_insert_with(SceneTick::default);
+        last.set(k, s);
         if k % self.decimation.unwrap_or(1) == 0 {
-            self.scene_row(k, s);
+            self.scene.row(&self.robot, last);
         }
-        self.last = Some((k, *s));
         if self.cols.len() >= self.batch_ticks {
             self.flush_now();
         }
     }
 
     fn event(&mut self, e: &SimEvent) {
-        match *e {
-            SimEvent::SlackStart { cable, time_s } => {
-                self.slack_log
-                    .push(time_s, TextLogLevel::WARN, format!("cable {cable} went slack"))
-            }
-            SimEvent::SlackEnd(ev) => self.slack_log.push(
-                ev.start_s + ev.duration_s,
-                TextLogLevel::WARN,
-                format!(
-                    "cable {} slack ended: {:.2} ms from {:.4} s",
-                    ev.cable,
-                    1e3 * ev.duration_s,
-                    ev.start_s
-                ),
-            ),
-        }
+        let (time_s, text) = logs::slack(&self.robot, e);
+        self.slack_log.push(time_s, TextLogLevel::WARN, text);
     }
 
     fn finish(&mut self, r: &RunResult) {
@@ -324,26 +283,8 @@ impl Recorder for RerunRecorder {
         } else {
             TextLogLevel::WARN
         };
-        self.run_log.push(
-            r.sim_time_s,
-            level,
-            format!(
-                "run finished at {:.4} s: tracking error max {:.3} mm (encoders {:.3} mm), RMS {:.3} mm; \
-                 tension min {:.2} / {:.2} N, max {:.2} / {:.2} N; {} slack interval(s); \
-                 {} saturated tick(s); {:.2}x real time",
-                r.sim_time_s,
-                1e3 * r.tracking_error_max_m,
-                1e3 * r.encoder_tracking_error_max_m,
-                1e3 * r.tracking_error_rms_m,
-                r.tension_min_n[0],
-                r.tension_min_n[1],
-                r.tension_max_n[0],
-                r.tension_max_n[1],
-                r.slack_events.len(),
-                r.saturated_ticks,
-                r.real_time_factor
-            ),
-        );
+        self.run_log
+            .push(r.sim_time_s, level, logs::summary(&self.robot, r));
         self.flush_now();
     }
 }

@@ -1,8 +1,11 @@
-//! What does not change during a run: the machine, the workspace, the planned path, the styles
-//! of every series, the limits, and the plan's envelopes against the path coordinate.
+//! What does not change during a run: the machine (base, exits, the arm's base joint where it
+//! has one), the static equilibrium workspace, the planned path, the styles of the scene and
+//! the limit lines; and the helpers that log and send it.
 
 use crate::layout::*;
+use crate::styles::exit_labels;
 use crate::TelemetryError;
+use nalgebra::Vector2;
 use re_sdk::log::TimeColumn;
 use re_sdk::RecordingStream;
 use re_sdk_types::archetypes::{Image, LineStrips2D, Points2D, Scalars, SeriesLines, Transform3D};
@@ -64,12 +67,32 @@ pub(crate) fn send_scalars(
     flat: &[f64],
     k: usize,
 ) -> Result<(), TelemetryError> {
+    send_scalar_rows(
+        rec,
+        entity,
+        timeline,
+        times,
+        flat,
+        std::iter::repeat_n(k, times.len()),
+    )
+}
+
+/// Send `times.len()` rows of scalars, row `j` with `lengths[j]` of them (`flat` is row-major),
+/// on a duration timeline.
+pub(crate) fn send_scalar_rows(
+    rec: &RecordingStream,
+    entity: &str,
+    timeline: &'static str,
+    times: &[f64],
+    flat: &[f64],
+    lengths: impl IntoIterator<Item = usize> + Clone,
+) -> Result<(), TelemetryError> {
     if times.is_empty() {
         return Ok(());
     }
     let time = TimeColumn::new_duration_secs(timeline, times.iter().copied());
     let cols = Scalars::new(flat.iter().copied())
-        .columns(std::iter::repeat_n(k, times.len()))
+        .columns(lengths)
         .map_err(|e| TelemetryError::log(entity, e))?;
     rec.send_columns(entity, [time], cols)
         .map_err(|e| TelemetryError::log(entity, e))
@@ -97,14 +120,14 @@ pub(crate) fn log_all(
     tension_lines: &[(String, f64)],
 ) -> Result<(), TelemetryError> {
     scene(rec, robot, plan)?;
-    series_styles(rec, robot, tension_lines)?;
+    crate::styles::series_styles(rec, robot, tension_lines)?;
     limits(
         rec,
         tension_lines,
         &torque_limit_values(&robot.params.cables),
         &[0.0, plan.tf_s.max(0.0)],
     )?;
-    envelopes(rec, plan)
+    crate::envelopes::envelopes(rec, plan)
 }
 
 fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), TelemetryError> {
@@ -120,35 +143,43 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
             .with_radii([0.002f32])
             .with_draw_order(-5.0),
     )?;
-    let (mw, mh) = (hw + 0.08 * h, hh + 0.08 * h);
+    // the exits may lie outside the base rectangle: the frame holds both, with a margin of 8 %
+    // of its height
+    let m = robot.cable_count();
+    let exits: Vec<Vector2<f64>> = (0..m).map(|i| robot.exit_point(i)).collect();
+    let (ex, ey) = exits
+        .iter()
+        .fold((hw, hh), |(x, y), a| (x.max(a.x.abs()), y.max(a.y.abs())));
+    let margin = 0.08 * 2.0 * ey;
     put(
         rec,
         FRAME,
-        &LineStrips2D::new([rectangle(mw, mh)])
+        &LineStrips2D::new([rectangle(ex + margin, ey + margin)])
             .with_colors([Color::TRANSPARENT])
             .with_radii([0.0005f32]),
     )?;
     sew_image(rec, robot)?;
-    let a = [0, 1].map(|i| robot.exit_point(i));
     put(
         rec,
         EXITS,
-        &Points2D::new([p2(a[0].x, a[0].y), p2(a[1].x, a[1].y)])
-            .with_labels(["A1", "A2"])
+        &Points2D::new(exits.iter().map(|a| p2(a.x, a.y)))
+            .with_labels(exit_labels(robot))
             .with_colors([WHITE])
             .with_radii([0.012f32])
             .with_draw_order(6.0),
     )?;
-    let o = robot.base_joint();
-    put(
-        rec,
-        ARM_BASE,
-        &Points2D::new([p2(o.x, o.y)])
-            .with_labels(["O"])
-            .with_colors([ARM_COLOR])
-            .with_radii([0.015f32])
-            .with_draw_order(6.0),
-    )?;
+    if let Some(arm) = robot.arm() {
+        let o = arm.base_joint();
+        put(
+            rec,
+            ARM_BASE,
+            &Points2D::new([p2(o.x, o.y)])
+                .with_labels(["O"])
+                .with_colors([ARM_COLOR])
+                .with_radii([0.015f32])
+                .with_draw_order(6.0),
+        )?;
+    }
     let path: Vec<[f32; 2]> = plan.grid.iter().map(|g| p2(g.x.x, g.x.y)).collect();
     put(
         rec,
@@ -158,27 +189,39 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
             .with_radii([0.0045f32])
             .with_draw_order(0.0),
     )?;
+    // a closed path (a full circle) has one end: two labels on one point would overprint
     let (s, e) = (plan.request.path.at(0.0).x, plan.request.path.at(plan.length).x);
+    let (ends, labels) = if (e - s).norm() < 1e-6 {
+        (vec![p2(s.x, s.y)], vec!["start = end"])
+    } else {
+        (vec![p2(s.x, s.y), p2(e.x, e.y)], vec!["start", "end"])
+    };
     put(
         rec,
         PATH_ENDS,
-        &Points2D::new([p2(s.x, s.y), p2(e.x, e.y)])
-            .with_labels(["start", "end"])
+        &Points2D::new(ends)
+            .with_labels(labels)
             .with_colors([PATH_COLOR])
             .with_radii([0.008f32])
             .with_draw_order(0.5),
     )?;
     // styles of the per-tick entities (their rows carry only the geometry)
-    put(
-        rec,
-        ARM,
-        &LineStrips2D::update_fields()
-            .with_colors([ARM_COLOR])
-            .with_radii([0.012f32])
-            .with_draw_order(2.0),
-    )?;
-    for c in CABLES {
-        put(rec, c, &LineStrips2D::update_fields().with_draw_order(3.0))?;
+    if robot.arm().is_some() {
+        put(
+            rec,
+            ARM,
+            &LineStrips2D::update_fields()
+                .with_colors([ARM_COLOR])
+                .with_radii([0.012f32])
+                .with_draw_order(2.0),
+        )?;
+    }
+    for i in 0..m {
+        put(
+            rec,
+            &cable(i),
+            &LineStrips2D::update_fields().with_draw_order(3.0),
+        )?;
     }
     payload_styles(rec, robot.params.payload.disk_radius_m)
 }
@@ -204,8 +247,9 @@ pub(crate) fn payload_styles(rec: &RecordingStream, radius_m: f64) -> Result<(),
 }
 
 /// The static equilibrium workspace as an image behind the scene, one pixel per grid cell:
-/// green where both static tensions are within the limits, dark red where one exceeds
-/// `tension_max`, brown where gravity cannot keep a cable taut, background elsewhere.
+/// green where tensions within the limits hold the payload at rest ([`sew_map`]), dark red where
+/// that takes a tension above `tension_max`, brown where no tensions of at least `tension_min`
+/// can (a cable would go slack), background where the arm cannot reach or is singular.
 fn sew_image(rec: &RecordingStream, robot: &Robot) -> Result<(), TelemetryError> {
     let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
     let (nx, ny) = sew_cells(w, h);
@@ -256,90 +300,6 @@ pub(crate) fn class_image(
     )
 }
 
-fn series_styles(
-    rec: &RecordingStream,
-    robot: &Robot,
-    tension_lines: &[(String, f64)],
-) -> Result<(), TelemetryError> {
-    let xy = [BLUE, LIGHT_BLUE, ORANGE, LIGHT_ORANGE];
-    let planned_actual = [1.0, 2.0, 1.0, 2.0];
-    style(
-        rec,
-        POSITION,
-        &names(&["x planned [m]", "x actual [m]", "y planned [m]", "y actual [m]"]),
-        &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
-        &planned_actual,
-    )?;
-    style(
-        rec,
-        VELOCITY,
-        &names(&[
-            "xd planned [m/s]",
-            "xd actual [m/s]",
-            "yd planned [m/s]",
-            "yd actual [m/s]",
-        ]),
-        &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
-        &planned_actual,
-    )?;
-    style(
-        rec,
-        ERROR,
-        &names(&[
-            "X error, true TCP [mm]",
-            "Y error, true TCP [mm]",
-            "X error, encoders [mm]",
-            "Y error, encoders [mm]",
-        ]),
-        &[xy[0], xy[2], xy[1], xy[3]],
-        &[2.0, 2.0, 1.0, 1.0],
-    )?;
-    style(
-        rec,
-        TENSION,
-        &names(&[
-            "tension 1 [N]",
-            "tension 2 [N]",
-            "tension 1 planned [N]",
-            "tension 2 planned [N]",
-        ]),
-        &[BLUE, ORANGE, LIGHT_BLUE, LIGHT_ORANGE],
-        &[2.0, 2.0, 1.0, 1.0],
-    )?;
-    style(
-        rec,
-        TENSION_LIMITS,
-        &tension_lines.iter().map(|l| l.0.clone()).collect::<Vec<_>>(),
-        &vec![RED; tension_lines.len()],
-        &vec![1.0; tension_lines.len()],
-    )?;
-    style(
-        rec,
-        TORQUE,
-        &names(&["torque 1 [N m]", "torque 2 [N m]"]),
-        &[BLUE, ORANGE],
-        &[2.0, 2.0],
-    )?;
-    let lim = torque_limit_values(&robot.params.cables);
-    let lim_names: Vec<String> = if lim.len() == 2 {
-        names(&["+torque limit [N m]", "-torque limit [N m]"])
-    } else {
-        names(&[
-            "+torque limit 1 [N m]",
-            "-torque limit 1 [N m]",
-            "+torque limit 2 [N m]",
-            "-torque limit 2 [N m]",
-        ])
-    };
-    style(
-        rec,
-        TORQUE_LIMITS,
-        &lim_names,
-        &vec![RED; lim.len()],
-        &vec![1.0; lim.len()],
-    )
-}
-
 /// Points of the limit lines at `times`.
 pub(crate) fn limits(
     rec: &RecordingStream,
@@ -351,69 +311,4 @@ pub(crate) fn limits(
     send_scalars(rec, TENSION_LIMITS, TIME, times, &flat, tension.len())?;
     let flat: Vec<f64> = times.iter().flat_map(|_| lim.iter().copied()).collect();
     send_scalars(rec, TORQUE_LIMITS, TIME, times, &flat, lim.len())
-}
-
-/// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`.
-fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), TelemetryError> {
-    let u = plan.request.path.unit();
-    let prof: Vec<(f64, f64, f64)> = (0..=PROFILE_SAMPLES)
-        .map(|k| plan.profile.eval(plan.tf_s * k as f64 / PROFILE_SAMPLES as f64))
-        .collect();
-    let peak = prof
-        .iter()
-        .map(|p| p.2.abs())
-        .filter(|v| v.is_finite())
-        .fold(0.0, f64::max);
-    // the envelope is unbounded where a cable's acceleration coefficient vanishes: clip for drawing
-    let mut clip = 4.0 * plan.critical.ldd_max.max(peak);
-    if !(clip.is_finite() && clip > 0.0) {
-        clip = 4.0 * peak.max(1.0);
-    }
-    let x_axis = format!("(x: l [{u}] shown as s)");
-    style(
-        rec,
-        SPEED_LIMIT,
-        &[format!("ld_lim [{u}/s] {x_axis}")],
-        &[RED],
-        &[1.0],
-    )?;
-    style(
-        rec,
-        SPEED_PLANNED,
-        &[format!("planned ld [{u}/s] {x_axis}")],
-        &[GREEN],
-        &[2.0],
-    )?;
-    style(
-        rec,
-        ACC_BOUNDS,
-        &[
-            format!("ldd_inf(l) [{u}/s^2] {x_axis}"),
-            format!("ldd_sup(l) [{u}/s^2] {x_axis}"),
-        ],
-        &[BLUE, RED],
-        &[1.5, 1.5],
-    )?;
-    style(
-        rec,
-        ACC_PLANNED,
-        &[format!("planned ldd [{u}/s^2] {x_axis}")],
-        &[GREEN],
-        &[2.0],
-    )?;
-    let ends = [0.0, plan.length];
-    send_scalars(rec, SPEED_LIMIT, PATH_COORD, &ends, &[plan.ld_lim; 2], 1)?;
-    let ls: Vec<f64> = prof.iter().map(|p| p.0).collect();
-    let ld: Vec<f64> = prof.iter().map(|p| p.1).collect();
-    let ldd: Vec<f64> = prof.iter().map(|p| p.2).collect();
-    send_scalars(rec, SPEED_PLANNED, PATH_COORD, &ls, &ld, 1)?;
-    send_scalars(rec, ACC_PLANNED, PATH_COORD, &ls, &ldd, 1)?;
-    let pts = &plan.envelope.points;
-    let el: Vec<f64> = pts.iter().map(|p| p.l).collect();
-    let flat: Vec<f64> = pts
-        .iter()
-        .flat_map(|p| [p.ldd_inf.max(-clip), p.ldd_sup.min(clip)])
-        .collect();
-    send_scalars(rec, ACC_BOUNDS, PATH_COORD, &el, &flat, 2)?;
-    Ok(())
 }

@@ -7,16 +7,6 @@ use std::collections::BTreeMap;
 use taut_sim::prelude::*;
 use taut_telemetry::layout;
 use taut_telemetry::prelude::*;
-use taut_telemetry::{DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS};
-
-/// Scene rows for `n` ticks at decimation `d`: ticks 0, d, 2d, ... plus the last one.
-fn scene_rows(n: usize, d: usize) -> usize {
-    (n - 1) / d + 1 + usize::from((n - 1) % d != 0)
-}
-
-fn count(rows: &BTreeMap<String, usize>, entity: &str) -> usize {
-    rows.get(entity).copied().unwrap_or(0)
-}
 
 /// Record a run of `plan` with `settle_s`; the rows, the run and the recorder's (ticks, scene rows).
 fn record(
@@ -52,75 +42,19 @@ fn record(
     (rows, result, counts)
 }
 
-fn check_rows(rows: &BTreeMap<String, usize>, result: &RunResult, counts: (usize, usize), plan_grid: usize) {
-    let ticks = result.control_ticks as usize + 1;
-    assert_eq!(counts.0, ticks);
-    // one style row (SeriesLines) per series entity
-    for e in [
-        layout::POSITION,
-        layout::VELOCITY,
-        layout::ERROR,
-        layout::TENSION,
-        layout::TORQUE,
-    ] {
-        assert_eq!(count(rows, e), ticks + 1, "{e}");
-    }
-    let d = (1000.0 / DEFAULT_SCENE_RATE_HZ).round() as usize;
-    let scene = scene_rows(ticks, d);
-    assert_eq!(counts.1, scene);
-    for e in [
-        layout::ARM,
-        layout::CABLES[0],
-        layout::CABLES[1],
-        layout::PAYLOAD,
-        layout::PLANNED_TCP,
-    ] {
-        assert_eq!(count(rows, e), scene + 1, "{e}");
-    }
-    let pieces = scene.div_ceil(TRACE_PIECE_ROWS);
-    let trace: Vec<(&String, &usize)> = rows
-        .iter()
-        .filter(|(k, _)| k.starts_with(&format!("{}/", layout::TRACE)))
-        .collect();
-    assert_eq!(trace.len(), pieces);
-    assert_eq!(trace.iter().map(|(_, n)| **n).sum::<usize>(), scene);
-    assert!(rows.contains_key(&layout::trace_piece(pieces - 1)));
-    for (e, n) in [
-        (layout::WORLD, 1),
-        (layout::BASE, 1),
-        (layout::FRAME, 1),
-        (layout::SEW, 2),
-        (layout::EXITS, 1),
-        (layout::ARM_BASE, 1),
-        (layout::PATH, 1),
-        (layout::PATH_ENDS, 1),
-        // t = 0, tf and the end of the settle time, + style
-        (layout::TENSION_LIMITS, 4),
-        (layout::TORQUE_LIMITS, 4),
-        (layout::SPEED_LIMIT, 3),
-        (layout::SPEED_PLANNED, 2002),
-        (layout::ACC_PLANNED, 2002),
-        (layout::ACC_BOUNDS, plan_grid + 1),
-        (layout::LOG_RUN, 2),
-        (layout::LOG_SLACK, 2 * result.slack_events.len()),
-    ] {
-        assert_eq!(count(rows, e), n, "{e}");
-    }
-}
-
 #[test]
 fn t1_recording_holds_every_tick() {
     let plan = t1_plan(&robot(), 1.0);
     let (rows, result, counts) = record("t1", &plan, 0.1, None);
     assert!(result.control_ticks > 500, "{}", result.control_ticks);
-    check_rows(&rows, &result, counts, plan.envelope.points.len());
+    check_rows(&rows, &robot(), &plan, &result, counts);
 }
 
 #[test]
 fn small_batches_give_the_same_rows() {
     let plan = t1_plan(&robot(), 1.0);
     let (rows, result, counts) = record("batches", &plan, 0.05, Some(7));
-    check_rows(&rows, &result, counts, plan.envelope.points.len());
+    check_rows(&rows, &robot(), &plan, &result, counts);
 }
 
 #[test]
@@ -132,7 +66,7 @@ fn too_fast_t1_logs_every_slack_event() {
         !result.slack_events.is_empty(),
         "T1 at 0.8 tf_min should go slack"
     );
-    check_rows(&rows, &result, counts, plan.envelope.points.len());
+    check_rows(&rows, &robot(), &plan, &result, counts);
     assert_eq!(count(&rows, layout::LOG_SLACK), 2 * result.slack_events.len());
 }
 

@@ -1,0 +1,122 @@
+//! The plan against the path coordinate `l` (timeline `l`, 1 s = 1 path unit): the speed limit
+//! and the planned speed, the acceleration envelope `ldd_inf(l)`, `ldd_sup(l)` (eq. 7-8) with the
+//! planned acceleration, and the bounds `u_i(l) <= p_i ldd <= s_i(l)` of every tension row.
+
+use crate::layout::*;
+use crate::statics::{send_scalar_rows, send_scalars, style, PROFILE_SAMPLES};
+use crate::TelemetryError;
+use re_sdk::RecordingStream;
+use re_sdk_types::components::Color;
+use taut_planner::path::Path as _;
+use taut_planner::Plan;
+
+/// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`.
+pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), TelemetryError> {
+    let u = plan.request.path.unit();
+    let prof: Vec<(f64, f64, f64)> = (0..=PROFILE_SAMPLES)
+        .map(|k| plan.profile.eval(plan.tf_s * k as f64 / PROFILE_SAMPLES as f64))
+        .collect();
+    let peak = prof
+        .iter()
+        .map(|p| p.2.abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    // the envelope is unbounded where a cable's acceleration coefficient vanishes: clip for drawing
+    let mut clip = 4.0 * plan.critical.ldd_max.max(peak);
+    if !(clip.is_finite() && clip > 0.0) {
+        clip = 4.0 * peak.max(1.0);
+    }
+    let x_axis = format!("(x: l [{u}] shown as s)");
+    style(
+        rec,
+        SPEED_LIMIT,
+        &[format!("ld_lim [{u}/s] {x_axis}")],
+        &[RED],
+        &[1.0],
+    )?;
+    style(
+        rec,
+        SPEED_PLANNED,
+        &[format!("planned ld [{u}/s] {x_axis}")],
+        &[GREEN],
+        &[2.0],
+    )?;
+    style(
+        rec,
+        ACC_BOUNDS,
+        &[
+            format!("ldd_inf(l) [{u}/s^2] {x_axis}"),
+            format!("ldd_sup(l) [{u}/s^2] {x_axis}"),
+        ],
+        &[BLUE, RED],
+        &[1.5, 1.5],
+    )?;
+    style(
+        rec,
+        ACC_PLANNED,
+        &[format!("planned ldd [{u}/s^2] {x_axis}")],
+        &[GREEN],
+        &[2.0],
+    )?;
+    let ends = [0.0, plan.length];
+    send_scalars(rec, SPEED_LIMIT, PATH_COORD, &ends, &[plan.ld_lim; 2], 1)?;
+    let ls: Vec<f64> = prof.iter().map(|p| p.0).collect();
+    let ld: Vec<f64> = prof.iter().map(|p| p.1).collect();
+    let ldd: Vec<f64> = prof.iter().map(|p| p.2).collect();
+    send_scalars(rec, SPEED_PLANNED, PATH_COORD, &ls, &ld, 1)?;
+    send_scalars(rec, ACC_PLANNED, PATH_COORD, &ls, &ldd, 1)?;
+    let pts = &plan.envelope.points;
+    let el: Vec<f64> = pts.iter().map(|p| p.l).collect();
+    let flat: Vec<f64> = pts
+        .iter()
+        .flat_map(|p| [p.ldd_inf.max(-clip), p.ldd_sup.min(clip)])
+        .collect();
+    send_scalars(rec, ACC_BOUNDS, PATH_COORD, &el, &flat, 2)?;
+    rows(rec, plan, &el, &x_axis)
+}
+
+/// `u_i(l)` and `s_i(l)` of every tension row on the planning grid, coloured by the row's cable.
+fn rows(rec: &RecordingStream, plan: &Plan, el: &[f64], x_axis: &str) -> Result<(), TelemetryError> {
+    let pts = &plan.envelope.points;
+    // the rows of the first grid point name the series (a point where every cable is parallel
+    // would add one more row, last)
+    let first: Vec<(usize, bool)> = match plan.grid.first() {
+        Some(g) if plan.grid.len() == pts.len() => g.rows.iter().map(|r| (r.cable, g.facets)).collect(),
+        _ => (0..pts.first().map_or(0, |p| p.u.len()))
+            .map(|i| (i, false))
+            .collect(),
+    };
+    let what = |i: usize, &(cable, facet): &(usize, bool)| match (facet, cable < first.len()) {
+        (false, _) => format!("{}, cable {}", i + 1, cable + 1),
+        (true, true) => format!("{}, facet along cable {}", i + 1, cable + 1),
+        (true, false) => format!("{}, facet across the parallel cables", i + 1),
+    };
+    let colors = |shade: fn(usize) -> Color| first.iter().map(|r| shade(r.0)).collect::<Vec<_>>();
+    style(
+        rec,
+        ROWS_U,
+        &first
+            .iter()
+            .enumerate()
+            .map(|(i, r)| format!("u_{} [N] {x_axis}", what(i, r)))
+            .collect::<Vec<_>>(),
+        &colors(planned_color),
+        &vec![1.5; first.len()],
+    )?;
+    style(
+        rec,
+        ROWS_S,
+        &first
+            .iter()
+            .enumerate()
+            .map(|(i, r)| format!("s_{} [N] {x_axis}", what(i, r)))
+            .collect::<Vec<_>>(),
+        &colors(series_color),
+        &vec![1.5; first.len()],
+    )?;
+    let lengths = || pts.iter().map(|p| p.u.len());
+    let u: Vec<f64> = pts.iter().flat_map(|p| p.u.iter().copied()).collect();
+    send_scalar_rows(rec, ROWS_U, PATH_COORD, el, &u, lengths())?;
+    let s: Vec<f64> = pts.iter().flat_map(|p| p.s.iter().copied()).collect();
+    send_scalar_rows(rec, ROWS_S, PATH_COORD, el, &s, lengths())
+}

@@ -1,0 +1,135 @@
+//! The names, colours and widths of every time series, and how a cable is named: by its number,
+//! with the robot file's name where that says more than "cable N".
+
+use crate::layout::*;
+use crate::statics::{names, style, torque_limit_values};
+use crate::TelemetryError;
+use re_sdk::RecordingStream;
+use re_sdk_types::components::Color;
+use taut_robot::Robot;
+
+/// `" (NAME)"` for cable `i` (0-based) whose name in the robot file is not the default
+/// `"cable {i+1}"`, else `""`: appended to "tension 1", "A1", "cable 1" where a cable is named.
+pub(crate) fn cable_note(robot: &Robot, i: usize) -> String {
+    let name = robot.params.cables[i].name.trim();
+    if name.is_empty() || name == format!("cable {}", i + 1) {
+        String::new()
+    } else {
+        format!(" ({name})")
+    }
+}
+
+/// The labels of the cable exits: `A1`, `A2`, ... with the cable's name where it has one.
+pub(crate) fn exit_labels(robot: &Robot) -> Vec<String> {
+    (0..robot.cable_count())
+        .map(|i| format!("A{}{}", i + 1, cable_note(robot, i)))
+        .collect()
+}
+
+/// `"{prefix} {i} (NAME) {unit}"` for every cable.
+fn per_cable(robot: &Robot, prefix: &str, unit: &str) -> Vec<String> {
+    (0..robot.cable_count())
+        .map(|i| format!("{prefix} {}{} {unit}", i + 1, cable_note(robot, i)))
+        .collect()
+}
+
+/// The styles of the series panels; `tension_lines` are the tension panel's limit lines.
+pub(crate) fn series_styles(
+    rec: &RecordingStream,
+    robot: &Robot,
+    tension_lines: &[(String, f64)],
+) -> Result<(), TelemetryError> {
+    let m = robot.cable_count();
+    let planned_actual = [1.0, 2.0, 1.0, 2.0];
+    style(
+        rec,
+        POSITION,
+        &names(&["x planned [m]", "x actual [m]", "y planned [m]", "y actual [m]"]),
+        &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
+        &planned_actual,
+    )?;
+    style(
+        rec,
+        VELOCITY,
+        &names(&[
+            "xd planned [m/s]",
+            "xd actual [m/s]",
+            "yd planned [m/s]",
+            "yd actual [m/s]",
+        ]),
+        &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
+        &planned_actual,
+    )?;
+    style(
+        rec,
+        ERROR,
+        &names(&[
+            "X error, true TCP [mm]",
+            "Y error, true TCP [mm]",
+            "X error, encoders [mm]",
+            "Y error, encoders [mm]",
+        ]),
+        &[BLUE, ORANGE, LIGHT_BLUE, LIGHT_ORANGE],
+        &[2.0, 2.0, 1.0, 1.0],
+    )?;
+    // actual tensions 1..m (wide), then planned 1..m (narrow, lighter)
+    let actual: Vec<Color> = (0..m).map(series_color).collect();
+    let planned: Vec<Color> = (0..m).map(planned_color).collect();
+    let wide_narrow: Vec<f32> = [2.0, 1.0].iter().flat_map(|w| vec![*w; m]).collect();
+    style(
+        rec,
+        TENSION,
+        &[
+            per_cable(robot, "tension", "[N]"),
+            per_cable(robot, "tension", "planned [N]"),
+        ]
+        .concat(),
+        &[actual.clone(), planned].concat(),
+        &wide_narrow,
+    )?;
+    style(
+        rec,
+        TENSION_LIMITS,
+        &tension_lines.iter().map(|l| l.0.clone()).collect::<Vec<_>>(),
+        &vec![RED; tension_lines.len()],
+        &vec![1.0; tension_lines.len()],
+    )?;
+    style(
+        rec,
+        TORQUE,
+        &per_cable(robot, "torque", "[N m]"),
+        &actual,
+        &vec![2.0; m],
+    )?;
+    let lim = torque_limit_values(&robot.params.cables);
+    let lim_names: Vec<String> = if lim.len() == 2 {
+        names(&["+torque limit [N m]", "-torque limit [N m]"])
+    } else {
+        per_cable(robot, "torque limit", "[N m]")
+            .into_iter()
+            .flat_map(|n| [format!("+{n}"), format!("-{n}")])
+            .collect()
+    };
+    style(
+        rec,
+        TORQUE_LIMITS,
+        &lim_names,
+        &vec![RED; lim.len()],
+        &vec![1.0; lim.len()],
+    )?;
+    style(
+        rec,
+        PLANT,
+        &[
+            per_cable(robot, "drive torque", "[N m]"),
+            per_cable(robot, "friction torque", "[N m]"),
+            per_cable(robot, "guide wrap angle", "[rad]"),
+        ]
+        .concat(),
+        &[actual.clone(), actual.clone(), actual].concat(),
+        &[2.0, 1.0, 1.0]
+            .iter()
+            .flat_map(|w| vec![*w; m])
+            .collect::<Vec<f32>>(),
+    )
+}
