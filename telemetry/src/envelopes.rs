@@ -8,6 +8,7 @@ use crate::TelemetryError;
 use re_sdk::RecordingStream;
 use re_sdk_types::components::Color;
 use taut_planner::path::Path as _;
+use taut_planner::prelude::EnvelopePoint;
 use taut_planner::Plan;
 
 /// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`.
@@ -78,45 +79,49 @@ pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), Teleme
 /// `u_i(l)` and `s_i(l)` of every tension row on the planning grid, coloured by the row's cable.
 fn rows(rec: &RecordingStream, plan: &Plan, el: &[f64], x_axis: &str) -> Result<(), TelemetryError> {
     let pts = &plan.envelope.points;
-    // the rows of the first grid point name the series (a point where every cable is parallel
-    // would add one more row, last)
-    let first: Vec<(usize, bool)> = match plan.grid.first() {
-        Some(g) if plan.grid.len() == pts.len() => g.rows.iter().map(|r| (r.cable, g.facets)).collect(),
-        _ => (0..pts.first().map_or(0, |p| p.u.len()))
-            .map(|i| (i, false))
+    // the rows of the first grid point name the series: (cable, is a facet, cables); a point
+    // where every cable is parallel would add one more row, last
+    let first: Vec<(usize, bool, usize)> = match plan.grid.first() {
+        Some(g) if plan.grid.len() == pts.len() => g
+            .rows
+            .iter()
+            .map(|r| (r.cable, g.facets, g.coeff.d.len()))
             .collect(),
+        _ => {
+            let n = pts.first().map_or(0, |p| p.u.len());
+            (0..n).map(|i| (i, false, n)).collect()
+        }
     };
-    let what = |i: usize, &(cable, facet): &(usize, bool)| match (facet, cable < first.len()) {
+    let what = |i: usize, &(cable, facet, m): &(usize, bool, usize)| match (facet, cable < m) {
         (false, _) => format!("{}, cable {}", i + 1, cable + 1),
         (true, true) => format!("{}, facet along cable {}", i + 1, cable + 1),
         (true, false) => format!("{}, facet across the parallel cables", i + 1),
     };
-    let colors = |shade: fn(usize) -> Color| first.iter().map(|r| shade(r.0)).collect::<Vec<_>>();
-    style(
-        rec,
-        ROWS_U,
-        &first
-            .iter()
-            .enumerate()
-            .map(|(i, r)| format!("u_{} [N] {x_axis}", what(i, r)))
-            .collect::<Vec<_>>(),
-        &colors(planned_color),
-        &vec![1.5; first.len()],
-    )?;
-    style(
-        rec,
-        ROWS_S,
-        &first
-            .iter()
-            .enumerate()
-            .map(|(i, r)| format!("s_{} [N] {x_axis}", what(i, r)))
-            .collect::<Vec<_>>(),
-        &colors(series_color),
-        &vec![1.5; first.len()],
-    )?;
-    let lengths = || pts.iter().map(|p| p.u.len());
-    let u: Vec<f64> = pts.iter().flat_map(|p| p.u.iter().copied()).collect();
-    send_scalar_rows(rec, ROWS_U, PATH_COORD, el, &u, lengths())?;
-    let s: Vec<f64> = pts.iter().flat_map(|p| p.s.iter().copied()).collect();
-    send_scalar_rows(rec, ROWS_S, PATH_COORD, el, &s, lengths())
+    type Bound = (
+        &'static str,
+        &'static str,
+        fn(usize) -> Color,
+        fn(&EnvelopePoint) -> &[f64],
+    );
+    let bounds: [Bound; 2] = [
+        (ROWS_U, "u", planned_color, |p| &p.u),
+        (ROWS_S, "s", series_color, |p| &p.s),
+    ];
+    for (entity, symbol, shade, values) in bounds {
+        style(
+            rec,
+            entity,
+            &first
+                .iter()
+                .enumerate()
+                .map(|(i, r)| format!("{symbol}_{} [N] {x_axis}", what(i, r)))
+                .collect::<Vec<_>>(),
+            &first.iter().map(|r| shade(r.0)).collect::<Vec<_>>(),
+            &vec![1.5; first.len()],
+        )?;
+        let flat: Vec<f64> = pts.iter().flat_map(|p| values(p).iter().copied()).collect();
+        let lengths = pts.iter().map(|p| values(p).len());
+        send_scalar_rows(rec, entity, PATH_COORD, el, &flat, lengths)?;
+    }
+    Ok(())
 }
