@@ -155,17 +155,17 @@ impl RerunRecorder {
     /// Send what is buffered, flush and close the stream. For [`Sink::File`] the temporary file
     /// is renamed to the target only now; for a viewer, the flush waits at most
     /// [`crate::FLUSH_TIMEOUT`] and fails with [`TelemetryError::NotListening`] if nobody took the
-    /// data. Also returns the first error met while recording, if any.
+    /// data. The first error met while recording, if any, is returned instead, and a file sink's
+    /// temporary file is removed (no recording with a gap is left behind).
     pub fn finish_recording(mut self) -> Result<(), TelemetryError> {
         self.close_scene();
         self.flush_now();
-        let closed = match self.opened.take() {
+        if let Some(e) = self.error.take() {
+            return Err(e); // dropping `self` removes the temporary file
+        }
+        match self.opened.take() {
             Some(o) => sink::close(o),
             None => Ok(()),
-        };
-        match self.error.take() {
-            Some(e) => Err(e),
-            None => closed,
         }
     }
 

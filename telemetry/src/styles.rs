@@ -133,3 +133,29 @@ pub(crate) fn series_styles(
             .collect::<Vec<f32>>(),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cable_named_in_the_robot_file_carries_its_name() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/robots/padova_2cable.toml");
+        let text = std::fs::read_to_string(file).unwrap();
+        let paper = Robot::from_toml_str(&text, file).unwrap();
+        // the default names add nothing: the paper machine's labels and series names stay
+        assert_eq!(exit_labels(&paper), ["A1", "A2"]);
+        assert_eq!(
+            per_cable(&paper, "tension", "[N]"),
+            ["tension 1 [N]", "tension 2 [N]"]
+        );
+        let named = text.replacen("name = \"cable 1\"", "name = \"left\"", 1);
+        assert_ne!(named, text);
+        let named = Robot::from_toml_str(&named, file).unwrap();
+        assert_eq!(exit_labels(&named), ["A1 (left)", "A2"]);
+        assert_eq!(
+            per_cable(&named, "torque", "[N m]"),
+            ["torque 1 (left) [N m]", "torque 2 [N m]"]
+        );
+    }
+}

@@ -301,3 +301,25 @@ fn a_three_cable_time_optimal_recording_draws_its_slack() {
     let plan = line_plan(&robot, [-0.2, -0.3], [0.25, 0.1], TimingMethod::TimeOptimal);
     assert!(check("three-slack", "point_mass_3cable", &plan) > 0);
 }
+
+#[test]
+fn a_tick_of_another_robot_is_an_error_and_leaves_no_file() {
+    // a recorder of the three-cable robot handed a two-cable tick (e.g. the run of another robot)
+    let robot = Robot::load(&robot_file("point_mass_3cable")).unwrap();
+    let plan = line_plan(&robot, [-0.2, -0.3], [0.25, 0.1], TimingMethod::Quintic);
+    let dir = scratch_dir("other-robot");
+    let mut rec = RerunRecorder::new(Sink::File(dir.join("run.rrd")), "x", &robot, &plan).unwrap();
+    let two = TickSample {
+        tension_n: vec![1.0; 2],
+        ..Default::default()
+    };
+    rec.tick(&two);
+    assert_eq!(rec.counts(), (0, 0), "the tick is not recorded");
+    let e = rec.finish_recording().unwrap_err();
+    assert!(
+        e.to_string().contains("2 tensions for the robot's 3 cables"),
+        "{e}"
+    );
+    assert!(files(&dir).is_empty(), "{:?}", files(&dir));
+    std::fs::remove_dir_all(&dir).ok();
+}
