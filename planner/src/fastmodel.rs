@@ -379,7 +379,7 @@ impl FastModel {
                     su += u;
                 }
                 let det = g00 * g11 - g01 * g01;
-                if !(det.abs() > 1e-18) {
+                if det.abs() <= 1e-18 || det.is_nan() {
                     return Err(Fault::Parallel(det));
                 }
                 let r = w - mid * su;
