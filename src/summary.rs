@@ -72,7 +72,10 @@ impl RunSummary {
         self.tension_min_n
             .iter()
             .enumerate()
-            .fold((f64::INFINITY, 1), |(lo, c), (i, &t)| if t < lo { (t, i + 1) } else { (lo, c) })
+            .fold(
+                (f64::INFINITY, 1),
+                |(lo, c), (i, &t)| if t < lo { (t, i + 1) } else { (lo, c) },
+            )
     }
 
     /// The checks that failed, one line each: `name: value V limit L`.

@@ -16,7 +16,10 @@ fn root() -> PathBuf {
 }
 
 fn taut(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_taut")).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_taut"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn ok(out: &Output, what: &str) -> String {
@@ -49,20 +52,29 @@ fn robots() -> Vec<(String, PathBuf, Robot)> {
 /// A line of 0.08 m from the feasible cell nearest the centroid of the static workspace.
 fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
     let map = sew_map(r, 40, 40);
-    let feasible: Vec<_> = map.points.iter().filter(|p| p.class == SewClass::Feasible).collect();
+    let feasible: Vec<_> = map
+        .points
+        .iter()
+        .filter(|p| p.class == SewClass::Feasible)
+        .collect();
     let n = feasible.len() as f64;
-    let (cx, cy) = feasible.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x_m / n, y + p.y_m / n));
+    let (cx, cy) = feasible
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p.x_m / n, y + p.y_m / n));
     let s = feasible
         .iter()
         .min_by(|a, b| {
-            ((a.x_m - cx).powi(2) + (a.y_m - cy).powi(2)).total_cmp(&((b.x_m - cx).powi(2) + (b.y_m - cy).powi(2)))
+            ((a.x_m - cx).powi(2) + (a.y_m - cy).powi(2))
+                .total_cmp(&((b.x_m - cx).powi(2) + (b.y_m - cy).powi(2)))
         })
         .unwrap();
     for k in 0..8 {
         let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
         let e = [s.x_m + 0.08 * a.cos(), s.y_m + 0.08 * a.sin()];
         let mid = nalgebra::Vector2::new(0.5 * (s.x_m + e[0]), 0.5 * (s.y_m + e[1]));
-        if classify(r, nalgebra::Vector2::from(e)).0 == SewClass::Feasible && classify(r, mid).0 == SewClass::Feasible {
+        if classify(r, nalgebra::Vector2::from(e)).0 == SewClass::Feasible
+            && classify(r, mid).0 == SewClass::Feasible
+        {
             return ([s.x_m, s.y_m], e);
         }
     }
@@ -118,15 +130,37 @@ fn every_command_runs_on_every_robot() {
         assert_eq!(plan["tension_min_n"].as_array().unwrap().len(), m, "{name}");
         assert_eq!(plan["verified"], true, "{name}");
         let csv = d.join("env.csv");
-        ok(&taut(&["plan", sc_s, "--csv", csv.to_str().unwrap(), "--plots", d.join("plan").to_str().unwrap()]), &name);
+        ok(
+            &taut(&[
+                "plan",
+                sc_s,
+                "--csv",
+                csv.to_str().unwrap(),
+                "--plots",
+                d.join("plan").to_str().unwrap(),
+            ]),
+            &name,
+        );
         let timed = std::fs::read_to_string(d.join("env.timed.csv")).unwrap();
-        assert_eq!(timed.lines().next().unwrap().matches("tension").count(), m, "{name}");
+        assert_eq!(
+            timed.lines().next().unwrap().matches("tension").count(),
+            m,
+            "{name}"
+        );
         assert!(d.join("plan/sew.svg").is_file());
         // run: deterministic, no slack on the ideal plant, CSV tensions = the JSON's extremes
         let run_csv = d.join("run.csv");
         let rrd = d.join("run.rrd");
         let a = json(&ok(
-            &taut(&["run", sc_s, "--json", "--csv", run_csv.to_str().unwrap(), "--rrd", rrd.to_str().unwrap()]),
+            &taut(&[
+                "run",
+                sc_s,
+                "--json",
+                "--csv",
+                run_csv.to_str().unwrap(),
+                "--rrd",
+                rrd.to_str().unwrap(),
+            ]),
             &format!("{name} run"),
         ));
         let b = json(&ok(&taut(&["run", sc_s, "--json"]), &name));
@@ -144,9 +178,15 @@ fn every_command_runs_on_every_robot() {
                 .fold(f64::INFINITY, f64::min);
             // the CSV samples the control ticks, the extremes every physics step
             let lo = a["tension_min_n"][i - 1].as_f64().unwrap();
-            assert!(min >= lo - 1e-9, "{name} cable {i}: CSV {min} below the run's minimum {lo}");
+            assert!(
+                min >= lo - 1e-9,
+                "{name} cable {i}: CSV {min} below the run's minimum {lo}"
+            );
         }
-        ok(&taut(&["run", sc_s, "--plots", d.join("run").to_str().unwrap()]), &name);
+        ok(
+            &taut(&["run", sc_s, "--plots", d.join("run").to_str().unwrap()]),
+            &name,
+        );
         assert!(d.join("run/tensions.svg").is_file());
         // compare, check, sweep, robust, sew
         let cmp = ok(&taut(&["compare", sc_s]), &format!("{name} compare"));
@@ -154,11 +194,22 @@ fn every_command_runs_on_every_robot() {
         ok(&taut(&["check", sc_s]), &format!("{name} check"));
         let sweep = d.join("sweep.csv");
         ok(
-            &taut(&["sweep", sc_s, "--vary", "controller.kp_per_s2=300..500:2", "--csv", sweep.to_str().unwrap()]),
+            &taut(&[
+                "sweep",
+                sc_s,
+                "--vary",
+                "controller.kp_per_s2=300..500:2",
+                "--csv",
+                sweep.to_str().unwrap(),
+            ]),
             &format!("{name} sweep"),
         );
         let rows = std::fs::read_to_string(&sweep).unwrap();
-        assert_eq!(rows.lines().next().unwrap().matches("tension_min").count(), m, "{name}");
+        assert_eq!(
+            rows.lines().next().unwrap().matches("tension_min").count(),
+            m,
+            "{name}"
+        );
         let unc = scenario(
             &d,
             &format!("{name}_uncertain"),
@@ -170,8 +221,23 @@ fn every_command_runs_on_every_robot() {
             &taut(&["robust", unc.to_str().unwrap(), "--samples", "4", "--json"]),
             &format!("{name} robust"),
         ));
-        assert_eq!(robust["per_cable"].as_array().map(|a| a.len()), Some(m), "{name}: {robust}");
-        let sew = json(&ok(&taut(&["sew", file.to_str().unwrap(), "--json", "--nx", "20", "--ny", "20"]), &name));
+        assert_eq!(
+            robust["per_cable"].as_array().map(|a| a.len()),
+            Some(m),
+            "{name}: {robust}"
+        );
+        let sew = json(&ok(
+            &taut(&[
+                "sew",
+                file.to_str().unwrap(),
+                "--json",
+                "--nx",
+                "20",
+                "--ny",
+                "20",
+            ]),
+            &name,
+        ));
         assert!(sew["fraction"].as_f64().unwrap() > 0.0, "{name}");
     }
 }
@@ -179,12 +245,24 @@ fn every_command_runs_on_every_robot() {
 #[test]
 fn every_plant_effect_runs_on_every_robot() {
     let effects = [
-        ("drive friction", "[plant]\ncable_drive_coulomb_friction_nm = 0.02\ncable_drive_stiction_nm = 0.03\n"),
-        ("one cable's friction", "[plant]\ncables.1.drive_coulomb_friction_nm = 0.02\n"),
+        (
+            "drive friction",
+            "[plant]\ncable_drive_coulomb_friction_nm = 0.02\ncable_drive_stiction_nm = 0.03\n",
+        ),
+        (
+            "one cable's friction",
+            "[plant]\ncables.1.drive_coulomb_friction_nm = 0.02\n",
+        ),
         ("guide pulleys", "[plant]\ncable_guide_pulley_radius_m = 0.01\n"),
-        ("exit offsets", "[plant]\ncable_exit_offset_x_m = 0.5e-3\ncables.0.exit_offset_y_m = -0.5e-3\n"),
+        (
+            "exit offsets",
+            "[plant]\ncable_exit_offset_x_m = 0.5e-3\ncables.0.exit_offset_y_m = -0.5e-3\n",
+        ),
         ("payload mass", "[plant]\npayload_mass_kg = 1.1\n"),
-        ("delay and current loop", "[sim]\nactuation_delay_ticks = 1\ntorque_time_constant_s = 1e-4\n"),
+        (
+            "delay and current loop",
+            "[sim]\nactuation_delay_ticks = 1\ntorque_time_constant_s = 1e-4\n",
+        ),
         ("edge encoders", "[sensors]\nquantise = \"edges\"\n"),
     ];
     for (name, file, r) in robots() {
@@ -207,12 +285,21 @@ fn every_plant_effect_runs_on_every_robot() {
                 std::fs::write(&p, text).unwrap();
                 p
             } else {
-                scenario(&d, &format!("{}", effect.replace(' ', "_")), &file, &r, &format!("{table}[checks]\nslack = \"allowed\"\n"))
+                scenario(
+                    &d,
+                    &format!("{}", effect.replace(' ', "_")),
+                    &file,
+                    &r,
+                    &format!("{table}[checks]\nslack = \"allowed\"\n"),
+                )
             };
             let out = taut(&["run", sc.to_str().unwrap(), "--json"]);
             let v = json(&ok(&out, &format!("{name}: {effect}")));
             assert_eq!(v["tension_min_n"].as_array().unwrap().len(), r.cable_count());
-            assert!(v["tracking_error_max_m"].as_f64().unwrap() < 5e-3, "{name}: {effect}: {v}");
+            assert!(
+                v["tracking_error_max_m"].as_f64().unwrap() < 5e-3,
+                "{name}: {effect}: {v}"
+            );
         }
     }
 }
@@ -226,16 +313,31 @@ fn a_key_that_means_nothing_for_a_robot_is_an_error_saying_why() {
             let out = taut(&["plan", sc.to_str().unwrap()]);
             assert_eq!(out.status.code(), Some(2), "{name}");
             let e = String::from_utf8_lossy(&out.stderr);
-            assert!(e.contains("sensors.link_noise_counts") && e.contains("no [arm]"), "{name}: {e}");
+            assert!(
+                e.contains("sensors.link_noise_counts") && e.contains("no [arm]"),
+                "{name}: {e}"
+            );
             let sc = scenario(&d, "armkey", &file, &r, "[plant]\nlink1_mass_kg = 2.0\n");
             let e = String::from_utf8_lossy(&taut(&["plan", sc.to_str().unwrap()]).stderr).into_owned();
-            assert!(e.contains("plant.link1_mass_kg") && e.contains("no [arm]"), "{name}: {e}");
+            assert!(
+                e.contains("plant.link1_mass_kg") && e.contains("no [arm]"),
+                "{name}: {e}"
+            );
         }
         let m = r.cable_count();
-        let sc = scenario(&d, "index", &file, &r, &format!("[plant]\ncables.{m}.damping_ns_per_m = 1.0\n"));
+        let sc = scenario(
+            &d,
+            "index",
+            &file,
+            &r,
+            &format!("[plant]\ncables.{m}.damping_ns_per_m = 1.0\n"),
+        );
         let out = taut(&["plan", sc.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2), "{name}");
         let e = String::from_utf8_lossy(&out.stderr);
-        assert!(e.contains(&format!("plant.cables.{m}.damping_ns_per_m")) && e.contains(&format!("{m} cables")), "{name}: {e}");
+        assert!(
+            e.contains(&format!("plant.cables.{m}.damping_ns_per_m")) && e.contains(&format!("{m} cables")),
+            "{name}: {e}"
+        );
     }
 }

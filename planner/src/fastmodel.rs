@@ -137,7 +137,6 @@ impl FastModel {
         let arm = robot.params.arm.as_ref().map(|a| {
             let z1 = a.link1_length_m;
             let k1 = a.link1_mass_kg * a.link1_cog_m + (a.elbow_encoder_mass_kg + a.link2_mass_kg) * z1;
-            let k2 = a.link2_mass_kg * a.link2_cog_m;
             // g_k = K_k (g_x sin phi_k - g_y cos phi_k)
             ArmConstants {
                 o: Vector2::from(a.base_joint_m),
@@ -149,8 +148,9 @@ impl FastModel {
                 k12: a.link2_mass_kg * z1 * a.link2_cog_m,
                 g1c: -gravity.y * k1,
                 g1s: gravity.x * k1,
-                g2c: -gravity.y * k2,
-                g2s: gravity.x * k2,
+                // (g m2) zG2, in the order of the earlier `g m2 zG2` (the verification's bits)
+                g2c: -gravity.y * a.link2_mass_kg * a.link2_cog_m,
+                g2s: gravity.x * a.link2_mass_kg * a.link2_cog_m,
                 inv_2z1z2: 1.0 / (2.0 * z1 * a.link2_length_m),
             }
         });

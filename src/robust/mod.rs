@@ -303,7 +303,11 @@ mod exact {
         pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
             match Option::<Vec<String>>::deserialize(d)? {
                 None => Ok(None),
-                Some(v) => v.iter().map(|x| num(x)).collect::<Result<Vec<f64>, _>>().map(Some),
+                Some(v) => v
+                    .iter()
+                    .map(|x| num(x))
+                    .collect::<Result<Vec<f64>, _>>()
+                    .map(Some),
             }
         }
     }

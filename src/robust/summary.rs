@@ -114,10 +114,11 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
         .filter_map(|r| r.tension_min_n.as_ref().map(|t| (r, t)))
         .map(|(r, t)| {
             // the lowest cable; the first among equals
-            let (m, c) = t
-                .iter()
-                .enumerate()
-                .fold((f64::INFINITY, 1), |(lo, c), (i, &v)| if v < lo { (v, i + 1) } else { (lo, c) });
+            let (m, c) =
+                t.iter().enumerate().fold(
+                    (f64::INFINITY, 1),
+                    |(lo, c), (i, &v)| if v < lo { (v, i + 1) } else { (lo, c) },
+                );
             (r, m, c)
         })
         // lowest tension; the first index among equals
