@@ -178,22 +178,20 @@ pub fn simulate_plant(
             return Err(SimError::Interrupted { time_s: s.time_s });
         }
         if last {
-            for (i, c) in s.cables.iter().enumerate() {
-                st.cable(s.time_s, i, c.tension_n, c.slack, recorder);
-            }
+            st.cables(s.time_s, &s.cables, recorder);
             break;
         }
         sum.fill(0.0);
         for _ in 0..per_tick {
             let t = world.time_s();
-            for (i, l) in lag.iter_mut().enumerate() {
-                drive[i] = l.step(applied[i]);
+            for ((d, l), u) in drive.iter_mut().zip(lag.iter_mut()).zip(&applied) {
+                *d = l.step(*u);
             }
             let c = world.step(&drive);
-            for (i, r) in c.iter().enumerate() {
-                sum[i] += r.tension_n;
-                st.cable(t, i, r.tension_n, r.slack, recorder);
+            for (total, r) in sum.iter_mut().zip(c) {
+                *total += r.tension_n;
             }
+            st.cables(t, c, recorder);
         }
         for (mean, total) in sample.tension_mean_n.iter_mut().zip(&sum) {
             *mean = total / per_tick as f64;
@@ -204,6 +202,7 @@ pub fn simulate_plant(
     st.close_slack(end.time_s, recorder);
     let n = st.samples.max(1) as f64;
     let steps = world.steps();
+    let (t_min, t_max, t_min_at, t_max_at) = st.extremes();
     let result = RunResult {
         steps,
         control_ticks: ticks,
@@ -222,10 +221,10 @@ pub fn simulate_plant(
         encoder_tracking_error_max_m: st.enc_max,
         encoder_tracking_error_rms_m: (st.enc_sq / n).sqrt(),
         final_error_m: (reference.reference_at(end.time_s).x_m - end.x_m).norm(),
-        tension_min_n: st.t_min,
-        tension_max_n: st.t_max,
-        time_of_tension_min_s: st.t_min_at,
-        time_of_tension_max_s: st.t_max_at,
+        tension_min_n: t_min,
+        tension_max_n: t_max,
+        time_of_tension_min_s: t_min_at,
+        time_of_tension_max_s: t_max_at,
         slack_events: st.slack_events,
         torque_max_nm: st.torque_max,
         saturated_ticks: st.saturated,
@@ -252,31 +251,32 @@ fn fill_sample(
     sample.true_xd_mps = s.xd_mps;
     sample.encoder_x_m = out.encoder_x_m;
     sample.estimated_xd_mps = out.estimated_xd_mps;
-    let refill = |v: &mut Vec<f64>, it: &mut dyn Iterator<Item = f64>| {
-        v.clear();
-        v.extend(it);
-    };
-    refill(&mut sample.tension_n, &mut s.cables.iter().map(|c| c.tension_n));
-    refill(
+    let m = s.cables.len();
+    for v in [
+        &mut sample.tension_n,
         &mut sample.commanded_tension_n,
-        &mut out.commanded_tension_n.iter().copied(),
-    );
-    refill(
         &mut sample.planned_tension_n,
-        &mut out.planned_tension_n.iter().copied(),
-    );
-    refill(&mut sample.motor_torque_nm, &mut applied.iter().copied());
-    refill(
+        &mut sample.motor_torque_nm,
         &mut sample.pulley_angle_rad,
-        &mut s.pulley_angle_rad.iter().copied(),
-    );
-    refill(&mut sample.drive_torque_nm, &mut lag.iter().map(|l| l.output()));
-    refill(&mut sample.friction_torque_nm, &mut friction_nm.iter().copied());
-    refill(
+        &mut sample.drive_torque_nm,
+        &mut sample.friction_torque_nm,
         &mut sample.wrap_angle_rad,
-        &mut s.cables.iter().map(|c| c.wrap_angle_rad),
-    );
+    ] {
+        v.resize(m, 0.0);
+    }
+    sample.slack.resize(m, false);
+    for (i, c) in s.cables.iter().enumerate() {
+        sample.tension_n[i] = c.tension_n;
+        sample.wrap_angle_rad[i] = c.wrap_angle_rad;
+        sample.slack[i] = c.slack;
+        sample.drive_torque_nm[i] = lag[i].output();
+    }
+    sample
+        .commanded_tension_n
+        .copy_from_slice(&out.commanded_tension_n);
+    sample.planned_tension_n.copy_from_slice(&out.planned_tension_n);
+    sample.motor_torque_nm.copy_from_slice(applied);
+    sample.pulley_angle_rad.copy_from_slice(&s.pulley_angle_rad);
+    sample.friction_torque_nm.copy_from_slice(friction_nm);
     sample.arm = s.arm;
-    sample.slack.clear();
-    sample.slack.extend(s.cables.iter().map(|c| c.slack));
 }

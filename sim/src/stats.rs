@@ -3,6 +3,16 @@
 
 use crate::recorder::{Recorder, SimEvent, SlackEvent};
 
+/// The extremes and the open slack interval of one cable.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CableStat {
+    pub(crate) min: f64,
+    pub(crate) max: f64,
+    pub(crate) min_at: f64,
+    pub(crate) max_at: f64,
+    slack_since: Option<f64>,
+}
+
 /// Running statistics of one run, one entry per cable in the per-cable fields.
 pub(crate) struct Stats {
     pub(crate) err_max: f64,
@@ -11,19 +21,22 @@ pub(crate) struct Stats {
     pub(crate) enc_max: f64,
     pub(crate) enc_sq: f64,
     pub(crate) samples: u64,
-    pub(crate) t_min: Vec<f64>,
-    pub(crate) t_max: Vec<f64>,
-    pub(crate) t_min_at: Vec<f64>,
-    pub(crate) t_max_at: Vec<f64>,
+    pub(crate) cables: Vec<CableStat>,
     pub(crate) torque_max: Vec<f64>,
     pub(crate) saturated: u64,
     pub(crate) failed: u64,
-    slack_since: Vec<Option<f64>>,
     pub(crate) slack_events: Vec<SlackEvent>,
 }
 
 impl Stats {
     pub(crate) fn new(m: usize) -> Self {
+        let cable = CableStat {
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            min_at: 0.0,
+            max_at: 0.0,
+            slack_since: None,
+        };
         Stats {
             err_max: 0.0,
             err_sq: 0.0,
@@ -31,14 +44,10 @@ impl Stats {
             enc_max: 0.0,
             enc_sq: 0.0,
             samples: 0,
-            t_min: vec![f64::INFINITY; m],
-            t_max: vec![f64::NEG_INFINITY; m],
-            t_min_at: vec![0.0; m],
-            t_max_at: vec![0.0; m],
+            cables: vec![cable; m],
             torque_max: vec![0.0; m],
             saturated: 0,
             failed: 0,
-            slack_since: vec![None; m],
             slack_events: Vec::new(),
         }
     }
@@ -57,53 +66,78 @@ impl Stats {
         self.samples += 1;
     }
 
-    /// Cable `i` at `time_s`: its tension, N, and whether it is slack.
-    #[inline]
-    pub(crate) fn cable(
+    /// Every cable at `time_s`: its tension, N, and whether it is slack.
+    #[inline(always)]
+    pub(crate) fn cables(
         &mut self,
         time_s: f64,
-        i: usize,
-        tension_n: f64,
-        slack: bool,
+        readings: &[crate::cable::CableReading],
         recorder: &mut dyn Recorder,
     ) {
-        if tension_n < self.t_min[i] {
-            self.t_min[i] = tension_n;
-            self.t_min_at[i] = time_s;
-        }
-        if tension_n > self.t_max[i] {
-            self.t_max[i] = tension_n;
-            self.t_max_at[i] = time_s;
-        }
-        match (slack, self.slack_since[i]) {
-            (true, None) => {
-                self.slack_since[i] = Some(time_s);
-                recorder.event(&SimEvent::SlackStart { cable: i + 1, time_s });
+        for (i, (c, r)) in self.cables.iter_mut().zip(readings).enumerate() {
+            let v = r.tension_n;
+            if v < c.min {
+                c.min = v;
+                c.min_at = time_s;
             }
-            (false, Some(_)) => self.end_slack(i, time_s, recorder),
-            _ => {}
-        }
-    }
-
-    /// End the slack interval of cable `i` (if one is open) at `end_s`.
-    fn end_slack(&mut self, i: usize, end_s: f64, recorder: &mut dyn Recorder) {
-        if let Some(start) = self.slack_since[i].take() {
-            let e = SlackEvent {
-                cable: i + 1,
-                start_s: start,
-                duration_s: end_s - start,
-            };
-            self.slack_events.push(e);
-            recorder.event(&SimEvent::SlackEnd(e));
+            if v > c.max {
+                c.max = v;
+                c.max_at = time_s;
+            }
+            if r.slack != c.slack_since.is_some() {
+                slack_change(c, &mut self.slack_events, time_s, i, recorder);
+            }
         }
     }
 
     /// Close every open slack interval at `end_s` and sort the intervals by start (then cable).
     pub(crate) fn close_slack(&mut self, end_s: f64, recorder: &mut dyn Recorder) {
-        for i in 0..self.slack_since.len() {
-            self.end_slack(i, end_s, recorder);
+        for (i, c) in self.cables.iter_mut().enumerate() {
+            end_slack(c, &mut self.slack_events, i, end_s, recorder);
         }
         self.slack_events
             .sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then(a.cable.cmp(&b.cable)));
+    }
+
+    /// The per-cable extremes as (min, max, time of min, time of max).
+    pub(crate) fn extremes(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let f = |g: fn(&CableStat) -> f64| self.cables.iter().map(g).collect();
+        (f(|c| c.min), f(|c| c.max), f(|c| c.min_at), f(|c| c.max_at))
+    }
+}
+
+/// A slack interval of cable `i` starts or ends at `time_s`.
+#[cold]
+fn slack_change(
+    c: &mut CableStat,
+    events: &mut Vec<SlackEvent>,
+    time_s: f64,
+    i: usize,
+    recorder: &mut dyn Recorder,
+) {
+    if c.slack_since.is_none() {
+        c.slack_since = Some(time_s);
+        recorder.event(&SimEvent::SlackStart { cable: i + 1, time_s });
+    } else {
+        end_slack(c, events, i, time_s, recorder);
+    }
+}
+
+/// End the slack interval of cable `i` (if one is open) at `end_s`.
+fn end_slack(
+    c: &mut CableStat,
+    events: &mut Vec<SlackEvent>,
+    i: usize,
+    end_s: f64,
+    recorder: &mut dyn Recorder,
+) {
+    if let Some(start) = c.slack_since.take() {
+        let e = SlackEvent {
+            cable: i + 1,
+            start_s: start,
+            duration_s: end_s - start,
+        };
+        events.push(e);
+        recorder.event(&SimEvent::SlackEnd(e));
     }
 }

@@ -48,7 +48,8 @@ impl CableGeometry {
     }
 }
 
-/// Everything the inverse dynamics needs at one payload position (eq. 2-4).
+/// Everything the inverse dynamics needs at one payload position (eq. 2-4). `Default` is empty
+/// (no cables), to be filled by [`Robot::dynamics_into`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicTerms {
     /// Payload position, m.
@@ -98,6 +99,30 @@ pub struct PathWrench {
     pub a: Vector2<f64>,
     pub b: Vector2<f64>,
     pub c: Vector2<f64>,
+}
+
+impl Default for DynamicTerms {
+    fn default() -> Self {
+        DynamicTerms {
+            x: Vector2::zeros(),
+            q: Vector2::zeros(),
+            j: Matrix2::identity(),
+            j_inv: Matrix2::identity(),
+            cables: CableGeometry {
+                length_m: Vec::new(),
+                unit: Vec::new(),
+            },
+            i_s: Matrix2::zeros(),
+            n_s: Matrix2::zeros(),
+            p_s: Vector2::zeros(),
+            inertia: Matrix2::zeros(),
+            weight: Vector2::zeros(),
+            b: MatrixXx2::zeros(0),
+            c: MatrixXx2::zeros(0),
+            d: DVector::zeros(0),
+            redundant: false,
+        }
+    }
 }
 
 impl DynamicTerms {
@@ -205,15 +230,24 @@ impl Robot {
     /// Cable lengths and unit vectors at payload position `p`.
     pub fn cables(&self, p: Vector2<f64>) -> CableGeometry {
         let m = self.cable_count();
-        let mut length_m = Vec::with_capacity(m);
-        let mut unit = Vec::with_capacity(m);
-        for i in 0..m {
+        let mut g = CableGeometry {
+            length_m: Vec::with_capacity(m),
+            unit: Vec::with_capacity(m),
+        };
+        self.cables_into(p, &mut g);
+        g
+    }
+
+    /// [`Robot::cables`] into `out`, reusing its storage.
+    pub fn cables_into(&self, p: Vector2<f64>, out: &mut CableGeometry) {
+        out.length_m.clear();
+        out.unit.clear();
+        for i in 0..self.cable_count() {
             let v = self.exit_point(i) - p;
             let l = v.norm();
-            length_m.push(l);
-            unit.push(v / l);
+            out.length_m.push(l);
+            out.unit.push(v / l);
         }
-        CableGeometry { length_m, unit }
     }
 
     /// The cable lengths `|A_i - x|`, m.
@@ -243,6 +277,15 @@ impl Robot {
     /// Errors: a point the arm cannot reach or where it is singular, and cables that do not span
     /// the plane (`det S ~ 0` for two cables, all parallel for more).
     pub fn dynamics(&self, x: Vector2<f64>) -> Result<DynamicTerms> {
+        let mut out = DynamicTerms::default();
+        self.dynamics_into(x, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Robot::dynamics`] into `out`, reusing its storage: no allocation once `out` holds terms
+    /// of this robot, where the tensions are unique (for a control loop). After an error `out`
+    /// holds no meaningful terms.
+    pub fn dynamics_into(&self, x: Vector2<f64>, out: &mut DynamicTerms) -> Result<()> {
         let m = self.params.payload.mass_kg;
         let p_e = m * self.gravity();
         let (q, j, j_inv, i_s, n_s, p_s) = match self.arm() {
@@ -274,10 +317,11 @@ impl Robot {
                 Vector2::zeros(),
             ),
         };
-        let cables = self.cables(x);
+        self.cables_into(x, &mut out.cables);
+        let cables = &out.cables;
         let inertia = Matrix2::identity() * m - i_s;
         let weight = -(p_s + p_e);
-        let (b, c, d, redundant) = if cables.len() == 2 {
+        if cables.len() == 2 {
             let s = Matrix2::from_columns(&cables.unit);
             let det = s.determinant();
             if det.abs() < 1e-9 || !det.is_finite() {
@@ -289,12 +333,15 @@ impl Robot {
             let b = s_inv * inertia;
             let c = s_inv * n_s;
             let d = -s_inv * (p_s + p_e);
-            (
-                MatrixXx2::from_column_slice(b.as_slice()),
-                MatrixXx2::from_column_slice(c.as_slice()),
-                DVector::from_column_slice(d.as_slice()),
-                false,
-            )
+            if out.d.len() != 2 {
+                out.b = MatrixXx2::zeros(2);
+                out.c = MatrixXx2::zeros(2);
+                out.d = DVector::zeros(2);
+            }
+            out.b.copy_from_slice(b.as_slice());
+            out.c.copy_from_slice(c.as_slice());
+            out.d.copy_from_slice(d.as_slice());
+            out.redundant = false;
         } else {
             // W^+ = W^T (W W^T)^-1; det(W W^T) = sum_{i<j} (u_i x u_j)^2 (Cauchy-Binet)
             let w = cables.structure_matrix();
@@ -316,25 +363,21 @@ impl Robot {
             let bounds = self.params.limits;
             let mid = 0.5 * (bounds.min_n() + bounds.max_n());
             let t_mid = DVector::from_element(cables.len(), mid);
-            let d = &t_mid + &pinv * (weight - &w * &t_mid);
-            (&pinv * inertia, &pinv * n_s, d, true)
-        };
-        Ok(DynamicTerms {
-            x,
-            q,
-            j,
-            j_inv,
-            cables,
-            i_s,
-            n_s,
-            p_s,
-            inertia,
-            weight,
-            b,
-            c,
-            d,
-            redundant,
-        })
+            out.d = &t_mid + &pinv * (weight - &w * &t_mid);
+            out.b = &pinv * inertia;
+            out.c = &pinv * n_s;
+            out.redundant = true;
+        }
+        out.x = x;
+        out.q = q;
+        out.j = j;
+        out.j_inv = j_inv;
+        out.i_s = i_s;
+        out.n_s = n_s;
+        out.p_s = p_s;
+        out.inertia = inertia;
+        out.weight = weight;
+        Ok(())
     }
 
     /// Eq. 3-4: cable tensions that produce the motion `(x, xd, xdd)`, N (the minimum-norm ones

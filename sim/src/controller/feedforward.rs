@@ -3,9 +3,9 @@
 
 use crate::cable::Cable;
 use crate::error::SimError;
-use crate::tension::{distribute, required_wrench};
+use crate::tension::distribute;
 use nalgebra::Vector2;
-use taut_robot::{Reference, ReferenceSample, Robot};
+use taut_robot::{DynamicTerms, Reference, ReferenceSample, Robot};
 
 /// A drive as the controller models it: the cable of its robot file (with the simulation's
 /// stiffness and damping scales and the guide pulley of that file) and the pulley constants.
@@ -53,22 +53,40 @@ pub(crate) struct Feedforward {
 
 /// The planned tensions of `model` for the motion `(x, xd, xdd)`, written to `out`: eq. 4
 /// (`DynamicTerms::tensions`) when they are unique, the exact distribution of the required wrench
-/// floored at `floor` when the robot is redundant ([`distribute`]). Returns whether the
-/// distribution had to fall back (no tensions within the bounds).
+/// floored at `floor` when the robot is redundant ([`distribute`]). `terms` is scratch for the
+/// model's dynamic terms (its storage reused: no allocation per call for unique tensions).
+/// Returns whether the distribution had to fall back (no tensions within the bounds).
 pub(crate) fn model_tensions(
     model: &Robot,
     x: Vector2<f64>,
     xd: Vector2<f64>,
     xdd: Vector2<f64>,
     floor: f64,
+    terms: &mut DynamicTerms,
     out: &mut [f64],
 ) -> Result<bool, SimError> {
     if model.is_redundant() {
-        let w = required_wrench(model, x, xd, xdd)?;
+        // the required wrench: `M (xdd - g)` without an arm, the arm's terms with one
+        let w = match model.arm() {
+            None => model.payload_wrench(xdd),
+            Some(_) => {
+                model.dynamics_into(x, terms)?;
+                terms.required_wrench(xd, xdd)
+            }
+        };
         Ok(distribute(model, x, w, floor, out))
     } else {
-        let t = model.dynamics(x)?.tensions(xd, xdd);
-        out.copy_from_slice(t.as_slice());
+        // `DynamicTerms::tensions` row by row, `(B xdd)_i - (C r)_i + d_i` with `r = (J^-1 xd)^2`,
+        // in the same order of operations (the same bits) without its temporary vectors
+        model.dynamics_into(x, terms)?;
+        let d = &*terms;
+        let rates = d.j_inv * xd;
+        let r = rates.component_mul(&rates);
+        for (i, o) in out.iter_mut().enumerate() {
+            let bx = d.b[(i, 0)] * xdd.x + d.b[(i, 1)] * xdd.y;
+            let cr = d.c[(i, 0)] * r.x + d.c[(i, 1)] * r.y;
+            *o = bx - cr + d.d[i];
+        }
         Ok(false)
     }
 }
@@ -83,6 +101,7 @@ impl Feedforward {
         drives: &[DriveModel],
         reference: &dyn Reference,
         time_s: f64,
+        terms: &mut DynamicTerms,
     ) -> Result<(), SimError> {
         let m = drives.len();
         self.time_s = time_s;
@@ -91,7 +110,15 @@ impl Feedforward {
         self.tension_n.resize(m, 0.0);
         self.length_m.resize(m, 0.0);
         self.beta_rad.resize(m, 0.0);
-        model_tensions(model, s.x_m, s.xd_mps, s.xdd_mps2, 0.0, &mut self.tension_n)?;
+        model_tensions(
+            model,
+            s.x_m,
+            s.xd_mps,
+            s.xdd_mps2,
+            0.0,
+            terms,
+            &mut self.tension_n,
+        )?;
         for (i, d) in drives.iter().enumerate() {
             self.length_m[i] = d.length_m(s.x_m);
             self.beta_rad[i] = d.beta_for(self.length_m[i], self.tension_n[i]);

@@ -71,7 +71,7 @@ use crate::tension::static_tensions;
 use estimate::MotorLocator;
 use feedforward::{model_tensions, DriveModel, Feedforward};
 use nalgebra::Vector2;
-use taut_robot::{Reference, ReferenceSample, Robot};
+use taut_robot::{DynamicTerms, Reference, ReferenceSample, Robot};
 
 /// The controller's output for one tick, with what it believed (one entry per cable in the
 /// per-cable fields).
@@ -124,6 +124,8 @@ pub struct Controller {
     stretch_tension: Vec<f64>,
     /// `z = sum T (x_d - x^)`, m s (integral action, `ki_per_s3 > 0` only).
     integral: Vector2<f64>,
+    /// Scratch: the model's dynamic terms (their storage reused every tick).
+    terms: DynamicTerms,
     /// Scratch: the acting pulley accelerations, the predicted pulley states.
     acting_pulley: Vec<f64>,
     pulley_p: Vec<f64>,
@@ -184,6 +186,7 @@ impl Controller {
             locator: MotorLocator::new(&drives),
             stretch_tension: t0,
             integral: Vector2::zeros(),
+            terms: DynamicTerms::default(),
             acting_pulley: vec![0.0; m],
             pulley_p: vec![0.0; m],
             pulley_rate_p: vec![0.0; m],
@@ -224,19 +227,18 @@ impl Controller {
     /// the last tick's third when the times match).
     fn feedforwards(&mut self, reference: &dyn Reference, t_a: f64) -> Result<(), SimError> {
         let t = self.period_s;
-        let mut ff = std::mem::take(&mut self.ff);
-        let result = (|| {
-            if self.next_valid && (ff[2].time_s - t_a).abs() < 1e-9 * t {
-                ff.swap(0, 2);
-            } else {
-                ff[0].compute(&self.model, &self.drives, reference, t_a)?;
-            }
-            ff[1].compute(&self.model, &self.drives, reference, t_a + 0.5 * t)?;
-            ff[2].compute(&self.model, &self.drives, reference, t_a + t)
-        })();
-        self.ff = ff;
-        self.next_valid = result.is_ok();
-        result
+        let (model, drives, terms, ff) = (&self.model, &self.drives, &mut self.terms, &mut self.ff);
+        let reused = self.next_valid && (ff[2].time_s - t_a).abs() < 1e-9 * t;
+        self.next_valid = false;
+        if reused {
+            ff.swap(0, 2);
+        } else {
+            ff[0].compute(model, drives, reference, t_a, terms)?;
+        }
+        ff[1].compute(model, drives, reference, t_a + 0.5 * t, terms)?;
+        ff[2].compute(model, drives, reference, t_a + t, terms)?;
+        self.next_valid = true;
+        Ok(())
     }
 
     /// The payload measurement fed to the observer (module docs, 1), and the payload from the
@@ -300,7 +302,15 @@ impl Controller {
         let planned_now = if lead_s > 0.0 {
             let now = reference.reference_at(time_s);
             let out = &mut self.out.planned_tension_n;
-            model_tensions(&self.model, now.x_m, now.xd_mps, now.xdd_mps2, 0.0, out)?;
+            model_tensions(
+                &self.model,
+                now.x_m,
+                now.xd_mps,
+                now.xdd_mps2,
+                0.0,
+                &mut self.terms,
+                out,
+            )?;
             now
         } else {
             self.out.planned_tension_n.copy_from_slice(&self.ff[0].tension_n);
@@ -369,7 +379,8 @@ impl Controller {
                 a
             };
             let out = &mut self.out.commanded_tension_n;
-            (a, model_tensions(&self.model, x_p, xd_p, a_i, floor, out)?)
+            let terms = &mut self.terms;
+            (a, model_tensions(&self.model, x_p, xd_p, a_i, floor, terms, out)?)
         } else {
             self.out
                 .commanded_tension_n

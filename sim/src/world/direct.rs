@@ -42,6 +42,10 @@ use rapier2d_f64::prelude::{Pose, Rotation};
 
 pub use crate::config::Stepper;
 
+/// Dofs of a multibody whose velocity increment lives on the stack (the arm 3, with two shared
+/// pulleys 5; more use the engine's scratch vector).
+const SMALL_DOFS: usize = 8;
+
 /// The staged solver's cap on the rotation per step, rad (`MAX_ROTATION` of rapier's
 /// `staged_island_solver/worker.rs`).
 const MAX_ROTATION: f64 = std::f64::consts::FRAC_PI_4;
@@ -88,13 +92,19 @@ impl Engine {
             mb.update_acceleration(h, bodies);
             for substep in 0..n {
                 // 3. `incr = h a` (nalgebra's `axpy(h, a, 0)`: `h a 1`), then `v += incr`
-                let incr = &mut self.increment[..mb.ndofs()];
+                let ndofs = mb.ndofs();
+                let mut small = [0.0; SMALL_DOFS];
+                let incr = if ndofs <= SMALL_DOFS {
+                    &mut small[..ndofs]
+                } else {
+                    &mut self.increment[..ndofs]
+                };
                 for (i, a) in mb.generalized_acceleration().iter().enumerate() {
                     incr[i] = h * *a;
                 }
                 let mut v = mb.generalized_velocity_mut();
-                for (i, dv) in incr.iter().enumerate() {
-                    v[i] += *dv;
+                for i in 0..ndofs {
+                    v[i] += incr[i];
                 }
                 mb.integrate(h);
                 mb.forward_kinematics(bodies, false);
@@ -115,6 +125,9 @@ impl Engine {
 impl Engine {
     /// Steps 5-7 of the module docs for every free body.
     fn step_free_bodies(&mut self) {
+        if self.free_bodies.is_empty() {
+            return;
+        }
         let n = self.params.num_solver_iterations;
         let dt = self.params.dt;
         // the substep length of the solver's group, `base_dt / num_substeps`

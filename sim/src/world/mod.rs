@@ -46,6 +46,7 @@ use crate::friction::{DriveFriction, FrictionState};
 use crate::guide::guide_drive_side_tension;
 use ::nalgebra::Vector2;
 use build::Engine;
+use pose::set_rate;
 use rapier2d_f64::prelude::{MultibodyIndex, RigidBodyHandle};
 use rotor::Pulley;
 use taut_robot::Robot;
@@ -274,34 +275,41 @@ impl World {
         }
         self.apply_payload_force(force);
         let dt = self.engine.params.dt;
-        for i in 0..m {
-            let d = self.drives[i];
-            let u = motor_torque_nm[i].clamp(-d.torque_max_nm, d.torque_max_nm);
-            let r = self.cables.as_ref().map_or(0.0, |c| c[i].radius_m);
-            let rate = self.state.pulley_rate_radps[i];
-            let mut tension = self.state.cables[i].tension_n;
+        let radius = |i: usize| self.cables.as_ref().map_or(0.0, |c| c[i].radius_m);
+        let drives = self
+            .drives
+            .iter_mut()
+            .zip(&mut self.pulleys)
+            .zip(self.last_friction_nm.iter_mut().zip(&mut self.last_torque_nm))
+            .zip(self.state.cables.iter().zip(&self.state.pulley_rate_radps))
+            .zip(motor_torque_nm)
+            .enumerate();
+        for (i, ((((d, pulley), (friction_out, torque_out)), (cable, &rate)), &command)) in drives {
+            let u = command.clamp(-d.torque_max_nm, d.torque_max_nm);
+            let r = radius(i);
+            let mut tension = cable.tension_n;
             if d.guide_efficiency != 1.0 {
                 tension = guide_drive_side_tension(tension, d.guide_efficiency, r * rate);
             }
             let torque = if self.drives_locked {
                 // braked: no speed, no net torque
-                self.set_pulley_rate(i, 0.0);
-                self.last_friction_nm[i] = 0.0;
+                set_rate(&mut self.engine, pulley, 0.0);
+                *friction_out = 0.0;
                 0.0
             } else {
                 match d.friction {
                     None => {
                         let f = d.damping_nms * rate;
-                        self.last_friction_nm[i] = f;
+                        *friction_out = f;
                         u - r * tension - f
                     }
                     Some(fr) => {
                         let st = fr.step(d.inertia_kgm2, dt, u - r * tension, rate, d.friction_state);
-                        self.drives[i].friction_state = st.state;
-                        self.last_friction_nm[i] = st.torque_nm;
+                        d.friction_state = st.state;
+                        *friction_out = st.torque_nm;
                         if st.speed_radps == 0.0 {
                             // held: zero speed and zero net torque, so the step moves nothing
-                            self.set_pulley_rate(i, 0.0);
+                            set_rate(&mut self.engine, pulley, 0.0);
                             0.0
                         } else {
                             u - r * tension - st.torque_nm
@@ -309,15 +317,15 @@ impl World {
                     }
                 }
             };
-            match &mut self.pulleys[i] {
+            match pulley {
                 Pulley::Body { body, .. } => {
-                    let pulley = &mut self.engine.bodies[*body];
-                    pulley.reset_torques(false);
-                    pulley.add_torque(torque, false);
+                    let b = &mut self.engine.bodies[*body];
+                    b.reset_torques(false);
+                    b.add_torque(torque, false);
                 }
                 Pulley::Rotor(rotor) => rotor.torque_nm = torque,
             }
-            self.last_torque_nm[i] = u;
+            *torque_out = u;
         }
         // the cables of this step become the last ones; the state is refreshed below
         std::mem::swap(&mut self.last_cables, &mut self.state.cables);

@@ -1,6 +1,7 @@
 //! Placing the world: static equilibrium, payload, joint and pulley states, and reading the
 //! state back from rapier (the locked pulleys' angles kept continuous by their rotors).
 
+use super::build::Engine;
 use super::rotor::Pulley;
 use super::{ArmState, Carrier, Dof, World};
 use crate::convert::{to_na, to_rapier};
@@ -151,37 +152,12 @@ impl World {
 
     #[inline]
     pub(super) fn coord(&self, d: Dof) -> (f64, f64) {
-        let mb = self
-            .engine
-            .multibody_joints
-            .get_multibody(d.mb)
-            .expect("the multibodies live as long as the world");
-        let q = mb.link(d.link).map_or(0.0, |l| l.joint().coords().z);
-        (q, mb.generalized_velocity()[d.index])
-    }
-
-    /// Continuous angle and rate of pulley `i`.
-    #[inline]
-    fn pulley(&self, i: usize) -> (f64, f64) {
-        match &self.pulleys[i] {
-            Pulley::Body { dof, .. } => self.coord(*dof),
-            Pulley::Rotor(r) => r.state(),
-        }
+        coord(&self.engine, d)
     }
 
     /// Set the rate of pulley `i` alone, rad/s (its angle unchanged; the state is not refreshed).
     pub(super) fn set_pulley_rate(&mut self, i: usize, rate_radps: f64) {
-        match &mut self.pulleys[i] {
-            Pulley::Body { dof, .. } => {
-                let d = *dof;
-                let e = &mut self.engine;
-                if let Some(mb) = e.multibody_joints.get_multibody_mut(d.mb) {
-                    mb.generalized_velocity_mut()[d.index] = rate_radps;
-                    mb.update_rigid_bodies(&mut e.bodies, true);
-                }
-            }
-            Pulley::Rotor(r) => r.set_rate(rate_radps),
-        }
+        set_rate(&mut self.engine, &mut self.pulleys[i], rate_radps);
     }
 
     /// Read the state from rapier and the rotors, and evaluate every cable there.
@@ -212,20 +188,54 @@ impl World {
                 (x, xd, Some(arm))
             }
         };
-        for i in 0..self.pulleys.len() {
-            let (b, bd) = self.pulley(i);
-            self.state.pulley_angle_rad[i] = b;
-            self.state.pulley_rate_radps[i] = bd;
-        }
         let s = &mut self.state;
+        let rows = self
+            .pulleys
+            .iter()
+            .zip(s.pulley_angle_rad.iter_mut().zip(&mut s.pulley_rate_radps));
+        for (p, (angle, rate)) in rows {
+            (*angle, *rate) = match p {
+                Pulley::Body { dof, .. } => coord(&self.engine, *dof),
+                Pulley::Rotor(r) => r.state(),
+            };
+        }
         s.time_s = self.time_s;
         s.arm = arm;
         s.x_m = x;
         s.xd_mps = xd;
         if let Some(cables) = &self.cables {
-            for (i, c) in cables.iter().enumerate() {
-                s.cables[i] = c.evaluate(x, xd, s.pulley_angle_rad[i], s.pulley_rate_radps[i]);
+            let rows = s
+                .cables
+                .iter_mut()
+                .zip(s.pulley_angle_rad.iter().zip(&s.pulley_rate_radps));
+            for (c, (out, (&b, &bd))) in cables.iter().zip(rows) {
+                *out = c.evaluate(x, xd, b, bd);
             }
         }
     }
+}
+
+/// Set the rate of one pulley alone, rad/s (its angle unchanged).
+pub(super) fn set_rate(engine: &mut Engine, pulley: &mut Pulley, rate_radps: f64) {
+    match pulley {
+        Pulley::Body { dof, .. } => {
+            let e = engine;
+            if let Some(mb) = e.multibody_joints.get_multibody_mut(dof.mb) {
+                mb.generalized_velocity_mut()[dof.index] = rate_radps;
+                mb.update_rigid_bodies(&mut e.bodies, true);
+            }
+        }
+        Pulley::Rotor(r) => r.set_rate(rate_radps),
+    }
+}
+
+/// The coordinate and rate of a multibody dof.
+#[inline]
+fn coord(e: &Engine, d: Dof) -> (f64, f64) {
+    let mb = e
+        .multibody_joints
+        .get_multibody(d.mb)
+        .expect("the multibodies live as long as the world");
+    let q = mb.link(d.link).map_or(0.0, |l| l.joint().coords().z);
+    (q, mb.generalized_velocity()[d.index])
 }
