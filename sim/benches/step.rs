@@ -1,8 +1,8 @@
 //! Cost of the testbed: microseconds per physics step of the world alone (cables and pulleys
 //! included) for every robot file (the Padova machine for each pulley layout), and of the whole
 //! closed loop (world, sensors, observers, controller at 1 kHz) with a `NullRecorder`: the Padova
-//! machine over T1 (free and folded payload joint), every robot file over the 1 s quintic line of
-//! the tests, with their real-time factors.
+//! machine over T1 (free and folded payload joint), every robot over the 1 s quintic line of the
+//! tests, with their real-time factors.
 //!
 //! `cargo bench -p taut-sim --bench step` (`TAUT_STEPPER=pipeline cargo bench ...`: the same through
 //! rapier's full pipeline instead of the world's direct step).
@@ -29,15 +29,26 @@ fn load(name: &str) -> Robot {
     Robot::load(Path::new(&path)).expect("robot file")
 }
 
-/// The straight line `(-0.15, -0.1) -> (0.15, -0.25)` m in 1 s with the quintic time law.
-struct Line;
+/// The 1 s straight line of the tests with the quintic time law: `(-0.15, -0.1) -> (0.15, -0.25)` m
+/// for a free payload, `(0.1, -0.25) -> (-0.1, -0.45)` m on the arm's robots.
+struct Line(Vector2<f64>, Vector2<f64>);
+
+impl Line {
+    fn for_robot(robot: &Robot) -> Line {
+        if robot.arm().is_some() {
+            Line(Vector2::new(0.1, -0.25), Vector2::new(-0.1, -0.45))
+        } else {
+            Line(Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25))
+        }
+    }
+}
 
 impl Reference for Line {
     fn duration_s(&self) -> f64 {
         1.0
     }
     fn start_m(&self) -> Vector2<f64> {
-        Vector2::new(-0.15, -0.1)
+        self.0
     }
     fn reference_at(&self, time_s: f64) -> ReferenceSample {
         let t = time_s.clamp(0.0, 1.0);
@@ -46,9 +57,9 @@ impl Reference for Line {
             30.0 * t * t * (1.0 - t) * (1.0 - t),
             60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
         );
-        let d = Vector2::new(0.3, -0.15);
+        let d = self.1 - self.0;
         ReferenceSample {
-            x_m: self.start_m() + s * d,
+            x_m: self.0 + s * d,
             xd_mps: sd * d,
             xdd_mps2: sdd * d,
         }
@@ -123,7 +134,7 @@ fn closed_loop(c: &mut Criterion) {
     });
     let pm = load("point_mass_3cable");
     group.bench_function("point_mass_3cable_line", |b| {
-        b.iter(|| simulate(&pm, black_box(&Line), &cfg, &mut NullRecorder).expect("runs"))
+        b.iter(|| simulate(&pm, black_box(&Line::for_robot(&pm)), &cfg, &mut NullRecorder).expect("runs"))
     });
     group.finish();
 
@@ -148,7 +159,8 @@ fn closed_loop(c: &mut Criterion) {
     t.sim.stepper = stepper_from_env();
     let cfg = t.validate().expect("config");
     for name in ROBOTS {
-        let (us, rtf, steps) = best_of_7(&load(name), &Line, &cfg);
+        let r = load(name);
+        let (us, rtf, steps) = best_of_7(&r, &Line::for_robot(&r), &cfg);
         println!(
             "{name}, 1 s quintic line closed loop: {us:.2} us/step, {rtf:.1}x real time ({steps} steps)"
         );

@@ -2,8 +2,9 @@
 //!
 //! * `cargo run --release -p taut-sim --example t1_loop -- once`: one T1 run with the default
 //!   configuration (for `valgrind --tool=callgrind`; prints the result).
-//! * `... -- line ROBOT`: the 1 s quintic line `(-0.15, -0.1) -> (0.15, -0.25)` m of the tests on the
-//!   robot file `assets/robots/ROBOT.toml`, default configuration (the same for callgrind).
+//! * `... -- line ROBOT`: the 1 s quintic line of the tests (`(-0.15, -0.1) -> (0.15, -0.25)` m
+//!   without an arm) on the robot file `assets/robots/ROBOT.toml`, default configuration (the same
+//!   for callgrind).
 //! * `... -- dump FILE [ideal]`: T1 with the settings of `tests/plant_loop.rs` (today's pinned numbers;
 //!   `ideal [DT_S]`: the default settings with unquantised encoders, optionally at step DT_S),
 //!   every tick's tensions and true TCP written to FILE (`time tau1 tau2 x y`, 17 digits).
@@ -30,15 +31,26 @@ fn load(name: &str) -> Robot {
     Robot::load(Path::new(&path)).expect("robot file")
 }
 
-/// The straight line `(-0.15, -0.1) -> (0.15, -0.25)` m in 1 s with the quintic time law.
-struct Line;
+/// The 1 s straight line of the tests with the quintic time law: `(-0.15, -0.1) -> (0.15, -0.25)` m
+/// for a free payload, `(0.1, -0.25) -> (-0.1, -0.45)` m on the arm's robots.
+struct Line(Vector2<f64>, Vector2<f64>);
+
+impl Line {
+    fn for_robot(robot: &Robot) -> Line {
+        if robot.arm().is_some() {
+            Line(Vector2::new(0.1, -0.25), Vector2::new(-0.1, -0.45))
+        } else {
+            Line(Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25))
+        }
+    }
+}
 
 impl Reference for Line {
     fn duration_s(&self) -> f64 {
         1.0
     }
     fn start_m(&self) -> Vector2<f64> {
-        Vector2::new(-0.15, -0.1)
+        self.0
     }
     fn reference_at(&self, time_s: f64) -> ReferenceSample {
         let t = time_s.clamp(0.0, 1.0);
@@ -47,9 +59,9 @@ impl Reference for Line {
             30.0 * t * t * (1.0 - t) * (1.0 - t),
             60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
         );
-        let d = Vector2::new(0.3, -0.15);
+        let d = self.1 - self.0;
         ReferenceSample {
-            x_m: self.start_m() + s * d,
+            x_m: self.0 + s * d,
             xd_mps: sd * d,
             xdd_mps2: sdd * d,
         }
@@ -123,7 +135,13 @@ fn main() {
             let r = load(args.get(1).map_or("point_mass_3cable", String::as_str));
             let mut t = RunTables::default();
             t.sim.stepper = stepper_from_env();
-            let res = simulate(&r, &Line, &t.validate().expect("config"), &mut NullRecorder).expect("runs");
+            let res = simulate(
+                &r,
+                &Line::for_robot(&r),
+                &t.validate().expect("config"),
+                &mut NullRecorder,
+            )
+            .expect("runs");
             println!("{:?}", res.without_timing());
         }
         Some("dump") => {

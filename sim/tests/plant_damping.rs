@@ -1,4 +1,4 @@
-//! Cable damping (issue 10): Dyneema's loss factor suggests ~10 N s/m, not the 150 N s/m of the
+//! Cable damping: Dyneema's loss factor suggests ~10 N s/m, not the 150 N s/m of the
 //! robot file. At 0.1x (15 N s/m) the default loop goes unstable: the motor-encoder fusion feeds
 //! the lightly damped drive-cable mode (80-100 Hz) into the TCP estimate, and a TCP observer of
 //! 150 rad/s passes it on to the outer loop. A TCP observer bandwidth of 50 rad/s (fusion still on)

@@ -377,3 +377,76 @@ fn a_verified_plan_runs_without_slack_on_every_robot() {
         }
     }
 }
+
+/// A recorder that asks the run to stop after `n` ticks, and counts what it received.
+struct StopAfter {
+    n: usize,
+    ticks: usize,
+    finished: bool,
+}
+
+impl Recorder for StopAfter {
+    fn tick(&mut self, _sample: &TickSample) {
+        self.ticks += 1;
+    }
+    fn finish(&mut self, _result: &RunResult) {
+        self.finished = true;
+    }
+    fn stop_requested(&self) -> bool {
+        self.ticks >= self.n
+    }
+}
+
+/// The recorder is asked at every tick whether to stop (Ctrl-C): the run ends there with
+/// `SimError::Interrupted` at that tick's time and `finish` is not called; a run longer than the
+/// step cap, or of a reference whose duration is not a finite number, is refused before it starts.
+#[test]
+fn a_stop_request_ends_the_run_at_that_tick_and_the_step_cap_bounds_it() {
+    struct Endless(Vector2<f64>, f64);
+    impl Reference for Endless {
+        fn duration_s(&self) -> f64 {
+            self.1
+        }
+        fn start_m(&self) -> Vector2<f64> {
+            self.0
+        }
+        fn reference_at(&self, _time_s: f64) -> ReferenceSample {
+            ReferenceSample {
+                x_m: self.0,
+                ..Default::default()
+            }
+        }
+    }
+    for (name, r) in common::nominal_robots() {
+        let x0 = common::line_for(&r).a;
+        let mut stop = StopAfter {
+            n: 37,
+            ticks: 0,
+            finished: false,
+        };
+        let e = simulate(&r, &Endless(x0, 10.0), &RunConfig::default(), &mut stop).unwrap_err();
+        assert_eq!(stop.ticks, 37, "{name}");
+        assert!(!stop.finished, "{name}");
+        match e {
+            SimError::Interrupted { time_s } => assert!((time_s - 0.036).abs() < 1e-12, "{name}: {time_s}"),
+            other => panic!("{name}: {other}"),
+        }
+        // 1e9 s at dt = 1e-4 s: 1e13 steps, beyond the cap of 1e10
+        let e = simulate(&r, &Endless(x0, 1e9), &RunConfig::default(), &mut NullRecorder)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("sim.dt_s = 0.0001") && e.contains("1.000e13 physics steps"),
+            "{name}: {e}"
+        );
+        let e = simulate(
+            &r,
+            &Endless(x0, f64::NAN),
+            &RunConfig::default(),
+            &mut NullRecorder,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("must be a finite number >= 0"), "{name}: {e}");
+    }
+}
