@@ -386,22 +386,3 @@ fn ctrl_c_ends_a_run_cleanly_and_writes_nothing() {
     assert!(left.is_empty(), "files left behind: {left:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
-
-/// The commands that do not take the planar family yet say so with the key, exit 2.
-#[test]
-fn commands_without_the_planar_family_refuse_it_with_the_key() {
-    let f = root().join("scenarios/point_mass_3cable_line.toml");
-    for args in [
-        vec!["compare"],
-        vec!["robust", "--samples", "2"],
-        vec!["sweep", "--vary", "controller.kp_per_s2=300..500:2"],
-    ] {
-        let out = taut().args(&args).arg(&f).output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains("`robot`") && err.contains("kind = \"point_mass\""),
-            "{args:?}: {err}"
-        );
-    }
-}

@@ -81,12 +81,15 @@ fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
     panic!("{}: no line", r.params.name)
 }
 
-/// The scenario of `robot` in `dir` with `extra` tables appended.
+/// The scenario of `robot` in `dir` with `extra` tables appended. The TCP observer runs at 30 rad/s
+/// (as the library's realistic scenarios do): with the default 150 rad/s the loop is unstable on
+/// the realistic robot files' lightly damped cables (10 N s/m), which are in `assets/robots/` too.
 fn scenario(dir: &Path, name: &str, robot: &Path, r: &Robot, extra: &str) -> PathBuf {
     let (a, b) = line_for(r);
     let text = format!(
         "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n\
-         [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n{extra}",
+         [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n\
+         [controller]\nobserver_bandwidth_rad_per_s = 30.0\n{extra}",
         robot.display(),
         a[0],
         a[1],
@@ -258,7 +261,7 @@ fn every_plant_effect_runs_on_every_robot() {
             "exit offsets",
             "[plant]\ncable_exit_offset_x_m = 0.5e-3\ncables.0.exit_offset_y_m = -0.5e-3\n",
         ),
-        ("payload mass", "[plant]\npayload_mass_kg = 1.1\n"),
+        ("payload mass", "[plant]\npayload_mass_kg = MASS\n"),
         (
             "delay and current loop",
             "[sim]\nactuation_delay_ticks = 1\ntorque_time_constant_s = 1e-4\n",
@@ -268,13 +271,16 @@ fn every_plant_effect_runs_on_every_robot() {
     for (name, file, r) in robots() {
         let d = tmpdir(&format!("{name}-plant"));
         for (effect, table) in effects {
+            let table = table.replace("MASS", &format!("{:?}", 1.05 * r.params.payload.mass_kg));
+            let table = table.as_str();
             // `[sim]` and `[sensors]` must not repeat the scenario's own table
             let extra = table.replacen("[sim]\n", "", 1);
             let sc = if table.starts_with("[sim]") {
                 let (a, b) = line_for(&r);
                 let text = format!(
                     "name = \"x\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n\
-                     [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n{extra}[checks]\nslack = \"allowed\"\n",
+                     [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n{extra}\
+                     [controller]\nobserver_bandwidth_rad_per_s = 30.0\n[checks]\nslack = \"allowed\"\n",
                     file.display(),
                     a[0],
                     a[1],

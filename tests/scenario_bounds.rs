@@ -86,7 +86,7 @@ fn the_plan_and_its_verification_use_the_scenario_bounds() {
 }
 
 #[test]
-fn the_sew_map_of_a_scenario_uses_its_tension_max() {
+fn the_sew_map_of_a_scenario_uses_its_tension_bounds() {
     let d = tmpdir("sew");
     let sc = taut::Scenario::load(&t1_scenario(&d, "t1.toml", &padova(), &limits_lines())).unwrap();
     let (nx, ny) = (72, 112);
@@ -96,7 +96,9 @@ fn the_sew_map_of_a_scenario_uses_its_tension_max() {
         let Ok(t) = sc.robot.static_tensions(Vector2::new(p.x_m, p.y_m)) else {
             continue;
         };
-        if t[0] <= 0.0 || t[1] <= 0.0 {
+        // at or below tension_min the cable cannot be held there at rest (as the planner's check
+        // of a rest point says)
+        if t[0] <= MIN_N || t[1] <= MIN_N {
             assert_eq!(p.class, SewClass::Slack, "({}, {})", p.x_m, p.y_m);
             continue;
         }

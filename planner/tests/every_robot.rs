@@ -149,12 +149,12 @@ fn the_time_optimal_timing_is_never_slower_than_the_quintic() {
     }
 }
 
-/// The suspended two-cable robot swinging over the line of its exits: the top of the arc (0.65 m,
-/// above the exits at 0.554 m) is outside the static workspace (both cables pull down there), but
-/// at a speed with `v^2 / r > g` the motion needs a downward force, which the cables can give.
-/// The time-optimal timing finds it; an independent tension solve (Cramer's rule on the cable
-/// directions with `w = M (xdd - g)`) confirms every sample; the quintic (eq. 9-10) refuses the
-/// path and says why.
+/// The suspended two-cable robot swinging out beyond its right exit: right of x = 0.5 m the
+/// payload is outside the static workspace (both cables pull to the left), but moving round the
+/// arc about (0.25, -0.2) m it accelerates to the left, which the cables can give at speed. The
+/// time-optimal and rate-limited timings find such motions; an independent tension solve
+/// (Cramer's rule on the cable directions with `w = M (xdd - g)`) confirms every sample; the
+/// quintic (eq. 9-10) refuses the path and says why.
 #[test]
 fn a_swing_beyond_the_static_workspace_is_timed_and_holds() {
     let r = robots()
@@ -163,13 +163,13 @@ fn a_swing_beyond_the_static_workspace_is_timed_and_holds() {
         .unwrap()
         .1;
     let arc = PathSpec::Arc(Arc {
-        center_m: [0.0, 0.2],
-        radius_m: 0.45,
-        start_angle_rad: 210f64.to_radians(),
-        sweep_rad: -240f64.to_radians(),
+        center_m: [0.25, -0.2],
+        radius_m: 0.32,
+        start_angle_rad: 200f64.to_radians(),
+        sweep_rad: 250f64.to_radians(),
     });
-    let top = nalgebra::Vector2::new(0.0, 0.65);
-    assert_eq!(taut_robot::sew::classify(&r, top).0, SewClass::Slack);
+    let out = nalgebra::Vector2::new(0.57, -0.2);
+    assert_eq!(taut_robot::sew::classify(&r, out).0, SewClass::Slack);
     let mut req = PlanRequest {
         path: arc,
         speed_limit: SpeedLimit::Value(12.0),
@@ -179,30 +179,33 @@ fn a_swing_beyond_the_static_workspace_is_timed_and_holds() {
             ..Default::default()
         },
     };
-    let p = plan(&r, &req).unwrap();
-    assert!(p.verification.ok);
-    let (mass, g) = (r.params.payload.mass_kg, r.gravity());
-    let mut fastest_at_top = 0.0f64;
-    for k in 0..20_011 {
-        let t = p.tf_s * k as f64 / 20_010.0;
-        let s = p.sample(t);
-        let w = mass * (s.xdd - g);
-        let (u1, u2) = (
-            (r.exit_point(0) - s.x).normalize(),
-            (r.exit_point(1) - s.x).normalize(),
-        );
-        let det = u1.x * u2.y - u1.y * u2.x;
-        let t1 = (w.x * u2.y - w.y * u2.x) / det;
-        let t2 = (u1.x * w.y - u1.y * w.x) / det;
-        let tol = 1e-6 * r.params.limits.max_n();
-        assert!(t1 >= -tol && t2 >= -tol, "t = {t}: {t1} {t2} N");
-        assert!(t1 <= r.params.limits.max_n() + tol && t2 <= r.params.limits.max_n() + tol);
-        if s.x.y > 0.554 {
-            fastest_at_top = fastest_at_top.max(s.xd.norm());
+    for timing in [TimingMethod::TimeOptimal, TimingMethod::RateLimited] {
+        req.settings.timing = timing;
+        let p = plan(&r, &req).unwrap();
+        assert!(p.verification.ok);
+        let (mass, g) = (r.params.payload.mass_kg, r.gravity());
+        let mut outside = 0usize;
+        for k in 0..20_011 {
+            let t = p.tf_s * k as f64 / 20_010.0;
+            let s = p.sample(t);
+            let w = mass * (s.xdd - g);
+            let (u1, u2) = (
+                (r.exit_point(0) - s.x).normalize(),
+                (r.exit_point(1) - s.x).normalize(),
+            );
+            let det = u1.x * u2.y - u1.y * u2.x;
+            let t1 = (w.x * u2.y - w.y * u2.x) / det;
+            let t2 = (u1.x * w.y - u1.y * w.x) / det;
+            let tol = 1e-6 * r.params.limits.max_n();
+            assert!(t1 >= -tol && t2 >= -tol, "t = {t}: {t1} {t2} N");
+            assert!(t1 <= r.params.limits.max_n() + tol && t2 <= r.params.limits.max_n() + tol);
+            if taut_robot::sew::classify(&r, s.x).0 != SewClass::Feasible {
+                outside += 1;
+            }
         }
+        // a good part of the motion is outside the static workspace
+        assert!(outside > 1000, "{timing}: {outside} samples outside");
     }
-    // above the exits the speed must exceed sqrt(g r) = 2.1 m/s
-    assert!(fastest_at_top > (9.81f64 * 0.45).sqrt(), "{fastest_at_top}");
     req.settings.timing = TimingMethod::Quintic;
     let e = plan(&r, &req).unwrap_err().to_string();
     assert!(
