@@ -233,13 +233,43 @@ fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> std::result:
     )
 }
 
-/// A robot file's text and its name for messages.
+/// A robot file's text and its name for messages. Only a regular file of at most 1 MiB is read
+/// (a robot file is a few kilobytes): a device such as `/dev/zero`, a FIFO or a huge file is
+/// refused before reading, never read until memory runs out or waited on.
 pub(crate) fn read_robot_file(path: &Path) -> Result<(String, String)> {
+    use std::io::Read;
+    const MAX_BYTES: u64 = 1 << 20;
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
+    let io = |reason: String| RobotError::Io {
         file: file.clone(),
-        reason: e.to_string(),
-    })?;
+        reason,
+    };
+    let check = |m: &std::fs::Metadata| {
+        if m.is_dir() {
+            Err(io("it is a folder".into()))
+        } else if !m.is_file() {
+            Err(io("it is not a regular file (a device, FIFO or socket)".into()))
+        } else if m.len() > MAX_BYTES {
+            Err(io(format!(
+                "it is {} bytes, more than the {MAX_BYTES} bytes a robot file may have",
+                m.len()
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    // the path's metadata first, so that a FIFO is never opened (which would wait for a writer)
+    check(&std::fs::metadata(path).map_err(|e| io(e.to_string()))?)?;
+    let f = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    check(&f.metadata().map_err(|e| io(e.to_string()))?)?;
+    let mut bytes = Vec::new();
+    f.take(MAX_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(io(format!("it grew beyond {MAX_BYTES} bytes while it was read")));
+    }
+    let text = String::from_utf8(bytes).map_err(|_| io("it is not UTF-8 text".into()))?;
     Ok((text, file))
 }
 

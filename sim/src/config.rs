@@ -251,13 +251,20 @@ impl SimConfig {
     /// Check every key.
     fn check(&self) -> Result<(), FieldError> {
         in_range("sim.dt_s", self.dt_s, 0.0, 0.01, true)?;
-        in_range(
-            "sim.control_rate_hz",
-            self.control_rate_hz,
-            0.0,
-            1.0 / self.dt_s,
-            true,
-        )?;
+        // at most one control tick per physics step, with rounding: `1 / dt_s` itself is valid
+        // even when `control_rate_hz dt_s` rounds to just above 1 (100000 Hz at dt 1e-5 s)
+        if !(self.control_rate_hz.is_finite()
+            && self.control_rate_hz > 0.0
+            && self.control_rate_hz * self.dt_s <= 1.0 + 4.0 * f64::EPSILON)
+        {
+            in_range(
+                "sim.control_rate_hz",
+                self.control_rate_hz,
+                0.0,
+                1.0 / self.dt_s,
+                true,
+            )?;
+        }
         let ratio = 1.0 / (self.control_rate_hz * self.dt_s);
         if (ratio - ratio.round()).abs() > 1e-6 * ratio {
             return Err(FieldError::new(
