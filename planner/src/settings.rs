@@ -222,11 +222,12 @@ impl PlannerSettings {
                 "the verification must be at least 10x denser than the planning grid",
             ));
         }
-        if self.grid_points < 3 || self.grid_points > 10_000_000 {
+        if self.grid_points < 3 || self.grid_points > 1_000_000 {
             return Err(FieldError::new(
                 "planner.grid_points",
                 self.grid_points,
-                "must be between 3 and 10000000",
+                "must be between 3 and 1000000 (a plan holds about 160 bytes per grid point: 1000000 take \
+                 160 MB and 2 s)",
             ));
         }
         if self.grid_points.saturating_mul(self.dense_factor) > 100_000_000 {
@@ -237,11 +238,12 @@ impl PlannerSettings {
             ));
         }
         if let Some(n) = self.rate_grid_points {
-            if !(10..=100_000).contains(&n) {
+            if !(10..=20_000).contains(&n) {
                 return Err(FieldError::new(
                     "planner.rate_grid_points",
                     n,
-                    "must be between 10 and 100000",
+                    "must be between 10 and 20000 (20000 points take about 220 MB and 5 s; memory and time grow \
+                     faster than the points)",
                 ));
             }
         }
