@@ -6,8 +6,12 @@
 pub mod checks;
 pub mod commands;
 pub mod compare;
+pub mod design;
+pub mod edit;
+pub mod input;
 pub mod interrupt;
 pub mod long_run;
+pub mod message;
 pub mod output;
 pub mod planar;
 pub mod plant;

@@ -39,7 +39,26 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let result = match Cli::parse().command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // help and version go to stdout as clap prints them; a usage error to stderr, bounded
+        // (clap repeats the value, which may be a 40 000-character key)
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            eprintln!("{}", taut::message::tidy(e.render().to_string().trim_end()));
+            return ExitCode::from(2);
+        }
+    };
+    taut::interrupt::install(match &cli.command {
+        Command::Plan(_) => "plan",
+        Command::Run(_) => "run",
+        Command::Compare(_) => "compare",
+        Command::Check(_) => "check",
+        Command::Sweep(_) => "sweep",
+        Command::Robust(_) => "robust",
+        Command::Sew(_) => "sew",
+    });
+    let result = match cli.command {
         Command::Plan(a) => plan::run(a),
         Command::Run(a) => run::run(a),
         Command::Compare(a) => compare::run(a),
@@ -49,7 +68,7 @@ fn main() -> ExitCode {
         Command::Robust(a) => taut::robust::command::run(a),
     };
     result.unwrap_or_else(|e| {
-        eprintln!("error: {}", describe(&e));
+        eprintln!("error: {}", taut::message::tidy(&describe(&e)));
         ExitCode::from(2)
     })
 }

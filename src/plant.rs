@@ -276,6 +276,12 @@ pub fn plant_key(name: &str) -> Option<&'static PlantKey> {
     plant_keys().iter().find(|k| k.name == name)
 }
 
+/// Largest magnitude of a `[plant]` value, in its unit (far beyond any machine, yet far from
+/// where `f64` arithmetic in the simulation overflows).
+pub const MAX_MAGNITUDE: f64 = 1e12;
+/// Smallest nonzero magnitude of a `[plant]` value, in its unit.
+pub const MIN_MAGNITUDE: f64 = 1e-12;
+
 /// The `[plant]` table as written: plant key -> value. Unknown keys are reported by
 /// [`PlantSpec::apply`] with the list of valid ones.
 #[derive(Debug, Clone, PartialEq, Default, serde::Deserialize)]
@@ -308,8 +314,8 @@ impl PlantSpec {
                 ),
             ));
         }
-        // one assignment per concrete robot-file key: (robot key, value, plant key)
-        let mut assign: Vec<(String, f64, String)> = Vec::new();
+        // one assignment per concrete robot-file key: (robot key, value, plant key, value written)
+        let mut assign: Vec<(String, f64, String, f64)> = Vec::new();
         for key in plant_keys() {
             let Some(&v) = self.0.get(key.name) else {
                 continue;
@@ -317,6 +323,17 @@ impl PlantSpec {
             let user = format!("plant.{}", key.name);
             if !v.is_finite() {
                 return Err(FieldError::new(user, v, "must be a finite number"));
+            }
+            if v.abs() > MAX_MAGNITUDE || (v != 0.0 && v.abs() < MIN_MAGNITUDE) {
+                return Err(FieldError::new(
+                    user,
+                    short_number(v),
+                    format!(
+                        "is outside what taut simulates: magnitudes from {MIN_MAGNITUDE:e} to {MAX_MAGNITUDE:e} {} (or 0 where \
+                         the key allows it); valid: {}",
+                        key.unit, key.valid
+                    ),
+                ));
             }
             let cables: Vec<(Option<usize>, String)> = match key.robot_key.strip_prefix("cables[*].") {
                 Some(field) => (0..2)
@@ -343,8 +360,8 @@ impl PlantSpec {
                     }
                 };
                 // a later (more specific) key replaces an earlier assignment of the same field
-                assign.retain(|(k, _, _)| k != &robot_key);
-                assign.push((robot_key, value, user.clone()));
+                assign.retain(|(k, ..)| k != &robot_key);
+                assign.push((robot_key, value, user.clone(), v));
             }
         }
         let mut p = params.clone();
@@ -353,12 +370,12 @@ impl PlantSpec {
             let before = pending.len();
             let mut failed = Vec::new();
             let mut first_err = None;
-            for (key, value, user) in pending {
+            for (key, value, user, written) in pending {
                 match p.with_scalar(&key, value, &user) {
                     Ok(q) => p = q,
                     Err(e) => {
-                        first_err.get_or_insert(e);
-                        failed.push((key, value, user));
+                        first_err.get_or_insert_with(|| under_plant_key(e, &user, written));
+                        failed.push((key, value, user, written));
                     }
                 }
             }
@@ -374,121 +391,35 @@ impl PlantSpec {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn padova() -> RobotParams {
-        RobotParams::load(std::path::Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/assets/robots/padova_2cable.toml"
-        )))
-        .unwrap()
+/// A number as a message shows it: shortest form, scientific when that is long (`1e300`, not
+/// 301 digits).
+pub fn short_number(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() > 16 || (v != 0.0 && !(1e-4..1e6).contains(&v.abs())) {
+        format!("{v:e}")
+    } else {
+        plain
     }
+}
 
-    fn spec(pairs: &[(&str, f64)]) -> PlantSpec {
-        PlantSpec(pairs.iter().map(|(k, v)| (k.to_string(), *v)).collect())
+/// An error from setting the plant key `user` to `written`, reported under that key with the
+/// value as written: a rule that involves another robot-file key (an inertia below `m zG^2`, a
+/// centre of gravity beyond a link, coincident exits) names that key as the rule it breaks.
+fn under_plant_key(e: FieldError, user: &str, written: f64) -> FieldError {
+    let value = short_number(written);
+    if e.key == user {
+        return FieldError::new(user, value, e.reason);
     }
-
-    #[test]
-    fn keys_are_unique_and_every_key_reaches_the_robot() {
-        let keys = plant_keys();
-        let mut names: Vec<_> = keys.iter().map(|k| k.name).collect();
-        names.sort();
-        names.dedup();
-        assert_eq!(names.len(), keys.len());
-        // 10 arm/payload keys, 10 per-cable fields x 3 prefixes, the unprefixed drive friction
-        assert_eq!(keys.len(), 10 + 30 + 1);
-        let p = padova();
-        for k in keys {
-            // the robot's own value (or a zero offset) is accepted and changes nothing
-            let v = match k.op {
-                PlantOp::Offset => 0.0,
-                PlantOp::Set => {
-                    let one = k.robot_key.replace("cables[*]", "cables[0]");
-                    let t = toml::Value::try_from(&p).unwrap();
-                    let mut cur = &t;
-                    for part in one.split('.') {
-                        cur = match part.split_once('[') {
-                            Some((name, idx)) => {
-                                let i: usize = idx.trim_end_matches(']').parse().unwrap();
-                                &cur[name][i]
-                            }
-                            None => &cur[part],
-                        };
-                    }
-                    cur.as_float().or(cur.as_integer().map(|i| i as f64)).unwrap()
-                }
-            };
-            let q = spec(&[(k.name, v)])
-                .apply(&p)
-                .unwrap_or_else(|e| panic!("{}: {e}", k.name));
-            assert_eq!(q, p, "{}", k.name);
-        }
-    }
-
-    #[test]
-    fn values_land_on_the_right_fields() {
-        let p = padova();
-        let q = spec(&[
-            ("payload_mass_kg", 2.1747),
-            ("cable_damping_ns_per_m", 10.0),
-            ("cable2_damping_ns_per_m", 20.0),
-            ("cable1_exit_offset_x_m", 1e-3),
-            ("cable_exit_offset_y_m", -2e-3),
-        ])
-        .apply(&p)
-        .unwrap();
-        assert_eq!(q.payload.mass_kg, 2.1747);
-        // the per-cable key wins over the both-cable key for its cable
-        assert_eq!(q.cables[0].damping_ns_per_m, 10.0);
-        assert_eq!(q.cables[1].damping_ns_per_m, 20.0);
-        // offsets are added to the file's exit points
-        assert_eq!(q.cables[0].exit_point_m[0], p.cables[0].exit_point_m[0] + 1e-3);
-        assert_eq!(q.cables[1].exit_point_m[0], p.cables[1].exit_point_m[0]);
-        for i in 0..2 {
-            assert_eq!(q.cables[i].exit_point_m[1], p.cables[i].exit_point_m[1] - 2e-3);
-        }
-        // nothing else moved
-        let mut r = q.clone();
-        r.payload.mass_kg = p.payload.mass_kg;
-        for i in 0..2 {
-            r.cables[i].damping_ns_per_m = p.cables[i].damping_ns_per_m;
-            r.cables[i].exit_point_m = p.cables[i].exit_point_m;
-        }
-        assert_eq!(r, p);
-    }
-
-    #[test]
-    fn errors_name_the_plant_key() {
-        let p = padova();
-        let e = spec(&[("payload_mass_kg", -1.0)]).apply(&p).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "`plant.payload_mass_kg` = -1: must be a finite number > 0"
-        );
-        let e = spec(&[("payload_mass", 1.0)]).apply(&p).unwrap_err();
-        assert_eq!(e.key, "plant.payload_mass");
-        assert!(e.reason.contains("link2_cog_m"), "{e}");
-        let e = spec(&[("cable2_exit_offset_y_m", f64::NAN)])
-            .apply(&p)
-            .unwrap_err();
-        assert_eq!(e.key, "plant.cable2_exit_offset_y_m");
-        let e = spec(&[("cable_pulley_radius_m", 0.0)]).apply(&p).unwrap_err();
-        assert_eq!(e.key, "plant.cable_pulley_radius_m");
-    }
-
-    #[test]
-    fn keys_that_depend_on_each_other_go_in_in_a_valid_order() {
-        let p = padova();
-        // a shorter link 1 with its centre of gravity moved onto it: the length alone is invalid
-        // (the old cog lies beyond it), the cog alone is valid; together they are
-        let l1 = p.arm.link1_cog_m * 0.9;
-        let cog = l1 * 0.5;
-        assert!(spec(&[("link1_length_m", l1)]).apply(&p).is_err());
-        let q = spec(&[("link1_length_m", l1), ("link1_cog_m", cog)])
-            .apply(&p)
-            .unwrap();
-        assert_eq!((q.arm.link1_length_m, q.arm.link1_cog_m), (l1, cog));
-    }
+    let shown = match e.value.parse::<f64>() {
+        Ok(x) => short_number(x),
+        Err(_) => e.value.chars().take(60).collect(),
+    };
+    FieldError::new(
+        user,
+        value,
+        format!(
+            "with it the simulated robot breaks a rule of its robot file: `{}` = {shown}: {}",
+            e.key, e.reason
+        ),
+    )
 }

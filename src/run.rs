@@ -2,8 +2,9 @@
 
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::{RunJson, RunSummary};
+use std::io::Write;
 use taut_planner::Plan;
-use taut_sim::{simulate_plant, Recorder, RunResult, SimEvent, TickSample};
+use taut_sim::{simulate_plant, MemoryRecorder, Recorder, RunResult, SimEvent, TickSample};
 
 /// A plan and what its simulated run gave.
 #[derive(Debug, Clone)]
@@ -21,12 +22,8 @@ pub fn run_scenario(sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunOut
 /// Simulate an existing plan of `sc` and judge it by the scenario's checks: the world is built
 /// from the scenario's plant, the controller from its robot.
 pub fn run_plan(sc: &Scenario, plan: Plan, recorder: &mut dyn Recorder) -> Result<RunOutcome, ScenarioError> {
-    let result = simulate_plant(&sc.plant, &sc.robot, &plan, &sc.run, recorder).map_err(|source| {
-        ScenarioError::Sim {
-            file: sc.file.clone(),
-            source,
-        }
-    })?;
+    let result =
+        simulate_plant(&sc.plant, &sc.robot, &plan, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
     let summary = RunSummary::new(&plan, &result, sc.run.sim().dt_s, &sc.spec.checks);
     Ok(RunOutcome { plan, summary })
 }
@@ -144,5 +141,57 @@ impl Recorder for Tee<'_> {
     /// Ctrl-C (once [`crate::interrupt::install`]ed), or any recorder asking.
     fn stop_requested(&self) -> bool {
         crate::interrupt::requested() || self.recorders.iter().any(|r| r.stop_requested())
+    }
+}
+
+/// Writes one CSV row per control tick to a file as the run goes, so a long run's table is on
+/// disk, not in memory: the header and rows of [`MemoryRecorder::write_csv`] (one format, written
+/// by it, one sample at a time).
+pub struct CsvRecorder {
+    out: std::io::BufWriter<std::fs::File>,
+    one: MemoryRecorder,
+    row: Vec<u8>,
+    error: Option<std::io::Error>,
+}
+
+impl CsvRecorder {
+    /// Write the header to `file`.
+    pub fn new(file: std::fs::File) -> std::io::Result<CsvRecorder> {
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+        writeln!(out, "{}", MemoryRecorder::CSV_HEADER)?;
+        Ok(CsvRecorder {
+            out,
+            one: MemoryRecorder::new(),
+            row: Vec::with_capacity(1024),
+            error: None,
+        })
+    }
+
+    /// Flush and sync the file; the first write error of the run, if any.
+    pub fn finish_file(mut self) -> std::io::Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.out.flush()?;
+        self.out.get_ref().sync_all()
+    }
+}
+
+impl Recorder for CsvRecorder {
+    fn tick(&mut self, sample: &TickSample) {
+        if self.error.is_some() {
+            return;
+        }
+        self.one.samples.clear();
+        self.one.samples.push(*sample);
+        self.row.clear();
+        let header = MemoryRecorder::CSV_HEADER.len() + 1;
+        let written = self
+            .one
+            .write_csv(&mut self.row)
+            .and_then(|_| self.out.write_all(&self.row[header..]));
+        if let Err(e) = written {
+            self.error = Some(e);
+        }
     }
 }

@@ -29,6 +29,14 @@ pub enum ScenarioError {
         file: String,
         source: taut_sim::SimError,
     },
+    /// A simulation of a plant that differs from the robot file failed: the message names what
+    /// differs (`[plant]` keys, `plant_robot`), the likely cause.
+    #[error("{file}: {source} (the simulated plant differs from the model: {plant})")]
+    PlantSim {
+        file: String,
+        plant: String,
+        source: Box<taut_sim::SimError>,
+    },
     #[error("{file}: cannot plan: {source}")]
     Plan { file: String, source: Box<PlanError> },
     #[error("{file}: cannot plan: {source}")]
@@ -74,11 +82,15 @@ pub struct ScenarioFile {
     /// Pass/fail criteria of `taut run` and `taut check`.
     #[serde(default)]
     pub checks: crate::checks::ChecksSpec,
-    /// Distributions of `[plant]` keys for `taut robust` (parsed and validated by
-    /// `crate::robust::spec`; other commands ignore it).
+    /// Distributions of `[plant]` keys for `taut robust` and `checks.slack_probability_max`
+    /// (their shape and parameters are checked when the scenario loads, by `crate::robust::spec`).
     #[serde(default)]
     pub uncertainty: toml::Table,
 }
+
+/// Most grid points of a plan (`grid_points` times the segments of a `waypoints` path): about
+/// 160 bytes each.
+pub const MAX_PLAN_POINTS: usize = 1_000_000;
 
 /// A loaded, validated scenario.
 #[derive(Debug, Clone)]
@@ -105,12 +117,7 @@ pub const EMBEDDED_ROBOT: &str = include_str!("../assets/robots/padova_2cable.to
 impl Scenario {
     /// Load a scenario file and the robot file it names.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
-        Self::load_text(&text, path)
+        Self::load_text(&read(path)?, path)
     }
 
     /// Load a scenario from its text as if it were the file at `path` (robot paths resolve from
@@ -159,7 +166,7 @@ impl Scenario {
     ) -> Result<Scenario, ScenarioError> {
         let field = |field: FieldError| ScenarioError::Field {
             file: file.clone(),
-            field,
+            field: short_value(field),
         };
         let params = spec.overrides.apply(&robot.params).map_err(field)?;
         let bounds = spec.limits.bounds(params.limits).map_err(field)?;
@@ -172,12 +179,38 @@ impl Scenario {
         let robot = Robot::new(params).with_bounds(bounds);
         let path = spec.path.to_spec().map_err(field)?;
         let speed_limit = spec.limits.speed_limit(&path).map_err(field)?;
+        if let PathSpec::Waypoints(w) = &path {
+            let segments = w.points_m().len().saturating_sub(1);
+            let total = segments.saturating_mul(spec.planner.grid_points);
+            if total > MAX_PLAN_POINTS {
+                return Err(field(FieldError::new(
+                    "planner.grid_points",
+                    spec.planner.grid_points,
+                    format!(
+                        "on {segments} waypoint segments the plan would hold {total} grid points (grid_points per \
+                         segment), more than {MAX_PLAN_POINTS}; use fewer points per segment or fewer waypoints"
+                    ),
+                )));
+            }
+        }
         let run = taut_sim::RunConfig::new(spec.sim.clone(), spec.controller.clone(), spec.sensors.clone())
             .map_err(|source| ScenarioError::Sim {
             file: file.clone(),
             source,
         })?;
         spec.checks.validate().map_err(field)?;
+        crate::robust::spec::parse(&spec.uncertainty).map_err(|e| {
+            let name = e.key.strip_prefix("uncertainty.").unwrap_or(&e.key);
+            let value: String = spec
+                .uncertainty
+                .get(name)
+                .map(|v| v.to_string())
+                .unwrap_or_default()
+                .chars()
+                .take(80)
+                .collect();
+            field(FieldError::new(e.key.clone(), value, e.reason))
+        })?;
         let mut settings = spec.planner.clone();
         settings.tension_rate_max_n_per_s = spec.limits.tension_rate_max_n_per_s;
         let request = PlanRequest {
@@ -196,6 +229,37 @@ impl Scenario {
         })
     }
 
+    /// The error of a failed simulation of this scenario: with what makes the simulated plant
+    /// differ from the model, when something does (an interruption stays as it is).
+    pub fn sim_error(&self, source: taut_sim::SimError) -> ScenarioError {
+        let file = self.file.clone();
+        let mut differs = Vec::new();
+        if let Some(p) = &self.spec.plant_robot {
+            differs.push(format!("plant_robot = \"{p}\""));
+        }
+        if !self.spec.plant.is_empty() {
+            let keys: Vec<String> = self
+                .spec
+                .plant
+                .0
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", crate::plant::short_number(*v)))
+                .collect();
+            differs.push(format!("[plant] {}", keys.join(", ")));
+        }
+        match source {
+            taut_sim::SimError::Interrupted { .. } | taut_sim::SimError::Config(_) => {
+                ScenarioError::Sim { file, source }
+            }
+            _ if differs.is_empty() => ScenarioError::Sim { file, source },
+            _ => ScenarioError::PlantSim {
+                file,
+                plant: differs.join("; "),
+                source: Box::new(source),
+            },
+        }
+    }
+
     /// Plan the scenario's path.
     pub fn plan(&self) -> Result<Plan, ScenarioError> {
         taut_planner::plan(&self.robot, &self.request).map_err(|source| ScenarioError::Plan {
@@ -205,48 +269,113 @@ impl Scenario {
     }
 }
 
-pub(crate) fn parse(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
-    toml::from_str(text).map_err(|e| ScenarioError::Syntax {
-        file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
+/// The text of the scenario file at `path` ([`crate::input::read_text`]: a regular file of at
+/// most [`crate::input::MAX_TEXT_BYTES`]).
+pub fn read(path: &Path) -> Result<String, ScenarioError> {
+    crate::input::read_text(path, crate::input::MAX_TEXT_BYTES).map_err(|e| ScenarioError::Io {
+        file: path.display().to_string(),
+        reason: e.0,
     })
+}
+
+pub(crate) fn parse(text: &str, file: &str) -> Result<ScenarioFile, ScenarioError> {
+    toml::from_str(text).map_err(|e| syntax(text, file, &e))
+}
+
+/// The file as a TOML table (for copies with keys set).
+pub fn document(text: &str, file: &str) -> Result<toml::Table, ScenarioError> {
+    toml::from_str(text).map_err(|e| syntax(text, file, &e))
+}
+
+/// Longest excerpt of the offending line shown in a syntax error, characters.
+const EXCERPT_CHARS: usize = 100;
+
+/// A TOML error as `line L, column C: message` with an excerpt of at most [`EXCERPT_CHARS`]
+/// characters of the line around the column (toml's own rendering repeats the whole line, which in
+/// a one-line file is the whole file).
+pub fn syntax(text: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
+    let full = e.to_string();
+    let message = match e.span() {
+        Some(span) if full.len() > 4 * EXCERPT_CHARS => {
+            let mut start = span.start.min(text.len());
+            while !text.is_char_boundary(start) {
+                start -= 1;
+            }
+            let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+            let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+            let line_no = text[..start].matches('\n').count() + 1;
+            let col = text[line_start..start].chars().count() + 1;
+            let line: Vec<char> = text[line_start..line_end].chars().collect();
+            let from = (col - 1).saturating_sub(EXCERPT_CHARS / 2);
+            let to = (from + EXCERPT_CHARS).min(line.len());
+            let excerpt: String = line[from..to].iter().collect();
+            let (pre, post) = (
+                if from > 0 { "..." } else { "" },
+                if to < line.len() { "..." } else { "" },
+            );
+            let caret = " ".repeat(col - 1 - from + pre.len());
+            let msg: String = e.message().trim_end().chars().take(4 * EXCERPT_CHARS).collect();
+            format!(
+                "TOML parse error at line {line_no}, column {col}\n  |\n  | {pre}{excerpt}{post}\n  | {caret}^\n{msg}"
+            )
+        }
+        _ => full.trim_end().to_string(),
+    };
+    ScenarioError::Syntax {
+        file: file.to_string(),
+        message,
+    }
+}
+
+/// `e` with a number that prints long (`1e300` as 301 digits) shown in scientific notation.
+pub fn short_value(mut e: FieldError) -> FieldError {
+    if e.value.len() > 24 {
+        if let Ok(v) = e.value.parse::<f64>() {
+            e.value = format!("{v:e}");
+        } else {
+            e.value = e.value.chars().take(60).collect::<String>() + "...";
+        }
+    }
+    e
 }
 
 /// The robot file `target` named by the scenario's `key`, relative to the scenario file.
 fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Robot, ScenarioError> {
     let robot_path = resolve(scenario, target);
-    if !robot_path.is_file() {
-        return Err(ScenarioError::Field {
-            field: FieldError::new(
-                key,
-                format!("\"{target}\""),
-                format!(
-                    "no robot file at {} (paths are relative to the scenario file)",
-                    robot_path.display()
-                ),
-            ),
-            file: file.to_string(),
-        });
-    }
-    if let Some(kind) = std::fs::read_to_string(&robot_path)
-        .ok()
-        .and_then(|t| taut_robot::planar::kind_of(&t))
-    {
-        return Err(ScenarioError::Field {
-            field: FieldError::new(
-                key,
-                format!("\"{target}\""),
-                format!(
-                    "is a `kind = \"{kind}\"` robot file: `taut plan`, `run`, `check` and `sew` take it; this command \
-                     (and a `plant_robot`) needs the Padova machine's kind of file so far"
-                ),
-            ),
-            file: file.to_string(),
-        });
-    }
-    Robot::load(&robot_path).map_err(|source| ScenarioError::Robot {
+    let field = |reason: String| ScenarioError::Field {
+        field: FieldError::new(key, format!("\"{target}\""), reason),
         file: file.to_string(),
-        source,
+    };
+    if std::fs::metadata(&robot_path).is_err() {
+        return Err(field(format!(
+            "no robot file at {} (paths are relative to the scenario file)",
+            robot_path.display()
+        )));
+    }
+    let text = crate::input::read_text(&robot_path, crate::input::MAX_TEXT_BYTES)
+        .map_err(|e| field(format!("{}: {e}", robot_path.display())))?;
+    let shown = robot_path.display().to_string();
+    let table: toml::Table = toml::from_str(&text).map_err(|e| match syntax(&text, &shown, &e) {
+        ScenarioError::Syntax { message, .. } => field(format!("{shown}: {message}")),
+        other => other,
+    })?;
+    if table.contains_key("path") && table.contains_key("robot") {
+        return Err(field(format!(
+            "{shown} is a scenario file (it has `robot` and `[path]`), not a robot file"
+        )));
+    }
+    if let Some(kind) = taut_robot::planar::kind_of(&text) {
+        return Err(field(format!(
+            "is a `kind = \"{kind}\"` robot file: `taut plan`, `run`, `check` and `sew` take it; this command \
+             (and a `plant_robot`) needs the Padova machine's kind of file so far"
+        )));
+    }
+    Robot::from_toml_str(&text, &shown).map_err(|source| match key {
+        "robot" => ScenarioError::Robot {
+            file: file.to_string(),
+            source,
+        },
+        _ => field(source.to_string()),
     })
 }
 

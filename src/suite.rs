@@ -5,16 +5,21 @@ use crate::scenario::Scenario;
 use crate::summary::RunSummary;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Every `*.toml` under the given files and folders (recursively), sorted, without duplicates.
+/// Every `*.toml` under the given files and folders (recursively), sorted, each file once. A
+/// folder reached again through a symbolic link (`DIR/self -> .`) is not entered twice, and a file
+/// reached by two paths runs once (the first path in sorted order).
 pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
+    let mut visited = HashSet::new();
     for p in paths {
         if p.is_dir() {
-            walk(p, &mut out).map_err(|e| format!("{}: cannot read the folder: {e}", p.display()))?;
-        } else if p.is_file() {
+            walk(p, &mut out, &mut visited)
+                .map_err(|e| format!("{}: cannot read the folder: {e}", p.display()))?;
+        } else if std::fs::symlink_metadata(p).is_ok() {
             out.push(p.clone());
         } else {
             return Err(format!("{}: no such file or folder", p.display()));
@@ -22,14 +27,22 @@ pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     }
     out.sort();
     out.dedup();
+    let mut seen = HashSet::new();
+    out.retain(|p| seen.insert(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone())));
     Ok(out)
 }
 
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    for entry in std::fs::read_dir(dir)? {
-        let p = entry?.path();
+fn walk(dir: &Path, out: &mut Vec<PathBuf>, visited: &mut HashSet<PathBuf>) -> std::io::Result<()> {
+    if !visited.insert(std::fs::canonicalize(dir)?) {
+        return Ok(());
+    }
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<Result<_, _>>()?;
+    entries.sort();
+    for p in entries {
         if p.is_dir() {
-            walk(&p, out)?;
+            walk(&p, out, visited)?;
         } else if p.extension().is_some_and(|e| e == "toml") {
             out.push(p);
         }
@@ -139,7 +152,7 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
             run: None,
             wall_s,
             failed_checks: Vec::new(),
-            error: Some(e),
+            error: Some(crate::message::tidy(&e)),
             checks: Vec::new(),
         },
     }
@@ -147,6 +160,7 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
 
 /// One scenario file: a planar robot of the family, or the Padova machine.
 fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
+    crate::input::preflight_scenario(f)?;
     if crate::planar::robot_kind(f).is_some() {
         let sc = crate::planar::PlanarScenario::load(f).map_err(|e| e.to_string())?;
         let (_, _, run) = crate::planar::run(&sc).map_err(|e| e.to_string())?;

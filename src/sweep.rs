@@ -1,33 +1,35 @@
 //! `taut sweep`: grid or Monte Carlo runs over numeric scenario keys, in parallel, sharded.
+//! The design is computed run by run from its index (nothing is sized by the number of runs), and
+//! runs go in chunks whose rows are written as they finish, so memory does not grow with a sweep.
 
+pub use crate::design::{Design, Shard, Vary};
+use crate::edit::{Assignment, Editable};
 use crate::output::Csv;
 use crate::run::run_scenario;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
-use taut_sim::rng::splitmix64 as splitmix;
+use std::path::Path;
 use thiserror::Error;
 
-/// Most runs of a grid.
-pub const MAX_GRID_RUNS: usize = 1_000_000;
-/// Most Monte Carlo samples.
-pub const MAX_SAMPLES: usize = 10_000_000;
+pub use crate::design::{MAX_GRID_RUNS, MAX_SAMPLES};
+/// Runs simulated together before their rows are written.
+pub const CHUNK: usize = 1024;
 
 /// A sweep that cannot start.
 #[derive(Debug, Error)]
 pub enum SweepError {
     #[error("--samples {0}: must be between 1 and {MAX_SAMPLES}")]
     Samples(usize),
-    #[error(
-        "--vary: the scenario with {keys} is not valid (positions refer to the modified copy): {reason}"
-    )]
+    #[error("--vary: the scenario with {keys} is not valid: {reason}")]
     Corner { keys: String, reason: String },
     #[error(
         "--vary: the grid has {runs} runs (the product of the n's); at most {MAX_GRID_RUNS}: use fewer points, \
          or --samples N for Monte Carlo"
     )]
     Grid { runs: String },
+    #[error("--vary {key}: the key is varied twice (each key once, with one range)")]
+    Twice { key: String },
     #[error(transparent)]
     Scenario(Box<ScenarioError>),
 }
@@ -38,154 +40,6 @@ impl From<ScenarioError> for SweepError {
     }
 }
 
-/// One `--vary key=a..b:n`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vary {
-    /// Dotted key in the scenario file, e.g. `overrides.payload_mass_kg`.
-    pub key: String,
-    pub from: f64,
-    pub to: f64,
-    /// Grid points (ignored in Monte Carlo mode).
-    pub n: usize,
-}
-
-impl std::str::FromStr for Vary {
-    type Err = String;
-    /// `key=a..b:n` (grid of n points from a to b; n = 1 means a) or `key=a..b` (n = 2: a and b).
-    /// Monte Carlo ignores n and samples uniformly in [a, b].
-    fn from_str(s: &str) -> Result<Self, String> {
-        let usage = "expected key=a..b:n, e.g. overrides.payload_mass_kg=1.5..2.5:5";
-        let (key, range) = s
-            .split_once('=')
-            .ok_or_else(|| format!("--vary {s:?}: {usage}"))?;
-        let (range, n) = match range.split_once(':') {
-            Some((r, n)) => (
-                r,
-                n.trim()
-                    .parse::<usize>()
-                    .map_err(|_| format!("--vary {s:?}: n = {n:?} is not a whole number; {usage}"))?,
-            ),
-            None => (range, 2),
-        };
-        let (a, b) = range
-            .split_once("..")
-            .ok_or_else(|| format!("--vary {s:?}: {usage}"))?;
-        let num = |x: &str| x.trim().parse::<f64>().ok().filter(|v| v.is_finite());
-        let (from, to) = match (num(a), num(b)) {
-            (Some(a), Some(b)) => (a, b),
-            _ => return Err(format!("--vary {s:?}: a and b must be finite numbers; {usage}")),
-        };
-        let key = key.trim().to_string();
-        if key.is_empty() || key.split('.').any(|p| p.is_empty()) {
-            return Err(format!(
-                "--vary {s:?}: the key must be a dotted scenario key such as controller.kp_per_s2"
-            ));
-        }
-        if n == 0 || n > 100_000 {
-            return Err(format!("--vary {s:?}: n = {n} must be between 1 and 100000"));
-        }
-        Ok(Vary { key, from, to, n })
-    }
-}
-
-/// `K/N`: run only the K-th (1-based) of N contiguous slices.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Shard {
-    pub k: usize,
-    pub n: usize,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let err = || format!("--shard {s:?}: expected K/N with 1 <= K <= N, e.g. 2/8");
-        let (k, n) = s.split_once('/').ok_or_else(err)?;
-        let (k, n) = (
-            k.trim().parse::<usize>().map_err(|_| err())?,
-            n.trim().parse::<usize>().map_err(|_| err())?,
-        );
-        if k == 0 || n == 0 || k > n {
-            return Err(err());
-        }
-        Ok(Shard { k, n })
-    }
-}
-
-impl Shard {
-    /// The index range of this slice of `total` runs.
-    pub fn range(&self, total: usize) -> std::ops::Range<usize> {
-        (self.k - 1) * total / self.n..self.k * total / self.n
-    }
-}
-
-/// The parameter values of every run: a grid (row-major, last key fastest) or `samples` uniform
-/// draws.
-pub fn design(vary: &[Vary], samples: Option<usize>, seed: u64) -> Vec<Vec<f64>> {
-    match samples {
-        Some(n) => (0..n)
-            .map(|i| {
-                vary.iter()
-                    .enumerate()
-                    .map(|(j, v)| {
-                        let r = splitmix(seed ^ splitmix((i as u64) << 8 | j as u64));
-                        let u = (r >> 11) as f64 / (1u64 << 53) as f64;
-                        v.from + u * (v.to - v.from)
-                    })
-                    .collect()
-            })
-            .collect(),
-        None => {
-            let mut runs = vec![Vec::new()];
-            for v in vary {
-                let vals: Vec<f64> = (0..v.n)
-                    .map(|k| {
-                        if v.n == 1 {
-                            v.from
-                        } else {
-                            v.from + (v.to - v.from) * k as f64 / (v.n - 1) as f64
-                        }
-                    })
-                    .collect();
-                runs = runs
-                    .into_iter()
-                    .flat_map(|r| {
-                        vals.iter().map(move |&x| {
-                            let mut r2 = r.clone();
-                            r2.push(x);
-                            r2
-                        })
-                    })
-                    .collect();
-            }
-            runs
-        }
-    }
-}
-
-/// Set a dotted key in a TOML document, creating tables as needed.
-pub fn set_key(doc: &mut toml::Table, key: &str, value: f64) -> Result<(), String> {
-    let parts: Vec<&str> = key.split('.').collect();
-    let mut t = doc;
-    for p in &parts[..parts.len() - 1] {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        t = entry
-            .as_table_mut()
-            .ok_or_else(|| format!("`{key}`: `{p}` is not a table in the scenario"))?;
-    }
-    let last = parts[parts.len() - 1];
-    // whole numbers go in as integers, which integer keys (grid_points, seed) need and float keys
-    // accept
-    let v = if value.fract() == 0.0 && value.abs() < 9.0e15 {
-        toml::Value::Integer(value as i64)
-    } else {
-        toml::Value::Float(value)
-    };
-    t.insert(last.to_string(), v);
-    Ok(())
-}
-
 /// One run's row: its index in the design, its values and what it gave.
 #[derive(Debug, Clone)]
 pub struct SweepRow {
@@ -194,50 +48,30 @@ pub struct SweepRow {
     pub outcome: Result<RunSummary, String>,
 }
 
-/// A scenario file and the keys to vary in it, checked: the file loads, and so do the copies at
-/// both corners of the ranges (all `from`, all `to`).
+/// A scenario file and the keys to vary in it, checked: the file loads, each key is varied once,
+/// and the copies at both corners of the ranges (all `from`, all `to`) load.
 #[derive(Debug, Clone)]
 pub struct Sweep {
-    base: toml::Table,
-    path: PathBuf,
+    edit: Editable,
     pub vary: Vec<Vary>,
 }
 
 impl Sweep {
-    /// Check the file, both corners and the size of the design (`samples` draws, or the grid).
+    /// Check the file, the keys, both corners and the size of the design (`samples` draws, or the
+    /// grid).
     pub fn new(path: &Path, vary: Vec<Vary>, samples: Option<usize>) -> Result<Sweep, SweepError> {
         if let Some(n) = samples {
             if !(1..=MAX_SAMPLES).contains(&n) {
                 return Err(SweepError::Samples(n));
             }
         }
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
-        Scenario::load_text(&text, path)?;
-        let base = toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError::Syntax {
-            file,
-            message: e.to_string(),
-        })?;
-        let sweep = Sweep {
-            base,
-            path: path.to_path_buf(),
-            vary,
-        };
-        let corners = [
-            sweep.vary.iter().map(|v| v.from).collect::<Vec<_>>(),
-            sweep.vary.iter().map(|v| v.to).collect(),
-        ];
-        for c in &corners {
-            sweep.scenario(c).map_err(|reason| SweepError::Corner {
-                keys: sweep.assignments(c),
-                reason,
-            })?;
+        for (i, v) in vary.iter().enumerate() {
+            if vary[..i].iter().any(|w| w.key == v.key) {
+                return Err(SweepError::Twice { key: v.key.clone() });
+            }
         }
         if samples.is_none() {
-            let total = sweep.vary.iter().try_fold(1usize, |acc, v| acc.checked_mul(v.n));
+            let total = vary.iter().try_fold(1usize, |acc, v| acc.checked_mul(v.n));
             if total.is_none_or(|t| t > MAX_GRID_RUNS) {
                 return Err(SweepError::Grid {
                     runs: total
@@ -245,6 +79,20 @@ impl Sweep {
                         .unwrap_or_else(|| "more than 2^64".into()),
                 });
             }
+        }
+        let sweep = Sweep {
+            edit: Editable::load(path)?,
+            vary,
+        };
+        let corners = [
+            sweep.vary.iter().map(|v| v.from).collect::<Vec<_>>(),
+            sweep.vary.iter().map(|v| v.to).collect(),
+        ];
+        for c in &corners {
+            sweep.scenario(c).map_err(|e| SweepError::Corner {
+                keys: sweep.assignments(c),
+                reason: e.to_string(),
+            })?;
         }
         Ok(sweep)
     }
@@ -260,20 +108,25 @@ impl Sweep {
     }
 
     /// The scenario of one run: the file with the varied keys set to `values`.
-    pub fn scenario(&self, values: &[f64]) -> Result<Scenario, String> {
-        let mut doc = self.base.clone();
-        for (v, &x) in self.vary.iter().zip(values) {
-            set_key(&mut doc, &v.key, x)?;
-        }
-        let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
-        Scenario::load_text(&text, &self.path).map_err(|e| e.to_string())
+    pub fn scenario(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
+        let sets: Vec<Assignment> = self
+            .vary
+            .iter()
+            .zip(values)
+            .map(|(v, &x)| Assignment {
+                key: v.key.clone(),
+                value: x,
+                origin: format!("--vary {} (at {x})", v.key),
+            })
+            .collect();
+        self.edit.scenario(&sets)
     }
 
     /// Run the selected runs `(index, values)` in parallel; `progress` is told after each.
     pub fn run(&self, runs: &[(usize, Vec<f64>)], progress: &(dyn Fn() + Sync)) -> Vec<SweepRow> {
         runs.par_iter()
             .map(|(index, values)| {
-                let outcome = self.scenario(values).and_then(|sc| {
+                let outcome = self.scenario(values).map_err(|e| e.to_string()).and_then(|sc| {
                     run_scenario(&sc, &mut taut_sim::NullRecorder)
                         .map(|o| o.summary)
                         .map_err(|e| e.to_string())
@@ -288,8 +141,32 @@ impl Sweep {
             .collect()
     }
 
-    /// One CSV row per run (header when `header`).
-    pub fn csv(&self, rows: &[SweepRow], header: bool) -> Csv {
+    /// Run `range` of `design` in chunks of [`CHUNK`], handing each chunk's rows (in index order)
+    /// to `rows` as soon as it is done, and folding them into the returned tally.
+    pub fn run_streamed(
+        &self,
+        design: &Design,
+        range: std::ops::Range<usize>,
+        progress: &(dyn Fn() + Sync),
+        rows: &mut dyn FnMut(&[SweepRow]) -> std::io::Result<()>,
+    ) -> std::io::Result<Tally> {
+        let mut tally = Tally::default();
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + CHUNK).min(range.end);
+            let runs: Vec<(usize, Vec<f64>)> = (start..end).map(|i| (i, design.values(i))).collect();
+            let chunk = self.run(&runs, progress);
+            rows(&chunk)?;
+            for r in &chunk {
+                tally.add(r);
+            }
+            start = end;
+        }
+        Ok(tally)
+    }
+
+    /// The CSV header row.
+    pub fn csv_header(&self) -> Csv {
         let mut cols = vec!["run".to_string()];
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         cols.extend(
@@ -309,11 +186,12 @@ impl Sweep {
             ]
             .map(String::from),
         );
-        let mut c = if header {
-            Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
-        } else {
-            Csv::default()
-        };
+        Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
+    }
+
+    /// One CSV row per run (header when `header`).
+    pub fn csv(&self, rows: &[SweepRow], header: bool) -> Csv {
+        let mut c = if header { self.csv_header() } else { Csv::default() };
         for r in rows {
             let mut line = r.index.to_string();
             for v in &r.values {
@@ -347,56 +225,93 @@ impl Sweep {
     }
 
     /// The worst cases of a sweep.
-    pub fn summary(&self, rows: &[SweepRow]) -> String {
-        let ok: Vec<(&SweepRow, &RunSummary)> = rows
-            .iter()
-            .filter_map(|r| r.outcome.as_ref().ok().map(|o| (r, o)))
-            .collect();
-        let errors = rows.len() - ok.len();
-        let failed = ok.iter().filter(|(_, o)| !o.passed).count();
-        let fmt_vals = |r: &SweepRow| {
+    pub fn summary(&self, tally: &Tally) -> String {
+        let fmt_vals = |values: &[f64]| {
             self.vary
                 .iter()
-                .zip(&r.values)
+                .zip(values)
                 .map(|(v, x)| format!("{} = {x:.6}", v.key))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         let mut s = format!(
-            "{} runs: {} passed, {failed} failed their checks, {errors} could not run\n",
-            rows.len(),
-            ok.len() - failed
+            "{} runs: {} passed, {} failed their checks, {} could not run\n",
+            tally.runs, tally.passed, tally.failed, tally.errors
         );
-        if let Some((r, o)) = ok
-            .iter()
-            .min_by(|a, b| a.1.lowest_tension().0.total_cmp(&b.1.lowest_tension().0))
-        {
-            let (t, cable) = o.lowest_tension();
+        if let Some((i, values, t, cable)) = &tally.worst_tension {
             s += &format!(
-                "worst min tension     {t:.3} N (cable {cable}) at run {} ({})\n",
-                r.index,
-                fmt_vals(r)
+                "worst min tension     {t:.3} N (cable {cable}) at run {i} ({})\n",
+                fmt_vals(values)
             );
         }
-        if let Some((r, o)) = ok
-            .iter()
-            .max_by(|a, b| a.1.tracking_error_max_m.total_cmp(&b.1.tracking_error_max_m))
-        {
+        if let Some((i, values, e)) = &tally.worst_tracking {
             s += &format!(
-                "worst tracking error  {:.4} mm at run {} ({})\n",
-                o.tracking_error_max_m * 1e3,
-                r.index,
-                fmt_vals(r)
+                "worst tracking error  {:.4} mm at run {i} ({})\n",
+                e * 1e3,
+                fmt_vals(values)
             );
         }
-        for r in rows.iter().filter(|r| r.outcome.is_err()).take(3) {
-            s += &format!(
-                "could not run {} ({}): {}\n",
-                r.index,
-                fmt_vals(r),
-                r.outcome.as_ref().err().map(|e| e.as_str()).unwrap_or("")
-            );
+        for (i, values, e) in &tally.first_errors {
+            s += &format!("could not run {i} ({}): {e}\n", fmt_vals(values));
         }
         s
+    }
+}
+
+/// What the summary of a sweep needs, folded run by run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Tally {
+    pub runs: usize,
+    pub passed: usize,
+    pub failed: usize,
+    pub errors: usize,
+    /// `(run, values, tension N, cable)` of the lowest minimum tension (the first among equals).
+    pub worst_tension: Option<(usize, Vec<f64>, f64, usize)>,
+    /// `(run, values, error m)` of the largest tracking error (the last among equals).
+    pub worst_tracking: Option<(usize, Vec<f64>, f64)>,
+    /// The first three runs that could not run, with their messages.
+    pub first_errors: Vec<(usize, Vec<f64>, String)>,
+}
+
+impl Tally {
+    /// Fold one row in (rows come in index order).
+    pub fn add(&mut self, r: &SweepRow) {
+        self.runs += 1;
+        match &r.outcome {
+            Ok(o) => {
+                if o.passed {
+                    self.passed += 1;
+                } else {
+                    self.failed += 1;
+                }
+                let (t, cable) = o.lowest_tension();
+                if self
+                    .worst_tension
+                    .as_ref()
+                    .is_none_or(|w| t.total_cmp(&w.2).is_lt())
+                {
+                    self.worst_tension = Some((r.index, r.values.clone(), t, cable));
+                }
+                let e = o.tracking_error_max_m;
+                if self
+                    .worst_tracking
+                    .as_ref()
+                    .is_none_or(|w| e.total_cmp(&w.2).is_ge())
+                {
+                    self.worst_tracking = Some((r.index, r.values.clone(), e));
+                }
+            }
+            Err(e) => {
+                self.errors += 1;
+                if self.first_errors.len() < 3 {
+                    self.first_errors.push((r.index, r.values.clone(), e.clone()));
+                }
+            }
+        }
+    }
+
+    /// Whether every run passed its checks.
+    pub fn all_passed(&self) -> bool {
+        self.passed == self.runs
     }
 }

@@ -31,7 +31,7 @@ fn slack_probability_matches_the_tail_mass_beyond_the_slack_threshold() {
         "payload_mass_kg = { uniform = [1.0, 2.6] }\n",
     ))
     .unwrap();
-    let plan = wide.base.plan().unwrap();
+    let plan = wide.base().plan().unwrap();
     let slack = |m: f64| {
         let sc = wide.scenario(&[m], None).unwrap();
         !simulate_sample(&sc, &plan, &mut taut_sim::NullRecorder)
@@ -63,7 +63,7 @@ fn slack_probability_matches_the_tail_mass_beyond_the_slack_threshold() {
     );
     let study = Study::load(&scenario("narrow.toml", &text)).unwrap();
     let n = 160;
-    let recs = study.run(&plan, 11, 0..n, None, false, &|| {});
+    let recs = study.run(&plan, 11, 0..n, None, None, &|| {});
     let k = recs.iter().filter(|(r, _)| r.slack[0] || r.slack[1]).count();
     let truth = 1.0
         - Distribution::uniform(threshold - a, threshold + b, None)
@@ -107,7 +107,7 @@ fn the_tuned_margin_meets_the_target_and_a_margin_within_the_tolerance_below_doe
     let upper = |m: f64| {
         let plan = study.nominal(Some(m)).unwrap().plan().unwrap();
         let k = study
-            .run(&plan, seed, 0..n, Some(m), false, &|| {})
+            .run(&plan, seed, 0..n, Some(m), None, &|| {})
             .iter()
             .filter(|(r, _)| r.error.is_some() || r.slack[0] || r.slack[1])
             .count();

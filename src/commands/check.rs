@@ -1,8 +1,8 @@
 //! `taut check`: every scenario found, run in parallel, summarised.
 
-use crate::output::write_atomic;
+use crate::output::Outputs;
 use crate::suite;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -29,6 +29,11 @@ pub fn run(a: Args) -> Result<ExitCode> {
     };
     let files = suite::collect(&paths).map_err(anyhow::Error::msg)?;
     anyhow::ensure!(!files.is_empty(), "no scenario files (*.toml) under {paths:?}");
+    let mut out = Outputs::new();
+    for f in &files {
+        out.scenario(f);
+    }
+    let junit = a.junit.as_deref().map(|f| out.file("--junit", f)).transpose()?;
     let n = files.len();
     let bar = crate::progress::bar(n, "scenarios");
     let done = AtomicUsize::new(0);
@@ -47,10 +52,10 @@ pub fn run(a: Args) -> Result<ExitCode> {
         }
     });
     bar.finish_and_clear();
-    if let Some(file) = &a.junit {
-        write_atomic(file, suite::junit(&cases).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
+    if let Some(id) = junit {
+        out.write(id, suite::junit(&cases).as_bytes())?;
     }
+    out.commit()?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&cases)?);
     } else {

@@ -1,9 +1,9 @@
 //! `taut plan`: plan a scenario's path, verify it densely, report it.
 
 use super::timing::{load, Timing};
-use crate::output::{sibling, write_atomic};
+use crate::output::{sibling, DirId, FileId, Outputs};
 use crate::report::{envelope_csv, timed_csv, PlanSummary};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -28,31 +28,60 @@ pub struct Args {
     timing: Option<Timing>,
 }
 
+impl Args {
+    fn rate_hz(&self) -> Result<f64> {
+        let rate_hz = self.rate_hz;
+        anyhow::ensure!(
+            rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
+            "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
+        );
+        Ok(rate_hz)
+    }
+
+    /// Check every output path (`--csv` FILE and its `.timed.csv` sibling, `--plots`) before any
+    /// work.
+    fn outputs(&self) -> Result<Staged> {
+        let mut out = Outputs::new();
+        out.scenario(&self.scenario);
+        let csv = match &self.csv {
+            Some(f) => Some((
+                out.file("--csv", f)?,
+                out.file("--csv (timed sibling)", &sibling(f, "timed"))?,
+            )),
+            None => None,
+        };
+        let plots = self.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
+        Ok(Staged { out, csv, plots })
+    }
+}
+
+/// The staged outputs of `taut plan`: the envelopes and timed-plan files, the figures' folder.
+struct Staged {
+    out: Outputs,
+    csv: Option<(FileId, FileId)>,
+    plots: Option<DirId>,
+}
+
 /// Plan, write the requested files, print the summary.
 pub fn run(a: Args) -> Result<ExitCode> {
+    crate::input::preflight_scenario(&a.scenario).map_err(anyhow::Error::msg)?;
     if crate::planar::robot_kind(&a.scenario).is_some() {
         return planar(a);
     }
     let sc = load(Some(&a.scenario), a.timing)?;
-    let rate_hz = a.rate_hz;
-    anyhow::ensure!(
-        rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
-        "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
-    );
+    let rate_hz = a.rate_hz()?;
+    let Staged { mut out, csv, plots } = a.outputs()?;
     let plan = sc.plan()?;
     let summary = PlanSummary::new(&sc.spec.name, &plan);
-    if let Some(file) = &a.csv {
-        let timed = sibling(file, "timed");
-        write_atomic(file, envelope_csv(&plan).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
-        write_atomic(&timed, timed_csv(&sc.robot, &plan, rate_hz).as_bytes())
-            .with_context(|| format!("writing {}", timed.display()))?;
+    if let Some((envelopes, timed)) = csv {
+        out.write(envelopes, envelope_csv(&plan).as_bytes())?;
+        out.write(timed, timed_csv(&sc.robot, &plan, rate_hz).as_bytes())?;
     }
-    if let Some(dir) = &a.plots {
+    if let Some(dir) = plots {
         let figs = crate::plots::plan_figures(&sc.spec.name, &sc.robot, &plan).map_err(anyhow::Error::msg)?;
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
+        out.figures(dir, figs);
     }
+    out.commit()?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -61,17 +90,18 @@ pub fn run(a: Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `taut plan` on a planar robot of the family (`kind = "point_mass"`).
+/// `taut plan` on a planar robot of the family (`kind = "point_mass"`): `--csv` FILE is the timed
+/// plan.
 fn planar(a: Args) -> Result<ExitCode> {
     let sc = crate::planar::PlanarScenario::load_with(&a.scenario, a.timing.map(Into::into))?;
-    let rate_hz = a.rate_hz;
-    anyhow::ensure!(
-        rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
-        "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
-    );
+    let rate_hz = a.rate_hz()?;
+    let mut out = Outputs::new();
+    out.scenario(&a.scenario);
+    let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
+    let plots = a.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
     let plan = crate::planar::plan(&sc)?;
     let summary = crate::planar::PlanarPlanSummary::new(&sc, &plan);
-    if let Some(dir) = &a.plots {
+    if let Some(dir) = plots {
         let n = 400;
         let path: Vec<(f64, f64)> = (0..=n)
             .map(|k| {
@@ -80,13 +110,12 @@ fn planar(a: Args) -> Result<ExitCode> {
             })
             .collect();
         let figs = crate::plots::planar_plan_figures(&sc.spec.name, &sc.robot, &path);
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
+        out.figures(dir, figs);
     }
-    if let Some(file) = &a.csv {
-        write_atomic(file, crate::planar::timed_csv(&plan, rate_hz).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
+    if let Some(id) = csv {
+        out.write(id, crate::planar::timed_csv(&plan, rate_hz).as_bytes())?;
     }
+    out.commit()?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {

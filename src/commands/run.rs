@@ -1,11 +1,11 @@
 //! `taut run`: plan a scenario, simulate it, check it; optionally record it to Rerun.
 
 use super::timing::{load, Timing};
-use crate::output::write_atomic;
-use crate::run::{run_plan, Tee};
+use crate::output::{DirId, FileId, Outputs};
+use crate::run::{run_plan, CsvRecorder, Tee};
 use crate::scenario::ScenarioError;
 use anyhow::{Context, Result};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use taut_sim::{MemoryRecorder, Recorder};
 use taut_telemetry::{RerunRecorder, Sink};
@@ -45,29 +45,65 @@ pub struct Args {
 }
 
 impl Args {
-    /// Where the Rerun recording goes, if anywhere.
-    fn sink(&self) -> Option<Sink> {
-        match (&self.rrd, self.spawn, &self.connect) {
-            (Some(f), _, _) => Some(Sink::File(f.clone())),
+    /// Where the Rerun recording goes, if anywhere: a file's recording goes to its staged
+    /// temporary `rrd_tmp` (renamed at the commit).
+    fn sink(&self, rrd_tmp: Option<&Path>) -> Option<Sink> {
+        match (rrd_tmp, self.spawn, &self.connect) {
+            (Some(f), _, _) => Some(Sink::File(f.to_path_buf())),
             (None, true, _) => Some(Sink::Spawn),
             (None, false, Some(a)) => Some(Sink::Connect(a.clone())),
             _ => None,
         }
+    }
+
+    /// Check every output path and stage its temporary, before any work.
+    fn outputs(&self) -> Result<Staged> {
+        let mut out = Outputs::new();
+        if let Some(p) = &self.scenario {
+            out.scenario(p);
+        }
+        let csv = self.csv.as_deref().map(|p| out.file("--csv", p)).transpose()?;
+        let rrd = self.rrd.as_deref().map(|p| out.file("--rrd", p)).transpose()?;
+        if let Some(id) = rrd {
+            // the recorder writes `.NAME.PID.partial` beside the path it is given, then renames
+            let tmp = out.tmp(id).to_path_buf();
+            let name = tmp.file_name().unwrap_or_default().to_string_lossy().to_string();
+            out.also_remove(
+                id,
+                tmp.with_file_name(format!(".{name}.{}.partial", std::process::id())),
+            );
+        }
+        let plots = self.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
+        Ok(Staged { out, csv, rrd, plots })
+    }
+}
+
+/// The staged outputs of a run.
+struct Staged {
+    out: Outputs,
+    csv: Option<FileId>,
+    rrd: Option<FileId>,
+    plots: Option<DirId>,
+}
+
+impl Staged {
+    fn rrd_tmp(&self) -> Option<PathBuf> {
+        self.rrd.map(|id| self.out.tmp(id).to_path_buf())
     }
 }
 
 /// Plan, simulate (recording what was asked for), write the files, print the report; exit 1
 /// if a check failed.
 pub fn run(a: Args) -> Result<ExitCode> {
-    if a.scenario
-        .as_deref()
-        .is_some_and(|p| crate::planar::robot_kind(p).is_some())
-    {
-        return planar(a);
+    if let Some(p) = &a.scenario {
+        crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
+        if crate::planar::robot_kind(p).is_some() {
+            return planar(a);
+        }
     }
     let sc = match (&a.scenario, a.set.is_empty()) {
         (Some(p), false) => {
-            let mut sc = crate::robust::load_with_sets(p, &a.set)?;
+            let mut sc = crate::edit::load_with_sets(p, &a.set)?;
             if let Some(t) = a.timing {
                 (sc.request.settings.timing, sc.spec.planner.timing) = (t.into(), t.into());
             }
@@ -75,6 +111,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         }
         _ => load(a.scenario.as_deref(), a.timing)?,
     };
+    let mut staged = a.outputs()?;
     let plan = sc.plan()?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.tf_s + sc.run.sim().settle_s);
     let steps = crate::long_run::steps(simulated_s, dt_s);
@@ -84,13 +121,23 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     let mut progress = crate::long_run::ProgressRecorder::new(steps, simulated_s);
     let mut memory = MemoryRecorder::new();
-    let mut rerun = match a.sink() {
+    let mut csv = match staged.csv {
+        Some(id) => Some(
+            CsvRecorder::new(staged.out.open(id)?)
+                .with_context(|| format!("writing {}", staged.out.shown(id).display()))?,
+        ),
+        None => None,
+    };
+    let mut rerun = match a.sink(staged.rrd_tmp().as_deref()) {
         Some(s) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, &plan)?),
         None => None,
     };
     let mut tee = Tee::default();
-    if a.csv.is_some() || a.plots.is_some() {
+    if a.plots.is_some() {
         tee.recorders.push(&mut memory);
+    }
+    if let Some(c) = csv.as_mut() {
+        tee.recorders.push(c);
     }
     if let Some(r) = rerun.as_mut() {
         tee.recorders.push(r as &mut dyn Recorder);
@@ -98,44 +145,43 @@ pub fn run(a: Args) -> Result<ExitCode> {
     if let Some(p) = progress.as_mut() {
         tee.recorders.push(p);
     }
-    crate::interrupt::install();
-    let outcome = match run_plan(&sc, plan, &mut tee) {
-        Ok(o) => o,
-        Err(e) => {
-            let time_s = match e {
-                ScenarioError::Sim {
-                    source: taut_sim::SimError::Interrupted { time_s },
-                    ..
-                } => time_s,
-                e => return Err(e.into()),
-            };
-            // the recorders go first: a Rerun file's temporary is removed, nothing is written
-            drop(tee);
-            drop(rerun);
-            eprintln!(
-                "{}: interrupted (Ctrl-C) at t = {time_s:.4} s of {simulated_s:.4} s simulated; nothing written",
-                sc.file
-            );
-            return Ok(ExitCode::from(crate::interrupt::EXIT_CODE));
-        }
-    };
+    let cooperation = crate::interrupt::cooperate();
+    let ran = run_plan(&sc, plan, &mut tee);
     drop(tee);
+    let interrupted_at = match &ran {
+        Err(ScenarioError::Sim {
+            source: taut_sim::SimError::Interrupted { time_s },
+            ..
+        }) => Some(format!("at t = {time_s:.4} s of {simulated_s:.4} s simulated")),
+        _ if crate::interrupt::requested() => Some(format!("after the run ({simulated_s:.4} s simulated)")),
+        _ => None,
+    };
+    if let Some(when) = interrupted_at {
+        // the recorders go first (a Rerun file's temporary is removed), then the staged outputs
+        drop((rerun, csv, staged));
+        return Ok(crate::interrupt::report(&format!(
+            "{}: interrupted ({}) {when}; nothing written",
+            sc.file,
+            crate::interrupt::signal_name()
+        )));
+    }
+    drop(cooperation);
+    let outcome = ran?;
     if let Some(r) = rerun {
         r.finish_recording()?;
     }
-    if let Some(file) = &a.csv {
-        let mut bytes = Vec::new();
-        memory.write_csv(&mut bytes)?;
-        write_atomic(file, &bytes).with_context(|| format!("writing {}", file.display()))?;
+    if let (Some(c), Some(id)) = (csv, staged.csv) {
+        c.finish_file()
+            .with_context(|| format!("writing {}", staged.out.shown(id).display()))?;
     }
-    if let Some(dir) = &a.plots {
+    if let Some(dir) = staged.plots {
         let name = &sc.spec.name;
         let mut figs =
             crate::plots::plan_figures(name, &sc.robot, &outcome.plan).map_err(anyhow::Error::msg)?;
         figs.extend(crate::plots::run_figures(name, &sc.plant, &memory.samples).map_err(anyhow::Error::msg)?);
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
+        staged.out.figures(dir, figs);
     }
+    staged.out.commit()?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&outcome.json(&sc))?);
     } else {
@@ -158,16 +204,19 @@ fn planar(a: Args) -> Result<ExitCode> {
             sc.file
         );
     }
+    let mut staged = a.outputs()?;
     let (plan, result, summary) = crate::planar::run(&sc)?;
-    // post hoc, from the run's samples: the file appears only now, after a run that completed
-    if let Some(sink) = a.sink() {
+    // post hoc, from the run's samples: the file appears only at the commit, after a run that
+    // completed
+    if let Some(sink) = a.sink(staged.rrd_tmp().as_deref()) {
         taut_telemetry::planar::record_planar(sink, &sc.spec.name, &sc.robot, &plan, &result)?;
     }
-    if let Some(file) = &a.csv {
-        write_atomic(file, crate::planar::ticks_csv(&result).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
+    if let Some(id) = staged.csv {
+        staged
+            .out
+            .write(id, crate::planar::ticks_csv(&result).as_bytes())?;
     }
-    if let Some(dir) = &a.plots {
+    if let Some(dir) = staged.plots {
         let path: Vec<(f64, f64)> = result
             .samples
             .iter()
@@ -179,9 +228,9 @@ fn planar(a: Args) -> Result<ExitCode> {
             &sc.robot,
             &result.samples,
         ));
-        crate::plots::write_figures(dir, &figs)
-            .with_context(|| format!("writing figures into {}", dir.display()))?;
+        staged.out.figures(dir, figs);
     }
+    staged.out.commit()?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {

@@ -1,7 +1,7 @@
 //! `taut sew`: map the static equilibrium workspace of a robot file.
 
-use crate::output::write_atomic;
-use anyhow::{Context, Result};
+use crate::output::Outputs;
+use anyhow::Result;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use taut_robot::prelude::*;
@@ -29,17 +29,18 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let (nx, ny) = (a.nx, a.ny);
     anyhow::ensure!((2..=2000).contains(&nx), "--nx {nx}: must be between 2 and 2000");
     anyhow::ensure!((2..=2000).contains(&ny), "--ny {ny}: must be between 2 and 2000");
-    if std::fs::read_to_string(&a.robot)
-        .ok()
-        .and_then(|t| taut_robot::planar::kind_of(&t))
-        .is_some()
-    {
+    let text = crate::input::read_text(&a.robot, crate::input::MAX_TEXT_BYTES)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", a.robot.display()))?;
+    let mut out = Outputs::new();
+    out.input(format!("the robot file {}", a.robot.display()), &a.robot);
+    let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
+    if taut_robot::planar::kind_of(&text).is_some() {
         let robot = taut_robot::planar::PlanarRobot::load(&a.robot)?;
         let map = robot.static_workspace(nx, ny);
-        if let Some(file) = &a.csv {
-            write_atomic(file, crate::sew::planar::csv(&robot, &map).as_bytes())
-                .with_context(|| format!("writing {}", file.display()))?;
+        if let Some(id) = csv {
+            out.write(id, crate::sew::planar::csv(&robot, &map).as_bytes())?;
         }
+        out.commit()?;
         if a.json {
             println!(
                 "{}",
@@ -52,10 +53,10 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     let robot = Robot::load(&a.robot)?;
     let map = sew_map(&robot, nx, ny);
-    if let Some(file) = &a.csv {
-        write_atomic(file, crate::sew::csv(&map).as_bytes())
-            .with_context(|| format!("writing {}", file.display()))?;
+    if let Some(id) = csv {
+        out.write(id, crate::sew::csv(&map).as_bytes())?;
     }
+    out.commit()?;
     if a.json {
         println!(
             "{}",

@@ -1,12 +1,14 @@
 //! `taut sweep`: a grid or Monte Carlo design over scenario keys, run in parallel, sharded.
 
-use crate::output::write_atomic;
-use crate::sweep::{Shard, Sweep, Vary};
-use anyhow::{Context, Result};
+use crate::output::Outputs;
+use crate::sweep::{Design, Shard, Sweep, Vary};
+use anyhow::Result;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Scenario TOML file.
     scenario: PathBuf,
@@ -14,46 +16,63 @@ pub struct Args {
     #[arg(long, required = true)]
     vary: Vec<Vary>,
     /// Monte Carlo: N uniform samples in the ranges instead of a grid.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::count)]
     samples: Option<usize>,
     /// Seed of the Monte Carlo samples.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::seed)]
     seed: u64,
     /// Run only the K-th of N slices (1-based), for array jobs; slices' CSVs concatenate.
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     shard: Option<Shard>,
     /// CSV output (default: stdout). Only slice 1 writes the header.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
 }
 
-/// Check the sweep, run this slice of it, write the CSV and the worst cases; exit 1 unless
-/// every run passed.
+/// Check the sweep, run this slice of it chunk by chunk (its CSV rows written as each chunk
+/// finishes), print the worst cases; exit 1 unless every run passed.
 pub fn run(a: Args) -> Result<ExitCode> {
+    crate::input::preflight_scenario(&a.scenario).map_err(anyhow::Error::msg)?;
     let sweep = Sweep::new(&a.scenario, a.vary, a.samples)?;
-    let all = crate::sweep::design(&sweep.vary, a.samples, a.seed);
+    let mut out = Outputs::new();
+    out.scenario(&a.scenario);
+    let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
+    let design = Design {
+        vary: sweep.vary.clone(),
+        samples: a.samples,
+        seed: a.seed,
+    };
     let shard = a.shard.unwrap_or(Shard { k: 1, n: 1 });
-    let range = shard.range(all.len());
-    let runs: Vec<(usize, Vec<f64>)> = range.clone().map(|i| (i, all[i].clone())).collect();
-    let bar = crate::progress::bar(runs.len(), "runs");
+    let range = shard.range(design.len());
+    let bar = crate::progress::bar(range.len(), "runs");
     eprintln!(
         "sweep of {} runs; slice {}/{} runs {}..{}",
-        all.len(),
+        design.len(),
         shard.k,
         shard.n,
         range.start,
         range.end
     );
-    let rows = sweep.run(&runs, &|| bar.inc(1));
-    bar.finish_and_clear();
-    let table = sweep.csv(&rows, shard.k == 1);
-    match &a.csv {
-        Some(f) => write_atomic(f, table.as_bytes()).with_context(|| format!("writing {}", f.display()))?,
-        None => print!("{}", table.into_string()),
+    let mut sink: Box<dyn Write> = match csv {
+        Some(id) => Box::new(std::io::BufWriter::new(out.open(id)?)),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    if shard.k == 1 {
+        sink.write_all(sweep.csv_header().as_bytes())?;
     }
-    eprint!("{}", sweep.summary(&rows));
-    let all_ok = rows.iter().all(|r| r.outcome.as_ref().is_ok_and(|o| o.passed));
-    Ok(if all_ok {
+    let tally = sweep.run_streamed(&design, range, &|| bar.inc(1), &mut |rows| {
+        sink.write_all(sweep.csv(rows, false).as_bytes())
+    });
+    let flushed = tally.and_then(|t| sink.flush().map(|_| t));
+    drop(sink);
+    bar.finish_and_clear();
+    let tally = flushed.map_err(|e| match csv {
+        Some(id) => anyhow::anyhow!("--csv {}: cannot write: {e}", out.shown(id).display()),
+        None => anyhow::anyhow!("cannot write the CSV to stdout: {e}"),
+    })?;
+    out.commit()?;
+    eprint!("{}", sweep.summary(&tally));
+    Ok(if tally.all_passed() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

@@ -40,23 +40,9 @@ pub use model::{Band, Figure, Limit, Panel, Series};
 pub use sew::sew_figure;
 pub use svg::{today, Rgb};
 
-use crate::output::write_atomic;
 pub use planar::{planar_plan_figures, planar_run_figures};
-use std::path::{Path, PathBuf};
 use taut_planner::Plan;
 use taut_robot::Robot;
-
-/// Write figures into `dir` (created if missing), atomically each; returns the files written.
-pub fn write_figures(dir: &Path, figures: &[(String, String)]) -> std::io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let mut written = Vec::new();
-    for (file, svg) in figures {
-        let p = dir.join(file);
-        write_atomic(&p, svg.as_bytes())?;
-        written.push(p);
-    }
-    Ok(written)
-}
 
 /// The plan's figures: envelopes and the SEW map with the path.
 pub fn plan_figures(name: &str, robot: &Robot, plan: &Plan) -> Result<Vec<(String, String)>, String> {

@@ -71,7 +71,7 @@ pub fn tune(
             });
             return None;
         };
-        let recs = study.run(&plan, seed, 0..samples, Some(m), false, progress);
+        let recs = study.run(&plan, seed, 0..samples, Some(m), None, progress);
         simulations += samples;
         // a sample that cannot run counts as slack (conservative)
         let k = recs
@@ -87,8 +87,8 @@ pub fn tune(
         });
         Some((plan.tf_s, k, ci))
     };
-    let nominal_min = study.base.request.bounds.min_n();
-    let nominal_tf = study.base.plan().map_err(|e| e.to_string())?.tf_s;
+    let nominal_min = study.base().request.bounds.min_n();
+    let nominal_tf = study.base().plan().map_err(|e| e.to_string())?.tf_s;
     let (tf0, k0, ci0) = eval(nominal_min, &mut steps).ok_or("the nominal scenario does not plan")?;
     let (mut lo, mut hi, mut best) = (nominal_min, nominal_min, (tf0, k0, ci0));
     if ci0[1] > target {

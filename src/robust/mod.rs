@@ -8,28 +8,38 @@
 pub mod command;
 pub mod dist;
 pub mod margin;
+pub mod part;
 pub mod plots;
 pub mod spec;
 pub mod stats;
 pub mod summary;
 
+use crate::edit::{Assignment, Editable};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
-use crate::sweep::set_key;
 use dist::Distribution;
+pub use part::{merge, Meta, Partial, Record};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use spec::{UncertaintyError, PLANT_TABLE};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 pub use summary::{replay_command, summarize, CableStats, Summary, Worst, Q3};
 use taut_planner::Plan;
 use taut_sim::rng::{splitmix64, Rng};
 use taut_sim::{Recorder, TickSample};
 use thiserror::Error;
 
-/// Most samples of a study.
-pub const MAX_SAMPLES: usize = 10_000_000;
+/// Most samples of a study: its records (about 150 bytes each) and a shard's JSON (about 250
+/// bytes each) stay within a few hundred megabytes.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Most samples of a study with `--plots` (which keeps every sample's error series, at most
+/// [`SERIES_POINTS`] values each, for the quantiles over time: 100 000 x 600 x 8 bytes = 480 MB).
+pub const MAX_PLOT_SAMPLES: usize = 100_000;
+
+/// Most points kept of a sample's tracking-error series for the quantile figure.
+pub const SERIES_POINTS: usize = 600;
 
 /// A study that cannot start.
 #[derive(Debug, Error)]
@@ -65,11 +75,8 @@ pub fn uniform_draw(seed: u64, k: usize, j: usize) -> f64 {
 /// A scenario file with its `[uncertainty]` table checked.
 #[derive(Debug, Clone)]
 pub struct Study {
-    doc: toml::Table,
-    /// The file as given on the command line (samples load as if they were this file).
-    pub path: PathBuf,
-    /// The nominal scenario.
-    pub base: Scenario,
+    /// The file (samples load as copies of it with their `[plant]` keys set).
+    pub edit: Editable,
     /// The distributions, in sorted key order.
     pub keys: Vec<(String, Distribution)>,
 }
@@ -79,26 +86,15 @@ impl Study {
     /// and the scenario must load with the key at both ends of its distribution's support
     /// (infinite ends as `-+f64::MAX`), so no sample can be an invalid plant.
     pub fn load(path: &Path) -> Result<Study, RobustError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
-        let base = Scenario::load_text(&text, path)?;
-        let doc: toml::Table = toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError::Syntax {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let keys: Vec<(String, Distribution)> = spec::parse(&base.spec.uncertainty)?.into_iter().collect();
+        let edit = Editable::load(path)?;
+        let keys: Vec<(String, Distribution)> =
+            spec::parse(&edit.base.spec.uncertainty)?.into_iter().collect();
         if keys.is_empty() {
-            return Err(RobustError::Empty { file });
+            return Err(RobustError::Empty {
+                file: edit.base.file.clone(),
+            });
         }
-        let study = Study {
-            doc,
-            path: path.to_path_buf(),
-            base,
-            keys,
-        };
+        let study = Study { edit, keys };
         let nominal: Vec<Option<f64>> = vec![None; study.keys.len()];
         for (j, (key, d)) in study.keys.iter().enumerate() {
             for end in d.support() {
@@ -123,6 +119,19 @@ impl Study {
         Ok(study)
     }
 
+    /// The nominal scenario.
+    pub fn base(&self) -> &Scenario {
+        &self.edit.base
+    }
+
+    /// The stride of the error series kept for `plan`'s quantile figure: at most
+    /// [`SERIES_POINTS`] of its control ticks.
+    pub fn series_stride(&self, plan: &Plan) -> usize {
+        let sim = self.edit.base.run.sim();
+        let ticks = ((plan.tf_s + sim.settle_s) * sim.control_rate_hz).ceil() + 1.0;
+        ((ticks / SERIES_POINTS as f64).ceil() as usize).max(1)
+    }
+
     /// The key names, sorted.
     pub fn key_names(&self) -> Vec<String> {
         self.keys.iter().map(|(k, _)| k.clone()).collect()
@@ -143,21 +152,26 @@ impl Study {
         values: &[Option<f64>],
         tension_min_n: Option<f64>,
     ) -> Result<Scenario, ScenarioError> {
-        let mut doc = self.doc.clone();
-        let bad = |reason: String| ScenarioError::Syntax {
-            file: self.path.display().to_string(),
-            message: reason,
-        };
-        for ((key, _), v) in self.keys.iter().zip(values) {
-            if let Some(v) = v {
-                set_key(&mut doc, &format!("{PLANT_TABLE}.{key}"), *v).map_err(bad)?;
-            }
-        }
+        let mut sets: Vec<Assignment> = self
+            .keys
+            .iter()
+            .zip(values)
+            .filter_map(|((key, _), v)| {
+                v.map(|value| Assignment {
+                    key: format!("{PLANT_TABLE}.{key}"),
+                    value,
+                    origin: format!("uncertainty.{key}"),
+                })
+            })
+            .collect();
         if let Some(t) = tension_min_n {
-            set_key(&mut doc, "limits.tension_min_n", t).map_err(bad)?;
+            sets.push(Assignment {
+                key: "limits.tension_min_n".into(),
+                value: t,
+                origin: "the margin search's limits.tension_min_n".into(),
+            });
         }
-        let text = toml::to_string(&doc).map_err(|e| bad(e.to_string()))?;
-        Scenario::load_text(&text, &self.path)
+        self.edit.scenario(&sets)
     }
 
     /// The scenario of one sample (`values` in key order), with the planner's lower tension bound
@@ -170,30 +184,33 @@ impl Study {
     /// The nominal scenario with the planner's lower tension bound replaced.
     pub fn nominal(&self, tension_min_n: Option<f64>) -> Result<Scenario, ScenarioError> {
         match tension_min_n {
-            None => Ok(self.base.clone()),
+            None => Ok(self.edit.base.clone()),
             Some(_) => self.scenario_opt(&vec![None; self.keys.len()], tension_min_n),
         }
     }
 
     /// Simulate `plan` (the nominal plan) on the plant of each sample in `indices`, in parallel;
-    /// `progress` is told after each. With `series`, the tracking error at every control tick is
-    /// kept too (for the quantiles over time).
+    /// `progress` is told after each. With `series = Some(stride)`, the tracking error at every
+    /// `stride`-th control tick is kept too (for the quantiles over time; [`Study::series_stride`]).
     pub fn run(
         &self,
         plan: &Plan,
         seed: u64,
         indices: std::ops::Range<usize>,
         tension_min_n: Option<f64>,
-        series: bool,
+        series: Option<usize>,
         progress: &(dyn Fn() + Sync),
     ) -> Vec<(Record, Vec<f64>)> {
         indices
             .into_par_iter()
             .map(|k| {
                 let values = self.params(seed, k);
-                let mut rec = ErrorSeries::default();
+                let mut rec = ErrorSeries {
+                    stride: series.unwrap_or(1).max(1),
+                    ..ErrorSeries::default()
+                };
                 let outcome = self.scenario(&values, tension_min_n).and_then(|sc| {
-                    if series {
+                    if series.is_some() {
                         simulate_sample(&sc, plan, &mut rec)
                     } else {
                         simulate_sample(&sc, plan, &mut taut_sim::NullRecorder)
@@ -215,7 +232,7 @@ impl Study {
                         tension_min_n: None,
                         slack: [false; 2],
                         tracking_error_max_m: None,
-                        error: Some(cause(&e)),
+                        error: Some(part::short_error(cause(&e))),
                     },
                 };
                 (record, rec.error_m)
@@ -231,13 +248,8 @@ pub fn simulate_sample(
     plan: &Plan,
     recorder: &mut dyn Recorder,
 ) -> Result<RunSummary, ScenarioError> {
-    let result =
-        taut_sim::simulate_plant(&sc.plant, &sc.robot, plan, &sc.run, recorder).map_err(|source| {
-            ScenarioError::Sim {
-                file: sc.file.clone(),
-                source,
-            }
-        })?;
+    let result = taut_sim::simulate_plant(&sc.plant, &sc.robot, plan, &sc.run, recorder)
+        .map_err(|e| sc.sim_error(e))?;
     Ok(RunSummary::new(plan, &result, sc.run.sim().dt_s, &sc.spec.checks))
 }
 
@@ -247,179 +259,21 @@ fn cause(e: &ScenarioError) -> String {
     s.split_once(": ").map(|(_, r)| r.to_string()).unwrap_or(s)
 }
 
-/// The true tracking error `|x_planned - x_true|` at every control tick, m.
+/// The true tracking error `|x_planned - x_true|` at every `stride`-th control tick, m.
 #[derive(Default)]
 struct ErrorSeries {
-    time_s: Vec<f64>,
+    stride: usize,
+    ticks: usize,
     error_m: Vec<f64>,
 }
 
 impl Recorder for ErrorSeries {
     fn tick(&mut self, s: &TickSample) {
-        self.time_s.push(s.time_s);
-        self.error_m.push((s.planned_x_m - s.true_x_m).norm());
-    }
-}
-
-/// Numbers of a partial result as strings in Rust's shortest round-trip form, read back with
-/// `str::parse` (exact): a JSON number read by serde_json can be one ulp off, and a merged
-/// study must give the unsharded summary bit for bit.
-mod exact {
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    fn text(x: f64) -> String {
-        format!("{x:?}")
-    }
-    fn num<E: serde::de::Error>(s: &str) -> Result<f64, E> {
-        s.parse().map_err(|_| E::custom(format!("{s:?} is not a number")))
-    }
-    pub mod vec {
-        use super::*;
-        pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
-            v.iter().map(|&x| text(x)).collect::<Vec<_>>().serialize(s)
+        if self.ticks % self.stride == 0 {
+            self.error_m.push((s.planned_x_m - s.true_x_m).norm());
         }
-        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
-            Vec::<String>::deserialize(d)?.iter().map(|x| num(x)).collect()
-        }
+        self.ticks += 1;
     }
-    pub mod opt {
-        use super::*;
-        pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
-            v.map(text).serialize(s)
-        }
-        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-            Option::<String>::deserialize(d)?.map(|x| num(&x)).transpose()
-        }
-    }
-    pub mod opt_pair {
-        use super::*;
-        pub fn serialize<S: Serializer>(v: &Option<[f64; 2]>, s: S) -> Result<S::Ok, S::Error> {
-            v.map(|p| p.map(text)).serialize(s)
-        }
-        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
-            match Option::<Vec<String>>::deserialize(d)? {
-                None => Ok(None),
-                Some(v) if v.len() == 2 => Ok(Some([num(&v[0])?, num(&v[1])?])),
-                Some(_) => Err(D::Error::custom("expected two numbers")),
-            }
-        }
-    }
-}
-
-/// What one sample gave: the raw record that shards write and `merge` reads.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Record {
-    /// The sample's index k in `0..samples`.
-    pub index: usize,
-    /// Its parameter values, in sorted key order.
-    #[serde(with = "exact::vec")]
-    pub params: Vec<f64>,
-    /// Minimum simulated tension of each cable, N (none if the sample could not run).
-    #[serde(with = "exact::opt_pair")]
-    pub tension_min_n: Option<[f64; 2]>,
-    /// Whether each cable went slack.
-    pub slack: [bool; 2],
-    #[serde(with = "exact::opt")]
-    pub tracking_error_max_m: Option<f64>,
-    /// Why the sample could not run.
-    pub error: Option<String>,
-}
-
-/// What identifies a study: a shard's records merge only with the same study's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Meta {
-    /// Scenario name.
-    pub scenario: String,
-    /// The scenario file as given on the command line.
-    pub file: String,
-    pub seed: u64,
-    pub samples: usize,
-    /// The uncertain `[plant]` keys, sorted.
-    pub keys: Vec<String>,
-}
-
-/// A shard's output: the study's identity, its slice and its raw records.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Partial {
-    pub taut_robust_partial: u32,
-    pub meta: Meta,
-    /// `[K, N]`.
-    pub shard: [usize; 2],
-    pub records: Vec<Record>,
-}
-
-/// Merge shards of one study: same identity, and together every sample exactly once.
-pub fn merge(parts: &[(String, Partial)]) -> Result<(Meta, Vec<Record>), String> {
-    let (first_name, first) = parts.first().ok_or("no partial results given")?;
-    let meta = first.meta.clone();
-    let mut seen = vec![false; meta.samples];
-    let mut records = Vec::with_capacity(meta.samples);
-    for (name, p) in parts {
-        if p.meta != meta {
-            return Err(format!(
-                "{name}: a shard of another study than {first_name} (scenario, file, seed, samples or keys differ)"
-            ));
-        }
-        for r in &p.records {
-            if r.index >= meta.samples || seen[r.index] {
-                return Err(format!(
-                    "{name}: sample {} is out of range or given twice",
-                    r.index
-                ));
-            }
-            seen[r.index] = true;
-            records.push(r.clone());
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        let missing = seen.iter().filter(|s| !**s).count();
-        return Err(format!(
-            "{missing} of {} samples are missing (the first is {k}): give every shard",
-            meta.samples
-        ));
-    }
-    Ok((meta, records))
-}
-
-/// `KEY=V` of `taut run --set`.
-fn parse_set(s: &str) -> Result<(String, f64), String> {
-    let (k, v) = s
-        .split_once('=')
-        .ok_or_else(|| format!("--set {s:?}: expected KEY=V, e.g. plant.payload_mass_kg=2.1"))?;
-    let v: f64 = v
-        .trim()
-        .parse()
-        .ok()
-        .filter(|x: &f64| x.is_finite())
-        .ok_or_else(|| format!("--set {s:?}: the value {v:?} is not a finite number"))?;
-    let k = k.trim();
-    if k.is_empty() || k.split('.').any(|p| p.is_empty()) {
-        return Err(format!(
-            "--set {s:?}: the key must be a dotted scenario key such as plant.payload_mass_kg"
-        ));
-    }
-    Ok((k.to_string(), v))
-}
-
-/// The scenario at `path` with each `KEY=V` of `sets` written into it first (`taut run --set`,
-/// the replay of a `taut robust` sample): loaded exactly like a sample of a study.
-pub fn load_with_sets(path: &Path, sets: &[String]) -> anyhow::Result<Scenario> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-        file: file.clone(),
-        reason: e.to_string(),
-    })?;
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError::Syntax {
-        file: file.clone(),
-        message: e.to_string(),
-    })?;
-    for s in sets {
-        let (k, v) = parse_set(s).map_err(anyhow::Error::msg)?;
-        set_key(&mut doc, &k, v).map_err(|e| anyhow::anyhow!("--set {s:?}: {e}"))?;
-    }
-    let text = toml::to_string(&doc)?;
-    Ok(Scenario::load_text(&text, path)?)
 }
 
 /// Samples of the `checks.slack_probability_max` study when `checks.robust_samples` is unset.
@@ -434,9 +288,9 @@ pub fn check(path: &Path, sc: &Scenario) -> Result<Option<crate::checks::CheckOu
     };
     let n = sc.spec.checks.robust_samples.unwrap_or(CHECK_SAMPLES);
     let study = Study::load(path).map_err(|e| format!("checks.slack_probability_max: {e}"))?;
-    let plan = study.base.plan().map_err(|e| e.to_string())?;
+    let plan = study.base().plan().map_err(|e| e.to_string())?;
     let recs: Vec<Record> = study
-        .run(&plan, 1, 0..n, None, false, &|| {})
+        .run(&plan, 1, 0..n, None, None, &|| {})
         .into_iter()
         .map(|r| r.0)
         .collect();

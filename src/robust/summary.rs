@@ -60,6 +60,13 @@ pub struct Summary {
     pub worst: Option<Worst>,
     /// The first errors (at most 3), `index: message`.
     pub error_messages: Vec<String>,
+    /// `checks.slack_probability_max` of the scenario over these samples, if it has one.
+    pub check: Option<crate::checks::CheckOutcome>,
+    /// Whether the samples that could not run were allowed (`--allow-sample-errors`).
+    pub allow_sample_errors: bool,
+    /// The verdict (exit code 0): some sample ran, no sample failed to run (unless allowed), and
+    /// the check (if any) passed.
+    pub passed: bool,
 }
 
 /// `taut run FILE --set plant.KEY=V ...`: the run of one sample. Values print in Rust's shortest
@@ -121,12 +128,18 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
             cable: c,
             replay: replay_command(meta, &r.params),
         });
+    let check = meta
+        .slack_probability_max
+        .map(|limit| super::slack_check(records, limit));
+    let errors = recs.len() - n;
+    let passed =
+        n > 0 && (errors == 0 || meta.allow_sample_errors) && check.as_ref().is_none_or(|c| c.passed);
     Summary {
         scenario: meta.scenario.clone(),
         file: meta.file.clone(),
         seed: meta.seed,
         samples: recs.len(),
-        errors: recs.len() - n,
+        errors,
         slack_probability: frac(any),
         slack_probability_ci95: stats::wilson_interval(any, n, stats::Z95),
         per_cable,
@@ -137,6 +150,9 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
             .filter_map(|r| r.error.as_ref().map(|e| format!("{}: {e}", r.index)))
             .take(3)
             .collect(),
+        check,
+        allow_sample_errors: meta.allow_sample_errors,
+        passed,
     }
 }
 
@@ -144,17 +160,31 @@ impl Summary {
     /// The readable report.
     pub fn text(&self) -> String {
         let mut s = format!(
-            "robust       {} ({}), {} samples, seed {}{}\n",
-            self.scenario,
-            self.file,
-            self.samples,
-            self.seed,
-            if self.errors > 0 {
-                format!(", {} could not run", self.errors)
-            } else {
-                String::new()
-            }
+            "robust       {} ({}), {} samples, seed {}\n",
+            self.scenario, self.file, self.samples, self.seed,
         );
+        if self.errors > 0 {
+            let ran = self.samples - self.errors;
+            let verdict = if ran == 0 {
+                "no sample ran: the study has no result".to_string()
+            } else {
+                format!(
+                    "the statistics below are over the {ran} that ran; {}",
+                    if self.allow_sample_errors {
+                        "allowed by --allow-sample-errors"
+                    } else {
+                        "the study fails (--allow-sample-errors accepts them)"
+                    }
+                )
+            };
+            s += &format!(
+                "errors       {} of {} samples could not run: {verdict}\n",
+                self.errors, self.samples
+            );
+            for e in &self.error_messages {
+                s += &format!("error        sample {e}\n");
+            }
+        }
         s += &format!(
             "slack        P = {:.4} (95 % CI [{:.4}, {:.4}]) any cable\n",
             self.slack_probability, self.slack_probability_ci95[0], self.slack_probability_ci95[1]
@@ -192,9 +222,15 @@ impl Summary {
                 w.index, w.min_tension_n, w.cable, w.replay
             );
         }
-        for e in &self.error_messages {
-            s += &format!("error        sample {e}\n");
+        if let Some(c) = &self.check {
+            s += &format!(
+                "check        {}  slack_probability_max: 95 % upper end {} limit {}\n",
+                if c.passed { "pass" } else { "FAIL" },
+                c.value,
+                c.limit
+            );
         }
+        s += &format!("result       {}\n", if self.passed { "PASS" } else { "FAIL" });
         s
     }
 }

@@ -1,0 +1,222 @@
+//! A scenario file with numeric keys set: `taut run --set`, `taut sweep --vary` and the samples of
+//! `taut robust` all load a copy of the file with some dotted keys replaced. The file itself is
+//! checked first (errors point into it, with line and column); an error that only the copy has
+//! names the flag and the key that caused it, never a position in the copy.
+
+use crate::scenario::{Scenario, ScenarioError};
+use std::path::{Path, PathBuf};
+
+/// Longest dotted key accepted from the command line, characters.
+pub const MAX_KEY_LEN: usize = 200;
+/// Most parts of a dotted key (every numeric scenario key has two: `table.key`).
+pub const MAX_KEY_DEPTH: usize = 4;
+
+/// Check a dotted scenario key given with `flag` (`--set`, `--vary`): non-empty parts, at most
+/// [`MAX_KEY_LEN`] characters and [`MAX_KEY_DEPTH`] parts, and not in `[uncertainty]` (which holds
+/// distributions, not numbers).
+pub fn check_key(flag: &str, key: &str, example: &str) -> Result<(), String> {
+    let shown: String = key.chars().take(60).collect();
+    let shown = if shown.len() < key.len() {
+        format!("{shown}...")
+    } else {
+        shown
+    };
+    if key.len() > MAX_KEY_LEN {
+        return Err(format!(
+            "{flag} `{shown}`: the key has {} characters, more than {MAX_KEY_LEN}; scenario keys are `table.key`, \
+             e.g. {example}",
+            key.len()
+        ));
+    }
+    let depth = key.split('.').count();
+    if depth > MAX_KEY_DEPTH {
+        return Err(format!(
+            "{flag} `{shown}`: the key has {depth} dotted parts, more than {MAX_KEY_DEPTH}; scenario keys are \
+             `table.key`, e.g. {example}"
+        ));
+    }
+    if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
+        return Err(format!(
+            "{flag} `{shown}`: the key must be a dotted scenario key such as {example}"
+        ));
+    }
+    if key.split('.').next() == Some("uncertainty") {
+        return Err(format!(
+            "{flag} `{shown}`: [uncertainty] holds distributions, not numbers; edit the file, or set the \
+             [plant] key itself (plant.{})",
+            key.split('.').nth(1).unwrap_or("KEY")
+        ));
+    }
+    Ok(())
+}
+
+/// Set a dotted key in a TOML document, creating tables as needed. Whole numbers go in as
+/// integers, which integer keys (`grid_points`, `seed`) need and float keys accept.
+pub fn set_key(doc: &mut toml::Table, key: &str, value: f64) -> Result<(), String> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut t = doc;
+    for p in &parts[..parts.len() - 1] {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("`{p}` is not a table in the scenario"))?;
+    }
+    let last = parts[parts.len() - 1];
+    let v = if value.fract() == 0.0 && value.abs() < 9.0e15 {
+        toml::Value::Integer(value as i64)
+    } else {
+        toml::Value::Float(value)
+    };
+    t.insert(last.to_string(), v);
+    Ok(())
+}
+
+/// A scenario file, checked, ready for copies with keys set.
+#[derive(Debug, Clone)]
+pub struct Editable {
+    doc: toml::Table,
+    /// The file as given (copies load as if they were this file: robot paths resolve from it).
+    pub path: PathBuf,
+    /// The file as it is.
+    pub base: Scenario,
+}
+
+/// One key set in a copy, and where it came from (`--set plant.payload_mass_kg=2.1`), for messages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    pub key: String,
+    pub value: f64,
+    pub origin: String,
+}
+
+impl Editable {
+    /// Read and load the file (its own errors point into it).
+    pub fn load(path: &Path) -> Result<Editable, ScenarioError> {
+        let text = crate::scenario::read(path)?;
+        let base = Scenario::load_text(&text, path)?;
+        let doc = crate::scenario::document(&text, &base.file)?;
+        Ok(Editable {
+            doc,
+            path: path.to_path_buf(),
+            base,
+        })
+    }
+
+    fn copy(&self, sets: &[Assignment]) -> Result<String, ScenarioError> {
+        let mut doc = self.doc.clone();
+        for a in sets {
+            set_key(&mut doc, &a.key, a.value).map_err(|e| self.error(a, &e))?;
+        }
+        toml::to_string(&doc).map_err(|e| ScenarioError::Syntax {
+            file: self.base.file.clone(),
+            message: format!("the copy with {} set: {e}", origins(sets)),
+        })
+    }
+
+    fn error(&self, a: &Assignment, reason: &str) -> ScenarioError {
+        ScenarioError::Syntax {
+            file: self.base.file.clone(),
+            message: format!("{}: {reason}", a.origin),
+        }
+    }
+
+    /// The scenario with `sets` applied. A key that is not a scenario key, or a value of the wrong
+    /// type for its key, is reported under the assignment that caused it.
+    pub fn scenario(&self, sets: &[Assignment]) -> Result<Scenario, ScenarioError> {
+        let text = self.copy(sets)?;
+        match Scenario::load_text(&text, &self.path) {
+            Err(ScenarioError::Syntax { .. }) => Err(self.culprit(sets, &text)),
+            r => r,
+        }
+    }
+
+    /// The assignment whose copy alone does not parse (the file itself does), with serde's
+    /// message without the copy's positions.
+    fn culprit(&self, sets: &[Assignment], text: &str) -> ScenarioError {
+        let parse = |t: &str| toml::from_str::<crate::scenario::ScenarioFile>(t).err();
+        for a in sets {
+            if let Ok(text) = self.copy(std::slice::from_ref(a)) {
+                if let Some(e) = parse(&text) {
+                    return self.error(a, e.message().trim_end());
+                }
+            }
+        }
+        ScenarioError::Syntax {
+            file: self.base.file.clone(),
+            message: format!(
+                "{}: {}",
+                origins(sets),
+                parse(text)
+                    .map(|e| e.message().trim_end().to_string())
+                    .unwrap_or_default()
+            ),
+        }
+    }
+}
+
+/// `KEY=V` of `taut run --set`.
+pub fn parse_set(s: &str) -> Result<Assignment, String> {
+    let example = "plant.payload_mass_kg";
+    let shown: String = s.chars().take(80).collect();
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("--set {shown:?}: expected KEY=V, e.g. {example}=2.1"))?;
+    let k = k.trim();
+    check_key("--set", k, example)?;
+    let value: f64 = v
+        .trim()
+        .parse()
+        .ok()
+        .filter(|x: &f64| x.is_finite())
+        .ok_or_else(|| format!("--set {k}={}: the value is not a finite number", v.trim()))?;
+    Ok(Assignment {
+        key: k.to_string(),
+        value,
+        origin: format!("--set {k}={}", v.trim()),
+    })
+}
+
+/// The scenario at `path` with each `KEY=V` of `sets` written into it first (`taut run --set`,
+/// the replay of a `taut robust` sample): loaded exactly like a sample of a study. A key given
+/// twice is refused (which value would count is not obvious).
+pub fn load_with_sets(path: &Path, sets: &[String]) -> anyhow::Result<Scenario> {
+    let sets = sets
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(anyhow::Error::msg)?;
+    for (i, a) in sets.iter().enumerate() {
+        if let Some(b) = sets[..i].iter().find(|b| b.key == a.key) {
+            anyhow::bail!("{} and {}: the key `{}` is set twice", b.origin, a.origin, a.key);
+        }
+    }
+    Ok(Editable::load(path)?.scenario(&sets)?)
+}
+
+fn origins(sets: &[Assignment]) -> String {
+    sets.iter()
+        .map(|a| a.origin.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_are_bounded_and_uncertainty_is_refused() {
+        let ex = "plant.payload_mass_kg";
+        assert!(check_key("--set", "plant.payload_mass_kg", ex).is_ok());
+        let deep = vec!["a"; 20_000].join(".");
+        let e = check_key("--set", &deep, ex).unwrap_err();
+        assert!(e.contains("characters") && e.len() < 400, "{e}");
+        let e = check_key("--vary", "a.b.c.d.e", ex).unwrap_err();
+        assert!(e.contains("5 dotted parts"), "{e}");
+        assert!(check_key("--set", "a..b", ex).unwrap_err().contains("dotted"));
+        let e = check_key("--set", "uncertainty.payload_mass_kg", ex).unwrap_err();
+        assert!(e.contains("plant.payload_mass_kg"), "{e}");
+    }
+}
