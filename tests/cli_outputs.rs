@@ -204,3 +204,29 @@ fn a_successful_run_writes_every_output_and_no_temporary() {
     assert!(std::fs::read_dir(d.join("figs/new")).unwrap().count() >= 5);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The README states the exit codes and the output promises once, and they are the ones the
+/// tests above and `tests/cli_signals.rs` check: 0, 1, 2, 130, 143; nothing written on 2, 130,
+/// 143; no input overwritten; links written through; devices refused.
+#[test]
+fn the_readme_states_the_promises_once() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert_eq!(readme.matches("Exit codes, for every command:").count(), 1);
+    let start = readme.find("Exit codes, for every command:").unwrap();
+    let para = &readme[start..start + readme[start..].find("\n\n").unwrap()];
+    for claim in [
+        "`0` success",
+        "`1` a check failed",
+        "`2` bad input",
+        "`130` / `143`",
+        "on exit 2,\n130 or 143 no output file is created, replaced or half-written",
+        "may not be a file the command reads",
+        "written through to its target",
+        "device, FIFO or folder is refused",
+    ] {
+        assert!(
+            para.contains(claim),
+            "the README's promise lacks {claim:?}:\n{para}"
+        );
+    }
+}

@@ -12,12 +12,12 @@ use std::path::Path;
 /// The format version this taut writes and reads.
 pub const PART_FORMAT: u32 = 2;
 
-/// Largest partial result read, bytes (a record is a few hundred bytes, and a study has at most
+/// Largest partial result read, bytes (a record is at most about 450 bytes, and a study has at most
 /// [`MAX_SAMPLES`] of them).
-pub const MAX_PART_BYTES: u64 = 1 << 30;
+pub const MAX_PART_BYTES: u64 = 512 << 20;
 
 /// Longest message kept for a sample that could not run, characters.
-pub const MAX_ERROR_CHARS: usize = 500;
+pub const MAX_ERROR_CHARS: usize = 300;
 
 /// Numbers of a partial result as strings in Rust's shortest round-trip form, read back with
 /// `str::parse` (exact): a JSON number read by serde_json can be one ulp off, and a merged
