@@ -3,7 +3,7 @@
 //! series of the Rerun recording (issue 9).
 //!
 //! Independent routes: the SEW classes are recomputed from the model's static tensions
-//! `d = -S^-1 (p_S + p_E)` (MODEL.md section 2) against 150 N; the plan's tensions are recomputed
+//! `d = -S^-1 (p_S + p_E)` (docs/model.md section 2.1) against 150 N; the plan's tensions are recomputed
 //! from the model's inverse dynamics (eq. 4); the figures of a 150 N scenario on the 200 N robot
 //! must equal, byte for byte, those of the same scenario on a robot file that itself says 150 N;
 //! the recording is decoded with the Rerun SDK's own decoder.

@@ -1,4 +1,4 @@
-//! Planning T1 and T2 (MODEL.md section 6) at 1000 grid points, with and without the dense
+//! Planning T1 and T2 (docs/model.md section 6) at 1000 grid points, with and without the dense
 //! verification (10x the grid in time samples). Target: under 1 ms each on one core.
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -1,4 +1,4 @@
-//! The rate-limited timing for T1 and T2 (MODEL.md section 6) without a speed limit, R = 2 kN/s,
+//! The rate-limited timing for T1 and T2 (docs/model.md section 6) without a speed limit, R = 2 kN/s,
 //! at 1000 and at the planner's default 200 third-order grid points: the third-order solve alone
 //! (model rows, TOPP2-RA, coarse start, TOPP3-LP linearisations, exact profile), and the whole
 //! plan (the rigid time-optimal reference, the solve, the dense rate and speed checks, repair,

@@ -1,4 +1,4 @@
-//! The rigid-cable pulley model along a path (MODEL.md section 2, actuation).
+//! The rigid-cable pulley model along a path (docs/model.md section 2.3).
 //!
 //! With rigid cables `l_i + l_route_i = l0_i - r_i beta_i`, so `beta_i = -l_i / r_i + const`.
 //! Along a path `x(s)`, with `e_i = (A_i - x)/l_i`:

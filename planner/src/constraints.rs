@@ -1,4 +1,4 @@
-//! Tension constraints along a path (MODEL.md section 3).
+//! Tension constraints along a path (docs/model.md section 3).
 //!
 //! Along any path `x(s)` the tensions are `tau = a sdd + b sd^2 + d` with `a = B x'` and
 //! `b = B x'' - C (J_S^-1 x')^2`. In the paper's notation `p = a` and `c = -b` (on a line `b = -c`;

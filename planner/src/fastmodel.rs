@@ -1,4 +1,4 @@
-//! An independent, trigonometry-free evaluation of the inverse dynamics (MODEL.md eq. 3-4) and of
+//! An independent, trigonometry-free evaluation of the inverse dynamics (docs/model.md eq. 3-4) and of
 //! the rigid-cable pulley model, used by the dense verification.
 //!
 //! It does not reuse the planner's path coefficients nor the robot crate's matrices: from the

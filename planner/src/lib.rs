@@ -1,7 +1,7 @@
 //! # taut-planner
 //!
 //! Turns a path and limits into a timed trajectory whose cable tensions provably stay in
-//! `[tension_min, tension_max]` (MODEL.md sections 3-4) and whose motor torques stay within
+//! `[tension_min, tension_max]` (docs/model.md sections 3-4) and whose motor torques stay within
 //! `motor_torque_max_nm`. A plan that breaks a bound is reported, never returned silently. This
 //! crate never depends on the simulator.
 //!
@@ -26,7 +26,7 @@
 //! * [`plan()`] ([`pipeline`]): all of it for one request, returning only verified [`Plan`]s
 //!   (which the simulator tracks through `taut_robot::Reference`); [`waypoint_plan`] for polylines.
 //! * [`compare::plan_all`]: one request with all three timings.
-//! * [`paper`]: the paper's reference requests T1 and T2 (MODEL.md section 6).
+//! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
 // Errors carry where, which cable and what would work (strings, points): large by design, and
 // returned only on cold paths.

@@ -1,4 +1,4 @@
-//! The paper's two reference plan requests (MODEL.md section 6), in one place for tests,
+//! The paper's two reference plan requests (docs/model.md section 6), in one place for tests,
 //! benchmarks and examples.
 //!
 //! Both use tension bounds `[0, 200]` N and [`PlannerSettings::default()`]; change `.settings`
@@ -14,7 +14,7 @@ fn paper_bounds() -> TensionBounds {
     TensionBounds::new(0.0, 200.0).expect("[0, 200] N are valid tension bounds")
 }
 
-/// T1 (MODEL.md section 6): the straight line from (0, -0.554) m to (0.3, 0.046) m, speed limit
+/// T1 (docs/model.md section 6): the straight line from (0, -0.554) m to (0.3, 0.046) m, speed limit
 /// 1.5 m/s, tensions in `[0, 200]` N, default planner settings.
 pub fn t1_request() -> PlanRequest {
     PlanRequest {
@@ -28,7 +28,7 @@ pub fn t1_request() -> PlanRequest {
     }
 }
 
-/// T2 (MODEL.md section 6): the full circle with centre (0.1, -0.1) m and radius 0.1 m, from
+/// T2 (docs/model.md section 6): the full circle with centre (0.1, -0.1) m and radius 0.1 m, from
 /// angle 0 (sweep 2 pi), speed limit 4 rad/s, tensions in `[0, 200]` N, default planner settings.
 ///
 /// The paper prints T2's start as (0.25, -0.1), which is not on that circle; the circle's point

@@ -1,4 +1,4 @@
-//! Rest-to-rest quintic timing (MODEL.md section 4, eq. 9-10):
+//! Rest-to-rest quintic timing (docs/model.md section 4, eq. 9-10):
 //! `l(t) = b3 t^3 + b4 t^4 + b5 t^5`, `b3 = 10 L/tf^3`, `b4 = -15 L/tf^4`, `b5 = 6 L/tf^5`,
 //! and the search for the speed limit that minimises its time ([`auto_speed_limit`]).
 

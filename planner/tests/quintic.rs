@@ -1,4 +1,4 @@
-//! Quintic identities of MODEL.md section 4, checked by sampling and finite differences.
+//! Quintic identities of docs/model.md section 4, checked by sampling and finite differences.
 
 use taut_planner::prelude::*;
 

@@ -1,4 +1,4 @@
-//! Admissible cable tensions (MODEL.md eq. 5: `tension_min <= tau_i <= tension_max`).
+//! Admissible cable tensions (docs/model.md eq. 5: `tension_min <= tau_i <= tension_max`).
 //!
 //! One type for the bounds everywhere: the robot file's `[limits]`, a scenario's `[limits]`
 //! (applied to the robot like `[overrides]`), the planner and its verification, the static

@@ -1,7 +1,7 @@
 //! # taut-robot
 //!
 //! The model of a planar cable-driven robot whose payload is pulled by two cables from above and
-//! carried by a passive two-link arm (MODEL.md sections 1-3): parameters from a robot TOML file,
+//! carried by a passive two-link arm (docs/model.md sections 1-3): parameters from a robot TOML file,
 //! kinematics of the arm, cable geometry, inverse dynamics (eq. 2-4), the per-direction tension
 //! coefficients of eq. 6 and the static equilibrium workspace. No physics engine lives here.
 //!

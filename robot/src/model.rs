@@ -1,5 +1,5 @@
 //! The robot model: kinematics of the passive arm, cable geometry and inverse dynamics
-//! (MODEL.md sections 1-3). Angles are absolute (`q = (phi1, phi2)`, from +X), Y is up.
+//! (docs/model.md sections 1-3). Angles are absolute (`q = (phi1, phi2)`, from +X), Y is up.
 
 use crate::error::{Result, RobotError};
 use crate::params::RobotParams;

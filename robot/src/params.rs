@@ -164,7 +164,7 @@ pub struct RobotParams<L = TensionBounds> {
     pub base: BaseParams,
     pub arm: ArmParams,
     pub payload: PayloadParams,
-    /// The admissible tensions (MODEL.md eq. 5).
+    /// The admissible tensions (docs/model.md eq. 5).
     pub limits: L,
     /// Exactly two cables.
     pub cables: Vec<CableParams>,

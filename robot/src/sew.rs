@@ -42,7 +42,7 @@ pub struct SewMap {
 
 impl SewMap {
     /// Fraction of the grid (hence of the polygon's area) in the SEW: both static tensions > 0
-    /// (MODEL.md section 2), whatever their size.
+    /// (docs/model.md section 2.4), whatever their size.
     pub fn fraction(&self) -> f64 {
         (self.count(SewClass::Feasible) + self.count(SewClass::Overload)) as f64 / self.points.len() as f64
     }

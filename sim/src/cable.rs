@@ -1,4 +1,4 @@
-//! Elastic, unilateral, massless cables (MODEL.md section 2).
+//! Elastic, unilateral, massless cables (docs/model.md sections 2.3 and 10.2).
 //!
 //! Per cable `i`: `l_free = l0 - r beta` (the pulley angle `beta` winds cable in),
 //! `e = l + l_route - l_free` with `l = |A - P|`, `k = E A / l_free`, and

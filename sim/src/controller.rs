@@ -1,4 +1,4 @@
-//! Computed-torque control of the payload through elastic cables (MODEL.md section 5).
+//! Computed-torque control of the payload through elastic cables (docs/model.md section 5).
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!

@@ -15,12 +15,12 @@ pub fn bounds() -> TensionBounds {
     TensionBounds::new(0.0, 200.0).unwrap()
 }
 
-/// T1 of the paper (MODEL.md section 6), as [`taut_planner::paper::t1_request`].
+/// T1 of the paper (docs/model.md section 6), as [`taut_planner::paper::t1_request`].
 pub fn t1() -> PlanRequest {
     taut_planner::paper::t1_request()
 }
 
-/// T2 of the paper (MODEL.md section 6), as [`taut_planner::paper::t2_request`].
+/// T2 of the paper (docs/model.md section 6), as [`taut_planner::paper::t2_request`].
 pub fn t2() -> PlanRequest {
     taut_planner::paper::t2_request()
 }

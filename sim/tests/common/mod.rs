@@ -14,7 +14,7 @@ pub fn robot() -> Robot {
     .expect("the reference robot file loads")
 }
 
-/// T1 (MODEL.md section 6, [`taut_planner::paper::t1_request`]) with `settings`.
+/// T1 (docs/model.md section 6, [`taut_planner::paper::t1_request`]) with `settings`.
 pub fn t1_request(settings: PlannerSettings) -> PlanRequest {
     PlanRequest {
         settings,
@@ -22,7 +22,7 @@ pub fn t1_request(settings: PlannerSettings) -> PlanRequest {
     }
 }
 
-/// T2 (MODEL.md section 6, [`taut_planner::paper::t2_request`]) with `settings`.
+/// T2 (docs/model.md section 6, [`taut_planner::paper::t2_request`]) with `settings`.
 pub fn t2_request(settings: PlannerSettings) -> PlanRequest {
     PlanRequest {
         settings,
