@@ -132,7 +132,7 @@ class Robot:
         return self.i1_o - self.m1 * self.zg1**2
 
     def ik(self, x: float, y: float) -> tuple[float, float]:
-        """`(phi1, phi2r)` of TCP `(x, y)` on the file's elbow branch (MODEL.md section 1)."""
+        """`(phi1, phi2r)` of TCP `(x, y)` on the file's elbow branch (docs/model.md section 1.2)."""
         dx, dy = x - self.o[0], y - self.o[1]
         r2 = dx * dx + dy * dy
         c = max(-1.0, min(1.0, (r2 - self.z1**2 - self.z2**2) / (2 * self.z1 * self.z2)))
@@ -284,7 +284,7 @@ class Arm:
         return ((e2y * gx - e2x * gy) / ds, (-e1y * gx + e1x * gy) / ds)
 
     def reference(self, t):
-        """Quintic rest-to-rest straight line from start to end over tf, then hold (MODEL.md section 4)."""
+        """Quintic rest-to-rest straight line from start to end over tf, then hold (docs/model.md section 4)."""
         (sx, sy), (ex, ey) = self.start, self.end
         tau = min(max(t / self.tf, 0.0), 1.0)
         s = tau**3 * (10 - 15 * tau + 6 * tau * tau)
@@ -294,7 +294,7 @@ class Arm:
         return sx + s * dx, sy + s * dy, sd * dx, sd * dy, sdd * dx, sdd * dy
 
     def control(self, t, kp=400.0, kd=40.0):
-        """One tick of the computed-torque law (MODEL.md section 5, with MuJoCo's own model):
+        """One tick of the computed-torque law (docs/model.md section 5, with MuJoCo's own model):
         `a = xdd_d + K_D (xd_d - xd) + K_P (x_d - x)`, `qdd = J^-1 (a - Jd qd)`,
         generalized force `M qdd + bias` on (phi1, phi2r), produced by the cables: `J^T S tau`.
         Returns the TCP error, m."""
@@ -407,7 +407,7 @@ def check(mj, rb: Robot) -> bool:
     good = bias < 1e-9 and drift < 1e-9
     ok &= good
     print(f"  {'pass' if good else 'FAIL'}  static hang (phi1 = -pi/2, phi2r = 0)          gravity torque {bias:.1e} N m, drift after 1 s {drift:.1e} rad")
-    # 2. gravity torques, horizontal arm: MODEL.md's g ((m1 zG1 + (m_enc2 + m2 + M) z1) cos phi1, (m2 zG2 + M z2) cos phi2)
+    # 2. gravity torques, horizontal arm: docs/model.md's g(q) (section 2.1) ((m1 zG1 + (m_enc2 + m2 + M) z1) cos phi1, (m2 zG2 + M z2) cos phi2)
     mj.mj_resetData(m, d)
     mj.mj_forward(m, d)
     g2 = g * (rb.m2 * rb.zg2 + rb.mp * rb.z2)
