@@ -6,12 +6,15 @@ use crate::scenario::Scenario;
 use crate::summary::RunSummary;
 use rayon::prelude::*;
 use serde::Serialize;
+use taut_planner::prelude::{QuinticRule, RuleBinding, Touched};
 use taut_planner::TimingMethod;
 
 /// One column of the comparison.
 #[derive(Debug, Clone, Serialize)]
 pub struct TimingRow {
     pub timing: String,
+    /// The quintic's `planner.quintic_rule` (`null` for the other timings).
+    pub quintic_rule: Option<QuinticRule>,
     pub plan: Option<PlanSummary>,
     /// The simulated run of the plan (serialised as a few of its columns).
     #[serde(flatten, serialize_with = "sim_columns")]
@@ -41,18 +44,27 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
 /// Plan `sc` with every timing and simulate each plan.
 pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
     let cmp = taut_planner::plan_all(&sc.robot, &sc.request);
-    let rate = cmp.rate_limited.as_ref().map(|r| (TimingMethod::RateLimited, r));
-    let rows: Vec<(TimingMethod, Result<taut_planner::Plan, String>)> = cmp
+    let rate = cmp.rate_limited.as_ref().map(|r| (TimingMethod::RateLimited, None, r));
+    let quintics = cmp
+        .quintic_rules()
+        .map(|(rule, r)| (TimingMethod::Quintic, Some(rule), r));
+    let others = cmp
         .iter()
+        .filter(|(t, _)| *t != TimingMethod::Quintic)
+        .map(|(t, r)| (t, None, r));
+    type Row = (TimingMethod, Option<QuinticRule>, Result<taut_planner::Plan, String>);
+    let rows: Vec<Row> = quintics
+        .chain(others)
         .chain(rate)
-        .map(|(t, r)| (t, r.clone().map_err(|e| e.to_string())))
+        .map(|(t, rule, r)| (t, rule, r.clone().map_err(|e| e.to_string())))
         .collect();
     rows.into_par_iter()
-        .map(|(timing, plan)| {
+        .map(|(timing, quintic_rule, plan)| {
             let timing = timing.to_string();
             match plan {
                 Err(e) => TimingRow {
                     timing,
+                    quintic_rule,
                     plan: None,
                     run: None,
                     error: Some(e),
@@ -65,6 +77,7 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
                     };
                     TimingRow {
                         timing,
+                        quintic_rule,
                         plan: summary,
                         run,
                         error,
@@ -86,7 +99,7 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
     };
     let lines: Vec<(String, Vec<String>)> = vec![
-        ("".into(), rows.iter().map(|r| r.timing.clone()).collect()),
+        ("".into(), rows.iter().map(label).collect()),
         (
             "tf [s]".into(),
             cell(&|r| r.plan.as_ref().map(|p| format!("{:.4}", p.tf_s))),
@@ -94,6 +107,19 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         (
             "limited by".into(),
             cell(&|r| r.plan.as_ref().map(|p| p.binding.to_string())),
+        ),
+        (
+            "quintic binds".into(),
+            cell(&|r| r.plan.as_ref().and_then(|p| p.quintic_rule.as_ref()).map(bound_cell)),
+        ),
+        (
+            format!("quintic binds at l [{u}]"),
+            cell(&|r| {
+                r.plan
+                    .as_ref()
+                    .and_then(|p| p.quintic_rule.as_ref())
+                    .map(|b| format!("{:.4}", b.l))
+            }),
         ),
         (
             format!("peak speed [{u}/s]"),
@@ -164,8 +190,31 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
     }
     for r in rows {
         if let Some(e) = &r.error {
-            s += &format!("{}: {e}\n", r.timing);
+            s += &format!("{}: {e}\n", label(r));
         }
     }
     s
+}
+
+/// A column's heading: the timing, and the quintic's rule.
+fn label(r: &TimingRow) -> String {
+    match r.quintic_rule {
+        Some(rule) => format!("{} {rule}", r.timing),
+        None => r.timing.clone(),
+    }
+}
+
+/// The bound a quintic rule touches, short: `ldd_inf -4.260 (c2)`.
+fn bound_cell(b: &RuleBinding) -> String {
+    let name = match b.touched {
+        Touched::LddInf => "ldd_inf",
+        Touched::LddSup => "ldd_sup",
+        Touched::AccelerationLimit => "accel limit",
+        Touched::SpeedLimit => "speed limit",
+        Touched::TensionMin => "tension_min",
+        Touched::TensionMax => "tension_max",
+        Touched::TorqueMax => "torque_max",
+    };
+    let cable = b.cable.map(|c| format!(" (c{c})")).unwrap_or_default();
+    format!("{name} {:.3}{cable}", b.bound)
 }

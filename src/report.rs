@@ -31,6 +31,8 @@ pub struct PlanSummary {
     pub grid_points: usize,
     pub peak_ld: f64,
     pub peak_ldd: f64,
+    /// The quintic timing's rule and where its time is decided (`null` for the other timings).
+    pub quintic_rule: Option<RuleBinding>,
 }
 
 impl PlanSummary {
@@ -65,6 +67,7 @@ impl PlanSummary {
             grid_points: plan.grid.len(),
             peak_ld,
             peak_ldd,
+            quintic_rule: plan.quintic_rule,
         }
     }
 
@@ -101,6 +104,9 @@ impl PlanSummary {
             },
             self.critical_ldd
         );
+        if let Some(r) = &self.quintic_rule {
+            s += &format!("quintic rule {}\n", r.describe(u));
+        }
         for i in 0..2 {
             s += &format!(
                 "cable {}      tension {:8.3} .. {:8.3} N\n",

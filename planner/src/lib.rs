@@ -11,7 +11,8 @@
 //!   validation.
 //! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
 //! * Timings ([`TimingMethod`]): [`quintic`] (the paper's eq. 9-10, and the speed limit that
-//!   minimises its time); time-optimal by reachability analysis ([`toppra`]: generic linear
+//!   minimises its time; [`quintic_rule`]: eq. 10, or the quintic checked against the envelope
+//!   at every station, or against the dense verification); time-optimal by reachability analysis ([`toppra`]: generic linear
 //!   constraints in `(sdd, sd^2)`, exact 2-D projections; [`optimal`]: the robot's tension,
 //!   motor-torque, speed and acceleration rows, active limits, infeasibility diagnostics);
 //!   [`smooth`]: the time-optimal profile averaged over a window (continuous acceleration, bounded
@@ -49,6 +50,7 @@ pub mod plan;
 pub mod planar;
 pub mod profile;
 pub mod quintic;
+pub mod quintic_rule;
 pub mod rate_limited;
 mod reference;
 pub mod repair;
@@ -80,6 +82,7 @@ pub mod prelude {
     pub use crate::plan::Plan;
     pub use crate::profile::{Profile, SegmentedProfile, SmoothProfile, TableProfile};
     pub use crate::quintic::{Binding, Quintic};
+    pub use crate::quintic_rule::{QuinticRule, RuleBinding, Touched};
     pub use crate::settings::{PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};
     pub use crate::verify::{sample, verify, TrajectoryPoint, Verification};
     pub use crate::waypoints::{Spline, Waypoints};

@@ -14,7 +14,8 @@ use crate::path::Path;
 use crate::path_spec::PathSpec;
 use crate::plan::Plan;
 use crate::profile::{JerkProfile, Profile};
-use crate::quintic::{auto_speed_limit, quintic_for, reference_envelope, Binding, Quintic};
+use crate::quintic::{reference_envelope, Binding, Quintic};
+use crate::quintic_rule::{quintic_timing, RuleBinding};
 use crate::rate_limited::{self, RateOptions, DEFAULT_RATE_GRID_POINTS};
 use crate::repair::repair;
 use crate::settings::{PlanRequest, SpeedLimit, TensionRateLimit, TimingMethod};
@@ -83,22 +84,19 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
     let (grid, rates) = constraints::grid_with_rates(robot, &req.path, req.settings.grid_points, req.bounds)?;
     let (raw, parts) = match req.settings.timing {
         TimingMethod::Quintic => {
-            let ld_lim = match req.speed_limit {
-                SpeedLimit::Value(v) => v,
-                SpeedLimit::Auto => auto_speed_limit(&grid, req)?,
-            };
-            let (envelope, critical, tf_min, binding) = quintic_for(&grid, req, ld_lim)?;
+            let q = quintic_timing(&grid, req, &FastModel::new(robot), &verify_options(req))?;
             let raw = Profile::Quintic(Quintic {
                 length: req.path.length(),
-                tf_s: tf_min,
+                tf_s: q.tf_s,
             });
             let parts = Parts {
                 grid,
-                envelope,
-                critical,
-                ld_lim,
-                binding,
+                envelope: q.envelope,
+                critical: q.critical,
+                ld_lim: q.ld_lim,
+                binding: q.binding,
                 active_limits: Vec::new(),
+                quintic_rule: Some(q.point),
             };
             (raw, parts)
         }
@@ -130,6 +128,7 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
                 ld_lim,
                 binding: opt.binding,
                 active_limits: opt.active,
+                quintic_rule: None,
             };
             (raw, parts)
         }
@@ -187,6 +186,7 @@ fn plan_single(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
                 ld_lim,
                 binding: Binding::TensionRate,
                 active_limits: opt.active,
+                quintic_rule: None,
             };
             (raw, parts)
         }
@@ -211,6 +211,7 @@ struct Parts {
     ld_lim: f64,
     binding: Binding,
     active_limits: Vec<ActiveLimit>,
+    quintic_rule: Option<RuleBinding>,
 }
 
 /// The dense verification of a request: `grid_points x dense_factor` samples, the request's bounds.
@@ -272,6 +273,7 @@ fn finish(
         profile,
         verification,
         active_limits: parts.active_limits,
+        quintic_rule: parts.quintic_rule,
         repair_time_scale,
         rate_check: None,
     };

@@ -4,6 +4,7 @@ use crate::constraints::{CriticalAcceleration, Envelope, GridPoint};
 use crate::optimal::ActiveLimit;
 use crate::profile::Profile;
 use crate::quintic::Binding;
+use crate::quintic_rule::RuleBinding;
 use crate::rate_limited::RateCheck;
 use crate::settings::PlanRequest;
 use crate::verify::{self, TrajectoryPoint, Verification};
@@ -37,6 +38,9 @@ pub struct Plan {
     /// Where limits are active in the time-optimal profile (time-optimal and smooth timings; for
     /// smooth, those of the time-optimal profile it was made from; empty for quintic).
     pub active_limits: Vec<ActiveLimit>,
+    /// The quintic timing's rule and where its time is decided (quintic timing only; on
+    /// waypoints, the longest segment's).
+    pub quintic_rule: Option<RuleBinding>,
     /// The time scale the repair applied to the raw timing to pass the verification (1 if none).
     pub repair_time_scale: f64,
     /// The dense check of the tension rates against `tension_rate_max_n_per_s` (when set).

@@ -3,6 +3,7 @@
 
 use crate::path::Path;
 use crate::path_spec::PathSpec;
+use crate::quintic_rule::QuinticRule;
 use serde::{Deserialize, Serialize};
 use taut_robot::{FieldError, TensionBounds};
 
@@ -113,6 +114,10 @@ pub struct PlannerSettings {
     /// `"quintic"` (default), `"time-optimal"` or `"smooth"`.
     #[serde(default)]
     pub timing: TimingMethod,
+    /// The quintic timing's rule for its time: `"eq10"` (default), `"tangent"` or `"exact"`
+    /// ([`QuinticRule`]); only with `timing = "quintic"`.
+    #[serde(default)]
+    pub quintic_rule: QuinticRule,
     /// Points of the planning grid along the path (default 1000; per segment on waypoints).
     #[serde(default = "default_grid_points")]
     pub grid_points: usize,
@@ -170,6 +175,7 @@ impl Default for PlannerSettings {
     fn default() -> Self {
         PlannerSettings {
             timing: TimingMethod::Quintic,
+            quintic_rule: QuinticRule::Eq10,
             grid_points: default_grid_points(),
             dense_factor: default_dense_factor(),
             time_scale: default_time_scale(),
@@ -234,6 +240,16 @@ impl PlannerSettings {
                 "planner.dense_factor",
                 self.dense_factor,
                 "grid_points x dense_factor must not exceed 100000000 samples",
+            ));
+        }
+        if self.quintic_rule != QuinticRule::Eq10 && self.timing != TimingMethod::Quintic {
+            return Err(FieldError::new(
+                "planner.quintic_rule",
+                format!("{:?}", self.quintic_rule.to_string()),
+                format!(
+                    "chooses the time of the quintic timing only, and timing is {:?}: remove it or use timing = \"quintic\"",
+                    self.timing.to_string()
+                ),
             ));
         }
         if let Some(n) = self.rate_grid_points {

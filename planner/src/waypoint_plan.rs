@@ -43,7 +43,7 @@ pub fn plan_waypoints(
         ldd: f64::INFINITY,
     };
     let (mut t0, mut tf_min, mut ld_lim, mut repair) = (0.0, 0.0, f64::INFINITY, 1.0f64);
-    let mut longest = (0.0, Binding::Tension);
+    let mut longest = (0.0, Binding::Tension, None);
     let mut ver: Option<Verification> = None;
     let mut rate_check: Option<RateCheck> = None;
     for (k, p) in parts.iter().enumerate() {
@@ -67,7 +67,7 @@ pub fn plan_waypoints(
             };
         }
         if p.tf_s > longest.0 {
-            longest = (p.tf_s, p.binding);
+            longest = (p.tf_s, p.binding, p.quintic_rule.map(|r| r.shifted(t0, l0)));
         }
         ld_lim = ld_lim.min(p.ld_lim);
         repair = repair.max(p.repair_time_scale);
@@ -120,6 +120,7 @@ pub fn plan_waypoints(
         profile,
         verification,
         active_limits: active,
+        quintic_rule: longest.2,
         repair_time_scale: repair,
         rate_check,
     })

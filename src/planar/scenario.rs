@@ -144,6 +144,13 @@ fn unsupported(spec: &ScenarioFile) -> Result<(), FieldError> {
             format!("{why}: the rate-limited timing needs the Padova machine"),
         ));
     }
+    if spec.planner.quintic_rule != QuinticRule::Eq10 {
+        return Err(FieldError::new(
+            "planner.quintic_rule",
+            format!("{:?}", spec.planner.quintic_rule.to_string()),
+            format!("{why}: its quintic is already timed by every wrench row at the actual speed and acceleration of each grid point"),
+        ));
+    }
     match spec.planner.timing {
         TimingMethod::Quintic | TimingMethod::TimeOptimal => Ok(()),
         other => Err(FieldError::new(
