@@ -186,12 +186,12 @@ fn t1_exact_stays_in_bounds_at_10000_samples_and_is_tight() {
     assert!(plan.verification.tension_min_n[1] < 1e-3);
 }
 
-/// Requests of several shapes: the paper's T1 and T2, T1 downwards, a horizontal line, the arc
-/// near the edge of the workspace, a polyline.
+/// Requests of several shapes: the paper's T1 and T2, another diagonal, a horizontal line, the
+/// arc near the edge of the workspace, a polyline.
 fn requests() -> Vec<(&'static str, PlanRequest)> {
     let line = |a: [f64; 2], b: [f64; 2]| PathSpec::Line(taut_planner::path::Line { start_m: a, end_m: b });
-    let mut down = t1();
-    down.path = line([0.3, 0.046], [0.0, -0.554]);
+    let mut other = t1();
+    other.path = line([0.1, -0.5], [-0.05, -0.15]);
     let mut flat = t1();
     flat.path = line([-0.1, -0.3], [0.2, -0.3]);
     let mut arc = t2();
@@ -215,7 +215,7 @@ fn requests() -> Vec<(&'static str, PlanRequest)> {
     vec![
         ("T1", t1()),
         ("T2", t2()),
-        ("T1 down", down),
+        ("diagonal", other),
         ("flat", flat),
         ("arc", arc),
         ("polyline", poly),
@@ -245,6 +245,10 @@ fn tangent_and_exact_are_never_slower_than_eq10_nor_exact_than_tangent() {
         }
         assert!(tangent <= eq10 * (1.0 + 1e-9), "{name}: tangent {tangent} > eq10 {eq10}");
         assert!(exact <= tangent * (1.0 + 1e-9), "{name}: exact {exact} > tangent {tangent}");
+        // the speed limit in closed form: no plan's peak speed 15 L / (8 tf) passes it (T2 rides it)
+        if let (SpeedLimit::Value(v), PathSpec::Line(_) | PathSpec::Arc(_)) = (req.speed_limit, &req.path) {
+            assert!(15.0 * req.path.length() / (8.0 * exact) <= v * (1.0 + 1e-12), "{name}");
+        }
     }
 }
 
@@ -254,4 +258,17 @@ fn a_rule_means_nothing_for_another_timing() {
     req.settings.timing = TimingMethod::TimeOptimal;
     let e = taut_planner::plan(&robot(), &req).unwrap_err().to_string();
     assert!(e.contains("planner.quintic_rule") && e.contains("time-optimal"), "{e}");
+}
+
+#[test]
+fn t2_is_decided_by_the_speed_limit_under_every_rule() {
+    let r = robot();
+    for rule in QuinticRule::ALL {
+        let p = taut_planner::plan(&r, &with_rule(t2(), rule)).unwrap();
+        let b = p.quintic_rule.unwrap();
+        assert_eq!((p.binding, b.touched), (Binding::Velocity, Touched::SpeedLimit), "{rule}");
+        // tf = 15 L / (8 ld_lim), the peak speed at tf / 2
+        assert!((p.tf_s - 15.0 * p.length / (8.0 * 4.0)).abs() < 1e-12, "{rule}: {}", p.tf_s);
+        assert!((b.time_s - p.tf_s / 2.0).abs() < 1e-12 && (b.l - p.length / 2.0).abs() < 1e-9);
+    }
 }

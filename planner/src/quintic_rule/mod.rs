@@ -18,14 +18,21 @@
 //!
 //! All three are followed by the same dense verification (and repair) as every timing.
 
+mod exact;
+mod tangent;
+
+pub use exact::exact_time;
+pub use tangent::tangent_time;
+
 use crate::constraints::{self, CriticalAcceleration, Envelope, EnvelopePoint, GridPoint};
 use crate::error::PlanError;
 use crate::fastmodel::FastModel;
 use crate::path::Path;
-use crate::quintic::{auto_speed_limit, quintic_for, reference_envelope, Binding, Quintic};
+use crate::quintic::{auto_speed_limit, quintic_for, reference_envelope, Binding};
 use crate::settings::{PlanRequest, SpeedLimit};
-use crate::verify::{self, Verification, VerifyOptions};
+use crate::verify::VerifyOptions;
 use serde::{Deserialize, Serialize};
+use tangent::tangent_auto_speed_limit;
 
 /// How the quintic timing chooses its time (`planner.quintic_rule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -124,7 +131,7 @@ impl RuleBinding {
 }
 
 /// `P(tau)`, `P'(tau)`, `P''(tau)` of the unit quintic.
-fn shape(tau: f64) -> (f64, f64, f64) {
+pub(crate) fn shape(tau: f64) -> (f64, f64, f64) {
     let (t2, t3) = (tau * tau, tau * tau * tau);
     (
         10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2,
@@ -290,236 +297,3 @@ fn eq10_point(
     p
 }
 
-/// The tangent rule on one envelope: the smallest `tf` with `ldd_inf(l_k) <= L P''(tau_k) / tf^2
-/// <= ldd_sup(l_k)` at every station, the speed limit `15 L / (8 tf) <= ld_lim` and
-/// `10 L / (sqrt(3) tf^2) <= acceleration_limit`; what decides it and where (without the cable).
-pub fn tangent_time(
-    env: &Envelope,
-    length: f64,
-    acc_limit: Option<f64>,
-) -> Result<(f64, Binding, RuleBinding), PlanError> {
-    // the largest tf^2 the stations ask for, and where
-    let mut worst: Option<(f64, f64, f64, Touched, f64)> = None; // (tf^2, l, tau, touched, bound)
-    for e in &env.points {
-        let tau = tau_at(e.l / length);
-        let pp = length * shape(tau).2;
-        let (bound, touched) = if pp > 0.0 {
-            (e.ldd_sup, Touched::LddSup)
-        } else if pp < 0.0 {
-            (e.ldd_inf, Touched::LddInf)
-        } else {
-            continue;
-        };
-        if bound.is_infinite() {
-            continue;
-        }
-        let tf2 = pp / bound;
-        if !(tf2 > 0.0 && tf2.is_finite()) {
-            return Err(PlanError::Infeasible {
-                reason: format!(
-                    "the acceleration envelope excludes {} at l = {:.4}: ldd_inf = {}, ldd_sup = {}",
-                    if pp > 0.0 { "accelerating" } else { "decelerating" },
-                    e.l,
-                    e.ldd_inf,
-                    e.ldd_sup
-                ),
-            });
-        }
-        if worst.is_none_or(|w| tf2 > w.0) {
-            worst = Some((tf2, e.l, tau, touched, bound));
-        }
-    }
-    let t_vel = 15.0 * length / (8.0 * env.ld_lim);
-    let t_lim = acc_limit.map_or(0.0, |a| (10.0 * length / (3f64.sqrt() * a)).sqrt());
-    let t_env = worst.map_or(0.0, |w| w.0.sqrt());
-    let mut p = RuleBinding {
-        rule: QuinticRule::Tangent,
-        tf_s: t_vel,
-        touched: Touched::SpeedLimit,
-        bound: env.ld_lim,
-        l: length / 2.0,
-        time_s: t_vel / 2.0,
-        cable: None,
-    };
-    let tf = t_env.max(t_lim).max(t_vel);
-    if !tf.is_finite() || tf <= 0.0 {
-        return Err(PlanError::Infeasible {
-            reason: "nothing bounds the quintic's time: set a speed limit".into(),
-        });
-    }
-    p.tf_s = tf;
-    if tf == t_vel && t_env < tf && t_lim < tf {
-        p.time_s = tf / 2.0;
-        return Ok((tf, Binding::Velocity, p));
-    }
-    if t_lim > t_env {
-        let tau = 0.5 - 3f64.sqrt() / 6.0;
-        p.touched = Touched::AccelerationLimit;
-        p.bound = acc_limit.unwrap_or(f64::INFINITY);
-        (p.l, p.time_s) = (length * shape(tau).0, tf * tau);
-    } else if let Some((_, l, tau, touched, bound)) = worst {
-        (p.touched, p.bound, p.l, p.time_s) = (touched, bound, l, tf * tau);
-    }
-    Ok((tf, Binding::Acceleration, p))
-}
-
-/// The speed limit minimising the tangent rule's time: its acceleration term does not decrease
-/// with the limit (the envelope of eq. 7-8 shrinks), the speed term `15 L / (8 v)` decreases, so
-/// the optimum is where they meet (bisection), or just below the largest admissible limit.
-fn tangent_auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) -> Result<f64, PlanError> {
-    let sup = constraints::speed_bound(grid, req.bounds).ld_sup;
-    let length = req.path.length();
-    let hi0 = if sup.is_finite() {
-        sup * (1.0 - 1e-9)
-    } else {
-        1e3 * length
-    };
-    let gap = |v: f64| -> Result<f64, PlanError> {
-        let env = constraints::envelope(grid, v, req.bounds, &req.path)?;
-        let (tf, binding, _) = tangent_time(&env, length, req.settings.acceleration_limit)?;
-        let t_vel = 15.0 * length / (8.0 * v);
-        Ok(if binding == Binding::Velocity { -t_vel } else { tf - t_vel })
-    };
-    if gap(hi0)? <= 0.0 {
-        return Ok(hi0);
-    }
-    let (mut lo, mut hi) = (hi0 * 1e-6, hi0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if gap(mid)? > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-        if hi - lo < 1e-12 * hi {
-            break;
-        }
-    }
-    Ok(lo)
-}
-
-/// The exact rule: the smallest `tf >= guess * 2^-k` whose quintic passes the dense verification
-/// `opts` (samples and between-samples bounds) and the acceleration limit; what decides it and
-/// where (the sampled load nearest its bound at that `tf`).
-pub fn exact_time<P: Path + ?Sized>(
-    model: &FastModel,
-    path: &P,
-    opts: &VerifyOptions,
-    guess: f64,
-    acc_limit: Option<f64>,
-) -> Result<(f64, Binding, RuleBinding), PlanError> {
-    let length = path.length();
-    let quintic = |tf: f64| crate::profile::Profile::Quintic(Quintic { length, tf_s: tf });
-    let check = |tf: f64| verify::verify_with(model, path, &quintic(tf), opts);
-    let passes = |v: &Verification| v.ok && v.between_ok();
-    // a failing time: the closed-form scale of its samples is their exact minimum
-    let mut lo = if guess.is_finite() && guess > 0.0 { guess } else { 1.0 };
-    let mut v = check(lo);
-    let mut halvings = 0;
-    while passes(&v) {
-        halvings += 1;
-        if halvings > 60 {
-            return Err(PlanError::Infeasible {
-                reason: "no tension, torque or speed bound limits the quintic's time".into(),
-            });
-        }
-        lo /= 2.0;
-        v = check(lo);
-    }
-    let scale = v.min_time_scale.filter(|s| s.is_finite()).ok_or_else(|| PlanError::Infeasible {
-        reason: format!(
-            "no time makes the quintic pass the dense verification{}",
-            v.model_error.as_ref().map(|e| format!(" ({e})")).unwrap_or_default()
-        ),
-    })?;
-    let mut hi = lo * scale * (1.0 + 1e-9);
-    let mut vh = check(hi);
-    // the between-samples bounds (or round-off) may ask for a little more: grow, then bisect
-    let mut step = 1e-6;
-    while !passes(&vh) {
-        lo = hi;
-        hi *= 1.0 + step;
-        step *= 2.0;
-        if step > 1e3 {
-            return Err(PlanError::Infeasible {
-                reason: "the quintic does not pass the dense verification at any time".into(),
-            });
-        }
-        vh = check(hi);
-    }
-    while hi - lo > 1e-9 * hi {
-        let mid = 0.5 * (lo + hi);
-        let vm = check(mid);
-        if passes(&vm) {
-            (hi, vh) = (mid, vm);
-        } else {
-            lo = mid;
-        }
-    }
-    let t_lim = acc_limit.map_or(0.0, |a| (10.0 * length / (3f64.sqrt() * a)).sqrt());
-    if t_lim > hi {
-        let tau = 0.5 - 3f64.sqrt() / 6.0;
-        let p = RuleBinding {
-            rule: QuinticRule::Exact,
-            tf_s: t_lim,
-            touched: Touched::AccelerationLimit,
-            bound: acc_limit.unwrap_or(f64::INFINITY),
-            l: length * shape(tau).0,
-            time_s: t_lim * tau,
-            cable: None,
-        };
-        return Ok((t_lim, Binding::Acceleration, p));
-    }
-    let (binding, p) = tightest(&vh, hi);
-    Ok((hi, binding, p))
-}
-
-/// The sampled load nearest its bound (relative to the bound's scale): tension, speed or torque.
-fn tightest(v: &Verification, tf_s: f64) -> (Binding, RuleBinding) {
-    let span = (v.bound_max_n - v.bound_min_n).max(f64::MIN_POSITIVE);
-    // (relative slack, binding, touched, bound, l, t, cable)
-    let mut cands: Vec<(f64, Binding, Touched, f64, f64, f64, Option<usize>)> = Vec::new();
-    for (i, (&lo, &hi)) in v.tension_min_n.iter().zip(v.tension_max_n.iter()).enumerate() {
-        let (b, t) = (v.bound_min_n, Touched::TensionMin);
-        cands.push(((lo - b) / span, Binding::Tension, t, b, v.l_of_min[i], v.time_of_min_s[i], Some(i + 1)));
-        let (b, t) = (v.bound_max_n, Touched::TensionMax);
-        cands.push(((b - hi) / span, Binding::Tension, t, b, v.l_of_max[i], v.time_of_max_s[i], Some(i + 1)));
-        if v.torque_checked {
-            let lim = v.torque_limit_nm[i];
-            cands.push((
-                (lim - v.torque_max_abs_nm[i]) / lim,
-                Binding::Torque,
-                Touched::TorqueMax,
-                lim,
-                v.l_of_torque_max[i],
-                v.time_of_torque_max_s[i],
-                Some(i + 1),
-            ));
-        }
-    }
-    if let Some(lim) = v.speed_limit {
-        cands.push((
-            (lim - v.speed_max) / lim,
-            Binding::Velocity,
-            Touched::SpeedLimit,
-            lim,
-            v.l_of_speed_max,
-            v.time_of_speed_max_s,
-            None,
-        ));
-    }
-    let c = cands
-        .into_iter()
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .expect("a verification has at least one cable");
-    let p = RuleBinding {
-        rule: QuinticRule::Exact,
-        tf_s,
-        touched: c.2,
-        bound: c.3,
-        l: c.4,
-        time_s: c.5,
-        cable: c.6,
-    };
-    (c.1, p)
-}
