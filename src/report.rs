@@ -81,6 +81,9 @@ impl PlanSummary {
             self.path_kind, self.path_length, self.path_length_m, self.grid_points
         );
         s += &format!("timing       {}", self.timing);
+        if let Some(r) = self.quintic_rule.filter(|r| r.rule != QuinticRule::Eq10) {
+            s += &format!(", rule {}", r.rule);
+        }
         if self.time_scale != 1.0 {
             s += &format!(" scaled by {} (tf_min {:.4} s)", self.time_scale, self.tf_min_s);
         }
@@ -94,7 +97,7 @@ impl PlanSummary {
             self.ld_lim, self.peak_ld
         );
         s += &format!(
-            "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2)\n",
+            "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2){}\n",
             self.ldd_max,
             self.critical_l,
             if self.critical_ldd < 0.0 {
@@ -102,7 +105,11 @@ impl PlanSummary {
             } else {
                 "ldd_sup"
             },
-            self.critical_ldd
+            self.critical_ldd,
+            match self.quintic_rule {
+                Some(r) if r.rule != QuinticRule::Eq10 => " by eq. 10",
+                _ => "",
+            }
         );
         if let Some(r) = &self.quintic_rule {
             s += &format!("quintic rule {}\n", r.describe(u));
