@@ -121,3 +121,51 @@ fn missing_file_exits_2_with_the_file_named() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.toml"));
 }
+
+/// The tangent rule's touching point on T1 is the quintic's peak deceleration, `l/L = P(1/2 +
+/// sqrt(3)/6)` with `P(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` (the paper's 0.626 m), within a grid
+/// spacing; the text names it; the quintic there decelerates at the reported bound.
+#[test]
+fn plan_reports_the_tangent_touching_point_at_the_quintic_peak_deceleration() {
+    let f = root().join("scenarios/t1_quintic_tangent.toml");
+    let out = taut().arg("plan").arg(&f).arg("--json").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let q = &v["quintic_rule"];
+    assert_eq!(q["rule"], "tangent");
+    assert_eq!(q["touched"], "ldd_inf");
+    assert_eq!(q["cable"], 2);
+    let (len, tf) = (v["path_length"].as_f64().unwrap(), v["tf_s"].as_f64().unwrap());
+    let tau: f64 = 0.5 + 3f64.sqrt() / 6.0;
+    let peak = len * (10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5));
+    let l = q["l"].as_f64().unwrap();
+    assert!((l - peak).abs() <= len / 999.0, "touching at {l}, peak deceleration at {peak}");
+    assert!((peak - 0.626).abs() < 5e-4);
+    // the quintic's deceleration there, l''(t) = L/tf^2 (60 tau - 180 tau^2 + 120 tau^3)
+    let t = q["time_s"].as_f64().unwrap() / tf;
+    let a = len / (tf * tf) * (60.0 * t - 180.0 * t * t + 120.0 * t.powi(3));
+    assert!((a - q["bound"].as_f64().unwrap()).abs() < 1e-6 * a.abs(), "{a} vs {}", q["bound"]);
+    let text = taut().arg("plan").arg(&f).output().unwrap();
+    let s = String::from_utf8_lossy(&text.stdout);
+    assert!(s.contains("quintic rule tangent: ldd_inf") && s.contains("cable 2"), "{s}");
+}
+
+/// `taut compare` lists the quintic with each rule next to the other timings, the rules never
+/// slower than the one before.
+#[test]
+fn compare_lists_the_three_quintic_rules() {
+    let out = taut()
+        .arg("compare")
+        .arg(root().join("scenarios/paper_t1_line.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+    let rules: Vec<_> = rows.iter().map(|r| (r["timing"].clone(), r["quintic_rule"].clone())).collect();
+    let q = |s: &str| (serde_json::json!("quintic"), serde_json::json!(s));
+    assert_eq!(rules[..3], [q("eq10"), q("tangent"), q("exact")]);
+    assert!(rows.iter().any(|r| r["timing"] == "time-optimal" && r["quintic_rule"].is_null()));
+    let tf: Vec<f64> = rows[..3].iter().map(|r| r["plan"]["tf_s"].as_f64().unwrap()).collect();
+    assert!(tf[1] <= tf[0] && tf[2] <= tf[1], "{tf:?}");
+}
