@@ -44,7 +44,10 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
 /// Plan `sc` with every timing and simulate each plan.
 pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
     let cmp = taut_planner::plan_all(&sc.robot, &sc.request);
-    let rate = cmp.rate_limited.as_ref().map(|r| (TimingMethod::RateLimited, None, r));
+    let rate = cmp
+        .rate_limited
+        .as_ref()
+        .map(|r| (TimingMethod::RateLimited, None, r));
     let quintics = cmp
         .quintic_rules()
         .map(|(rule, r)| (TimingMethod::Quintic, Some(rule), r));
@@ -52,7 +55,11 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
         .iter()
         .filter(|(t, _)| *t != TimingMethod::Quintic)
         .map(|(t, r)| (t, None, r));
-    type Row = (TimingMethod, Option<QuinticRule>, Result<taut_planner::Plan, String>);
+    type Row = (
+        TimingMethod,
+        Option<QuinticRule>,
+        Result<taut_planner::Plan, String>,
+    );
     let rows: Vec<Row> = quintics
         .chain(others)
         .chain(rate)
@@ -110,7 +117,12 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         ),
         (
             "quintic binds".into(),
-            cell(&|r| r.plan.as_ref().and_then(|p| p.quintic_rule.as_ref()).map(bound_cell)),
+            cell(&|r| {
+                r.plan
+                    .as_ref()
+                    .and_then(|p| p.quintic_rule.as_ref())
+                    .map(bound_cell)
+            }),
         ),
         (
             format!("quintic binds at l [{u}]"),

@@ -139,15 +139,25 @@ fn plan_reports_the_tangent_touching_point_at_the_quintic_peak_deceleration() {
     let tau: f64 = 0.5 + 3f64.sqrt() / 6.0;
     let peak = len * (10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5));
     let l = q["l"].as_f64().unwrap();
-    assert!((l - peak).abs() <= len / 999.0, "touching at {l}, peak deceleration at {peak}");
+    assert!(
+        (l - peak).abs() <= len / 999.0,
+        "touching at {l}, peak deceleration at {peak}"
+    );
     assert!((peak - 0.626).abs() < 5e-4);
     // the quintic's deceleration there, l''(t) = L/tf^2 (60 tau - 180 tau^2 + 120 tau^3)
     let t = q["time_s"].as_f64().unwrap() / tf;
     let a = len / (tf * tf) * (60.0 * t - 180.0 * t * t + 120.0 * t.powi(3));
-    assert!((a - q["bound"].as_f64().unwrap()).abs() < 1e-6 * a.abs(), "{a} vs {}", q["bound"]);
+    assert!(
+        (a - q["bound"].as_f64().unwrap()).abs() < 1e-6 * a.abs(),
+        "{a} vs {}",
+        q["bound"]
+    );
     let text = taut().arg("plan").arg(&f).output().unwrap();
     let s = String::from_utf8_lossy(&text.stdout);
-    assert!(s.contains("quintic rule tangent: ldd_inf") && s.contains("cable 2"), "{s}");
+    assert!(
+        s.contains("quintic rule tangent: ldd_inf") && s.contains("cable 2"),
+        "{s}"
+    );
 }
 
 /// `taut compare` lists the quintic with each rule next to the other timings, the rules never
@@ -162,10 +172,18 @@ fn compare_lists_the_three_quintic_rules() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
-    let rules: Vec<_> = rows.iter().map(|r| (r["timing"].clone(), r["quintic_rule"].clone())).collect();
+    let rules: Vec<_> = rows
+        .iter()
+        .map(|r| (r["timing"].clone(), r["quintic_rule"].clone()))
+        .collect();
     let q = |s: &str| (serde_json::json!("quintic"), serde_json::json!(s));
     assert_eq!(rules[..3], [q("eq10"), q("tangent"), q("exact")]);
-    assert!(rows.iter().any(|r| r["timing"] == "time-optimal" && r["quintic_rule"].is_null()));
-    let tf: Vec<f64> = rows[..3].iter().map(|r| r["plan"]["tf_s"].as_f64().unwrap()).collect();
+    assert!(rows
+        .iter()
+        .any(|r| r["timing"] == "time-optimal" && r["quintic_rule"].is_null()));
+    let tf: Vec<f64> = rows[..3]
+        .iter()
+        .map(|r| r["plan"]["tf_s"].as_f64().unwrap())
+        .collect();
     assert!(tf[1] <= tf[0] && tf[2] <= tf[1], "{tf:?}");
 }

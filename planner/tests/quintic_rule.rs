@@ -85,7 +85,10 @@ fn on_a_constant_envelope_the_tangent_rule_touches_at_the_closed_form_peaks_and_
     assert!((tf - 15.0 * length / (8.0 * 0.5)).abs() < 1e-12);
     // and an acceleration limit below the envelope
     let (tf, binding, p) = tangent_time(&constant_envelope(length, n, -3.0, 5.0), length, Some(1.0)).unwrap();
-    assert_eq!((binding, p.touched), (Binding::Acceleration, Touched::AccelerationLimit));
+    assert_eq!(
+        (binding, p.touched),
+        (Binding::Acceleration, Touched::AccelerationLimit)
+    );
     assert!((tf - (10.0 * length / 3f64.sqrt()).sqrt()).abs() < 1e-12);
 }
 
@@ -112,8 +115,11 @@ fn t1_tangent_keeps_the_quintic_in_the_envelope_at_every_station_and_is_tight() 
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let at = worst(b.tf_s);
-    assert!(at <= 1e-6 && at >= -1e-6, "at tf: largest excess {at}");
-    assert!(worst(0.999 * b.tf_s) > 1e-3, "0.1 % faster is not outside the envelope");
+    assert!(at.abs() <= 1e-6, "at tf: largest excess {at}");
+    assert!(
+        worst(0.999 * b.tf_s) > 1e-3,
+        "0.1 % faster is not outside the envelope"
+    );
     assert!(15.0 * plan.length / (8.0 * b.tf_s) <= 1.5);
     println!(
         "T1 tangent: tf {:.4} s (verified {:.4} s), {}",
@@ -241,13 +247,25 @@ fn tangent_and_exact_are_never_slower_than_eq10_nor_exact_than_tangent() {
         };
         // (on a polyline the reported raw times may be of different segments)
         if name != "polyline" {
-            assert!(tangent_raw <= eq10_raw * (1.0 + 1e-12), "{name}: tangent raw {tangent_raw} > eq10 {eq10_raw}");
+            assert!(
+                tangent_raw <= eq10_raw * (1.0 + 1e-12),
+                "{name}: tangent raw {tangent_raw} > eq10 {eq10_raw}"
+            );
         }
-        assert!(tangent <= eq10 * (1.0 + 1e-9), "{name}: tangent {tangent} > eq10 {eq10}");
-        assert!(exact <= tangent * (1.0 + 1e-9), "{name}: exact {exact} > tangent {tangent}");
+        assert!(
+            tangent <= eq10 * (1.0 + 1e-9),
+            "{name}: tangent {tangent} > eq10 {eq10}"
+        );
+        assert!(
+            exact <= tangent * (1.0 + 1e-9),
+            "{name}: exact {exact} > tangent {tangent}"
+        );
         // the speed limit in closed form: no plan's peak speed 15 L / (8 tf) passes it (T2 rides it)
         if let (SpeedLimit::Value(v), PathSpec::Line(_) | PathSpec::Arc(_)) = (req.speed_limit, &req.path) {
-            assert!(15.0 * req.path.length() / (8.0 * exact) <= v * (1.0 + 1e-12), "{name}");
+            assert!(
+                15.0 * req.path.length() / (8.0 * exact) <= v * (1.0 + 1e-12),
+                "{name}"
+            );
         }
     }
 }
@@ -257,7 +275,10 @@ fn a_rule_means_nothing_for_another_timing() {
     let mut req = with_rule(t1(), QuinticRule::Exact);
     req.settings.timing = TimingMethod::TimeOptimal;
     let e = taut_planner::plan(&robot(), &req).unwrap_err().to_string();
-    assert!(e.contains("planner.quintic_rule") && e.contains("time-optimal"), "{e}");
+    assert!(
+        e.contains("planner.quintic_rule") && e.contains("time-optimal"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -266,9 +287,17 @@ fn t2_is_decided_by_the_speed_limit_under_every_rule() {
     for rule in QuinticRule::ALL {
         let p = taut_planner::plan(&r, &with_rule(t2(), rule)).unwrap();
         let b = p.quintic_rule.unwrap();
-        assert_eq!((p.binding, b.touched), (Binding::Velocity, Touched::SpeedLimit), "{rule}");
+        assert_eq!(
+            (p.binding, b.touched),
+            (Binding::Velocity, Touched::SpeedLimit),
+            "{rule}"
+        );
         // tf = 15 L / (8 ld_lim), the peak speed at tf / 2
-        assert!((p.tf_s - 15.0 * p.length / (8.0 * 4.0)).abs() < 1e-12, "{rule}: {}", p.tf_s);
+        assert!(
+            (p.tf_s - 15.0 * p.length / (8.0 * 4.0)).abs() < 1e-12,
+            "{rule}: {}",
+            p.tf_s
+        );
         assert!((b.time_s - p.tf_s / 2.0).abs() < 1e-12 && (b.l - p.length / 2.0).abs() < 1e-9);
     }
 }

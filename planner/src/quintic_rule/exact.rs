@@ -24,7 +24,11 @@ pub fn exact_time<P: Path + ?Sized>(
     let check = |tf: f64| verify::verify_with(model, path, &quintic(tf), opts);
     let passes = |v: &Verification| v.ok && v.between_ok();
     // a failing time: the closed-form scale of its samples is their exact minimum
-    let mut lo = if guess.is_finite() && guess > 0.0 { guess } else { 1.0 };
+    let mut lo = if guess.is_finite() && guess > 0.0 {
+        guess
+    } else {
+        1.0
+    };
     let mut v = check(lo);
     let mut halvings = 0;
     while passes(&v) {
@@ -37,12 +41,18 @@ pub fn exact_time<P: Path + ?Sized>(
         lo /= 2.0;
         v = check(lo);
     }
-    let scale = v.min_time_scale.filter(|s| s.is_finite()).ok_or_else(|| PlanError::Infeasible {
-        reason: format!(
-            "no time makes the quintic pass the dense verification{}",
-            v.model_error.as_ref().map(|e| format!(" ({e})")).unwrap_or_default()
-        ),
-    })?;
+    let scale = v
+        .min_time_scale
+        .filter(|s| s.is_finite())
+        .ok_or_else(|| PlanError::Infeasible {
+            reason: format!(
+                "no time makes the quintic pass the dense verification{}",
+                v.model_error
+                    .as_ref()
+                    .map(|e| format!(" ({e})"))
+                    .unwrap_or_default()
+            ),
+        })?;
     let mut hi = lo * scale * (1.0 + 1e-9);
     let mut vh = check(hi);
     // the between-samples bounds (or round-off) may ask for a little more: grow, then bisect
@@ -118,12 +128,24 @@ fn tightest(v: &Verification, tf_s: f64) -> (Binding, RuleBinding) {
         cands.push(((b - hi) / span, Binding::Tension, p));
         if v.torque_checked {
             let lim = v.torque_limit_nm[i];
-            let p = at(Touched::TorqueMax, lim, v.l_of_torque_max[i], v.time_of_torque_max_s[i], c);
+            let p = at(
+                Touched::TorqueMax,
+                lim,
+                v.l_of_torque_max[i],
+                v.time_of_torque_max_s[i],
+                c,
+            );
             cands.push(((lim - v.torque_max_abs_nm[i]) / lim, Binding::Torque, p));
         }
     }
     if let Some(lim) = v.speed_limit {
-        let p = at(Touched::SpeedLimit, lim, v.l_of_speed_max, v.time_of_speed_max_s, None);
+        let p = at(
+            Touched::SpeedLimit,
+            lim,
+            v.l_of_speed_max,
+            v.time_of_speed_max_s,
+            None,
+        );
         cands.push(((lim - v.speed_max) / lim, Binding::Velocity, p));
     }
     let (_, binding, p) = cands

@@ -201,7 +201,8 @@ pub(crate) fn quintic_timing(
             let envelope = constraints::envelope(grid, ld_lim, req.bounds, &req.path)?;
             let critical = constraints::quintic_acceleration_bound(&envelope, length);
             let (tf_s, binding, mut point) = tangent_time(&envelope, length, acc_limit)?;
-            if let (Some(k), Touched::LddInf | Touched::LddSup) = (station(&envelope, point.l), point.touched) {
+            if let (Some(k), Touched::LddInf | Touched::LddSup) = (station(&envelope, point.l), point.touched)
+            {
                 point.cable = envelope_cable(&grid[k], &envelope.points[k], point.touched == Touched::LddInf);
             }
             Ok(QuinticTiming {
@@ -296,4 +297,3 @@ fn eq10_point(
     p.cable = station(env, crit.l).and_then(|k| envelope_cable(&grid[k], &env.points[k], lower));
     p
 }
-

@@ -95,7 +95,11 @@ pub(super) fn tangent_auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) ->
         let env = constraints::envelope(grid, v, req.bounds, &req.path)?;
         let (tf, binding, _) = tangent_time(&env, length, req.settings.acceleration_limit)?;
         let t_vel = 15.0 * length / (8.0 * v);
-        Ok(if binding == Binding::Velocity { -t_vel } else { tf - t_vel })
+        Ok(if binding == Binding::Velocity {
+            -t_vel
+        } else {
+            tf - t_vel
+        })
     };
     if gap(hi0)? <= 0.0 {
         return Ok(hi0);
@@ -114,4 +118,3 @@ pub(super) fn tangent_auto_speed_limit(grid: &[GridPoint], req: &PlanRequest) ->
     }
     Ok(lo)
 }
-
