@@ -1,4 +1,4 @@
-//! Which rest-to-rest quintic (MODEL.md section 4): three rules for its time `tf`, each a quintic
+//! Which rest-to-rest quintic (docs/model.md section 4): three rules for its time `tf`, each a quintic
 //! `l = L P(t / tf)`, `P(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`, so the acceleration at the path
 //! point `l` is `L P''(tau(l)) / tf^2` with `tau(l) = P^-1(l / L)` independent of `tf`.
 //!
