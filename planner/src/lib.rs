@@ -1,7 +1,7 @@
 //! # taut-planner
 //!
 //! Turns a path and limits into a timed trajectory whose cable tensions provably stay in
-//! `[tension_min, tension_max]` (MODEL.md sections 3-4) and whose motor torques stay within
+//! `[tension_min, tension_max]` (docs/model.md sections 3-4) and whose motor torques stay within
 //! `motor_torque_max_nm`. A plan that breaks a bound is reported, never returned silently. This
 //! crate never depends on the simulator.
 //!
@@ -11,7 +11,8 @@
 //!   validation.
 //! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
 //! * Timings ([`TimingMethod`]): [`quintic`] (the paper's eq. 9-10, and the speed limit that
-//!   minimises its time); time-optimal by reachability analysis ([`toppra`]: generic linear
+//!   minimises its time; [`quintic_rule`]: eq. 10, or the quintic checked against the envelope
+//!   at every station, or against the dense verification); time-optimal by reachability analysis ([`toppra`]: generic linear
 //!   constraints in `(sdd, sd^2)`, exact 2-D projections; [`optimal`]: the robot's tension,
 //!   motor-torque, speed and acceleration rows, active limits, infeasibility diagnostics);
 //!   [`smooth`]: the time-optimal profile averaged over a window (continuous acceleration, bounded
@@ -26,7 +27,7 @@
 //! * [`plan()`] ([`pipeline`]): all of it for one request, returning only verified [`Plan`]s
 //!   (which the simulator tracks through `taut_robot::Reference`); [`waypoint_plan`] for polylines.
 //! * [`compare::plan_all`]: one request with all three timings.
-//! * [`paper`]: the paper's reference requests T1 and T2 (MODEL.md section 6).
+//! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
 // Errors carry where, which cable and what would work (strings, points): large by design, and
 // returned only on cold paths.
@@ -49,6 +50,7 @@ pub mod plan;
 pub mod planar;
 pub mod profile;
 pub mod quintic;
+pub mod quintic_rule;
 pub mod rate_limited;
 mod reference;
 pub mod repair;
@@ -80,6 +82,7 @@ pub mod prelude {
     pub use crate::plan::Plan;
     pub use crate::profile::{Profile, SegmentedProfile, SmoothProfile, TableProfile};
     pub use crate::quintic::{Binding, Quintic};
+    pub use crate::quintic_rule::{QuinticRule, RuleBinding, Touched};
     pub use crate::settings::{PlanRequest, PlannerSettings, SpeedLimit, TimingMethod};
     pub use crate::verify::{sample, verify, TrajectoryPoint, Verification};
     pub use crate::waypoints::{Spline, Waypoints};
