@@ -31,6 +31,8 @@ pub struct PlanSummary {
     pub grid_points: usize,
     pub peak_ld: f64,
     pub peak_ldd: f64,
+    /// The quintic timing's rule and where its time is decided (`null` for the other timings).
+    pub quintic_rule: Option<RuleBinding>,
 }
 
 impl PlanSummary {
@@ -65,6 +67,7 @@ impl PlanSummary {
             grid_points: plan.grid.len(),
             peak_ld,
             peak_ldd,
+            quintic_rule: plan.quintic_rule,
         }
     }
 
@@ -78,6 +81,9 @@ impl PlanSummary {
             self.path_kind, self.path_length, self.path_length_m, self.grid_points
         );
         s += &format!("timing       {}", self.timing);
+        if let Some(r) = self.quintic_rule.filter(|r| r.rule != QuinticRule::Eq10) {
+            s += &format!(", rule {}", r.rule);
+        }
         if self.time_scale != 1.0 {
             s += &format!(" scaled by {} (tf_min {:.4} s)", self.time_scale, self.tf_min_s);
         }
@@ -91,7 +97,7 @@ impl PlanSummary {
             self.ld_lim, self.peak_ld
         );
         s += &format!(
-            "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2)\n",
+            "accel bound  ldd_max = {:.4} {u}/s^2, binding at l = {:.4} {u} ({} = {:.4} {u}/s^2){}\n",
             self.ldd_max,
             self.critical_l,
             if self.critical_ldd < 0.0 {
@@ -99,8 +105,15 @@ impl PlanSummary {
             } else {
                 "ldd_sup"
             },
-            self.critical_ldd
+            self.critical_ldd,
+            match self.quintic_rule {
+                Some(r) if r.rule != QuinticRule::Eq10 => " by eq. 10",
+                _ => "",
+            }
         );
+        if let Some(r) = &self.quintic_rule {
+            s += &format!("quintic rule {}\n", r.describe(u));
+        }
         for i in 0..self.tension_min_n.len() {
             s += &format!(
                 "cable {:<6} tension {:8.3} .. {:8.3} N\n",
