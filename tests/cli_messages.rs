@@ -47,8 +47,8 @@ fn a_plant_value_that_breaks_a_rule_of_two_keys_is_reported_under_the_plant_key(
         ("link1_length_m = 0.2", "plant.link1_length_m", "arm.link1_cog_m"),
         // cable 1's exit moved onto cable 2's
         (
-            "cable1_exit_offset_x_m = 0.712",
-            "plant.cable1_exit_offset_x_m",
+            "cables.0.exit_offset_x_m = 0.712",
+            "plant.cables.0.exit_offset_x_m",
             "cables[1].exit_point_m",
         ),
         // extreme values: named, and short

@@ -152,7 +152,14 @@ fn sigterm_ends_check_sweep_robust_and_a_point_mass_run_with_one_message() {
         let child = spawn(&mut cmd);
         std::thread::sleep(Duration::from_millis(1500));
         signal(&child, libc::SIGTERM);
-        ended_cleanly(child, 143, &format!("{name}: interrupted (SIGTERM)"), &d, &before);
+        // a run stops at the next control tick and says the simulated time it reached, for the
+        // point mass as for the paper's machine
+        let says = if name == "taut run" {
+            "interrupted (SIGTERM) at t =".to_string()
+        } else {
+            format!("{name}: interrupted (SIGTERM)")
+        };
+        ended_cleanly(child, 143, &says, &d, &before);
     }
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -218,7 +218,11 @@ fn every_command_runs_on_every_robot() {
             &format!("{name}_uncertain"),
             &file,
             &r,
-            "[uncertainty]\npayload_mass_kg = { uniform = [0.9, 1.1] }\n",
+            &format!(
+                "[uncertainty]\npayload_mass_kg = {{ uniform = [{:?}, {:?}] }}\n",
+                0.98 * r.params.payload.mass_kg,
+                1.02 * r.params.payload.mass_kg
+            ),
         );
         let robust = json(&ok(
             &taut(&["robust", unc.to_str().unwrap(), "--samples", "4", "--json"]),

@@ -29,10 +29,12 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let (nx, ny) = (a.nx, a.ny);
     anyhow::ensure!((2..=2000).contains(&nx), "--nx {nx}: must be between 2 and 2000");
     anyhow::ensure!((2..=2000).contains(&ny), "--ny {ny}: must be between 2 and 2000");
+    let text = crate::input::read_text(&a.robot, crate::input::MAX_TEXT_BYTES)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", a.robot.display()))?;
     let mut out = Outputs::new();
     out.input(format!("the robot file {}", a.robot.display()), &a.robot);
     let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
-    let robot = Robot::load(&a.robot)?;
+    let robot = Robot::from_toml_str(&text, &a.robot.display().to_string())?;
     let map = sew_map(&robot, nx, ny);
     if let Some(id) = csv {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
