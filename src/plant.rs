@@ -267,6 +267,10 @@ pub fn plant_keys() -> &'static [PlantKey] {
     })
 }
 
+/// A `[plant]` entry resolved to its robot-file keys: (plant key, value, (cable, robot key) of each
+/// field it sets, how).
+type Keyed = (String, f64, Vec<(Option<usize>, String)>, PlantOp);
+
 /// Why `name` is not a `[plant]` key, with the valid ones (and the spelling of an earlier
 /// per-cable key).
 fn unknown_reason(name: &str) -> String {
@@ -417,7 +421,7 @@ impl PlantSpec {
             .0
             .iter()
             .filter_map(|(name, v)| cable_index_key(name).map(|(i, f)| (name.clone(), *v, i, f)));
-        let mut keyed: Vec<(String, f64, Vec<(Option<usize>, String)>, PlantOp)> = Vec::new();
+        let mut keyed: Vec<Keyed> = Vec::new();
         for key in plant_keys() {
             let Some(&v) = self.0.get(key.name) else {
                 continue;

@@ -297,7 +297,7 @@ fn every_plant_effect_runs_on_every_robot() {
             } else {
                 scenario(
                     &d,
-                    &format!("{}", effect.replace(' ', "_")),
+                    &effect.replace(' ', "_"),
                     &file,
                     &r,
                     &format!("{table}[checks]\nslack = \"allowed\"\n"),

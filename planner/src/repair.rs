@@ -36,7 +36,10 @@ pub fn repair<P: Path + ?Sized>(
     opts: &VerifyOptions,
 ) -> (Profile, f64, Verification) {
     const MAX_SCALE: f64 = 1e3;
-    let continuous = continuous_tension(raw);
+    // a redundant robot's distributed tensions sit exactly on a bound wherever the distribution
+    // makes it active, so the between-samples allowance would always reach past it: for it the
+    // samples' facet test is the check (the wrench stays inside the zonotope where they pass)
+    let continuous = continuous_tension(raw) && !model.is_redundant();
     let passes = |v: &Verification| v.ok && (!continuous || v.between_ok());
     let v0 = verify::verify_with(model, path, raw, opts);
     if passes(&v0) {
