@@ -79,8 +79,9 @@ fn num(v: f64) -> serde_json::Value {
 }
 
 impl ChecksSpec {
-    /// Check the values; the error names the key, the value and the valid range.
-    pub fn validate(&self) -> Result<(), FieldError> {
+    /// Check the values for a robot with `cables` cables; the error names the key, the value and
+    /// the valid range.
+    pub fn validate(&self, cables: usize) -> Result<(), FieldError> {
         let pos = |k: &str, v: Option<f64>| match v {
             Some(x) => FieldError::positive(&format!("checks.{k}"), x).map(|_| ()),
             None => Ok(()),
@@ -122,8 +123,12 @@ impl ChecksSpec {
             }
         }
         if let Some(c) = self.slack_cable {
-            if c != 1 && c != 2 {
-                return Err(FieldError::new("checks.slack_cable", c, "must be 1 or 2"));
+            if c == 0 || c as usize > cables {
+                return Err(FieldError::new(
+                    "checks.slack_cable",
+                    c,
+                    format!("must be a cable of the robot, 1 to {cables}"),
+                ));
             }
             if self.slack != SlackExpectation::Expected {
                 return Err(FieldError::new(

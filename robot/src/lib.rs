@@ -20,7 +20,6 @@ pub mod error;
 pub mod field;
 pub mod model;
 pub mod params;
-pub mod planar;
 pub mod reference;
 pub mod scalar;
 pub mod sew;
