@@ -94,6 +94,8 @@ pub fn zonotope_margin(wm: &DMatrix<f64>, lo: f64, hi: f64, w: Vector2<f64>) -> 
     }
     margin
 }
+
+/// The wrench rows of a free point payload along a path with `x'`, `x''`: the required wrench
 /// `w = M (x' sdd + x'' sd^2 - g)` written out here, not taken from the model's dynamics.
 pub fn rows_of(
     r: &Robot,
