@@ -83,8 +83,8 @@ pub struct ScenarioFile {
     pub uncertainty: toml::Table,
 }
 
-/// Most grid points of a plan (`grid_points` times the segments of a `waypoints` path): about
-/// 160 bytes each.
+/// Most grid points of a plan (`grid_points` times the segments of a `waypoints` path): planning
+/// takes up to about 1.4 kB per point (the time-optimal and smooth timings).
 pub const MAX_PLAN_POINTS: usize = 1_000_000;
 
 /// A loaded, validated scenario.

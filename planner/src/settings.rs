@@ -232,8 +232,8 @@ impl PlannerSettings {
             return Err(FieldError::new(
                 "planner.grid_points",
                 self.grid_points,
-                "must be between 3 and 1000000 (a plan holds about 160 bytes per grid point: 1000000 take \
-                 160 MB and 2 s)",
+                "must be between 3 and 1000000 (planning takes up to about 1.4 kB and 20 us per grid point: \
+                 1000000 took 1.3 GB and 11-16 s on 2 cores with the time-optimal and smooth timings)",
             ));
         }
         if self.grid_points.saturating_mul(self.dense_factor) > 100_000_000 {
