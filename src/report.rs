@@ -156,6 +156,36 @@ pub fn envelope_csv(plan: &Plan) -> Csv {
     csv
 }
 
+/// The actuator-space setpoints: `time_s`, then per quantity one column per cable
+/// (`free_length{i}_m`, `pulley_angle{i}_rad`, `pulley_speed{i}_radps`, `pulley_accel{i}_radps2`,
+/// `motor_torque{i}_nm`, `tension{i}_n`; `docs/outputs.md`).
+pub fn actuator_csv(s: &taut_sim::prelude::ActuatorSetpoints) -> Csv {
+    let m = s.cables;
+    let fields: [(&str, &str, &[f64]); 6] = [
+        ("free_length", "m", &s.free_length_m),
+        ("pulley_angle", "rad", &s.pulley_angle_rad),
+        ("pulley_speed", "radps", &s.pulley_speed_radps),
+        ("pulley_accel", "radps2", &s.pulley_accel_radps2),
+        ("motor_torque", "nm", &s.motor_torque_nm),
+        ("tension", "n", &s.tension_n),
+    ];
+    let mut header = vec!["time_s".to_string()];
+    for (name, unit, _) in &fields {
+        header.extend((1..=m).map(|i| format!("{name}{i}_{unit}")));
+    }
+    let mut csv = Csv::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let mut row = Vec::with_capacity(1 + 6 * m);
+    for (k, t) in s.time_s.iter().enumerate() {
+        row.clear();
+        row.push(*t);
+        for (_, _, v) in &fields {
+            row.extend(&v[k * m..(k + 1) * m]);
+        }
+        csv.row(&row);
+    }
+    csv
+}
+
 /// The timed plan sampled at `rate_hz`, with the model's tensions (the exact distribution within
 /// the plan's bounds for a redundant robot; NaN where the model gives none).
 pub fn timed_csv(robot: &Robot, plan: &Plan, rate_hz: f64) -> Csv {

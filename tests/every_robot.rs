@@ -141,6 +141,8 @@ fn every_command_runs_on_every_robot() {
                 csv.to_str().unwrap(),
                 "--plots",
                 d.join("plan").to_str().unwrap(),
+                "--actuators",
+                d.join("act.csv").to_str().unwrap(),
             ]),
             &name,
         );
@@ -150,6 +152,44 @@ fn every_command_runs_on_every_robot() {
             m,
             "{name}"
         );
+        // the actuator setpoints: 1 + 6 m columns, a row per timed row; their tensions (the
+        // controller's model, floored at 0 N by default) are the timed plan's (the robot crate's)
+        // where those are unique, and free length + r beta is the calibrated l0 on every row
+        // before the last
+        let act = std::fs::read_to_string(d.join("act.csv")).unwrap();
+        let rows = |t: &str| -> Vec<Vec<f64>> {
+            t.lines()
+                .skip(1)
+                .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+                .collect()
+        };
+        let (act, timed) = (rows(&act), rows(&timed));
+        assert_eq!(act.len(), timed.len(), "{name}");
+        let radius: Vec<f64> = r.params.cables.iter().map(|c| c.pulley_radius_m).collect();
+        let last = act.len() - 1;
+        for (k, (a, t)) in act.iter().zip(&timed).enumerate() {
+            assert_eq!(a.len(), 1 + 6 * m, "{name}");
+            // the last control tick is at or after tf, where the timed plan's last row stops
+            if k == last {
+                assert!(a[0] >= t[0] && a[0] - t[0] < 1e-3, "{name}");
+                continue;
+            }
+            assert!((a[0] - t[0]).abs() < 1e-12, "{name}");
+            for i in 0..m {
+                let l0 = act[0][1 + i];
+                assert!(
+                    (a[1 + i] + radius[i] * a[1 + m + i] - l0).abs() < 1e-12,
+                    "{name} cable {i}"
+                );
+                if !r.is_redundant() {
+                    let (ta, tt) = (a[1 + 5 * m + i], t[10 + i].max(0.0));
+                    assert!(
+                        (ta - tt).abs() <= 1e-9 * tt.abs().max(1.0),
+                        "{name} cable {i}: {ta} vs {tt}"
+                    );
+                }
+            }
+        }
         assert!(d.join("plan/sew.svg").is_file());
         // run: deterministic, no slack on the ideal plant, CSV tensions = the JSON's extremes
         let run_csv = d.join("run.csv");

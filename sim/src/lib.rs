@@ -96,7 +96,7 @@ pub mod prelude {
         ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig,
         SimConfig, Stepper,
     };
-    pub use crate::controller::{ControlOutput, Controller};
+    pub use crate::controller::{ActuatorSetpoints, ControlOutput, Controller};
     pub use crate::error::SimError;
     pub use crate::recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent, TickSample};
     pub use crate::result::RunResult;

@@ -2,10 +2,12 @@
 
 use super::timing::{load, Timing};
 use crate::output::{sibling, DirId, FileId, Outputs};
-use crate::report::{envelope_csv, timed_csv, PlanSummary};
+use crate::report::{actuator_csv, envelope_csv, timed_csv, PlanSummary};
 use anyhow::Result;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use taut_sim::prelude::Controller;
+use taut_sim::Reference as _;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -17,9 +19,14 @@ pub struct Args {
     /// Write the constraint envelopes to FILE and the timed plan to FILE's `.timed.csv` sibling.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Sample rate of the timed plan in the CSV, Hz.
-    #[arg(long, default_value_t = 1000.0)]
-    rate_hz: f64,
+    /// Write the actuator-space setpoints (per tick and cable: free length to command, pulley
+    /// angle, speed and acceleration, feed-forward motor torque, tension) to FILE.
+    #[arg(long, value_name = "FILE")]
+    actuators: Option<PathBuf>,
+    /// Sample rate of the timed plan (default 1000) and of the actuator setpoints (default the
+    /// scenario's `sim.control_rate_hz`), Hz.
+    #[arg(long, value_name = "HZ")]
+    rate_hz: Option<f64>,
     /// Write SVG figures (envelopes with the planned profiles, SEW map with the path) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -29,8 +36,11 @@ pub struct Args {
 }
 
 impl Args {
-    fn rate_hz(&self) -> Result<f64> {
-        let rate_hz = self.rate_hz;
+    /// `--rate-hz`, or `default` without it.
+    fn rate_hz(&self, default: f64) -> Result<f64> {
+        let Some(rate_hz) = self.rate_hz else {
+            return Ok(default);
+        };
         anyhow::ensure!(
             rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 1e6,
             "--rate-hz {rate_hz}: must be a number in (0, 1e6]"
@@ -50,8 +60,18 @@ impl Args {
             )),
             None => None,
         };
+        let actuators = self
+            .actuators
+            .as_deref()
+            .map(|f| out.file("--actuators", f))
+            .transpose()?;
         let plots = self.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
-        Ok(Staged { out, csv, plots })
+        Ok(Staged {
+            out,
+            csv,
+            actuators,
+            plots,
+        })
     }
 }
 
@@ -59,6 +79,7 @@ impl Args {
 struct Staged {
     out: Outputs,
     csv: Option<(FileId, FileId)>,
+    actuators: Option<FileId>,
     plots: Option<DirId>,
 }
 
@@ -66,13 +87,24 @@ struct Staged {
 pub fn run(a: Args) -> Result<ExitCode> {
     crate::input::preflight_scenario(&a.scenario).map_err(anyhow::Error::msg)?;
     let sc = load(Some(&a.scenario), a.timing)?;
-    let rate_hz = a.rate_hz()?;
-    let Staged { mut out, csv, plots } = a.outputs()?;
+    let rate_hz = a.rate_hz(1000.0)?;
+    let setpoint_rate_hz = a.rate_hz(sc.run.sim().control_rate_hz)?;
+    let Staged {
+        mut out,
+        csv,
+        actuators,
+        plots,
+    } = a.outputs()?;
     let plan = sc.plan()?;
     let summary = PlanSummary::new(&sc.spec.name, &plan);
     if let Some((envelopes, timed)) = csv {
         out.write(envelopes, envelope_csv(&plan).as_bytes())?;
         out.write(timed, timed_csv(&sc.robot, &plan, rate_hz).as_bytes())?;
+    }
+    if let Some(file) = actuators {
+        let mut controller = Controller::new(&sc.robot, &sc.run, plan.start_m())?;
+        let setpoints = controller.actuator_setpoints(&plan, setpoint_rate_hz)?;
+        out.write(file, actuator_csv(&setpoints).as_bytes())?;
     }
     if let Some(dir) = plots {
         let figs = crate::plots::plan_figures(&sc.spec.name, &sc.robot, &plan).map_err(anyhow::Error::msg)?;

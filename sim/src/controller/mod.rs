@@ -59,8 +59,10 @@
 
 mod estimate;
 mod feedforward;
+mod setpoints;
 
 pub use crate::locate::{multilaterate, trilaterate};
+pub use setpoints::ActuatorSetpoints;
 
 use crate::cable::Cable;
 use crate::config::{ControllerConfig, RunConfig};
