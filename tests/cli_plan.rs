@@ -115,6 +115,45 @@ fn sew_reports_a_fraction_between_zero_and_one() {
     assert!(f > 0.3 && f < 1.0, "{f}");
 }
 
+/// `taut sew SCENARIO` maps the scenario's robot with its `[overrides]`: the 3 kg payload of
+/// `t1_heavy_payload` gives the map of a robot file edited by hand to 3 kg, not the 1.977 kg one.
+#[test]
+fn sew_of_a_scenario_maps_its_overridden_robot() {
+    let d = tmpdir("sew-scenario");
+    let sew = |file: &std::path::Path| -> serde_json::Value {
+        let out = taut()
+            .args(["sew", "--json", "--nx", "36", "--ny", "56"])
+            .arg(file)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let robot = root().join("assets/robots/padova_2cable.toml");
+    let text = std::fs::read_to_string(&robot).unwrap();
+    let heavy = d.join("padova_3kg.toml");
+    std::fs::write(&heavy, text.replace("mass_kg = 1.977 ", "mass_kg = 3.0 ")).unwrap();
+    let (nominal, edited) = (sew(&robot), sew(&heavy));
+    let scenario = sew(&root().join("scenarios/t1_heavy_payload.toml"));
+    for key in [
+        "fraction",
+        "fraction_within_tension_max",
+        "feasible",
+        "slack",
+        "overload",
+    ] {
+        assert_eq!(scenario[key], edited[key], "{key}");
+    }
+    assert_ne!(
+        scenario["fraction_within_tension_max"],
+        nominal["fraction_within_tension_max"]
+    );
+    assert!(scenario["scenario"]
+        .as_str()
+        .unwrap()
+        .ends_with("t1_heavy_payload.toml"));
+}
+
 #[test]
 fn missing_file_exits_2_with_the_file_named() {
     let out = taut().args(["plan", "no/such/file.toml"]).output().unwrap();

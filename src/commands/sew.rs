@@ -1,4 +1,5 @@
-//! `taut sew`: map the static equilibrium workspace of a robot file.
+//! `taut sew`: map the static equilibrium workspace of a robot file, or of a scenario's robot
+//! (with its `[overrides]` and tension bounds).
 
 use crate::output::Outputs;
 use anyhow::Result;
@@ -8,8 +9,9 @@ use taut_robot::prelude::*;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Robot TOML file.
-    robot: PathBuf,
+    /// Robot TOML file, or a scenario TOML file (its robot with `[overrides]` and the scenario's
+    /// tension bounds).
+    file: PathBuf,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -29,23 +31,42 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let (nx, ny) = (a.nx, a.ny);
     anyhow::ensure!((2..=2000).contains(&nx), "--nx {nx}: must be between 2 and 2000");
     anyhow::ensure!((2..=2000).contains(&ny), "--ny {ny}: must be between 2 and 2000");
-    let text = crate::input::read_text(&a.robot, crate::input::MAX_TEXT_BYTES)
-        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", a.robot.display()))?;
+    let text = crate::input::read_text(&a.file, crate::input::MAX_TEXT_BYTES)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", a.file.display()))?;
     let mut out = Outputs::new();
-    out.input(format!("the robot file {}", a.robot.display()), &a.robot);
+    // a scenario names its robot and has a path; anything else is read as a robot file (whose
+    // own errors then say what is wrong)
+    let scenario =
+        toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("robot") && t.contains_key("path"));
+    if scenario {
+        out.scenario(&a.file);
+    } else {
+        out.input(format!("the robot file {}", a.file.display()), &a.file);
+    }
     let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
-    let robot = Robot::from_toml_str(&text, &a.robot.display().to_string())?;
+    let robot = if scenario {
+        crate::scenario::Scenario::load(&a.file)?.robot
+    } else {
+        Robot::from_toml_str(&text, &a.file.display().to_string())?
+    };
     let map = sew_map(&robot, nx, ny);
     if let Some(id) = csv {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
     }
     out.commit()?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&crate::sew::json(&robot, &map))?
-        );
+        let mut json = crate::sew::json(&robot, &map);
+        if scenario {
+            json["scenario"] = a.file.display().to_string().into();
+        }
+        println!("{}", serde_json::to_string_pretty(&json)?);
     } else {
+        if scenario {
+            println!(
+                "scenario     {} (its robot with [overrides] and tension bounds)",
+                a.file.display()
+            );
+        }
         print!("{}", crate::sew::text(&robot, &map));
     }
     Ok(ExitCode::SUCCESS)
