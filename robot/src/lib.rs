@@ -1,7 +1,8 @@
 //! # taut-robot
 //!
 //! The model of a planar cable-driven robot (docs/model.md sections 1-3): a point payload on `m`
-//! cables, free or carried by a passive two-link arm (the paper's machine). Parameters from a
+//! cables, free or carried by a passive two-link arm (the paper's machine), or a free rigid body
+//! on its cables ([`body`]). Parameters from a
 //! robot TOML file ([`params`]), kinematics of the arm, cable geometry, inverse dynamics
 //! (eq. 2-4, [`model`]), tension distribution ([`distribution`]), the wrench-feasible set and its
 //! rows along a path ([`wrench`]) and the static equilibrium workspace ([`sew`]). No physics
@@ -14,6 +15,7 @@
 //! assert!(d[0] > 0.0 && d[1] > 0.0);
 //! ```
 
+pub mod body;
 pub mod bounds;
 pub mod distribution;
 pub mod error;
@@ -25,6 +27,7 @@ pub mod scalar;
 pub mod sew;
 pub mod wrench;
 
+pub use body::{Body, BodyError};
 pub use bounds::TensionBounds;
 pub use distribution::DistributionError;
 pub use error::{Result, RobotError};
@@ -66,12 +69,13 @@ impl Robot {
 
 /// The usual imports.
 pub mod prelude {
+    pub use crate::body::{Body, BodyError};
     pub use crate::bounds::TensionBounds;
     pub use crate::distribution::DistributionError;
     pub use crate::error::{Result as RobotResult, RobotError};
     pub use crate::field::FieldError;
     pub use crate::model::{perp, Arm, CableGeometry, DynamicTerms, PathCoefficients, PathWrench, Robot};
-    pub use crate::params::{CableParams, ElbowBranch, Gravity, RobotParams};
+    pub use crate::params::{CableParams, ElbowBranch, Gravity, PayloadKind, RobotParams};
     pub use crate::reference::{Hold, Reference, ReferenceSample};
     pub use crate::sew::{sew_map, SewClass, SewMap};
     pub use crate::wrench::WrenchRow;

@@ -57,19 +57,24 @@ pub const CABLE_KEYS: &[&str] = &[
     "guide_pulley_efficiency",
 ];
 
-/// Where `key` lives: `Ok(None)` for a key that is not a robot scalar, `Err` for an `[arm]` key
-/// of a robot without an arm.
-fn robot_slot<'a>(p: &'a mut RobotParams, key: &str) -> Result<Option<&'a mut f64>, ()> {
+/// Where `key` lives: `Ok(None)` for a key that is not a robot scalar, `Err` (why) for an `[arm]`
+/// key of a robot without an arm or a point's key of a rigid-body payload.
+fn robot_slot<'a>(p: &'a mut RobotParams, key: &str) -> Result<Option<&'a mut f64>, &'static str> {
     Ok(Some(match key {
         "gravity_mps2[0]" => &mut p.gravity_mps2.0[0],
         "gravity_mps2[1]" => &mut p.gravity_mps2.0[1],
         "base.width_m" => &mut p.base.width_m,
         "base.height_m" => &mut p.base.height_m,
         "payload.mass_kg" => &mut p.payload.mass_kg,
+        "payload.disk_radius_m" if p.payload.body.is_some() => {
+            return Err(
+                "a key of a point payload, and this robot's payload is a rigid body (drawn by its outline)",
+            )
+        }
         "payload.disk_radius_m" => &mut p.payload.disk_radius_m,
         _ if key.starts_with("arm.") => match p.arm.as_mut() {
             Some(a) => return Ok(arm_slot(a, key)),
-            None => return Err(()),
+            None => return Err("a key of the [arm] table, and this robot has no arm"),
         },
         _ => return Ok(None),
     }))
@@ -182,13 +187,7 @@ impl RobotParams {
             _ => {
                 let m = p.cables.len();
                 match robot_slot(&mut p, key) {
-                    Err(()) => {
-                        return Err(FieldError::new(
-                            user_key,
-                            value,
-                            format!("`{key}` is a key of the [arm] table, and this robot has no arm"),
-                        ))
-                    }
+                    Err(why) => return Err(FieldError::new(user_key, value, format!("`{key}` is {why}"))),
                     Ok(Some(slot)) => {
                         *slot = value;
                         set_keys.push(checked_key(key).to_string());

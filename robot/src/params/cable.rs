@@ -54,6 +54,10 @@ pub struct CableParams {
     /// (default 1: lossless; valid (0, 1]). World only.
     #[serde(default = "one")]
     pub guide_pulley_efficiency: f64,
+    /// `b_i`, where the cable is attached to a rigid-body payload, in the body frame, m (required
+    /// for a body, refused for a point payload, where every cable meets).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attachment_body_m: Option<[f64; 2]>,
 }
 
 fn default_guide_arrival_deg() -> f64 {

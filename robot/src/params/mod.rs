@@ -6,10 +6,12 @@
 
 mod arm;
 mod cable;
+mod payload;
 
 pub use arm::{ArmParams, ElbowBranch};
 pub(crate) use cable::check_cable;
 pub use cable::CableParams;
+pub use payload::{BodyParams, PayloadKind, PayloadParams, RawPayload, BODY_MAX_CABLES, OUTLINE_MAX_POINTS};
 
 use crate::bounds::{RawBounds, TensionBounds};
 use crate::error::{Result, RobotError};
@@ -26,16 +28,6 @@ pub struct BaseParams {
     pub width_m: f64,
     /// `L_A`, extent along Y, m.
     pub height_m: f64,
-}
-
-/// The payload: a point mass at the tool centre point (drawn as a disk).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PayloadParams {
-    /// `M`, kg.
-    pub mass_kg: f64,
-    /// Disk radius, m (drawing and spin inertia only).
-    pub disk_radius_m: f64,
 }
 
 /// Gravity in the plane of the robot, m/s^2: written as a number `g` (along -Y, a vertical robot)
@@ -77,12 +69,12 @@ impl Gravity {
     }
 }
 
-/// Every parameter of a robot file. `L` is the type of the `[limits]` table: the validated
-/// [`TensionBounds`] (the default, and the only one outside this module) or, while a file is read,
-/// the table as written.
+/// Every parameter of a robot file. `L` and `P` are the types of the `[limits]` and `[payload]`
+/// tables: the validated [`TensionBounds`] and [`PayloadParams`] (the defaults, and the only ones
+/// outside this module) or, while a file is read, the tables as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RobotParams<L = TensionBounds> {
+pub struct RobotParams<L = TensionBounds, P = PayloadParams> {
     pub name: String,
     /// Gravity in the plane, m/s^2 (a number: along -Y).
     pub gravity_mps2: Gravity,
@@ -90,14 +82,15 @@ pub struct RobotParams<L = TensionBounds> {
     /// The passive two-link arm carrying the payload, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<ArmParams>,
-    pub payload: PayloadParams,
+    /// The payload: a point, or a rigid body (`kind = "body"`).
+    pub payload: P,
     /// The admissible tensions (docs/model.md eq. 5), the same for every cable.
     pub limits: L,
-    /// `m >= 2` cables (at least the payload's two degrees of freedom).
+    /// `m >= dof` cables (at least the payload's degrees of freedom).
     pub cables: Vec<CableParams>,
 }
 
-fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> FieldError {
+pub(crate) fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> FieldError {
     FieldError::new(key, value, reason)
 }
 
@@ -155,16 +148,17 @@ pub(crate) fn read_robot_file(path: &Path) -> Result<(String, String)> {
 /// Largest `|g|` a robot file may give, m/s^2.
 pub const GRAVITY_MAX_MPS2: f64 = 1000.0;
 
-impl RobotParams<RawBounds> {
-    /// The parameters with the `[limits]` table checked into [`TensionBounds`].
+impl RobotParams<RawBounds, RawPayload> {
+    /// The parameters with the `[limits]` and `[payload]` tables checked.
     fn checked(self) -> std::result::Result<RobotParams, FieldError> {
+        let payload = self.payload.checked()?;
         let limits = self.limits.bounds()?;
         Ok(RobotParams {
             name: self.name,
             gravity_mps2: self.gravity_mps2,
             base: self.base,
             arm: self.arm,
-            payload: self.payload,
+            payload,
             limits,
             cables: self.cables,
         })
@@ -195,10 +189,11 @@ impl RobotParams {
     /// Parse a robot file's text; `file` names it in error messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
         refuse_kind(text, file)?;
-        let raw: RobotParams<RawBounds> = toml::from_str(text).map_err(|e| RobotError::Syntax {
-            file: file.to_string(),
-            message: e.to_string(),
-        })?;
+        let raw: RobotParams<RawBounds, RawPayload> =
+            toml::from_str(text).map_err(|e| RobotError::Syntax {
+                file: file.to_string(),
+                message: e.to_string(),
+            })?;
         let params = raw.checked().map_err(|field| RobotError::param(file, field))?;
         params.validate(file)?;
         Ok(params)
@@ -217,9 +212,12 @@ impl RobotParams {
     }
 
     /// The degrees of freedom of the payload the cables must control: 2 (a point in the plane,
-    /// free or carried by the passive arm).
+    /// free or carried by the passive arm) or 3 (a rigid body: position and orientation).
     pub fn dof(&self) -> usize {
-        2
+        match self.payload.kind() {
+            PayloadKind::Point => 2,
+            PayloadKind::Body => 3,
+        }
     }
 
     /// Check every physical constraint but the tension bounds (valid by construction).
@@ -240,6 +238,11 @@ impl RobotParams {
         }
         FieldError::positive("payload.mass_kg", self.payload.mass_kg)?;
         FieldError::positive("payload.disk_radius_m", self.payload.disk_radius_m)?;
+        if let Some(body) = &self.payload.body {
+            FieldError::positive("payload.inertia_kgm2", body.inertia_kgm2)?;
+            finite_point("payload.com_body_m", body.com_body_m)?;
+        }
+        payload::check_attachments(&self.payload, self.arm.is_some(), &self.cables)?;
         let n = self.dof();
         if self.cables.len() < n {
             return Err(bad(

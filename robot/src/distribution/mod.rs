@@ -28,7 +28,10 @@
 //! a few steps of `O(m)` each. Whether any tensions exist is decided first by the zonotope's facet
 //! test ([`Robot::wrench_feasible`], `O(m^2)`).
 
+pub(crate) mod active_set;
+
 use crate::model::Robot;
+use active_set::Generators;
 use nalgebra::{DMatrix, DVector, Vector2};
 
 /// Why no tensions within the bounds balance a wrench.
@@ -125,6 +128,28 @@ fn free_tensions(
     true
 }
 
+/// A point payload's columns: its unit vectors, each active set solved in closed form in the
+/// plane ([`free_tensions`]).
+impl Generators for [Vector2<f64>] {
+    type Wrench = Vector2<f64>;
+    fn count(&self) -> usize {
+        self.len()
+    }
+    fn take(&self, rest: &mut Vector2<f64>, i: usize, t: f64) {
+        *rest -= self[i] * t;
+    }
+    fn free_tensions(
+        &self,
+        free: &[usize],
+        rest: &Vector2<f64>,
+        mid: f64,
+        tol: f64,
+        out: &mut [f64],
+    ) -> bool {
+        free_tensions(self, free, *rest, mid, tol, out)
+    }
+}
+
 impl Robot {
     /// The unit vectors `u_i(x)` (the columns of [`Robot::structure_matrix`]).
     pub fn unit_vectors(&self, x: Vector2<f64>) -> Vec<Vector2<f64>> {
@@ -172,67 +197,14 @@ impl Robot {
             return self.distribute_dual(x, w, lo, hi);
         }
         let u = self.unit_vectors(x);
-        let m = u.len();
-        let mid = 0.5 * (lo + hi);
-        let r2 = (0.5 * (hi - lo)).powi(2);
-        let tol = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
-        let mut best = vec![0.0; m];
-        let mut best_cost = f64::INFINITY;
-        let mut state = vec![0u8; m]; // 0 free, 1 at lo, 2 at hi
-        let mut free = Vec::with_capacity(m);
-        let mut tf = vec![0.0; m];
-        let total = 3usize.pow(m as u32);
-        for code in 0..total {
-            let mut c = code;
-            let mut fixed = 0usize;
-            for s in state.iter_mut() {
-                *s = (c % 3) as u8;
-                c /= 3;
-                fixed += usize::from(*s != 0);
-            }
-            if fixed as f64 * r2 >= best_cost {
-                continue;
-            }
-            free.clear();
-            let mut rest = w;
-            for (i, &s) in state.iter().enumerate() {
-                match s {
-                    0 => free.push(i),
-                    1 => rest -= u[i] * lo,
-                    _ => rest -= u[i] * hi,
-                }
-            }
-            if !free_tensions(&u, &free, rest, mid, tol, &mut tf) {
-                continue;
-            }
-            let tf = &tf[..free.len()];
-            if tf.iter().any(|&t| t < lo - tol || t > hi + tol) {
-                continue;
-            }
-            let cost = fixed as f64 * r2 + tf.iter().map(|t| (t - mid).powi(2)).sum::<f64>();
-            if cost < best_cost {
-                best_cost = cost;
-                for (i, &s) in state.iter().enumerate() {
-                    best[i] = match s {
-                        1 => lo,
-                        2 => hi,
-                        _ => 0.0,
-                    };
-                }
-                for (k, &i) in free.iter().enumerate() {
-                    best[i] = tf[k].clamp(lo, hi);
-                }
-            }
-        }
-        if best_cost.is_finite() {
-            Ok(DVector::from_vec(best))
-        } else {
-            Err(DistributionError::Infeasible {
+        match active_set::exact_by_active_sets(u.as_slice(), &w, lo, hi) {
+            Some(t) => Ok(DVector::from_vec(t)),
+            None => Err(DistributionError::Infeasible {
                 point: x,
                 wrench: w,
                 min_n: lo,
                 max_n: hi,
-            })
+            }),
         }
     }
 
