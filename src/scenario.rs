@@ -367,14 +367,23 @@ fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Ro
             "{shown} is a scenario file (it has `robot` and `[path]`), not a robot file"
         )));
     }
-    Robot::from_toml_str(&text, &shown).map_err(|source| match key {
+    let robot = Robot::from_toml_str(&text, &shown).map_err(|source| match key {
         "robot" => ScenarioError::Robot {
             file: file.to_string(),
             source,
         },
         _ => field(source.to_string()),
-    })
+    })?;
+    if robot.body().is_some() {
+        return Err(field(format!("{shown}: {BODY_UNSUPPORTED}")));
+    }
+    Ok(robot)
 }
+
+/// Why a robot file with a rigid-body payload is refused by every command.
+pub const BODY_UNSUPPORTED: &str = "its payload is a rigid body ([payload] kind = \"body\"), which no \
+    command supports yet: plan, run, compare, sweep, robust, check and sew need a point payload (the robot \
+    model reads the body: kinematics, statics, tension distribution, wrench facets)";
 
 /// The simulated machine must be the same kind of robot as the model the controller drives: as
 /// many cables (one motor each) and an arm where the model has one.

@@ -1,7 +1,8 @@
 //! Error messages name what the user wrote: the `[plant]` key (not the robot-file key it
 //! reaches), the flag and key of `--set`/`--vary` (not a position in an internal copy), the flag
 //! of a negative number, the `plant_robot` key of a file that is no robot file; and numbers print
-//! short (`1e300`, not 301 digits).
+//! short (`1e300`, not 301 digits); a robot file with a rigid-body payload is refused by the
+//! commands with what they lack.
 
 mod common;
 
@@ -159,4 +160,22 @@ fn a_control_rate_of_one_tick_per_step_is_valid() {
     let out = run_within(taut().arg("plan").arg(&s), LIMIT);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_rigid_body_robot_is_refused_with_the_commands_that_lack_it() {
+    let robot = root().join("robot/tests/robots/kntu_planar_4cable_vertical.toml");
+    let dir = tmpdir("body", "sew");
+    let csv = dir.join("sew.csv");
+    let err = says(
+        taut().arg("sew").arg(&robot).arg("--csv").arg(&csv),
+        &[
+            "kntu_planar_4cable_vertical.toml",
+            "rigid body",
+            "which no command supports yet",
+            "sew",
+        ],
+    );
+    assert!(!csv.exists(), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

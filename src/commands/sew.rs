@@ -35,6 +35,12 @@ pub fn run(a: Args) -> Result<ExitCode> {
     out.input(format!("the robot file {}", a.robot.display()), &a.robot);
     let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
     let robot = Robot::from_toml_str(&text, &a.robot.display().to_string())?;
+    anyhow::ensure!(
+        robot.body().is_none(),
+        "{}: {}",
+        a.robot.display(),
+        crate::scenario::BODY_UNSUPPORTED
+    );
     let map = sew_map(&robot, nx, ny);
     if let Some(id) = csv {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
