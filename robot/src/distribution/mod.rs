@@ -18,6 +18,10 @@
 //! when the plain minimum-norm solution (`S` empty, the first candidate) is within the bounds it is
 //! returned after one 2 x 2 solve. The cost is at most `3^m` such solves (81 for `m = 4`).
 //!
+//! The enumeration is written once for a structure matrix of any number of rows ([`active_set`]):
+//! a point payload's unit vectors with the planar closed form above, a rigid body's 3 x m matrix
+//! ([`crate::body`]) with each active set solved by the pseudo-inverse.
+//!
 //! Why not an interior-point solver (`clarabel`): this is exact (no iteration tolerance), needs no
 //! setup per call, and for `m <= 4` costs about a microsecond, which the controller can afford at
 //! every 1 kHz tick. Its cost grows as `3^m`, so above [`ENUMERATION_MAX_CABLES`] cables the same
