@@ -50,6 +50,11 @@ impl Body<'_> {
                 "cable {i}'s length is {l} m: lengths must be finite and >= 0"
             )));
         }
+        if tol_m.is_nan() || tol_m < 0.0 {
+            return Err(BodyError::Lengths(format!(
+                "the tolerance is {tol_m} m: it must be >= 0"
+            )));
+        }
         if !guess.iter().all(|v| v.is_finite()) {
             return Err(BodyError::Lengths("the starting pose must be finite".into()));
         }
@@ -105,7 +110,7 @@ impl Body<'_> {
             }
         }
         let residual_m = (c / m as f64).sqrt();
-        if !(residual_m <= tol_m) {
+        if residual_m.is_nan() || residual_m > tol_m {
             return Err(BodyError::NotConverged {
                 iterations,
                 residual_m,

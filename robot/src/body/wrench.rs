@@ -83,7 +83,7 @@ pub fn zonotope_facets(w: &DMatrix<f64>, lo: f64, hi: f64) -> Vec<Facet> {
         let raw = cofactor_normal(w, &cols);
         let scale: f64 = cols.iter().map(|&i| w.column(i).norm()).product();
         let len = raw.norm();
-        if !(len > 1e-9 * scale) {
+        if len.is_nan() || len <= 1e-9 * scale {
             continue;
         }
         let normal = raw / len;
