@@ -17,7 +17,7 @@ fn distribution_matches_an_interior_point_qp_solver() {
         let r = load(name);
         let b = r.body().unwrap();
         let (lo, hi) = (r.params.limits.min_n(), r.params.limits.max_n());
-        let (mut both, mut neither) = (0, 0);
+        let (mut both, mut neither, mut worst) = (0, 0, 0.0f64);
         for _ in 0..400 {
             let q = Vector3::new(
                 rng.uniform(-0.7, 0.7),
@@ -35,6 +35,7 @@ fn distribution_matches_an_interior_point_qp_solver() {
                 (SolverStatus::Solved, Ok(t)) => {
                     both += 1;
                     for i in 0..t.len() {
+                        worst = worst.max((t[i] - t_ip[i]).abs());
                         assert!(
                             (t[i] - t_ip[i]).abs() < 1e-5,
                             "{name} q {q:?} w {w:?}: {t:?} vs {t_ip:?}"
@@ -48,6 +49,9 @@ fn distribution_matches_an_interior_point_qp_solver() {
                 (s, res) => panic!("{name} q {q:?} w {w:?}: clarabel {s:?}, enumeration {res:?}"),
             }
         }
+        eprintln!(
+            "{name}: {both} of 400 solved by both (largest difference {worst:.2e} N), {neither} infeasible for both"
+        );
         assert!(
             both > 40 && neither > 40,
             "{name}: {both} solved by both, {neither} by neither"

@@ -18,7 +18,7 @@ fn facet_test_agrees_with_an_lp_feasibility_test() {
         let r = load(name);
         let b = r.body().unwrap();
         let (lo, hi) = (r.params.limits.min_n(), r.params.limits.max_n());
-        let (mut inside, mut outside) = (0, 0);
+        let (mut inside, mut outside, mut boundary) = (0, 0, 0);
         for _ in 0..600 {
             let q = Vector3::new(
                 rng.uniform(-0.7, 0.7),
@@ -47,6 +47,7 @@ fn facet_test_agrees_with_an_lp_feasibility_test() {
                 .map(|row| row.excess(row.c))
                 .fold(f64::NEG_INFINITY, f64::max);
             if excess.abs() < 1e-6 {
+                boundary += 1;
                 continue; // on the boundary: either verdict is right
             }
             let (status, _) = clarabel_qp(&b.structure_matrix(q), w.as_slice(), lo, hi, 0.0);
@@ -70,6 +71,9 @@ fn facet_test_agrees_with_an_lp_feasibility_test() {
                 s => panic!("clarabel {s:?}"),
             }
         }
+        eprintln!(
+            "{name}: of 600 (pose, wrench), {inside} inside and {outside} outside by both tests, {boundary} within 1e-6 N of a facet"
+        );
         assert!(
             inside > 50 && outside > 50,
             "{name}: {inside} inside, {outside} outside"
