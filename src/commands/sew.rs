@@ -49,6 +49,12 @@ pub fn run(a: Args) -> Result<ExitCode> {
     } else {
         Robot::from_toml_str(&text, &a.file.display().to_string())?
     };
+    anyhow::ensure!(
+        robot.body().is_none(),
+        "{}: {}",
+        a.file.display(),
+        crate::scenario::BODY_UNSUPPORTED
+    );
     let map = sew_map(&robot, nx, ny);
     if let Some(id) = csv {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
