@@ -1,6 +1,6 @@
-//! Every file in `tests/bad/` is a different mistake. Each must fail with exit code 2, one message
-//! naming the file and the offending key or position (the `# expect:` line of the file), no panic,
-//! and no output file created.
+//! Every file in `tests/bad/` is a different mistake (or several). Each must fail with exit code 2,
+//! one message naming the file and every offending key or position (the `# expect:` lines that open
+//! the file), no panic, and no output file created.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -9,19 +9,19 @@ fn bad_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/bad")
 }
 
-fn cases() -> Vec<(PathBuf, String)> {
+fn cases() -> Vec<(PathBuf, Vec<String>)> {
     let mut v: Vec<_> = std::fs::read_dir(bad_dir())
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .map(|p| {
             let text = std::fs::read_to_string(&p).unwrap();
-            let expect = text
+            let expect: Vec<String> = text
                 .lines()
-                .next()
-                .and_then(|l| l.strip_prefix("# expect: "))
-                .unwrap_or_else(|| panic!("{} lacks an `# expect:` first line", p.display()))
-                .to_string();
+                .map_while(|l| l.strip_prefix("# expect: "))
+                .map(str::to_string)
+                .collect();
+            assert!(!expect.is_empty(), "{} lacks an `# expect:` first line", p.display());
             (p, expect)
         })
         .collect();
@@ -54,8 +54,8 @@ fn check(subcommand: &[&str], out_flag: &str) {
         let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         if out.status.code() != Some(2) {
             failures.push(format!("{name}: exit {:?}, stderr {stderr}", out.status.code()));
-        } else if !stderr.contains(expect.as_str()) {
-            failures.push(format!("{name}: message lacks `{expect}`: {stderr}"));
+        } else if let Some(e) = expect.iter().find(|e| !stderr.contains(e.as_str())) {
+            failures.push(format!("{name}: message lacks `{e}`: {stderr}"));
         } else if !stderr.contains(&name) {
             failures.push(format!("{name}: message does not name the file: {stderr}"));
         } else if stderr.contains("panicked") {

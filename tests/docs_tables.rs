@@ -382,3 +382,18 @@ fn documented_plant_keys_are_the_code_keys() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(checked >= 60, "only {checked} plant bounds checked");
 }
+
+/// The `[[cables]]` table of the robot-file docs lists exactly the keys a cable takes, in order.
+#[test]
+fn documented_cable_keys_are_the_robot_file_keys() {
+    let doc = doc();
+    let start = doc.find("## `[[cables]]`").expect("a [[cables]] heading");
+    let body = &doc[start..];
+    let body = &body[..body[3..].find("\n## ").map_or(body.len(), |i| i + 3)];
+    let keys: Vec<String> = body
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| l[3..].split('`').next().unwrap().to_string())
+        .collect();
+    assert_eq!(keys, taut_robot::RobotParams::cable_keys());
+}

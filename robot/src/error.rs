@@ -13,13 +13,16 @@ pub enum RobotError {
     /// The TOML is malformed or a key has the wrong type (the message carries line and column).
     #[error("{file}: {message}")]
     Syntax { file: String, message: String },
-    /// A value that is physically impossible.
+    /// A value that is physically impossible, or a key missing, mistyped or unknown.
     #[error("{file}: {field}")]
     Param {
         file: String,
         #[source]
         field: FieldError,
     },
+    /// Several such mistakes in one file, in the order of the file: each on its own line.
+    #[error("{file}: {} mistakes:{}", fields.len(), fields.iter().map(|f| format!("\n  {f}")).collect::<String>())]
+    Fields { file: String, fields: Vec<FieldError> },
     /// A point the arm cannot reach.
     #[error("point ({x:.4}, {y:.4}) m is out of the arm's reach: distance from the base joint {distance_m:.4} m, reachable annulus [{min_m:.4}, {max_m:.4}] m", x = point.x, y = point.y)]
     Unreachable {
@@ -42,6 +45,28 @@ impl RobotError {
         RobotError::Param {
             file: file.to_string(),
             field,
+        }
+    }
+
+    /// The mistakes of `file` (at least one): [`RobotError::Param`] for one, else
+    /// [`RobotError::Fields`].
+    pub fn params(file: &str, mut fields: Vec<FieldError>) -> Self {
+        if fields.len() == 1 {
+            Self::param(file, fields.remove(0))
+        } else {
+            RobotError::Fields {
+                file: file.to_string(),
+                fields,
+            }
+        }
+    }
+
+    /// The keys the error is about (empty for a syntax or read error, or a pose).
+    pub fn keys(&self) -> Vec<&str> {
+        match self {
+            RobotError::Param { field, .. } => vec![field.key.as_str()],
+            RobotError::Fields { fields, .. } => fields.iter().map(|f| f.key.as_str()).collect(),
+            _ => Vec::new(),
         }
     }
 }

@@ -26,8 +26,7 @@ impl ElbowBranch {
 }
 
 /// The passive two-link arm.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ArmParams {
     /// Base joint O, m.
     pub base_joint_m: [f64; 2],
@@ -59,35 +58,51 @@ fn bad(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> F
 }
 
 impl ArmParams {
-    /// Every physical constraint of the arm on a base polygon `base`.
-    pub(crate) fn check(&self, base: &BaseParams) -> Result<(), FieldError> {
+    /// Every value of the arm that breaks a physical constraint, into `out`; the rules between
+    /// keys are checked when their keys are valid (`base_ok`: the base polygon is).
+    pub(crate) fn problems(&self, base: &BaseParams, base_ok: bool, out: &mut Vec<FieldError>) {
         let a = self;
-        finite_point("arm.base_joint_m", a.base_joint_m)?;
-        FieldError::positive("arm.link1_length_m", a.link1_length_m)?;
-        FieldError::positive("arm.link2_length_m", a.link2_length_m)?;
-        FieldError::non_negative("arm.link1_cog_m", a.link1_cog_m)?;
-        FieldError::non_negative("arm.link2_cog_m", a.link2_cog_m)?;
+        let before = out.len();
+        out.extend(finite_point("arm.base_joint_m", a.base_joint_m).err());
+        for (key, v) in [
+            ("arm.link1_length_m", a.link1_length_m),
+            ("arm.link2_length_m", a.link2_length_m),
+            ("arm.link1_mass_kg", a.link1_mass_kg),
+            ("arm.link2_mass_kg", a.link2_mass_kg),
+            ("arm.link1_inertia_o_kgm2", a.link1_inertia_o_kgm2),
+            ("arm.link2_inertia_g_kgm2", a.link2_inertia_g_kgm2),
+        ] {
+            out.extend(FieldError::positive(key, v).err());
+        }
+        for (key, v) in [
+            ("arm.link1_cog_m", a.link1_cog_m),
+            ("arm.link2_cog_m", a.link2_cog_m),
+            ("arm.elbow_encoder_mass_kg", a.elbow_encoder_mass_kg),
+        ] {
+            out.extend(FieldError::non_negative(key, v).err());
+        }
+        if a.link_encoder_counts_per_rev == 0 {
+            out.push(bad("arm.link_encoder_counts_per_rev", 0, "must be >= 1"));
+        }
+        if out.len() > before {
+            return;
+        }
         for (n, cog, length) in [
             (1, a.link1_cog_m, a.link1_length_m),
             (2, a.link2_cog_m, a.link2_length_m),
         ] {
             if cog > length {
-                return Err(bad(
+                out.push(bad(
                     &format!("arm.link{n}_cog_m"),
                     cog,
                     format!("must lie on link {n}: 0 <= link{n}_cog_m <= link{n}_length_m = {length}"),
                 ));
             }
         }
-        FieldError::positive("arm.link1_mass_kg", a.link1_mass_kg)?;
-        FieldError::positive("arm.link2_mass_kg", a.link2_mass_kg)?;
-        FieldError::non_negative("arm.elbow_encoder_mass_kg", a.elbow_encoder_mass_kg)?;
-        FieldError::positive("arm.link1_inertia_o_kgm2", a.link1_inertia_o_kgm2)?;
-        FieldError::positive("arm.link2_inertia_g_kgm2", a.link2_inertia_g_kgm2)?;
         // Parallel-axis theorem: the inertia about O is at least m1 zG1^2.
         let i1_min = a.link1_mass_kg * a.link1_cog_m * a.link1_cog_m;
         if a.link1_inertia_o_kgm2 < i1_min {
-            return Err(bad(
+            out.push(bad(
                 "arm.link1_inertia_o_kgm2",
                 a.link1_inertia_o_kgm2,
                 format!(
@@ -95,23 +110,24 @@ impl ArmParams {
                 ),
             ));
         }
-        if a.link_encoder_counts_per_rev == 0 {
-            return Err(bad("arm.link_encoder_counts_per_rev", 0, "must be >= 1"));
+        if !base_ok {
+            return;
         }
         let (hw, hh) = (base.width_m / 2.0, base.height_m / 2.0);
         let inside = |p: [f64; 2]| p[0].abs() <= hw * (1.0 + 1e-9) && p[1].abs() <= hh * (1.0 + 1e-9);
         if !inside(a.base_joint_m) {
-            return Err(bad(
+            out.push(bad(
                 "arm.base_joint_m",
                 format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
                 format!("the base joint must lie on or inside the base polygon |x| <= {hw}, |y| <= {hh}"),
             ));
+            return;
         }
         // The arm must reach the polygon's centre region: at least the centroid.
         let reach = a.link1_length_m + a.link2_length_m;
         let dist = (a.base_joint_m[0].powi(2) + a.base_joint_m[1].powi(2)).sqrt();
         if dist >= reach {
-            return Err(bad(
+            out.push(bad(
                 "arm.base_joint_m",
                 format!("[{}, {}]", a.base_joint_m[0], a.base_joint_m[1]),
                 format!(
@@ -119,6 +135,5 @@ impl ArmParams {
                 ),
             ));
         }
-        Ok(())
     }
 }

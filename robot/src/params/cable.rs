@@ -2,12 +2,13 @@
 //! and the non-ideal drive and guide keys of the simulated machine.
 
 use crate::field::FieldError;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-/// One cable with its guide point, drive pulley and motor.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One cable with its guide point, drive pulley and motor (the keys, their defaults and the
+/// `[cable_defaults]` they may come from: `read.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CableParams {
+    /// Its name in reports, legends and recordings (default `cable N`, N from 1).
     pub name: String,
     /// `A_i`, the cable exit (guide pulley), m.
     pub exit_point_m: [f64; 2],
@@ -35,33 +36,20 @@ pub struct CableParams {
     pub motor_encoder_counts_per_rev: u32,
     /// Dry (Coulomb) friction of the drive (pulley, motor, bearings), N m (default 0: none;
     /// valid [0, 100]). Simulated world only (taut-sim `friction.rs`); the controller never sees it.
-    #[serde(default)]
     pub drive_coulomb_friction_nm: f64,
     /// Breakaway (static) friction of the drive, N m (default 0: breakaway at the Coulomb level;
     /// valid 0 or [drive_coulomb_friction_nm, 100]). World only.
-    #[serde(default)]
     pub drive_stiction_nm: f64,
     /// Radius `rho` of the guide pulley centred at `exit_point_m`, m (default 0: today's point
     /// exit; valid [0, 0.1]). World only: the cable wraps it and leaves at the tangent point.
-    #[serde(default)]
     pub guide_pulley_radius_m: f64,
     /// Direction in which the cable from the drive arrives onto the guide pulley, degrees from +X
     /// (default -90: straight down, from a drive above the guide; valid [-180, 180]). The cable
     /// turns around the guide towards the base centroid (the sense is derived, not a key).
-    #[serde(default = "default_guide_arrival_deg")]
     pub guide_arrival_deg: f64,
     /// Tension ratio across the guide pulley, flipping with the direction of cable motion
     /// (default 1: lossless; valid (0, 1]). World only.
-    #[serde(default = "one")]
     pub guide_pulley_efficiency: f64,
-}
-
-fn default_guide_arrival_deg() -> f64 {
-    -90.0
-}
-
-fn one() -> f64 {
-    1.0
 }
 
 impl CableParams {
@@ -80,26 +68,25 @@ impl CableParams {
 }
 
 /// The non-ideal drive and guide keys of one cable (units and ranges on [`CableParams`]).
-fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> Result<(), FieldError> {
+fn plant_problems(c: &CableParams, k: &dyn Fn(&str) -> String, out: &mut Vec<FieldError>) {
     let within = |key: &str, v: f64, lo: f64, hi: f64, open_lo: bool| {
         let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
         let l = if open_lo { "(" } else { "[" };
-        if ok {
-            Ok(())
-        } else {
-            Err(FieldError::new(k(key), v, format!("must be in {l}{lo}, {hi}]")))
-        }
+        (!ok).then(|| FieldError::new(k(key), v, format!("must be in {l}{lo}, {hi}]")))
     };
-    within(
+    let coulomb = within(
         "drive_coulomb_friction_nm",
         c.drive_coulomb_friction_nm,
         0.0,
         100.0,
         false,
-    )?;
-    within("drive_stiction_nm", c.drive_stiction_nm, 0.0, 100.0, false)?;
-    if c.drive_stiction_nm != 0.0 && c.drive_stiction_nm < c.drive_coulomb_friction_nm {
-        return Err(FieldError::new(
+    );
+    let stiction = within("drive_stiction_nm", c.drive_stiction_nm, 0.0, 100.0, false);
+    let both = coulomb.is_none() && stiction.is_none();
+    out.extend(coulomb);
+    out.extend(stiction);
+    if both && c.drive_stiction_nm != 0.0 && c.drive_stiction_nm < c.drive_coulomb_friction_nm {
+        out.push(FieldError::new(
             k("drive_stiction_nm"),
             c.drive_stiction_nm,
             format!(
@@ -108,37 +95,39 @@ fn check_plant_keys(c: &CableParams, k: &dyn Fn(&str) -> String) -> Result<(), F
             ),
         ));
     }
-    within("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0, 0.1, false)?;
-    within("guide_arrival_deg", c.guide_arrival_deg, -180.0, 180.0, false)?;
-    within(
+    out.extend(within("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0, 0.1, false));
+    out.extend(within("guide_arrival_deg", c.guide_arrival_deg, -180.0, 180.0, false));
+    out.extend(within(
         "guide_pulley_efficiency",
         c.guide_pulley_efficiency,
         0.0,
         1.0,
         true,
-    )
+    ));
 }
 
-/// Every key of the `i`-th `[[cables]]` table.
-pub(crate) fn check_cable(i: usize, c: &CableParams) -> Result<(), FieldError> {
+/// Every value of the `i`-th `[[cables]]` table that breaks its range, into `out`.
+pub(crate) fn problems(i: usize, c: &CableParams, out: &mut Vec<FieldError>) {
     let k = |s: &str| format!("cables[{i}].{s}");
-    super::finite_point(&k("exit_point_m"), c.exit_point_m)?;
-    FieldError::non_negative(&k("route_length_m"), c.route_length_m)?;
-    FieldError::positive(&k("youngs_modulus_pa"), c.youngs_modulus_pa)?;
-    FieldError::positive(&k("diameter_m"), c.diameter_m)?;
-    FieldError::non_negative(&k("damping_ns_per_m"), c.damping_ns_per_m)?;
-    FieldError::positive(&k("pulley_radius_m"), c.pulley_radius_m)?;
-    FieldError::positive(&k("pulley_inertia_kgm2"), c.pulley_inertia_kgm2)?;
-    FieldError::non_negative(&k("pulley_damping_nms"), c.pulley_damping_nms)?;
-    FieldError::positive(&k("motor_torque_max_nm"), c.motor_torque_max_nm)?;
-    FieldError::positive(&k("motor_rated_torque_nm"), c.motor_rated_torque_nm)?;
-    FieldError::positive(&k("motor_rated_speed_rpm"), c.motor_rated_speed_rpm)?;
+    out.extend(super::finite_point(&k("exit_point_m"), c.exit_point_m).err());
+    let positive = |key: &str, v: f64| FieldError::positive(&k(key), v).err();
+    let non_negative = |key: &str, v: f64| FieldError::non_negative(&k(key), v).err();
+    out.extend(non_negative("route_length_m", c.route_length_m));
+    out.extend(positive("youngs_modulus_pa", c.youngs_modulus_pa));
+    out.extend(positive("diameter_m", c.diameter_m));
+    out.extend(non_negative("damping_ns_per_m", c.damping_ns_per_m));
+    out.extend(positive("pulley_radius_m", c.pulley_radius_m));
+    out.extend(positive("pulley_inertia_kgm2", c.pulley_inertia_kgm2));
+    out.extend(non_negative("pulley_damping_nms", c.pulley_damping_nms));
+    out.extend(positive("motor_torque_max_nm", c.motor_torque_max_nm));
+    out.extend(positive("motor_rated_torque_nm", c.motor_rated_torque_nm));
+    out.extend(positive("motor_rated_speed_rpm", c.motor_rated_speed_rpm));
     if c.motor_encoder_counts_per_rev == 0 {
-        return Err(FieldError::new(
+        out.push(FieldError::new(
             k("motor_encoder_counts_per_rev"),
             0,
             "must be >= 1",
         ));
     }
-    check_plant_keys(c, &k)
+    plant_problems(c, &k, out);
 }

@@ -6,12 +6,13 @@
 
 mod arm;
 mod cable;
+mod keys;
+mod read;
 
 pub use arm::{ArmParams, ElbowBranch};
-pub(crate) use cable::check_cable;
 pub use cable::CableParams;
 
-use crate::bounds::{RawBounds, TensionBounds};
+use crate::bounds::TensionBounds;
 use crate::error::{Result, RobotError};
 use crate::field::FieldError;
 use serde::{Deserialize, Serialize};
@@ -19,8 +20,7 @@ use std::path::Path;
 
 /// The rectangular base polygon, centred at the origin: where the workspace is mapped and, with
 /// an arm, where its base joint lies.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BaseParams {
     /// `L_B`, extent along X, m.
     pub width_m: f64,
@@ -29,8 +29,7 @@ pub struct BaseParams {
 }
 
 /// The payload: a point mass at the tool centre point (drawn as a disk).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PayloadParams {
     /// `M`, kg.
     pub mass_kg: f64,
@@ -77,12 +76,10 @@ impl Gravity {
     }
 }
 
-/// Every parameter of a robot file. `L` is the type of the `[limits]` table: the validated
-/// [`TensionBounds`] (the default, and the only one outside this module) or, while a file is read,
-/// the table as written.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RobotParams<L = TensionBounds> {
+/// Every parameter of a robot file (read by `read.rs`, the one place that knows the file's keys;
+/// serialised back with the same keys).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotParams {
     pub name: String,
     /// Gravity in the plane, m/s^2 (a number: along -Y).
     pub gravity_mps2: Gravity,
@@ -92,7 +89,7 @@ pub struct RobotParams<L = TensionBounds> {
     pub arm: Option<ArmParams>,
     pub payload: PayloadParams,
     /// The admissible tensions (docs/model.md eq. 5), the same for every cable.
-    pub limits: L,
+    pub limits: TensionBounds,
     /// `m >= 2` cables (at least the payload's two degrees of freedom).
     pub cables: Vec<CableParams>,
 }
@@ -155,53 +152,11 @@ pub(crate) fn read_robot_file(path: &Path) -> Result<(String, String)> {
 /// Largest `|g|` a robot file may give, m/s^2.
 pub const GRAVITY_MAX_MPS2: f64 = 1000.0;
 
-impl RobotParams<RawBounds> {
-    /// The parameters with the `[limits]` table checked into [`TensionBounds`].
-    fn checked(self) -> std::result::Result<RobotParams, FieldError> {
-        let limits = self.limits.bounds()?;
-        Ok(RobotParams {
-            name: self.name,
-            gravity_mps2: self.gravity_mps2,
-            base: self.base,
-            arm: self.arm,
-            payload: self.payload,
-            limits,
-            cables: self.cables,
-        })
-    }
-}
-
-/// A file of the earlier point-mass format names its structure with `kind`; the structure now
-/// follows from the tables (an `[arm]` or none), so the key is refused with the mend.
-fn refuse_kind(text: &str, file: &str) -> Result<()> {
-    let Ok(v) = toml::from_str::<toml::Table>(text) else {
-        return Ok(()); // the real parse reports the syntax error
-    };
-    if let Some(kind) = v.get("kind") {
-        return Err(RobotError::param(
-            file,
-            bad(
-                "kind",
-                kind,
-                "robot files no longer name a kind: a robot is a payload, an optional [arm] and its \
-                 [[cables]]; remove the key (a file without [arm] is a point-mass payload on its cables)",
-            ),
-        ));
-    }
-    Ok(())
-}
-
 impl RobotParams {
     /// Parse a robot file's text; `file` names it in error messages.
+    /// Every mistake of the file is reported at once ([`RobotError::Fields`]).
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
-        refuse_kind(text, file)?;
-        let raw: RobotParams<RawBounds> = toml::from_str(text).map_err(|e| RobotError::Syntax {
-            file: file.to_string(),
-            message: e.to_string(),
-        })?;
-        let params = raw.checked().map_err(|field| RobotError::param(file, field))?;
-        params.validate(file)?;
-        Ok(params)
+        read::read(text, file)
     }
 
     /// Read and validate a robot file.
@@ -210,10 +165,21 @@ impl RobotParams {
         Self::from_toml_str(&text, &file)
     }
 
-    /// Check every physical constraint; the error names the file, the key, the value and what is
-    /// valid. (The tension bounds are valid by construction.)
+    /// Check every physical constraint; the error names the file and, for each value that
+    /// breaks one, the key, the value and what is valid. (The tension bounds are valid by
+    /// construction.)
     pub fn validate(&self, file: &str) -> Result<()> {
-        self.check().map_err(|field| RobotError::param(file, field))
+        let p = self.problems();
+        if p.is_empty() {
+            Ok(())
+        } else {
+            Err(RobotError::params(file, p))
+        }
+    }
+
+    /// The keys of a `[[cables]]` table, in the order of the file format.
+    pub fn cable_keys() -> Vec<&'static str> {
+        read::cable_keys()
     }
 
     /// The degrees of freedom of the payload the cables must control: 2 (a point in the plane,
@@ -222,27 +188,45 @@ impl RobotParams {
         2
     }
 
-    /// Check every physical constraint but the tension bounds (valid by construction).
+    /// The first value that breaks a physical constraint ([`RobotParams::problems`]).
     pub fn check(&self) -> std::result::Result<(), FieldError> {
+        match self.problems().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Every value that breaks a physical constraint (but the tension bounds, valid by
+    /// construction), in the order of the file; a rule between two keys is checked only when
+    /// both keys are valid on their own.
+    pub fn problems(&self) -> Vec<FieldError> {
+        let mut out = Vec::new();
         let g = self.gravity_mps2.0;
-        finite_point("gravity_mps2", g)?;
-        if self.gravity_mps2.magnitude() > GRAVITY_MAX_MPS2 {
-            return Err(bad(
+        if let Err(e) = finite_point("gravity_mps2", g) {
+            out.push(e);
+        } else if self.gravity_mps2.magnitude() > GRAVITY_MAX_MPS2 {
+            out.push(bad(
                 "gravity_mps2",
                 format!("[{}, {}]", g[0], g[1]),
                 format!("|g| must not exceed {GRAVITY_MAX_MPS2} m/s^2"),
             ));
         }
-        FieldError::positive("base.width_m", self.base.width_m)?;
-        FieldError::positive("base.height_m", self.base.height_m)?;
+        let before = out.len();
+        out.extend(FieldError::positive("base.width_m", self.base.width_m).err());
+        out.extend(FieldError::positive("base.height_m", self.base.height_m).err());
+        let base_ok = out.len() == before;
         if let Some(arm) = &self.arm {
-            arm.check(&self.base)?;
+            arm.problems(&self.base, base_ok, &mut out);
         }
-        FieldError::positive("payload.mass_kg", self.payload.mass_kg)?;
-        FieldError::positive("payload.disk_radius_m", self.payload.disk_radius_m)?;
+        for r in [
+            FieldError::positive("payload.mass_kg", self.payload.mass_kg),
+            FieldError::positive("payload.disk_radius_m", self.payload.disk_radius_m),
+        ] {
+            out.extend(r.err());
+        }
         let n = self.dof();
         if self.cables.len() < n {
-            return Err(bad(
+            out.push(bad(
                 "cables",
                 format!("{} entries", self.cables.len()),
                 format!(
@@ -253,13 +237,13 @@ impl RobotParams {
             ));
         }
         for (i, c) in self.cables.iter().enumerate() {
-            check_cable(i, c)?;
+            cable::problems(i, c, &mut out);
         }
         for j in 1..self.cables.len() {
             for i in 0..j {
                 let (p, q) = (self.cables[i].exit_point_m, self.cables[j].exit_point_m);
                 if ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt() < 1e-6 {
-                    return Err(bad(
+                    out.push(bad(
                         &format!("cables[{j}].exit_point_m"),
                         format!("[{}, {}]", q[0], q[1]),
                         format!(
@@ -269,6 +253,6 @@ impl RobotParams {
                 }
             }
         }
-        Ok(())
+        out
     }
 }
