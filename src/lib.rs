@@ -8,6 +8,7 @@ pub mod commands;
 pub mod compare;
 pub mod design;
 pub mod edit;
+pub mod init;
 pub mod input;
 pub mod interrupt;
 pub mod long_run;

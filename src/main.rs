@@ -5,7 +5,7 @@
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use taut::commands::{check, compare, plan, run, sew, sweep};
+use taut::commands::{check, compare, init, plan, run, sew, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +36,8 @@ enum Command {
     Robust(taut::robust::command::Args),
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew(sew::Args),
+    /// Write a commented starting robot file or scenario file (never over an existing file).
+    Init(init::Args),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +59,7 @@ fn main() -> ExitCode {
         Command::Sweep(_) => "sweep",
         Command::Robust(_) => "robust",
         Command::Sew(_) => "sew",
+        Command::Init(_) => "init",
     });
     let result = match cli.command {
         Command::Plan(a) => plan::run(a),
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Check(a) => check::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Sew(a) => sew::run(a),
+        Command::Init(a) => init::run(a),
         Command::Robust(a) => taut::robust::command::run(a),
     };
     result.unwrap_or_else(|e| {

@@ -32,6 +32,41 @@ pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     Ok(out)
 }
 
+/// Whether the file at `path` reads as a robot file rather than a scenario: a TOML table with
+/// `[[cables]]` and neither `robot` nor `[path]` (an unreadable file is not: the scenario loader
+/// reports it).
+pub fn is_robot_file(path: &Path) -> bool {
+    let Ok(text) = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES) else {
+        return false;
+    };
+    let Ok(doc) = toml::from_str::<toml::Table>(&text) else {
+        return false;
+    };
+    doc.contains_key("cables") && !doc.contains_key("robot") && !doc.contains_key("path")
+}
+
+/// The line `taut check` prints for a robot file it skips, and whether the file is valid.
+pub fn robot_note(path: &Path) -> (String, bool) {
+    match taut_robot::Robot::load(path) {
+        Ok(r) => (
+            format!(
+                "skipped {}: a robot file ({} cables), not a scenario",
+                path.display(),
+                r.cable_count()
+            ),
+            true,
+        ),
+        Err(e) => (
+            format!(
+                "skipped {}: a robot file, not a scenario, and it has mistakes:\n{}",
+                path.display(),
+                crate::message::tidy(&e.to_string())
+            ),
+            false,
+        ),
+    }
+}
+
 fn walk(dir: &Path, out: &mut Vec<PathBuf>, visited: &mut HashSet<PathBuf>) -> std::io::Result<()> {
     if !visited.insert(std::fs::canonicalize(dir)?) {
         return Ok(());

@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scenario files or folders (searched recursively for *.toml); default `scenarios/`.
+    /// Scenario files or folders (searched recursively for *.toml; robot files found are skipped
+    /// with a note); default `scenarios/`.
     paths: Vec<PathBuf>,
     /// Write JUnit XML (one testcase per scenario) to FILE.
     #[arg(long, value_name = "FILE")]
@@ -20,15 +21,28 @@ pub struct Args {
 }
 
 /// Run every scenario, write the JUnit file, print the summary; exit 1 if a check failed, 2 if a
-/// scenario could not be run.
+/// scenario could not be run or a robot file found has mistakes.
 pub fn run(a: Args) -> Result<ExitCode> {
     let paths = if a.paths.is_empty() {
         vec![PathBuf::from("scenarios")]
     } else {
         a.paths
     };
-    let files = suite::collect(&paths).map_err(anyhow::Error::msg)?;
-    anyhow::ensure!(!files.is_empty(), "no scenario files (*.toml) under {paths:?}");
+    let (robots, files): (Vec<PathBuf>, Vec<PathBuf>) = suite::collect(&paths)
+        .map_err(anyhow::Error::msg)?
+        .into_iter()
+        .partition(|f| suite::is_robot_file(f));
+    anyhow::ensure!(
+        !files.is_empty() || !robots.is_empty(),
+        "no scenario files (*.toml) under {paths:?}"
+    );
+    // robot files are skipped with a note (their mistakes, if any, make the exit code 2)
+    let mut robots_valid = true;
+    for r in &robots {
+        let (note, valid) = suite::robot_note(r);
+        eprintln!("{note}");
+        robots_valid &= valid;
+    }
     let mut out = Outputs::new();
     for f in &files {
         out.scenario(f);
@@ -61,7 +75,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     } else {
         print!("{}", suite::table(&cases));
     }
-    let errors = cases.iter().any(|c| c.status == "error");
+    let errors = !robots_valid || cases.iter().any(|c| c.status == "error");
     let failed = cases.iter().any(|c| c.status == "fail");
     Ok(if errors {
         ExitCode::from(2)
