@@ -5,7 +5,7 @@
 //! - each polyline passes within a quarter pixel of every sample (sub-pixel precision);
 //! - a limit far from the data is named "off scale", 0 N always shows;
 //! - every SVG renders to pixels (resvg) with its series' colours in its plot area;
-//! - the README's figures in docs/figures/ are what `docs/figures/regenerate.sh` makes now.
+//! - the figures in docs/figures/ (README, docs/results.md) are what `docs/figures/regenerate.sh` makes now.
 //!
 //! Set `TAUT_FIGURES_PNG=DIR` to also write the rendered PNGs into DIR.
 
@@ -596,13 +596,14 @@ fn the_readme_figures_are_current() {
         );
         n += 1;
     }
-    assert_eq!(n, 6, "the README shows six figures");
+    assert_eq!(n, 6, "the README and docs/results.md show six figures");
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let results = std::fs::read_to_string(root().join("docs/results.md")).unwrap();
     for e in std::fs::read_dir(&dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();
         assert!(
-            readme.contains(&format!("docs/figures/{name}")),
-            "README does not show {name}"
+            readme.contains(&format!("docs/figures/{name}")) || results.contains(&format!("](figures/{name})")),
+            "neither the README nor docs/results.md shows {name}"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);

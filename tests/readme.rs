@@ -1,0 +1,48 @@
+//! The README's "Your own robot" walkthrough as written: its commands, taken from the README's
+//! code block, run in an empty folder one after the other, each succeeding, with the outcome the
+//! README states (`1 passed`).
+
+mod common;
+
+use common::*;
+use std::time::Duration;
+
+/// The commands of the first `sh` block under `heading`, without their comments.
+fn commands(readme: &str, heading: &str) -> Vec<Vec<String>> {
+    let start = readme.find(heading).unwrap_or_else(|| panic!("no {heading}"));
+    let body = &readme[start..];
+    let open = body.find("```sh\n").expect("an sh block") + 6;
+    let close = open + body[open..].find("```").unwrap();
+    body[open..close]
+        .lines()
+        .map(|l| l.split('#').next().unwrap().split_whitespace().map(String::from).collect::<Vec<_>>())
+        .filter(|w| !w.is_empty())
+        .collect()
+}
+
+#[test]
+fn the_own_robot_walkthrough_works_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let cmds = commands(&readme, "## Your own robot");
+    assert!(cmds.len() >= 3, "{cmds:?}");
+    assert!(cmds.iter().any(|c| c[..2] == ["taut", "init"]));
+    let d = tmpdir("readme", "own-robot");
+    let mut last = String::new();
+    for c in &cmds {
+        assert_eq!(c[0], "taut", "every command of the walkthrough is taut's: {c:?}");
+        let mut cmd = taut();
+        cmd.args(&c[1..]).current_dir(&d);
+        let out = run_within(&mut cmd, Duration::from_secs(300));
+        last = String::from_utf8_lossy(&out.stdout).to_string();
+        assert_eq!(out.status.code(), Some(0), "{c:?}: {}\n{last}", stderr(&out));
+    }
+    let promised = "1 passed, 0 failed, 0 errors, 1 scenarios";
+    assert!(readme.contains(promised));
+    assert!(last.contains(promised), "{last}");
+    // and the files it wrote are not replaced by a second walk
+    let before = snapshot(&d);
+    let out = run_within(taut().args(&cmds[0][1..]).current_dir(&d), Duration::from_secs(60));
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(snapshot(&d), before);
+    let _ = std::fs::remove_dir_all(&d);
+}
