@@ -170,7 +170,9 @@ impl Sweep {
         let mut cols = vec!["run".to_string()];
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         let m = self.edit.base.robot.cable_count();
-        cols.extend(["passed", "tf_s", "tracking_error_max_m", "tracking_error_rms_m"].map(String::from));
+        cols.extend(
+            ["passed", "failed_checks", "tf_s", "tracking_error_max_m", "tracking_error_rms_m"].map(String::from),
+        );
         cols.extend((1..=m).map(|i| format!("tension_min{i}_n")));
         cols.extend((1..=m).map(|i| format!("tension_max{i}_n")));
         cols.push("slack_events".into());
@@ -191,8 +193,12 @@ impl Sweep {
             match &r.outcome {
                 Ok(o) => {
                     line += &format!(
-                        ",{},{},{},{}",
-                        o.passed, o.tf_s, o.tracking_error_max_m, o.tracking_error_rms_m
+                        ",{},{},{},{},{}",
+                        o.passed,
+                        failed_names(o).join(";"),
+                        o.tf_s,
+                        o.tracking_error_max_m,
+                        o.tracking_error_rms_m
                     );
                     for v in o.tension_min_n.iter().chain(&o.tension_max_n) {
                         line += &format!(",{v}");
@@ -205,7 +211,7 @@ impl Sweep {
                 }
                 Err(e) => {
                     line += ",false";
-                    line += &",".repeat(3 + 3 * m + 2);
+                    line += &",".repeat(4 + 3 * m + 2);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }
             }
@@ -241,6 +247,14 @@ impl Sweep {
                 fmt_vals(values)
             );
         }
+        if !tally.failed_checks.is_empty() {
+            let list: Vec<String> = tally
+                .failed_checks
+                .iter()
+                .map(|(name, k)| format!("{name} ({k} of {} runs)", tally.runs))
+                .collect();
+            s += &format!("failed checks         {}\n", list.join(", "));
+        }
         for (i, values, e) in &tally.first_errors {
             s += &format!("could not run {i} ({}): {e}\n", fmt_vals(values));
         }
@@ -261,6 +275,14 @@ pub struct Tally {
     pub worst_tracking: Option<(usize, Vec<f64>, f64)>,
     /// The first three runs that could not run, with their messages.
     pub first_errors: Vec<(usize, Vec<f64>, String)>,
+    /// How many runs failed each check, by the check's name.
+    pub failed_checks: std::collections::BTreeMap<String, usize>,
+}
+
+/// The names of the checks a run failed, in the order of its checks (the `failed_checks` column,
+/// `;`-separated).
+fn failed_names(o: &RunSummary) -> Vec<&str> {
+    o.checks.iter().filter(|c| !c.passed).map(|c| c.name.as_str()).collect()
 }
 
 impl Tally {
@@ -273,6 +295,9 @@ impl Tally {
                     self.passed += 1;
                 } else {
                     self.failed += 1;
+                }
+                for name in failed_names(o) {
+                    *self.failed_checks.entry(name.to_string()).or_default() += 1;
                 }
                 let (t, cable) = o.lowest_tension();
                 if self

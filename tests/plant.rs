@@ -122,4 +122,10 @@ fn a_sweep_varies_a_plant_key_and_its_nominal_value_reproduces_the_plain_run() {
     let plain = run_scenario(&t1_with("", ""), &mut NullRecorder).unwrap().summary;
     assert_eq!(err[0], plain.tracking_error_max_m);
     assert!(err[1] >= 1e-4, "{}", err[1]);
+    // each row names the checks it failed: none at the nominal plant, the tracking check (limit
+    // 0.1 mm, passed above by the error itself) on the heavier one
+    let fc = rows[0].iter().position(|c| *c == "failed_checks").unwrap();
+    assert_eq!(rows[1][fc], "");
+    assert_eq!(rows[2][fc], "tracking_error_max_m");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("failed checks         tracking_error_max_m (1 of 2 runs)"));
 }

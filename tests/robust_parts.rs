@@ -30,6 +30,7 @@ fn record(k: usize) -> Record {
             slack: vec![false; 2],
             tracking_error_max_m: None,
             error: Some("the simulation diverged".into()),
+            checks: Default::default(),
         }
     } else {
         Record {
@@ -39,6 +40,7 @@ fn record(k: usize) -> Record {
             slack: vec![false, k % 4 == 0],
             tracking_error_max_m: Some(1e-5 * k as f64),
             error: None,
+            checks: [("no_slack".to_string(), k % 4 != 0), ("torque_max_nm".to_string(), true)].into(),
         }
     }
 }
@@ -293,4 +295,29 @@ fn the_mutation_test_also_sees_accepted_parts() {
     // mutations of the file's spelling, the seed or a value into another finite one leave a valid
     // study: the property is not vacuous
     assert!(n > 0);
+}
+
+/// Each check's failure probability is its count over the samples that ran, with the Wilson
+/// interval of that count (the closed form, written out here).
+#[test]
+fn every_check_has_its_failure_probability_with_its_wilson_interval() {
+    let n_all = 40;
+    let recs: Vec<Record> = (0..n_all).map(record).collect();
+    let s = taut::robust::summarize(&meta(n_all), &recs);
+    let ran: Vec<usize> = (0..n_all).filter(|k| k % 5 != 3).collect();
+    let fails = ran.iter().filter(|k| *k % 4 == 0).count();
+    let names: Vec<&str> = s.per_check.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["no_slack", "torque_max_nm"]);
+    let c = &s.per_check[0];
+    assert_eq!(c.failures, fails);
+    let (k, n, z) = (fails as f64, ran.len() as f64, 1.959963984540054);
+    let p = k / n;
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    assert!((c.failure_probability - p).abs() < 1e-15);
+    assert!((c.failure_probability_ci95[0] - (centre - half)).abs() < 1e-12, "{c:?}");
+    assert!((c.failure_probability_ci95[1] - (centre + half)).abs() < 1e-12, "{c:?}");
+    assert_eq!(s.per_check[1].failures, 0);
+    assert!(s.per_check[1].failure_probability_ci95[0] == 0.0 && s.per_check[1].failure_probability_ci95[1] > 0.0);
+    assert!(s.text().contains("no_slack"), "{}", s.text());
 }

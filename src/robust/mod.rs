@@ -24,7 +24,7 @@ use serde::Serialize;
 use spec::{UncertaintyError, PLANT_TABLE};
 use std::collections::BTreeMap;
 use std::path::Path;
-pub use summary::{replay_command, summarize, CableStats, Summary, Worst, Q3};
+pub use summary::{replay_command, summarize, CableStats, CheckStats, Summary, Worst, Q3};
 use taut_planner::Plan;
 use taut_sim::rng::{splitmix64, Rng};
 use taut_sim::{Recorder, TickSample};
@@ -227,6 +227,7 @@ impl Study {
                         tension_min_n: Some(s.tension_min_n),
                         tracking_error_max_m: Some(s.tracking_error_max_m),
                         error: None,
+                        checks: s.checks.iter().map(|c| (c.name.clone(), c.passed)).collect(),
                     },
                     Err(e) => Record {
                         index: k,
@@ -235,6 +236,7 @@ impl Study {
                         slack: vec![false; self.base().robot.cable_count()],
                         tracking_error_max_m: None,
                         error: Some(part::short_error(cause(&e))),
+                        checks: BTreeMap::new(),
                     },
                 };
                 (record, rec.error_m)

@@ -87,6 +87,10 @@ pub struct Record {
     pub tracking_error_max_m: Option<f64>,
     /// Why the sample could not run.
     pub error: Option<String>,
+    /// The scenario's checks judged on the sample, by name: whether each passed (none if the
+    /// sample could not run).
+    #[serde(default)]
+    pub checks: std::collections::BTreeMap<String, bool>,
 }
 
 impl Record {
@@ -119,7 +123,7 @@ impl Record {
                 }
                 Ok(())
             }
-            (Some(m), None, None) if self.slack.iter().all(|s| !s) => {
+            (Some(m), None, None) if self.slack.iter().all(|s| !s) && self.checks.is_empty() => {
                 if m.chars().count() > MAX_ERROR_CHARS {
                     return Err(format!(
                         "has an error message longer than {MAX_ERROR_CHARS} characters"

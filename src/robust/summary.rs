@@ -31,6 +31,17 @@ pub struct CableStats {
     pub min_tension_n: Option<Q3>,
 }
 
+/// One of the scenario's checks over the samples that ran: how often it failed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckStats {
+    pub name: String,
+    /// Samples (of those that ran) in which the check failed.
+    pub failures: usize,
+    pub failure_probability: f64,
+    /// The Wilson 95 % interval of the failure probability.
+    pub failure_probability_ci95: [f64; 2],
+}
+
 /// The sample with the lowest minimum tension.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Worst {
@@ -55,6 +66,8 @@ pub struct Summary {
     pub slack_probability: f64,
     pub slack_probability_ci95: [f64; 2],
     pub per_cable: Vec<CableStats>,
+    /// Each of the scenario's checks (`[checks]`): its failure probability over the samples.
+    pub per_check: Vec<CheckStats>,
     /// Quantiles p50, p95, p99 of the sample's maximum tracking error, m.
     pub tracking_error_max_m: Option<Q3>,
     pub worst: Option<Worst>,
@@ -115,6 +128,19 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
             }
         })
         .collect();
+    let names: std::collections::BTreeSet<&String> = ok.iter().flat_map(|r| r.checks.keys()).collect();
+    let per_check = names
+        .into_iter()
+        .map(|name| {
+            let k = ok.iter().filter(|r| r.checks.get(name) == Some(&false)).count();
+            CheckStats {
+                name: name.clone(),
+                failures: k,
+                failure_probability: frac(k),
+                failure_probability_ci95: stats::wilson_interval(k, n, stats::Z95),
+            }
+        })
+        .collect();
     let errs: Vec<f64> = ok.iter().filter_map(|r| r.tracking_error_max_m).collect();
     let worst = ok
         .iter()
@@ -152,6 +178,7 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
         slack_probability: frac(any),
         slack_probability_ci95: stats::wilson_interval(any, n, stats::Z95),
         per_cable,
+        per_check,
         tracking_error_max_m: q(&errs, &[("p50", 0.5), ("p95", 0.95), ("p99", 0.99)]),
         worst,
         error_messages: recs
@@ -213,6 +240,17 @@ impl Summary {
             s += &format!(
                 "cable {}      P(slack) = {:.4} [{:.4}, {:.4}]; min tension N: {qs}\n",
                 c.cable, c.slack_probability, c.slack_probability_ci95[0], c.slack_probability_ci95[1]
+            );
+        }
+        let n = self.samples - self.errors;
+        for c in &self.per_check {
+            s += &format!(
+                "check        {:<28} P(fail) = {:.4} (95 % CI [{:.4}, {:.4}]), {} of {n} samples\n",
+                c.name,
+                c.failure_probability,
+                c.failure_probability_ci95[0],
+                c.failure_probability_ci95[1],
+                c.failures
             );
         }
         if let Some(q) = &self.tracking_error_max_m {
