@@ -233,6 +233,39 @@ impl ChecksSpec {
     }
 }
 
+/// A check's value or limit in display units, chosen by the unit its name ends with: metres as
+/// mm (4 decimals), N and N m with 3, seconds with 4, ratios with 2; counts and words as they are.
+/// Full precision stays in `--json`.
+pub fn shown(name: &str, v: &serde_json::Value) -> String {
+    let one = |x: f64| {
+        if name.ends_with("_m") {
+            format!("{:.4} mm", x * 1e3)
+        } else if name.ends_with("_nm") {
+            format!("{x:.3} N m")
+        } else if name.ends_with("_n") {
+            format!("{x:.3} N")
+        } else if name.ends_with("_s") {
+            format!("{x:.4} s")
+        } else if name.starts_with("real_time_factor") {
+            format!("{x:.1}x")
+        } else if name.starts_with("slack_probability") {
+            format!("{x:.4}")
+        } else {
+            format!("{x}")
+        }
+    };
+    match v {
+        serde_json::Value::Number(n) if n.is_f64() => one(n.as_f64().unwrap_or(f64::NAN)),
+        serde_json::Value::Array(a) => {
+            let parts: Vec<String> = a.iter().map(|x| shown(name, x)).collect();
+            format!("[{}]", parts.join(", "))
+        }
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Null => "-".into(),
+        other => other.to_string(),
+    }
+}
+
 /// The checks as the text reports print them, then the verdict line.
 pub fn checks_text(checks: &[CheckOutcome], passed: bool) -> String {
     let mut s = String::new();
@@ -245,8 +278,8 @@ pub fn checks_text(checks: &[CheckOutcome], passed: bool) -> String {
                 "  {}  {:<30} value {}  limit {}\n",
                 if c.passed { "pass" } else { "FAIL" },
                 c.name,
-                c.value,
-                c.limit
+                shown(&c.name, &c.value),
+                shown(&c.name, &c.limit)
             );
         }
     }
@@ -265,6 +298,6 @@ pub fn failed_lines(checks: &[CheckOutcome]) -> Vec<String> {
     checks
         .iter()
         .filter(|c| !c.passed)
-        .map(|c| format!("{}: value {} limit {}", c.name, c.value, c.limit))
+        .map(|c| format!("{}: value {} limit {}", c.name, shown(&c.name, &c.value), shown(&c.name, &c.limit)))
         .collect()
 }

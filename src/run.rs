@@ -90,8 +90,8 @@ impl RunOutcome {
         );
         for i in 0..r.tension_min_n.len() {
             s += &format!(
-                "cable {:<6} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
-                i + 1,
+                "{:<12} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
+                cable_label(sc, i),
                 r.tension_min_n[i],
                 r.tension_max_n[i],
                 r.planned_tension_min_n[i],
@@ -104,8 +104,8 @@ impl RunOutcome {
         } else {
             for e in &r.slack_events {
                 s += &format!(
-                    "slack        cable {} at t = {:.4} s for {:.2} ms\n",
-                    e.cable,
+                    "slack        {} at t = {:.4} s for {:.2} ms\n",
+                    cable_label(sc, e.cable - 1),
                     e.start_s,
                     e.duration_s * 1e3
                 );
@@ -113,6 +113,17 @@ impl RunOutcome {
         }
         s += &crate::checks::checks_text(&r.checks, r.passed);
         s
+    }
+}
+
+/// Cable `i` (from 0) as the reports name it: its name in the robot file (`cable N` by default),
+/// with its number when the name does not say it.
+pub fn cable_label(sc: &Scenario, i: usize) -> String {
+    let n = format!("cable {}", i + 1);
+    match sc.robot.params.cables.get(i).map(|c| c.name.as_str()) {
+        Some(name) if name == n => n,
+        Some(name) => format!("{n} ({name})"),
+        None => n,
     }
 }
 

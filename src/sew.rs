@@ -77,8 +77,12 @@ pub fn text(robot: &Robot, map: &SewMap) -> String {
     for (k, v) in counts(map) {
         s += &format!("  {k:<12}{v:>7} points\n");
     }
-    s + &ascii_map(map)
+    s + &ascii_map(map) + LEGEND
 }
+
+/// The legend printed under the picture.
+pub const LEGEND: &str =
+    "  legend: # feasible (held at rest within the tension limits), . slack, ^ overload (above tension_max),\n          (blank) unreachable by the arm, x singular; top row = top of the base polygon (+Y up)\n";
 
 /// A coarse picture of the map, top row first: `#` feasible, `.` slack, `^` overload,
 /// ` ` unreachable, `x` singular.
