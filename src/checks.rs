@@ -298,6 +298,13 @@ pub fn failed_lines(checks: &[CheckOutcome]) -> Vec<String> {
     checks
         .iter()
         .filter(|c| !c.passed)
-        .map(|c| format!("{}: value {} limit {}", c.name, shown(&c.name, &c.value), shown(&c.name, &c.limit)))
+        .map(|c| {
+            format!(
+                "{}: value {} limit {}",
+                c.name,
+                shown(&c.name, &c.value),
+                shown(&c.name, &c.limit)
+            )
+        })
         .collect()
 }

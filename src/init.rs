@@ -159,7 +159,12 @@ fn line_in_workspace(robot: &Robot) -> Option<([f64; 2], [f64; 2])> {
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
     let step = w.min(h) / 200.0;
     let inside = |t: f64, u: [f64; 2]| depth(c[0] + t * u[0], c[1] + t * u[1]) >= 0.35 * dc;
-    let reach = |u: [f64; 2]| (1..400).map(|k| k as f64 * step).take_while(|&t| inside(t, u)).last();
+    let reach = |u: [f64; 2]| {
+        (1..400)
+            .map(|k| k as f64 * step)
+            .take_while(|&t| inside(t, u))
+            .last()
+    };
     let best = (0..12)
         .map(|k| {
             let a = k as f64 * std::f64::consts::PI / 12.0;
@@ -182,7 +187,13 @@ fn line_in_workspace(robot: &Robot) -> Option<([f64; 2], [f64; 2])> {
     Some((end(-0.8 * q), end(0.8 * p)))
 }
 
-fn scenario_text(name: &str, robot_key: &str, robot: &Robot, line: ([f64; 2], [f64; 2]), speed: &str) -> String {
+fn scenario_text(
+    name: &str,
+    robot_key: &str,
+    robot: &Robot,
+    line: ([f64; 2], [f64; 2]),
+    speed: &str,
+) -> String {
     let (a, b) = line;
     let t_max = robot.params.limits.max_n();
     let mut s = String::new();
@@ -274,8 +285,14 @@ mod tests {
 
     #[test]
     fn relative_paths_climb_and_descend() {
-        assert_eq!(relative(Path::new("/a/b/c"), Path::new("/a/d/r.toml")), Path::new("../../d/r.toml"));
-        assert_eq!(relative(Path::new("/a"), Path::new("/a/r.toml")), Path::new("r.toml"));
+        assert_eq!(
+            relative(Path::new("/a/b/c"), Path::new("/a/d/r.toml")),
+            Path::new("../../d/r.toml")
+        );
+        assert_eq!(
+            relative(Path::new("/a"), Path::new("/a/r.toml")),
+            Path::new("r.toml")
+        );
     }
 
     #[test]

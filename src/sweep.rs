@@ -171,7 +171,14 @@ impl Sweep {
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         let m = self.edit.base.robot.cable_count();
         cols.extend(
-            ["passed", "failed_checks", "tf_s", "tracking_error_max_m", "tracking_error_rms_m"].map(String::from),
+            [
+                "passed",
+                "failed_checks",
+                "tf_s",
+                "tracking_error_max_m",
+                "tracking_error_rms_m",
+            ]
+            .map(String::from),
         );
         cols.extend((1..=m).map(|i| format!("tension_min{i}_n")));
         cols.extend((1..=m).map(|i| format!("tension_max{i}_n")));
@@ -282,7 +289,11 @@ pub struct Tally {
 /// The names of the checks a run failed, in the order of its checks (the `failed_checks` column,
 /// `;`-separated).
 fn failed_names(o: &RunSummary) -> Vec<&str> {
-    o.checks.iter().filter(|c| !c.passed).map(|c| c.name.as_str()).collect()
+    o.checks
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| c.name.as_str())
+        .collect()
 }
 
 impl Tally {

@@ -21,7 +21,11 @@ fn cases() -> Vec<(PathBuf, Vec<String>)> {
                 .map_while(|l| l.strip_prefix("# expect: "))
                 .map(str::to_string)
                 .collect();
-            assert!(!expect.is_empty(), "{} lacks an `# expect:` first line", p.display());
+            assert!(
+                !expect.is_empty(),
+                "{} lacks an `# expect:` first line",
+                p.display()
+            );
             (p, expect)
         })
         .collect();

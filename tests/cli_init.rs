@@ -50,7 +50,12 @@ fn written_robots_and_scenarios_pass_check_as_they_are() {
     }
     let out = check(&d);
     let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(0), "{err}\n{}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{err}\n{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("5 passed, 0 failed, 0 errors, 5 scenarios"));
     for (name, _) in robots {
         assert!(err.contains(&format!("{name}: a robot file (")), "{err}");
@@ -88,24 +93,49 @@ fn init_never_replaces_a_file_and_a_broken_robot_file_fails_check() {
             "scenario".into(),
             r.display().to_string(),
             "--robot".into(),
-            root().join("assets/robots/point_mass_2cable.toml").display().to_string(),
+            root()
+                .join("assets/robots/point_mass_2cable.toml")
+                .display()
+                .to_string(),
         ],
     ] {
         let out = run_within(taut().arg("init").args(&args), LIMIT);
         assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-        assert!(stderr(&out).contains("exists; `taut init` never overwrites a file"), "{}", stderr(&out));
+        assert!(
+            stderr(&out).contains("exists; `taut init` never overwrites a file"),
+            "{}",
+            stderr(&out)
+        );
         assert_eq!(std::fs::read_to_string(&r).unwrap(), "# mine\n");
     }
-    let out = run_within(taut().args(["init", "robot"]).arg(d.join("one.toml")).args(["--cables", "1"]), LIMIT);
+    let out = run_within(
+        taut()
+            .args(["init", "robot"])
+            .arg(d.join("one.toml"))
+            .args(["--cables", "1"]),
+        LIMIT,
+    );
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("--cables 1: must be from 2"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--cables 1: must be from 2"),
+        "{}",
+        stderr(&out)
+    );
     assert!(!d.join("one.toml").exists());
     // a robot file with mistakes in a checked folder: skipped, its mistakes shown, exit 2
     std::fs::remove_file(&r).unwrap();
     std::fs::copy(root().join("tests/bad/robots/five_mistakes.toml"), &r).unwrap();
     let out = check(&d);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("a robot file, not a scenario, and it has mistakes"), "{}", stderr(&out));
-    assert!(stderr(&out).contains("cables[2].exit_point_m"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("a robot file, not a scenario, and it has mistakes"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(
+        stderr(&out).contains("cables[2].exit_point_m"),
+        "{}",
+        stderr(&out)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }

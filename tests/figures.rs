@@ -602,7 +602,8 @@ fn the_readme_figures_are_current() {
     for e in std::fs::read_dir(&dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();
         assert!(
-            readme.contains(&format!("docs/figures/{name}")) || results.contains(&format!("](figures/{name})")),
+            readme.contains(&format!("docs/figures/{name}"))
+                || results.contains(&format!("](figures/{name})")),
             "neither the README nor docs/results.md shows {name}"
         );
     }

@@ -127,5 +127,6 @@ fn a_sweep_varies_a_plant_key_and_its_nominal_value_reproduces_the_plain_run() {
     let fc = rows[0].iter().position(|c| *c == "failed_checks").unwrap();
     assert_eq!(rows[1][fc], "");
     assert_eq!(rows[2][fc], "tracking_error_max_m");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("failed checks         tracking_error_max_m (1 of 2 runs)"));
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("failed checks         tracking_error_max_m (1 of 2 runs)"));
 }

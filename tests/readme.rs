@@ -15,7 +15,14 @@ fn commands(readme: &str, heading: &str) -> Vec<Vec<String>> {
     let close = open + body[open..].find("```").unwrap();
     body[open..close]
         .lines()
-        .map(|l| l.split('#').next().unwrap().split_whitespace().map(String::from).collect::<Vec<_>>())
+        .map(|l| {
+            l.split('#')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(String::from)
+                .collect::<Vec<_>>()
+        })
         .filter(|w| !w.is_empty())
         .collect()
 }
@@ -41,7 +48,10 @@ fn the_own_robot_walkthrough_works_as_written() {
     assert!(last.contains(promised), "{last}");
     // and the files it wrote are not replaced by a second walk
     let before = snapshot(&d);
-    let out = run_within(taut().args(&cmds[0][1..]).current_dir(&d), Duration::from_secs(60));
+    let out = run_within(
+        taut().args(&cmds[0][1..]).current_dir(&d),
+        Duration::from_secs(60),
+    );
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(snapshot(&d), before);
     let _ = std::fs::remove_dir_all(&d);

@@ -40,7 +40,11 @@ fn record(k: usize) -> Record {
             slack: vec![false, k % 4 == 0],
             tracking_error_max_m: Some(1e-5 * k as f64),
             error: None,
-            checks: [("no_slack".to_string(), k % 4 != 0), ("torque_max_nm".to_string(), true)].into(),
+            checks: [
+                ("no_slack".to_string(), k % 4 != 0),
+                ("torque_max_nm".to_string(), true),
+            ]
+            .into(),
         }
     }
 }
@@ -315,9 +319,17 @@ fn every_check_has_its_failure_probability_with_its_wilson_interval() {
     let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
     let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
     assert!((c.failure_probability - p).abs() < 1e-15);
-    assert!((c.failure_probability_ci95[0] - (centre - half)).abs() < 1e-12, "{c:?}");
-    assert!((c.failure_probability_ci95[1] - (centre + half)).abs() < 1e-12, "{c:?}");
+    assert!(
+        (c.failure_probability_ci95[0] - (centre - half)).abs() < 1e-12,
+        "{c:?}"
+    );
+    assert!(
+        (c.failure_probability_ci95[1] - (centre + half)).abs() < 1e-12,
+        "{c:?}"
+    );
     assert_eq!(s.per_check[1].failures, 0);
-    assert!(s.per_check[1].failure_probability_ci95[0] == 0.0 && s.per_check[1].failure_probability_ci95[1] > 0.0);
+    assert!(
+        s.per_check[1].failure_probability_ci95[0] == 0.0 && s.per_check[1].failure_probability_ci95[1] > 0.0
+    );
     assert!(s.text().contains("no_slack"), "{}", s.text());
 }

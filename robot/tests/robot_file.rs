@@ -25,7 +25,9 @@ fn with_defaults(text: &str) -> (String, usize) {
         .filter(|(k, v)| {
             k.as_str() != "name"
                 && k.as_str() != "exit_point_m"
-                && cables.iter().all(|c| c.as_table().unwrap().get(k.as_str()) == Some(*v))
+                && cables
+                    .iter()
+                    .all(|c| c.as_table().unwrap().get(k.as_str()) == Some(*v))
         })
         .map(|(k, _)| k.clone())
         .collect();
@@ -62,7 +64,10 @@ fn a_cable_s_own_key_overrides_the_default() {
     let (short, _) = with_defaults(&text);
     let mut doc: toml::Table = toml::from_str(&short).unwrap();
     let cables = doc["cables"].as_array_mut().unwrap();
-    cables[1].as_table_mut().unwrap().insert("diameter_m".into(), toml::Value::Float(2.5e-3));
+    cables[1]
+        .as_table_mut()
+        .unwrap()
+        .insert("diameter_m".into(), toml::Value::Float(2.5e-3));
     let p = RobotParams::from_toml_str(&toml::to_string(&doc).unwrap(), "r.toml").unwrap();
     let full = RobotParams::from_toml_str(&text, "r.toml").unwrap();
     assert_eq!(p.cables[1].diameter_m, 2.5e-3);
@@ -81,7 +86,10 @@ fn a_file_written_back_reads_as_the_same_robot() {
 
 #[test]
 fn five_mistakes_are_five_messages_with_their_keys() {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/bad/robots/five_mistakes.toml");
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/bad/robots/five_mistakes.toml"
+    );
     let e = RobotParams::load(std::path::Path::new(file)).unwrap_err();
     let mut keys = e.keys();
     keys.sort();

@@ -95,8 +95,20 @@ fn plant_problems(c: &CableParams, k: &dyn Fn(&str) -> String, out: &mut Vec<Fie
             ),
         ));
     }
-    out.extend(within("guide_pulley_radius_m", c.guide_pulley_radius_m, 0.0, 0.1, false));
-    out.extend(within("guide_arrival_deg", c.guide_arrival_deg, -180.0, 180.0, false));
+    out.extend(within(
+        "guide_pulley_radius_m",
+        c.guide_pulley_radius_m,
+        0.0,
+        0.1,
+        false,
+    ));
+    out.extend(within(
+        "guide_arrival_deg",
+        c.guide_arrival_deg,
+        -180.0,
+        180.0,
+        false,
+    ));
     out.extend(within(
         "guide_pulley_efficiency",
         c.guide_pulley_efficiency,

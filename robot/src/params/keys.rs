@@ -116,7 +116,10 @@ impl Keys {
         self.asked.push(k);
         let v = self.table.remove(k);
         if v.is_none() && !what.is_empty() && !self.quiet {
-            let reason = format!("missing: a required key of {} ({what}){}", self.title, self.missing_hint);
+            let reason = format!(
+                "missing: a required key of {} ({what}){}",
+                self.title, self.missing_hint
+            );
             self.mistake(k, "(missing)", reason);
         }
         v
@@ -159,7 +162,11 @@ impl Keys {
         match self.take(k, what) {
             Some(toml::Value::Integer(i)) if (1..=u32::MAX as i64).contains(&i) => i as u32,
             Some(v @ toml::Value::Integer(_)) => {
-                self.mistake(k, shown(&v), format!("must be a whole number from 1 to {}", u32::MAX));
+                self.mistake(
+                    k,
+                    shown(&v),
+                    format!("must be a whole number from 1 to {}", u32::MAX),
+                );
                 1
             }
             Some(v) => {
@@ -240,7 +247,11 @@ impl Keys {
             let reason = match (hint(&k), nearest(&k, &self.asked)) {
                 (Some(h), _) => h,
                 (None, Some(n)) => format!("unknown key in {}; did you mean `{n}`?", self.title),
-                (None, None) => format!("unknown key in {}; valid keys: {}", self.title, self.asked.join(", ")),
+                (None, None) => format!(
+                    "unknown key in {}; valid keys: {}",
+                    self.title,
+                    self.asked.join(", ")
+                ),
             };
             let e = FieldError::new(
                 if self.path.is_empty() {

@@ -57,7 +57,10 @@ fn inherited_key(key: &str, inherited: &[Vec<String>]) -> Option<String> {
 fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes) {
     let mut top = Keys::new(doc, "", "a robot file");
     let name = top.string("name", "the robot's name, a string");
-    let gravity = match top.value("gravity_mps2", "m/s^2: a number g (along -Y) or a vector [g_x, g_y]") {
+    let gravity = match top.value(
+        "gravity_mps2",
+        "m/s^2: a number g (along -Y) or a vector [g_x, g_y]",
+    ) {
         Some(toml::Value::Float(g)) => Gravity([0.0, -g]),
         Some(toml::Value::Integer(g)) => Gravity([0.0, -(g as f64)]),
         Some(v) => Gravity(top.as_point(
@@ -105,7 +108,10 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes) {
     let mut l = table(limits, "limits", "[limits]");
     let (lo, hi) = (
         l.float_or("tension_min_n", 0.0),
-        l.float("tension_max_n", "the largest admissible tension of every cable, N"),
+        l.float(
+            "tension_max_n",
+            "the largest admissible tension of every cable, N",
+        ),
     );
     mistakes.extend(l.finish(&|_| None));
     let limits = match TensionBounds::new(lo, hi) {
@@ -229,8 +235,14 @@ fn read_cable(t: toml::Table, i: usize, inherited: Vec<String>) -> (CableParams,
 fn cable_from(k: &mut Keys, i: usize) -> CableParams {
     CableParams {
         name: k.string_or("name", format!("cable {}", i + 1)),
-        exit_point_m: k.point("exit_point_m", "A_i, where the cable leaves the frame towards the payload, m"),
-        route_length_m: k.float("route_length_m", "the fixed run from the drive pulley to the exit, m"),
+        exit_point_m: k.point(
+            "exit_point_m",
+            "A_i, where the cable leaves the frame towards the payload, m",
+        ),
+        route_length_m: k.float(
+            "route_length_m",
+            "the fixed run from the drive pulley to the exit, m",
+        ),
         youngs_modulus_pa: k.float("youngs_modulus_pa", "E of the cable, Pa"),
         diameter_m: k.float("diameter_m", "the cable's diameter, m"),
         damping_ns_per_m: k.float("damping_ns_per_m", "c_i in tension = k e + c de/dt, N s/m"),
@@ -276,7 +288,10 @@ fn read_arm(t: toml::Table) -> (ArmParams, Mistakes) {
         link2_mass_kg: k.float("link2_mass_kg", "m2, kg"),
         elbow_encoder_mass_kg: k.float("elbow_encoder_mass_kg", "m_enc2, a point mass at the elbow, kg"),
         link1_inertia_o_kgm2: k.float("link1_inertia_o_kgm2", "I1_O, link 1 about O, kg m^2"),
-        link2_inertia_g_kgm2: k.float("link2_inertia_g_kgm2", "I2_G2, link 2 about its centre of gravity, kg m^2"),
+        link2_inertia_g_kgm2: k.float(
+            "link2_inertia_g_kgm2",
+            "I2_G2, link 2 about its centre of gravity, kg m^2",
+        ),
         link_encoder_counts_per_rev: k.count("link_encoder_counts_per_rev", "counts per revolution"),
     };
     (a, k.finish(&|_| None))
