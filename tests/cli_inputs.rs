@@ -96,9 +96,14 @@ fn check_runs_each_file_once_through_linked_folders() {
         taut().arg("check").arg(&d).arg("--json"),
         Duration::from_secs(120),
     );
-    // robot.toml is not a scenario: an error case (exit 2); s.toml once, by the first path in
-    // sorted order that reaches it (again.toml)
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    // robot.toml is a robot file: skipped with a note; s.toml once, by the first path in sorted
+    // order that reaches it (again.toml)
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("robot.toml: a robot file"),
+        "{}",
+        stderr(&out)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cases: Vec<(&str, &str)> = v
         .as_array()
@@ -106,13 +111,9 @@ fn check_runs_each_file_once_through_linked_folders() {
         .iter()
         .map(|c| (c["file"].as_str().unwrap(), c["status"].as_str().unwrap()))
         .collect();
-    assert_eq!(cases.len(), 2, "{cases:?}");
+    assert_eq!(cases.len(), 1, "{cases:?}");
     assert!(
         cases[0].0.ends_with("sub/again.toml") && cases[0].1 == "pass",
-        "{cases:?}"
-    );
-    assert!(
-        cases[1].0.ends_with("sub/robot.toml") && cases[1].1 == "error",
         "{cases:?}"
     );
     let _ = std::fs::remove_dir_all(&d);

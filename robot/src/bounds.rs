@@ -25,13 +25,6 @@ pub(crate) struct RawBounds {
     tension_max_n: f64,
 }
 
-impl RawBounds {
-    /// The table as written, checked.
-    pub(crate) fn bounds(self) -> Result<TensionBounds, FieldError> {
-        TensionBounds::new(self.tension_min_n, self.tension_max_n)
-    }
-}
-
 impl TensionBounds {
     /// The bounds, checked under the keys `limits.tension_min_n` / `limits.tension_max_n`.
     pub fn new(min_n: f64, max_n: f64) -> Result<Self, FieldError> {

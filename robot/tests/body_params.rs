@@ -121,11 +121,13 @@ fn mistakes_of_a_body_file_are_refused_with_the_key_and_the_reason() {
         &["[arm]", "not supported yet"],
     );
     let e = edited("kind = \"body\"", "kind = \"plate\"");
-    assert!(matches!(e, RobotError::Syntax { .. }), "{e}");
+    let shown = e.to_string();
     assert!(
-        e.to_string().contains("point") && e.to_string().contains("body"),
+        shown.contains("`plate`") && shown.contains("point") && shown.contains("body"),
         "{e}"
     );
+    // the cables' attachment points are not judged against a payload that did not parse
+    assert!(!shown.contains("attachment_body_m"), "{e}");
 }
 
 #[test]
