@@ -16,6 +16,13 @@
 //! * stiction: the limit is `F = F_s` (breakaway, `drive_stiction_nm`) while the pulley sticks
 //!   (the previous step ended at `w' = 0`), and `F = F_c` (Coulomb, `drive_coulomb_friction_nm`)
 //!   while it slips. The breakaway step itself still carries `F_s`; from the next step on `F_c`.
+//! * a reversal within a step: a slipping pulley whose step would end with the speed's sign
+//!   flipped has passed through `w = 0` inside the step. The continuous law sticks there when the
+//!   applied torque cannot break it away, `|u| <= F_s`, so the step then ends at rest, `w' = 0`,
+//!   with the dry torque `h` (which lies between `u` and `F_c sgn(h)`, so `|h| <= F_s`); with
+//!   `|u| > F_s` the pulley slips on through zero at `F_c`. Without this the pulley would pass
+//!   through zero under `F_c < |u| < F_s` in a share of the reversals that does not shrink with
+//!   `dt`.
 //!
 //! Energy: with `dtheta = dt (w + w') / 2` (the trapezoidal angle increment) the step satisfies
 //! `J w'^2 / 2 - J w^2 / 2 = (u - f) dtheta` exactly, so over a spin-down with `u = 0` the kinetic
@@ -137,6 +144,16 @@ impl DriveFriction {
         }
         let dry_nm = limit.copysign(hold_nm);
         let speed = dt_s * (hold_nm - dry_nm) / (inertia_kgm2 + self.viscous_nms * dt_s);
+        let reversed = speed_radps != 0.0 && speed.signum() != speed_radps.signum();
+        if state == FrictionState::Slip && reversed && applied_nm.abs() <= self.stiction_nm {
+            // it reached w = 0 inside the step and sticks there (|h| < |u| <= F_s)
+            return FrictionStep {
+                torque_nm: hold_nm,
+                dry_nm: hold_nm,
+                speed_radps: 0.0,
+                state: FrictionState::Stick,
+            };
+        }
         FrictionStep {
             torque_nm: dry_nm + self.viscous_nms * speed,
             dry_nm,

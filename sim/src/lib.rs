@@ -68,6 +68,7 @@ pub mod error;
 pub mod friction;
 pub mod guide;
 pub mod locate;
+pub mod modes;
 pub mod observer;
 pub mod recorder;
 pub mod result;

@@ -6,7 +6,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use taut_sim::prelude::*;
-use taut_sim::tension::static_tensions;
+use taut_sim::tension::{required_wrench, static_tensions};
 
 /// Points inside every robot's static equilibrium workspace (and the arm's reach).
 fn points(robot: &Robot) -> Vec<Vector2<f64>> {
@@ -24,15 +24,37 @@ fn points(robot: &Robot) -> Vec<Vector2<f64>> {
     p.iter().map(|&x| Vector2::from(x)).collect()
 }
 
-/// Robot files whose cables wrap guide pulleys start close to, not exactly at, rest: the start
-/// tensions are the model's (point exits), the world pulls along the guides' tangents.
-fn point_exits(robot: &Robot) -> bool {
-    robot.params.cables.iter().all(|c| c.guide_pulley_radius_m == 0.0)
+/// Does the robot file's plant wrap guide pulleys?
+fn guided(robot: &Robot) -> bool {
+    robot.params.cables.iter().any(|c| c.guide_pulley_radius_m > 0.0)
+}
+
+#[test]
+fn the_start_is_in_static_equilibrium_on_the_guides() {
+    // the payload's static wrench, from the robot model (gravity on the payload and the arm's
+    // links), against the forces the world's cables exert along the guides' tangents
+    let mut seen = 0;
+    for (name, nominal) in common::robots() {
+        for rho in [0.0, 0.015, 0.03] {
+            let robot = common::with(&nominal, &[("cables[*].guide_pulley_radius_m", rho)]);
+            let mut world = World::new(&robot, &RunConfig::default(), true).unwrap();
+            for x0 in points(&robot) {
+                world.start_at_rest(x0).unwrap();
+                let w = required_wrench(&robot, x0, Vector2::zeros(), Vector2::zeros()).unwrap();
+                let f: Vector2<f64> = world.state().cables.iter().map(|c| c.tension_n * c.unit).sum();
+                let residual = (f - w).norm();
+                assert!(residual < 1e-9, "{name}, rho {rho} m, at {x0:?}: {residual:e} N");
+                assert!(world.state().cables.iter().all(|c| !c.slack), "{name}");
+            }
+            seen += guided(&robot) as usize;
+        }
+    }
+    assert!(seen >= 2 * common::robots().len());
 }
 
 #[test]
 fn a_drive_below_breakaway_stays_still_in_the_world() {
-    for (name, nominal) in common::robots().into_iter().filter(|(_, r)| point_exits(r)) {
+    for (name, nominal) in common::robots() {
         // stiction 0.05 N m, Coulomb 0.03 N m on every drive; the motors hold the static torque
         // r T plus an imbalance of 0.045 N m (> Coulomb, < breakaway) on drive 1 and -0.045 on
         // drive 2
@@ -223,13 +245,17 @@ fn guide_stiffness_counts_the_wrapped_arc() {
         let x0 = points(&robot)[1];
         world.start_at_rest(x0).unwrap();
         let s = world.state();
-        let d = static_tensions(&robot, x0).unwrap();
+        let model = static_tensions(&robot, x0).unwrap();
         for (i, r) in s.cables.iter().enumerate() {
             let c = &robot.params.cables[i];
-            let free = (r.length_m + c.route_length_m) / (1.0 + d[i] / c.axial_rigidity_n());
+            // the tension the world's cable law gives (balancing the wrench on the tangents, off
+            // the point-exit model's)
+            let t = r.tension_n;
+            assert!(t > 0.0 && model[i] > 0.0, "{name} cable {i}");
+            let free = (r.length_m + c.route_length_m) / (1.0 + t / c.axial_rigidity_n());
             assert!((r.free_length_m - free).abs() < 1e-12, "{name} cable {i}");
             assert!(
-                (c.axial_rigidity_n() / free * r.stretch_m - d[i]).abs() < 1e-9 * d[i],
+                (c.axial_rigidity_n() / free * r.stretch_m - t).abs() < 1e-9 * t,
                 "{name} cable {i}"
             );
             assert!(r.wrap_angle_rad > 0.1, "{name} cable {i}");

@@ -6,20 +6,26 @@ use super::rotor::Pulley;
 use super::{ArmState, Carrier, Dof, World};
 use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
-use crate::tension::static_tensions;
+use crate::tension::{required_wrench, static_tensions};
 use ::nalgebra::Vector2;
 
 impl World {
     /// Static equilibrium at `x0`: the payload there at rest (the arm at the inverse kinematics of
     /// `x0`); pulleys at `beta = 0` at rest; each cable's rest length `l0_i` chosen so that
     /// `beta = 0` pre-stretches it to its static tension `T0_i`:
-    /// `l0_i = (l_i + l_route_i) / (1 + T0_i / (E A))`. `T0` is `d` of eq. 4 for a robot with
-    /// as many cables as degrees of freedom, the exact distribution of the static wrench for a
-    /// redundant one ([`static_tensions`]). Returns the motor torques that hold it, `r_i T0_i`, N m.
+    /// `l0_i = (l_i + l_route_i) / (1 + T0_i / (E A))`. `T0` starts from `d` of eq. 4 for a robot
+    /// with as many cables as degrees of freedom, the exact distribution of the static wrench for a
+    /// redundant one ([`static_tensions`]), both on the point exits; where the cables wrap guide
+    /// pulleys their real pull directions `e_i` (from the tangent points) differ, and `T0` is
+    /// corrected to balance the static wrench `w` on them, `sum T0_i e_i = w`
+    /// ([`on_the_pull_directions`]). Returns the motor torques that hold it, `r_i T0_i`, N m.
     pub fn start_at_rest(&mut self, x0: Vector2<f64>) -> Result<Vec<f64>, SimError> {
         let m = self.cable_count();
-        let t0 = if self.cables.is_some() {
-            static_tensions(&self.robot, x0)?
+        let t0 = if let Some(cables) = &self.cables {
+            let t = static_tensions(&self.robot, x0)?;
+            let w = required_wrench(&self.robot, x0, Vector2::zeros(), Vector2::zeros())?;
+            let units: Vec<Vector2<f64>> = cables.iter().map(|c| c.geometry(x0).1).collect();
+            on_the_pull_directions(&t, &units, w)
         } else {
             // the arm must still reach x0
             self.robot.configuration(x0)?;
@@ -238,4 +244,25 @@ fn coord(e: &Engine, d: Dof) -> (f64, f64) {
         .expect("the multibodies live as long as the world");
     let q = mb.link(d.link).map_or(0.0, |l| l.joint().coords().z);
     (q, mb.generalized_velocity()[d.index])
+}
+
+/// The tensions nearest `t` (least change) that balance the wrench `w` on the pull directions
+/// `units`: `t + E^T (E E^T)^-1 (w - E t)` with `E = [e_1 .. e_m]` (for `m = 2` the unique solution
+/// of `E T = w`); `t` unchanged where `E E^T` is singular or the correction is not finite.
+pub(crate) fn on_the_pull_directions(t: &[f64], units: &[Vector2<f64>], w: Vector2<f64>) -> Vec<f64> {
+    let mut wt = Vector2::zeros();
+    let mut gram = ::nalgebra::Matrix2::zeros();
+    for (ti, e) in t.iter().zip(units) {
+        wt += *ti * e;
+        gram += e * e.transpose();
+    }
+    let Some(y) = gram.try_inverse().map(|inv| inv * (w - wt)) else {
+        return t.to_vec();
+    };
+    let out: Vec<f64> = t.iter().zip(units).map(|(ti, e)| ti + e.dot(&y)).collect();
+    if out.iter().all(|v| v.is_finite()) {
+        out
+    } else {
+        t.to_vec()
+    }
 }
