@@ -171,6 +171,11 @@ pub struct ControllerConfig {
     /// from the observers, `x_p = x^ + L v^ + L^2/2 a`, `v_p = v^ + L a`. What the controller
     /// believes; the plant's delay is `sim.actuation_delay_ticks` (one tick is `1 / control_rate_hz`).
     pub delay_compensation_s: f64,
+    /// Composite damping on the cable stretch rate, N s/m (default 0: off; valid [0, 1e5]): each
+    /// drive adds `r c_s (ed_f - ed^)`, the planned stretch rate `ed_f = -e(x_d) . xd_d + r betad_f`
+    /// less the estimated `ed^ = -e(x^) . xd^ + r betad^` (the fast, singular-perturbation part of
+    /// a composite controller: a damper on the drive-cable modes acting through the motor).
+    pub stretch_damping_ns_per_m: f64,
 }
 
 impl Default for ControllerConfig {
@@ -192,6 +197,7 @@ impl Default for ControllerConfig {
             ki_per_s3: 0.0,
             integral_limit_mps2: 1.0,
             delay_compensation_s: 0.0,
+            stretch_damping_ns_per_m: 0.0,
         }
     }
 }
@@ -330,6 +336,13 @@ impl ControllerConfig {
     fn check(&self, rate_hz: f64) -> Result<(), FieldError> {
         in_range("controller.kp_per_s2", self.kp_per_s2, 0.0, 1e6, false)?;
         in_range("controller.kd_per_s", self.kd_per_s, 0.0, 1e4, false)?;
+        in_range(
+            "controller.stretch_damping_ns_per_m",
+            self.stretch_damping_ns_per_m,
+            0.0,
+            1e5,
+            false,
+        )?;
         if let Some(m) = self.payload_mass_kg {
             in_range("controller.payload_mass_kg", m, 0.0, 1e4, true)?;
         }

@@ -42,6 +42,11 @@
 //! (`delay_compensation_s = L`): the law evaluated for `t_k + L` with the states predicted to it
 //! from the observers, the observers fed the command that acts now.
 //!
+//! Composite term (`stretch_damping_ns_per_m = c_s`, off by default): each drive adds
+//! `r c_s (ed_f - ed^)`, the planned cable stretch rate `ed_f = -e(x_d) . xd_d + r betad_f` less
+//! the estimated `ed^ = -e(x_p) . xd_p + r betad_p` (`e` the model's pull direction): a damper on
+//! the fast drive-cable modes acting through the motor (the singular-perturbation fast part).
+//!
 //! Cable damping: with the default observer bandwidth (150 rad/s) the motor-encoder fusion feeds
 //! the lightly damped drive-cable mode back and the Padova loop goes unstable below ~0.3x of the
 //! 150 N s/m cable damping; `observer_bandwidth_rad_per_s = 50` keeps T1 tracking at 0.1x and
@@ -392,6 +397,7 @@ impl Controller {
         }
 
         let fc = self.cfg.friction_compensation_nm;
+        let c_s = self.cfg.stretch_damping_ns_per_m;
         for i in 0..n {
             let d = &self.drives[i];
             let (ff_k, ff_m) = (&self.ff[0], &self.ff[1]);
@@ -407,6 +413,12 @@ impl Controller {
                 + self.cfg.pulley_kd_nms_per_rad * (betad_f - self.pulley_rate_p[i]);
             if fc > 0.0 && betad_f.abs() > self.cfg.friction_deadband_radps {
                 u += fc.copysign(betad_f);
+            }
+            if c_s > 0.0 {
+                // ed = -e . xd + r betad, planned and estimated
+                let planned_rate = -d.cable.geometry(planned.x_m).1.dot(&planned.xd_mps) + r * betad_f;
+                let rate = -d.cable.geometry(x_p).1.dot(&xd_p) + r * self.pulley_rate_p[i];
+                u += r * c_s * (planned_rate - rate);
             }
             self.out.torque_nm[i] = u;
         }
