@@ -24,14 +24,18 @@ pub(crate) struct TickColumns {
     position: Vec<f64>,
     /// xd planned, xd actual, yd planned, yd actual (m/s).
     velocity: Vec<f64>,
-    /// planned - true (X, Y), planned - encoders (X, Y), mm.
-    error: Vec<f64>,
+    /// planned - true (X, Y), mm.
+    error_true: Vec<f64>,
+    /// planned - encoders (X, Y), mm.
+    error_encoder: Vec<f64>,
     /// tension 1..m, planned 1..m (N).
     tension: Vec<f64>,
     /// motor 1..m (N m).
     torque: Vec<f64>,
-    /// Plant: drive torque 1..m and friction 1..m (N m), guide wrap 1..m (rad).
-    plant: Vec<f64>,
+    /// Plant: drive torque 1..m and friction 1..m (N m).
+    plant_torque: Vec<f64>,
+    /// Plant: guide wrap 1..m (rad).
+    plant_wrap: Vec<f64>,
 }
 
 impl TickColumns {
@@ -42,10 +46,12 @@ impl TickColumns {
             time: Vec::new(),
             position: Vec::new(),
             velocity: Vec::new(),
-            error: Vec::new(),
+            error_true: Vec::new(),
+            error_encoder: Vec::new(),
             tension: Vec::new(),
             torque: Vec::new(),
-            plant: Vec::new(),
+            plant_torque: Vec::new(),
+            plant_wrap: Vec::new(),
         }
     }
 
@@ -61,21 +67,33 @@ impl TickColumns {
         self.position.extend([px.x, tx.x, px.y, tx.y]);
         let (pv, tv) = (s.planned_xd_mps, s.true_xd_mps);
         self.velocity.extend([pv.x, tv.x, pv.y, tv.y]);
-        self.error.extend([
-            1e3 * (px.x - tx.x),
-            1e3 * (px.y - tx.y),
-            1e3 * (px.x - ex.x),
-            1e3 * (px.y - ex.y),
-        ]);
+        self.error_true.extend([1e3 * (px.x - tx.x), 1e3 * (px.y - tx.y)]);
+        self.error_encoder
+            .extend([1e3 * (px.x - ex.x), 1e3 * (px.y - ex.y)]);
         self.tension
             .extend(s.tension_n.iter().chain(&s.planned_tension_n));
         self.torque.extend(&s.motor_torque_nm);
-        self.plant.extend(
-            s.drive_torque_nm
-                .iter()
-                .chain(&s.friction_torque_nm)
-                .chain(&s.wrap_angle_rad),
-        );
+        self.plant_torque
+            .extend(s.drive_torque_nm.iter().chain(&s.friction_torque_nm));
+        self.plant_wrap.extend(&s.wrap_angle_rad);
+    }
+
+    /// The last row of every series entity: `(entity, its values)`.
+    pub(crate) fn last(&self) -> Vec<(&'static str, &[f64])> {
+        let m = self.m;
+        fn tail(v: &[f64], k: usize) -> &[f64] {
+            &v[v.len().saturating_sub(k)..]
+        }
+        vec![
+            (POSITION, tail(&self.position, 4)),
+            (VELOCITY, tail(&self.velocity, 4)),
+            (ERROR_TRUE, tail(&self.error_true, 2)),
+            (ERROR_ENCODER, tail(&self.error_encoder, 2)),
+            (TENSION, tail(&self.tension, 2 * m)),
+            (TORQUE, tail(&self.torque, m)),
+            (PLANT_TORQUE, tail(&self.plant_torque, 2 * m)),
+            (PLANT_WRAP, tail(&self.plant_wrap, m)),
+        ]
     }
 
     /// Send every series against the timeline `time`, then empty the buffers (keeping their
@@ -84,18 +102,22 @@ impl TickColumns {
         let (t, m) = (&self.time, self.m);
         let sent = send_scalars(rec, POSITION, TIME, t, &self.position, 4)
             .and_then(|_| send_scalars(rec, VELOCITY, TIME, t, &self.velocity, 4))
-            .and_then(|_| send_scalars(rec, ERROR, TIME, t, &self.error, 4))
+            .and_then(|_| send_scalars(rec, ERROR_TRUE, TIME, t, &self.error_true, 2))
+            .and_then(|_| send_scalars(rec, ERROR_ENCODER, TIME, t, &self.error_encoder, 2))
             .and_then(|_| send_scalars(rec, TENSION, TIME, t, &self.tension, 2 * m))
             .and_then(|_| send_scalars(rec, TORQUE, TIME, t, &self.torque, m))
-            .and_then(|_| send_scalars(rec, PLANT, TIME, t, &self.plant, 3 * m));
+            .and_then(|_| send_scalars(rec, PLANT_TORQUE, TIME, t, &self.plant_torque, 2 * m))
+            .and_then(|_| send_scalars(rec, PLANT_WRAP, TIME, t, &self.plant_wrap, m));
         for v in [
             &mut self.time,
             &mut self.position,
             &mut self.velocity,
-            &mut self.error,
+            &mut self.error_true,
+            &mut self.error_encoder,
             &mut self.tension,
             &mut self.torque,
-            &mut self.plant,
+            &mut self.plant_torque,
+            &mut self.plant_wrap,
         ] {
             v.clear();
         }

@@ -4,6 +4,7 @@
 
 use crate::layout::*;
 use crate::statics::{send_scalar_rows, send_scalars, style, PROFILE_SAMPLES};
+use crate::views::Plots;
 use crate::TelemetryError;
 use re_sdk::RecordingStream;
 use re_sdk_types::components::Color;
@@ -11,8 +12,9 @@ use taut_planner::path::Path as _;
 use taut_planner::prelude::EnvelopePoint;
 use taut_planner::Plan;
 
-/// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`.
-pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), TelemetryError> {
+/// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`, added
+/// to `plots` (names and extents) as they are sent.
+pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan, plots: &mut Plots) -> Result<(), TelemetryError> {
     let u = plan.request.path.unit();
     let prof: Vec<(f64, f64, f64)> = (0..=PROFILE_SAMPLES)
         .map(|k| plan.profile.eval(plan.tf_s * k as f64 / PROFILE_SAMPLES as f64))
@@ -27,35 +29,27 @@ pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), Teleme
     if !(clip.is_finite() && clip > 0.0) {
         clip = 4.0 * peak.max(1.0);
     }
-    let x_axis = format!("(x: l [{u}] shown as s)");
-    style(
-        rec,
-        SPEED_LIMIT,
-        &[format!("ld_lim [{u}/s] {x_axis}")],
-        &[RED],
-        &[1.0],
-    )?;
-    style(
-        rec,
+    let mut put = |entity: &'static str, names: Vec<String>, colors: &[Color], widths: &[f32]| {
+        let r = style(rec, entity, &names, colors, widths);
+        plots.names.insert(entity, names);
+        r
+    };
+    put(SPEED_LIMIT, vec![format!("ld_lim [{u}/s]")], &[RED], &[1.0])?;
+    put(
         SPEED_PLANNED,
-        &[format!("planned ld [{u}/s] {x_axis}")],
+        vec![format!("planned ld [{u}/s]")],
         &[GREEN],
         &[2.0],
     )?;
-    style(
-        rec,
+    put(
         ACC_BOUNDS,
-        &[
-            format!("ldd_inf(l) [{u}/s^2] {x_axis}"),
-            format!("ldd_sup(l) [{u}/s^2] {x_axis}"),
-        ],
+        vec![format!("ldd_inf(l) [{u}/s^2]"), format!("ldd_sup(l) [{u}/s^2]")],
         &[BLUE, RED],
         &[1.5, 1.5],
     )?;
-    style(
-        rec,
+    put(
         ACC_PLANNED,
-        &[format!("planned ldd [{u}/s^2] {x_axis}")],
+        vec![format!("planned ldd [{u}/s^2]")],
         &[GREEN],
         &[2.0],
     )?;
@@ -73,11 +67,21 @@ pub(crate) fn envelopes(rec: &RecordingStream, plan: &Plan) -> Result<(), Teleme
         .flat_map(|p| [p.ldd_inf.max(-clip), p.ldd_sup.min(clip)])
         .collect();
     send_scalars(rec, ACC_BOUNDS, PATH_COORD, &el, &flat, 2)?;
-    rows(rec, plan, &el, &x_axis)
+    for (x, v) in ends.iter().zip([plan.ld_lim; 2]) {
+        plots.push(SPEED_LIMIT, *x, [v]);
+    }
+    for (k, x) in ls.iter().enumerate() {
+        plots.push(SPEED_PLANNED, *x, [ld[k]]);
+        plots.push(ACC_PLANNED, *x, [ldd[k]]);
+    }
+    for (x, v) in el.iter().zip(flat.chunks(2)) {
+        plots.push(ACC_BOUNDS, *x, v.iter().copied());
+    }
+    rows(rec, plan, &el, plots)
 }
 
 /// `u_i(l)` and `s_i(l)` of every tension row on the planning grid, coloured by the row's cable.
-fn rows(rec: &RecordingStream, plan: &Plan, el: &[f64], x_axis: &str) -> Result<(), TelemetryError> {
+fn rows(rec: &RecordingStream, plan: &Plan, el: &[f64], plots: &mut Plots) -> Result<(), TelemetryError> {
     let pts = &plan.envelope.points;
     // the rows of the first grid point name the series: (cable, is a facet, cables); a point
     // where every cable is parallel would add one more row, last
@@ -108,17 +112,22 @@ fn rows(rec: &RecordingStream, plan: &Plan, el: &[f64], x_axis: &str) -> Result<
         (ROWS_S, "s", series_color, |p| &p.s),
     ];
     for (entity, symbol, shade, values) in bounds {
+        let names: Vec<String> = first
+            .iter()
+            .enumerate()
+            .map(|(i, r)| format!("{symbol}_{} [N]", what(i, r)))
+            .collect();
         style(
             rec,
             entity,
-            &first
-                .iter()
-                .enumerate()
-                .map(|(i, r)| format!("{symbol}_{} [N] {x_axis}", what(i, r)))
-                .collect::<Vec<_>>(),
+            &names,
             &first.iter().map(|r| shade(r.0)).collect::<Vec<_>>(),
             &vec![1.5; first.len()],
         )?;
+        plots.names.insert(entity, names);
+        for (x, p) in el.iter().zip(pts) {
+            plots.push(entity, *x, values(p).iter().copied());
+        }
         let flat: Vec<f64> = pts.iter().flat_map(|p| values(p).iter().copied()).collect();
         let lengths = pts.iter().map(|p| values(p).len());
         send_scalar_rows(rec, entity, PATH_COORD, el, &flat, lengths)?;

@@ -1,29 +1,10 @@
-//! Entity paths, colours and the blueprint (the viewer's layout).
-//!
-//! ```text
-//! +-------------------------------+----------------------------+
-//! | scene (2-D, +Y up)            | [vs time] [vs l]  (tabs)   |
-//! |  /world/**                    |  TCP position      /plots/position
-//! |                               |  TCP velocity      /plots/velocity
-//! |                               |  tracking error    /plots/error
-//! |                               |  cable tensions    /plots/tension
-//! +-------------------------------+  motor torques     /plots/torque
-//! | log  /log/** (slack events)   |                            |
-//! +-------------------------------+----------------------------+
-//!        60 %                                 40 %
-//! ```
-//! The "vs l" tab holds the envelopes on the timeline `l` (`/envelope/speed`,
-//! `/envelope/acceleration`, `/envelope/rows`); the time panel starts on the timeline `time`,
-//! following the data.
+//! Entity paths and colours of the recording. The viewer's layout is the blueprint of
+//! [`crate::blueprint`].
 //!
 //! Every per-cable series has one value per cable, in the robot file's order, coloured by
-//! [`series_rgb`] (the plan in the lighter [`planned_rgb`]).
+//! [`series_rgb`] (the plan in the lighter [`planned_rgb`]); the scene draws each cable exit in
+//! its cable's colour, so the scene is the colour key of every plot.
 
-use re_sdk::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial2DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
-    Vertical,
-};
-use re_sdk_types::blueprint::components::PlayState;
 use re_sdk_types::components::Color;
 
 /// Timeline of the run: simulated time, s.
@@ -51,14 +32,20 @@ pub const TRACE: &str = "/world/trace";
 
 pub const POSITION: &str = "/plots/position/tcp";
 pub const VELOCITY: &str = "/plots/velocity/tcp";
-pub const ERROR: &str = "/plots/error/tcp";
+/// Planned - actual TCP, X and Y, of the true TCP (the plant's), mm.
+pub const ERROR_TRUE: &str = "/plots/error/true";
+/// Planned - actual TCP, X and Y, of the TCP the encoders see (what the controller knows), mm.
+pub const ERROR_ENCODER: &str = "/plots/error/encoder";
 pub const TENSION: &str = "/plots/tension/cables";
 pub const TENSION_LIMITS: &str = "/plots/tension/limits";
 pub const TORQUE: &str = "/plots/torque/motors";
 pub const TORQUE_LIMITS: &str = "/plots/torque/limits";
-/// Plant signals: drive torque applied after delay and lag, friction torque and guide wrap angle of
-/// each cable.
-pub const PLANT: &str = "/plots/plant/drive_friction_wrap";
+/// Plant signals: drive torque applied after delay and lag, and friction torque of each cable, N m.
+pub const PLANT_TORQUE: &str = "/plots/plant/torque";
+/// Plant signals: guide wrap angle of each cable, rad.
+pub const PLANT_WRAP: &str = "/plots/plant/wrap";
+/// The tension colour scale of the scene: the ramp of the cables' colours with its ends labelled.
+pub const TENSION_SCALE: &str = "/world/tension_scale";
 
 pub const SPEED_LIMIT: &str = "/envelope/speed/limit";
 pub const SPEED_PLANNED: &str = "/envelope/speed/planned";
@@ -183,7 +170,6 @@ pub(crate) fn planned_color(i: usize) -> Color {
 pub(crate) const GREEN: Color = rgb(44, 190, 80);
 pub(crate) const RED: Color = rgb3(LIMIT_RGB);
 pub(crate) const MAGENTA: Color = rgb(200, 80, 200);
-pub(crate) const WHITE: Color = rgb(240, 240, 240);
 pub(crate) const GREY: Color = rgb(150, 150, 150);
 pub(crate) const SLACK_GREY: Color = rgb(140, 140, 140);
 pub(crate) const ARM_COLOR: Color = rgb(200, 200, 210);
@@ -246,53 +232,6 @@ pub(crate) fn tension_lines(bounds: (f64, f64), planned: (f64, f64)) -> (Vec<(St
         format!(" ({}, off scale)", off.join(", "))
     };
     (lines, note)
-}
-
-/// The layout described in the module documentation. `unit` is the path unit (m or rad);
-/// `tension_note` is appended to the tension panel's title (limits left off scale).
-pub(crate) fn blueprint(unit: &str, tension_note: &str) -> Blueprint {
-    let ts =
-        |name: &str, origin: &str| -> ContainerLike { TimeSeriesView::new(name).with_origin(origin).into() };
-    let left: ContainerLike = Vertical::new([
-        Spatial2DView::new("scene (+Y up)")
-            .with_origin("/")
-            .with_contents(["/world/**"])
-            .into(),
-        TextLogView::new("log (slack events)").with_origin("/log").into(),
-    ])
-    .with_row_shares([3.0, 1.0])
-    .into();
-    let vs_time: ContainerLike = Vertical::new([
-        ts("TCP position [m]", "/plots/position"),
-        ts("TCP velocity [m/s]", "/plots/velocity"),
-        ts("tracking error [mm]", "/plots/error"),
-        ts(&format!("cable tensions [N]{tension_note}"), "/plots/tension"),
-        ts("motor torques [N m]", "/plots/torque"),
-    ])
-    .with_name("vs time")
-    .into();
-    let vs_l: ContainerLike = Vertical::new([
-        ts(
-            &format!("path speed [{unit}/s] vs l (timeline l: 1 s = 1 {unit})"),
-            "/envelope/speed",
-        ),
-        ts(
-            &format!("path acceleration [{unit}/s^2] vs l (timeline l: 1 s = 1 {unit})"),
-            "/envelope/acceleration",
-        ),
-        ts(
-            &format!("tension rows: u_i <= p_i ldd <= s_i [N] at ld_lim (eq. 7-8) vs l (1 s = 1 {unit})"),
-            "/envelope/rows",
-        ),
-    ])
-    .with_name("vs l (select timeline l)")
-    .into();
-    let right: ContainerLike = Tabs::new([vs_time, vs_l]).into();
-    Blueprint::new(Horizontal::new([left, right]).with_column_shares([3.0, 2.0])).with_time_panel(
-        TimePanel::new()
-            .with_timeline(TIME)
-            .with_play_state(PlayState::Following),
-    )
 }
 
 #[cfg(test)]

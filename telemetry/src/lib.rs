@@ -41,17 +41,20 @@
 //! | `/world/path`, `/world/path_ends` | the planned path and its ends (one "start = end" on a closed path) | 1 static each |
 //! | `/world/arm` | links O-E-P (`LineStrips2D`; only a robot with an arm) | scene rows + 1 style |
 //! | `/world/cable1` .. `/world/cableM` | A_i-P coloured by tension (cyan `tension_min` ... red `tension_max`), 12 grey dashes when slack | scene rows + 1 style |
+//! | `/world/tension_scale/bar`, `/world/tension_scale/labels` | the colour scale of the cables' tension colouring (`tension_min` ... `tension_max`, slack grey), right of the base | 1 static each |
 //! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
 //! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
 //! | `/world/trace/NNNN` | TCP trace, piece `NNNN` of [`TRACE_PIECE_ROWS`] scene rows (each row: the piece so far) | up to 50 each |
 //! | `/plots/position/tcp` | x, y planned / actual `[m]` (`Scalars`, 4 series) | ticks + 1 style |
 //! | `/plots/velocity/tcp` | xd, yd planned / actual `[m/s]` | ticks + 1 |
-//! | `/plots/error/tcp` | planned - actual X, Y of the true TCP and of the encoder TCP `[mm]` | ticks + 1 |
+//! | `/plots/error/true` | planned - actual X, Y of the true TCP `[mm]` | ticks + 1 |
+//! | `/plots/error/encoder` | planned - actual X, Y of the TCP the encoders see `[mm]` | ticks + 1 |
 //! | `/plots/tension/cables` | tension 1..m, then planned tension 1..m `[N]` | ticks + 1 |
 //! | `/plots/tension/limits` | the slack line (0 N), and tension_min (if above 0), tension_max `[N]` only when near the planned tensions (else named in the panel's title, "off scale"), at t = 0, tf and the run's end | 3 + 1 |
 //! | `/plots/torque/motors` | applied motor torques 1..m `[N m]` | ticks + 1 |
 //! | `/plots/torque/limits` | +- motor torque limit `[N m]` (one pair per cable if they differ), same times | 3 + 1 |
-//! | `/plots/plant/drive_friction_wrap` | drive torque 1..m, friction torque 1..m `[N m]`, guide wrap angle 1..m `[rad]` (not in a panel) | ticks + 1 |
+//! | `/plots/plant/torque` | drive torque 1..m, friction torque 1..m `[N m]` | ticks + 1 |
+//! | `/plots/plant/wrap` | guide wrap angle 1..m `[rad]` | ticks + 1 |
 //! | `/envelope/speed/limit` | `ld_lim` at l = 0 and l = L (timeline `l`) | 2 + 1 |
 //! | `/envelope/speed/planned` | planned `ld` vs `l` (2001 samples) | 2001 + 1 |
 //! | `/envelope/acceleration/bounds` | `ldd_inf(l)`, `ldd_sup(l)` on the planning grid (clipped at 4x the binding bound) | grid + 1 |
@@ -66,13 +69,17 @@
 //! "ticks" = calls of `Recorder::tick` = `RunResult::control_ticks + 1`; "scene rows" = every
 //! `d = round(control rate / scene rate)`-th tick starting with the first, plus the last tick.
 //!
-//! The blueprint (see [`layout`]): the 2-D scene with the log under it on the left (60 %), tabs
-//! "vs time" (position, velocity, error, tensions, torques) and "vs l" (envelopes, tension rows)
-//! on the right; the time panel on `time`, following the data.
+//! The blueprint (see [`blueprint`]): the 2-D scene with the tension colour scale and the log
+//! under it on the left (40 %), tabs "vs time" (position, velocity, true and encoder tracking
+//! error, tensions, torques), "vs l" (envelopes, tension rows) and "plant" on the right; each
+//! plot's legend in the corner its data leaves free; side and time panels collapsed.
 
+mod blueprint;
 mod columns;
 mod envelopes;
 mod error;
+mod extent;
+mod fit;
 pub mod layout;
 mod logs;
 mod recorder;
@@ -80,6 +87,7 @@ mod scene;
 mod sink;
 mod statics;
 mod styles;
+mod views;
 
 pub use error::TelemetryError;
 pub use recorder::{RerunRecorder, DEFAULT_BATCH_TICKS, DEFAULT_SCENE_RATE_HZ, TRACE_PIECE_ROWS};

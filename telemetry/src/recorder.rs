@@ -5,7 +5,8 @@ use crate::columns::{LogColumns, TickColumns};
 use crate::layout::*;
 use crate::scene::{Scene, SceneTick};
 use crate::sink::{self, Opened, Sink};
-use crate::{logs, statics, TelemetryError};
+use crate::views::{Notes, Plots};
+use crate::{blueprint, logs, statics, views, TelemetryError};
 use re_sdk::RecordingStream;
 use re_sdk_types::components::TextLogLevel;
 use taut_planner::path::Path as _;
@@ -50,6 +51,11 @@ pub struct RerunRecorder {
     scene: Scene,
     slack_log: LogColumns,
     run_log: LogColumns,
+    /// The plots' names and data extents, and what else the blueprint says.
+    plots: Plots,
+    notes: Notes,
+    /// The blueprint store (one per recording; the final blueprint updates the first).
+    blueprint_store: String,
     finished: bool,
     error: Option<TelemetryError>,
 }
@@ -81,15 +87,36 @@ impl RerunRecorder {
             _ => (b.min_n(), b.max_n()),
         };
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
-        let opened = sink::open(&sink, scenario_name, blueprint(plan.request.path.unit(), &note))?;
+        let torque_limits = statics::torque_limit_values(&robot.params.cables);
+        let r_max = robot
+            .params
+            .cables
+            .iter()
+            .map(|c| c.pulley_radius_m)
+            .fold(0.0, f64::max);
+        let notes = Notes {
+            unit: plan.request.path.unit().to_string(),
+            tension_lines: tension_lines.iter().map(|l| l.1).collect(),
+            tension_note: note,
+            torque_limits: torque_limits.clone(),
+            torque_expected: (r_max * planned.0, r_max * planned.1),
+        };
+        let opened = sink::open(&sink, scenario_name)?;
         opened.stream().set_log_time_enabled(false);
+        let blueprint_store = format!(
+            "{}-blueprint",
+            opened
+                .stream()
+                .store_info()
+                .map_or_else(|| scenario_name.to_string(), |i| i.recording_id().to_string())
+        );
         // owned by `this` at once: an error below drops it, which removes a temporary file
         let mut this = RerunRecorder {
             opened: Some(opened),
             robot: robot.clone(),
             plan_tf_s: plan.tf_s,
             tension_lines: tension_lines.clone(),
-            torque_limits: statics::torque_limit_values(&robot.params.cables),
+            torque_limits,
             scene_rate_hz: DEFAULT_SCENE_RATE_HZ,
             batch_ticks: DEFAULT_BATCH_TICKS,
             ticks: 0,
@@ -100,12 +127,16 @@ impl RerunRecorder {
             scene: Scene::new(robot, (b.min_n(), b.max_n())),
             slack_log: LogColumns::default(),
             run_log: LogColumns::default(),
+            plots: Plots::default(),
+            notes,
+            blueprint_store,
             finished: false,
             error: None,
         };
-        if let Some(rec) = this.rec() {
-            statics::log_all(rec, robot, plan, &tension_lines)?;
+        if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
+            statics::log_all(rec, robot, plan, &tension_lines, &mut this.plots)?;
         }
+        this.send_blueprint(0)?;
         this.run_log
             .push(0.0, TextLogLevel::INFO, logs::legend(scenario_name, plan));
         Ok(this)
@@ -171,6 +202,19 @@ impl RerunRecorder {
 
     fn rec(&self) -> Option<&RecordingStream> {
         self.opened.as_ref().map(Opened::stream)
+    }
+
+    /// Send the blueprint fitted to the plots so far, as step `step` of the blueprint store.
+    fn send_blueprint(&self, step: i64) -> Result<(), TelemetryError> {
+        match self.rec() {
+            Some(rec) => blueprint::send(
+                rec,
+                &self.blueprint_store,
+                &views::layout(&self.notes, &self.plots),
+                step,
+            ),
+            None => Ok(()),
+        }
     }
 
     fn flush_now(&mut self) {
@@ -248,6 +292,9 @@ impl Recorder for RerunRecorder {
             _ => {}
         }
         self.cols.push(s);
+        for (entity, values) in self.cols.last() {
+            self.plots.push(entity, s.time_s, values.iter().copied());
+        }
         let last = self.last.get_or_insert_with(SceneTick::default);
         last.set(k, s);
         if k % self.decimation.unwrap_or(1) == 0 {
@@ -286,6 +333,10 @@ impl Recorder for RerunRecorder {
         self.run_log
             .push(r.sim_time_s, level, logs::summary(&self.robot, r));
         self.flush_now();
+        // the final layout: every plot fitted to what was recorded
+        if let Err(e) = self.send_blueprint(1) {
+            self.error.get_or_insert(e);
+        }
     }
 }
 

@@ -61,12 +61,11 @@ impl Opened {
     }
 }
 
-fn builder(scenario_name: &str, blueprint: re_sdk::blueprint::Blueprint) -> RecordingStreamBuilder {
+fn builder(scenario_name: &str) -> RecordingStreamBuilder {
     RecordingStreamBuilder::new("taut")
         .recording_name(scenario_name)
         // explicit: a recording asked for on the command line is made whatever `RERUN=...` says
         .enabled(true)
-        .with_blueprint(blueprint)
 }
 
 /// `dir/.NAME.PID.partial` for `dir/NAME`.
@@ -81,15 +80,12 @@ pub(crate) fn temp_path(target: &Path) -> Result<PathBuf, TelemetryError> {
     Ok(target.with_file_name(tmp))
 }
 
-pub(crate) fn open(
-    sink: &Sink,
-    scenario_name: &str,
-    blueprint: re_sdk::blueprint::Blueprint,
-) -> Result<Opened, TelemetryError> {
+/// Open the stream of `sink` (the blueprint is sent by the recorder, see [`crate::blueprint`]).
+pub(crate) fn open(sink: &Sink, scenario_name: &str) -> Result<Opened, TelemetryError> {
     match sink {
         Sink::File(target) => {
             let tmp = temp_path(target)?;
-            let stream = builder(scenario_name, blueprint)
+            let stream = builder(scenario_name)
                 .save(&tmp)
                 .map_err(|e| TelemetryError::File {
                     path: target.display().to_string(),
@@ -106,22 +102,18 @@ pub(crate) fn open(
         }
         Sink::Spawn => {
             let url = spawn_viewer(VIEWER_PORT)?;
-            connect(&url, scenario_name, blueprint)
+            connect(&url, scenario_name)
         }
         Sink::Connect(address) => {
             let url = connect_url(address)?;
             probe(&url)?;
-            connect(&url, scenario_name, blueprint)
+            connect(&url, scenario_name)
         }
     }
 }
 
-fn connect(
-    url: &str,
-    scenario_name: &str,
-    blueprint: re_sdk::blueprint::Blueprint,
-) -> Result<Opened, TelemetryError> {
-    let stream = builder(scenario_name, blueprint)
+fn connect(url: &str, scenario_name: &str) -> Result<Opened, TelemetryError> {
+    let stream = builder(scenario_name)
         .connect_grpc_opts(url)
         .map_err(|e| TelemetryError::Address {
             address: url.to_string(),

@@ -112,22 +112,24 @@ pub(crate) fn torque_limit_values(cables: &[CableParams]) -> Vec<f64> {
     }
 }
 
-/// Everything static, the limit lines at `t = 0` and `t = tf`, and the envelopes on `l`.
+/// Everything static, the limit lines at `t = 0` and `t = tf`, and the envelopes on `l`; the
+/// series' names and the envelopes' extents go into `plots`.
 pub(crate) fn log_all(
     rec: &RecordingStream,
     robot: &Robot,
     plan: &Plan,
     tension_lines: &[(String, f64)],
+    plots: &mut crate::views::Plots,
 ) -> Result<(), TelemetryError> {
     scene(rec, robot, plan)?;
-    crate::styles::series_styles(rec, robot, tension_lines)?;
+    plots.names = crate::styles::series_styles(rec, robot, tension_lines)?;
     limits(
         rec,
         tension_lines,
         &torque_limit_values(&robot.params.cables),
         &[0.0, plan.tf_s.max(0.0)],
     )?;
-    crate::envelopes::envelopes(rec, plan)
+    crate::envelopes::envelopes(rec, plan, plots)
 }
 
 fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), TelemetryError> {
@@ -151,20 +153,24 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
         .iter()
         .fold((hw, hh), |(x, y), a| (x.max(a.x.abs()), y.max(a.y.abs())));
     let margin = 0.08 * 2.0 * ey;
+    // room on the right for the tension colour scale and its labels
     put(
         rec,
         FRAME,
-        &LineStrips2D::new([rectangle(ex + margin, ey + margin)])
+        &LineStrips2D::new([rectangle(ex + margin + 0.6 * ey, ey + margin)])
             .with_colors([Color::TRANSPARENT])
             .with_radii([0.0005f32]),
     )?;
     sew_image(rec, robot)?;
+    let b = &plan.request.bounds;
+    crate::scene::tension_scale(rec, ex + margin, ey, (b.min_n(), b.max_n()))?;
+    // each exit in its cable's colour: the scene is the colour key of the plots
     put(
         rec,
         EXITS,
         &Points2D::new(exits.iter().map(|a| p2(a.x, a.y)))
             .with_labels(exit_labels(robot))
-            .with_colors([WHITE])
+            .with_colors((0..m).map(series_color))
             .with_radii([0.012f32])
             .with_draw_order(6.0),
     )?;

@@ -33,25 +33,33 @@ fn per_cable(robot: &Robot, prefix: &str, unit: &str) -> Vec<String> {
         .collect()
 }
 
-/// The styles of the series panels; `tension_lines` are the tension panel's limit lines.
+/// Series names per entity: the legend entries of the plots.
+pub(crate) type Names = std::collections::BTreeMap<&'static str, Vec<String>>;
+
+/// The styles of the series panels; `tension_lines` are the tension panel's limit lines. Returns
+/// the names of every entity's series.
 pub(crate) fn series_styles(
     rec: &RecordingStream,
     robot: &Robot,
     tension_lines: &[(String, f64)],
-) -> Result<(), TelemetryError> {
+) -> Result<Names, TelemetryError> {
     let m = robot.cable_count();
+    let mut out = Names::new();
+    let mut put = |entity: &'static str, names: Vec<String>, colors: &[Color], widths: &[f32]| {
+        let r = style(rec, entity, &names, colors, widths);
+        out.insert(entity, names);
+        r
+    };
     let planned_actual = [1.0, 2.0, 1.0, 2.0];
-    style(
-        rec,
+    put(
         POSITION,
-        &names(&["x planned [m]", "x actual [m]", "y planned [m]", "y actual [m]"]),
+        names(&["x planned [m]", "x actual [m]", "y planned [m]", "y actual [m]"]),
         &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
         &planned_actual,
     )?;
-    style(
-        rec,
+    put(
         VELOCITY,
-        &names(&[
+        names(&[
             "xd planned [m/s]",
             "xd actual [m/s]",
             "yd planned [m/s]",
@@ -60,26 +68,25 @@ pub(crate) fn series_styles(
         &[LIGHT_BLUE, BLUE, LIGHT_ORANGE, ORANGE],
         &planned_actual,
     )?;
-    style(
-        rec,
-        ERROR,
-        &names(&[
-            "X error, true TCP [mm]",
-            "Y error, true TCP [mm]",
-            "X error, encoders [mm]",
-            "Y error, encoders [mm]",
-        ]),
-        &[BLUE, ORANGE, LIGHT_BLUE, LIGHT_ORANGE],
-        &[2.0, 2.0, 1.0, 1.0],
+    put(
+        ERROR_TRUE,
+        names(&["X error, true TCP [mm]", "Y error, true TCP [mm]"]),
+        &[BLUE, ORANGE],
+        &[2.0, 2.0],
+    )?;
+    put(
+        ERROR_ENCODER,
+        names(&["X error, encoders [mm]", "Y error, encoders [mm]"]),
+        &[BLUE, ORANGE],
+        &[1.0, 1.0],
     )?;
     // actual tensions 1..m (wide), then planned 1..m (narrow, lighter)
     let actual: Vec<Color> = (0..m).map(series_color).collect();
     let planned: Vec<Color> = (0..m).map(planned_color).collect();
     let wide_narrow: Vec<f32> = [2.0, 1.0].iter().flat_map(|w| vec![*w; m]).collect();
-    style(
-        rec,
+    put(
         TENSION,
-        &[
+        [
             per_cable(robot, "tension", "[N]"),
             per_cable(robot, "tension", "planned [N]"),
         ]
@@ -87,17 +94,15 @@ pub(crate) fn series_styles(
         &[actual.clone(), planned].concat(),
         &wide_narrow,
     )?;
-    style(
-        rec,
+    put(
         TENSION_LIMITS,
-        &tension_lines.iter().map(|l| l.0.clone()).collect::<Vec<_>>(),
+        tension_lines.iter().map(|l| l.0.clone()).collect::<Vec<_>>(),
         &vec![RED; tension_lines.len()],
         &vec![1.0; tension_lines.len()],
     )?;
-    style(
-        rec,
+    put(
         TORQUE,
-        &per_cable(robot, "torque", "[N m]"),
+        per_cable(robot, "torque", "[N m]"),
         &actual,
         &vec![2.0; m],
     )?;
@@ -110,28 +115,29 @@ pub(crate) fn series_styles(
             .flat_map(|n| [format!("+{n}"), format!("-{n}")])
             .collect()
     };
-    style(
-        rec,
+    put(
         TORQUE_LIMITS,
-        &lim_names,
+        lim_names,
         &vec![RED; lim.len()],
         &vec![1.0; lim.len()],
     )?;
-    style(
-        rec,
-        PLANT,
-        &[
+    put(
+        PLANT_TORQUE,
+        [
             per_cable(robot, "drive torque", "[N m]"),
             per_cable(robot, "friction torque", "[N m]"),
-            per_cable(robot, "guide wrap angle", "[rad]"),
         ]
         .concat(),
-        &[actual.clone(), actual.clone(), actual].concat(),
-        &[2.0, 1.0, 1.0]
-            .iter()
-            .flat_map(|w| vec![*w; m])
-            .collect::<Vec<f32>>(),
-    )
+        &[actual.clone(), actual.clone()].concat(),
+        &[2.0, 1.0].iter().flat_map(|w| vec![*w; m]).collect::<Vec<f32>>(),
+    )?;
+    put(
+        PLANT_WRAP,
+        per_cable(robot, "guide wrap angle", "[rad]"),
+        &actual,
+        &vec![1.5; m],
+    )?;
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -72,10 +72,12 @@ pub fn check_rows(
     for e in [
         layout::POSITION,
         layout::VELOCITY,
-        layout::ERROR,
+        layout::ERROR_TRUE,
+        layout::ERROR_ENCODER,
         layout::TENSION,
         layout::TORQUE,
-        layout::PLANT,
+        layout::PLANT_TORQUE,
+        layout::PLANT_WRAP,
     ] {
         assert_eq!(count(rows, e), ticks + 1, "{e}");
     }
