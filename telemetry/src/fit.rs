@@ -15,7 +15,7 @@ pub const LEGEND_PAD_PX: f64 = 12.0;
 pub const LEGEND_CHAR_PX: f64 = 7.0;
 pub const LEGEND_SWATCH_PX: f64 = 34.0;
 /// The largest part of a plot's height a legend may take; above, it is hidden.
-pub const LEGEND_MAX_HEIGHT: f64 = 0.45;
+pub const LEGEND_MAX_HEIGHT: f64 = 0.6;
 /// Margin of a fitted y axis beyond the data, and the gap kept between data and legend, as
 /// parts of the data's range.
 pub const Y_MARGIN: f64 = 0.05;
