@@ -49,8 +49,26 @@ fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     })
 }
 
-/// The x range shared by `panels`: the extent of every series and band (`(0, 1)` without
-/// data; at least 1 wide).
+/// The limits of `limits` drawn on an axis whose data spans `data` (`None`: no data): the
+/// `always` ones and those [`limit_on_scale`]; and that span widened to hold them.
+fn on_scale(limits: &[Limit], data: Option<(f64, f64)>) -> (Vec<&Limit>, Option<(f64, f64)>) {
+    let finite = || limits.iter().filter(|l| l.value.is_finite());
+    let mut span = data;
+    for l in finite().filter(|l| l.always) {
+        span = Some(span.map_or((l.value, l.value), |(a, b)| (a.min(l.value), b.max(l.value))));
+    }
+    let shown: Vec<&Limit> = finite()
+        .filter(|l| l.always || span.is_some_and(|(a, b)| limit_on_scale(l.value, a, b)))
+        .collect();
+    for l in &shown {
+        span = Some(span.map_or((l.value, l.value), |(a, b)| (a.min(l.value), b.max(l.value))));
+    }
+    (shown, span)
+}
+
+/// The x range shared by `panels` and the vertical marks drawn: the extent of every series
+/// and band, widened to the marks that lie near it ([`limit_on_scale`]); `(0, 1)` without
+/// data; at least 1e-9 wide.
 pub(super) fn x_range(panels: &[Panel]) -> (f64, f64) {
     let xs = panels.iter().flat_map(|p| {
         p.series
@@ -58,36 +76,34 @@ pub(super) fn x_range(panels: &[Panel]) -> (f64, f64) {
             .flat_map(|s| s.points.iter().map(|q| q.0))
             .chain(p.bands.iter().flat_map(|b| b.points.iter().map(|q| q.0)))
     });
-    let (x0, mut x1) = extent(xs).unwrap_or((0.0, 1.0));
+    let marks: Vec<Limit> = panels.iter().flat_map(|p| p.marks.iter().cloned()).collect();
+    let (x0, mut x1) = on_scale(&marks, extent(xs)).1.unwrap_or((0.0, 1.0));
     if x1 <= x0 {
-        x1 = x0 + 1.0;
+        x1 = x0 + x0.abs().max(1.0);
     }
     (x0, x1)
 }
 
-/// The y range `(y0, y1)` of panel `p` and the limits drawn in it: the data, the always-shown
-/// limits, and the limits near the data ([`limit_on_scale`]), with a 6 % margin each side.
+/// The marks of `p` drawn on the x range `(x0, x1)` (those inside it).
+pub(super) fn marks_shown(p: &Panel, (x0, x1): (f64, f64)) -> Vec<&Limit> {
+    let tol = 1e-9 * (x1 - x0);
+    p.marks
+        .iter()
+        .filter(|m| m.value.is_finite() && m.value >= x0 - tol && m.value <= x1 + tol)
+        .collect()
+}
+
+/// The y range `(y0, y1)` of panel `p` and the limits drawn in it: the data and the limits
+/// near it ([`limit_on_scale`]; a limit far from the data is left out, the axis fitted to the
+/// data), with a 6 % margin each side.
 pub(super) fn y_range(p: &Panel) -> (f64, f64, Vec<&Limit>) {
     let data = p
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|q| q.1))
         .chain(p.bands.iter().flat_map(|b| b.points.iter().map(|q| q.1)));
-    let (mut dlo, mut dhi) = extent(data).unwrap_or((0.0, 1.0));
-    for l in p.limits.iter().filter(|l| l.always && l.value.is_finite()) {
-        dlo = dlo.min(l.value);
-        dhi = dhi.max(l.value);
-    }
-    let shown: Vec<&Limit> = p
-        .limits
-        .iter()
-        .filter(|l| l.value.is_finite() && (l.always || limit_on_scale(l.value, dlo, dhi)))
-        .collect();
-    let (mut lo, mut hi) = (dlo, dhi);
-    for l in &shown {
-        lo = lo.min(l.value);
-        hi = hi.max(l.value);
-    }
+    let (shown, span) = on_scale(&p.limits, extent(data));
+    let (lo, hi) = span.unwrap_or((0.0, 1.0));
     let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
     (lo - 0.06 * span, hi + 0.06 * span, shown)
 }

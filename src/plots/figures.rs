@@ -1,8 +1,8 @@
 //! The figure builders of a plan and a run: the constraint envelopes against the path
 //! coordinate, and planned vs actual motion, tracking error, tensions and torques against time.
 
-use super::model::{Band, Figure, Limit, Panel, Series};
-use super::svg::{colors, GREEN, RED};
+use super::model::{Band, Figure, Limit, Panel, Series, Stroke};
+use super::svg::{colors, Rgb, GREEN, RED};
 use taut_planner::path::Path as _;
 use taut_planner::Plan;
 use taut_robot::prelude::*;
@@ -11,6 +11,67 @@ use taut_sim::TickSample;
 /// The tension limits drawn in the figures, N: read from the robot the figures are given.
 pub(super) fn tension_limits_n(robot: &Robot) -> (f64, f64) {
     (robot.params.limits.min_n(), robot.params.limits.max_n())
+}
+
+/// The slack line (0 N): grey, dotted.
+pub const SLACK: Stroke = Stroke {
+    color: Rgb(110, 110, 110),
+    width: 1.5,
+    dash: Some("2 3"),
+};
+/// A lower limit (`tension_min`, `-torque`): red, dashed.
+pub(super) const FLOOR: Stroke = Stroke {
+    color: RED,
+    width: 1.2,
+    dash: Some("8 4"),
+};
+/// An upper limit: red, solid.
+pub(super) const CEILING: Stroke = Stroke {
+    color: RED,
+    width: 1.2,
+    dash: None,
+};
+/// The end of the motion (a vertical mark): dark grey, dash-dot.
+pub(super) const END: Stroke = Stroke {
+    color: Rgb(60, 60, 60),
+    width: 1.2,
+    dash: Some("6 3 1.5 3"),
+};
+
+fn limit(name: &str, value: f64, unit: &str, stroke: Stroke) -> Limit {
+    Limit {
+        name: name.into(),
+        value,
+        unit: unit.into(),
+        stroke,
+        always: false,
+    }
+}
+
+/// The end of the motion: the time from which the planned position no longer changes (the
+/// plan's `tf`, read from the samples: the run may go on settling after it), if it moved.
+pub(super) fn motion_end_s(samples: &[TickSample]) -> Option<f64> {
+    let last = samples.last()?.planned_x_m;
+    let moving = samples
+        .iter()
+        .rposition(|s| (s.planned_x_m - last).norm() > 1e-12)?;
+    samples.get(moving + 1).map(|s| s.time_s)
+}
+
+/// `short` for cable `i` (0-based), followed by ` (NAME)` where the robot file names the
+/// cable other than `cable {i+1}`.
+pub(super) fn with_cable_name(robot: &Robot, i: usize, short: String) -> String {
+    let name = robot.params.cables[i].name.trim();
+    if name.is_empty() || name == format!("cable {}", i + 1) {
+        short
+    } else {
+        format!("{short} ({name})")
+    }
+}
+
+/// `cable N`, with the robot file's name where it says more than that.
+fn cable_label(robot: &Robot, i: usize) -> String {
+    with_cable_name(robot, i, format!("cable {}", i + 1))
 }
 
 /// A one-panel line figure.
@@ -66,14 +127,12 @@ pub fn envelope_figures(name: &str, plan: &Plan) -> Result<Vec<(String, String)>
         &xl,
         Panel {
             y_label: format!("path speed [{u}/s]"),
-            series: vec![
-                Series::dashed(
-                    "ld_lim",
-                    RED,
-                    vec![(0.0, plan.ld_lim), (plan.length, plan.ld_lim)],
-                ),
-                Series::solid("planned ld", GREEN, prof.iter().map(|p| (p.0, p.1)).collect()),
-            ],
+            series: vec![Series::solid(
+                "planned ld",
+                GREEN,
+                prof.iter().map(|p| (p.0, p.1)).collect(),
+            )],
+            limits: vec![limit("ld_lim", plan.ld_lim, &format!("{u}/s"), CEILING)],
             ..Panel::default()
         },
     );
@@ -93,6 +152,14 @@ pub fn run_figures(
         samples.iter().map(|s| (s.time_s, f(s))).collect()
     };
     let mut out = Vec::new();
+    // the end of the motion, marked in every panel
+    let end: Vec<Limit> = motion_end_s(samples)
+        .map(|t| Limit {
+            always: true,
+            ..limit("end of motion", t, "s", END)
+        })
+        .into_iter()
+        .collect();
     // x and y (colour of axis 0 and 1): actual solid, planned light and dashed on top
     let planned_vs_actual =
         |q: [&str; 2],
@@ -121,6 +188,7 @@ pub fn run_figures(
             "time [s]",
             Panel {
                 y_label: y_label.into(),
+                marks: end.clone(),
                 ..panel
             },
         )
@@ -175,6 +243,7 @@ pub fn run_figures(
                 Panel {
                     y_label: "true TCP error [mm]".into(),
                     series: true_series(2.0),
+                    marks: end.clone(),
                     ..Panel::default()
                 },
                 Panel {
@@ -189,6 +258,7 @@ pub fn run_figures(
                         })
                         .collect(),
                     series: true_series(1.2),
+                    marks: end.clone(),
                     ..Panel::default()
                 },
             ],
@@ -199,43 +269,24 @@ pub fn run_figures(
     let m = robot.cable_count();
     let mut tension_series = Vec::new();
     for i in 0..m {
-        let dark = colors(i).0;
         tension_series.push(Series::solid(
-            &format!("cable {}", i + 1),
-            dark,
+            &cable_label(robot, i),
+            colors(i).0,
             ser(&|s| s.tension_n[i]),
         ));
     }
     for i in 0..m {
         tension_series.push(Series::dashed(
-            &format!("cable {} planned", i + 1),
+            &format!("{} planned", cable_label(robot, i)),
             colors(i).1,
             ser(&|s| s.planned_tension_n[i]),
         ));
     }
-    let mut tension_limits = vec![Limit {
-        name: "slack".into(),
-        value: 0.0,
-        unit: "N".into(),
-        dashed: true,
-        always: true,
-    }];
+    let mut tension_limits = vec![limit("slack", 0.0, "N", SLACK)];
     if tmin > 0.0 {
-        tension_limits.push(Limit {
-            name: "tension_min".into(),
-            value: tmin,
-            unit: "N".into(),
-            dashed: true,
-            always: false,
-        });
+        tension_limits.push(limit("tension_min", tmin, "N", FLOOR));
     }
-    tension_limits.push(Limit {
-        name: "tension_max".into(),
-        value: tmax,
-        unit: "N".into(),
-        dashed: false,
-        always: false,
-    });
+    tension_limits.push(limit("tension_max", tmax, "N", CEILING));
     out.push((
         "tensions.svg".to_string(),
         fig(
@@ -248,14 +299,14 @@ pub fn run_figures(
             },
         ),
     ));
-    let umax = robot.params.cables[0].motor_torque_max_nm;
-    let lim = |n: &str, v: f64| Limit {
-        name: n.into(),
-        value: v,
-        unit: "N m".into(),
-        dashed: true,
-        always: false,
-    };
+    let mut torque_limits = Vec::new();
+    for c in &robot.params.cables {
+        let u = c.motor_torque_max_nm;
+        if !torque_limits.iter().any(|l: &Limit| l.value == u) {
+            torque_limits.push(limit("+limit", u, "N m", FLOOR));
+            torque_limits.push(limit("-limit", -u, "N m", FLOOR));
+        }
+    }
     out.push((
         "torques.svg".to_string(),
         fig(
@@ -271,7 +322,7 @@ pub fn run_figures(
                         )
                     })
                     .collect(),
-                limits: vec![lim("+limit", umax), lim("-limit", -umax)],
+                limits: torque_limits,
                 ..Panel::default()
             },
         ),

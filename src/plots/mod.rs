@@ -9,14 +9,17 @@
 //!  | panel 1 (own y scale)                |   y axis: the data with 6 % margin, plus the
 //!  +--------------------------------------+   limits that lie near it ([`limit_on_scale`]);
 //!  [legend of panel 2]                          a limit far from the data is named in the
-//!  +--------------------------------------+   legend as "..., off scale"; 0 N always shows
+//!  +--------------------------------------+   legend as "..., off scale" (0 N too)
 //!  | panel 2                              |
 //!  +--------------------------------------+
 //!   x ticks, x label                 small print: scenario, units, taut version, date
 //! ```
 //!
 //! Colours come from [`taut_telemetry::layout`], so a cable has the same colour here and in
-//! the Rerun recording: the actual series solid, the planned one lighter and dashed, on top.
+//! the Rerun recording: the actual series solid, the planned one lighter, narrower and dashed,
+//! drawn on top. The run's figures mark the end of the motion (a vertical dash-dot line); the
+//! slack line (0 N, grey, dotted), a lower limit (red, dashed) and an upper one (red, solid)
+//! differ in style.
 //! Every panel, legend and series carries its geometry as attributes (`class`, `data-*`), so
 //! tests read the layout back from the SVG.
 //!
@@ -34,8 +37,9 @@ mod panels;
 mod sew;
 mod svg;
 
+pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
-pub use model::{Band, Figure, Limit, Panel, Series};
+pub use model::{Band, Figure, Limit, Panel, Series, Stroke};
 pub use sew::sew_figure;
 pub use svg::{today, Rgb};
 

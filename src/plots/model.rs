@@ -3,7 +3,9 @@
 
 use super::svg::Rgb;
 
-/// One named line.
+/// One named line. The plan is [`Series::dashed`] in the lighter shade, narrower than the
+/// actual [`Series::solid`] and listed after it (drawn on top): where the two coincide the
+/// actual line shows as a dark edge around the plan's light dashes.
 #[derive(Debug, Clone)]
 pub struct Series {
     pub name: String,
@@ -20,7 +22,7 @@ impl Series {
             name: name.into(),
             color,
             dashed: false,
-            width: 2.0,
+            width: 2.4,
             points,
         }
     }
@@ -44,8 +46,17 @@ pub struct Band {
     pub points: Vec<(f64, f64)>,
 }
 
-/// A horizontal limit line: drawn when [`limit_on_scale`] (or always, for the slack line at
-/// 0 N); otherwise stated in the legend as `name value unit, off scale`.
+/// How a reference line is stroked: colour, width (px) and SVG dash pattern (`None`: solid).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stroke {
+    pub color: Rgb,
+    pub width: f64,
+    pub dash: Option<&'static str>,
+}
+
+/// A horizontal limit line at `value` (y), or with [`Panel::marks`] a vertical line at `value`
+/// (x): drawn when [`limit_on_scale`] for the data (or `always`); otherwise stated in the legend
+/// as `name value unit, off scale`, the axis fitted to the data alone.
 ///
 /// [`limit_on_scale`]: taut_telemetry::layout::limit_on_scale
 #[derive(Debug, Clone)]
@@ -53,8 +64,22 @@ pub struct Limit {
     pub name: String,
     pub value: f64,
     pub unit: String,
-    pub dashed: bool,
+    pub stroke: Stroke,
     pub always: bool,
+}
+
+impl Limit {
+    /// The legend's text: `name value unit` with at most four significant decimals.
+    pub(super) fn text(&self) -> String {
+        let v = format!("{:.4}", self.value);
+        let v = v.trim_end_matches('0').trim_end_matches('.');
+        let v = if v == "-0" { "0" } else { v };
+        if self.unit.is_empty() {
+            format!("{} {v}", self.name)
+        } else {
+            format!("{} {v} {}", self.name, self.unit)
+        }
+    }
 }
 
 /// One plot area with its own y scale and its own legend.
@@ -63,7 +88,10 @@ pub struct Panel {
     pub y_label: String,
     pub bands: Vec<Band>,
     pub series: Vec<Series>,
+    /// Horizontal lines (a value of the y axis).
     pub limits: Vec<Limit>,
+    /// Vertical lines (a value of the x axis, shared by every panel of the figure).
+    pub marks: Vec<Limit>,
 }
 
 /// A figure: panels sharing the x axis.

@@ -2,11 +2,11 @@
 //! it (outside the plot area), grid, ticks, clipped bands, limit lines and series; the x ticks
 //! and label under the last panel, the small print at the bottom right.
 
-use super::axes::{label, nice_step, ticks, x_range, y_range};
-use super::model::{Band, Figure, Panel};
+use super::axes::{label, marks_shown, nice_step, ticks, x_range, y_range};
+use super::model::{Band, Figure, Limit, Panel, Stroke};
 use super::svg::{
     esc, header, points_attr, r1, simplify, small_print, small_print_svg, text_w, title_svg, units_of, Rgb,
-    AXIS, GRID, RED, TITLE_H,
+    AXIS, GRID, TITLE_H,
 };
 use std::fmt::Write as _;
 
@@ -20,9 +20,17 @@ const LEGEND_FONT: f64 = 12.0;
 const LEGEND_ROW: f64 = 18.0;
 const BOTTOM: f64 = 64.0;
 
+/// The dash pattern of a dashed series (the plan), in the plot and in the legend.
+pub(super) const SERIES_DASH: &str = "7 4";
+
 /// One legend entry: a swatch and its text.
 pub(super) enum Swatch {
-    Line(Rgb, bool, f64),
+    /// A line: colour, dash pattern (`None`: solid), width.
+    Line(Rgb, Option<&'static str>, f64),
+    /// A vertical line (a mark on the x axis): its stroke.
+    Vertical(Stroke),
+    /// A marker: an open ring over a filled dot (the path's start and end).
+    Ring(Rgb),
     Fill(Rgb),
     Dot(Rgb),
     Note,
@@ -46,7 +54,7 @@ pub(super) fn legend(items: &[(Swatch, String)], x: f64, y: f64, width: f64) -> 
         }
         let cy = y + pad + LEGEND_ROW * row + LEGEND_ROW / 2.0;
         let tx = match sw_kind {
-            Swatch::Line(c, dashed, w) => {
+            Swatch::Line(c, dash, w) => {
                 let _ = write!(
                     body,
                     r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{}"{}/>"#,
@@ -56,7 +64,30 @@ pub(super) fn legend(items: &[(Swatch, String)], x: f64, y: f64, width: f64) -> 
                     r1(cy),
                     c.hex(),
                     w,
-                    if *dashed { r#" stroke-dasharray="6 3""# } else { "" }
+                    dash_attr(*dash)
+                );
+                cx + sw + 5.0
+            }
+            Swatch::Vertical(st) => {
+                let _ = write!(
+                    body,
+                    r#"<line x1="{0}" y1="{1}" x2="{0}" y2="{2}" stroke="{3}" stroke-width="{4}"{5}/>"#,
+                    r1(cx + sw / 2.0),
+                    r1(cy - 7.0),
+                    r1(cy + 7.0),
+                    st.color.hex(),
+                    st.width,
+                    dash_attr(st.dash)
+                );
+                cx + sw + 5.0
+            }
+            Swatch::Ring(c) => {
+                let _ = write!(
+                    body,
+                    r##"<circle cx="{}" cy="{}" r="5" fill="#ffffff" stroke="{}" stroke-width="2"/>"##,
+                    r1(cx + sw / 2.0),
+                    r1(cy),
+                    c.hex()
                 );
                 cx + sw + 5.0
             }
@@ -166,20 +197,30 @@ impl Figure {
             items.push((Swatch::Fill(b.color), b.name.clone()));
         }
         for sr in &p.series {
-            items.push((Swatch::Line(sr.color, sr.dashed, sr.width), sr.name.clone()));
+            items.push((
+                Swatch::Line(sr.color, sr.dashed.then_some(SERIES_DASH), sr.width),
+                sr.name.clone(),
+            ));
         }
-        for l in &p.limits {
+        let marks = marks_shown(p, (x0, x1));
+        let entry = |l: &Limit, shown: &[&Limit], swatch: Swatch| {
             if shown.iter().any(|m| std::ptr::eq(*m, l)) {
-                items.push((
-                    Swatch::Line(RED, l.dashed, 1.2),
-                    format!("{} {} {}", l.name, l.value, l.unit),
-                ));
+                Some((swatch, l.text()))
             } else if l.value.is_finite() {
-                items.push((
-                    Swatch::Note,
-                    format!("{} {} {}, off scale", l.name, l.value, l.unit),
-                ));
+                Some((Swatch::Note, format!("{}, off scale", l.text())))
+            } else {
+                None
             }
+        };
+        for l in &p.limits {
+            items.extend(entry(
+                l,
+                &shown,
+                Swatch::Line(l.stroke.color, l.stroke.dash, l.stroke.width),
+            ));
+        }
+        for l in &p.marks {
+            items.extend(entry(l, &marks, Swatch::Vertical(l.stroke)));
         }
         let (leg, lh) = legend(&items, LEFT, *y, pw);
         s.push_str(&leg);
@@ -256,22 +297,11 @@ impl Figure {
         }
         for l in &shown {
             let v = py(l.value);
-            let _ = writeln!(
-                s,
-                r#"<line class="limit" data-name="{}" data-value="{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="1.2"{}/>"#,
-                esc(&l.name),
-                l.value,
-                r1(LEFT),
-                r1(v),
-                r1(LEFT + pw),
-                r1(v),
-                RED.hex(),
-                if l.dashed {
-                    r#" stroke-dasharray="6 4""#
-                } else {
-                    ""
-                }
-            );
+            s.push_str(&rule("limit", l, (LEFT, v), (LEFT + pw, v)));
+        }
+        for l in &marks {
+            let u = px(l.value);
+            s.push_str(&rule("mark", l, (u, top), (u, top + ph)));
         }
         for sr in &p.series {
             let pts: Vec<(f64, f64)> = sr
@@ -288,11 +318,7 @@ impl Figure {
                 points_attr(&pts),
                 sr.color.hex(),
                 sr.width,
-                if sr.dashed {
-                    r#" stroke-dasharray="7 4""#
-                } else {
-                    ""
-                }
+                dash_attr(sr.dashed.then_some(SERIES_DASH))
             );
         }
         s.push_str("</g>\n");
@@ -309,6 +335,27 @@ impl Figure {
         *y = top + ph + if last { 0.0 } else { 14.0 };
         s
     }
+}
+
+/// ` stroke-dasharray="..."` for a dash pattern, nothing for a solid line.
+fn dash_attr(dash: Option<&str>) -> String {
+    dash.map_or_else(String::new, |d| format!(r#" stroke-dasharray="{d}""#))
+}
+
+/// A reference line of class `class` (`limit`: horizontal, `mark`: vertical) from `a` to `b`.
+fn rule(class: &str, l: &Limit, a: (f64, f64), b: (f64, f64)) -> String {
+    format!(
+        "<line class=\"{class}\" data-name=\"{}\" data-value=\"{}\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\"{}/>\n",
+        esc(&l.name),
+        l.value,
+        r1(a.0),
+        r1(a.1),
+        r1(b.0),
+        r1(b.1),
+        l.stroke.color.hex(),
+        l.stroke.width,
+        dash_attr(l.stroke.dash)
+    )
 }
 
 /// The band of `b`: per pixel column the minimum and maximum of its values, as one polygon.

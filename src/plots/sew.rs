@@ -2,7 +2,7 @@
 //! the cable exits and the arm base, on equal scales.
 
 use super::axes::{label, nice_step, ticks};
-use super::figures::tension_limits_n;
+use super::figures::{tension_limits_n, with_cable_name};
 use super::panels::{legend, Swatch};
 use super::svg::{
     header, points_attr, r1, simplify, small_print, small_print_svg, title_svg, Rgb, AXIS, RED, TITLE_H,
@@ -21,6 +21,8 @@ pub(super) struct WorkspaceView {
     /// Row-major from the bottom-left corner: `(x_m, y_m, class)` of each cell centre.
     pub cells: Vec<(f64, f64, SewClass)>,
     pub exits: Vec<Vector2<f64>>,
+    /// The label drawn next to each exit (`A1`, or `A1 (NAME)` for a named cable).
+    pub exit_names: Vec<String>,
     pub arm_base: Option<Vector2<f64>>,
     pub title: String,
     pub exits_label: String,
@@ -55,6 +57,9 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
         ny,
         cells: map.points.iter().map(|p| (p.x_m, p.y_m, p.class)).collect(),
         exits: (0..m).map(|i| robot.exit_point(i)).collect(),
+        exit_names: (0..m)
+            .map(|i| with_cable_name(robot, i, format!("A{}", i + 1)))
+            .collect(),
         arm_base: robot.arm().map(|a| a.base_joint()),
         title: format!("{name}: static equilibrium workspace"),
         exits_label: if m == 2 {
@@ -165,24 +170,38 @@ fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> Strin
         points_attr(&simplify(&pts, 0.1)),
         Rgb::of(SERIES_RGB[0]).hex()
     );
+    // the end (a small filled dot) first, the start (an open ring around it) on top: on a
+    // closed path both stay visible, as the legend says
     if let (Some(a), Some(b)) = (pts.first(), pts.last()) {
         let _ = writeln!(
             body,
-            r##"<circle cx="{}" cy="{}" r="4" fill="#ffffff" stroke="{c}" stroke-width="2"/><circle cx="{}" cy="{}" r="4" fill="{c}"/>"##,
-            r1(a.0),
-            r1(a.1),
+            r##"<circle class="path-end" cx="{}" cy="{}" r="3.5" fill="{c}"/><circle class="path-start" cx="{}" cy="{}" r="6" fill="none" stroke="{c}" stroke-width="2"/>"##,
             r1(b.0),
             r1(b.1),
+            r1(a.0),
+            r1(a.1),
             c = Rgb::of(SERIES_RGB[0]).hex()
         );
     }
-    for e in &view.exits {
+    for (e, name) in view.exits.iter().zip(&view.exit_names) {
+        let (x, y) = (px(e.x), py(e.y));
+        // the label inside the plot area, towards its centre
+        let (dx, anchor) = if x > left + pw / 2.0 {
+            (-9.0, "end")
+        } else {
+            (9.0, "start")
+        };
+        let dy = if y < top + ph / 2.0 { 15.0 } else { -9.0 };
         let _ = writeln!(
             body,
-            r#"<circle cx="{}" cy="{}" r="5" fill="{}"/>"#,
-            r1(px(e.x)),
-            r1(py(e.y)),
-            RED.hex()
+            r#"<circle class="exit" cx="{}" cy="{}" r="5" fill="{}"/><text class="exit-label" x="{}" y="{}" text-anchor="{anchor}" font-size="12" fill="{}">{}</text>"#,
+            r1(x),
+            r1(y),
+            RED.hex(),
+            r1(x + dx),
+            r1(y + dy),
+            RED.hex(),
+            super::svg::esc(name)
         );
     }
     if let Some(o) = view.arm_base {
@@ -211,11 +230,11 @@ fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> Strin
         r1(top + ph / 2.0)
     );
     // legend below the plot area, outside it
+    let blue = Rgb::of(SERIES_RGB[0]);
     let mut items = vec![
-        (
-            Swatch::Line(Rgb::of(SERIES_RGB[0]), false, 3.0),
-            "path (open dot: start)".to_string(),
-        ),
+        (Swatch::Line(blue, None, 3.0), "planned path".to_string()),
+        (Swatch::Ring(blue), "start".to_string()),
+        (Swatch::Dot(blue), "end".to_string()),
         (Swatch::Dot(RED), view.exits_label.clone()),
     ];
     if view.arm_base.is_some() {

@@ -132,10 +132,16 @@ fn civil_date(secs: i64) -> String {
     format!("{y:04}-{m:02}-{d:02}")
 }
 
-/// The small print of every figure: scenario, units, taut version, date.
+/// The small print of every figure: scenario, units (when the labels name any), taut version,
+/// date.
 pub(super) fn small_print(scenario: &str, units: &str) -> String {
+    let units = if units.is_empty() {
+        String::new()
+    } else {
+        format!(" · units: {units}")
+    };
     format!(
-        "scenario {scenario} · units: {units} · taut {} · {}",
+        "scenario {scenario}{units} · taut {} · {}",
         env!("CARGO_PKG_VERSION"),
         today()
     )

@@ -1,8 +1,8 @@
 //! Figures of a study: the histogram of each cable's minimum tension with the slack line
-//! (tension 0 N), and quantiles of the tracking error over time.
+//! (tension 0 N, where it lies near the data), and quantiles of the tracking error over time.
 
 use super::{stats, Record};
-use crate::plots::{Figure, Panel, Rgb, Series};
+use crate::plots::{Figure, Limit, Panel, Rgb, Series, SLACK};
 
 const BLUE: Rgb = Rgb(31, 119, 180);
 const RED: Rgb = Rgb(214, 39, 40);
@@ -17,16 +17,23 @@ fn line(name: &str, color: Rgb, dashed: bool, points: Vec<(f64, f64)>) -> Series
     }
 }
 
-/// Histogram of `values` (N) in `bins` equal bins, drawn as the outline of its bars, with a
-/// vertical line at 0 N (slack), through the figures' own SVG writer (legend outside the plot).
+/// Histogram of `values` (N) in `bins` equal bins over the data's range, drawn as the outline
+/// of its bars, with the slack line (0 N) where it lies near the data (else named "off scale"),
+/// through the figures' own SVG writer (legend outside the plot).
 pub fn histogram(scenario: &str, title: &str, values: &[f64], bins: usize) -> Result<String, String> {
     let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     let (mut lo, mut hi) = finite
         .iter()
-        .fold((0.0f64, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if finite.is_empty() {
+        (lo, hi) = (0.0, 0.0);
+    }
     if hi - lo < 1e-9 {
-        lo -= 0.5;
-        hi += 0.5;
+        let half = 0.5 * lo.abs().max(1.0) * 1e-3;
+        lo -= half;
+        hi += half;
     }
     let pad = 0.03 * (hi - lo);
     let (lo, hi) = (lo - pad, hi + pad);
@@ -36,7 +43,6 @@ pub fn histogram(scenario: &str, title: &str, values: &[f64], bins: usize) -> Re
         let b = (((v - lo) / width) as usize).min(bins - 1);
         counts[b] += 1;
     }
-    let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64;
     // the bars' outline: up and down at every bin edge
     let mut outline = vec![(lo, 0.0)];
     for (i, &c) in counts.iter().enumerate() {
@@ -48,13 +54,17 @@ pub fn histogram(scenario: &str, title: &str, values: &[f64], bins: usize) -> Re
     let fig = Figure {
         scenario: scenario.into(),
         title: title.into(),
-        x_label: "minimum tension over the run (N)".into(),
+        x_label: "minimum tension over the run [N]".into(),
         panels: vec![Panel {
-            y_label: "samples".into(),
-            series: vec![
-                line("samples per bin", BLUE, false, outline),
-                line("slack (0 N)", RED, true, vec![(0.0, 0.0), (0.0, top)]),
-            ],
+            y_label: "samples per bin".into(),
+            series: vec![line("samples per bin", BLUE, false, outline)],
+            marks: vec![Limit {
+                name: "slack".into(),
+                value: 0.0,
+                unit: "N".into(),
+                stroke: SLACK,
+                always: false,
+            }],
             ..Panel::default()
         }],
     };
@@ -113,9 +123,9 @@ pub fn figures(
         let fig = Figure {
             scenario: name.into(),
             title: format!("tracking error quantiles over {} samples", runs.len()),
-            x_label: "time (s)".into(),
+            x_label: "time [s]".into(),
             panels: vec![Panel {
-                y_label: "|x_planned - x_true| (mm)".into(),
+                y_label: "|x_planned - x_true| [mm]".into(),
                 series: s,
                 ..Panel::default()
             }],
