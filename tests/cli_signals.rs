@@ -19,14 +19,17 @@ fn signal(child: &Child, sig: libc::c_int) {
     assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, sig) }, 0);
 }
 
-/// Wait until a temporary beside an output in `dir` has more than 100 kB (the simulation is
-/// running: the CSV's rows are buffered 64 kB at a time), at most `limit`.
+/// Wait until the CSV's temporary beside its output in `dir` has more than 100 kB (the simulation
+/// is running: the CSV's rows are buffered 64 kB at a time; a recording's temporary grows before the
+/// first tick, with the scene and the plan), at most `limit`.
 fn wait_for_temporary(dir: &Path, limit: Duration) {
     let start = Instant::now();
     while start.elapsed() < limit {
         let busy = std::fs::read_dir(dir).unwrap().any(|e| {
             let e = e.unwrap();
-            e.file_name().to_string_lossy().starts_with('.')
+            let name = e.file_name().to_string_lossy().into_owned();
+            name.starts_with('.')
+                && name.contains(".csv")
                 && e.metadata().map(|m| m.len() > 100_000).unwrap_or(false)
         });
         if busy {
