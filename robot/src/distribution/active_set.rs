@@ -5,6 +5,11 @@
 
 use nalgebra::{DMatrix, DVector};
 
+/// Up to this many cables the exact distribution enumerates active sets (at most `3^m` solves,
+/// 729 for 6 cables); above, a point payload's distribution solves the dual
+/// (`Robot::distribute_dual`) and a rigid body is refused.
+pub const ENUMERATION_MAX_CABLES: usize = 6;
+
 /// The columns `w_i` of a structure matrix, as the enumeration needs them.
 pub(crate) trait Generators {
     /// A wrench (`n` components).

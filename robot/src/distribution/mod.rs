@@ -36,6 +36,7 @@ pub(crate) mod active_set;
 
 use crate::model::Robot;
 use active_set::Generators;
+pub use active_set::ENUMERATION_MAX_CABLES;
 use nalgebra::{DMatrix, DVector, Vector2};
 
 /// Why no tensions within the bounds balance a wrench.
@@ -56,10 +57,6 @@ pub enum DistributionError {
 
 /// `|a x b|` below this (unit vectors) counts as parallel.
 const PARALLEL: f64 = 1e-12;
-
-/// Up to this many cables the exact distribution enumerates active sets (at most `3^m` 2 x 2
-/// solves, 729 for 6 cables); above, it solves the dual ([`Robot::distribute_dual`]).
-pub const ENUMERATION_MAX_CABLES: usize = 6;
 
 /// The free tensions of one active set: `T_F` minimising `sum_F (T_i - mid)^2` subject to
 /// `sum_F T_i u_i = rest`, written into `out` (indexed like `free`); `None` if no tensions of the

@@ -231,7 +231,7 @@ fn check_outline(outline: &[[f64; 2]]) -> Result<(), FieldError> {
 
 /// Most cables a rigid-body payload may have: its exact tension distribution enumerates the
 /// active sets (`3^m` solves).
-pub const BODY_MAX_CABLES: usize = crate::distribution::ENUMERATION_MAX_CABLES;
+pub const BODY_MAX_CABLES: usize = crate::distribution::active_set::ENUMERATION_MAX_CABLES;
 
 /// The payload's demands on the cables: a body's cables each carry `attachment_body_m` (3 to
 /// [`BODY_MAX_CABLES`] of them, no `[arm]`), a point's carry none.
