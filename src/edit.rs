@@ -94,14 +94,29 @@ pub struct Assignment {
 impl Editable {
     /// Read and load the file (its own errors point into it).
     pub fn load(path: &Path) -> Result<Editable, ScenarioError> {
-        let text = crate::scenario::read(path)?;
-        let base = Scenario::load_text(&text, path)?;
-        let doc = crate::scenario::document(&text, &base.file)?;
+        Self::from_text(&crate::scenario::read(path)?, path)
+    }
+
+    /// Load a scenario's text as if it were the file at `path` (robot paths resolve from there).
+    pub fn from_text(text: &str, path: &Path) -> Result<Editable, ScenarioError> {
+        let base = Scenario::load_text(text, path)?;
+        let doc = crate::scenario::document(text, &base.file)?;
         Ok(Editable {
             doc,
             path: path.to_path_buf(),
             base,
         })
+    }
+
+    /// The scenario's document as a TOML table (the file's keys, as parsed).
+    pub fn document(&self) -> &toml::Table {
+        &self.doc
+    }
+
+    /// The text of the copy with `sets` applied (the file as TOML with those keys replaced); it
+    /// is not loaded: [`Editable::scenario`] checks it.
+    pub fn text_with(&self, sets: &[Assignment]) -> Result<String, ScenarioError> {
+        self.copy(sets)
     }
 
     fn copy(&self, sets: &[Assignment]) -> Result<String, ScenarioError> {

@@ -173,11 +173,17 @@ pub fn timed_csv(robot: &Robot, plan: &Plan, rate_hz: f64) -> Csv {
         row.extend([
             p.time_s, p.l, p.ld, p.ldd, p.x.x, p.x.y, p.xd.x, p.xd.y, p.xdd.x, p.xdd.y,
         ]);
-        match robot.motion_tensions(p.x, p.xd, p.xdd, plan.request.bounds) {
-            Ok(Some(t)) => row.extend(t.iter()),
-            _ => row.extend(std::iter::repeat_n(f64::NAN, m)),
-        }
+        row.extend(model_tensions(robot, plan, &p));
         csv.row(&row);
     }
     csv
+}
+
+/// The model's tensions at a point of the timed plan, N: the exact distribution within the plan's
+/// bounds for a redundant robot, NaN for every cable where the model gives none.
+pub fn model_tensions(robot: &Robot, plan: &Plan, p: &TrajectoryPoint) -> Vec<f64> {
+    match robot.motion_tensions(p.x, p.xd, p.xdd, plan.request.bounds) {
+        Ok(Some(t)) => t.iter().copied().collect(),
+        _ => vec![f64::NAN; robot.cable_count()],
+    }
 }

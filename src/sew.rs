@@ -15,7 +15,7 @@ pub fn counts(map: &SewMap) -> [(&'static str, usize); 5] {
 }
 
 /// The class of a point as written in CSV and JSON (`feasible`, `slack`, ...).
-fn class_name(class: SewClass) -> String {
+pub fn class_name(class: SewClass) -> String {
     serde_json::to_value(class)
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))

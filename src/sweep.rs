@@ -60,6 +60,21 @@ impl Sweep {
     /// Check the file, the keys, both corners and the size of the design (`samples` draws, or the
     /// grid).
     pub fn new(path: &Path, vary: Vec<Vary>, samples: Option<usize>) -> Result<Sweep, SweepError> {
+        Self::check_design(&vary, samples)?;
+        Self::checked(Editable::load(path)?, vary)
+    }
+
+    /// [`Sweep::new`] of a scenario already loaded (from text, say).
+    pub fn from_editable(
+        edit: Editable,
+        vary: Vec<Vary>,
+        samples: Option<usize>,
+    ) -> Result<Sweep, SweepError> {
+        Self::check_design(&vary, samples)?;
+        Self::checked(edit, vary)
+    }
+
+    fn check_design(vary: &[Vary], samples: Option<usize>) -> Result<(), SweepError> {
         if let Some(n) = samples {
             if !(1..=MAX_SAMPLES).contains(&n) {
                 return Err(SweepError::Samples(n));
@@ -80,10 +95,12 @@ impl Sweep {
                 });
             }
         }
-        let sweep = Sweep {
-            edit: Editable::load(path)?,
-            vary,
-        };
+        Ok(())
+    }
+
+    /// The sweep of `edit`, its corners loaded.
+    fn checked(edit: Editable, vary: Vec<Vary>) -> Result<Sweep, SweepError> {
+        let sweep = Sweep { edit, vary };
         let corners = [
             sweep.vary.iter().map(|v| v.from).collect::<Vec<_>>(),
             sweep.vary.iter().map(|v| v.to).collect(),
@@ -105,6 +122,11 @@ impl Sweep {
             .map(|(v, x)| format!("{} = {x}", v.key))
             .collect::<Vec<_>>()
             .join(", ")
+    }
+
+    /// The nominal scenario (the file as it is).
+    pub fn base(&self) -> &Scenario {
+        &self.edit.base
     }
 
     /// The scenario of one run: the file with the varied keys set to `values`.

@@ -102,7 +102,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         (Some(p), false) => {
             let mut sc = crate::edit::load_with_sets(p, &a.set)?;
             if let Some(t) = a.timing {
-                (sc.request.settings.timing, sc.spec.planner.timing) = (t.into(), t.into());
+                super::timing::set_timing(&mut sc, t.into());
             }
             sc
         }

@@ -30,8 +30,20 @@ pub fn load(path: Option<&Path>, timing: Option<Timing>) -> anyhow::Result<Scena
         None => Scenario::embedded_t1(),
     };
     if let Some(t) = timing {
-        sc.request.settings.timing = t.into();
-        sc.spec.planner.timing = t.into();
+        set_timing(&mut sc, t.into());
     }
     Ok(sc)
+}
+
+/// Replace the scenario's timing method (the planner's request and the file's `planner.timing`).
+pub fn set_timing(sc: &mut Scenario, timing: taut_planner::TimingMethod) {
+    sc.request.settings.timing = timing;
+    sc.spec.planner.timing = timing;
+}
+
+/// A timing method by its name as `--timing` takes it (`time-optimal`; `time_optimal` too).
+pub fn timing_named(name: &str) -> Result<taut_planner::TimingMethod, String> {
+    <Timing as clap::ValueEnum>::from_str(&name.trim().replace('_', "-"), false)
+        .map(Into::into)
+        .map_err(|_| format!("timing {name:?}: must be one of quintic, time_optimal, smooth, rate_limited"))
 }

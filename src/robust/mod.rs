@@ -86,7 +86,11 @@ impl Study {
     /// and the scenario must load with the key at both ends of its distribution's support
     /// (infinite ends as `-+f64::MAX`), so no sample can be an invalid plant.
     pub fn load(path: &Path) -> Result<Study, RobustError> {
-        let edit = Editable::load(path)?;
+        Self::from_editable(Editable::load(path)?)
+    }
+
+    /// [`Study::load`] of a scenario already loaded (from text, say).
+    pub fn from_editable(edit: Editable) -> Result<Study, RobustError> {
         let keys: Vec<(String, Distribution)> =
             spec::parse(&edit.base.spec.uncertainty)?.into_iter().collect();
         if keys.is_empty() {

@@ -1,0 +1,35 @@
+//! `import taut`: the scenarios, the planner, the simulation and the studies of the taut CLI,
+//! from Python, with numpy arrays. Every function here calls the CLI crate's library (`taut`):
+//! the same loading, the same `--set` keys, the same plan, run and study code; this crate only
+//! converts between Python values and Rust ones.
+
+mod arrays;
+mod errors;
+mod plan;
+mod robot;
+mod run;
+mod scenario;
+mod studies;
+mod values;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _taut(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<scenario::Scenario>()?;
+    m.add_class::<robot::Robot>()?;
+    m.add_class::<plan::Plan>()?;
+    m.add_class::<run::Run>()?;
+    m.add_class::<studies::Robust>()?;
+    m.add_class::<studies::Sweep>()?;
+    m.add_class::<studies::Sew>()?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::robust, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::sew, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,187 @@
+"""Type hints of the extension module ``taut._taut`` (re-exported by ``taut``)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.int64]
+StrPath = Union[str, "PathLike[str]"]
+Timing = str  # "quintic", "time_optimal" (or "time-optimal"), "smooth", "rate_limited"
+
+class ScenarioError(ValueError):
+    """A scenario, robot or study that cannot be used; ``str(e)`` is the CLI's message."""
+
+    file: Optional[str]
+    """The scenario or robot file it came from (``<toml>``/``<dict>`` for text or a dict)."""
+    key: Optional[str]
+    """The dotted key at fault, or None when no one key is."""
+    value: Optional[str]
+    """The key's value as written, or None."""
+    reason: str
+    """What is wrong and what would be valid."""
+
+class Robot:
+    """A planar cable robot: base polygon, cables, payload, optional passive arm, tension limits."""
+
+    @staticmethod
+    def load(path: StrPath) -> Robot: ...
+    @staticmethod
+    def from_toml(text: str) -> Robot: ...
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> Robot: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def cable_count(self) -> int: ...
+    @property
+    def has_arm(self) -> bool: ...
+    @property
+    def tension_bounds_n(self) -> Tuple[float, float]: ...
+
+class Scenario:
+    """A loaded, checked scenario; ``set`` changes a numeric key as ``taut run --set`` does."""
+
+    @staticmethod
+    def load(path: StrPath) -> Scenario: ...
+    @staticmethod
+    def from_toml(text: str, base_dir: Optional[StrPath] = None) -> Scenario: ...
+    @staticmethod
+    def from_dict(d: Mapping[str, Any], base_dir: Optional[StrPath] = None) -> Scenario: ...
+    def set(self, key: str, value: float) -> None: ...
+    def get(self, key: str) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_toml(self) -> str: ...
+    def copy(self) -> Scenario: ...
+    def __copy__(self) -> Scenario: ...
+    def __deepcopy__(self, memo: Any) -> Scenario: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def file(self) -> str: ...
+    @property
+    def cable_count(self) -> int: ...
+    @property
+    def timing(self) -> str: ...
+    @property
+    def robot(self) -> Robot:
+        """The planner's and controller's robot."""
+    @property
+    def plant(self) -> Robot:
+        """The simulated machine."""
+
+class Plan:
+    """A planned trajectory sampled at ``rate_hz``; ``summary`` is ``taut plan --json``."""
+
+    summary: Dict[str, Any]
+    time_s: FloatArray
+    """(N,) s"""
+    l: FloatArray
+    """(N,) path coordinate s: m on a line or spline, rad on an arc"""
+    ld: FloatArray
+    """(N,) s'"""
+    ldd: FloatArray
+    """(N,) s''"""
+    position_m: FloatArray
+    """(N, 2)"""
+    velocity_mps: FloatArray
+    """(N, 2)"""
+    acceleration_mps2: FloatArray
+    """(N, 2)"""
+    tension_n: FloatArray
+    """(N, cables): the model's tensions, NaN where it gives none"""
+    envelope: Dict[str, Any]
+    """``l`` (K,), ``ld_lim`` float, ``ldd_inf``/``ldd_sup`` (K,), ``u_n``/``s_n`` (K, rows)"""
+    tf_s: float
+    verified: bool
+
+class Run:
+    """A simulated run; ``summary`` is ``taut run --json``; one array row per kept control tick."""
+
+    summary: Dict[str, Any]
+    passed: bool
+    checks: List[Dict[str, Any]]
+    plan: Plan
+    time_s: FloatArray
+    planned_position_m: FloatArray
+    true_position_m: FloatArray
+    encoder_position_m: FloatArray
+    planned_velocity_mps: FloatArray
+    true_velocity_mps: FloatArray
+    estimated_velocity_mps: FloatArray
+    tension_n: FloatArray
+    """(N, cables) true tensions at the tick"""
+    tension_mean_n: FloatArray
+    """(N, cables) true tensions averaged over the control period ending at the tick"""
+    commanded_tension_n: FloatArray
+    planned_tension_n: FloatArray
+    motor_torque_nm: FloatArray
+    drive_torque_nm: FloatArray
+    pulley_angle_rad: FloatArray
+    friction_torque_nm: FloatArray
+    wrap_angle_rad: FloatArray
+    slack: BoolArray
+    """(N, cables)"""
+    arm_rad: Optional[FloatArray]
+    """(N, 2) ``phi1``, ``phi2 - phi1``; None without an arm"""
+    @property
+    def tracking_error_m(self) -> FloatArray:
+        """(N,) ``|planned - true|``, m"""
+
+class Robust:
+    """A Monte Carlo study over ``[uncertainty]``; ``table`` has the columns of ``taut robust --csv``."""
+
+    summary: Dict[str, Any]
+    passed: bool
+    table: Dict[str, Any]
+
+class Sweep:
+    """A grid or Monte Carlo design; ``table`` has the columns of ``taut sweep --csv``."""
+
+    summary: Dict[str, Any]
+    passed: bool
+    table: Dict[str, Any]
+
+class Sew:
+    """The static equilibrium workspace; ``table`` has the columns of ``taut sew --csv``."""
+
+    summary: Dict[str, Any]
+    table: Dict[str, Any]
+    nx: int
+    ny: int
+
+def plan(scenario: Scenario, timing: Optional[Timing] = None, rate_hz: float = 1000.0) -> Plan:
+    """Plan the scenario's path (``taut plan``); the GIL is released while planning."""
+
+def run(
+    scenario: Scenario,
+    timing: Optional[Timing] = None,
+    every: int = 1,
+    rrd: Optional[StrPath] = None,
+    rate_hz: float = 1000.0,
+    allow_long_run: bool = False,
+) -> Run:
+    """Plan, simulate and check (``taut run``); the GIL is released; Ctrl-C stops the run."""
+
+def robust(
+    scenario: Scenario, samples: int = 100, seed: int = 1, allow_sample_errors: bool = False
+) -> Robust:
+    """Monte Carlo over ``[uncertainty]`` (``taut robust``), in parallel, without the GIL."""
+
+def sweep(
+    scenario: Scenario,
+    vary: Union[Mapping[str, Sequence[float]], Sequence[str], str],
+    samples: Optional[int] = None,
+    seed: int = 1,
+) -> Sweep:
+    """A grid or Monte Carlo design over numeric keys (``taut sweep``), in parallel."""
+
+def sew(robot: Union[Robot, Scenario, StrPath], nx: int = 72, ny: int = 112) -> Sew:
+    """The static equilibrium workspace over the robot's base polygon (``taut sew``)."""
