@@ -50,9 +50,9 @@ def test_set_of_a_whole_number_and_a_cable_key():
     sc = taut.Scenario.load(scenario_path("point_mass_3cable_line"))
     sc.set("planner.grid_points", 500)
     assert sc.get("planner.grid_points") == 500
-    sc.set("plant.cables.2.diameter_m", 2e-3)
+    sc.set("plant.cables.2.youngs_modulus_pa", 50e9)
     cables = sc.plant.to_dict()["cables"]
-    assert [c["diameter_m"] for c in cables] == pytest.approx([1.5e-3, 1.5e-3, 2e-3])
+    assert [c["youngs_modulus_pa"] for c in cables] == pytest.approx([100e9, 100e9, 50e9])
 
 
 @pytest.mark.parametrize(
@@ -61,7 +61,7 @@ def test_set_of_a_whole_number_and_a_cable_key():
         ("plant.payload_mas_kg", 2.0),  # a misspelt plant key
         ("controler.kp_per_s2", 900.0),  # a misspelt table
         ("plant.payload_mass_kg", -1.0),  # out of range
-        ("plant.cables.7.diameter_m", 1e-3),  # the robot has 3 cables
+        ("plant.cables.7.youngs_modulus_pa", 1e9),  # the robot has 3 cables
     ],
 )
 def test_a_bad_set_raises_with_the_key_and_leaves_the_scenario(key, value):
