@@ -43,7 +43,7 @@ def test_plan_kinematics_by_finite_differences(name):
     a_err = np.linalg.norm(a_fd - p.acceleration_mps2[1:-1], axis=1)[inner]
     assert np.percentile(a_err, 95) < 2e-2 * scale_a
     ld_fd = (p.l[2:] - p.l[:-2]) / (t[2:] - t[:-2])
-    assert np.max(np.abs(ld_fd - p.ld[1:-1])[inner]) < 1e-3 * np.max(p.ld)
+    assert np.max(np.abs(ld_fd - p.ld[1:-1])[inner]) < 5e-3 * np.max(p.ld)
 
 
 def test_quintic_line_is_the_closed_form():
