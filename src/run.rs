@@ -98,6 +98,10 @@ impl RunOutcome {
                 r.planned_tension_max_n[i],
                 r.torque_max_nm[i]
             );
+            s += &format!(
+                "{:<12} drive estimate of the tension: min {:8.3} N, |estimate - tension| max {:.3} N\n",
+                "", r.estimated_tension_min_n[i], r.estimated_tension_error_max_n[i]
+            );
         }
         if r.slack_events.is_empty() {
             s += "slack        none\n";

@@ -25,6 +25,10 @@ pub struct RunSummary {
     /// Extremes of the model's tensions along the plan (dense verification), N.
     pub planned_tension_min_n: Vec<f64>,
     pub planned_tension_max_n: Vec<f64>,
+    /// The drives' tension estimates (what a rig would log): minimum, N, and the largest
+    /// `|estimate - true tension|` at the control ticks, N.
+    pub estimated_tension_min_n: Vec<f64>,
+    pub estimated_tension_error_max_n: Vec<f64>,
     pub slack_events: Vec<SlackEvent>,
     pub torque_max_nm: Vec<f64>,
     pub steps: u64,
@@ -55,6 +59,8 @@ impl RunSummary {
             tension_max_n: result.tension_max_n.clone(),
             planned_tension_min_n: v.tension_min_n.clone(),
             planned_tension_max_n: v.tension_max_n.clone(),
+            estimated_tension_min_n: result.estimated_tension_min_n.clone(),
+            estimated_tension_error_max_n: result.estimated_tension_error_max_n.clone(),
             slack_events: result.slack_events.clone(),
             torque_max_nm: result.torque_max_nm.clone(),
             steps: result.steps,

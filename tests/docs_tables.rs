@@ -194,7 +194,8 @@ fn bounds(valid: &str) -> Option<Vec<Bound>> {
 }
 
 /// Keys whose valid range depends on `key`, set so that only `key` decides: the control rate
-/// must divide the physics rate and bounds the observer bandwidths (`0.5 R`).
+/// must divide the physics rate and bounds the observer bandwidths and the tension estimate's
+/// filter (`0.5 R`).
 fn companions(name: &str, key: &str) -> &'static [(&'static str, &'static str, &'static str)] {
     match (name, key) {
         ("sim", "dt_s") => &[
@@ -205,6 +206,7 @@ fn companions(name: &str, key: &str) -> &'static [(&'static str, &'static str, &
         ("sim", "control_rate_hz") => &[
             ("controller", "observer_bandwidth_rad_per_s", "1e-10"),
             ("controller", "pulley_observer_bandwidth_rad_per_s", "1e-10"),
+            ("sensors", "estimate_filter_hz", "1e-10"),
         ],
         // a link's length and inertia fed near 0 need its centre of gravity at the joint
         ("plant", "link1_length_m") | ("plant", "link1_inertia_o_kgm2") => &[("plant", "link1_cog_m", "0.0")],

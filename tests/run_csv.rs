@@ -29,3 +29,42 @@ fn the_streamed_csv_is_the_memory_recorders_csv() {
     assert_eq!(got.len(), want.len());
     assert!(got == want, "the streamed CSV differs from the in-memory one");
 }
+
+/// `docs/outputs.md` lists the columns of `taut run --csv` in the header's order: its table,
+/// `{i}` expanded over the cables and the arm's row kept only for a robot with an arm, is the
+/// header of every robot kind.
+#[test]
+fn the_documented_columns_are_the_header() {
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/outputs.md")).unwrap();
+    let start = doc.find("## `taut run --csv FILE`").expect("the run CSV section");
+    let body = &doc[start..];
+    let body = &body[..body[3..].find("\n## ").map_or(body.len(), |e| e + 3)];
+    let rows: Vec<Vec<String>> = body
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| {
+            let cell = l.split('|').nth(1).unwrap();
+            cell.split(',')
+                .map(|c| c.trim().trim_matches('`').to_string())
+                .collect()
+        })
+        .collect();
+    for (m, arm) in [(2, true), (2, false), (3, false), (4, false)] {
+        let mut want = Vec::new();
+        for names in &rows {
+            if names[0] == "phi1_rad" && !arm {
+                continue;
+            }
+            if names[0].contains("{i}") {
+                for i in 1..=m {
+                    want.push(names[0].replace("{i}", &i.to_string()));
+                }
+            } else {
+                want.extend(names.iter().cloned());
+            }
+        }
+        let header = MemoryRecorder::csv_header(m, arm);
+        let got: Vec<&str> = header.split(',').collect();
+        assert_eq!(got, want, "{m} cables, arm {arm}");
+    }
+}

@@ -41,6 +41,9 @@
 //!   ideal plant then.
 //! * The controller runs every `1 / (control_rate_hz dt_s)` physics steps with a zero-order hold
 //!   of the motor torques; motor torques saturate in the world at `motor_torque_max_nm`.
+//! * Each drive estimates its cable's tension from its applied torque and motor encoder with the
+//!   controller's pulley model, as a real rig does ([`rig_estimate`]): an output only
+//!   (`TickSample::estimated_tension_n`, `RunResult::estimated_tension_min_n`).
 //! * Physics and controller never log: every control tick becomes one [`recorder::TickSample`].
 //! * Deterministic: the same inputs and seed give bit-identical results
 //!   ([`run::RunResult::without_timing`] drops the wall-clock fields).
@@ -72,6 +75,7 @@ pub mod modes;
 pub mod observer;
 pub mod recorder;
 pub mod result;
+pub mod rig_estimate;
 pub mod rng;
 pub mod run;
 pub mod sensors;

@@ -57,6 +57,12 @@ pub struct TickSample {
     pub friction_torque_nm: Vec<f64>,
     /// Wrap angle of each cable on its guide pulley, rad (0 for a point exit).
     pub wrap_angle_rad: Vec<f64>,
+    /// The motor encoders' reading (what the controller and the drives see), rad.
+    pub motor_encoder_rad: Vec<f64>,
+    /// The tension each drive estimates from its applied torque and its motor encoder with the
+    /// controller's model of the pulley ([`crate::rig_estimate`]): what a real rig would log as
+    /// the cable tension, N.
+    pub estimated_tension_n: Vec<f64>,
 }
 
 impl TickSample {
@@ -115,10 +121,12 @@ const CABLE_COLUMNS: [(&str, &str); 6] = [
 ];
 
 /// The per-cable columns after the slack flags.
-const EXTRA_COLUMNS: [(&str, &str); 3] = [
+const EXTRA_COLUMNS: [(&str, &str); 5] = [
     ("drive_torque", "_nm"),
     ("friction_torque", "_nm"),
     ("wrap_angle", "_rad"),
+    ("motor_encoder", "_rad"),
+    ("estimated_tension", "_n"),
 ];
 
 impl MemoryRecorder {
@@ -132,12 +140,14 @@ impl MemoryRecorder {
 true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_mps,estimated_yd_mps,\
 tension1_n,tension2_n,tension_mean1_n,tension_mean2_n,commanded_tension1_n,commanded_tension2_n,planned_tension1_n,planned_tension2_n,\
 motor_torque1_nm,motor_torque2_nm,pulley_angle1_rad,pulley_angle2_rad,phi1_rad,phi2r_rad,slack1,slack2,\
-drive_torque1_nm,drive_torque2_nm,friction_torque1_nm,friction_torque2_nm,wrap_angle1_rad,wrap_angle2_rad";
+drive_torque1_nm,drive_torque2_nm,friction_torque1_nm,friction_torque2_nm,wrap_angle1_rad,wrap_angle2_rad,\
+motor_encoder1_rad,motor_encoder2_rad,estimated_tension1_n,estimated_tension2_n";
 
     /// The CSV header for `cables` cables, with the arm's `phi1_rad,phi2r_rad` columns if `arm`:
     /// time, planned, true and encoder position, velocities, then per cable `i = 1..m` the
     /// tensions, mean, commanded and planned tensions, motor torques, pulley angles, (the arm's
-    /// angles,) the slack flags, drive and friction torques and wrap angles.
+    /// angles,) the slack flags, drive and friction torques, wrap angles, motor encoder readings
+    /// and the drives' tension estimates.
     pub fn csv_header(cables: usize, arm: bool) -> String {
         let mut h = String::from(
             "time_s,planned_x_m,planned_y_m,planned_xd_mps,planned_yd_mps,\
@@ -210,7 +220,13 @@ true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_m
                 let sep = if i == 0 { "" } else { "," };
                 let _ = write!(line, "{sep}{}", *b as u8);
             }
-            for group in [&s.drive_torque_nm, &s.friction_torque_nm, &s.wrap_angle_rad] {
+            for group in [
+                &s.drive_torque_nm,
+                &s.friction_torque_nm,
+                &s.wrap_angle_rad,
+                &s.motor_encoder_rad,
+                &s.estimated_tension_n,
+            ] {
                 for x in group {
                     let _ = write!(line, ",{x}");
                 }
@@ -256,6 +272,8 @@ mod tests {
             drive_torque_nm: v(16.0),
             friction_torque_nm: v(17.0),
             wrap_angle_rad: v(18.0),
+            motor_encoder_rad: v(19.0),
+            estimated_tension_n: v(20.0),
             ..Default::default()
         }
     }
@@ -300,6 +318,11 @@ mod tests {
             assert_eq!(
                 at(&format!("wrap_angle{m}_rad")),
                 format!("{}", 18.0 + (m - 1) as f64 / 8.0)
+            );
+            assert_eq!(at("motor_encoder1_rad"), "19");
+            assert_eq!(
+                at(&format!("estimated_tension{m}_n")),
+                format!("{}", 20.0 + (m - 1) as f64 / 8.0)
             );
             if arm {
                 assert_eq!((at("phi1_rad"), at("phi2r_rad")), ("-1.25", "2.5"));

@@ -54,6 +54,11 @@ pub struct RunResult {
     /// Control ticks at which the tension distribution found no tensions within the bounds for
     /// the commanded wrench (redundant robots; always 0 for unique tensions).
     pub distribution_failed_ticks: u64,
+    /// The drives' tension estimates ([`crate::rig_estimate`]) over every control tick: minimum,
+    /// N, and its time, s; and the largest `|estimate - true tension|` at the ticks, N.
+    pub estimated_tension_min_n: Vec<f64>,
+    pub time_of_estimated_tension_min_s: Vec<f64>,
+    pub estimated_tension_error_max_n: Vec<f64>,
 }
 
 impl RunResult {

@@ -8,6 +8,7 @@ use crate::controller::Controller;
 use crate::error::SimError;
 use crate::recorder::{Recorder, TickSample};
 use crate::result::RunResult;
+use crate::rig_estimate::TensionEstimator;
 use crate::sensors::{Measurement, Sensors};
 use crate::stats::Stats;
 use crate::world::World;
@@ -114,6 +115,7 @@ pub fn simulate_plant(
     let mut meas = Measurement::of(s0);
     let mut sensors = Sensors::new(plant, cfg.sensors(), &meas);
     let mut controller = Controller::new(model, cfg, start)?;
+    let mut rig = TensionEstimator::new(model, cfg.sim().control_rate_hz, cfg.sensors().estimate_filter_hz)?;
     let torque_limit: Vec<f64> = plant
         .params
         .cables
@@ -173,6 +175,10 @@ pub fn simulate_plant(
             *mx = mx.max(u.abs());
         }
         fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
+        sample.motor_encoder_rad.clone_from(&meas.pulley_angle_rad);
+        sample.estimated_tension_n.clear();
+        (sample.estimated_tension_n).extend_from_slice(rig.update(&meas.pulley_angle_rad, &applied));
+        st.estimates(s.time_s, &sample.estimated_tension_n, &sample.tension_n);
         recorder.tick(&sample);
         if recorder.stop_requested() {
             return Err(SimError::Interrupted { time_s: s.time_s });
@@ -229,6 +235,9 @@ pub fn simulate_plant(
         torque_max_nm: st.torque_max,
         saturated_ticks: st.saturated,
         distribution_failed_ticks: st.failed,
+        estimated_tension_min_n: st.estimate_min,
+        time_of_estimated_tension_min_s: st.estimate_min_at,
+        estimated_tension_error_max_n: st.estimate_err,
     };
     recorder.finish(&result);
     Ok(result)

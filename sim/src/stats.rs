@@ -26,6 +26,10 @@ pub(crate) struct Stats {
     pub(crate) saturated: u64,
     pub(crate) failed: u64,
     pub(crate) slack_events: Vec<SlackEvent>,
+    /// The drives' tension estimates: minimum, its time, largest |estimate - truth|, N.
+    pub(crate) estimate_min: Vec<f64>,
+    pub(crate) estimate_min_at: Vec<f64>,
+    pub(crate) estimate_err: Vec<f64>,
 }
 
 impl Stats {
@@ -49,6 +53,9 @@ impl Stats {
             saturated: 0,
             failed: 0,
             slack_events: Vec::new(),
+            estimate_min: vec![f64::INFINITY; m],
+            estimate_min_at: vec![0.0; m],
+            estimate_err: vec![0.0; m],
         }
     }
 
@@ -64,6 +71,17 @@ impl Stats {
         self.enc_max = self.enc_max.max(enc);
         self.enc_sq += enc * enc;
         self.samples += 1;
+    }
+
+    /// The drives' tension estimates `est` at the tick `time_s` with the true tensions `truth`, N.
+    pub(crate) fn estimates(&mut self, time_s: f64, est: &[f64], truth: &[f64]) {
+        for (i, (&e, &t)) in est.iter().zip(truth).enumerate() {
+            if e < self.estimate_min[i] {
+                self.estimate_min[i] = e;
+                self.estimate_min_at[i] = time_s;
+            }
+            self.estimate_err[i] = self.estimate_err[i].max((e - t).abs());
+        }
     }
 
     /// Every cable at `time_s`: its tension, N, and whether it is slack.

@@ -38,6 +38,8 @@ pub const ERROR_TRUE: &str = "/plots/error/true";
 pub const ERROR_ENCODER: &str = "/plots/error/encoder";
 pub const TENSION: &str = "/plots/tension/cables";
 pub const TENSION_LIMITS: &str = "/plots/tension/limits";
+/// The drives' tension estimates (what a rig would log, [`taut_sim::rig_estimate`]), one per cable, N.
+pub const TENSION_ESTIMATED: &str = "/plots/tension/estimated";
 pub const TORQUE: &str = "/plots/torque/motors";
 pub const TORQUE_LIMITS: &str = "/plots/torque/limits";
 /// Plant signals: drive torque applied after delay and lag, and friction torque of each cable, N m.
@@ -113,6 +115,12 @@ pub fn planned_rgb(i: usize) -> [u8; 3] {
     }
 }
 
+/// The darker shade of [`series_rgb`] for the drive estimate of cable `i`'s tension: the cable's
+/// colour mixed with 45 % black (distinct from the true tension's colour and the plan's lighter one).
+pub fn estimated_rgb(i: usize) -> [u8; 3] {
+    series_rgb(i).map(|c| (0.55 * c as f64).round() as u8)
+}
+
 /// The colour of series `i` past the palette: hues a golden angle apart, kept out of the limits'
 /// red (hue 30 to 330 degrees), saturation and value alternating every eight; mixed with `white`
 /// (0 to 1) of white.
@@ -161,6 +169,11 @@ pub(crate) const LIGHT_ORANGE: Color = rgb3(PLANNED_RGB[1]);
 /// [`series_rgb`] as a colour.
 pub(crate) fn series_color(i: usize) -> Color {
     rgb3(series_rgb(i))
+}
+
+/// [`estimated_rgb`] as a colour.
+pub(crate) fn estimated_color(i: usize) -> Color {
+    rgb3(estimated_rgb(i))
 }
 
 /// [`planned_rgb`] as a colour.

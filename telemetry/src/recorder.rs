@@ -260,7 +260,8 @@ impl Recorder for RerunRecorder {
             s.drive_torque_nm.len(),
             s.friction_torque_nm.len(),
             s.wrap_angle_rad.len(),
-        ] != [m; 7]
+            s.estimated_tension_n.len(),
+        ] != [m; 8]
         {
             // another robot's run: its rows would not match the series; record nothing more
             self.error.get_or_insert_with(|| {

@@ -94,6 +94,13 @@ pub(crate) fn series_styles(
         &[actual.clone(), planned].concat(),
         &wide_narrow,
     )?;
+    // the drives' estimates 1..m: the cable's colour darkened, narrow
+    put(
+        TENSION_ESTIMATED,
+        per_cable(robot, "tension", "drive estimate [N]"),
+        &(0..m).map(estimated_color).collect::<Vec<_>>(),
+        &vec![1.0; m],
+    )?;
     put(
         TENSION_LIMITS,
         tension_lines.iter().map(|l| l.0.clone()).collect::<Vec<_>>(),

@@ -130,7 +130,7 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
     let left = container(ContainerKind::Vertical, None, vec![scene, log], vec![4.0, 1.0]);
     let mut tension = Plot::new(
         format!("cable tensions [N]{}", notes.tension_note),
-        &[TENSION, TENSION_LIMITS],
+        &[TENSION, TENSION_ESTIMATED, TENSION_LIMITS],
         GRID_PLOT_PX,
     );
     tension.lines.clone_from(&notes.tension_lines);

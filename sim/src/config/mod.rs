@@ -5,9 +5,11 @@
 
 mod quantise;
 mod robot;
+mod sensors;
 
 pub use quantise::{Quantise, QuantiseRepr};
 pub use robot::check_for_robot;
+pub use sensors::SensorConfig;
 
 use crate::error::SimError;
 use serde::{Deserialize, Serialize};
@@ -202,35 +204,6 @@ impl Default for ControllerConfig {
     }
 }
 
-/// Sensor settings (`[sensors]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SensorConfig {
-    /// Standard deviation of Gaussian noise on the link encoders, counts (default 0; valid [0, 1e6]).
-    pub link_noise_counts: f64,
-    /// Standard deviation of Gaussian noise on the motor encoders, counts (default 0; valid [0, 1e6]).
-    pub motor_noise_counts: f64,
-    /// Seed of the noise generator (default 1).
-    pub seed: u64,
-    /// How readings are quantised (default `true`, today's rounding to the nearest count):
-    /// `true` round, `false` ideal encoders (exact angles plus the configured noise, for numerical
-    /// studies: quantisation makes the closed loop discontinuous, so runs with different steps
-    /// cross counts at different times), `"edges"` edge-counting encoders with a seeded line phase
-    /// ([`crate::encoder`]), the way a real incremental encoder counts.
-    pub quantise: Quantise,
-}
-
-impl Default for SensorConfig {
-    fn default() -> Self {
-        SensorConfig {
-            link_noise_counts: 0.0,
-            motor_noise_counts: 0.0,
-            seed: 1,
-            quantise: Quantise::Round,
-        }
-    }
-}
-
 /// Everything a run needs besides the robot and the reference, validated: built only by
 /// [`RunConfig::new`] (or deserialised through it), so every value lies in its range. `Default`
 /// holds the documented defaults, which are valid (test `defaults_are_valid`).
@@ -403,27 +376,6 @@ impl ControllerConfig {
     }
 }
 
-impl SensorConfig {
-    /// Check every key.
-    fn check(&self) -> Result<(), FieldError> {
-        in_range(
-            "sensors.link_noise_counts",
-            self.link_noise_counts,
-            0.0,
-            1e6,
-            false,
-        )?;
-        in_range(
-            "sensors.motor_noise_counts",
-            self.motor_noise_counts,
-            0.0,
-            1e6,
-            false,
-        )?;
-        Ok(())
-    }
-}
-
 impl RunConfig {
     /// Check all three tables, and the observer bandwidths against the control rate: the one
     /// validation of a run's settings. The error names the key, the value and the valid range.
@@ -434,7 +386,7 @@ impl RunConfig {
     ) -> Result<Self, SimError> {
         sim.check()?;
         controller.check(sim.control_rate_hz)?;
-        sensors.check()?;
+        sensors.check(sim.control_rate_hz)?;
         Ok(RunConfig {
             sim,
             controller,
