@@ -29,6 +29,9 @@ pub struct ChecksSpec {
     pub tension_min_n: Option<f64>,
     /// Every simulated tension <= this, N.
     pub tension_max_n: Option<f64>,
+    /// Every drive's tension estimate (what a rig would log, [`taut_sim::rig_estimate`]) at
+    /// every control tick >= this, N.
+    pub estimated_tension_min_n: Option<f64>,
     /// `"forbidden"` (default), `"expected"` or `"allowed"`.
     #[serde(default)]
     pub slack: SlackExpectation,
@@ -57,6 +60,8 @@ pub struct CheckInputs<'a> {
     pub tension_min_n: f64,
     /// Highest simulated tension of any cable, N.
     pub tension_max_n: f64,
+    /// Lowest drive tension estimate of any cable, N.
+    pub estimated_tension_min_n: f64,
     pub slack_events: &'a [taut_sim::SlackEvent],
     /// Largest |motor torque| of any motor, N m.
     pub torque_max_nm: f64,
@@ -90,9 +95,12 @@ impl ChecksSpec {
         pos("encoder_tracking_error_max_m", self.encoder_tracking_error_max_m)?;
         pos("torque_max_nm", self.torque_max_nm)?;
         pos("real_time_factor_min", self.real_time_factor_min)?;
-        if let Some(x) = self.tension_min_n {
-            if !x.is_finite() {
-                return Err(FieldError::new("checks.tension_min_n", x, "must be finite"));
+        for (k, v) in [
+            ("tension_min_n", self.tension_min_n),
+            ("estimated_tension_min_n", self.estimated_tension_min_n),
+        ] {
+            if let Some(x) = v.filter(|x| !x.is_finite()) {
+                return Err(FieldError::new(&format!("checks.{k}"), x, "must be finite"));
             }
         }
         if let Some(x) = self.tension_max_n {
@@ -165,6 +173,7 @@ impl ChecksSpec {
             encoder_tracking_error_max_m: m.encoder_tracking_error_max_m,
             tension_min_n: fold(&m.tension_min_n, f64::min, f64::INFINITY),
             tension_max_n: fold(&m.tension_max_n, f64::max, f64::NEG_INFINITY),
+            estimated_tension_min_n: fold(&m.estimated_tension_min_n, f64::min, f64::INFINITY),
             slack_events: &m.slack_events,
             torque_max_nm: fold(&m.torque_max_nm, f64::max, 0.0),
             real_time_factor: m.real_time_factor,
@@ -197,6 +206,10 @@ impl ChecksSpec {
         if let Some(lim) = self.tension_max_n {
             let v = m.tension_max_n;
             push("tension_max_n", v <= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.estimated_tension_min_n {
+            let v = m.estimated_tension_min_n;
+            push("estimated_tension_min_n", v >= lim, num(v), num(lim));
         }
         let n = m.slack_events.len();
         match self.slack {

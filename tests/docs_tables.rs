@@ -262,7 +262,7 @@ fn documented_ranges_are_the_validators_ranges() {
                 assert!(
                     !numeric
                         // the seed's range is its TOML type (a non-negative integer)
-                        || ["tension_min_n", "tension_max_n", "slack_cable", "slack_start_window_s", "seed"]
+                        || ["tension_min_n", "estimated_tension_min_n", "tension_max_n", "slack_cable", "slack_start_window_s", "seed"]
                             .contains(&r.key.as_str()),
                     "[{name}] {}: cannot read the range {:?}",
                     r.key,
