@@ -225,6 +225,38 @@ fn every_command_runs_on_every_robot() {
                 min >= lo - 1e-9,
                 "{name} cable {i}: CSV {min} below the run's minimum {lo}"
             );
+            // the drives' estimate: the JSON's minimum is the CSV column's (both at the ticks)
+            let col = header
+                .iter()
+                .position(|h| *h == format!("estimated_tension{i}_n"))
+                .unwrap();
+            let est = text
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(
+                a["estimated_tension_min_n"][i - 1].as_f64(),
+                Some(est),
+                "{name} cable {i}"
+            );
+        }
+        // checks.estimated_tension_min_n judges the lowest estimate of any cable
+        let lowest = (0..m)
+            .map(|i| a["estimated_tension_min_n"][i].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        for (limit, code) in [(lowest - 0.01, 0), (lowest + 0.01, 1)] {
+            let set = format!("checks.estimated_tension_min_n={limit}");
+            let out = taut(&["run", sc_s, "--json", "--set", &set]);
+            assert_eq!(out.status.code(), Some(code), "{name}: {set}");
+            let v = json(&String::from_utf8_lossy(&out.stdout));
+            let check = v["checks"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|c| c["name"] == "estimated_tension_min_n")
+                .unwrap_or_else(|| panic!("{name}: no estimated_tension_min_n check"));
+            assert_eq!(check["value"].as_f64(), Some(lowest), "{name}");
         }
         ok(
             &taut(&["run", sc_s, "--plots", d.join("run").to_str().unwrap()]),
