@@ -71,8 +71,13 @@ impl Plot {
         let name = if f.legend_visible || entries.is_empty() {
             self.name
         } else {
+            let dark = if self.entities.contains(&TENSION_ESTIMATED) {
+                "; dark: the drives' estimate"
+            } else {
+                ""
+            };
             format!(
-                "{} (colours: the cable exits in the scene; light: planned)",
+                "{} (colours: the cable exits in the scene; light: planned{dark})",
                 self.name
             )
         };

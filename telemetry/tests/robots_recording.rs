@@ -177,6 +177,12 @@ fn check(test: &str, name: &str, plan: &Plan) -> usize {
         assert_eq!(tension[k].1, want, "{name}: tension row {k}");
         assert_eq!(torque[k].1, s.motor_torque_nm, "{name}: torque row {k}");
     }
+    // the drives' tension estimates: one row of m per tick, in the tension panel
+    let estimated = &rec.scalars[layout::TENSION_ESTIMATED];
+    assert_eq!(estimated.len(), samples.len(), "{name}: estimate rows vs ticks");
+    for (row, s) in estimated.iter().zip(samples) {
+        assert_eq!((row.0, &row.1), (ns(s.time_s), &s.estimated_tension_n), "{name}");
+    }
 
     // every cable of the scene runs from its exit to the payload: one strip when taut, dashes along
     // that segment when the tick says slack
