@@ -100,7 +100,7 @@ impl ChecksSpec {
             ("estimated_tension_min_n", self.estimated_tension_min_n),
         ] {
             if let Some(x) = v.filter(|x| !x.is_finite()) {
-                return Err(FieldError::new(&format!("checks.{k}"), x, "must be finite"));
+                return Err(FieldError::new(format!("checks.{k}"), x, "must be finite"));
             }
         }
         if let Some(x) = self.tension_max_n {
