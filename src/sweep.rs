@@ -184,6 +184,7 @@ impl Sweep {
         cols.extend((1..=m).map(|i| format!("tension_max{i}_n")));
         cols.push("slack_events".into());
         cols.extend((1..=m).map(|i| format!("torque_max{i}_nm")));
+        cols.extend((1..=m).map(|i| format!("estimated_tension_min{i}_n")));
         cols.push("error".into());
         Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
     }
@@ -211,14 +212,14 @@ impl Sweep {
                         line += &format!(",{v}");
                     }
                     line += &format!(",{}", o.slack_events.len());
-                    for v in &o.torque_max_nm {
+                    for v in o.torque_max_nm.iter().chain(&o.estimated_tension_min_n) {
                         line += &format!(",{v}");
                     }
                     line.push(',');
                 }
                 Err(e) => {
                     line += ",false";
-                    line += &",".repeat(4 + 3 * m + 2);
+                    line += &",".repeat(4 + 4 * m + 2);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }
             }

@@ -280,11 +280,12 @@ fn every_command_runs_on_every_robot() {
             &format!("{name} sweep"),
         );
         let rows = std::fs::read_to_string(&sweep).unwrap();
-        assert_eq!(
-            rows.lines().next().unwrap().matches("tension_min").count(),
-            m,
-            "{name}"
-        );
+        let head = rows.lines().next().unwrap();
+        assert_eq!(head.matches(",tension_min").count(), m, "{name}");
+        assert_eq!(head.matches(",estimated_tension_min").count(), m, "{name}");
+        for row in rows.lines().skip(1) {
+            assert_eq!(row.split(',').count(), head.split(',').count(), "{name}: {row}");
+        }
         let unc = scenario(
             &d,
             &format!("{name}_uncertain"),

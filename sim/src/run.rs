@@ -176,8 +176,9 @@ pub fn simulate_plant(
         }
         fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
         sample.motor_encoder_rad.clone_from(&meas.pulley_angle_rad);
+        let estimate = rig.update(&meas.pulley_angle_rad, &applied);
         sample.estimated_tension_n.clear();
-        (sample.estimated_tension_n).extend_from_slice(rig.update(&meas.pulley_angle_rad, &applied));
+        sample.estimated_tension_n.extend_from_slice(estimate);
         st.estimates(s.time_s, &sample.estimated_tension_n, &sample.tension_n);
         recorder.tick(&sample);
         if recorder.stop_requested() {
