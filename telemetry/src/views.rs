@@ -71,8 +71,13 @@ impl Plot {
         let name = if f.legend_visible || entries.is_empty() {
             self.name
         } else {
+            let dark = if self.entities.contains(&TENSION_ESTIMATED) {
+                "; dark: the drives' estimate"
+            } else {
+                ""
+            };
             format!(
-                "{} (colours: the cable exits in the scene; light: planned)",
+                "{} (colours: the cable exits in the scene; light: planned{dark})",
                 self.name
             )
         };
@@ -130,7 +135,7 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
     let left = container(ContainerKind::Vertical, None, vec![scene, log], vec![4.0, 1.0]);
     let mut tension = Plot::new(
         format!("cable tensions [N]{}", notes.tension_note),
-        &[TENSION, TENSION_LIMITS],
+        &[TENSION, TENSION_ESTIMATED, TENSION_LIMITS],
         GRID_PLOT_PX,
     );
     tension.lines.clone_from(&notes.tension_lines);
