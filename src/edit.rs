@@ -192,7 +192,16 @@ pub fn load_with_sets(path: &Path, sets: &[String]) -> anyhow::Result<Scenario> 
             anyhow::bail!("{} and {}: the key `{}` is set twice", b.origin, a.origin, a.key);
         }
     }
-    Ok(Editable::load(path)?.scenario(&sets)?)
+    let file = Editable::load(path)?;
+    file.scenario(&sets).map_err(|e| {
+        // a value out of its key's range is reported by the loader under the key; name the flag
+        // that set it too
+        let msg = e.to_string();
+        match sets.iter().find(|a| msg.contains(&format!("`{}`", a.key))) {
+            Some(a) if !msg.contains(&a.origin) => anyhow::Error::from(e).context(a.origin.clone()),
+            _ => e.into(),
+        }
+    })
 }
 
 fn origins(sets: &[Assignment]) -> String {

@@ -1,6 +1,6 @@
 //! `taut plan`: plan a scenario's path, verify it densely, report it.
 
-use super::timing::{load, Timing};
+use super::timing::Edits;
 use crate::output::{sibling, DirId, FileId, Outputs};
 use crate::report::{actuator_csv, envelope_csv, timed_csv, PlanSummary};
 use anyhow::Result;
@@ -30,9 +30,8 @@ pub struct Args {
     /// Write SVG figures (envelopes with the planned profiles, SEW map with the path) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
-    /// Override the scenario's timing method.
-    #[arg(long, value_enum)]
-    timing: Option<Timing>,
+    #[command(flatten)]
+    edits: Edits,
 }
 
 impl Args {
@@ -86,7 +85,7 @@ struct Staged {
 /// Plan, write the requested files, print the summary.
 pub fn run(a: Args) -> Result<ExitCode> {
     crate::input::preflight_scenario(&a.scenario).map_err(anyhow::Error::msg)?;
-    let sc = load(Some(&a.scenario), a.timing)?;
+    let sc = a.edits.load(Some(&a.scenario))?;
     let rate_hz = a.rate_hz(1000.0)?;
     let setpoint_rate_hz = a.rate_hz(sc.run.sim().control_rate_hz)?;
     let Staged {

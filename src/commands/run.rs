@@ -1,6 +1,6 @@
 //! `taut run`: plan a scenario, simulate it, check it; optionally record it to Rerun.
 
-use super::timing::{load, Timing};
+use super::timing::Edits;
 use crate::output::{DirId, FileId, Outputs};
 use crate::run::{run_plan, CsvRecorder, Tee};
 use crate::scenario::ScenarioError;
@@ -23,9 +23,8 @@ pub struct Args {
     /// Write SVG figures (envelopes, displacements, velocities, errors, tensions, torques, SEW) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
-    /// Override the scenario's timing method.
-    #[arg(long, value_enum)]
-    timing: Option<Timing>,
+    #[command(flatten)]
+    edits: Edits,
     /// Write a Rerun recording to FILE (open it with `rerun FILE`, viewer 0.36.x).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["spawn", "connect"])]
     rrd: Option<PathBuf>,
@@ -35,10 +34,6 @@ pub struct Args {
     /// Stream to a running Rerun viewer at ADDR (host:port or rerun+http://host:port/proxy).
     #[arg(long, value_name = "ADDR")]
     connect: Option<String>,
-    /// Set a numeric scenario key first, e.g. plant.payload_mass_kg=2.1 (repeatable; replays a
-    /// `taut robust` sample).
-    #[arg(long = "set", value_name = "KEY=V", requires = "scenario")]
-    set: Vec<String>,
     /// Run even beyond the cap of 1e9 physics steps (about 50 minutes).
     #[arg(long)]
     allow_long_run: bool,
@@ -98,16 +93,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     if let Some(p) = &a.scenario {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
-    let sc = match (&a.scenario, a.set.is_empty()) {
-        (Some(p), false) => {
-            let mut sc = crate::edit::load_with_sets(p, &a.set)?;
-            if let Some(t) = a.timing {
-                (sc.request.settings.timing, sc.spec.planner.timing) = (t.into(), t.into());
-            }
-            sc
-        }
-        _ => load(a.scenario.as_deref(), a.timing)?,
-    };
+    let sc = a.edits.load(a.scenario.as_deref())?;
     let mut staged = a.outputs()?;
     let plan = sc.plan()?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.tf_s + sc.run.sim().settle_s);

@@ -1,4 +1,5 @@
-//! `--timing` of `plan` and `run`, and loading the scenario it applies to.
+//! The flags of `plan` and `run` that change the scenario before it is planned (`--timing`,
+//! `--set`), defined once for both, and loading the scenario they apply to.
 
 use crate::Scenario;
 use std::path::Path;
@@ -23,15 +24,31 @@ impl From<Timing> for taut_planner::TimingMethod {
     }
 }
 
-/// The scenario at `path` (without one: the embedded paper T1), its timing replaced by `timing`.
-pub fn load(path: Option<&Path>, timing: Option<Timing>) -> anyhow::Result<Scenario> {
-    let mut sc = match path {
-        Some(p) => Scenario::load(p)?,
-        None => Scenario::embedded_t1(),
-    };
-    if let Some(t) = timing {
-        sc.request.settings.timing = t.into();
-        sc.spec.planner.timing = t.into();
+/// `--timing` and `--set` of `taut plan` and `taut run`.
+#[derive(clap::Args, Debug, Default)]
+pub struct Edits {
+    /// Override the scenario's timing method.
+    #[arg(long, value_enum)]
+    pub timing: Option<Timing>,
+    /// Set a numeric scenario key first, as if the file said so, e.g. overrides.payload_mass_kg=2.1
+    /// or plant.payload_mass_kg=2.1 (repeatable; `taut run --set` replays a `taut robust` sample).
+    #[arg(long = "set", value_name = "KEY=V", requires = "scenario")]
+    pub set: Vec<String>,
+}
+
+impl Edits {
+    /// The scenario at `path` (without one: the embedded paper T1) with every `--set` written
+    /// into it, its timing replaced by `--timing`.
+    pub fn load(&self, path: Option<&Path>) -> anyhow::Result<Scenario> {
+        let mut sc = match path {
+            Some(p) if !self.set.is_empty() => crate::edit::load_with_sets(p, &self.set)?,
+            Some(p) => Scenario::load(p)?,
+            None => Scenario::embedded_t1(),
+        };
+        if let Some(t) = self.timing {
+            sc.request.settings.timing = t.into();
+            sc.spec.planner.timing = t.into();
+        }
+        Ok(sc)
     }
-    Ok(sc)
 }
