@@ -285,10 +285,10 @@ pub fn checks_text(checks: &[CheckOutcome], passed: bool) -> String {
     }
     let failed = checks.iter().filter(|c| !c.passed).count();
     s += &format!(
-        "result       {} ({} of {} checks passed)\n",
+        "result       {} ({} of {} passed)\n",
         if passed { "PASS" } else { "FAIL" },
         checks.len() - failed,
-        checks.len()
+        crate::message::count(checks.len() as u64, "check")
     );
     s
 }

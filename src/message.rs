@@ -2,6 +2,16 @@
 //! that would print with dozens of digits (`1e300` formatted as a decimal) in scientific notation.
 //! A message is for a person: an excerpt of a one-line file, or a 301-digit value, is not.
 
+/// `n word`, the word in the plural unless `n` is 1 (`1 step`, `2 steps`, `0 errors`): every
+/// count in human output goes through here.
+pub fn count(n: u64, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
 /// Longest line of an error message printed, characters.
 pub const MAX_LINE_CHARS: usize = 400;
 /// Most lines of an error message printed.
@@ -70,6 +80,13 @@ pub fn short_numbers(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_are_singular_only_for_one() {
+        assert_eq!(count(0, "error"), "0 errors");
+        assert_eq!(count(1, "step"), "1 step");
+        assert_eq!(count(2, "scenario"), "2 scenarios");
+    }
 
     #[test]
     fn long_numbers_and_lines_are_cut() {

@@ -76,9 +76,15 @@ impl PlanSummary {
         let u = &self.path_unit;
         let mut s = String::new();
         s += &format!("scenario     {}\n", self.scenario);
+        // the length along the path in its own unit, and in metres when that unit is not metres
+        let metres = if u == "m" {
+            String::new()
+        } else {
+            format!(" ({:.4} m)", self.path_length_m)
+        };
         s += &format!(
-            "path         {} of {:.4} {u} ({:.4} m), {} grid points\n",
-            self.path_kind, self.path_length, self.path_length_m, self.grid_points
+            "path         {} of {:.4} {u}{metres}, {} grid points\n",
+            self.path_kind, self.path_length, self.grid_points
         );
         s += &format!("timing       {}", self.timing);
         if let Some(r) = self.quintic_rule.filter(|r| r.rule != QuinticRule::Eq10) {
@@ -123,13 +129,13 @@ impl PlanSummary {
             );
         }
         s += &format!(
-            "verified     {} ({} samples, bounds [{}, {}] N)\n",
+            "verified     {} ({}, bounds [{}, {}] N)\n",
             if self.verified {
                 "yes"
             } else {
                 "NO: the plan breaks the tension bounds"
             },
-            self.verification_samples,
+            crate::message::count(self.verification_samples as u64, "sample"),
             self.tension_bounds_n[0],
             self.tension_bounds_n[1]
         );

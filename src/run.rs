@@ -72,10 +72,10 @@ impl RunOutcome {
             }
         );
         s += &format!(
-            "simulated    {:.4} s (motion + {} s settle): {} steps of {} ms, wall {:.3} s, {:.1}x real time ({:.2} us/step)\n",
+            "simulated    {:.4} s (motion + {} s settle): {} of {} ms, wall {:.3} s, {:.1}x real time ({:.2} us/step)\n",
             r.sim_time_s,
             sc.run.sim().settle_s,
-            r.steps,
+            crate::message::count(r.steps, "step"),
             sc.run.sim().dt_s * 1e3,
             r.wall_s,
             r.real_time_factor,

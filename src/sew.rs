@@ -75,7 +75,7 @@ pub fn text(robot: &Robot, map: &SewMap) -> String {
         100.0 * map.fraction_within_limits()
     );
     for (k, v) in counts(map) {
-        s += &format!("  {k:<12}{v:>7} points\n");
+        s += &format!("  {k:<12}{v:>7} point{}\n", if v == 1 { "" } else { "s" });
     }
     s + &ascii_map(map) + LEGEND
 }

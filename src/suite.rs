@@ -257,8 +257,9 @@ pub fn table(cases: &[CaseSummary]) -> String {
     let pass = cases.iter().filter(|c| c.status == "pass").count();
     let fail = cases.iter().filter(|c| c.status == "fail").count();
     s += &format!(
-        "{pass} passed, {fail} failed, {} errors, {n} scenarios\n",
-        n - pass - fail
+        "{pass} passed, {fail} failed, {}, {}\n",
+        crate::message::count((n - pass - fail) as u64, "error"),
+        crate::message::count(n as u64, "scenario")
     );
     s
 }

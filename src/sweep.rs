@@ -4,6 +4,7 @@
 
 pub use crate::design::{Design, Shard, Vary};
 use crate::edit::{Assignment, Editable};
+use crate::message::count;
 use crate::output::Csv;
 use crate::run::run_scenario;
 use crate::scenario::{Scenario, ScenarioError};
@@ -238,8 +239,11 @@ impl Sweep {
                 .join(", ")
         };
         let mut s = format!(
-            "{} runs: {} passed, {} failed their checks, {} could not run\n",
-            tally.runs, tally.passed, tally.failed, tally.errors
+            "{}: {} passed, {} failed their checks, {} could not run\n",
+            count(tally.runs as u64, "run"),
+            tally.passed,
+            tally.failed,
+            tally.errors
         );
         if let Some((i, values, t, cable)) = &tally.worst_tension {
             s += &format!(
@@ -258,7 +262,7 @@ impl Sweep {
             let list: Vec<String> = tally
                 .failed_checks
                 .iter()
-                .map(|(name, k)| format!("{name} ({k} of {} runs)", tally.runs))
+                .map(|(name, k)| format!("{name} ({k} of {})", count(tally.runs as u64, "run")))
                 .collect();
             s += &format!("failed checks         {}\n", list.join(", "));
         }

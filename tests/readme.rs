@@ -43,7 +43,7 @@ fn the_own_robot_walkthrough_works_as_written() {
         last = String::from_utf8_lossy(&out.stdout).to_string();
         assert_eq!(out.status.code(), Some(0), "{c:?}: {}\n{last}", stderr(&out));
     }
-    let promised = "1 passed, 0 failed, 0 errors, 1 scenarios";
+    let promised = "1 passed, 0 failed, 0 errors, 1 scenario";
     assert!(readme.contains(promised));
     assert!(last.contains(promised), "{last}");
     // and the files it wrote are not replaced by a second walk

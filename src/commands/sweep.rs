@@ -46,8 +46,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let range = shard.range(design.len());
     let bar = crate::progress::bar(range.len(), "runs");
     eprintln!(
-        "sweep of {} runs; slice {}/{} runs {}..{}",
-        design.len(),
+        "sweep of {}; slice {}/{}: runs {}..{}",
+        crate::message::count(design.len() as u64, "run"),
         shard.k,
         shard.n,
         range.start,

@@ -217,8 +217,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let results = study.run(&plan, a.seed, range.clone(), None, series, &|| bar.inc(1));
     bar.finish_and_clear();
     eprintln!(
-        "robust: {} samples ({}..{}) in {:.2} s",
-        range.len(),
+        "robust: {} ({}..{}) in {:.2} s",
+        crate::message::count(range.len() as u64, "sample"),
         range.start,
         range.end,
         started.elapsed().as_secs_f64()

@@ -166,20 +166,24 @@ impl MarginReport {
     pub fn text(&self) -> String {
         let mut s = format!(
             "margin       limits.tension_min_n = {:.3} N (nominal {:.3} N) for P(slack) 95 % upper end <= {} \
-             on {} samples (seed {})\n",
-            self.tension_min_n, self.nominal_tension_min_n, self.target_slack_probability, self.samples, self.seed
+             on {} (seed {})\n",
+            self.tension_min_n,
+            self.nominal_tension_min_n,
+            self.target_slack_probability,
+            crate::message::count(self.samples as u64, "sample"),
+            self.seed
         );
         s += &format!(
             "duration     {:.4} s with it, {:.4} s without: +{:.4} s\n",
             self.tf_s, self.nominal_tf_s, self.extra_time_s
         );
         s += &format!(
-            "slack        P = {:.4} (95 % CI [{:.4}, {:.4}]) at the margin; {} steps, {} simulations\n",
+            "slack        P = {:.4} (95 % CI [{:.4}, {:.4}]) at the margin; {}, {}\n",
             self.slack_probability,
             self.slack_probability_ci95[0],
             self.slack_probability_ci95[1],
-            self.steps.len(),
-            self.simulations
+            crate::message::count(self.steps.len() as u64, "step"),
+            crate::message::count(self.simulations as u64, "simulation")
         );
         s
     }

@@ -92,9 +92,9 @@ pub fn figures(
             histogram(
                 name,
                 &format!(
-                    "{name}: minimum tension of cable {}, {} samples",
+                    "{name}: minimum tension of cable {}, {}",
                     i + 1,
-                    mins.len()
+                    crate::message::count(mins.len() as u64, "sample")
                 ),
                 &mins,
                 40,
@@ -122,7 +122,10 @@ pub fn figures(
             .collect();
         let fig = Figure {
             scenario: name.into(),
-            title: format!("tracking error quantiles over {} samples", runs.len()),
+            title: format!(
+                "tracking error quantiles over {}",
+                crate::message::count(runs.len() as u64, "sample")
+            ),
             x_label: "time [s]".into(),
             panels: vec![Panel {
                 y_label: "|x_planned - x_true| [mm]".into(),

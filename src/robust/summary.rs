@@ -3,6 +3,7 @@
 //! replays it. A pure function of the records, so a sharded study merged back summarises the same.
 
 use super::*;
+use crate::message::count;
 
 /// Three quantiles.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -196,8 +197,11 @@ impl Summary {
     /// The readable report.
     pub fn text(&self) -> String {
         let mut s = format!(
-            "robust       {} ({}), {} samples, seed {}\n",
-            self.scenario, self.file, self.samples, self.seed,
+            "robust       {} ({}), {}, seed {}\n",
+            self.scenario,
+            self.file,
+            count(self.samples as u64, "sample"),
+            self.seed,
         );
         if self.errors > 0 {
             let ran = self.samples - self.errors;
@@ -214,8 +218,9 @@ impl Summary {
                 )
             };
             s += &format!(
-                "errors       {} of {} samples could not run: {verdict}\n",
-                self.errors, self.samples
+                "errors       {} of {} could not run: {verdict}\n",
+                self.errors,
+                count(self.samples as u64, "sample")
             );
             for e in &self.error_messages {
                 s += &format!("error        sample {e}\n");
@@ -245,12 +250,13 @@ impl Summary {
         let n = self.samples - self.errors;
         for c in &self.per_check {
             s += &format!(
-                "check        {:<28} P(fail) = {:.4} (95 % CI [{:.4}, {:.4}]), {} of {n} samples\n",
+                "check        {:<28} P(fail) = {:.4} (95 % CI [{:.4}, {:.4}]), {} of {}\n",
                 c.name,
                 c.failure_probability,
                 c.failure_probability_ci95[0],
                 c.failure_probability_ci95[1],
-                c.failures
+                c.failures,
+                count(n as u64, "sample")
             );
         }
         if let Some(q) = &self.tracking_error_max_m {
