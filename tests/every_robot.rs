@@ -6,14 +6,11 @@
 //! outputs sized by the robot's cables, determinism, no slack where the plan is verified on the
 //! ideal plant, the CSV's tensions equal to the JSON's extremes.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use taut_robot::sew::{classify, sew_map, SewClass};
-use taut_robot::Robot;
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use common::robots::{line_for, robots, scenario};
+use std::path::PathBuf;
+use std::process::{Command, Output};
 
 fn taut(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_taut"))
@@ -31,74 +28,6 @@ fn ok(out: &Output, what: &str) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn robots() -> Vec<(String, PathBuf, Robot)> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("assets/robots"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|p| {
-            let r = Robot::load(&p).unwrap();
-            (p.file_stem().unwrap().to_string_lossy().into_owned(), p, r)
-        })
-        .collect()
-}
-
-/// A line of 0.08 m from the feasible cell nearest the centroid of the static workspace.
-fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
-    let map = sew_map(r, 40, 40);
-    let feasible: Vec<_> = map
-        .points
-        .iter()
-        .filter(|p| p.class == SewClass::Feasible)
-        .collect();
-    let n = feasible.len() as f64;
-    let (cx, cy) = feasible
-        .iter()
-        .fold((0.0, 0.0), |(x, y), p| (x + p.x_m / n, y + p.y_m / n));
-    let s = feasible
-        .iter()
-        .min_by(|a, b| {
-            ((a.x_m - cx).powi(2) + (a.y_m - cy).powi(2))
-                .total_cmp(&((b.x_m - cx).powi(2) + (b.y_m - cy).powi(2)))
-        })
-        .unwrap();
-    for k in 0..8 {
-        let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
-        let e = [s.x_m + 0.08 * a.cos(), s.y_m + 0.08 * a.sin()];
-        let mid = nalgebra::Vector2::new(0.5 * (s.x_m + e[0]), 0.5 * (s.y_m + e[1]));
-        if classify(r, nalgebra::Vector2::from(e)).0 == SewClass::Feasible
-            && classify(r, mid).0 == SewClass::Feasible
-        {
-            return ([s.x_m, s.y_m], e);
-        }
-    }
-    panic!("{}: no line", r.params.name)
-}
-
-/// The scenario of `robot` in `dir` with `extra` tables appended. The TCP observer runs at 30 rad/s
-/// (as the library's realistic scenarios do): with the default 150 rad/s the loop is unstable on
-/// the realistic robot files' lightly damped cables (10 N s/m), which are in `assets/robots/` too.
-fn scenario(dir: &Path, name: &str, robot: &Path, r: &Robot, extra: &str) -> PathBuf {
-    let (a, b) = line_for(r);
-    let text = format!(
-        "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n\
-         [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n\
-         [controller]\nobserver_bandwidth_rad_per_s = 30.0\n{extra}",
-        robot.display(),
-        a[0],
-        a[1],
-        b[0],
-        b[1]
-    );
-    let p = dir.join(format!("{name}.toml"));
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 fn tmpdir(name: &str) -> PathBuf {
