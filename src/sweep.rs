@@ -41,6 +41,101 @@ impl From<ScenarioError> for SweepError {
     }
 }
 
+/// A numeric output of a sweep's run: its CSV column (`{stem}{suffix}`, or `{stem}{i}{suffix}`
+/// for each cable `i` from 1), what the figures call it, its unit there and the factor from the
+/// CSV's SI value to that unit. The CSV and the figures of `taut sweep` read this one list.
+#[derive(Debug, Clone, Copy)]
+pub struct Output {
+    pub stem: &'static str,
+    pub suffix: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
+    pub scale: f64,
+    pub per_cable: bool,
+    /// The value, or every cable's value.
+    pub values: fn(&RunSummary) -> Vec<f64>,
+}
+
+impl Output {
+    /// The CSV columns: one, or one per cable of `m`.
+    pub fn columns(&self, m: usize) -> Vec<String> {
+        if self.per_cable {
+            (1..=m)
+                .map(|i| format!("{}{i}{}", self.stem, self.suffix))
+                .collect()
+        } else {
+            vec![format!("{}{}", self.stem, self.suffix)]
+        }
+    }
+}
+
+/// The numeric outputs of a run, in the CSV's order.
+pub const OUTPUTS: [Output; 7] = [
+    Output {
+        stem: "tf",
+        suffix: "_s",
+        label: "plan duration tf",
+        unit: "s",
+        scale: 1.0,
+        per_cable: false,
+        values: |o| vec![o.tf_s],
+    },
+    Output {
+        stem: "tracking_error_max",
+        suffix: "_m",
+        label: "max tracking error",
+        unit: "mm",
+        scale: 1e3,
+        per_cable: false,
+        values: |o| vec![o.tracking_error_max_m],
+    },
+    Output {
+        stem: "tracking_error_rms",
+        suffix: "_m",
+        label: "rms tracking error",
+        unit: "mm",
+        scale: 1e3,
+        per_cable: false,
+        values: |o| vec![o.tracking_error_rms_m],
+    },
+    Output {
+        stem: "tension_min",
+        suffix: "_n",
+        label: "min tension",
+        unit: "N",
+        scale: 1.0,
+        per_cable: true,
+        values: |o| o.tension_min_n.clone(),
+    },
+    Output {
+        stem: "tension_max",
+        suffix: "_n",
+        label: "max tension",
+        unit: "N",
+        scale: 1.0,
+        per_cable: true,
+        values: |o| o.tension_max_n.clone(),
+    },
+    Output {
+        stem: "slack_events",
+        suffix: "",
+        label: "slack events",
+        unit: "count",
+        scale: 1.0,
+        per_cable: false,
+        values: |o| vec![o.slack_events.len() as f64],
+    },
+    Output {
+        stem: "torque_max",
+        suffix: "_nm",
+        label: "max motor torque",
+        unit: "N m",
+        scale: 1.0,
+        per_cable: true,
+        values: |o| o.torque_max_nm.clone(),
+    },
+];
+
 /// One run's row: its index in the design, its values and what it gave.
 #[derive(Debug, Clone)]
 pub struct SweepRow {
@@ -96,6 +191,11 @@ impl Sweep {
             })?;
         }
         Ok(sweep)
+    }
+
+    /// The scenario as the file says.
+    pub fn base(&self) -> &Scenario {
+        &self.edit.base
     }
 
     /// `key = value, ...` of one run.
@@ -171,20 +271,8 @@ impl Sweep {
         let mut cols = vec!["run".to_string()];
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         let m = self.edit.base.robot.cable_count();
-        cols.extend(
-            [
-                "passed",
-                "failed_checks",
-                "tf_s",
-                "tracking_error_max_m",
-                "tracking_error_rms_m",
-            ]
-            .map(String::from),
-        );
-        cols.extend((1..=m).map(|i| format!("tension_min{i}_n")));
-        cols.extend((1..=m).map(|i| format!("tension_max{i}_n")));
-        cols.push("slack_events".into());
-        cols.extend((1..=m).map(|i| format!("torque_max{i}_nm")));
+        cols.extend(["passed", "failed_checks"].map(String::from));
+        cols.extend(OUTPUTS.iter().flat_map(|o| o.columns(m)));
         cols.push("error".into());
         Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
     }
@@ -200,26 +288,15 @@ impl Sweep {
             }
             match &r.outcome {
                 Ok(o) => {
-                    line += &format!(
-                        ",{},{},{},{},{}",
-                        o.passed,
-                        failed_names(o).join(";"),
-                        o.tf_s,
-                        o.tracking_error_max_m,
-                        o.tracking_error_rms_m
-                    );
-                    for v in o.tension_min_n.iter().chain(&o.tension_max_n) {
-                        line += &format!(",{v}");
-                    }
-                    line += &format!(",{}", o.slack_events.len());
-                    for v in &o.torque_max_nm {
+                    line += &format!(",{},{}", o.passed, failed_names(o).join(";"));
+                    for v in OUTPUTS.iter().flat_map(|out| (out.values)(o)) {
                         line += &format!(",{v}");
                     }
                     line.push(',');
                 }
                 Err(e) => {
                     line += ",false";
-                    line += &",".repeat(4 + 3 * m + 2);
+                    line += &",".repeat(1 + OUTPUTS.iter().map(|o| o.columns(m).len()).sum::<usize>() + 1);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }
             }

@@ -75,11 +75,22 @@ pub(super) fn x_range(panels: &[Panel]) -> (f64, f64) {
             .iter()
             .flat_map(|s| s.points.iter().map(|q| q.0))
             .chain(p.bands.iter().flat_map(|b| b.points.iter().map(|q| q.0)))
+            .chain(p.dots.iter().flat_map(|d| d.points.iter().map(|q| q.0)))
     });
     let marks: Vec<Limit> = panels.iter().flat_map(|p| p.marks.iter().cloned()).collect();
-    let (x0, mut x1) = on_scale(&marks, extent(xs)).1.unwrap_or((0.0, 1.0));
+    let (mut x0, mut x1) = on_scale(&marks, extent(xs)).1.unwrap_or((0.0, 1.0));
     if x1 <= x0 {
-        x1 = x0 + x0.abs().max(1.0);
+        if panels.iter().any(|p| p.pad_x) {
+            // a single point in the middle
+            let half = 0.5 * x0.abs().max(1.0);
+            (x0, x1) = (x0 - half, x0 + half);
+        } else {
+            x1 = x0 + x0.abs().max(1.0);
+        }
+    }
+    if panels.iter().any(|p| p.pad_x) {
+        let pad = 0.04 * (x1 - x0);
+        (x0, x1) = (x0 - pad, x1 + pad);
     }
     (x0, x1)
 }
@@ -101,7 +112,8 @@ pub(super) fn y_range(p: &Panel) -> (f64, f64, Vec<&Limit>) {
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|q| q.1))
-        .chain(p.bands.iter().flat_map(|b| b.points.iter().map(|q| q.1)));
+        .chain(p.bands.iter().flat_map(|b| b.points.iter().map(|q| q.1)))
+        .chain(p.dots.iter().flat_map(|d| d.points.iter().map(|q| q.1)));
     let (shown, span) = on_scale(&p.limits, extent(data));
     let (lo, hi) = span.unwrap_or((0.0, 1.0));
     let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };

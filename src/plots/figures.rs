@@ -70,7 +70,7 @@ pub(super) fn with_cable_name(robot: &Robot, i: usize, short: String) -> String 
 }
 
 /// `cable N`, with the robot file's name where it says more than that.
-fn cable_label(robot: &Robot, i: usize) -> String {
+pub(super) fn cable_label(robot: &Robot, i: usize) -> String {
     with_cable_name(robot, i, format!("cable {}", i + 1))
 }
 

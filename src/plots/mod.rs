@@ -26,22 +26,25 @@
 //! The parts: `model.rs` what a figure holds, in data units; `axes.rs` the
 //! ranges, the off-scale rule and the ticks; `panels.rs` the layout of panels and legends;
 //! `svg.rs` the SVG text itself (numbers, polylines, title, small print); `figures.rs` and
-//! `sew.rs` the figures of a plan and a run. This file names the entry points.
+//! `sew.rs` the figures of a plan and a run; `sweep.rs` and `heatmap.rs` those of a sweep. This file names the entry points.
 //!
 //! [`limit_on_scale`]: taut_telemetry::layout::limit_on_scale
 
 mod axes;
 mod figures;
+mod heatmap;
 mod model;
 mod panels;
 mod sew;
 mod svg;
+mod sweep;
 
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
-pub use model::{Band, Figure, Limit, Panel, Series, Stroke};
+pub use model::{Band, Dots, Figure, Limit, Panel, Series, Stroke};
 pub use sew::sew_figure;
 pub use svg::{today, Rgb};
+pub use sweep::{key_label, key_unit, sweep_figures, FAILED, MAX_PLOTTED_RUNS, NOT_RUN};
 
 use taut_planner::Plan;
 use taut_robot::Robot;

@@ -46,6 +46,16 @@ pub struct Band {
     pub points: Vec<(f64, f64)>,
 }
 
+/// Markers at data points: filled dots (the runs of a sweep), or open rings drawn over them (the
+/// runs that failed their checks). Listed in the legend unless the name is empty.
+#[derive(Debug, Clone)]
+pub struct Dots {
+    pub name: String,
+    pub color: Rgb,
+    pub ring: bool,
+    pub points: Vec<(f64, f64)>,
+}
+
 /// How a reference line is stroked: colour, width (px) and SVG dash pattern (`None`: solid).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stroke {
@@ -88,10 +98,15 @@ pub struct Panel {
     pub y_label: String,
     pub bands: Vec<Band>,
     pub series: Vec<Series>,
+    /// Markers, drawn over the series.
+    pub dots: Vec<Dots>,
     /// Horizontal lines (a value of the y axis).
     pub limits: Vec<Limit>,
     /// Vertical lines (a value of the x axis, shared by every panel of the figure).
     pub marks: Vec<Limit>,
+    /// Widen the shared x axis by 4 % each side, so markers at its ends are drawn whole (discrete
+    /// points, such as the runs of a sweep; a time series ends at the axis).
+    pub pad_x: bool,
 }
 
 /// A figure: panels sharing the x axis.

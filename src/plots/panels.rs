@@ -3,7 +3,7 @@
 //! and label under the last panel, the small print at the bottom right.
 
 use super::axes::{label, marks_shown, nice_step, ticks, x_range, y_range};
-use super::model::{Band, Figure, Limit, Panel, Stroke};
+use super::model::{Band, Dots, Figure, Limit, Panel, Stroke};
 use super::svg::{
     esc, header, points_attr, r1, simplify, small_print, small_print_svg, text_w, title_svg, units_of, Rgb,
     AXIS, GRID, TITLE_H,
@@ -202,6 +202,16 @@ impl Figure {
                 sr.name.clone(),
             ));
         }
+        for d in p.dots.iter().filter(|d| !d.name.is_empty()) {
+            items.push((
+                if d.ring {
+                    Swatch::Ring(d.color)
+                } else {
+                    Swatch::Dot(d.color)
+                },
+                d.name.clone(),
+            ));
+        }
         let marks = marks_shown(p, (x0, x1));
         let entry = |l: &Limit, shown: &[&Limit], swatch: Swatch| {
             if shown.iter().any(|m| std::ptr::eq(*m, l)) {
@@ -321,6 +331,9 @@ impl Figure {
                 dash_attr(sr.dashed.then_some(SERIES_DASH))
             );
         }
+        for d in &p.dots {
+            s.push_str(&dots_svg(d, &px, &py));
+        }
         s.push_str("</g>\n");
         let _ = writeln!(
             s,
@@ -356,6 +369,26 @@ fn rule(class: &str, l: &Limit, a: (f64, f64), b: (f64, f64)) -> String {
         l.stroke.width,
         dash_attr(l.stroke.dash)
     )
+}
+
+/// The markers of `d`, each a `circle` of class `dot` with its data coordinates.
+fn dots_svg(d: &Dots, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> f64) -> String {
+    let mut s = String::new();
+    for &(x, y) in d.points.iter().filter(|q| q.0.is_finite() && q.1.is_finite()) {
+        let paint = if d.ring {
+            format!(r#"r="6" fill="none" stroke="{}" stroke-width="2""#, d.color.hex())
+        } else {
+            format!(r#"r="3.5" fill="{}""#, d.color.hex())
+        };
+        let _ = writeln!(
+            s,
+            r#"<circle class="dot" data-name="{}" data-x="{x}" data-y="{y}" cx="{}" cy="{}" {paint}/>"#,
+            esc(&d.name),
+            r1(px(x)),
+            r1(py(y))
+        );
+    }
+    s
 }
 
 /// The band of `b`: per pixel column the minimum and maximum of its values, as one polygon.
