@@ -15,6 +15,9 @@ use std::time::Duration;
 
 const LIMIT: Duration = Duration::from_secs(300);
 
+/// The key paths of one output, and the paths of its empty arrays.
+type KeySets = (BTreeSet<String>, BTreeSet<String>);
+
 /// The key paths of `v` (`a`, `a.b`, `a[].c`), and the paths of its empty arrays.
 fn paths(v: &serde_json::Value, at: &str, keys: &mut BTreeSet<String>, empty: &mut BTreeSet<String>) {
     match v {
@@ -64,7 +67,7 @@ fn json_of(cmd: &mut std::process::Command, what: &str) -> serde_json::Value {
 #[test]
 fn every_robot_prints_the_same_json_keys_for_every_command() {
     // command -> robot -> (keys, empty arrays)
-    let mut seen: BTreeMap<&str, BTreeMap<String, (BTreeSet<String>, BTreeSet<String>)>> = BTreeMap::new();
+    let mut seen: BTreeMap<&str, BTreeMap<String, KeySets>> = BTreeMap::new();
     let robots = robots();
     assert!(robots.len() >= 8, "{} robot files", robots.len());
     for (name, file, r) in &robots {
