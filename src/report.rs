@@ -71,8 +71,8 @@ impl PlanSummary {
         }
     }
 
-    /// The readable summary of `taut plan`.
-    pub fn text(&self) -> String {
+    /// The readable summary of `taut plan`; cables are named by `cable(i)` (from 0).
+    pub fn text(&self, cable: impl Fn(usize) -> String) -> String {
         let u = &self.path_unit;
         let mut s = String::new();
         s += &format!("scenario     {}\n", self.scenario);
@@ -122,8 +122,8 @@ impl PlanSummary {
         }
         for i in 0..self.tension_min_n.len() {
             s += &format!(
-                "cable {:<6} tension {:8.3} .. {:8.3} N\n",
-                i + 1,
+                "{:<12} tension {:8.3} .. {:8.3} N\n",
+                cable(i),
                 self.tension_min_n[i],
                 self.tension_max_n[i]
             );

@@ -110,3 +110,30 @@ fn a_count_of_one_is_singular() {
     assert_eq!(code, Some(0), "{text}");
     assert_eq!(line(&text, "result "), "result       PASS (1 of 1 check passed)");
 }
+
+#[test]
+fn the_robot_files_cable_names_are_used_in_plan_and_run() {
+    let d = tmpdir("text", "names");
+    let (s, r) = t1_in(&d, "");
+    let robot =
+        std::fs::read_to_string(&r)
+            .unwrap()
+            .replacen("name = \"cable 1\"", "name = \"left winch\"", 1);
+    std::fs::write(&r, robot).unwrap();
+    let (code, plan) = stdout_of(taut().arg("plan").arg(&s));
+    assert_eq!(code, Some(0), "{plan}");
+    assert!(
+        line(&plan, "cable 1 ").starts_with("cable 1 (left winch) tension "),
+        "{plan}"
+    );
+    assert!(
+        line(&plan, "cable 2 ").starts_with("cable 2      tension "),
+        "{plan}"
+    );
+    let (code, run) = stdout_of(taut().arg("run").arg(&s));
+    assert_eq!(code, Some(0), "{run}");
+    assert!(
+        line(&run, "cable 1 ").starts_with("cable 1 (left winch) tension "),
+        "{run}"
+    );
+}

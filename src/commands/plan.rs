@@ -113,7 +113,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
-        print!("{}", summary.text());
+        print!("{}", summary.text(|i| crate::run::cable_label(&sc, i)));
     }
     Ok(ExitCode::SUCCESS)
 }
