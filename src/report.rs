@@ -71,14 +71,20 @@ impl PlanSummary {
         }
     }
 
-    /// The readable summary of `taut plan`.
-    pub fn text(&self) -> String {
+    /// The readable summary of `taut plan`; cables are named by `cable(i)` (from 0).
+    pub fn text(&self, cable: impl Fn(usize) -> String) -> String {
         let u = &self.path_unit;
         let mut s = String::new();
         s += &format!("scenario     {}\n", self.scenario);
+        // the length along the path in its own unit, and in metres when that unit is not metres
+        let metres = if u == "m" {
+            String::new()
+        } else {
+            format!(" ({:.4} m)", self.path_length_m)
+        };
         s += &format!(
-            "path         {} of {:.4} {u} ({:.4} m), {} grid points\n",
-            self.path_kind, self.path_length, self.path_length_m, self.grid_points
+            "path         {} of {:.4} {u}{metres}, {} grid points\n",
+            self.path_kind, self.path_length, self.grid_points
         );
         s += &format!("timing       {}", self.timing);
         if let Some(r) = self.quintic_rule.filter(|r| r.rule != QuinticRule::Eq10) {
@@ -116,20 +122,20 @@ impl PlanSummary {
         }
         for i in 0..self.tension_min_n.len() {
             s += &format!(
-                "cable {:<6} tension {:8.3} .. {:8.3} N\n",
-                i + 1,
+                "{:<12} tension {:8.3} .. {:8.3} N\n",
+                cable(i),
                 self.tension_min_n[i],
                 self.tension_max_n[i]
             );
         }
         s += &format!(
-            "verified     {} ({} samples, bounds [{}, {}] N)\n",
+            "verified     {} ({}, bounds [{}, {}] N)\n",
             if self.verified {
                 "yes"
             } else {
                 "NO: the plan breaks the tension bounds"
             },
-            self.verification_samples,
+            crate::message::count(self.verification_samples as u64, "sample"),
             self.tension_bounds_n[0],
             self.tension_bounds_n[1]
         );
