@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod compare;
+pub mod identify;
 pub mod init;
 pub mod plan;
 pub mod run;

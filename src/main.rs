@@ -5,7 +5,7 @@
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use taut::commands::{check, compare, init, plan, run, sew, sweep};
+use taut::commands::{check, compare, identify, init, plan, run, sew, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +36,9 @@ enum Command {
     Robust(taut::robust::command::Args),
     /// Map the static equilibrium workspace of a robot over its base polygon.
     Sew(sew::Args),
+    /// Fit a robot's payload mass and drive parameters (inertia, viscous and Coulomb friction) to a
+    /// rig log by least squares, with standard errors; say what the log could not identify.
+    Identify(identify::Args),
     /// Write a commented starting robot file or scenario file (never over an existing file).
     Init(init::Args),
 }
@@ -60,6 +63,7 @@ fn main() -> ExitCode {
         Command::Robust(_) => "robust",
         Command::Sew(_) => "sew",
         Command::Init(_) => "init",
+        Command::Identify(_) => "identify",
     });
     let result = match cli.command {
         Command::Plan(a) => plan::run(a),
@@ -69,6 +73,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => sweep::run(a),
         Command::Sew(a) => sew::run(a),
         Command::Init(a) => init::run(a),
+        Command::Identify(a) => identify::run(a),
         Command::Robust(a) => taut::robust::command::run(a),
     };
     result.unwrap_or_else(|e| {

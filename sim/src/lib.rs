@@ -67,6 +67,7 @@ pub mod encoder;
 pub mod error;
 pub mod friction;
 pub mod guide;
+pub mod identify;
 pub mod locate;
 pub mod modes;
 pub mod observer;

@@ -57,6 +57,11 @@ pub struct TickSample {
     pub friction_torque_nm: Vec<f64>,
     /// Wrap angle of each cable on its guide pulley, rad (0 for a point exit).
     pub wrap_angle_rad: Vec<f64>,
+    /// What each motor encoder's counter holds, counts since homing (the reading the controller
+    /// got at `time_s`, noise and quantisation included; whole numbers unless `quantise = false`).
+    pub motor_encoder_counts: Vec<f64>,
+    /// The link encoders' counters (`phi1`, `phi2r`), counts since homing (`None`: no arm).
+    pub link_encoder_counts: Option<[f64; 2]>,
 }
 
 impl TickSample {

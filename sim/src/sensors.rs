@@ -154,6 +154,31 @@ impl Sensors {
         }
     }
 
+    /// What each encoder's counter holds for the reading `meas` of [`Sensors::read_into`]: the
+    /// counts since homing, `(q_hat - q_home) / res` (a whole number of counts when the encoders
+    /// quantise; the fractional count with `quantise = false`). Motor encoders in cable order into
+    /// `motor`; the link encoders (`phi1`, `phi2r`) where the robot has an arm.
+    pub fn counts_into(&self, meas: &Measurement, motor: &mut Vec<f64>, link: &mut Option<[f64; 2]>) {
+        let count = |e: &Encoder, q: f64| {
+            let c = (q - e.home_rad) / e.res_rad;
+            // `+ 0.0` turns a negative zero into zero
+            (if self.quantise == Quantise::Off { c } else { c.round() }) + 0.0
+        };
+        motor.resize(self.motors.len(), 0.0);
+        for ((c, e), &q) in motor.iter_mut().zip(&self.motors).zip(&meas.pulley_angle_rad) {
+            *c = count(e, q);
+        }
+        *link = match (&self.link, meas.link) {
+            (Some(l), Some(r)) => Some([count(&l[0], r.phi1_rad), count(&l[1], r.phi2r_rad)]),
+            _ => None,
+        };
+    }
+
+    /// Counts per revolution of the motor encoders, in cable order.
+    pub fn motor_counts_per_rev(&self) -> Vec<f64> {
+        self.motors.iter().map(|e| TAU / e.res_rad).collect()
+    }
+
     /// Read every encoder.
     pub fn read(&mut self, s: &TrueState) -> Measurement {
         let mut m = Measurement::default();

@@ -7,6 +7,7 @@ use crate::scenario::ScenarioError;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use taut_sim::identify::RigLogWriter;
 use taut_sim::{MemoryRecorder, Recorder};
 use taut_telemetry::{RerunRecorder, Sink};
 
@@ -20,6 +21,10 @@ pub struct Args {
     /// Write one row per control tick to FILE.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Write the rig log to FILE: what a real machine records (time, applied motor torques,
+    /// encoder counts; no true tensions or positions), the input of `taut identify`.
+    #[arg(long, value_name = "FILE")]
+    rig_log: Option<PathBuf>,
     /// Write SVG figures (envelopes, displacements, velocities, errors, tensions, torques, SEW) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -63,6 +68,7 @@ impl Args {
             out.scenario(p);
         }
         let csv = self.csv.as_deref().map(|p| out.file("--csv", p)).transpose()?;
+        let rig_log = self.rig_log.as_deref().map(|p| out.file("--rig-log", p)).transpose()?;
         let rrd = self.rrd.as_deref().map(|p| out.file("--rrd", p)).transpose()?;
         if let Some(id) = rrd {
             // the recorder writes `.NAME.PID.partial` beside the path it is given, then renames
@@ -74,7 +80,13 @@ impl Args {
             );
         }
         let plots = self.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
-        Ok(Staged { out, csv, rrd, plots })
+        Ok(Staged {
+            out,
+            csv,
+            rig_log,
+            rrd,
+            plots,
+        })
     }
 }
 
@@ -82,6 +94,7 @@ impl Args {
 struct Staged {
     out: Outputs,
     csv: Option<FileId>,
+    rig_log: Option<FileId>,
     rrd: Option<FileId>,
     plots: Option<DirId>,
 }
@@ -129,6 +142,13 @@ pub fn run(a: Args) -> Result<ExitCode> {
         ),
         None => None,
     };
+    let mut rig_log = match staged.rig_log {
+        Some(id) => Some(RigLogWriter::new(
+            std::io::BufWriter::new(staged.out.open(id)?),
+            &sc.plant,
+        )),
+        None => None,
+    };
     let mut rerun = match a.sink(staged.rrd_tmp().as_deref()) {
         Some(s) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, &plan)?),
         None => None,
@@ -139,6 +159,9 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     if let Some(c) = csv.as_mut() {
         tee.recorders.push(c);
+    }
+    if let Some(r) = rig_log.as_mut() {
+        tee.recorders.push(r);
     }
     if let Some(r) = rerun.as_mut() {
         tee.recorders.push(r as &mut dyn Recorder);
@@ -159,7 +182,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     };
     if let Some(when) = interrupted_at {
         // the recorders go first (a Rerun file's temporary is removed), then the staged outputs
-        drop((rerun, csv, staged));
+        drop((rerun, csv, rig_log, staged));
         return Ok(crate::interrupt::report(&format!(
             "{}: interrupted ({}) {when}; nothing written",
             sc.file,
@@ -173,6 +196,10 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     if let (Some(c), Some(id)) = (csv, staged.csv) {
         c.finish_file()
+            .with_context(|| format!("writing {}", staged.out.shown(id).display()))?;
+    }
+    if let (Some(r), Some(id)) = (rig_log, staged.rig_log) {
+        r.finish_file()
             .with_context(|| format!("writing {}", staged.out.shown(id).display()))?;
     }
     if let Some(dir) = staged.plots {

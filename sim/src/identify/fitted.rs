@@ -1,0 +1,58 @@
+//! The fitted robot file: the given one with the identified values replaced (`payload.mass_kg`,
+//! and per cable `pulley_inertia_kgm2`, `pulley_damping_nms`, `drive_coulomb_friction_nm`, set in
+//! each `[[cables]]` table, where they override `[cable_defaults]`). Parameters the log did not
+//! identify keep the given value. The file is re-serialised (comments are not kept) under a
+//! comment naming the log and listing what was replaced.
+
+use super::Fit;
+
+/// The fitted robot file's text, from the given file's `text`; `source` names the log.
+pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, String> {
+    let mut doc: toml::Table = toml::from_str(text).map_err(|e| format!("the robot file does not parse: {e}"))?;
+    let mut replaced = Vec::new();
+    for e in fit.estimates.iter().filter(|e| e.identified && e.given.is_finite()) {
+        let v = toml::Value::Float(e.value);
+        if e.key == "payload.mass_kg" {
+            let p = doc
+                .entry("payload")
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let Some(t) = p.as_table_mut() {
+                t.insert("mass_kg".into(), v);
+                replaced.push(e.key.clone());
+            }
+            continue;
+        }
+        let Some((i, key)) = e
+            .key
+            .strip_prefix("cables[")
+            .and_then(|r| r.split_once("]."))
+            .and_then(|(i, k)| i.parse::<usize>().ok().map(|i| (i, k)))
+        else {
+            continue;
+        };
+        let cable = doc
+            .get_mut("cables")
+            .and_then(|c| c.as_array_mut())
+            .and_then(|c| c.get_mut(i))
+            .and_then(|c| c.as_table_mut())
+            .ok_or_else(|| format!("the robot file has no cables[{i}] table"))?;
+        cable.insert(key.to_string(), v);
+        replaced.push(e.key.clone());
+    }
+    let body = toml::to_string(&doc).map_err(|e| format!("cannot write the fitted file: {e}"))?;
+    let mut head = format!(
+        "# Fitted by `taut identify` from {source}: {} replaced by their estimates ({}).\n",
+        replaced.len(),
+        replaced.join(", ")
+    );
+    let kept: Vec<&str> = fit
+        .estimates
+        .iter()
+        .filter(|e| !e.identified && e.given.is_finite())
+        .map(|e| e.key.as_str())
+        .collect();
+    if !kept.is_empty() {
+        head.push_str(&format!("# Not identified, kept as given: {}.\n", kept.join(", ")));
+    }
+    Ok(head + &body)
+}

@@ -1,0 +1,111 @@
+//! Linear least squares with standard errors and a rank test: `min |A theta - b|`.
+//!
+//! The columns are scaled to unit norm (`A = A_s D`), `A_s = U S V^T` (thin SVD). Singular values
+//! below `RANK_TOL s_max` are dropped: the log cannot tell those combinations of parameters
+//! apart. A parameter with a share above `NULL_SHARE` of its scaled coordinate in the dropped
+//! directions (`sum_null V_jk^2`) is collinear with others and gets no estimate. The rest:
+//! `theta = D^-1 sum_kept v_k (u_k . b) / s_k`, `sigma^2 = |b - A theta|^2 / (rows - rank)`,
+//! `cov = sigma^2 D^-1 (sum_kept v_k v_k^T / s_k^2) D^-1` (the `sigma^2 (A^T A)^-1` of the full
+//! rank case), standard error `sqrt(cov_jj)`.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Relative singular value below which a direction is not identifiable.
+pub const RANK_TOL: f64 = 1e-8;
+/// Share of a parameter in the dropped directions above which it is collinear.
+pub const NULL_SHARE: f64 = 1e-2;
+
+/// The solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Estimates (`NaN` for a collinear parameter).
+    pub theta: Vec<f64>,
+    /// Standard errors (`NaN` for a collinear parameter).
+    pub se: Vec<f64>,
+    /// Collinear (in the dropped directions)?
+    pub collinear: Vec<bool>,
+    /// The numerical rank.
+    pub rank: usize,
+    /// `s_max / s_min` of the scaled columns over the kept directions.
+    pub condition: f64,
+    /// Root mean square residual.
+    pub residual_rms: f64,
+}
+
+/// Solve; `a` has more rows than columns (checked by the caller).
+pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
+    let (rows, p) = a.shape();
+    let d: Vec<f64> = (0..p).map(|j| a.column(j).norm().max(f64::MIN_POSITIVE)).collect();
+    let mut a_s = a.clone();
+    for (j, dj) in d.iter().enumerate() {
+        a_s.column_mut(j).scale_mut(1.0 / dj);
+    }
+    let svd = a_s.svd(true, true);
+    let (u, vt) = (svd.u.expect("asked for U"), svd.v_t.expect("asked for V^T"));
+    let s = &svd.singular_values;
+    let s_max = s.max();
+    let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] > RANK_TOL * s_max).collect();
+    let null_share: Vec<f64> = (0..p)
+        .map(|j| (0..s.len()).filter(|k| !kept.contains(k)).map(|k| vt[(k, j)].powi(2)).sum())
+        .collect();
+    let mut theta_s = DVector::zeros(p);
+    for &k in &kept {
+        let c = u.column(k).dot(b) / s[k];
+        theta_s += vt.row(k).transpose() * c;
+    }
+    let theta: Vec<f64> = (0..p).map(|j| theta_s[j] / d[j]).collect();
+    let r = b - a * DVector::from_column_slice(&theta);
+    let dof = rows.saturating_sub(kept.len()).max(1);
+    let sigma2 = r.norm_squared() / dof as f64;
+    let se: Vec<f64> = (0..p)
+        .map(|j| {
+            let v: f64 = kept.iter().map(|&k| (vt[(k, j)] / s[k]).powi(2)).sum();
+            (sigma2 * v).sqrt() / d[j]
+        })
+        .collect();
+    let collinear: Vec<bool> = null_share.iter().map(|&x| x > NULL_SHARE).collect();
+    let nan_if = |v: &[f64]| -> Vec<f64> {
+        v.iter().zip(&collinear).map(|(&x, &c)| if c { f64::NAN } else { x }).collect()
+    };
+    let s_min = kept.iter().map(|&k| s[k]).fold(f64::INFINITY, f64::min);
+    Solution {
+        theta: nan_if(&theta),
+        se: nan_if(&se),
+        collinear,
+        rank: kept.len(),
+        condition: s_max / s_min,
+        residual_rms: (r.norm_squared() / rows.max(1) as f64).sqrt(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_data_are_recovered_and_a_duplicate_column_is_collinear() {
+        let rows = 50;
+        let a = DMatrix::from_fn(rows, 3, |i, j| {
+            let x = i as f64 / 7.0;
+            [1.0, x.sin(), 2.0][j]
+        });
+        // columns 0 and 2 are parallel: only their sum is identifiable
+        let b = DVector::from_fn(rows, |i, _| 3.0 * (i as f64 / 7.0).sin() + 1.0);
+        let s = solve(&a, &b);
+        assert_eq!(s.rank, 2);
+        assert!(s.collinear[0] && s.collinear[2] && !s.collinear[1]);
+        assert!((s.theta[1] - 3.0).abs() < 1e-12, "{:?}", s.theta);
+        // full rank: the classic (A^T A)^-1 A^T b and its standard errors
+        let a = DMatrix::from_fn(rows, 2, |i, j| [1.0, i as f64][j]);
+        let b = DVector::from_fn(rows, |i, _| 2.0 + 0.5 * i as f64 + if i % 2 == 0 { 0.1 } else { -0.1 });
+        let s = solve(&a, &b);
+        let ata_inv = (a.transpose() * &a).try_inverse().unwrap();
+        let th = &ata_inv * a.transpose() * &b;
+        let r = &b - &a * &th;
+        let sig2 = r.norm_squared() / (rows - 2) as f64;
+        for j in 0..2 {
+            assert!((s.theta[j] - th[j]).abs() < 1e-10);
+            assert!((s.se[j] - (sig2 * ata_inv[(j, j)]).sqrt()).abs() < 1e-10 * s.se[j].max(1e-3));
+        }
+    }
+}
