@@ -36,7 +36,8 @@
 //!
 //! **What is not identified.** A parameter whose column the log cannot tell from the others
 //! (e.g. `Fc_i` without a speed reversal of drive `i`: its column is then the offset's) or whose
-//! estimate is within three standard errors of zero is reported as unidentified with the reason.
+//! estimate is within three standard errors of zero, or negative for a mass, inertia or friction,
+//! is reported as unidentified with the reason.
 //! Stiction (its rows are dropped) and cable damping (the rigid force balance does not contain
 //! the cables' constitutive law) are never in the regressor and are always reported so.
 
@@ -325,6 +326,8 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
             } else {
                 "collinear with other parameters: the motion does not excite it".to_string()
             }
+        } else if value < 0.0 && !(j > 0 && (j - 1) % DRIVE_KEYS.len() == 3) {
+            format!("negative ({value:.3e} +- {se:.1e}): a mass, inertia or friction cannot be; the log does not determine it")
         } else if value.abs() <= 3.0 * se {
             format!("within three standard errors of zero ({value:.3e} +- {se:.1e}): the motion does not excite it above the noise and model mismatch")
         } else {
