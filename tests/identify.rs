@@ -70,14 +70,21 @@ fn a_log_generated_from_the_drive_equation_is_recovered_exactly() {
         let fc: Vec<f64> = (0..m).map(|i| 0.04 + 0.01 * i as f64).collect();
         let off: Vec<f64> = (0..m).map(|i| 0.01 * i as f64 - 0.005).collect();
         let truth_robot = robot.with_payload_mass(mass);
-        let centre = if robot.arm().is_some() { Vector2::new(0.1, -0.3) } else { Vector2::new(0.0, -0.1) };
+        let centre = if robot.arm().is_some() {
+            Vector2::new(0.1, -0.3)
+        } else {
+            Vector2::new(0.0, -0.1)
+        };
         let samples: Vec<Sample> = (0..400)
             .map(|k| {
                 let t = 0.01 * k as f64;
                 let (w1, w2) = (3.1, 4.7);
                 let x = centre + Vector2::new(0.1 * (w1 * t).sin(), 0.08 * (w2 * t + 0.4).sin());
                 let xd = Vector2::new(0.1 * w1 * (w1 * t).cos(), 0.08 * w2 * (w2 * t + 0.4).cos());
-                let xdd = Vector2::new(-0.1 * w1 * w1 * (w1 * t).sin(), -0.08 * w2 * w2 * (w2 * t + 0.4).sin());
+                let xdd = Vector2::new(
+                    -0.1 * w1 * w1 * (w1 * t).sin(),
+                    -0.08 * w2 * w2 * (w2 * t + 0.4).sin(),
+                );
                 let d = truth_robot.dynamics(x).unwrap();
                 // any tensions with W T = the required wrench: the minimum-norm ones plus an
                 // internal-force share along the null space for a redundant robot
@@ -97,8 +104,9 @@ fn a_log_generated_from_the_drive_equation_is_recovered_exactly() {
                     let betadd = (u.dot(&xdd) + (u.dot(&xd).powi(2) - xd.norm_squared()) / l) / r;
                     s.betad_radps.push(betad);
                     s.betadd_radps2.push(betadd);
-                    s.torque_nm
-                        .push(j[i] * betadd + cv[i] * betad + fc[i] * betad.signum() + off[i] + r * tension[i]);
+                    s.torque_nm.push(
+                        j[i] * betadd + cv[i] * betad + fc[i] * betad.signum() + off[i] + r * tension[i],
+                    );
                 }
                 s
             })
@@ -113,7 +121,11 @@ fn a_log_generated_from_the_drive_equation_is_recovered_exactly() {
         }
         for (key, v) in want {
             let e = f.get(&key).unwrap();
-            assert!((e.value - v).abs() <= 1e-9 * v.abs(), "{file} {key}: {} vs {v}", e.value);
+            assert!(
+                (e.value - v).abs() <= 1e-9 * v.abs(),
+                "{file} {key}: {} vs {v}",
+                e.value
+            );
         }
         assert!(f.residual_rms_n < 1e-9, "{file}: {}", f.residual_rms_n);
     }
@@ -128,13 +140,26 @@ fn the_three_cable_realistic_plant_is_recovered_within_three_standard_errors() {
     // is what is fitted, and the cables' elastic stretch in the position (0.1 mm)
     within(&f, "payload.mass_kg", p.payload.mass_kg, 0.0);
     for (i, c) in p.cables.iter().enumerate() {
-        within(&f, &format!("cables[{i}].pulley_inertia_kgm2"), c.pulley_inertia_kgm2, 0.0);
-        within(&f, &format!("cables[{i}].drive_coulomb_friction_nm"), c.drive_coulomb_friction_nm, 0.0);
+        within(
+            &f,
+            &format!("cables[{i}].pulley_inertia_kgm2"),
+            c.pulley_inertia_kgm2,
+            0.0,
+        );
+        within(
+            &f,
+            &format!("cables[{i}].drive_coulomb_friction_nm"),
+            c.drive_coulomb_friction_nm,
+            0.0,
+        );
         // 0.4e-4 N m s gives 1e-3 N m at the fastest: below the noise, reported so
         let cv = f.get(&format!("cables[{i}].pulley_damping_nms")).unwrap();
         assert!(!cv.identified && (cv.value - c.pulley_damping_nms).abs() <= 3.0 * cv.standard_error);
     }
-    assert!(f.not_in_model.iter().any(|(k, _)| k == "cables[0].drive_stiction_nm"));
+    assert!(f
+        .not_in_model
+        .iter()
+        .any(|(k, _)| k == "cables[0].drive_stiction_nm"));
 }
 
 /// Guide losses add to the drive friction: across a guide of efficiency `eta` the drive-side
@@ -169,7 +194,12 @@ fn the_paper_machine_without_guide_geometry_is_recovered() {
     let p = &sc.plant.params;
     within(&f, "payload.mass_kg", p.payload.mass_kg, 0.0);
     for (i, c) in p.cables.iter().enumerate() {
-        within(&f, &format!("cables[{i}].pulley_inertia_kgm2"), c.pulley_inertia_kgm2, 0.0);
+        within(
+            &f,
+            &format!("cables[{i}].pulley_inertia_kgm2"),
+            c.pulley_inertia_kgm2,
+            0.0,
+        );
     }
     coulomb_with_guide_losses(&f, &sc, &t_max);
 }
@@ -185,20 +215,31 @@ fn the_realistic_paper_machine_is_identified_with_the_guide_geometry_as_its_bias
     let p = &sc.plant.params;
     within(&f, "payload.mass_kg", p.payload.mass_kg, 0.08 * p.payload.mass_kg);
     for (i, c) in p.cables.iter().enumerate() {
-        within(&f, &format!("cables[{i}].pulley_inertia_kgm2"), c.pulley_inertia_kgm2, 0.25 * c.pulley_inertia_kgm2);
+        within(
+            &f,
+            &format!("cables[{i}].pulley_inertia_kgm2"),
+            c.pulley_inertia_kgm2,
+            0.25 * c.pulley_inertia_kgm2,
+        );
     }
     coulomb_with_guide_losses(&f, &sc, &t_max);
     // the fitted file reads back with the fitted values
     let text = std::fs::read_to_string(root("assets/robots/padova_2cable.toml")).unwrap();
     let fitted = taut_sim::identify::fitted::fitted_robot_toml(&text, &f, "test").unwrap();
     let back = Robot::from_toml_str(&fitted, "fitted").unwrap();
-    assert_eq!(back.params.payload.mass_kg, f.get("payload.mass_kg").unwrap().value);
+    assert_eq!(
+        back.params.payload.mass_kg,
+        f.get("payload.mass_kg").unwrap().value
+    );
     assert_eq!(
         back.params.cables[1].drive_coulomb_friction_nm,
         f.get("cables[1].drive_coulomb_friction_nm").unwrap().value
     );
     // what was not identified keeps the given value
-    assert_eq!(back.params.cables[0].pulley_damping_nms, sc.robot.params.cables[0].pulley_damping_nms);
+    assert_eq!(
+        back.params.cables[0].pulley_damping_nms,
+        sc.robot.params.cables[0].pulley_damping_nms
+    );
 }
 
 #[test]

@@ -9,7 +9,13 @@ use common::{root, snapshot, stderr, taut, tmpdir};
 fn log_in(dir: &std::path::Path) -> std::path::PathBuf {
     let log = dir.join("pm3.csv");
     let sc = root().join("scenarios/identification_point_mass_3cable.toml");
-    let out = taut().arg("run").arg(&sc).arg("--rig-log").arg(&log).output().unwrap();
+    let out = taut()
+        .arg("run")
+        .arg(&sc)
+        .arg("--rig-log")
+        .arg(&log)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     log
 }
@@ -56,11 +62,24 @@ fn the_rig_log_has_only_sensor_columns_and_identify_writes_a_readable_robot_file
     let back = taut_robot::Robot::load(&fitted).unwrap();
     assert_eq!(back.params.payload.mass_kg, mass);
     // the fitted file is a robot file every command takes
-    let out = taut().arg("sew").arg(&fitted).args(["--nx", "4", "--ny", "4"]).output().unwrap();
+    let out = taut()
+        .arg("sew")
+        .arg(&fitted)
+        .args(["--nx", "4", "--ny", "4"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // never over an input
     let before = snapshot(&dir);
-    let out = taut().arg("identify").arg(&log).arg("--robot").arg(&robot).arg("--out").arg(&log).output().unwrap();
+    let out = taut()
+        .arg("identify")
+        .arg(&log)
+        .arg("--robot")
+        .arg(&robot)
+        .arg("--out")
+        .arg(&log)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(snapshot(&dir), before);
     std::fs::remove_dir_all(&dir).ok();
@@ -80,23 +99,64 @@ fn bad_logs_are_refused_with_exit_2_and_a_reason() {
         l.join("\n")
     };
     let cases: Vec<(&str, String, &std::path::Path, &str)> = vec![
-        ("missing_column", text.replace("motor_encoder2_counts", "encoder2"), &robot3, "missing column `motor_encoder2_counts`"),
-        ("time_backwards", swap_rows, &robot3, "time must increase strictly"),
-        ("too_short", lines[..header_at + 300].join("\n"), &robot3, "too short"),
-        ("not_a_number", text.replacen(",0,0,0\n", ",0,x,0\n", 1), &robot3, "is not a finite number"),
-        ("no_counts_per_rev", text.replace("# motor_encoder_counts_per_rev", "# motor_counts"), &robot3, "motor_encoder_counts_per_rev"),
+        (
+            "missing_column",
+            text.replace("motor_encoder2_counts", "encoder2"),
+            &robot3,
+            "missing column `motor_encoder2_counts`",
+        ),
+        (
+            "time_backwards",
+            swap_rows,
+            &robot3,
+            "time must increase strictly",
+        ),
+        (
+            "too_short",
+            lines[..header_at + 300].join("\n"),
+            &robot3,
+            "too short",
+        ),
+        (
+            "not_a_number",
+            text.replacen(",0,0,0\n", ",0,x,0\n", 1),
+            &robot3,
+            "is not a finite number",
+        ),
+        (
+            "no_counts_per_rev",
+            text.replace("# motor_encoder_counts_per_rev", "# motor_counts"),
+            &robot3,
+            "motor_encoder_counts_per_rev",
+        ),
     ];
     let four = root().join("assets/robots/point_mass_4cable.toml");
     let mut cases = cases;
-    cases.push(("wrong_cable_count", text.clone(), &four, "expected 4 (one per cable of the robot)"));
+    cases.push((
+        "wrong_cable_count",
+        text.clone(),
+        &four,
+        "expected 4 (one per cable of the robot)",
+    ));
     for (name, body, robot, why) in cases {
         let bad = dir.join(format!("{name}.csv"));
         std::fs::write(&bad, body).unwrap();
         let fitted = dir.join(format!("{name}.toml"));
-        let out = taut().arg("identify").arg(&bad).arg("--robot").arg(robot).arg("--out").arg(&fitted).output().unwrap();
+        let out = taut()
+            .arg("identify")
+            .arg(&bad)
+            .arg("--robot")
+            .arg(robot)
+            .arg("--out")
+            .arg(&fitted)
+            .output()
+            .unwrap();
         let e = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{name}: {e}");
-        assert!(e.contains(why) && e.contains(&format!("{name}.csv")), "{name}: {e}");
+        assert!(
+            e.contains(why) && e.contains(&format!("{name}.csv")),
+            "{name}: {e}"
+        );
         assert!(!fitted.exists(), "{name}: nothing written");
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -173,7 +173,11 @@ pub fn simulate_plant(
             *mx = mx.max(u.abs());
         }
         fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
-        sensors.counts_into(&meas, &mut sample.motor_encoder_counts, &mut sample.link_encoder_counts);
+        sensors.counts_into(
+            &meas,
+            &mut sample.motor_encoder_counts,
+            &mut sample.link_encoder_counts,
+        );
         recorder.tick(&sample);
         if recorder.stop_requested() {
             return Err(SimError::Interrupted { time_s: s.time_s });

@@ -162,7 +162,11 @@ impl Sensors {
         let count = |e: &Encoder, q: f64| {
             let c = (q - e.home_rad) / e.res_rad;
             // `+ 0.0` turns a negative zero into zero
-            (if self.quantise == Quantise::Off { c } else { c.round() }) + 0.0
+            (if self.quantise == Quantise::Off {
+                c
+            } else {
+                c.round()
+            }) + 0.0
         };
         motor.resize(self.motors.len(), 0.0);
         for ((c, e), &q) in motor.iter_mut().zip(&self.motors).zip(&meas.pulley_angle_rad) {

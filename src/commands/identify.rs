@@ -50,7 +50,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let log_text = crate::input::read_text(&a.log, MAX_LOG_BYTES)
         .map_err(|e| anyhow!("{}: cannot read: {e}", a.log.display()))?;
     let m = robot.cable_count();
-    let log = RigLog::parse(&log_text, m, robot.arm().is_some()).map_err(|e| anyhow!("{}: {e}", a.log.display()))?;
+    let log = RigLog::parse(&log_text, m, robot.arm().is_some())
+        .map_err(|e| anyhow!("{}: {e}", a.log.display()))?;
     let opts = Options {
         half_window_s: a.half_window_s,
         ..Options::default()
@@ -88,11 +89,21 @@ pub fn text(fit: &Fit) -> String {
         fit.condition,
         fit.residual_rms_n
     );
-    s.push_str(&format!("{:<36} {:>13} {:>11} {:>13}\n", "parameter", "estimate", "std error", "given"));
+    s.push_str(&format!(
+        "{:<36} {:>13} {:>11} {:>13}\n",
+        "parameter", "estimate", "std error", "given"
+    ));
     for e in &fit.estimates {
-        let given = if e.given.is_finite() { format!("{:.5e}", e.given) } else { "-".into() };
+        let given = if e.given.is_finite() {
+            format!("{:.5e}", e.given)
+        } else {
+            "-".into()
+        };
         if e.value.is_finite() {
-            s.push_str(&format!("{:<36} {:>13.5e} {:>11.2e} {:>13}", e.key, e.value, e.standard_error, given));
+            s.push_str(&format!(
+                "{:<36} {:>13.5e} {:>11.2e} {:>13}",
+                e.key, e.value, e.standard_error, given
+            ));
         } else {
             s.push_str(&format!("{:<36} {:>13} {:>11} {:>13}", e.key, "-", "-", given));
         }

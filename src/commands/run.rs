@@ -68,7 +68,11 @@ impl Args {
             out.scenario(p);
         }
         let csv = self.csv.as_deref().map(|p| out.file("--csv", p)).transpose()?;
-        let rig_log = self.rig_log.as_deref().map(|p| out.file("--rig-log", p)).transpose()?;
+        let rig_log = self
+            .rig_log
+            .as_deref()
+            .map(|p| out.file("--rig-log", p))
+            .transpose()?;
         let rrd = self.rrd.as_deref().map(|p| out.file("--rrd", p)).transpose()?;
         if let Some(id) = rrd {
             // the recorder writes `.NAME.PID.partial` beside the path it is given, then renames

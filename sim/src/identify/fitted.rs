@@ -8,9 +8,14 @@ use super::Fit;
 
 /// The fitted robot file's text, from the given file's `text`; `source` names the log.
 pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, String> {
-    let mut doc: toml::Table = toml::from_str(text).map_err(|e| format!("the robot file does not parse: {e}"))?;
+    let mut doc: toml::Table =
+        toml::from_str(text).map_err(|e| format!("the robot file does not parse: {e}"))?;
     let mut replaced = Vec::new();
-    for e in fit.estimates.iter().filter(|e| e.identified && e.given.is_finite()) {
+    for e in fit
+        .estimates
+        .iter()
+        .filter(|e| e.identified && e.given.is_finite())
+    {
         let v = toml::Value::Float(e.value);
         if e.key == "payload.mass_kg" {
             let p = doc
@@ -52,7 +57,10 @@ pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, 
         .map(|e| e.key.as_str())
         .collect();
     if !kept.is_empty() {
-        head.push_str(&format!("# Not identified, kept as given: {}.\n", kept.join(", ")));
+        head.push_str(&format!(
+            "# Not identified, kept as given: {}.\n",
+            kept.join(", ")
+        ));
     }
     Ok(head + &body)
 }

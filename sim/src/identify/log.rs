@@ -74,11 +74,14 @@ fn parse_list(key: &str, value: &str) -> Result<Vec<f64>, LogError> {
         .split(',')
         .map(|v| {
             let v = v.trim();
-            v.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| LogError::BadKey {
-                key: key.into(),
-                value: value.trim().into(),
-                why: format!("`{v}` is not a finite number"),
-            })
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| LogError::BadKey {
+                    key: key.into(),
+                    value: value.trim().into(),
+                    why: format!("`{v}` is not a finite number"),
+                })
         })
         .collect()
 }
@@ -148,7 +151,13 @@ impl RigLog {
         let home = exactly("home_x_m", v, parse_list("home_x_m", v)?, 2, "x, y")?;
         let link_keys = if arm {
             let v = key("link_encoder_counts_per_rev", "the link encoders' resolution")?;
-            let c = exactly("link_encoder_counts_per_rev", v, parse_list("link_encoder_counts_per_rev", v)?, 1, "one value")?[0];
+            let c = exactly(
+                "link_encoder_counts_per_rev",
+                v,
+                parse_list("link_encoder_counts_per_rev", v)?,
+                1,
+                "one value",
+            )?[0];
             if c <= 0.0 {
                 return Err(LogError::BadKey {
                     key: "link_encoder_counts_per_rev".into(),
@@ -157,7 +166,13 @@ impl RigLog {
                 });
             }
             let v = key("home_link_rad", "phi1, phi2r at homing")?;
-            let h = exactly("home_link_rad", v, parse_list("home_link_rad", v)?, 2, "phi1, phi2r")?;
+            let h = exactly(
+                "home_link_rad",
+                v,
+                parse_list("home_link_rad", v)?,
+                2,
+                "phi1, phi2r",
+            )?;
             Some((c, [h[0], h[1]]))
         } else {
             None
@@ -168,7 +183,14 @@ impl RigLog {
             .iter()
             .map(|w| {
                 names.iter().position(|n| n == w).ok_or_else(|| {
-                    LogError::MissingColumn(w.clone(), format!("{m} cables{}: {}", if arm { " and an arm" } else { "" }, want.join(",")))
+                    LogError::MissingColumn(
+                        w.clone(),
+                        format!(
+                            "{m} cables{}: {}",
+                            if arm { " and an arm" } else { "" },
+                            want.join(",")
+                        ),
+                    )
                 })
             })
             .collect::<Result<Vec<usize>, LogError>>()?;
@@ -187,10 +209,14 @@ impl RigLog {
             }
             for (c, &j) in cols.iter_mut().zip(&index) {
                 let f = fields[j].trim();
-                let x = f.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| LogError::BadRow {
-                    line: n + 1,
-                    why: format!("{} = `{f}` is not a finite number", names[j]),
-                })?;
+                let x = f
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| LogError::BadRow {
+                        line: n + 1,
+                        why: format!("{} = `{f}` is not a finite number", names[j]),
+                    })?;
                 c.push(x);
             }
             let t = &cols[0];
@@ -251,7 +277,12 @@ impl<W: Write> RigLogWriter<W> {
     pub fn new(out: W, plant: &Robot) -> Self {
         RigLogWriter {
             out,
-            motor_cpr: plant.params.cables.iter().map(|c| c.motor_encoder_counts_per_rev).collect(),
+            motor_cpr: plant
+                .params
+                .cables
+                .iter()
+                .map(|c| c.motor_encoder_counts_per_rev)
+                .collect(),
             link_cpr: plant.params.arm.as_ref().map(|a| a.link_encoder_counts_per_rev),
             name: plant.params.name.clone(),
             started: false,
@@ -263,8 +294,16 @@ impl<W: Write> RigLogWriter<W> {
     fn header(&mut self, s: &TickSample) -> std::io::Result<()> {
         let join = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
         writeln!(self.out, "{RIG_LOG_MAGIC}")?;
-        writeln!(self.out, "# robot: {} (simulated; sensor-level data only)", self.name)?;
-        writeln!(self.out, "# motor_encoder_counts_per_rev = {}", join(&self.motor_cpr))?;
+        writeln!(
+            self.out,
+            "# robot: {} (simulated; sensor-level data only)",
+            self.name
+        )?;
+        writeln!(
+            self.out,
+            "# motor_encoder_counts_per_rev = {}",
+            join(&self.motor_cpr)
+        )?;
         writeln!(self.out, "# home_x_m = {}, {}", s.true_x_m.x, s.true_x_m.y)?;
         let arm = match (self.link_cpr, s.arm) {
             (Some(c), Some(a)) => {
@@ -274,7 +313,11 @@ impl<W: Write> RigLogWriter<W> {
             }
             _ => false,
         };
-        writeln!(self.out, "{}", RigLog::columns(self.motor_cpr.len(), arm).join(","))
+        writeln!(
+            self.out,
+            "{}",
+            RigLog::columns(self.motor_cpr.len(), arm).join(",")
+        )
     }
 
     fn row(&mut self, s: &TickSample) -> std::io::Result<()> {

@@ -35,7 +35,9 @@ pub struct Solution {
 /// Solve; `a` has more rows than columns (checked by the caller).
 pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
     let (rows, p) = a.shape();
-    let d: Vec<f64> = (0..p).map(|j| a.column(j).norm().max(f64::MIN_POSITIVE)).collect();
+    let d: Vec<f64> = (0..p)
+        .map(|j| a.column(j).norm().max(f64::MIN_POSITIVE))
+        .collect();
     let mut a_s = a.clone();
     for (j, dj) in d.iter().enumerate() {
         a_s.column_mut(j).scale_mut(1.0 / dj);
@@ -46,7 +48,12 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
     let s_max = s.max();
     let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] > RANK_TOL * s_max).collect();
     let null_share: Vec<f64> = (0..p)
-        .map(|j| (0..s.len()).filter(|k| !kept.contains(k)).map(|k| vt[(k, j)].powi(2)).sum())
+        .map(|j| {
+            (0..s.len())
+                .filter(|k| !kept.contains(k))
+                .map(|k| vt[(k, j)].powi(2))
+                .sum()
+        })
         .collect();
     let mut theta_s = DVector::zeros(p);
     for &k in &kept {
@@ -65,7 +72,10 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
         .collect();
     let collinear: Vec<bool> = null_share.iter().map(|&x| x > NULL_SHARE).collect();
     let nan_if = |v: &[f64]| -> Vec<f64> {
-        v.iter().zip(&collinear).map(|(&x, &c)| if c { f64::NAN } else { x }).collect()
+        v.iter()
+            .zip(&collinear)
+            .map(|(&x, &c)| if c { f64::NAN } else { x })
+            .collect()
     };
     let s_min = kept.iter().map(|&k| s[k]).fold(f64::INFINITY, f64::min);
     Solution {
@@ -97,7 +107,9 @@ mod tests {
         assert!((s.theta[1] - 3.0).abs() < 1e-12, "{:?}", s.theta);
         // full rank: the classic (A^T A)^-1 A^T b and its standard errors
         let a = DMatrix::from_fn(rows, 2, |i, j| [1.0, i as f64][j]);
-        let b = DVector::from_fn(rows, |i, _| 2.0 + 0.5 * i as f64 + if i % 2 == 0 { 0.1 } else { -0.1 });
+        let b = DVector::from_fn(rows, |i, _| {
+            2.0 + 0.5 * i as f64 + if i % 2 == 0 { 0.1 } else { -0.1 }
+        });
         let s = solve(&a, &b);
         let ata_inv = (a.transpose() * &a).try_inverse().unwrap();
         let th = &ata_inv * a.transpose() * &b;

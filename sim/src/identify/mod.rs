@@ -3,14 +3,14 @@
 //! ([`log`]: time, applied motor torques, motor encoder counts, link encoder counts where there
 //! is an arm). The algorithm knows the robot model (geometry, arm), never the plant.
 //!
-//! **Equations.** Each drive obeys `tau_i = J_i betadd_i + cv_i betad_i + Fc_i sgn(betad_i) + o_i
-//! + r_i T_i` (`o_i` a torque offset, e.g. of the current measurement), and the cable tensions
+//! **Equations.** Each drive obeys
+//! `tau_i = J_i betadd_i + cv_i betad_i + Fc_i sgn(betad_i) + o_i + r_i T_i` (`o_i` a torque offset, e.g. of the current measurement), and the cable tensions
 //! hold the payload (and the arm) on its measured motion: `W(x) T = w_arm(x, xd, xdd) + M (xdd - g)`
 //! ([`taut_robot::DynamicTerms::required_wrench`] of the robot with a massless payload gives
 //! `w_arm`; zero without an arm). Substituting `T_i` from the drive equations eliminates the
 //! tensions exactly, for any number of cables (for `m > 2` this is the joint fit of the stacked
 //! drive equations and the payload's equation with an unknown `T` per sample: the `m` tensions
-//! absorb the drive equations, the payload's two equations remain):
+//! absorb the drive equations, the payload's two equations remain), giving
 //!
 //! `M (xdd - g) + sum_i (u_i / r_i) (J_i betadd_i + cv_i betad_i + Fc_i sgn(betad_i) + o_i)
 //!  = sum_i (u_i / r_i) tau_i - w_arm`,
@@ -134,8 +134,15 @@ impl Fit {
 pub enum IdentifyError {
     #[error(transparent)]
     Log(#[from] LogError),
-    #[error("{rows} rows: too short for a window of {window} rows and {params} parameters (at least {need} rows)")]
-    TooShort { rows: usize, window: usize, params: usize, need: usize },
+    #[error(
+        "{rows} rows: too short for a window of {window} rows and {params} parameters (at least {need} rows)"
+    )]
+    TooShort {
+        rows: usize,
+        window: usize,
+        params: usize,
+        need: usize,
+    },
     #[error("{used} usable samples for {params} parameters: the motion must move every drive away from rest (speed reversals, accelerations, several speeds)")]
     TooFewSamples { used: usize, params: usize },
     #[error("the robot has a body payload: identification models a point payload")]
@@ -158,21 +165,30 @@ pub fn parameter_count(m: usize) -> usize {
 /// Identify `robot`'s payload mass and drive parameters from `log`.
 pub fn identify(robot: &Robot, log: &RigLog, opts: &Options) -> Result<Fit, IdentifyError> {
     let (samples, stats) = samples(robot, log, opts)?;
-    let window = stats.2;
+    let window = stats.window;
     let mut fit = fit(robot, &samples, (window as f64).sqrt())?;
     fit.rows = log.len();
-    fit.samples = stats.0;
-    fit.dropped_reversal = stats.1;
+    fit.samples = stats.taken;
+    fit.dropped_reversal = stats.reversal;
     fit.half_window_s = opts.half_window_s;
     Ok(fit)
 }
 
-/// The samples of `log` and (samples taken, dropped near a reversal, rows per window).
+/// How [`samples`] went: samples taken (every row with a full window), dropped near a speed
+/// reversal, rows per window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SampleCounts {
+    pub taken: usize,
+    pub reversal: usize,
+    pub window: usize,
+}
+
+/// The samples of `log`, and how many were taken and dropped.
 pub fn samples(
     robot: &Robot,
     log: &RigLog,
     opts: &Options,
-) -> Result<(Vec<Sample>, (usize, usize, usize)), IdentifyError> {
+) -> Result<(Vec<Sample>, SampleCounts), IdentifyError> {
     if robot.body().is_some() {
         return Err(IdentifyError::Body);
     }
@@ -180,17 +196,32 @@ pub fn samples(
     let n = log.len();
     let span = log.time_s.last().copied().unwrap_or(0.0) - log.time_s.first().copied().unwrap_or(0.0);
     let dt = if n > 1 { span / (n - 1) as f64 } else { 0.0 };
-    let h = if dt > 0.0 { ((opts.half_window_s / dt).round() as usize).max(1) } else { 1 };
+    let h = if dt > 0.0 {
+        ((opts.half_window_s / dt).round() as usize).max(1)
+    } else {
+        1
+    };
     let window = 2 * h + 1;
     let params = parameter_count(m);
     let need = window * (params + 1);
     if n < need {
-        return Err(IdentifyError::TooShort { rows: n, window, params, need });
+        return Err(IdentifyError::TooShort {
+            rows: n,
+            window,
+            params,
+            need,
+        });
     }
     let t = &log.time_s;
     // the torque of row k acts until row k + 1: place it at the middle
     let t_hold: Vec<f64> = (0..n)
-        .map(|k| if k + 1 < n { 0.5 * (t[k] + t[k + 1]) } else { t[k] + 0.5 * (t[k] - t[k - 1]) })
+        .map(|k| {
+            if k + 1 < n {
+                0.5 * (t[k] + t[k + 1])
+            } else {
+                t[k] + 0.5 * (t[k] - t[k - 1])
+            }
+        })
         .collect();
     let beta: Vec<Vec<f64>> = log
         .motor_counts
@@ -217,12 +248,12 @@ pub fn samples(
             torque_nm: Vec::with_capacity(m),
         };
         let mut near_reversal = false;
-        for i in 0..m {
-            let b = smooth::at(t, t, &beta[i], k, h);
+        for (b, u) in beta.iter().zip(&log.torque_nm) {
+            let b = smooth::at(t, t, b, k, h);
             near_reversal |= b[1].abs() <= b[2].abs() * half + opts.speed_floor_radps;
             s.betad_radps.push(b[1]);
             s.betadd_radps2.push(b[2]);
-            s.torque_nm.push(smooth::at(t, &t_hold, &log.torque_nm[i], k, h)[0]);
+            s.torque_nm.push(smooth::at(t, &t_hold, u, k, h)[0]);
         }
         if near_reversal {
             reversal += 1;
@@ -231,7 +262,14 @@ pub fn samples(
         }
         k += 1;
     }
-    Ok((out, (taken, reversal, window)))
+    Ok((
+        out,
+        SampleCounts {
+            taken,
+            reversal,
+            window,
+        },
+    ))
 }
 
 /// The payload at every row: the link encoders' kinematics, or the cable lengths' location.
@@ -289,8 +327,8 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
         for e in 0..2 {
             row[0] = (s.xdd_mps2 - g)[e];
             let mut b = -w_arm[e];
-            for i in 0..m {
-                let c = dynamics.cables.unit[i][e] / r[i];
+            for (i, ri) in r.iter().enumerate() {
+                let c = dynamics.cables.unit[i][e] / ri;
                 let j = 1 + DRIVE_KEYS.len() * i;
                 row[j] = c * s.betadd_radps2[i];
                 row[j + 1] = c * s.betad_radps[i];
@@ -316,7 +354,12 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
         } else {
             let (i, q) = ((j - 1) / DRIVE_KEYS.len(), (j - 1) % DRIVE_KEYS.len());
             let c = &robot.params.cables[i];
-            let given = [c.pulley_inertia_kgm2, c.pulley_damping_nms, c.drive_coulomb_friction_nm, f64::NAN][q];
+            let given = [
+                c.pulley_inertia_kgm2,
+                c.pulley_damping_nms,
+                c.drive_coulomb_friction_nm,
+                f64::NAN,
+            ][q];
             (format!("cables[{i}].{}", DRIVE_KEYS[q]), given)
         };
         let (value, se) = (sol.theta[j], sol.se[j] * se_scale);

@@ -47,7 +47,9 @@ mod tests {
 
     #[test]
     fn a_quartic_is_reproduced_on_uneven_times() {
-        let t: Vec<f64> = (0..40).map(|i| 0.001 * i as f64 + 1e-4 * (i as f64 * 1.7).sin()).collect();
+        let t: Vec<f64> = (0..40)
+            .map(|i| 0.001 * i as f64 + 1e-4 * (i as f64 * 1.7).sin())
+            .collect();
         let f = |t: f64| 0.3 - 2.0 * t + 7.5 * t * t - 40.0 * t.powi(3) + 900.0 * t.powi(4);
         let y: Vec<f64> = t.iter().map(|&t| f(t)).collect();
         let [v, d, dd] = at(&t, &t, &y, 20, 10);
