@@ -1,17 +1,18 @@
 //! Linear least squares with standard errors and a rank test: `min |A theta - b|`.
 //!
-//! The columns are scaled to unit norm (`A = A_s D`), `A_s = U S V^T` (thin SVD). Singular values
+//! The columns are scaled to unit norm (`A = A_s D`), `A_s = U S V^T` (from the eigenvectors and
+//! eigenvalues `s_k^2` of `A_s^T A_s`, well conditioned after the scaling). Singular values
 //! below `RANK_TOL s_max` are dropped: the log cannot tell those combinations of parameters
 //! apart. A parameter with a share above `NULL_SHARE` of its scaled coordinate in the dropped
 //! directions (`sum_null V_jk^2`) is collinear with others and gets no estimate. The rest:
-//! `theta = D^-1 sum_kept v_k (u_k . b) / s_k`, `sigma^2 = |b - A theta|^2 / (rows - rank)`,
+//! `theta = D^-1 sum_kept v_k (v_k . A_s^T b) / s_k^2`, `sigma^2 = |b - A theta|^2 / (rows - rank)`,
 //! `cov = sigma^2 D^-1 (sum_kept v_k v_k^T / s_k^2) D^-1` (the `sigma^2 (A^T A)^-1` of the full
 //! rank case), standard error `sqrt(cov_jj)`.
 
 use nalgebra::{DMatrix, DVector};
 
 /// Relative singular value below which a direction is not identifiable.
-pub const RANK_TOL: f64 = 1e-8;
+pub const RANK_TOL: f64 = 1e-6;
 /// Share of a parameter in the dropped directions above which it is collinear.
 pub const NULL_SHARE: f64 = 1e-2;
 
@@ -42,23 +43,35 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
     for (j, dj) in d.iter().enumerate() {
         a_s.column_mut(j).scale_mut(1.0 / dj);
     }
-    let svd = a_s.svd(true, true);
-    let (u, vt) = (svd.u.expect("asked for U"), svd.v_t.expect("asked for V^T"));
-    let s = &svd.singular_values;
-    let s_max = s.max();
+    // the eigenvectors of A_s^T A_s are the right singular vectors, its eigenvalues s_k^2 (the
+    // small Gram matrix: nalgebra's SVD of a tall rank-deficient matrix lost accuracy here)
+    let eig = a_s.tr_mul(&a_s).symmetric_eigen();
+    let s: Vec<f64> = eig.eigenvalues.iter().map(|&l| l.max(0.0).sqrt()).collect();
+    let v = &eig.eigenvectors;
+    let s_max = s.iter().copied().fold(0.0, f64::max);
     let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] > RANK_TOL * s_max).collect();
     let null_share: Vec<f64> = (0..p)
         .map(|j| {
             (0..s.len())
                 .filter(|k| !kept.contains(k))
-                .map(|k| vt[(k, j)].powi(2))
+                .map(|k| v[(j, k)].powi(2))
                 .sum()
         })
         .collect();
-    let mut theta_s = DVector::zeros(p);
-    for &k in &kept {
-        let c = u.column(k).dot(b) / s[k];
-        theta_s += vt.row(k).transpose() * c;
+    // the pseudo-inverse over the kept directions, with two steps of iterative refinement on the
+    // residual (the Gram matrix squares the condition number; refinement recovers the digits)
+    let pinv = |rhs: &DVector<f64>| {
+        let atr = a_s.tr_mul(rhs);
+        let mut t = DVector::zeros(p);
+        for &k in &kept {
+            t += v.column(k) * (v.column(k).dot(&atr) / (s[k] * s[k]));
+        }
+        t
+    };
+    let mut theta_s = pinv(b);
+    for _ in 0..2 {
+        let r = b - &a_s * &theta_s;
+        theta_s += pinv(&r);
     }
     let theta: Vec<f64> = (0..p).map(|j| theta_s[j] / d[j]).collect();
     let r = b - a * DVector::from_column_slice(&theta);
@@ -66,8 +79,8 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
     let sigma2 = r.norm_squared() / dof as f64;
     let se: Vec<f64> = (0..p)
         .map(|j| {
-            let v: f64 = kept.iter().map(|&k| (vt[(k, j)] / s[k]).powi(2)).sum();
-            (sigma2 * v).sqrt() / d[j]
+            let w: f64 = kept.iter().map(|&k| (v[(j, k)] / s[k]).powi(2)).sum();
+            (sigma2 * w).sqrt() / d[j]
         })
         .collect();
     let collinear: Vec<bool> = null_share.iter().map(|&x| x > NULL_SHARE).collect();
