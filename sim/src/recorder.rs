@@ -63,6 +63,11 @@ pub struct TickSample {
     /// controller's model of the pulley ([`crate::rig_estimate`]): what a real rig would log as
     /// the cable tension, N.
     pub estimated_tension_n: Vec<f64>,
+    /// What each motor encoder's counter holds, counts since homing (the reading the controller
+    /// got at `time_s`, noise and quantisation included; whole numbers unless `quantise = false`).
+    pub motor_encoder_counts: Vec<f64>,
+    /// The link encoders' counters (`phi1`, `phi2r`), counts since homing (`None`: no arm).
+    pub link_encoder_counts: Option<[f64; 2]>,
 }
 
 impl TickSample {

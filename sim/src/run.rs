@@ -180,6 +180,11 @@ pub fn simulate_plant(
         sample.estimated_tension_n.clear();
         sample.estimated_tension_n.extend_from_slice(estimate);
         st.estimates(s.time_s, &sample.estimated_tension_n, &sample.tension_n);
+        sensors.counts_into(
+            &meas,
+            &mut sample.motor_encoder_counts,
+            &mut sample.link_encoder_counts,
+        );
         recorder.tick(&sample);
         if recorder.stop_requested() {
             return Err(SimError::Interrupted { time_s: s.time_s });
