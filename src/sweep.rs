@@ -234,11 +234,6 @@ impl Sweep {
             .join(", ")
     }
 
-    /// The nominal scenario (the file as it is).
-    pub fn base(&self) -> &Scenario {
-        &self.edit.base
-    }
-
     /// The scenario of one run: the file with the varied keys set to `values`.
     pub fn scenario(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
         let sets: Vec<Assignment> = self
