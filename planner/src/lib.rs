@@ -7,6 +7,8 @@
 //!
 //! * [`path`], [`waypoints`], [`path_spec`]: lines, arcs, polylines with rest at each waypoint,
 //!   C2 splines, with exact `x(s)`, `x'(s)`, `x''(s)`; a scenario's choice of path and its validation.
+//! * [`pose_path`]: a path with an orientation profile for a rigid-body payload, `q(s)`, `q'(s)`,
+//!   `q''(s)` in the pose coordinate `ds^2 = dx^2 + (rho dphi)^2`.
 //! * [`settings`]: the request (path, speed limit, tension bounds, `[planner]` settings) and its
 //!   validation.
 //! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
@@ -36,6 +38,7 @@
 pub mod actuation;
 pub mod compare;
 pub mod constraints;
+mod cubic;
 mod curvature;
 pub mod error;
 pub mod fastmodel;
@@ -47,6 +50,7 @@ pub mod path;
 pub mod path_spec;
 pub mod pipeline;
 pub mod plan;
+pub mod pose_path;
 pub mod profile;
 pub mod quintic;
 pub mod quintic_rule;

@@ -3,6 +3,7 @@
 //! Both are validated when built (and when deserialised): every coordinate finite, at least two
 //! points, consecutive points distinct. Errors name the key (`path.points_m[k]`).
 
+use crate::cubic;
 use crate::path::{Line, Path, PathPoint};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -185,19 +186,13 @@ pub struct SplineSpec {
 
 /// A natural C2 cubic spline through points, parameterised by cumulative chord length `s` (m):
 /// knots `s_0 = 0`, `s_{j+1} = s_j + |p_{j+1} - p_j|`, so `|x'(s)|` is close to (not exactly) 1.
-///
-/// On `[s_j, s_{j+1}]`, with `h = s_{j+1} - s_j`, `A = s_{j+1} - s`, `B = s - s_j` and `M_j = x''(s_j)`:
-///
-/// `x = M_j A^3/(6h) + M_{j+1} B^3/(6h) + (p_j/h - M_j h/6) A + (p_{j+1}/h - M_{j+1} h/6) B`,
-/// `x' = -M_j A^2/(2h) + M_{j+1} B^2/(2h) - (p_j/h - M_j h/6) + (p_{j+1}/h - M_{j+1} h/6)`,
-/// `x'' = (M_j A + M_{j+1} B)/h`,
-///
-/// where `M_0 = M_n = 0` (natural ends) and, inside,
-/// `h_{j-1} M_{j-1} + 2 (h_{j-1} + h_j) M_j + h_j M_{j+1} = 6 ((p_{j+1} - p_j)/h_j - (p_j - p_{j-1})/h_{j-1})`.
+/// The spline's formulas: `cubic.rs`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "SplineSpec", into = "SplineSpec")]
 pub struct Spline {
     points: Vec<[f64; 2]>,
+    /// The points as vectors.
+    p: Vec<Vector2<f64>>,
     knots: Vec<f64>,
     second: Vec<Vector2<f64>>,
     arc_length_m: f64,
@@ -227,36 +222,10 @@ impl Spline {
         for j in 1..n {
             knots.push(knots[j - 1] + (p[j] - p[j - 1]).norm());
         }
-        let h: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
-        // Thomas algorithm on the interior unknowns M_1..M_{n-2}
-        let mut second = vec![Vector2::zeros(); n];
-        if n > 2 {
-            let m = n - 2;
-            let mut diag = vec![0.0; m];
-            let mut upper = vec![0.0; m];
-            let mut rhs = vec![Vector2::zeros(); m];
-            for i in 0..m {
-                let j = i + 1;
-                diag[i] = 2.0 * (h[j - 1] + h[j]);
-                upper[i] = h[j];
-                rhs[i] = 6.0 * ((p[j + 1] - p[j]) / h[j] - (p[j] - p[j - 1]) / h[j - 1]);
-            }
-            for i in 1..m {
-                let lower = h[i]; // coefficient of M_i in row i+1 (j = i + 1): h_{j-1} = h_i
-                let f = lower / diag[i - 1];
-                diag[i] -= f * upper[i - 1];
-                let r = rhs[i - 1];
-                rhs[i] -= r * f;
-            }
-            let mut sol = vec![Vector2::zeros(); m];
-            sol[m - 1] = rhs[m - 1] / diag[m - 1];
-            for i in (0..m - 1).rev() {
-                sol[i] = (rhs[i] - sol[i + 1] * upper[i]) / diag[i];
-            }
-            second[1..(m + 1)].copy_from_slice(&sol);
-        }
+        let second = cubic::natural_second_derivatives(&knots, &p);
         let mut s = Spline {
             points,
+            p,
             knots,
             second,
             arc_length_m: 0.0,
@@ -310,18 +279,8 @@ impl Spline {
     }
 
     fn eval_span(&self, j: usize, s: f64) -> PathPoint {
-        let (s0, s1) = (self.knots[j], self.knots[j + 1]);
-        let h = s1 - s0;
-        let (a, b) = (s1 - s, s - s0);
-        let (m0, m1) = (self.second[j], self.second[j + 1]);
-        let (p0, p1) = (Vector2::from(self.points[j]), Vector2::from(self.points[j + 1]));
-        let c0 = p0 / h - m0 * (h / 6.0);
-        let c1 = p1 / h - m1 * (h / 6.0);
-        PathPoint {
-            x: m0 * (a * a * a / (6.0 * h)) + m1 * (b * b * b / (6.0 * h)) + c0 * a + c1 * b,
-            dx: -m0 * (a * a / (2.0 * h)) + m1 * (b * b / (2.0 * h)) - c0 + c1,
-            ddx: (m0 * a + m1 * b) / h,
-        }
+        let [x, dx, ddx] = cubic::eval_span(&self.knots, &self.p, &self.second, j, s);
+        PathPoint { x, dx, ddx }
     }
 }
 
@@ -330,14 +289,8 @@ impl Path for Spline {
         *self.knots.last().unwrap_or(&0.0)
     }
     fn at(&self, s: f64) -> PathPoint {
-        let n = self.knots.len();
         let s = s.clamp(0.0, self.length());
-        let j = self
-            .knots
-            .partition_point(|&k| k <= s)
-            .saturating_sub(1)
-            .min(n - 2);
-        self.eval_span(j, s)
+        self.eval_span(cubic::span_of(&self.knots, s), s)
     }
     /// Cumulative chord length, m.
     fn unit(&self) -> &'static str {
