@@ -28,6 +28,9 @@
 //!   fails.
 //! * [`plan()`] ([`pipeline`]): all of it for one request, returning only verified [`Plan`]s
 //!   (which the simulator tracks through `taut_robot::Reference`); [`waypoint_plan`] for polylines.
+//! * [`body_plan`]: a rigid-body payload along a [`pose_path`]: the wrench zonotope's facets as
+//!   TOPP-RA rows (time-optimal) or the shortest quintic on them, verified densely by the exact
+//!   tension distribution ([`body_verify`]).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
@@ -36,6 +39,9 @@
 #![allow(clippy::result_large_err)]
 
 pub mod actuation;
+pub mod body_plan;
+mod body_timing;
+pub mod body_verify;
 pub mod compare;
 pub mod constraints;
 mod cubic;

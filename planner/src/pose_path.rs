@@ -65,9 +65,17 @@ pub struct PosePoint {
 #[derive(Debug, Clone, PartialEq)]
 enum Kind {
     /// Straight segments of `z`, at rest at each corner: `z_k` and the cumulative length.
-    Polyline { z: Vec<Vector3<f64>>, cumulative: Vec<f64> },
+    Polyline {
+        z: Vec<Vector3<f64>>,
+        cumulative: Vec<f64>,
+    },
     /// An arc of the position with `phi = phi0 + rate sigma`, `s = scale sigma`.
-    Arc { arc: Arc, phi0: f64, rate: f64, scale: f64 },
+    Arc {
+        arc: Arc,
+        phi0: f64,
+        rate: f64,
+        scale: f64,
+    },
     /// The natural cubic spline of `z` on chord-length knots.
     Spline {
         z: Vec<Vector3<f64>>,
@@ -168,9 +176,6 @@ impl PosePath {
     /// orientation changes (a rotation at a fixed point).
     pub fn new(path: &PathSpec, orientation: &Orientation, rho_m: f64) -> Result<Self, FieldError> {
         FieldError::positive("path.rotation_length_m", rho_m)?;
-        if !rho_m.is_finite() {
-            return Err(FieldError::new("path.rotation_length_m", rho_m, "must be finite (m)"));
-        }
         let kind = match path {
             PathSpec::Line(l) => {
                 let pts = [l.start_m, l.end_m];
@@ -242,7 +247,11 @@ impl PosePath {
             start_m: at_m,
             end_m: at_m,
         };
-        PosePath::new(&PathSpec::Line(line), &Orientation::Linear { start_rad, end_rad }, rho_m)
+        PosePath::new(
+            &PathSpec::Line(line),
+            &Orientation::Linear { start_rad, end_rad },
+            rho_m,
+        )
     }
 
     fn no_waypoints(kind: &str) -> FieldError {
@@ -342,7 +351,9 @@ impl PosePath {
     /// Interior path coordinates where `q'''` jumps (a spline's knots, a polyline's corners).
     pub fn breakpoints(&self) -> Vec<f64> {
         match &self.kind {
-            Kind::Polyline { cumulative: k, .. } | Kind::Spline { knots: k, .. } => k[1..k.len() - 1].to_vec(),
+            Kind::Polyline { cumulative: k, .. } | Kind::Spline { knots: k, .. } => {
+                k[1..k.len() - 1].to_vec()
+            }
             Kind::Arc { .. } => Vec::new(),
         }
     }

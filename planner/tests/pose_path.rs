@@ -40,7 +40,10 @@ fn cases() -> Vec<(&'static str, PosePath)> {
         ("waypoints, per waypoint", PosePath::new(&wp, &per, RHO).unwrap()),
         ("spline, per waypoint", PosePath::new(&sp, &per, RHO).unwrap()),
         ("spline, linear", PosePath::new(&sp, &lin, RHO).unwrap()),
-        ("rotation", PosePath::rotation([0.1, -0.2], 0.3, -1.1, RHO).unwrap()),
+        (
+            "rotation",
+            PosePath::rotation([0.1, -0.2], 0.3, -1.1, RHO).unwrap(),
+        ),
     ]
 }
 
@@ -62,10 +65,23 @@ fn derivatives_match_finite_differences() {
             let ddq = (c.dq - a.dq) / (2.0 * h);
             let ddq2 = (c.q - 2.0 * b.q + a.q) / (h * h);
             let scale = b.dq.norm().max(1.0);
-            assert!((dq - b.dq).norm() < 1e-8 * scale, "{name} s = {s}: q' {:?} vs fd {:?}", b.dq, dq);
+            assert!(
+                (dq - b.dq).norm() < 1e-8 * scale,
+                "{name} s = {s}: q' {:?} vs fd {:?}",
+                b.dq,
+                dq
+            );
             let s2 = b.ddq.norm().max(1.0);
-            assert!((ddq - b.ddq).norm() < 1e-6 * s2, "{name} s = {s}: q'' {:?} vs fd {:?}", b.ddq, ddq);
-            assert!((ddq2 - b.ddq).norm() < 1e-3 * s2, "{name} s = {s}: q'' vs fd of q");
+            assert!(
+                (ddq - b.ddq).norm() < 1e-6 * s2,
+                "{name} s = {s}: q'' {:?} vs fd {:?}",
+                b.ddq,
+                ddq
+            );
+            assert!(
+                (ddq2 - b.ddq).norm() < 1e-3 * s2,
+                "{name} s = {s}: q'' vs fd of q"
+            );
         }
     }
 }
@@ -90,7 +106,10 @@ fn the_coordinate_is_the_pose_length() {
         }
         if name.starts_with("spline") {
             // a chord is never longer than its arc, and the spline's bulge is small here
-            assert!(integral >= len * (1.0 - 1e-9) && integral < 1.1 * len, "{name}: {integral} vs {len}");
+            assert!(
+                integral >= len * (1.0 - 1e-9) && integral < 1.1 * len,
+                "{name}: {integral} vs {len}"
+            );
         }
     }
     // a rotation: s = rho |dphi|, at the fixed point
@@ -105,8 +124,15 @@ fn the_coordinate_is_the_pose_length() {
 fn the_orientation_reaches_every_waypoint() {
     let pts = vec![[-0.4, 0.0], [-0.1, 0.3], [0.2, 0.1], [0.5, 0.35]];
     let phi = [0.0, 0.5, -0.2, 0.3];
-    let o = Orientation::Waypoints { phi_rad: phi.to_vec() };
-    let wp = PosePath::new(&PathSpec::Waypoints(Waypoints::new(pts.clone()).unwrap()), &o, RHO).unwrap();
+    let o = Orientation::Waypoints {
+        phi_rad: phi.to_vec(),
+    };
+    let wp = PosePath::new(
+        &PathSpec::Waypoints(Waypoints::new(pts.clone()).unwrap()),
+        &o,
+        RHO,
+    )
+    .unwrap();
     let sp = PosePath::new(&PathSpec::Spline(Spline::new(pts.clone()).unwrap()), &o, RHO).unwrap();
     for p in [wp, sp] {
         let mut at = vec![0.0];
@@ -115,7 +141,12 @@ fn the_orientation_reaches_every_waypoint() {
         for (k, s) in at.iter().enumerate() {
             let q = p.at(*s).q;
             assert!((q.x - pts[k][0]).abs() < 1e-12 && (q.y - pts[k][1]).abs() < 1e-12);
-            assert!((q.z - phi[k]).abs() < 1e-12, "waypoint {k}: {} vs {}", q.z, phi[k]);
+            assert!(
+                (q.z - phi[k]).abs() < 1e-12,
+                "waypoint {k}: {} vs {}",
+                q.z,
+                phi[k]
+            );
         }
     }
 }
@@ -129,9 +160,26 @@ fn inconsistent_orientation_profiles_are_refused() {
     let e = PosePath::new(&line, &Orientation::Constant { phi_rad: 0.0 }, RHO).unwrap_err();
     assert!(e.to_string().contains("pose equals"), "{e}");
     let wp = PathSpec::Waypoints(Waypoints::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).unwrap());
-    let e = PosePath::new(&wp, &Orientation::Waypoints { phi_rad: vec![0.0, 1.0] }, RHO).unwrap_err();
-    assert!(e.to_string().contains("one orientation (rad) per waypoint: 3"), "{e}");
-    let e = PosePath::new(&line, &Orientation::Waypoints { phi_rad: vec![0.0, 1.0] }, RHO).unwrap_err();
+    let e = PosePath::new(
+        &wp,
+        &Orientation::Waypoints {
+            phi_rad: vec![0.0, 1.0],
+        },
+        RHO,
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("one orientation (rad) per waypoint: 3"),
+        "{e}"
+    );
+    let e = PosePath::new(
+        &line,
+        &Orientation::Waypoints {
+            phi_rad: vec![0.0, 1.0],
+        },
+        RHO,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("no waypoints"), "{e}");
     let e = PosePath::new(&wp, &Orientation::Constant { phi_rad: f64::NAN }, RHO).unwrap_err();
     assert!(e.to_string().contains("finite"), "{e}");

@@ -1,0 +1,142 @@
+//! Timed, verified plans of a rigid-body payload along a pose path ([`crate::pose_path`]):
+//! time-optimal (TOPP-RA on the wrench facets) or the shortest rest-to-rest quintic on the same
+//! rows (`body_timing.rs`), each piece of a polyline rest to rest, then the dense verification
+//! of `body_verify.rs`. A timing whose samples break a bound is slowed down by the closed-form
+//! time scale that makes them pass and verified again; a plan that still fails is refused.
+
+use crate::body_timing::{self, BodyBinding};
+use crate::body_verify::{verify_body, BodyVerification};
+use crate::pose_path::PosePath;
+use crate::profile::{Piece, Profile, SegmentedProfile};
+use serde::Serialize;
+use taut_robot::body::Body;
+use taut_robot::Robot;
+use thiserror::Error;
+
+pub use crate::body_timing::{BodyLimit, BodyLimits};
+
+/// The timing law of a body's plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyTiming {
+    /// Minimum time with every wrench facet (TOPP-RA).
+    TimeOptimal,
+    /// The shortest rest-to-rest quintic meeting every facet at every grid point.
+    Quintic,
+}
+
+/// A body's plan: the profile of the pose coordinate, what limits it, its verification.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyPlan {
+    pub timing: BodyTiming,
+    pub profile: Profile,
+    pub duration_s: f64,
+    /// The limits active along the path (on the whole path's coordinate, m); for the quintic
+    /// the one that decides its duration.
+    pub binding: Vec<BodyBinding>,
+    /// The time scale applied after the first verification (1 if it passed).
+    pub time_scale: f64,
+    pub verification: BodyVerification,
+}
+
+/// Why a body cannot be planned.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum BodyPlanError {
+    #[error("the robot carries no rigid body (payload kind \"point\"): plan it with taut_planner::plan")]
+    NotABody,
+    #[error("grid_points = {0}: needs at least 3")]
+    Grid(usize),
+    #[error("s = {s_m:.4} m: {what}")]
+    NoTiming { s_m: f64, what: String },
+    #[error("the dense verification fails{}: worst violation {worst_n:.3e} N at t = {time_s:.4} s (s = {s_m:.4} m){}", if *.scaled { " after slowing down" } else { "" }, model.as_ref().map(|m| format!("; {m}")).unwrap_or_default())]
+    Verification {
+        worst_n: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+        model: Option<String>,
+    },
+}
+
+/// The body's radius of gyration `sqrt(I_G / M)`, m: the natural `rho` of a pose path
+/// (`M ds^2 = M dx_G^2 + I_G dphi^2`, twice the kinetic energy per unit time squared).
+pub fn gyration_radius_m(body: &Body) -> f64 {
+    (body.params.inertia_kgm2 / body.mass_kg()).sqrt()
+}
+
+/// Time `path` for the robot's body with `timing` and `limits` and verify it on
+/// `dense_factor x grid_points` samples per piece (at least 10 per grid point).
+pub fn plan_body(
+    robot: &Robot,
+    path: &PosePath,
+    timing: BodyTiming,
+    limits: &BodyLimits,
+    dense_factor: usize,
+) -> Result<BodyPlan, BodyPlanError> {
+    let body = robot.body().ok_or(BodyPlanError::NotABody)?;
+    if limits.grid_points < 3 {
+        return Err(BodyPlanError::Grid(limits.grid_points));
+    }
+    let pieces = path.pieces();
+    let mut timed: Vec<Piece> = Vec::with_capacity(pieces.len());
+    let mut binding = Vec::new();
+    let (mut start_s, mut l0) = (0.0, 0.0);
+    for piece in &pieces {
+        let grid = body_timing::body_grid(&body, piece, limits.grid_points).map_err(|(s, e)| {
+            BodyPlanError::NoTiming {
+                s_m: l0 + s,
+                what: e.to_string(),
+            }
+        })?;
+        let fail = |(s, what): (f64, String)| BodyPlanError::NoTiming { s_m: l0 + s, what };
+        let (profile, runs) = match timing {
+            BodyTiming::TimeOptimal => body_timing::time_optimal(&body, &grid, limits).map_err(fail)?,
+            BodyTiming::Quintic => body_timing::quintic(&grid, &body, limits).map_err(fail)?,
+        };
+        binding.extend(runs.into_iter().map(|r| BodyBinding {
+            s_from: r.s_from + l0,
+            s_to: r.s_to + l0,
+            ..r
+        }));
+        let d = profile.duration();
+        timed.push(Piece { start_s, l0, profile });
+        start_s += d;
+        l0 += piece.length();
+    }
+    let profile = if timed.len() == 1 {
+        timed
+            .pop()
+            .map(|p| p.profile)
+            .unwrap_or(Profile::Segments(SegmentedProfile { pieces: vec![] }))
+    } else {
+        Profile::Segments(SegmentedProfile { pieces: timed })
+    };
+    let samples = dense_factor.max(10) * limits.grid_points * pieces.len();
+    let mut verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
+    let mut profile = profile;
+    let mut time_scale = 1.0;
+    if !verification.ok {
+        if let Some(lambda) = verification.min_time_scale.filter(|l| l.is_finite()) {
+            time_scale = lambda * (1.0 + 1e-6);
+            profile = profile.time_scaled(time_scale);
+            verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
+        }
+    }
+    if !verification.ok {
+        return Err(BodyPlanError::Verification {
+            worst_n: verification.worst_violation_n,
+            time_s: verification.time_of_worst_s,
+            s_m: verification.s_of_worst_m,
+            scaled: time_scale != 1.0,
+            model: verification.model_error.clone(),
+        });
+    }
+    Ok(BodyPlan {
+        timing,
+        duration_s: profile.duration(),
+        profile,
+        binding,
+        time_scale,
+        verification,
+    })
+}

@@ -1,0 +1,212 @@
+//! Dense verification of a rigid body's timed pose path: at evenly spaced time samples the
+//! motion `(q, qd, qdd)` from the path and the profile, the wrench the cables must supply from
+//! the equations of motion ([`Body::required_wrench`], not the planner's rows), and the tensions
+//! that give it: `W^-1 w` when the cables equal the freedom (unique), else the exact distribution
+//! within the bounds ([`Body::distribute`]). Where no tensions within the bounds exist the
+//! violation is the smallest widening `delta` of the bounds, `[lo - delta, hi + delta]`, for
+//! which they do (by bisection), so every failure is measured in newtons.
+//!
+//! Besides pass/fail it gives the smallest time scale `lambda >= 1` at which the same samples
+//! would pass, in closed form from the wrench facets: slowing down by `lambda` turns the wrench
+//! `a sdd + b sd^2 + c` into `c + (a sdd + b sd^2) / lambda^2`.
+
+use crate::pose_path::PosePath;
+use crate::profile::{Cursor, Profile};
+use nalgebra::{DVector, Vector3};
+use serde::Serialize;
+use taut_robot::body::{Body, BodyError};
+
+/// What the dense verification of a body's plan found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyVerification {
+    /// Number of time samples.
+    pub samples: usize,
+    /// Extremes of each cable's tension over the samples, N.
+    pub tension_min_n: Vec<f64>,
+    pub tension_max_n: Vec<f64>,
+    /// The bounds checked against, N.
+    pub bound_min_n: f64,
+    pub bound_max_n: f64,
+    /// The largest violation over the samples, N (0 if the tensions exist within the bounds
+    /// everywhere), with its time and path coordinate.
+    pub worst_violation_n: f64,
+    pub time_of_worst_s: f64,
+    pub s_of_worst_m: f64,
+    /// The speed limit on the path coordinate checked against (m/s), if any, and the largest speed.
+    pub speed_limit: Option<f64>,
+    pub speed_max: f64,
+    /// Did every sample pass?
+    pub ok: bool,
+    /// A sample where the model was undefined (cables not spanning the freedom), if any.
+    pub model_error: Option<String>,
+    /// The smallest `lambda >= 1` with which these samples would pass, `None` if slowing down
+    /// cannot help (a static load outside the wrench-feasible set, or a model error).
+    pub min_time_scale: Option<f64>,
+}
+
+/// Violations up to this fraction of the bound range count as round-off.
+pub const VIOLATION_TOLERANCE: f64 = 1e-9;
+
+/// The tensions for the wrench `w` at `q` and by how much they break `[lo, hi]` (N).
+fn tensions(
+    body: &Body,
+    q: Vector3<f64>,
+    w: Vector3<f64>,
+    lo: f64,
+    hi: f64,
+) -> Result<(DVector<f64>, f64), BodyError> {
+    if body.cable_count() == 3 {
+        let wm = body.spanning_structure_matrix(q)?;
+        let t = wm
+            .lu()
+            .solve(&DVector::from_column_slice(w.as_slice()))
+            .ok_or(BodyError::Singular {
+                pose: q,
+                sigma_min: 0.0,
+            })?;
+        let v = t.iter().map(|&ti| (lo - ti).max(ti - hi)).fold(0.0, f64::max);
+        return Ok((t, v));
+    }
+    match body.distribute(q, w, lo, hi) {
+        Ok(t) => Ok((t, 0.0)),
+        Err(BodyError::Infeasible { .. }) => {
+            // widen until feasible, then bisect
+            let range = (hi - lo).max(1.0);
+            let mut bad = 0.0;
+            let mut good = 1e-6 * range;
+            let mut found = None;
+            while good < 1e6 * range {
+                if let Ok(t) = body.distribute(q, w, lo - good, hi + good) {
+                    found = Some(t);
+                    break;
+                }
+                bad = good;
+                good *= 4.0;
+            }
+            let mut t = found.ok_or(BodyError::Infeasible {
+                pose: q,
+                wrench: w,
+                min_n: lo,
+                max_n: hi,
+            })?;
+            for _ in 0..40 {
+                let mid = 0.5 * (bad + good);
+                match body.distribute(q, w, lo - mid, hi + mid) {
+                    Ok(tm) => {
+                        good = mid;
+                        t = tm;
+                    }
+                    Err(_) => bad = mid,
+                }
+            }
+            Ok((t, good))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The largest `mu in (0, 1]` with `lo <= c + mu d <= hi` for all smaller `mu` (`None` if `c`
+/// itself is outside).
+fn largest_rate(c: f64, d: f64, lo: f64, hi: f64) -> Option<f64> {
+    if !(c >= lo && c <= hi) {
+        return None;
+    }
+    let mut mu = 1.0f64;
+    if d > 0.0 && c + d > hi {
+        mu = mu.min((hi - c) / d);
+    }
+    if d < 0.0 && c + d < lo {
+        mu = mu.min((lo - c) / d);
+    }
+    Some(mu)
+}
+
+/// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against
+/// the robot's tension bounds, and `|sd| <= speed_limit` if given.
+pub fn verify_body(
+    body: &Body,
+    path: &PosePath,
+    profile: &Profile,
+    samples: usize,
+    speed_limit: Option<f64>,
+) -> BodyVerification {
+    let b = body.robot.limits;
+    let (lo, hi) = (b.min_n(), b.max_n());
+    let m = body.cable_count();
+    let mut v = BodyVerification {
+        samples,
+        tension_min_n: vec![f64::INFINITY; m],
+        tension_max_n: vec![f64::NEG_INFINITY; m],
+        bound_min_n: lo,
+        bound_max_n: hi,
+        worst_violation_n: 0.0,
+        time_of_worst_s: 0.0,
+        s_of_worst_m: 0.0,
+        speed_limit,
+        speed_max: 0.0,
+        ok: true,
+        model_error: None,
+        min_time_scale: Some(1.0),
+    };
+    let tol = VIOLATION_TOLERANCE * (hi - lo).max(1.0);
+    let n = samples.max(2);
+    let tf = profile.duration();
+    let mut cursor = Cursor::default();
+    let mut mu_min = 1.0f64;
+    let mut hopeless = false;
+    for k in 0..n {
+        let t = if k == n - 1 {
+            tf
+        } else {
+            tf * k as f64 / (n - 1) as f64
+        };
+        let e = profile.eval_piece_with(t, &mut cursor);
+        let pp = path.at_piece(e.piece, e.local_l, e.l);
+        let qd = pp.dq * e.ld;
+        let qdd = pp.dq * e.ldd + pp.ddq * (e.ld * e.ld);
+        v.speed_max = v.speed_max.max(e.ld.abs());
+        if let Some(lim) = speed_limit {
+            if e.ld.abs() > lim * (1.0 + 1e-9) {
+                v.ok = false;
+                mu_min = mu_min.min((lim / e.ld).powi(2));
+            }
+        }
+        let w = body.required_wrench(pp.q, qd, qdd);
+        let (tn, viol) = match tensions(body, pp.q, w, lo, hi) {
+            Ok(r) => r,
+            Err(err) => {
+                v.ok = false;
+                v.model_error = Some(format!("t = {t:.4} s, s = {:.4} m: {err}", e.l));
+                hopeless = true;
+                break;
+            }
+        };
+        for i in 0..m {
+            v.tension_min_n[i] = v.tension_min_n[i].min(tn[i]);
+            v.tension_max_n[i] = v.tension_max_n[i].max(tn[i]);
+        }
+        if viol > v.worst_violation_n {
+            v.worst_violation_n = viol;
+            v.time_of_worst_s = t;
+            v.s_of_worst_m = e.l;
+        }
+        if viol > tol {
+            v.ok = false;
+            let pw = body.path_wrench(pp.q, pp.dq, pp.ddq);
+            match body.wrench_rows(pp.q, &pw) {
+                Ok(rows) => {
+                    for r in rows {
+                        let d = r.a * e.ldd + r.b * e.ld * e.ld;
+                        match largest_rate(r.c, d, r.lo, r.hi) {
+                            Some(mu) => mu_min = mu_min.min(mu),
+                            None => hopeless = true,
+                        }
+                    }
+                }
+                Err(_) => hopeless = true,
+            }
+        }
+    }
+    v.min_time_scale = if hopeless { None } else { Some(1.0 / mu_min.sqrt()) };
+    v
+}
