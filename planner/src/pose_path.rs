@@ -146,7 +146,7 @@ fn cumulative(z: &[Vector3<f64>]) -> Result<Vec<f64>, FieldError> {
     let mut c = vec![0.0];
     for k in 1..z.len() {
         let d = (z[k] - z[k - 1]).norm();
-        if !(d >= MIN_POINT_SPACING_M) {
+        if d.is_nan() || d < MIN_POINT_SPACING_M {
             return Err(FieldError::new(
                 format!("path.points_m[{k}]"),
                 format!("[{}, {}]", z[k].x, z[k].y),
