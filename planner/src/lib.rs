@@ -7,6 +7,8 @@
 //!
 //! * [`path`], [`waypoints`], [`path_spec`]: lines, arcs, polylines with rest at each waypoint,
 //!   C2 splines, with exact `x(s)`, `x'(s)`, `x''(s)`; a scenario's choice of path and its validation.
+//! * [`pose_path`]: a path with an orientation profile for a rigid-body payload, `q(s)`, `q'(s)`,
+//!   `q''(s)` in the pose coordinate `ds^2 = dx^2 + (rho dphi)^2`.
 //! * [`settings`]: the request (path, speed limit, tension bounds, `[planner]` settings) and its
 //!   validation.
 //! * [`constraints`]: the model on a grid, `tau = a sdd + b sd^2 + d`, and the envelopes of eq. 7-8.
@@ -26,6 +28,9 @@
 //!   fails.
 //! * [`plan()`] ([`pipeline`]): all of it for one request, returning only verified [`Plan`]s
 //!   (which the simulator tracks through `taut_robot::Reference`); [`waypoint_plan`] for polylines.
+//! * [`body_plan`]: a rigid-body payload along a [`pose_path`]: the wrench zonotope's facets as
+//!   TOPP-RA rows (time-optimal) or the shortest quintic on them, verified densely by the exact
+//!   tension distribution ([`body_verify`]).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
@@ -34,8 +39,12 @@
 #![allow(clippy::result_large_err)]
 
 pub mod actuation;
+pub mod body_plan;
+mod body_timing;
+pub mod body_verify;
 pub mod compare;
 pub mod constraints;
+mod cubic;
 mod curvature;
 pub mod error;
 pub mod fastmodel;
@@ -47,6 +56,7 @@ pub mod path;
 pub mod path_spec;
 pub mod pipeline;
 pub mod plan;
+pub mod pose_path;
 pub mod profile;
 pub mod quintic;
 pub mod quintic_rule;
