@@ -111,7 +111,7 @@ fn a_one_key_sweep_draws_each_output_at_the_csvs_values() {
     let rows = sweep(&d, &["planner.time_scale=0.9..1.7:5"], &figs);
     let png = png_dir("sweep_1d");
     // (file, CSV columns, factor to the figure's unit, its label)
-    let outputs: [(&str, &[&str], f64, &str); 7] = [
+    let outputs: [(&str, &[&str], f64, &str); 8] = [
         ("tf_s.svg", &["tf_s"], 1.0, "plan duration tf [s]"),
         (
             "tracking_error_max_m.svg",
@@ -143,6 +143,12 @@ fn a_one_key_sweep_draws_each_output_at_the_csvs_values() {
             &["torque_max1_nm", "torque_max2_nm"],
             1.0,
             "max motor torque [N m]",
+        ),
+        (
+            "estimated_tension_min_n.svg",
+            &["estimated_tension_min1_n", "estimated_tension_min2_n"],
+            1.0,
+            "min tension, drives' estimate [N]",
         ),
     ];
     let mut names: Vec<String> = std::fs::read_dir(&figs)
