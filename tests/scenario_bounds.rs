@@ -1,6 +1,6 @@
 //! A scenario's `[limits]` tension bounds reach every consumer: the planner's request and its
 //! dense verification, the static equilibrium workspace, the `--plots` figures and the limit
-//! series of the Rerun recording (issue 9).
+//! series of the Rerun recording.
 //!
 //! Independent routes: the SEW classes are recomputed from the model's static tensions
 //! `d = -S^-1 (p_S + p_E)` (docs/model.md section 2.1) against 150 N; the plan's tensions are recomputed
@@ -228,7 +228,7 @@ fn figures_and_recording_of_a_scenario_use_its_tension_bounds() {
     }
     // the recording draws the slack line and the scenario's tension_min (the robot file's is 0 N, which
     // would not be drawn at all); its tension_max is far above the data, so the tension panel's title
-    // names it as off scale (issue 15) rather than flattening the plot with it
+    // names it as off scale rather than flattening the plot with it
     let (rows, blueprint) = recorded_tension_limits(&rrd);
     assert!(rows.len() >= 3, "{rows:?}");
     for r in rows {

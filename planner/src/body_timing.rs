@@ -182,14 +182,7 @@ pub(crate) fn time_optimal(
             p.push_constraint(*r);
         }
         if let Some(acc) = limits.acceleration_limit {
-            p.push_constraint(LinearConstraint {
-                a: 1.0,
-                b: 0.0,
-                c: 0.0,
-                lo: -acc,
-                hi: acc,
-                tag: TAG_ACCELERATION,
-            });
+            p.push_constraint(LinearConstraint::acceleration(acc, TAG_ACCELERATION));
         }
     }
     let sol = toppra::solve(&p, 0.0, 0.0).map_err(|e| {

@@ -44,6 +44,18 @@ impl LinearConstraint {
     pub fn value(&self, u: f64, x: f64) -> f64 {
         self.a * u + self.b * x + self.c
     }
+
+    /// The path acceleration bound `-limit <= u <= limit`.
+    pub fn acceleration(limit: f64, tag: u32) -> Self {
+        Self {
+            a: 1.0,
+            b: 0.0,
+            c: 0.0,
+            lo: -limit,
+            hi: limit,
+            tag,
+        }
+    }
 }
 
 /// Where the constraints of an interval are imposed.
@@ -421,14 +433,7 @@ mod tests {
         let mut p = Problem::new(Discretization::Collocation);
         for k in 0..n {
             p.push_point(len * k as f64 / (n - 1) as f64, vmax * vmax);
-            p.push_constraint(LinearConstraint {
-                a: 1.0,
-                b: 0.0,
-                c: 0.0,
-                lo: -acc,
-                hi: acc,
-                tag: 0,
-            });
+            p.push_constraint(LinearConstraint::acceleration(acc, 0));
         }
         p
     }

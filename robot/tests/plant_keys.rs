@@ -1,4 +1,4 @@
-//! The plant keys of `[[cables]]` (issue 10): defaults when absent, validation with key, value and
+//! The plant keys of `[[cables]]`: defaults when absent, validation with key, value and
 //! range, and every one settable through `with_scalar`.
 
 use taut_robot::prelude::*;

@@ -18,6 +18,10 @@ const STOPS: [[f64; 3]; 5] = [
     [253.0, 231.0, 37.0],
 ];
 const NOT_RUN_FILL: Rgb = Rgb(190, 190, 190);
+/// The name of the failing runs' markers (the heat map's rings, the response figures' too).
+pub const FAILED: &str = "failed its checks";
+/// The name of the marks (1-D) and cells (2-D) of runs that could not run.
+pub const NOT_RUN: &str = "could not run";
 
 /// The colour of `t` in [0, 1] on the scale.
 pub(super) fn ramp(t: f64) -> Rgb {
@@ -131,7 +135,7 @@ impl HeatMap {
                 let _ = writeln!(
                     rings,
                     r#"<circle class="dot" data-name="{}" data-x="{x}" data-y="{y}" cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="2"/>"#,
-                    super::sweep::FAILED,
+                    FAILED,
                     r1(0.5 * (xa + xb)),
                     r1(0.5 * (ya + yb)),
                     r1(rad),
@@ -191,10 +195,10 @@ impl HeatMap {
         // legend below the plot area, outside it
         let mut items = vec![(Swatch::Note, "each cell one run".to_string())];
         if self.cells.iter().any(|c| c.3) {
-            items.push((Swatch::Ring(RED), super::sweep::FAILED.to_string()));
+            items.push((Swatch::Ring(RED), FAILED.to_string()));
         }
         if self.cells.iter().any(|c| c.2.is_none_or(|v| !v.is_finite())) {
-            items.push((Swatch::Fill(NOT_RUN_FILL), super::sweep::NOT_RUN.to_string()));
+            items.push((Swatch::Fill(NOT_RUN_FILL), NOT_RUN.to_string()));
         }
         let (leg, lh) = legend(&items, left, top + ph + 46.0, pw);
         body.push_str(&leg);

@@ -41,10 +41,11 @@ mod sweep;
 
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
+pub use heatmap::{FAILED, NOT_RUN};
 pub use model::{Band, Dots, Figure, Limit, Panel, Series, Stroke};
 pub use sew::sew_figure;
 pub use svg::{today, Rgb};
-pub use sweep::{key_label, key_unit, sweep_figures, FAILED, MAX_PLOTTED_RUNS, NOT_RUN};
+pub use sweep::{key_label, key_unit, sweep_figures, MAX_PLOTTED_RUNS};
 
 use taut_planner::Plan;
 use taut_robot::Robot;

@@ -3,7 +3,7 @@
 //! mark where a run could not run); over two keys on a grid, a heat map of every output column.
 
 use super::figures::{cable_label, FLOOR};
-use super::heatmap::HeatMap;
+use super::heatmap::{HeatMap, FAILED, NOT_RUN};
 use super::model::{Dots, Figure, Limit, Panel, Series, Stroke};
 use super::svg::{colors, Rgb, RED};
 use crate::sweep::{Output, SweepRow, OUTPUTS};
@@ -11,10 +11,6 @@ use taut_robot::Robot;
 
 /// Most runs a sweep may have to be plotted (a figure of more points is not read point by point).
 pub const MAX_PLOTTED_RUNS: usize = 10_000;
-/// The name of the failing runs' markers.
-pub const FAILED: &str = "failed its checks";
-/// The name of the marks (1-D) and cells (2-D) of runs that could not run.
-pub const NOT_RUN: &str = "could not run";
 const NOT_RUN_STROKE: Stroke = Stroke {
     color: Rgb(120, 120, 120),
     width: 1.2,

@@ -245,14 +245,7 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
             }
         }
         if let Some(acc) = limits.acceleration_limit {
-            p.push_constraint(LinearConstraint {
-                a: 1.0,
-                b: 0.0,
-                c: 0.0,
-                lo: -acc,
-                hi: acc,
-                tag: TAG_ACCELERATION,
-            });
+            p.push_constraint(LinearConstraint::acceleration(acc, TAG_ACCELERATION));
         }
     }
     p
