@@ -2,6 +2,8 @@
 //! routes independent of the simulator (the model's own tensions along the plan, integration of
 //! logged velocities, determinism across shards).
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 use taut_planner::path::Path as _;
@@ -211,17 +213,7 @@ fn check_runs_the_library_and_writes_well_formed_junit() {
     let xml = std::fs::read_to_string(&j).unwrap();
     let doc = roxmltree::Document::parse(&xml).expect("well-formed XML");
     let cases = doc.descendants().filter(|n| n.has_tag_name("testcase")).count();
-    let files = std::fs::read_dir(root().join("scenarios"))
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "toml")
-        })
-        .count();
-    assert_eq!(cases, files);
+    assert_eq!(cases, common::library_scenario_count());
     assert!(doc
         .descendants()
         .all(|n| !n.has_tag_name("failure") && !n.has_tag_name("error")));

@@ -107,16 +107,7 @@ fn the_tour_works_as_written() {
         .iter()
         .find(|(c, _)| c[1] == "check")
         .expect("a check in the tour");
-    let n = std::fs::read_dir(root().join("scenarios"))
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "toml")
-        })
-        .count();
+    let n = library_scenario_count();
     let all = format!("{n} passed, 0 failed, 0 errors, {n} scenarios");
     assert!(check.contains(&all), "expected `{all}`:\n{check}");
     let _ = std::fs::remove_dir_all(&d);

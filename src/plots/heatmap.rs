@@ -5,7 +5,8 @@
 use super::axes::{label, nice_step, ticks};
 use super::panels::{legend, Swatch};
 use super::svg::{
-    esc, header, r1, small_print, small_print_svg, text_w, title_svg, units_of, Rgb, AXIS, RED, TITLE_H,
+    esc, frame_and_titles, header, r1, small_print, small_print_svg, text_w, title_svg, units_of, Rgb, AXIS,
+    RED, TITLE_H,
 };
 use std::fmt::Write as _;
 
@@ -170,25 +171,7 @@ impl HeatMap {
                 label(t, ydec)
             );
         }
-        let _ = writeln!(
-            body,
-            r#"<rect class="plot-area" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}"/></g>"#,
-            r1(left),
-            r1(top),
-            r1(pw),
-            r1(ph),
-            AXIS.hex()
-        );
-        let _ = writeln!(
-            body,
-            r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{}</text><text x="18" y="{}" text-anchor="middle" font-size="13" transform="rotate(-90 18 {})">{}</text>"#,
-            r1(left + pw / 2.0),
-            r1(top + ph + 34.0),
-            esc(&self.x_label),
-            r1(top + ph / 2.0),
-            r1(top + ph / 2.0),
-            esc(&self.y_label)
-        );
+        frame_and_titles(&mut body, (left, top, pw, ph), &self.x_label, &self.y_label, 18.0);
         let (bar, right) = self.color_bar(left + pw + 28.0, top, ph, (lo, hi));
         body.push_str(&bar);
         let fw = (right + 16.0).max(760.0).ceil();

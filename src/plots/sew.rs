@@ -5,7 +5,8 @@ use super::axes::{label, nice_step, ticks};
 use super::figures::{tension_limits_n, with_cable_name};
 use super::panels::{legend, Swatch};
 use super::svg::{
-    header, points_attr, r1, simplify, small_print, small_print_svg, title_svg, Rgb, AXIS, RED, TITLE_H,
+    frame_and_titles, header, points_attr, r1, simplify, small_print, small_print_svg, title_svg, Rgb, AXIS,
+    RED, TITLE_H,
 };
 use std::fmt::Write as _;
 use taut_robot::prelude::*;
@@ -212,23 +213,7 @@ fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> Strin
             r1(py(o.y))
         );
     }
-    let _ = writeln!(
-        body,
-        r#"<rect class="plot-area" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}"/></g>"#,
-        r1(left),
-        r1(top),
-        r1(pw),
-        r1(ph),
-        AXIS.hex()
-    );
-    let _ = writeln!(
-        body,
-        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">X [m]</text><text x="16" y="{}" text-anchor="middle" font-size="13" transform="rotate(-90 16 {})">Y [m]</text>"#,
-        r1(left + pw / 2.0),
-        r1(top + ph + 34.0),
-        r1(top + ph / 2.0),
-        r1(top + ph / 2.0)
-    );
+    frame_and_titles(&mut body, (left, top, pw, ph), "X [m]", "Y [m]", 16.0);
     // legend below the plot area, outside it
     let blue = Rgb::of(SERIES_RGB[0]);
     let mut items = vec![

@@ -184,6 +184,36 @@ pub(super) fn small_print_svg(text: &str, w: f64, h: f64) -> String {
     )
 }
 
+/// The plot area's frame (closing the plot group) and the axis titles under and left of it; the
+/// Y title is centred at `y_title_x` and turned upright.
+pub(super) fn frame_and_titles(
+    body: &mut String,
+    (left, top, pw, ph): (f64, f64, f64, f64),
+    x_title: &str,
+    y_title: &str,
+    y_title_x: f64,
+) {
+    let _ = writeln!(
+        body,
+        r#"<rect class="plot-area" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}"/></g>"#,
+        r1(left),
+        r1(top),
+        r1(pw),
+        r1(ph),
+        AXIS.hex()
+    );
+    let _ = writeln!(
+        body,
+        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{}</text><text x="{y_title_x}" y="{}" text-anchor="middle" font-size="13" transform="rotate(-90 {y_title_x} {})">{}</text>"#,
+        r1(left + pw / 2.0),
+        r1(top + ph + 34.0),
+        esc(x_title),
+        r1(top + ph / 2.0),
+        r1(top + ph / 2.0),
+        esc(y_title)
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,6 +10,20 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+/// The scenario files of the library (`scenarios/*.toml`): what `taut check scenarios/` runs.
+pub fn library_scenario_count() -> usize {
+    std::fs::read_dir(root().join("scenarios"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "toml")
+        })
+        .count()
+}
+
 pub fn taut() -> Command {
     Command::new(env!("CARGO_BIN_EXE_taut"))
 }
