@@ -30,7 +30,8 @@ pub(crate) struct TickColumns {
     error_encoder: Vec<f64>,
     /// tension 1..m, planned 1..m (N).
     tension: Vec<f64>,
-    /// The drives' estimates 1..m (N).
+    /// What the rig measures: the true tensions 1..m (N), beside the drives' estimates 1..m (N).
+    rig_true: Vec<f64>,
     estimated: Vec<f64>,
     /// motor 1..m (N m).
     torque: Vec<f64>,
@@ -51,6 +52,7 @@ impl TickColumns {
             error_true: Vec::new(),
             error_encoder: Vec::new(),
             tension: Vec::new(),
+            rig_true: Vec::new(),
             estimated: Vec::new(),
             torque: Vec::new(),
             plant_torque: Vec::new(),
@@ -75,6 +77,7 @@ impl TickColumns {
             .extend([1e3 * (px.x - ex.x), 1e3 * (px.y - ex.y)]);
         self.tension
             .extend(s.tension_n.iter().chain(&s.planned_tension_n));
+        self.rig_true.extend(&s.tension_n);
         self.estimated.extend(&s.estimated_tension_n);
         self.torque.extend(&s.motor_torque_nm);
         self.plant_torque
@@ -94,6 +97,7 @@ impl TickColumns {
             (ERROR_TRUE, tail(&self.error_true, 2)),
             (ERROR_ENCODER, tail(&self.error_encoder, 2)),
             (TENSION, tail(&self.tension, 2 * m)),
+            (RIG_TRUE, tail(&self.rig_true, m)),
             (TENSION_ESTIMATED, tail(&self.estimated, m)),
             (TORQUE, tail(&self.torque, m)),
             (PLANT_TORQUE, tail(&self.plant_torque, 2 * m)),
@@ -110,6 +114,7 @@ impl TickColumns {
             .and_then(|_| send_scalars(rec, ERROR_TRUE, TIME, t, &self.error_true, 2))
             .and_then(|_| send_scalars(rec, ERROR_ENCODER, TIME, t, &self.error_encoder, 2))
             .and_then(|_| send_scalars(rec, TENSION, TIME, t, &self.tension, 2 * m))
+            .and_then(|_| send_scalars(rec, RIG_TRUE, TIME, t, &self.rig_true, m))
             .and_then(|_| send_scalars(rec, TENSION_ESTIMATED, TIME, t, &self.estimated, m))
             .and_then(|_| send_scalars(rec, TORQUE, TIME, t, &self.torque, m))
             .and_then(|_| send_scalars(rec, PLANT_TORQUE, TIME, t, &self.plant_torque, 2 * m))
@@ -121,6 +126,7 @@ impl TickColumns {
             &mut self.error_true,
             &mut self.error_encoder,
             &mut self.tension,
+            &mut self.rig_true,
             &mut self.estimated,
             &mut self.torque,
             &mut self.plant_torque,

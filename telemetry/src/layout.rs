@@ -38,8 +38,11 @@ pub const ERROR_TRUE: &str = "/plots/error/true";
 pub const ERROR_ENCODER: &str = "/plots/error/encoder";
 pub const TENSION: &str = "/plots/tension/cables";
 pub const TENSION_LIMITS: &str = "/plots/tension/limits";
+/// What the rig measures: the true tension of each cable (the plant's), N, drawn with
+/// [`TENSION_ESTIMATED`].
+pub const RIG_TRUE: &str = "/plots/rig/true";
 /// The drives' tension estimates (what a rig would log, [`taut_sim::rig_estimate`]), one per cable, N.
-pub const TENSION_ESTIMATED: &str = "/plots/tension/estimated";
+pub const TENSION_ESTIMATED: &str = "/plots/rig/estimated";
 pub const TORQUE: &str = "/plots/torque/motors";
 pub const TORQUE_LIMITS: &str = "/plots/torque/limits";
 /// Plant signals: drive torque applied after delay and lag, and friction torque of each cable, N m.

@@ -50,7 +50,8 @@
 //! | `/plots/error/true` | planned - actual X, Y of the true TCP `[mm]` | ticks + 1 |
 //! | `/plots/error/encoder` | planned - actual X, Y of the TCP the encoders see `[mm]` | ticks + 1 |
 //! | `/plots/tension/cables` | tension 1..m, then planned tension 1..m `[N]` | ticks + 1 |
-//! | `/plots/tension/estimated` | the drives' tension estimate 1..m `[N]` (what a rig would log: applied torque and motor encoder through the controller's pulley model; the cable's colour darkened, narrow), in the tension panel | ticks + 1 |
+//! | `/plots/rig/true` | the true tension 1..m `[N]` (the plant's), beside the estimate in the plant tab's "what the rig measures" panel | ticks + 1 |
+//! | `/plots/rig/estimated` | the drives' tension estimate 1..m `[N]` (what a rig would log: applied torque and motor encoder through the controller's pulley model; the cable's colour darkened, narrow) | ticks + 1 |
 //! | `/plots/tension/limits` | the slack line (0 N), and tension_min (if above 0), tension_max `[N]` only when near the planned tensions (else named in the panel's title, "off scale"), at t = 0, tf and the run's end | 3 + 1 |
 //! | `/plots/torque/motors` | applied motor torques 1..m `[N m]` | ticks + 1 |
 //! | `/plots/torque/limits` | +- motor torque limit `[N m]` (one pair per cable if they differ), same times | 3 + 1 |
@@ -72,7 +73,7 @@
 //!
 //! The blueprint (see [`blueprint`]): the 2-D scene with the tension colour scale and the log
 //! under it on the left (40 %), tabs "vs time" (position, velocity, true and encoder tracking
-//! error, tensions, torques), "vs l" (envelopes, tension rows) and "plant" on the right; each
+//! error, tensions, torques), "vs l" (envelopes, tension rows) and "plant" (drive and friction torque, guide wrap, what the rig measures: true tension and the drives' estimate) on the right; each
 //! plot's legend in the corner its data leaves free; side and time panels collapsed.
 
 mod blueprint;

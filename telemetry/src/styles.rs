@@ -94,7 +94,14 @@ pub(crate) fn series_styles(
         &[actual.clone(), planned].concat(),
         &wide_narrow,
     )?;
-    // the drives' estimates 1..m: the cable's colour darkened, narrow
+    // what the rig measures: the true tensions 1..m (wide), the drives' estimates 1..m (the
+    // cable's colour darkened, narrow)
+    put(
+        RIG_TRUE,
+        per_cable(robot, "tension", "true [N]"),
+        &actual,
+        &vec![2.0; m],
+    )?;
     put(
         TENSION_ESTIMATED,
         per_cable(robot, "tension", "drive estimate [N]"),

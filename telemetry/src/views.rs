@@ -70,14 +70,14 @@ impl Plot {
         let f: Fit = fit(&data, &self.lines, &entries, self.px);
         let name = if f.legend_visible || entries.is_empty() {
             self.name
-        } else {
-            let dark = if self.entities.contains(&TENSION_ESTIMATED) {
-                "; dark: the drives' estimate"
-            } else {
-                ""
-            };
+        } else if self.entities.contains(&TENSION_ESTIMATED) {
             format!(
-                "{} (colours: the cable exits in the scene; light: planned{dark})",
+                "{} (colours: the cable exits in the scene; dark: the drives' estimate)",
+                self.name
+            )
+        } else {
+            format!(
+                "{} (colours: the cable exits in the scene; light: planned)",
                 self.name
             )
         };
@@ -135,7 +135,7 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
     let left = container(ContainerKind::Vertical, None, vec![scene, log], vec![4.0, 1.0]);
     let mut tension = Plot::new(
         format!("cable tensions [N]{}", notes.tension_note),
-        &[TENSION, TENSION_ESTIMATED, TENSION_LIMITS],
+        &[TENSION, TENSION_LIMITS],
         GRID_PLOT_PX,
     );
     tension.lines.clone_from(&notes.tension_lines);
@@ -219,6 +219,11 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
             Plot::new(
                 "guide wrap angle [rad]".into(),
                 &[PLANT_WRAP],
+                (WIDE_PLOT_PX.0, 1.5 * WIDE_PLOT_PX.1),
+            ),
+            Plot::new(
+                "what the rig measures: tension [N], true and the drives' estimate (torque and motor encoder)".into(),
+                &[RIG_TRUE, TENSION_ESTIMATED],
                 (WIDE_PLOT_PX.0, 1.5 * WIDE_PLOT_PX.1),
             ),
         ]
