@@ -3,7 +3,6 @@
 
 use crate::path::Path;
 use crate::path_spec::PathSpec;
-use crate::quintic_rule::QuinticRule;
 use serde::{Deserialize, Serialize};
 use taut_robot::{FieldError, TensionBounds};
 
@@ -105,6 +104,35 @@ fn default_time_scale() -> f64 {
 }
 fn yes() -> bool {
     true
+}
+
+/// How the quintic timing chooses its time (`planner.quintic_rule`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum QuinticRule {
+    /// Eq. 10 as printed: the peak acceleration against the envelope's extremes on each half.
+    #[default]
+    Eq10,
+    /// The quintic's acceleration within the envelope of eq. 7-8 at every station.
+    Tangent,
+    /// The quintic's tensions at its actual speed and acceleration within the bounds (dense
+    /// verification).
+    Exact,
+}
+
+impl QuinticRule {
+    /// All three, from the most conservative.
+    pub const ALL: [QuinticRule; 3] = [QuinticRule::Eq10, QuinticRule::Tangent, QuinticRule::Exact];
+}
+
+impl std::fmt::Display for QuinticRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            QuinticRule::Eq10 => "eq10",
+            QuinticRule::Tangent => "tangent",
+            QuinticRule::Exact => "exact",
+        })
+    }
 }
 
 /// Planner settings (the `[planner]` table of a scenario).

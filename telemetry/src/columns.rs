@@ -2,7 +2,7 @@
 //! log line add, and how each buffer is sent to Rerun as columns (`send_columns`) and emptied.
 
 use crate::layout::*;
-use crate::statics::{p2, send_scalars};
+use crate::send::{p2, send_scalars};
 use crate::TelemetryError;
 use nalgebra::Vector2;
 use re_sdk::log::TimeColumn;

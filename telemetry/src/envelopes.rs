@@ -3,7 +3,7 @@
 //! planned acceleration, and the bounds `u_i(l) <= p_i ldd <= s_i(l)` of every tension row.
 
 use crate::layout::*;
-use crate::statics::{send_scalar_rows, send_scalars, style, PROFILE_SAMPLES};
+use crate::send::{send_scalar_rows, send_scalars, style};
 use crate::views::Plots;
 use crate::TelemetryError;
 use re_sdk::RecordingStream;
@@ -11,6 +11,9 @@ use re_sdk_types::components::Color;
 use taut_planner::path::Path as _;
 use taut_planner::prelude::EnvelopePoint;
 use taut_planner::Plan;
+
+/// Samples of the planned profile against `l`.
+const PROFILE_SAMPLES: usize = 2000;
 
 /// `ld_lim`, `ldd_inf(l)`, `ldd_sup(l)` and the planned `ld`, `ldd` on the timeline `l`, added
 /// to `plots` (names and extents) as they are sent.

@@ -6,6 +6,7 @@
 //! its cable's colour, so the scene is the colour key of every plot.
 
 use re_sdk_types::components::Color;
+use taut_robot::params::CableParams;
 
 /// Timeline of the run: simulated time, s.
 pub const TIME: &str = "time";
@@ -248,6 +249,16 @@ pub(crate) fn tension_lines(bounds: (f64, f64), planned: (f64, f64)) -> (Vec<(St
         format!(" ({}, off scale)", off.join(", "))
     };
     (lines, note)
+}
+
+/// The torque limits as series values: `[+u1, -u1]`, plus `[+u2, -u2]` if motor 2 differs.
+pub(crate) fn torque_limit_values(cables: &[CableParams]) -> Vec<f64> {
+    let u: Vec<f64> = cables.iter().map(|c| c.motor_torque_max_nm).collect();
+    if u.iter().all(|v| *v == u[0]) {
+        vec![u[0], -u[0]]
+    } else {
+        u.iter().flat_map(|v| [*v, -*v]).collect()
+    }
 }
 
 #[cfg(test)]

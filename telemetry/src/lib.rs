@@ -86,6 +86,7 @@ pub mod layout;
 mod logs;
 mod recorder;
 mod scene;
+mod send;
 mod sink;
 mod statics;
 mod styles;

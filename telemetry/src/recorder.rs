@@ -87,7 +87,7 @@ impl RerunRecorder {
             _ => (b.min_n(), b.max_n()),
         };
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
-        let torque_limits = statics::torque_limit_values(&robot.params.cables);
+        let torque_limits = crate::layout::torque_limit_values(&robot.params.cables);
         let r_max = robot
             .params
             .cables

@@ -4,7 +4,7 @@
 
 use crate::columns::SceneColumns;
 use crate::layout::tension_color;
-use crate::statics::p2;
+use crate::send::p2;
 use crate::TRACE_PIECE_ROWS;
 use nalgebra::Vector2;
 use taut_robot::Robot;
@@ -141,7 +141,7 @@ pub(crate) fn tension_scale(
         p2(x_m, slack_y + 0.02 * half_height_m),
     ]);
     colors.push(SLACK_GREY);
-    crate::statics::put(
+    crate::send::put(
         rec,
         &format!("{TENSION_SCALE}/bar"),
         &LineStrips2D::new(strips)
@@ -150,7 +150,7 @@ pub(crate) fn tension_scale(
             .with_draw_order(3.0),
     )?;
     let n = |v: f64| format!("{} N", (v * 10.0).round() / 10.0);
-    crate::statics::put(
+    crate::send::put(
         rec,
         &format!("{TENSION_SCALE}/labels"),
         &Points2D::new([p2(x_m, y1), p2(x_m, y(0.5)), p2(x_m, y0), p2(x_m, slack_y)])

@@ -1,117 +1,22 @@
 //! What does not change during a run: the machine (base, exits, the arm's base joint where it
 //! has one), the static equilibrium workspace, the planned path, the styles of the scene and
-//! the limit lines; and the helpers that log and send it.
+//! the limit lines.
 
 use crate::layout::*;
+use crate::send::{p2, put, rectangle, send_scalars};
 use crate::styles::exit_labels;
 use crate::TelemetryError;
 use nalgebra::Vector2;
-use re_sdk::log::TimeColumn;
 use re_sdk::RecordingStream;
-use re_sdk_types::archetypes::{Image, LineStrips2D, Points2D, Scalars, SeriesLines, Transform3D};
+use re_sdk_types::archetypes::{Image, LineStrips2D, Points2D, Transform3D};
 use re_sdk_types::components::Color;
 use taut_planner::path::Path as _;
 use taut_planner::Plan;
-use taut_robot::params::CableParams;
 use taut_robot::prelude::{sew_map, SewClass};
 use taut_robot::Robot;
 
 /// Target size of a cell of the workspace image, m.
 pub(crate) const SEW_CELL_M: f64 = 0.005;
-/// Samples of the planned profile against `l`.
-pub(crate) const PROFILE_SAMPLES: usize = 2000;
-
-pub(crate) fn p2(x: f64, y: f64) -> [f32; 2] {
-    [x as f32, y as f32]
-}
-
-/// The closed outline of the rectangle `|x| <= hw`, `|y| <= hh` centred on the origin.
-pub(crate) fn rectangle(hw: f64, hh: f64) -> Vec<[f32; 2]> {
-    vec![p2(-hw, -hh), p2(hw, -hh), p2(hw, hh), p2(-hw, hh), p2(-hw, -hh)]
-}
-
-/// `log_static` with the error mapped.
-pub(crate) fn put(
-    rec: &RecordingStream,
-    entity: &str,
-    what: &dyn re_sdk::AsComponents,
-) -> Result<(), TelemetryError> {
-    rec.log_static(entity, what)
-        .map_err(|e| TelemetryError::log(entity, e))
-}
-
-/// The style of the `names.len()` series of a Scalars entity.
-pub(crate) fn style(
-    rec: &RecordingStream,
-    entity: &str,
-    names: &[String],
-    colors: &[Color],
-    widths: &[f32],
-) -> Result<(), TelemetryError> {
-    put(
-        rec,
-        entity,
-        &SeriesLines::new()
-            .with_names(names.iter().map(String::as_str))
-            .with_colors(colors.iter().copied())
-            .with_widths(widths.iter().copied()),
-    )
-}
-
-/// Send `times.len()` rows of `k` scalars each (`flat` is row-major) on a duration timeline.
-pub(crate) fn send_scalars(
-    rec: &RecordingStream,
-    entity: &str,
-    timeline: &'static str,
-    times: &[f64],
-    flat: &[f64],
-    k: usize,
-) -> Result<(), TelemetryError> {
-    send_scalar_rows(
-        rec,
-        entity,
-        timeline,
-        times,
-        flat,
-        std::iter::repeat_n(k, times.len()),
-    )
-}
-
-/// Send `times.len()` rows of scalars, row `j` with `lengths[j]` of them (`flat` is row-major),
-/// on a duration timeline.
-pub(crate) fn send_scalar_rows(
-    rec: &RecordingStream,
-    entity: &str,
-    timeline: &'static str,
-    times: &[f64],
-    flat: &[f64],
-    lengths: impl IntoIterator<Item = usize> + Clone,
-) -> Result<(), TelemetryError> {
-    if times.is_empty() {
-        return Ok(());
-    }
-    let time = TimeColumn::new_duration_secs(timeline, times.iter().copied());
-    let cols = Scalars::new(flat.iter().copied())
-        .columns(lengths)
-        .map_err(|e| TelemetryError::log(entity, e))?;
-    rec.send_columns(entity, [time], cols)
-        .map_err(|e| TelemetryError::log(entity, e))
-}
-
-pub(crate) fn names(list: &[&str]) -> Vec<String> {
-    list.iter().map(|s| s.to_string()).collect()
-}
-
-/// The torque limits as series values: `[+u1, -u1]`, plus `[+u2, -u2]` if motor 2 differs.
-pub(crate) fn torque_limit_values(cables: &[CableParams]) -> Vec<f64> {
-    let u: Vec<f64> = cables.iter().map(|c| c.motor_torque_max_nm).collect();
-    if u.iter().all(|v| *v == u[0]) {
-        vec![u[0], -u[0]]
-    } else {
-        u.iter().flat_map(|v| [*v, -*v]).collect()
-    }
-}
-
 /// Everything static, the limit lines at `t = 0` and `t = tf`, and the envelopes on `l`; the
 /// series' names and the envelopes' extents go into `plots`.
 pub(crate) fn log_all(

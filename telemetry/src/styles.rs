@@ -2,7 +2,7 @@
 //! with the robot file's name where that says more than "cable N".
 
 use crate::layout::*;
-use crate::statics::{names, style, torque_limit_values};
+use crate::send::{names, style};
 use crate::TelemetryError;
 use re_sdk::RecordingStream;
 use re_sdk_types::components::Color;

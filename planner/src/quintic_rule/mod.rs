@@ -29,39 +29,11 @@ use crate::error::PlanError;
 use crate::fastmodel::FastModel;
 use crate::path::Path;
 use crate::quintic::{auto_speed_limit, quintic_for, reference_envelope, Binding};
+pub use crate::settings::QuinticRule;
 use crate::settings::{PlanRequest, SpeedLimit};
 use crate::verify::VerifyOptions;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use tangent::tangent_auto_speed_limit;
-
-/// How the quintic timing chooses its time (`planner.quintic_rule`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum QuinticRule {
-    /// Eq. 10 as printed: the peak acceleration against the envelope's extremes on each half.
-    #[default]
-    Eq10,
-    /// The quintic's acceleration within the envelope of eq. 7-8 at every station.
-    Tangent,
-    /// The quintic's tensions at its actual speed and acceleration within the bounds (dense
-    /// verification).
-    Exact,
-}
-
-impl QuinticRule {
-    /// All three, from the most conservative.
-    pub const ALL: [QuinticRule; 3] = [QuinticRule::Eq10, QuinticRule::Tangent, QuinticRule::Exact];
-}
-
-impl std::fmt::Display for QuinticRule {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            QuinticRule::Eq10 => "eq10",
-            QuinticRule::Tangent => "tangent",
-            QuinticRule::Exact => "exact",
-        })
-    }
-}
 
 /// The bound that a quintic rule's time makes the plan touch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
