@@ -28,6 +28,8 @@ pub enum BodyTiming {
 /// A body's plan: the profile of the pose coordinate, what limits it, its verification.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyPlan {
+    /// The pose path the profile times.
+    pub path: PosePath,
     pub timing: BodyTiming,
     pub profile: Profile,
     pub duration_s: f64,
@@ -132,6 +134,7 @@ pub fn plan_body(
         });
     }
     Ok(BodyPlan {
+        path: path.clone(),
         timing,
         duration_s: profile.duration(),
         profile,

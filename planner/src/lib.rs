@@ -40,6 +40,7 @@
 
 pub mod actuation;
 pub mod body_plan;
+mod body_reference;
 mod body_timing;
 pub mod body_verify;
 pub mod compare;

@@ -18,6 +18,7 @@ impl Reference for Plan {
             x_m: p.x,
             xd_mps: p.xd,
             xdd_mps2: p.xdd,
+            ..Default::default()
         }
     }
 }

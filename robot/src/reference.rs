@@ -1,14 +1,33 @@
-//! What a controller tracks: a timed trajectory of the TCP. The planner implements it for its
-//! plans; the simulator runs any implementation, so the physics crate does not need the planner.
+//! What a controller tracks: a timed trajectory of the TCP (with the orientation of a rigid-body
+//! payload). The planner implements it for its plans; the simulator runs any implementation, so
+//! the physics crate does not need the planner.
 
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 
-/// One reference sample: position, velocity and acceleration of the TCP.
+/// One reference sample: position, velocity and acceleration of the TCP (a rigid body's origin),
+/// and the body's orientation with its rates (zero for a point payload).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ReferenceSample {
     pub x_m: Vector2<f64>,
     pub xd_mps: Vector2<f64>,
     pub xdd_mps2: Vector2<f64>,
+    /// `phi`, rad (0 for a point payload).
+    pub phi_rad: f64,
+    /// `phid`, rad/s.
+    pub phid_radps: f64,
+    /// `phidd`, rad/s^2.
+    pub phidd_radps2: f64,
+}
+
+impl ReferenceSample {
+    /// The pose `(x, y, phi)`, its rate and its acceleration.
+    pub fn pose(&self) -> [Vector3<f64>; 3] {
+        [
+            Vector3::new(self.x_m.x, self.x_m.y, self.phi_rad),
+            Vector3::new(self.xd_mps.x, self.xd_mps.y, self.phid_radps),
+            Vector3::new(self.xdd_mps2.x, self.xdd_mps2.y, self.phidd_radps2),
+        ]
+    }
 }
 
 /// A timed TCP trajectory, at rest at its start point before `t = 0` and at its end point after

@@ -62,6 +62,7 @@ impl Reference for Line {
             x_m: self.0 + s * d,
             xd_mps: sd * d,
             xdd_mps2: sdd * d,
+            ..Default::default()
         }
     }
 }

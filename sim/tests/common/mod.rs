@@ -138,6 +138,7 @@ impl Reference for QuinticLine {
             x_m: self.a + s * d,
             xd_mps: sd / big_t * d,
             xdd_mps2: sdd / (big_t * big_t) * d,
+            ..Default::default()
         }
     }
 }
