@@ -1,6 +1,7 @@
 //! Building the world: the rapier sets, the payload (the arm's bodies with their mass properties
 //! and multibody joints, or one free body), the pulleys, their degrees of freedom.
 
+use super::body::BodyPayload;
 use super::rotor::{Pulley, Rotor};
 use super::{ArmBodies, Carrier, Dof, Drive, Stepper, TrueState, World};
 use crate::cable::{Cable, CableReading};
@@ -233,10 +234,19 @@ impl World {
             Some(a) => Some((a, insert_arm(e, robot, a, ground, folded)?)),
             None => None,
         };
-        let free = arm.is_none().then(|| {
-            let m = p.payload.mass_kg;
-            let inertia = 0.5 * m * p.payload.disk_radius_m.powi(2);
-            e.bodies.insert(dynamic_body(Vector::ZERO, m, inertia))
+        let m = p.payload.mass_kg;
+        let rigid = p.payload.body.as_ref();
+        let free = arm.is_none().then(|| match rigid {
+            // the body frame's origin is the rapier body's, the centre of mass offset from it
+            Some(b) => e.bodies.insert(dynamic_body(
+                Vector::new(b.com_body_m[0], b.com_body_m[1]),
+                m,
+                b.inertia_kgm2,
+            )),
+            None => {
+                let inertia = 0.5 * m * p.payload.disk_radius_m.powi(2);
+                e.bodies.insert(dynamic_body(Vector::ZERO, m, inertia))
+            }
         });
         let mut pulley_bodies = Vec::with_capacity(p.cables.len());
         for c in &p.cables {
@@ -312,7 +322,17 @@ impl World {
                 disk_spin_radps: 0.0,
                 dofs: [e.dof(link1)?, e.dof(link2)?],
             }),
-            (None, Some(h)) => Carrier::Free(h),
+            (None, Some(h)) => match rigid {
+                Some(b) => Carrier::Body(BodyPayload::new(
+                    h,
+                    p.cables
+                        .iter()
+                        .map(|c| Vector2::from(c.attachment_body_m.unwrap_or([0.0, 0.0])))
+                        .collect(),
+                    Vector2::from(b.com_body_m),
+                )),
+                None => Carrier::Free(h),
+            },
             (None, None) => return Err(world_err("payload")),
         };
         let pulleys = pulley_bodies

@@ -2,13 +2,14 @@
 //! independent routes).
 
 use super::rotor::Pulley;
-use super::{Carrier, World};
+use super::{BodyPayload, Carrier, World};
 use crate::convert::to_na;
 use ::nalgebra::Vector2;
 use rapier2d_f64::prelude::{RigidBodyHandle, Vector};
 
 impl World {
-    /// Mechanical energy of the payload and the arm (links, encoder mass, payload disk), J,
+    /// Mechanical energy of the payload and the arm (links, encoder mass, payload disk; a rigid
+    /// body's translation of its centre of mass and rotation about it), J,
     /// computed from rapier's body poses, masses and inertias and the (generalized) velocities,
     /// not from the robot crate: `sum 1/2 m |v_c|^2 + 1/2 I w^2 - m g . c`. With an arm
     /// `w1 = phi1d`, `w2 = w1 + phi2rd`, `w3 = w2 + spin`, `v_c` by rigid-body kinematics from O
@@ -21,7 +22,7 @@ impl World {
         let mut energy = 0.0;
         let mut parts: Vec<(RigidBodyHandle, f64, Vector2<f64>, Vector2<f64>)> = Vec::with_capacity(3);
         match &self.carrier {
-            Carrier::Free(h) => {
+            Carrier::Free(h) | Carrier::Body(BodyPayload { handle: h, .. }) => {
                 let rb = &b[*h];
                 let c = to_na(rb.center_of_mass());
                 parts.push((*h, rb.angvel(), c, to_na(rb.linvel())));
@@ -77,12 +78,12 @@ impl World {
         e
     }
 
-    /// The payload as rapier places it (the disk or free body, or the point `(z2, 0)` of the
+    /// The payload as rapier places it (the disk or free body, a rigid body's origin, or the point `(z2, 0)` of the
     /// link-2 body when the payload is folded), m (for cross-checks of [`World::state`]).
     pub fn disk_position_m(&self) -> Vector2<f64> {
         let b = &self.engine.bodies;
         match &self.carrier {
-            Carrier::Free(h) => to_na(b[*h].translation()),
+            Carrier::Free(h) | Carrier::Body(BodyPayload { handle: h, .. }) => to_na(b[*h].translation()),
             Carrier::Arm(arm) => match arm.disk {
                 Some((disk, _)) => to_na(b[disk].translation()),
                 None => to_na(*b[arm.link2].position() * Vector::new(arm.z2, 0.0)),
@@ -95,7 +96,7 @@ impl World {
     pub fn link_body_angles_rad(&self) -> Option<[f64; 2]> {
         let b = &self.engine.bodies;
         match &self.carrier {
-            Carrier::Free(_) => None,
+            Carrier::Free(_) | Carrier::Body(_) => None,
             Carrier::Arm(arm) => Some([b[arm.link1].rotation().angle(), b[arm.link2].rotation().angle()]),
         }
     }

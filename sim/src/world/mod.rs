@@ -15,6 +15,9 @@
 //!   multibody damping zeroed; nothing sleeps.
 //! * Without an arm: the payload is one dynamic body (mass `M`, inertia `M r^2 / 2`) at P, all
 //!   forces acting at its centre.
+//! * A rigid-body payload ([`taut_robot::Body`]): one dynamic body with the payload's mass, its
+//!   inertia about the centre of mass and the centre of mass offset, each cable pulling at its
+//!   attachment point (a force and a moment, `world/body.rs`).
 //! * Pulleys: inertias `J_i` turning about a fixed axis (see
 //!   [`PulleyLayout`](crate::config::PulleyLayout): Locked, 1-dof rotors integrated here exactly
 //!   as rapier integrates a body with locked translations, or rapier bodies on multibody revolute
@@ -31,12 +34,14 @@
 //! `world/direct.rs`: the multibodies and the free payload body), or the full
 //! `PhysicsPipeline::step` ([`Stepper::Pipeline`]); then the state of the end of the step.
 
+mod body;
 pub(crate) mod build;
 mod direct;
 mod energy;
 mod pose;
 mod rotor;
 
+pub use body::BodyState;
 pub use build::{link1_mass_properties, link2_mass_properties};
 pub use direct::Stepper;
 
@@ -45,6 +50,7 @@ use crate::convert::to_rapier;
 use crate::friction::{DriveFriction, FrictionState};
 use crate::guide::guide_drive_side_tension;
 use ::nalgebra::Vector2;
+use body::BodyPayload;
 use build::Engine;
 use pose::set_rate;
 use rapier2d_f64::prelude::{MultibodyIndex, RigidBodyHandle};
@@ -67,8 +73,10 @@ pub struct TrueState {
     pub time_s: f64,
     /// The arm's joints (`None`: the robot has no arm).
     pub arm: Option<ArmState>,
-    /// Payload P, m, and its velocity, m/s (from the joint coordinates and generalized velocities
-    /// with an arm, from the payload body without).
+    /// A rigid-body payload's orientation (`None`: a point payload).
+    pub body: Option<BodyState>,
+    /// Payload P (a rigid body's origin), m, and its velocity, m/s (from the joint coordinates
+    /// and generalized velocities with an arm, from the payload body without).
     pub x_m: Vector2<f64>,
     pub xd_mps: Vector2<f64>,
     /// `beta_i`, rad (continuous), and `betad_i`, rad/s.
@@ -86,7 +94,11 @@ impl TrueState {
                 .iter()
                 .all(|v| v.is_finite())
         });
-        arm && self.x_m.iter().chain(&self.xd_mps).all(|v| v.is_finite())
+        let body = self
+            .body
+            .is_none_or(|b| b.phi_rad.is_finite() && b.phid_radps.is_finite());
+        arm && body
+            && self.x_m.iter().chain(&self.xd_mps).all(|v| v.is_finite())
             && self
                 .pulley_angle_rad
                 .iter()
@@ -141,6 +153,8 @@ pub(crate) enum Carrier {
     Arm(ArmBodies),
     /// The payload as one free dynamic body.
     Free(RigidBodyHandle),
+    /// A rigid-body payload: one free dynamic body, the cables at its attachments.
+    Body(BodyPayload),
 }
 
 /// The testbed world. Build it with [`World::new`], place it with [`World::start_at_rest`],
@@ -267,13 +281,17 @@ impl World {
     pub fn step(&mut self, motor_torque_nm: &[f64]) -> &[CableReading] {
         let m = self.drives.len();
         assert_eq!(motor_torque_nm.len(), m, "one motor torque per cable");
-        let mut force = Vector2::zeros();
-        if self.cables.is_some() {
-            for c in &self.state.cables {
-                force += c.tension_n * c.unit;
+        if self.has_body() {
+            self.apply_body_cable_wrench();
+        } else {
+            let mut force = Vector2::zeros();
+            if self.cables.is_some() {
+                for c in &self.state.cables {
+                    force += c.tension_n * c.unit;
+                }
             }
+            self.apply_payload_force(force);
         }
-        self.apply_payload_force(force);
         let dt = self.engine.params.dt;
         let radius = |i: usize| self.cables.as_ref().map_or(0.0, |c| c[i].radius_m);
         let drives = self
@@ -349,6 +367,7 @@ impl World {
     fn apply_payload_force(&mut self, force: Vector2<f64>) {
         let body = match &self.carrier {
             Carrier::Free(h) => *h,
+            Carrier::Body(b) => b.handle,
             Carrier::Arm(arm) => match arm.disk {
                 Some((disk, _)) => disk,
                 None => {

@@ -7,7 +7,7 @@ use super::{ArmState, Carrier, Dof, World};
 use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;
 use crate::tension::{required_wrench, static_tensions};
-use ::nalgebra::Vector2;
+use ::nalgebra::{Vector2, Vector3};
 
 impl World {
     /// Static equilibrium at `x0`: the payload there at rest (the arm at the inverse kinematics of
@@ -19,7 +19,11 @@ impl World {
     /// pulleys their real pull directions `e_i` (from the tangent points) differ, and `T0` is
     /// corrected to balance the static wrench `w` on them, `sum T0_i e_i = w`
     /// ([`on_the_pull_directions`]). Returns the motor torques that hold it, `r_i T0_i`, N m.
+    /// A rigid-body payload starts at the pose `(x0, 0)` ([`World::start_pose_at_rest`]).
     pub fn start_at_rest(&mut self, x0: Vector2<f64>) -> Result<Vec<f64>, SimError> {
+        if self.has_body() {
+            return self.start_pose_at_rest(Vector3::new(x0.x, x0.y, 0.0));
+        }
         let m = self.cable_count();
         let t0 = if let Some(cables) = &self.cables {
             let t = static_tensions(&self.robot, x0)?;
@@ -43,14 +47,16 @@ impl World {
             .collect())
     }
 
-    /// Choose every `l0_i` so that at the current payload position and pulley angles the cables
-    /// carry `tension_n` statically (one entry per cable):
+    /// Choose every `l0_i` so that at the current payload position (a rigid body's attachment
+    /// points) and pulley angles the cables carry `tension_n` statically (one entry per cable):
     /// `l0_i = (l_i + l_route,i) / (1 + tau_i / (E A)) + r_i beta_i`.
     pub fn set_rest_lengths_for_tensions(&mut self, tension_n: &[f64]) {
-        let x = self.state.x_m;
+        let points: Vec<Vector2<f64>> = (0..self.cable_count())
+            .map(|i| self.attachment_point(i))
+            .collect();
         if let Some(cables) = self.cables.as_mut() {
             for (i, c) in cables.iter_mut().enumerate() {
-                let l = c.geometry(x).0;
+                let l = c.geometry(points[i]).0;
                 c.rest_length_m =
                     c.free_length_for(l, tension_n[i]) + c.radius_m * self.state.pulley_angle_rad[i];
             }
@@ -60,9 +66,17 @@ impl World {
 
     /// Place the payload at `x_m` with velocity `xd_mps`: the free body there, or the arm at the
     /// inverse kinematics of `x_m` with the joint rates `J^-1 xd` (the disk without spin relative
-    /// to link 2). An error where the arm cannot reach `x_m` or is singular.
+    /// to link 2), a rigid body's origin there with its orientation kept and no spin
+    /// ([`World::set_pose`]). An error where the arm cannot reach `x_m` or is singular.
     pub fn set_payload(&mut self, x_m: Vector2<f64>, xd_mps: Vector2<f64>) -> Result<(), SimError> {
         match &self.carrier {
+            Carrier::Body(_) => {
+                let phi = self.state.body.map_or(0.0, |b| b.phi_rad);
+                self.set_pose(
+                    Vector3::new(x_m.x, x_m.y, phi),
+                    Vector3::new(xd_mps.x, xd_mps.y, 0.0),
+                )
+            }
             Carrier::Free(h) => {
                 let b = &mut self.engine.bodies[*h];
                 b.set_translation(to_rapier(x_m), false);
@@ -169,7 +183,19 @@ impl World {
     /// Read the state from rapier and the rotors, and evaluate every cable there.
     #[inline]
     pub(super) fn refresh(&mut self) {
+        if let Some((x, xd, body)) = self.read_body() {
+            self.read_pulleys();
+            let s = &mut self.state;
+            s.time_s = self.time_s;
+            s.arm = None;
+            s.body = Some(body);
+            s.x_m = x;
+            s.xd_mps = xd;
+            self.evaluate_body_cables();
+            return;
+        }
         let (x, xd, arm) = match &self.carrier {
+            Carrier::Body(_) => return,
             Carrier::Free(h) => {
                 let b = &self.engine.bodies[*h];
                 (to_na(b.translation()), to_na(b.linvel()), None)
@@ -194,17 +220,8 @@ impl World {
                 (x, xd, Some(arm))
             }
         };
+        self.read_pulleys();
         let s = &mut self.state;
-        let rows = self
-            .pulleys
-            .iter()
-            .zip(s.pulley_angle_rad.iter_mut().zip(&mut s.pulley_rate_radps));
-        for (p, (angle, rate)) in rows {
-            (*angle, *rate) = match p {
-                Pulley::Body { dof, .. } => coord(&self.engine, *dof),
-                Pulley::Rotor(r) => r.state(),
-            };
-        }
         s.time_s = self.time_s;
         s.arm = arm;
         s.x_m = x;
@@ -217,6 +234,24 @@ impl World {
             for (c, (out, (&b, &bd))) in cables.iter().zip(rows) {
                 *out = c.evaluate(x, xd, b, bd);
             }
+        }
+    }
+}
+
+impl World {
+    /// Every pulley's angle and rate into the state.
+    #[inline]
+    fn read_pulleys(&mut self) {
+        let s = &mut self.state;
+        let rows = self
+            .pulleys
+            .iter()
+            .zip(s.pulley_angle_rad.iter_mut().zip(&mut s.pulley_rate_radps));
+        for (p, (angle, rate)) in rows {
+            (*angle, *rate) = match p {
+                Pulley::Body { dof, .. } => coord(&self.engine, *dof),
+                Pulley::Rotor(r) => r.state(),
+            };
         }
     }
 }
