@@ -68,6 +68,11 @@ pub struct TickSample {
     pub motor_encoder_counts: Vec<f64>,
     /// The link encoders' counters (`phi1`, `phi2r`), counts since homing (`None`: no arm).
     pub link_encoder_counts: Option<[f64; 2]>,
+    /// A rigid body's true orientation, its planned orientation and the error
+    /// `planned - true`, rad (`None`: a point payload).
+    pub orientation_rad: Option<f64>,
+    pub planned_orientation_rad: Option<f64>,
+    pub orientation_error_rad: Option<f64>,
 }
 
 impl TickSample {
@@ -125,6 +130,9 @@ const CABLE_COLUMNS: [(&str, &str); 6] = [
     ("pulley_angle", "_rad"),
 ];
 
+/// The columns of a rigid body's orientation, last in a row.
+const BODY_COLUMNS: &str = ",orientation_rad,planned_orientation_rad,orientation_error_rad";
+
 /// The per-cable columns after the slack flags.
 const EXTRA_COLUMNS: [(&str, &str); 5] = [
     ("drive_torque", "_nm"),
@@ -154,6 +162,12 @@ motor_encoder1_rad,motor_encoder2_rad,estimated_tension1_n,estimated_tension2_n"
     /// angles,) the slack flags, drive and friction torques, wrap angles, motor encoder readings
     /// and the drives' tension estimates.
     pub fn csv_header(cables: usize, arm: bool) -> String {
+        Self::csv_header_of(cables, arm, false)
+    }
+
+    /// [`MemoryRecorder::csv_header`] with, for a rigid-body payload (`body`), the orientation
+    /// columns `orientation_rad,planned_orientation_rad,orientation_error_rad` at the end.
+    pub fn csv_header_of(cables: usize, arm: bool, body: bool) -> String {
         let mut h = String::from(
             "time_s,planned_x_m,planned_y_m,planned_xd_mps,planned_yd_mps,\
 true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_mps,estimated_yd_mps",
@@ -173,18 +187,20 @@ true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_m
         for (p, s) in EXTRA_COLUMNS {
             group(&mut h, p, s);
         }
+        if body {
+            h.push_str(BODY_COLUMNS);
+        }
         h
     }
 
-    /// Write all samples as CSV (the header of [`MemoryRecorder::csv_header`] for the first
-    /// sample's cable count and arm, or [`MemoryRecorder::CSV_HEADER`] without samples; then one
-    /// row per tick, full f64 precision).
+    /// Write all samples as CSV (the header of [`MemoryRecorder::csv_header_of`] for the first
+    /// sample's cable count, arm and body, or [`MemoryRecorder::CSV_HEADER`] without samples;
+    /// then one row per tick, full f64 precision).
     pub fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        let (m, arm) = self
-            .samples
-            .first()
-            .map_or((2, true), |s| (s.cable_count(), s.arm.is_some()));
-        writeln!(w, "{}", Self::csv_header(m, arm))?;
+        let (m, arm, body) = self.samples.first().map_or((2, true, false), |s| {
+            (s.cable_count(), s.arm.is_some(), s.orientation_rad.is_some())
+        });
+        writeln!(w, "{}", Self::csv_header_of(m, arm, body))?;
         let mut line = String::with_capacity(512);
         for s in &self.samples {
             line.clear();
@@ -235,6 +251,13 @@ true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_m
                 for x in group {
                     let _ = write!(line, ",{x}");
                 }
+            }
+            if let (Some(phi), Some(planned), Some(err)) = (
+                s.orientation_rad,
+                s.planned_orientation_rad,
+                s.orientation_error_rad,
+            ) {
+                let _ = write!(line, ",{phi},{planned},{err}");
             }
             writeln!(w, "{line}")?;
         }
@@ -332,6 +355,26 @@ mod tests {
             if arm {
                 assert_eq!((at("phi1_rad"), at("phi2r_rad")), ("-1.25", "2.5"));
             }
+            assert!(!head.contains(&"orientation_rad"));
         }
+    }
+
+    #[test]
+    fn a_body_row_ends_with_its_orientation() {
+        let mut s = sample(4, false);
+        s.orientation_rad = Some(0.25);
+        s.planned_orientation_rad = Some(0.5);
+        s.orientation_error_rad = Some(0.25);
+        let mut r = MemoryRecorder::new();
+        r.tick(&s);
+        let mut out = Vec::new();
+        r.write_csv(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], MemoryRecorder::csv_header_of(4, false, true));
+        assert!(lines[0].starts_with(&MemoryRecorder::csv_header(4, false)));
+        assert!(lines[0].ends_with(",orientation_rad,planned_orientation_rad,orientation_error_rad"));
+        assert!(lines[1].ends_with(",0.25,0.5,0.25"), "{}", lines[1]);
+        assert_eq!(lines[0].split(',').count(), lines[1].split(',').count());
     }
 }

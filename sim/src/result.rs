@@ -59,6 +59,14 @@ pub struct RunResult {
     pub estimated_tension_min_n: Vec<f64>,
     pub time_of_estimated_tension_min_s: Vec<f64>,
     pub estimated_tension_error_max_n: Vec<f64>,
+    /// A rigid body's orientation error `|phi_planned(t) - phi(t)|` at the control ticks:
+    /// maximum and RMS, rad, and the time of the maximum, s (absent for a point payload).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_error_max_rad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_error_rms_rad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_of_max_orientation_error_s: Option<f64>,
 }
 
 impl RunResult {

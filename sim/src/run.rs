@@ -4,7 +4,7 @@
 
 use crate::actuator::{Delay, FirstOrderLag};
 use crate::config::{check_for_robot, RunConfig};
-use crate::controller::Controller;
+use crate::controller::{BodyController, ControlOutput, Controller};
 use crate::error::SimError;
 use crate::recorder::{Recorder, TickSample};
 use crate::result::RunResult;
@@ -85,7 +85,45 @@ fn check_plant(plant: &Robot, model: &Robot) -> Result<(), SimError> {
             ),
         ));
     }
+    if plant.body().is_some() != model.body().is_some() {
+        let has = |r: &Robot| {
+            if r.body().is_some() {
+                "carries a rigid body"
+            } else {
+                "carries a point"
+            }
+        };
+        return Err(SimError::config(
+            "plant payload",
+            has(plant),
+            format!(
+                "the plant {} and the controller's model {}: both must carry the same kind of payload",
+                has(plant),
+                has(model)
+            ),
+        ));
+    }
     Ok(())
+}
+
+/// The controller of the run: the point law, or the pose-space law of a rigid body.
+enum Control {
+    Point(Box<Controller>),
+    Body(Box<BodyController>),
+}
+
+impl Control {
+    fn update(
+        &mut self,
+        time_s: f64,
+        r: &dyn Reference,
+        m: &Measurement,
+    ) -> Result<&ControlOutput, SimError> {
+        match self {
+            Control::Point(c) => c.update(time_s, r, m),
+            Control::Body(c) => c.update(time_s, r, m),
+        }
+    }
 }
 
 /// Run `reference` on the testbed (world and encoders) built from `plant`, with the controller
@@ -95,7 +133,11 @@ fn check_plant(plant: &Robot, model: &Robot) -> Result<(), SimError> {
 /// `sim.actuation_delay_ticks` periods and passed through the current loop
 /// (`sim.torque_time_constant_s`, every physics step), and report every tick to `recorder`
 /// (asked at every tick whether to stop). The run keys must mean something for the robot
-/// ([`check_for_robot`]); plant and model must have the same cables and both an arm or neither.
+/// ([`check_for_robot`]); plant and model must have the same cables, both an arm or neither,
+/// both a rigid-body payload or neither. A rigid body starts at rest at the reference's pose at
+/// `t = 0` ([`World::start_pose_at_rest`]) and is controlled in pose space
+/// ([`BodyController`]); its orientation, reference and error fill the samples' and the result's
+/// orientation fields.
 pub fn simulate_plant(
     plant: &Robot,
     model: &Robot,
@@ -110,11 +152,23 @@ pub fn simulate_plant(
     let start = reference.start_m();
     let m = plant.cable_count();
     let mut world = World::new(plant, cfg, true)?;
-    let mut torque = world.start_at_rest(start)?;
+    let (mut torque, mut controller) = if plant.body().is_some() {
+        let q0 = reference.reference_at(0.0).pose()[0];
+        let torque = world.start_pose_at_rest(q0)?;
+        (
+            torque,
+            Control::Body(Box::new(BodyController::new(model, cfg, q0)?)),
+        )
+    } else {
+        let torque = world.start_at_rest(start)?;
+        (
+            torque,
+            Control::Point(Box::new(Controller::new(model, cfg, start)?)),
+        )
+    };
     let s0 = world.state();
     let mut meas = Measurement::of(s0);
     let mut sensors = Sensors::new(plant, cfg.sensors(), &meas);
-    let mut controller = Controller::new(model, cfg, start)?;
     let mut rig = TensionEstimator::new(model, cfg.sim().control_rate_hz, cfg.sensors().estimate_filter_hz)?;
     let torque_limit: Vec<f64> = plant
         .params
@@ -175,6 +229,9 @@ pub fn simulate_plant(
             *mx = mx.max(u.abs());
         }
         fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
+        if let Some(e) = sample.orientation_error_rad {
+            st.orientation(s.time_s, e);
+        }
         sample.motor_encoder_rad.clone_from(&meas.pulley_angle_rad);
         let estimate = rig.update(&meas.pulley_angle_rad, &applied);
         sample.estimated_tension_n.clear();
@@ -244,6 +301,9 @@ pub fn simulate_plant(
         estimated_tension_min_n: st.estimate_min,
         time_of_estimated_tension_min_s: st.estimate_min_at,
         estimated_tension_error_max_n: st.estimate_err,
+        orientation_error_max_rad: end.body.map(|_| st.orient_max),
+        orientation_error_rms_rad: end.body.map(|_| (st.orient_sq / n).sqrt()),
+        time_of_max_orientation_error_s: end.body.map(|_| st.orient_time),
     };
     recorder.finish(&result);
     Ok(result)
@@ -294,4 +354,8 @@ fn fill_sample(
     sample.pulley_angle_rad.copy_from_slice(&s.pulley_angle_rad);
     sample.friction_torque_nm.copy_from_slice(friction_nm);
     sample.arm = s.arm;
+    let body = s.body.map(|b| (b.phi_rad, out.planned.phi_rad));
+    sample.orientation_rad = body.map(|b| b.0);
+    sample.planned_orientation_rad = body.map(|b| b.1);
+    sample.orientation_error_rad = body.map(|b| b.1 - b.0);
 }

@@ -30,6 +30,10 @@ pub(crate) struct Stats {
     pub(crate) estimate_min: Vec<f64>,
     pub(crate) estimate_min_at: Vec<f64>,
     pub(crate) estimate_err: Vec<f64>,
+    /// A rigid body's orientation error: largest `|phi_d - phi|`, its time, sum of squares.
+    pub(crate) orient_max: f64,
+    pub(crate) orient_time: f64,
+    pub(crate) orient_sq: f64,
 }
 
 impl Stats {
@@ -56,6 +60,9 @@ impl Stats {
             estimate_min: vec![f64::INFINITY; m],
             estimate_min_at: vec![0.0; m],
             estimate_err: vec![0.0; m],
+            orient_max: 0.0,
+            orient_time: 0.0,
+            orient_sq: 0.0,
         }
     }
 
@@ -71,6 +78,16 @@ impl Stats {
         self.enc_max = self.enc_max.max(enc);
         self.enc_sq += enc * enc;
         self.samples += 1;
+    }
+
+    /// A rigid body's orientation error `err` at the tick `time_s`, rad.
+    #[inline]
+    pub(crate) fn orientation(&mut self, time_s: f64, err: f64) {
+        if err.abs() > self.orient_max {
+            self.orient_max = err.abs();
+            self.orient_time = time_s;
+        }
+        self.orient_sq += err * err;
     }
 
     /// The drives' tension estimates `est` at the tick `time_s` with the true tensions `truth`, N.

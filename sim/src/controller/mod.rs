@@ -1,5 +1,6 @@
 //! Computed-torque control of the payload through elastic cables (MODEL.md section 5), one
-//! controller for every robot.
+//! controller for every point-payload robot; a rigid-body payload has the same law in pose space
+//! ([`BodyController`], `body.rs`).
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!
@@ -62,11 +63,14 @@
 //! tensions of its own model ([`crate::tension::static_tensions`]). Its cable model is the robot
 //! file's cables with the simulation's stiffness and damping scales (it knows the cables it drives).
 
+mod body;
+mod body_model;
 mod estimate;
 mod feedforward;
 mod setpoints;
 
 pub use crate::locate::{multilaterate, trilaterate};
+pub use body::{BodyController, OrientationEstimate};
 pub use setpoints::ActuatorSetpoints;
 
 use crate::cable::Cable;
@@ -101,6 +105,8 @@ pub struct ControlOutput {
     /// The tension distribution found no tensions within the bounds for the commanded wrench
     /// this tick (the fallback was used; redundant robots only).
     pub distribution_failed: bool,
+    /// A rigid-body payload's orientation as the controller saw it (`None`: a point payload).
+    pub orientation: Option<OrientationEstimate>,
 }
 
 /// The computed-torque controller with its observers.
