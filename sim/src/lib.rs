@@ -1,8 +1,9 @@
 //! # taut-sim
 //!
 //! The testbed, one for every robot of the family (a point payload on `m` elastic cables, free or
-//! carried by the passive two-link arm of the paper's machine): a rapier2d-f64 world of the
-//! payload (the arm's multibody where the robot has one, else one free body), `m` torque-driven
+//! carried by the passive two-link arm of the paper's machine, or a rigid-body payload with its
+//! orientation): a rapier2d-f64 world of the payload (the arm's multibody where the robot has
+//! one, else one free body; a rigid body's cables pull at their attachments), `m` torque-driven
 //! drive pulleys and `m` elastic, unilateral cables computed here every physics step ([`world`],
 //! [`cable`]); incremental encoders with optional seeded noise ([`sensors`]: motor encoders on
 //! every drive, link encoders where there is an arm); a computed-torque controller with a
@@ -25,8 +26,15 @@
 //!   [`MemoryRecorder`] keeps owned samples and writes CSV ([`MemoryRecorder::csv_header`]`(m, arm)`;
 //!   the paper machine's [`MemoryRecorder::CSV_HEADER`] unchanged). [`NullRecorder`].
 //! * [`World`] (`new`, `start_at_rest`, `set_payload`, `set_arm_state`, `set_pulleys`,
-//!   `set_drives_locked`, `step(&[f64])`, `state() -> &TrueState`, `body_energy_j`, `energy_j`),
-//!   [`controller::Controller`], [`sensors::Sensors`] for tests and tools that drive the parts.
+//!   `set_drives_locked`, `step(&[f64])`, `state() -> &TrueState`, `body_energy_j`, `energy_j`;
+//!   for a rigid body `start_pose_at_rest`, `set_pose`, `TrueState::body`),
+//!   [`controller::Controller`] ([`controller::BodyController`] for a rigid body),
+//!   [`sensors::Sensors`] for tests and tools that drive the parts.
+//! * Rigid-body payloads run through the same [`simulate`] / [`simulate_plant`]: the reference's
+//!   samples carry the orientation (`taut_planner::body_plan::BodyPlan` implements
+//!   [`Reference`]), the run starts at its pose at `t = 0`, and the samples and the result carry
+//!   the orientation, its reference and its error (`None` for a point payload; CSV columns
+//!   [`MemoryRecorder::csv_header_of`]`(m, arm, true)`).
 //!
 //! Conventions and choices:
 //! * The run starts in exact static equilibrium at the reference's first point: the payload at
@@ -93,7 +101,7 @@ pub use recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent,
 pub use result::RunResult;
 pub use run::{simulate, simulate_plant};
 pub use taut_robot::{Hold, Reference, ReferenceSample};
-pub use world::{ArmState, TrueState, World};
+pub use world::{ArmState, BodyState, TrueState, World};
 
 /// The usual imports.
 pub mod prelude {
