@@ -243,6 +243,27 @@ fn the_realistic_paper_machine_is_identified_with_the_guide_geometry_as_its_bias
 }
 
 #[test]
+fn the_realistic_paper_machine_is_recovered_with_the_drawing_s_guide_geometry() {
+    // the same log fitted with the guide pulleys in the model (padova_2cable_guided.toml: the
+    // nominal file plus the guides' radius and arrival direction, no friction): the pull
+    // directions and lengths are the tangent points', and the bias of the test above is gone
+    let (sc, log, t_max) = rig_log("scenarios/identification_padova.toml", &[]);
+    let model = Robot::load(&root("assets/robots/padova_2cable_guided.toml")).unwrap();
+    let f = identify(&model, &log, &Options::default()).unwrap();
+    let p = &sc.plant.params;
+    within(&f, "payload.mass_kg", p.payload.mass_kg, 0.0);
+    for (i, c) in p.cables.iter().enumerate() {
+        within(
+            &f,
+            &format!("cables[{i}].pulley_inertia_kgm2"),
+            c.pulley_inertia_kgm2,
+            0.0,
+        );
+    }
+    coulomb_with_guide_losses(&f, &sc, &t_max);
+}
+
+#[test]
 fn without_a_speed_reversal_coulomb_friction_is_unidentified() {
     // the paper's T1 on the realistic plant: both cables only shorten
     let (sc, log, _) = rig_log("scenarios/paper_t1_realistic.toml", &[]);

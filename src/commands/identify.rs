@@ -112,6 +112,11 @@ pub fn text(fit: &Fit) -> String {
         }
         s.push('\n');
     }
+    if let Some(fc) = fit.friction_feedforward_nm() {
+        s.push_str(&format!(
+            "\nfriction feed-forward for the controller: controller.friction_compensation_nm = {fc:.4} (the smallest identified Coulomb level)\n"
+        ));
+    }
     s.push_str("\nnot in the model (not identified):\n");
     for (k, why) in &fit.not_in_model {
         s.push_str(&format!("  {k}: {why}\n"));

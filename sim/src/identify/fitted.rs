@@ -56,6 +56,11 @@ pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, 
         .filter(|e| !e.identified && e.given.is_finite())
         .map(|e| e.key.as_str())
         .collect();
+    if let Some(fc) = fit.friction_feedforward_nm() {
+        head.push_str(&format!(
+            "# For a scenario with this robot: controller.friction_compensation_nm = {fc:.4} (the smallest identified Coulomb level).\n"
+        ));
+    }
     if !kept.is_empty() {
         head.push_str(&format!(
             "# Not identified, kept as given: {}.\n",

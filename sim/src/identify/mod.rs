@@ -15,12 +15,15 @@
 //! `M (xdd - g) + sum_i (u_i / r_i) (J_i betadd_i + cv_i betad_i + Fc_i sgn(betad_i) + o_i)
 //!  = sum_i (u_i / r_i) tau_i - w_arm`,
 //!
-//! two rows per sample, linear in `theta = (M, J_1, cv_1, Fc_1, o_1, ..., J_m, ...)`, solved by
+//! two rows per sample (`u_i` the unit pull of cable `i` on the payload: towards the exit `A_i`,
+//! or towards the tangent point of the model's guide pulley, [`geometry`]), linear in
+//! `theta = (M, J_1, cv_1, Fc_1, o_1, ..., J_m, ...)`, solved by
 //! [`lsq::solve`] (standard errors `sigma^2 (A^T A)^-1`, collinear parameters dropped).
 //!
 //! **From the log to the rows.** `beta_i = 2 pi counts_i / cpr_i`; the payload from the link
 //! encoders' forward kinematics where there is an arm, else from the cable lengths
-//! `l_i = |A_i - x_home| - r_i beta_i` ([`crate::locate::locate`]; the cables' elastic stretch is
+//! `l_i = L_i(x_home) - r_i beta_i` (`L_i = |A_i - x|`, or `rho theta + |P - T|` around the model's
+//! guide pulley; [`crate::locate::locate`], [`geometry::CableGeometry::locate`]; the cables' elastic stretch is
 //! neglected: 0.1 mm at 20 N on 1 m of 1.5 mm Dyneema). Every signal is differentiated by a local
 //! polynomial fit over `2h + 1` samples ([`smooth`], half-width `half_window_s`, degree 4); the
 //! torque held from row `k` to row `k + 1` is placed at the middle of that interval and smoothed
@@ -42,12 +45,14 @@
 //! the cables' constitutive law) are never in the regressor and are always reported so.
 
 pub mod fitted;
+pub mod geometry;
 pub mod log;
 pub mod lsq;
 pub mod smooth;
 
 pub use log::{LinkLog, LogError, RigLog, RigLogWriter, RIG_LOG_MAGIC};
 
+use geometry::CableGeometry;
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::f64::consts::TAU;
 use taut_robot::Robot;
@@ -126,6 +131,19 @@ impl Fit {
     /// The estimate of `key`.
     pub fn get(&self, key: &str) -> Option<&Estimate> {
         self.estimates.iter().find(|e| e.key == key)
+    }
+
+    /// The Coulomb level for the controller's feed-forward (`controller.friction_compensation_nm`,
+    /// one level for every drive): the smallest identified `drive_coulomb_friction_nm`, N m
+    /// (`None` if no drive's is identified). The fitted levels include the guide pulleys' losses,
+    /// which grow with the tension and change with the direction of motion; the smallest keeps
+    /// the feed-forward from pushing any drive past its own friction.
+    pub fn friction_feedforward_nm(&self) -> Option<f64> {
+        self.estimates
+            .iter()
+            .filter(|e| e.identified && e.key.ends_with(".drive_coulomb_friction_nm"))
+            .map(|e| e.value)
+            .reduce(f64::min)
     }
 }
 
@@ -289,7 +307,8 @@ fn positions(robot: &Robot, log: &RigLog, beta: &[Vec<f64>]) -> Vec<Vector2<f64>
         None => {
             let m = robot.cable_count();
             let exits: Vec<Vector2<f64>> = (0..m).map(|i| robot.exit_point(i)).collect();
-            let l_home = robot.lengths(log.home_x_m);
+            let geometry = CableGeometry::new(robot);
+            let l_home: Vec<f64> = (0..m).map(|i| geometry.length_m(i, log.home_x_m)).collect();
             let r: Vec<f64> = robot.params.cables.iter().map(|c| c.pulley_radius_m).collect();
             let mut guess = log.home_x_m;
             let mut lengths = vec![0.0; m];
@@ -298,7 +317,11 @@ fn positions(robot: &Robot, log: &RigLog, beta: &[Vec<f64>]) -> Vec<Vector2<f64>
                     for i in 0..m {
                         lengths[i] = l_home[i] - r[i] * beta[i][k];
                     }
-                    guess = crate::locate::locate(&exits, &lengths, guess);
+                    guess = if geometry.guided() {
+                        geometry.locate(&lengths, guess)
+                    } else {
+                        crate::locate::locate(&exits, &lengths, guess)
+                    };
                     guess
                 })
                 .collect()
@@ -314,6 +337,7 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
     let massless = robot.with_payload_mass(0.0);
     let g = robot.gravity();
     let r: Vec<f64> = robot.params.cables.iter().map(|c| c.pulley_radius_m).collect();
+    let geometry = CableGeometry::new(robot);
     let mut a_rows: Vec<f64> = Vec::with_capacity(2 * samples.len() * p);
     let mut b_rows: Vec<f64> = Vec::with_capacity(2 * samples.len());
     let mut dropped_model = 0;
@@ -324,11 +348,14 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
             continue;
         };
         let w_arm = dynamics.required_wrench(s.xd_mps, s.xdd_mps2);
+        let units: Vec<Vector2<f64>> = (0..r.len())
+            .map(|i| geometry.pull_unit(i, s.x_m, dynamics.cables.unit[i]))
+            .collect();
         for e in 0..2 {
             row[0] = (s.xdd_mps2 - g)[e];
             let mut b = -w_arm[e];
             for (i, ri) in r.iter().enumerate() {
-                let c = dynamics.cables.unit[i][e] / ri;
+                let c = units[i][e] / ri;
                 let j = 1 + DRIVE_KEYS.len() * i;
                 row[j] = c * s.betadd_radps2[i];
                 row[j + 1] = c * s.betad_radps[i];
