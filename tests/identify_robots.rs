@@ -1,0 +1,220 @@
+//! Identification on every robot file of `assets/robots/` (the feature matrix): each file is its
+//! own plant and model, a star of rest-to-rest strokes out of the middle of its static workspace
+//! and back (every stroke reverses every cable it is not perpendicular to) is run with noise-free,
+//! unquantised encoders, and `taut_sim::identify` (40 ms half-window: no noise to average) must
+//! give back the file's own parameters.
+//!
+//! Tolerance: `|estimate - truth| <= 4 SE + floor`, the standard error the fit reports (already
+//! the conservative window-inflated one) and a floor for what the noise-free log still does not
+//! hold exactly: the elastic cables' stretch (neglected in the location without an arm, 0.1 mm
+//! at 20 N), the smoothing window's bias on the accelerations, the samples the reversals leave.
+//! The floors: 0.5 % of the mass and of each inertia, 2e-3 N m on a Coulomb level or an offset
+//! (0.05 N of tension), 3e-5 N m s on a viscous coefficient (measured: it comes back 0.1-2.4e-5
+//! N m s high on every file, a bias of up to 60 % of the files' 4e-5 that no standard error
+//! covers). On a file with guide pulleys of efficiency `eta < 1` the guide's loss acts as dry
+//! friction: the Coulomb level may exceed the drive's by up to `(1 / eta - 1) r T_max`. The mass
+//! and every inertia must come out identified; a drive's Coulomb level must be identified where
+//! the file has dry friction and unidentified where it has none (the fit does not invent it);
+//! stiction and cable damping are reported as not in the model.
+
+mod common;
+
+use common::robots::{line_for, robots};
+use nalgebra::Vector2;
+use std::path::Path;
+use taut::run::run_scenario;
+use taut_robot::sew::{classify, SewClass};
+use taut_robot::{Robot, TensionBounds};
+use taut_sim::identify::{identify, Fit, Options, RigLog, RigLogWriter};
+use taut_sim::{MemoryRecorder, Recorder, RunResult, SimEvent, TickSample};
+
+/// The lower tension bound of the excitation: the file's, at least 2 N.
+fn tension_min_n(r: &Robot) -> f64 {
+    r.params.limits.min_n().max(2.0)
+}
+
+/// Out-and-back strokes of `reach` m (0.6 `reach` on every other one) from the start of
+/// [`line_for`] in eight directions: the ones along which the payload can rest with every static
+/// tension 1 N above [`tension_min_n`] (checked at ten points).
+fn star(r: &Robot, reach: f64) -> Vec<[f64; 2]> {
+    let lim = r.params.limits;
+    let inner = r.with_bounds(TensionBounds::new(tension_min_n(r) + 1.0, lim.max_n()).unwrap());
+    let (s, _) = line_for(r);
+    let centre = Vector2::from(s);
+    let mut points = vec![s];
+    for k in 0..8 {
+        let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
+        let reach = reach * if k % 2 == 0 { 1.0 } else { 0.6 };
+        let e = centre + reach * Vector2::new(a.cos(), a.sin());
+        if (1..=10)
+            .all(|j| classify(&inner, centre + (e - centre) * (0.1 * j as f64)).0 == SewClass::Feasible)
+        {
+            points.push([e.x, e.y]);
+            points.push(s);
+        }
+    }
+    assert!(points.len() >= 7, "{}: fewer than three strokes", r.params.name);
+    points
+}
+
+/// The scenario text: the robot as its own plant, the star at 0.6 m/s, ideal encoders.
+fn scenario_text(file: &Path, r: &Robot) -> String {
+    let points: Vec<String> = star(r, 0.15)
+        .iter()
+        .map(|p| format!("[{}, {}]", p[0], p[1]))
+        .collect();
+    let lim = &r.params.limits;
+    format!(
+        "name = \"identify_{}\"\nrobot = \"{}\"\n[path]\nkind = \"waypoints\"\npoints_m = [{}]\n\
+         [limits]\nspeed_limit_mps = 0.6\ntension_min_n = {}\ntension_max_n = {}\n\
+         [planner]\ngrid_points = 200\n[sim]\nsettle_s = 0.2\n\
+         [controller]\nobserver_bandwidth_rad_per_s = 30.0\n[sensors]\nquantise = false\n",
+        r.params.name,
+        file.display(),
+        points.join(", "),
+        tension_min_n(r),
+        lim.max_n()
+    )
+}
+
+/// The rig log of the run and the true tensions' maxima.
+fn rig_log(file: &Path, r: &Robot) -> (RigLog, Vec<f64>) {
+    let text = scenario_text(file, r);
+    let sc = taut::Scenario::load_text(&text, file).unwrap();
+    struct Both<'a>(RigLogWriter<&'a mut Vec<u8>>, MemoryRecorder);
+    impl Recorder for Both<'_> {
+        fn tick(&mut self, s: &TickSample) {
+            self.0.tick(s);
+            self.1.tick(s);
+        }
+        fn event(&mut self, e: &SimEvent) {
+            self.1.event(e);
+        }
+        fn finish(&mut self, r: &RunResult) {
+            self.1.finish(r);
+        }
+    }
+    let mut bytes = Vec::new();
+    let mut rec = Both(RigLogWriter::new(&mut bytes, &sc.plant), MemoryRecorder::new());
+    let outcome = run_scenario(&sc, &mut rec).unwrap();
+    let result = rec.1.result.as_ref().unwrap();
+    assert!(
+        outcome.summary.passed,
+        "{}: the excitation runs without slack",
+        r.params.name
+    );
+    let t_max = result.tension_max_n.clone();
+    rec.0.finish_file().unwrap();
+    let log = RigLog::parse(
+        &String::from_utf8(bytes).unwrap(),
+        r.cable_count(),
+        r.arm().is_some(),
+    )
+    .unwrap();
+    (log, t_max)
+}
+
+/// One parameter's check: the line of the report, and whether it failed.
+/// `identified`: `Some(b)` if the parameter must (`true`) or must not (`false`) be identified.
+fn check(f: &Fit, key: &str, truth: f64, floor: f64, extra: f64, identified: Option<bool>) -> (String, bool) {
+    let e = f.get(key).unwrap();
+    let mut line = format!(
+        "{key}: truth {truth:.4e}, estimate {:.4e} +- {:.1e}{}",
+        e.value,
+        e.standard_error,
+        if e.identified { "" } else { " (not identified)" }
+    );
+    let mut bad = identified.is_some_and(|i| i != e.identified);
+    if e.value.is_finite() {
+        let tol = 4.0 * e.standard_error + floor;
+        let d = e.value - truth;
+        if d < -tol || d > tol + extra {
+            bad = true;
+            line.push_str(&format!(" OUTSIDE {tol:.2e} (+ {extra:.2e})"));
+        }
+    } else {
+        bad |= e.identified || e.why.is_empty();
+    }
+    if bad {
+        line.push_str(&format!(" FAILED {}", e.why));
+    }
+    (line, bad)
+}
+
+#[test]
+fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
+    let mut failed = Vec::new();
+    for (name, file, r) in robots() {
+        let (log, t_max) = rig_log(&file, &r);
+        let opts = Options {
+            half_window_s: 0.04,
+            ..Options::default()
+        };
+        let f = identify(&r, &log, &opts).unwrap();
+        let p = &r.params;
+        let mut report = vec![check(
+            &f,
+            "payload.mass_kg",
+            p.payload.mass_kg,
+            0.005 * p.payload.mass_kg,
+            0.0,
+            Some(true),
+        )];
+        for (i, c) in p.cables.iter().enumerate() {
+            let key = |k: &str| format!("cables[{i}].{k}");
+            let guide_loss = if c.guide_pulley_radius_m > 0.0 {
+                (1.0 / c.guide_pulley_efficiency - 1.0) * c.pulley_radius_m * t_max[i]
+            } else {
+                0.0
+            };
+            report.push(check(
+                &f,
+                &key("pulley_inertia_kgm2"),
+                c.pulley_inertia_kgm2,
+                0.005 * c.pulley_inertia_kgm2,
+                0.0,
+                Some(true),
+            ));
+            report.push(check(
+                &f,
+                &key("pulley_damping_nms"),
+                c.pulley_damping_nms,
+                3e-5,
+                0.0,
+                None,
+            ));
+            report.push(check(
+                &f,
+                &key("drive_coulomb_friction_nm"),
+                c.drive_coulomb_friction_nm,
+                2e-3,
+                guide_loss,
+                Some(c.drive_coulomb_friction_nm > 0.0),
+            ));
+            report.push(check(&f, &key("torque_offset_nm"), 0.0, 2e-3, 0.0, None));
+            for k in ["drive_stiction_nm", "damping_ns_per_m"] {
+                assert!(
+                    f.not_in_model.iter().any(|(n, _)| *n == key(k)),
+                    "{name}: {}",
+                    key(k)
+                );
+            }
+        }
+        let text = format!(
+            "{name}: {} of {} samples used, residual {:.3e} N\n  {}",
+            f.samples_used,
+            f.samples,
+            f.residual_rms_n,
+            report
+                .iter()
+                .map(|(l, _)| l.as_str())
+                .collect::<Vec<_>>()
+                .join("\n  ")
+        );
+        eprintln!("{text}");
+        if report.iter().any(|(_, bad)| *bad) {
+            failed.push(format!("{text}\n  the scenario:\n{}", scenario_text(&file, &r)));
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
