@@ -15,8 +15,8 @@ pub const MAX_LOG_BYTES: u64 = 1 << 28;
 pub struct Args {
     /// The rig log (CSV; its format: docs/outputs.md, "Rig log"; `taut run --rig-log` writes it).
     log: PathBuf,
-    /// The robot file the log was recorded on (its geometry, arm and pulley radii are taken as
-    /// known; the payload mass and the drive parameters are fitted).
+    /// The robot file the log was recorded on (its geometry with the guide pulleys, arm and
+    /// pulley radii are taken as known; the payload mass and the drive parameters are fitted).
     #[arg(long, value_name = "ROBOT.toml")]
     robot: PathBuf,
     /// Write the robot file with the identified values replaced to FILE.
@@ -25,7 +25,7 @@ pub struct Args {
     /// Print one JSON object instead of the text report.
     #[arg(long)]
     json: bool,
-    /// Half-width of the differentiation window, s (a local quadratic fit over 2 h + 1 samples).
+    /// Half-width of the differentiation window, s (a local degree-4 polynomial fit over 2 h + 1 samples).
     #[arg(long, value_name = "S", default_value_t = Options::default().half_window_s, value_parser = half_window)]
     half_window_s: f64,
 }
