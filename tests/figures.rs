@@ -214,3 +214,60 @@ fn a_limit_near_the_data_is_drawn() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_tension_figure_draws_what_the_rig_reads_next_to_the_truth() {
+    // the realistic T1: the drives' estimate is off the true tension by up to a few newtons
+    let (dir, c) = run_plots("paper_t1_realistic.toml", "estimate");
+    let text = std::fs::read_to_string(dir.join("figs/tensions.svg")).unwrap();
+    let l = layout(&text);
+    check_layout("realistic tensions.svg", &l);
+    let p = &l.panels[0];
+    let t = &c["time_s"];
+    for i in 1..=2 {
+        let name = format!("cable {i} drive estimate");
+        assert!(l.texts.contains(&name), "the legend names {name:?}");
+        let est = &c[&format!("estimated_tension{i}_n")];
+        assert_contains("realistic tensions.svg", &name, (p.range[2], p.range[3]), est);
+        // every sample of the CSV's estimate lies on the drawn line; the true tension does not
+        // (the line is the estimate, not the truth redrawn)
+        let line = p.series(&name);
+        let mut off_truth: f64 = 0.0;
+        for (k, ((&tk, &v), &truth)) in t.iter().zip(est).zip(&c[&format!("tension{i}_n")]).enumerate() {
+            let d = dist_to(line, p.px(tk, v));
+            assert!(
+                d <= 0.25,
+                "{name}: sample {k} ({tk} s, {v} N) is {d} px off its line"
+            );
+            off_truth = off_truth.max(dist_to(line, p.px(tk, truth)));
+        }
+        assert!(
+            off_truth > 3.0,
+            "{name}: the true tension is {off_truth} px from it at most"
+        );
+    }
+    // drawn wide, light and solid, under (before) the true tensions: a halo where they agree
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let series: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("series"))
+        .collect();
+    let pos = |name: &str| {
+        series
+            .iter()
+            .position(|n| n.attribute("data-name") == Some(name))
+            .unwrap()
+    };
+    for i in 1..=2 {
+        let (je, ja) = (
+            pos(&format!("cable {i} drive estimate")),
+            pos(&format!("cable {i}")),
+        );
+        let (e, a) = (&series[je], &series[ja]);
+        assert!(je < ja, "cable {i}: the estimate is drawn under the true tension");
+        assert!(e.attribute("stroke-dasharray").is_none());
+        assert!(num(e, "stroke-width") > num(a, "stroke-width"));
+        assert_ne!(e.attribute("stroke"), a.attribute("stroke"), "a lighter shade");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

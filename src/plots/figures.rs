@@ -267,7 +267,18 @@ pub fn run_figures(
     ));
     let (tmin, tmax) = tension_limits_n(robot);
     let m = robot.cable_count();
-    let mut tension_series = Vec::new();
+    // what the rig reads (the drives' estimate, `estimated_tension{i}_n`) first, wide and light:
+    // a halo around the true tension where the two agree, a line of its own where they part
+    let mut tension_series: Vec<Series> = (0..m)
+        .map(|i| Series {
+            width: 5.0,
+            ..Series::solid(
+                &format!("{} drive estimate", cable_label(robot, i)),
+                colors(i).1,
+                ser(&|s| s.estimated_tension_n[i]),
+            )
+        })
+        .collect();
     for i in 0..m {
         tension_series.push(Series::solid(
             &cable_label(robot, i),
