@@ -17,6 +17,7 @@
 
 pub mod body;
 pub mod bounds;
+pub mod chain;
 pub mod distribution;
 pub mod error;
 pub mod field;
@@ -29,6 +30,7 @@ pub mod wrench;
 
 pub use body::{Body, BodyError};
 pub use bounds::TensionBounds;
+pub use chain::{Chain, ChainError, ChainParams};
 pub use distribution::DistributionError;
 pub use error::{Result, RobotError};
 pub use field::FieldError;
