@@ -2,7 +2,8 @@
 //!
 //! The model of a planar cable-driven robot (docs/model.md sections 1-3): a point payload on `m`
 //! cables, free or carried by a passive two-link arm (the paper's machine), or a free rigid body
-//! on its cables ([`body`]). Parameters from a
+//! on its cables ([`body`]), and passive serial chains of 1 to 3 links carrying a point or a body
+//! ([`chain`]). Parameters from a
 //! robot TOML file ([`params`]), kinematics of the arm, cable geometry, inverse dynamics
 //! (eq. 2-4, [`model`]), tension distribution ([`distribution`]), the wrench-feasible set and its
 //! rows along a path ([`wrench`]) and the static equilibrium workspace ([`sew`]). No physics

@@ -103,7 +103,9 @@ pub(crate) fn rot(angle: f64, v: Vector2<f64>) -> Vector2<f64> {
 
 impl Chain {
     /// Validate the parameters for `exits.len()` cables, build the chain and check that its cables
-    /// determine its motion ([`Chain::determinacy`] at [`Chain::reference_configuration`]).
+    /// determine its motion ([`Chain::determinacy`] at [`Chain::reference_configuration`], and
+    /// where the rank is lost there, at two other configurations: refused when it is lost at all
+    /// three, with the reference configuration's rank).
     pub fn new(
         params: ChainParams,
         gravity: Vector2<f64>,
@@ -202,7 +204,19 @@ impl Chain {
             joints,
             attachments,
         };
-        chain.determinacy(&chain.reference_configuration())?;
+        // a rank lost at the reference configuration by a coincidence of the geometry is not
+        // a refusal: the chain is refused when two other configurations lose it too
+        let first = chain.determinacy(&chain.reference_configuration());
+        if first.is_err() {
+            let f = chain.freedom();
+            let others = [[0.7, -2.1, 2.6, -0.4], [2.3, 1.1, -1.9, 2.8]];
+            if !others
+                .iter()
+                .any(|q| chain.determinacy(&DVector::from_column_slice(&q[..f])).is_ok())
+            {
+                first?;
+            }
+        }
         Ok(chain)
     }
 

@@ -64,8 +64,8 @@ pub struct ChainParams {
     pub base_joint_m: [f64; 2],
     /// The links from the base outwards.
     pub links: Vec<LinkParams>,
-    /// The branch of the two-link inverse kinematics (the last two links before the payload
-    /// pose is reached: links 1-2 of a two-link chain, links 1-2 of a three-link chain).
+    /// The branch of the two-link inverse kinematics of links 1 and 2 (a two- or three-link
+    /// chain; a one-link chain has one solution).
     pub elbow_branch: ElbowBranch,
     pub payload: ChainPayload,
 }
