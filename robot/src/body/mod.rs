@@ -18,9 +18,11 @@
 //! for a horizontal robot).
 
 mod fk;
+mod workspace;
 mod wrench;
 
 pub use fk::FkSolution;
+pub use workspace::{body_sew_map, orientation_map, orientations, OrientationMap, OrientationPoint};
 pub use wrench::{zonotope_facets, BodyPathWrench, BodyWrenchRow, Facet};
 
 use crate::distribution::active_set::{exact_by_active_sets, MatrixColumns};
