@@ -33,6 +33,8 @@ pub struct PlanSummary {
     pub peak_ldd: f64,
     /// The quintic timing's rule and where its time is decided (`null` for the other timings).
     pub quintic_rule: Option<RuleBinding>,
+    /// What a rigid body's plan adds (`null` for a point payload: [`crate::report_body`]).
+    pub body: Option<crate::report_body::BodyExtra>,
 }
 
 impl PlanSummary {
@@ -68,6 +70,7 @@ impl PlanSummary {
             peak_ld,
             peak_ldd,
             quintic_rule: plan.quintic_rule,
+            body: None,
         }
     }
 

@@ -100,6 +100,8 @@ pub struct Scenario {
     /// and the same tension bounds. Equal to `robot` when neither is set.
     pub plant: Robot,
     pub request: PlanRequest,
+    /// A rigid-body payload's orientation profile, pose path and limits (`None` for a point).
+    pub body: Option<crate::scenario_body::BodyRequest>,
     /// Simulation, controller and sensor settings.
     pub run: taut_sim::RunConfig,
 }
@@ -175,8 +177,17 @@ impl Scenario {
         let plant_params = spec.plant.apply(&plant_params).map_err(field)?;
         let plant = Robot::new(plant_params).with_bounds(bounds);
         let robot = Robot::new(params).with_bounds(bounds);
-        let path = spec.path.to_spec().map_err(field)?;
-        let speed_limit = spec.limits.speed_limit(&path).map_err(field)?;
+        let (path, body) = if robot.body().is_some() {
+            let (path, b) = crate::scenario_body::body_request(&spec, &robot).map_err(field)?;
+            (path, Some(b))
+        } else {
+            crate::scenario_body::check_point(&spec.path).map_err(field)?;
+            (spec.path.to_spec().map_err(field)?, None)
+        };
+        let speed_limit = match &body {
+            Some(b) => b.limits.speed_limit.map_or(SpeedLimit::Auto, SpeedLimit::Value),
+            None => spec.limits.speed_limit(&path).map_err(field)?,
+        };
         if let PathSpec::Waypoints(w) = &path {
             let segments = w.points_m().len().saturating_sub(1);
             let total = segments.saturating_mul(spec.planner.grid_points);
@@ -228,6 +239,7 @@ impl Scenario {
             robot,
             plant,
             request,
+            body,
             run,
         })
     }
@@ -263,8 +275,9 @@ impl Scenario {
         }
     }
 
-    /// Plan the scenario's path.
+    /// Plan the scenario's path (a point payload's; a rigid body's is [`Scenario::plan_body`]).
     pub fn plan(&self) -> Result<Plan, ScenarioError> {
+        self.require_point()?;
         taut_planner::plan(&self.robot, &self.request).map_err(|source| ScenarioError::Plan {
             file: self.file.clone(),
             source: Box::new(source),
@@ -374,16 +387,8 @@ fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Ro
         },
         _ => field(source.to_string()),
     })?;
-    if robot.body().is_some() {
-        return Err(field(format!("{shown}: {BODY_UNSUPPORTED}")));
-    }
     Ok(robot)
 }
-
-/// Why a robot file with a rigid-body payload is refused by every command.
-pub const BODY_UNSUPPORTED: &str = "its payload is a rigid body ([payload] kind = \"body\"), which no \
-    command supports yet: plan, run, compare, sweep, robust, check and sew need a point payload (the robot \
-    model reads the body: kinematics, statics, tension distribution, wrench facets)";
 
 /// The simulated machine must be the same kind of robot as the model the controller drives: as
 /// many cables (one motor each) and an arm where the model has one.
@@ -394,6 +399,21 @@ fn check_plant_matches(robot: &Robot, plant: &Robot, target: &str) -> Result<(),
             "has {} cables, the robot file {}: the controller drives one motor per cable",
             plant.cable_count(),
             robot.cable_count()
+        )));
+    }
+    if plant.body().is_some() != robot.body().is_some() {
+        return Err(bad(format!(
+            "carries a {} and the robot file a {}: the plant must have the model's payload",
+            if plant.body().is_some() {
+                "rigid body"
+            } else {
+                "point"
+            },
+            if robot.body().is_some() {
+                "rigid body"
+            } else {
+                "point"
+            }
         )));
     }
     if plant.arm().is_some() != robot.arm().is_some() {

@@ -163,6 +163,16 @@ pub struct RawPath {
     pub points_m: Option<Vec<[f64; 2]>>,
     /// Waypoints: rest at each waypoint (default true).
     pub rest: Option<bool>,
+    /// A rigid body: its constant orientation along the path, rad.
+    pub orientation_rad: Option<f64>,
+    /// A rigid body: its orientation at the start and at the end (linear in between), rad.
+    pub orientation_start_rad: Option<f64>,
+    pub orientation_end_rad: Option<f64>,
+    /// A rigid body on waypoints or a spline: its orientation at each point of `points_m`, rad.
+    pub orientations_rad: Option<Vec<f64>>,
+    /// A rigid body: the length `rho` that turns radians into metres in the path coordinate
+    /// `ds^2 = dx^2 + dy^2 + (rho dphi)^2`, m (default the body's radius of gyration).
+    pub rotation_length_m: Option<f64>,
 }
 
 /// Path kinds a scenario can name.
@@ -178,6 +188,14 @@ pub enum PathKind {
 impl RawPath {
     /// The path this table describes, validated ([`PathSpec::validate`]); errors name the key.
     pub fn to_spec(&self) -> Result<PathSpec, FieldError> {
+        let spec = self.build()?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// The path this table describes, its keys checked against its kind; a line is not yet
+    /// checked for a nonzero length (a rigid body may turn at a fixed point).
+    pub fn build(&self) -> Result<PathSpec, FieldError> {
         let kind = match self.kind {
             PathKind::Line => "line",
             PathKind::Arc => "arc",
@@ -238,7 +256,6 @@ impl RawPath {
                 }
             }
         };
-        spec.validate()?;
         Ok(spec)
     }
 }

@@ -175,6 +175,7 @@ impl Sweep {
         vary: Vec<Vary>,
         samples: Option<usize>,
     ) -> Result<Sweep, SweepError> {
+        edit.base.require_point()?;
         Self::check_design(&vary, samples)?;
         Self::checked(edit, vary)
     }

@@ -163,17 +163,16 @@ fn a_control_rate_of_one_tick_per_step_is_valid() {
 }
 
 #[test]
-fn a_rigid_body_robot_is_refused_with_the_commands_that_lack_it() {
-    let robot = root().join("robot/tests/robots/kntu_planar_4cable_vertical.toml");
-    let dir = tmpdir("body", "sew");
-    let csv = dir.join("sew.csv");
+fn a_rigid_body_is_refused_by_the_commands_that_simulate_it() {
+    let scenario = root().join("tests/body_scenarios/kntu_vertical_line.toml");
+    let dir = tmpdir("body", "run");
+    let csv = dir.join("run.csv");
     let err = says(
-        taut().arg("sew").arg(&robot).arg("--csv").arg(&csv),
+        taut().arg("run").arg(&scenario).arg("--csv").arg(&csv),
         &[
-            "kntu_planar_4cable_vertical.toml",
+            "kntu_vertical_line.toml",
             "rigid body",
-            "which no command supports yet",
-            "sew",
+            "the simulation of a rigid body is not available yet",
         ],
     );
     assert!(!csv.exists(), "{err}");

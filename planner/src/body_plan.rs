@@ -4,7 +4,7 @@
 //! of `body_verify.rs`. A timing whose samples break a bound is slowed down by the closed-form
 //! time scale that makes them pass and verified again; a plan that still fails is refused.
 
-use crate::body_timing::{self, BodyBinding};
+use crate::body_timing;
 use crate::body_verify::{verify_body, BodyVerification};
 use crate::pose_path::PosePath;
 use crate::profile::{Piece, Profile, SegmentedProfile};
@@ -13,7 +13,7 @@ use taut_robot::body::Body;
 use taut_robot::Robot;
 use thiserror::Error;
 
-pub use crate::body_timing::{BodyLimit, BodyLimits};
+pub use crate::body_timing::{BodyBinding, BodyLimit, BodyLimits};
 
 /// The timing law of a body's plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

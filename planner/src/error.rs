@@ -10,6 +10,9 @@ pub enum PlanError {
     /// A setting or path value outside its valid range: `` `key` = value: reason ``.
     #[error(transparent)]
     Field(#[from] FieldError),
+    /// A rigid body's plan ([`crate::body_plan`]).
+    #[error(transparent)]
+    Body(Box<crate::body_plan::BodyPlanError>),
     /// The robot model is undefined at a path point (unreachable, singular, parallel cables).
     #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m: {source}", x = point.x, y = point.y)]
     Model {
@@ -148,7 +151,7 @@ impl PlanError {
             | PlanError::RateViolation { l, .. }
             | PlanError::SpeedViolation { l, .. }
             | PlanError::NoTiming { l, .. } => *l += dl,
-            PlanError::Field(_) | PlanError::Infeasible { .. } => {}
+            PlanError::Field(_) | PlanError::Infeasible { .. } | PlanError::Body(_) => {}
         }
         self
     }

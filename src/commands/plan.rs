@@ -94,6 +94,16 @@ pub fn run(a: Args) -> Result<ExitCode> {
         actuators,
         plots,
     } = a.outputs()?;
+    if let Some(b) = &sc.body {
+        anyhow::ensure!(
+            actuators.is_none(),
+            "{}: --actuators: the setpoints come from the drives' model in the simulation, which a rigid body does \
+             not have yet ({})",
+            sc.file,
+            crate::scenario_body::BODY_NO_SIMULATION
+        );
+        return plan_body(&sc, b, a.json, (out, csv, plots), rate_hz);
+    }
     let plan = sc.plan()?;
     let summary = PlanSummary::new(&sc.spec.name, &plan);
     if let Some((envelopes, timed)) = csv {
@@ -114,6 +124,39 @@ pub fn run(a: Args) -> Result<ExitCode> {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         print!("{}", summary.text(|i| crate::run::cable_label(&sc, i)));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `taut plan` of a rigid body: the body's plan, its CSV files and figures, the summary.
+fn plan_body(
+    sc: &crate::Scenario,
+    b: &crate::scenario_body::BodyRequest,
+    json: bool,
+    (mut out, csv, plots): (Outputs, Option<(FileId, FileId)>, Option<DirId>),
+    rate_hz: f64,
+) -> Result<ExitCode> {
+    use crate::report_body::{even_times, path_csv, rate_times, samples, timed_csv, BodyPlanSummary};
+    let plan = sc.plan_body()?;
+    let n = plan.verification.samples.clamp(2, 100_000);
+    let dense = samples(&sc.robot, b, &plan, even_times(&plan, n));
+    let summary = BodyPlanSummary::new(&sc.spec.name, b, sc.request.path.kind(), &plan, &dense);
+    if let Some((path, timed)) = csv {
+        let points = (b.limits.grid_points * b.path.pieces().len()).min(1_000_000);
+        out.write(path, path_csv(&sc.robot, b, points).as_bytes())?;
+        let at = samples(&sc.robot, b, &plan, rate_times(&plan, rate_hz).into_iter());
+        out.write(timed, timed_csv(sc.robot.cable_count(), &at).as_bytes())?;
+    }
+    if let Some(dir) = plots {
+        let drawn = samples(&sc.robot, b, &plan, even_times(&plan, 2000));
+        let figs = crate::plots::body_plan_figures(&sc.spec.name, &sc.robot, &drawn, b.limits.speed_limit);
+        out.figures(dir, figs);
+    }
+    out.commit()?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.text(|i| crate::run::cable_label(sc, i)));
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -111,6 +111,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
+    sc.require_point()?;
     let mut staged = a.outputs()?;
     let plan = sc.plan()?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.tf_s + sc.run.sim().settle_s);

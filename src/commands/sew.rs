@@ -1,5 +1,6 @@
 //! `taut sew`: map the static equilibrium workspace of a robot file, or of a scenario's robot
-//! (with its `[overrides]` and tension bounds).
+//! (with its `[overrides]` and tension bounds); for a rigid body at one orientation, or over a
+//! range of orientations (the total-orientation workspace).
 
 use crate::output::Outputs;
 use anyhow::Result;
@@ -24,6 +25,21 @@ pub struct Args {
     /// Grid points along Y.
     #[arg(long, default_value_t = 112)]
     ny: usize,
+    /// A rigid body: map it at this orientation, rad (default 0).
+    #[arg(long, value_name = "PHI", allow_hyphen_values = true)]
+    orientation_rad: Option<f64>,
+    /// A rigid body: the total-orientation workspace over N orientations from A to B (rad, both
+    /// included), e.g. -0.5..0.5:21.
+    #[arg(
+        long,
+        value_name = "A..B:N",
+        allow_hyphen_values = true,
+        conflicts_with = "orientation_rad"
+    )]
+    orientation_range: Option<String>,
+    /// Write the map as an SVG figure into DIR (`sew.svg`, or `orientation_workspace.svg`).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<std::path::PathBuf>,
 }
 
 /// Map the robot's base polygon, write the CSV, print the report.
@@ -44,24 +60,94 @@ pub fn run(a: Args) -> Result<ExitCode> {
         out.input(format!("the robot file {}", a.file.display()), &a.file);
     }
     let csv = a.csv.as_deref().map(|f| out.file("--csv", f)).transpose()?;
+    let plots = a.plots.as_deref().map(|p| out.dir("--plots", p)).transpose()?;
+    let range = a
+        .orientation_range
+        .as_deref()
+        .map(crate::sew_body::parse_range)
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    if let Some(phi) = a.orientation_rad {
+        let max = crate::scenario_body::MAX_ORIENTATION_RAD;
+        anyhow::ensure!(
+            phi.is_finite() && phi.abs() <= max,
+            "--orientation-rad {phi}: must be a finite orientation with |PHI| <= {max} (rad)"
+        );
+    }
     let robot = if scenario {
         crate::scenario::Scenario::load(&a.file)?.robot
     } else {
         Robot::from_toml_str(&text, &a.file.display().to_string())?
     };
-    anyhow::ensure!(
-        robot.body().is_none(),
-        "{}: {}",
-        a.file.display(),
-        crate::scenario::BODY_UNSUPPORTED
-    );
-    let map = sew_map(&robot, nx, ny);
+    let name = robot.params.name.clone();
+    if robot.body().is_none() {
+        let flag = if a.orientation_rad.is_some() {
+            Some("--orientation-rad")
+        } else {
+            range.map(|_| "--orientation-range")
+        };
+        if let Some(flag) = flag {
+            anyhow::bail!(
+                "{flag}: {}: the robot's payload is a point, which has no orientation (the flag applies to a rigid \
+                 body, [payload] kind = \"body\")",
+                a.file.display()
+            );
+        }
+    }
+    if let Some((from, to, n)) = range {
+        anyhow::ensure!(
+            nx * ny * n <= crate::sew_body::MAX_EVALUATIONS,
+            "--orientation-range {}: {nx} x {ny} grid points at {n} orientations are {} poses, more than {}; use \
+             fewer orientations or a coarser grid",
+            a.orientation_range.as_deref().unwrap_or(""),
+            nx * ny * n,
+            crate::sew_body::MAX_EVALUATIONS
+        );
+        let phis = taut_robot::body::orientations(from, to, n);
+        let map = taut_robot::body::orientation_map(&robot, &phis, nx, ny)
+            .ok_or_else(|| anyhow::anyhow!("not a rigid body"))?;
+        if let Some(id) = csv {
+            out.write(id, crate::sew_body::csv(&map).as_bytes())?;
+        }
+        if let Some(dir) = plots {
+            let fig = crate::plots::orientation_figure(&name, &robot, &map);
+            out.figures(dir, vec![("orientation_workspace.svg".into(), fig)]);
+        }
+        out.commit()?;
+        if a.json {
+            let mut json = crate::sew_body::json(&robot, &map);
+            if scenario {
+                json["scenario"] = a.file.display().to_string().into();
+            }
+            println!("{}", serde_json::to_string_pretty(&json)?);
+        } else {
+            print!("{}", crate::sew_body::text(&robot, &map));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let phi = robot.body().map(|_| a.orientation_rad.unwrap_or(0.0));
+    let map = match phi {
+        Some(phi) => taut_robot::body::body_sew_map(&robot, phi, nx, ny)
+            .ok_or_else(|| anyhow::anyhow!("not a rigid body"))?,
+        None => sew_map(&robot, nx, ny),
+    };
+    if let Some(dir) = plots {
+        let fig = match phi {
+            Some(phi) => {
+                crate::plots::body_scene(&name, &robot, phi, &[], &[], &format!("workspace at {phi} rad"))
+            }
+            None => crate::plots::sew_figure(&name, &robot, &[]).map_err(anyhow::Error::msg)?,
+        };
+        out.figures(dir, vec![("sew.svg".into(), fig)]);
+    }
     if let Some(id) = csv {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
     }
     out.commit()?;
     if a.json {
         let mut json = crate::sew::json(&robot, &map);
+        json["orientation_rad"] = phi.into();
+        json["orientations"] = serde_json::Value::Null;
         if scenario {
             json["scenario"] = a.file.display().to_string().into();
         }
@@ -73,7 +159,15 @@ pub fn run(a: Args) -> Result<ExitCode> {
                 a.file.display()
             );
         }
-        print!("{}", crate::sew::text(&robot, &map));
+        let text = crate::sew::text(&robot, &map);
+        match (phi, text.split_once('\n')) {
+            (Some(phi), Some((first, rest))) => {
+                print!(
+                    "{first}\norientation  {phi} rad (rigid body: the workspace at this orientation)\n{rest}"
+                )
+            }
+            _ => print!("{text}"),
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -31,6 +31,7 @@
 //! [`limit_on_scale`]: taut_telemetry::layout::limit_on_scale
 
 mod axes;
+mod body;
 mod figures;
 mod heatmap;
 mod model;
@@ -39,6 +40,7 @@ mod sew;
 mod svg;
 mod sweep;
 
+pub use body::{body_plan_figures, body_scene, orientation_figure};
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
 pub use heatmap::{FAILED, NOT_RUN};

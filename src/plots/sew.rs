@@ -30,6 +30,17 @@ pub(super) struct WorkspaceView {
     pub feasible_label: String,
     pub overload_label: String,
     pub slack_label: String,
+    /// A rigid body drawn at poses along the path (none for a point payload).
+    pub platforms: Vec<PlatformPose>,
+}
+
+/// A rigid body at one pose, in world coordinates (m): its outline, its attachment points, its
+/// origin and a point along its body-frame X axis (the orientation).
+pub(super) struct PlatformPose {
+    pub outline: Vec<Vector2<f64>>,
+    pub attachments: Vec<Vector2<f64>>,
+    pub origin: Vector2<f64>,
+    pub heading: Vector2<f64>,
 }
 
 /// The static equilibrium workspace with the path drawn on it (equal scales on both axes).
@@ -71,12 +82,13 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
         feasible_label,
         overload_label,
         slack_label,
+        platforms: Vec::new(),
     };
     Ok(workspace_svg(name, &view, path))
 }
 
 /// Draw a [`WorkspaceView`] with `path` on it.
-fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> String {
+pub(super) fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> String {
     let (nx, ny) = (view.nx, view.ny);
     let (w, h) = (view.width_m, view.height_m);
     let (fw, left, right) = (560.0, 70.0, 24.0);
@@ -205,6 +217,30 @@ fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> Strin
             super::svg::esc(name)
         );
     }
+    let dark = Rgb(40, 40, 40);
+    for p in &view.platforms {
+        let outline: Vec<(f64, f64)> = p.outline.iter().map(|v| (px(v.x), py(v.y))).collect();
+        let _ = writeln!(
+            body,
+            r#"<polygon class="platform" points="{}" fill="none" stroke="{}" stroke-width="1.5"/><line class="platform-heading" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="1.5"/>"#,
+            points_attr(&outline),
+            dark.hex(),
+            r1(px(p.origin.x)),
+            r1(py(p.origin.y)),
+            r1(px(p.heading.x)),
+            r1(py(p.heading.y)),
+            dark.hex()
+        );
+        for a in &p.attachments {
+            let _ = writeln!(
+                body,
+                r#"<circle class="attachment" cx="{}" cy="{}" r="2.5" fill="{}"/>"#,
+                r1(px(a.x)),
+                r1(py(a.y)),
+                dark.hex()
+            );
+        }
+    }
     if let Some(o) = view.arm_base {
         let _ = writeln!(
             body,
@@ -224,6 +260,16 @@ fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)]) -> Strin
     ];
     if view.arm_base.is_some() {
         items.push((Swatch::Dot(Rgb(0, 0, 0)), "arm base O".to_string()));
+    }
+    if !view.platforms.is_empty() {
+        items.push((
+            Swatch::Line(dark, None, 1.5),
+            format!(
+                "platform at {} poses: outline, body X axis from the origin",
+                view.platforms.len()
+            ),
+        ));
+        items.push((Swatch::Dot(dark), "attachment points".to_string()));
     }
     items.extend([
         (Swatch::Fill(feasible), view.feasible_label.clone()),
