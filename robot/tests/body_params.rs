@@ -106,7 +106,10 @@ fn mistakes_of_a_body_file_are_refused_with_the_key_and_the_reason() {
         &["no area"],
     );
     says(
-        edited("attachment_body_m = [0.15, 0.0]  # right end (CASPR link 1)\n", ""),
+        edited(
+            "attachment_body_m = [0.15, 0.0]  # right end (CASPR link 1)\n",
+            "",
+        ),
         "cables[2].attachment_body_m",
         &["missing", "body frame"],
     );
