@@ -1,11 +1,14 @@
 //! Timed, verified plans of a rigid-body payload along a pose path ([`crate::pose_path`]):
-//! time-optimal (TOPP-RA on the wrench facets) or the shortest rest-to-rest quintic on the same
-//! rows (`body_timing.rs`), each piece of a polyline rest to rest, then the dense verification
-//! of `body_verify.rs`. A timing whose samples break a bound is slowed down by the closed-form
-//! time scale that makes them pass and verified again; a plan that still fails is refused.
+//! time-optimal (TOPP-RA on the wrench facets), the shortest rest-to-rest quintic on the same
+//! rows (`body_timing.rs`) or the time-optimal profile smoothed over the body's natural period
+//! (`body_smooth.rs`), each piece of a polyline rest to rest, then the dense verification of
+//! `body_verify.rs`. A timing whose samples break a bound is slowed down by the closed-form time
+//! scale that makes them pass and verified again (a few rounds); a plan that still fails is
+//! refused.
 
+use crate::body_smooth::{smooth_piece, SMOOTH_MARGIN};
 use crate::body_timing::{self, BodyBinding};
-use crate::body_verify::{verify_body, BodyVerification};
+use crate::body_verify::{verify_body, verify_body_within, BodyVerification};
 use crate::pose_path::PosePath;
 use crate::profile::{Piece, Profile, SegmentedProfile};
 use serde::Serialize;
@@ -23,6 +26,10 @@ pub enum BodyTiming {
     TimeOptimal,
     /// The shortest rest-to-rest quintic meeting every facet at every grid point.
     Quintic,
+    /// The time-optimal profile averaged over the body's longest natural period on its elastic
+    /// cables (continuous tensions, bounded jerk: a timing the cables and drives can follow),
+    /// slowed down until the dense verification passes.
+    Smooth,
 }
 
 /// A body's plan: the profile of the pose coordinate, what limits it, its verification.
@@ -60,6 +67,10 @@ pub enum BodyPlanError {
     },
 }
 
+/// Rounds of slowing down by the verification's closed-form time scale (the samples move along
+/// the path when the profile is scaled, so one round can fall just short).
+const SCALE_ROUNDS: usize = 6;
+
 /// The body's radius of gyration `sqrt(I_G / M)`, m: the natural `rho` of a pose path
 /// (`M ds^2 = M dx_G^2 + I_G dphi^2`, twice the kinetic energy per unit time squared).
 pub fn gyration_radius_m(body: &Body) -> f64 {
@@ -94,6 +105,10 @@ pub fn plan_body(
         let (profile, runs) = match timing {
             BodyTiming::TimeOptimal => body_timing::time_optimal(&body, &grid, limits).map_err(fail)?,
             BodyTiming::Quintic => body_timing::quintic(&grid, &body, limits).map_err(fail)?,
+            BodyTiming::Smooth => match body_timing::time_optimal(&body, &grid, limits).map_err(fail)? {
+                (Profile::Table(t), runs) => (Profile::Smooth(smooth_piece(&body, piece, t)), runs),
+                other => other,
+            },
         };
         binding.extend(runs.into_iter().map(|r| BodyBinding {
             s_from: r.s_from + l0,
@@ -114,16 +129,28 @@ pub fn plan_body(
         Profile::Segments(SegmentedProfile { pieces: timed })
     };
     let samples = dense_factor.max(10) * limits.grid_points * pieces.len();
-    let mut verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
-    let mut profile = profile;
+    // the smooth timing's tensions are continuous: its samples aim inside by a margin so that
+    // the tensions between them stay within the bounds
+    let margin = if timing == BodyTiming::Smooth {
+        SMOOTH_MARGIN
+    } else {
+        0.0
+    };
+    let raw = profile;
+    let mut profile = raw.clone();
     let mut time_scale = 1.0;
-    if !verification.ok {
-        if let Some(lambda) = verification.min_time_scale.filter(|l| l.is_finite()) {
-            time_scale = lambda * (1.0 + 1e-6);
-            profile = profile.time_scaled(time_scale);
-            verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
+    for _ in 0..SCALE_ROUNDS {
+        let aim = verify_body_within(&body, path, &profile, samples, limits.speed_limit, margin);
+        if aim.ok {
+            break;
         }
+        let Some(lambda) = aim.min_time_scale.filter(|l| l.is_finite()) else {
+            break;
+        };
+        time_scale *= lambda.max(1.0) * (1.0 + 1e-6);
+        profile = raw.time_scaled(time_scale);
     }
+    let verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
     if !verification.ok {
         return Err(BodyPlanError::Verification {
             worst_n: verification.worst_violation_n,

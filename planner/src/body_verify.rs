@@ -130,8 +130,24 @@ pub fn verify_body(
     samples: usize,
     speed_limit: Option<f64>,
 ) -> BodyVerification {
+    verify_body_within(body, path, profile, samples, speed_limit, 0.0)
+}
+
+/// [`verify_body`] against the tension bounds narrowed by `margin` of their range at each side
+/// (the wrench facets by the same fraction of theirs: narrowing every tension bound by `delta`
+/// moves a facet by `delta` times the sum of its other generators, the fraction `delta / range`
+/// of its own range); its time scale then aims that far inside.
+pub(crate) fn verify_body_within(
+    body: &Body,
+    path: &PosePath,
+    profile: &Profile,
+    samples: usize,
+    speed_limit: Option<f64>,
+    margin: f64,
+) -> BodyVerification {
     let b = body.robot.limits;
-    let (lo, hi) = (b.min_n(), b.max_n());
+    let delta = margin * (b.max_n() - b.min_n());
+    let (lo, hi) = (b.min_n() + delta, b.max_n() - delta);
     let m = body.cable_count();
     let mut v = BodyVerification {
         samples,
@@ -197,7 +213,8 @@ pub fn verify_body(
                 Ok(rows) => {
                     for r in rows {
                         let d = r.a * e.ldd + r.b * e.ld * e.ld;
-                        match largest_rate(r.c, d, r.lo, r.hi) {
+                        let shrink = margin * (r.hi - r.lo);
+                        match largest_rate(r.c, d, r.lo + shrink, r.hi - shrink) {
                             Some(mu) => mu_min = mu_min.min(mu),
                             None => hopeless = true,
                         }

@@ -29,7 +29,8 @@
 //! * [`plan()`] ([`pipeline`]): all of it for one request, returning only verified [`Plan`]s
 //!   (which the simulator tracks through `taut_robot::Reference`); [`waypoint_plan`] for polylines.
 //! * [`body_plan`]: a rigid-body payload along a [`pose_path`]: the wrench zonotope's facets as
-//!   TOPP-RA rows (time-optimal) or the shortest quintic on them, verified densely by the exact
+//!   TOPP-RA rows (time-optimal), the shortest quintic on them or the time-optimal profile
+//!   smoothed over the body's natural period ([`body_smooth`]), verified densely by the exact
 //!   tension distribution ([`body_verify`]).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
@@ -41,6 +42,7 @@
 pub mod actuation;
 pub mod body_plan;
 mod body_reference;
+pub mod body_smooth;
 mod body_timing;
 pub mod body_verify;
 pub mod compare;

@@ -1,17 +1,17 @@
-//! Closed-loop tracking of rigid-body plans: `plan_body`'s time-optimal line and rotation at a
-//! fixed point on the vertical KNTU platform and on the suspended three-cable platform, run on
-//! the elastic-cable world with the pose-space controller from the motor encoders alone.
+//! Closed-loop tracking of rigid-body plans: `plan_body`'s smooth line and rotation at a fixed
+//! point on the vertical KNTU platform and on the suspended three-cable platform, run on the
+//! elastic-cable world with the pose-space controller from the motor encoders alone.
 //!
 //! The plans are timed with tension bounds narrowed by a margin (the controller's corrections
-//! need room) and their table profile (piecewise-constant path acceleration) averaged over a
-//! 20 ms window ([`SmoothProfile`]): the raw profile's acceleration steps are tension steps the
-//! elastic cables and drives cannot follow (measured: 13 slack intervals and 155 N peaks on the
-//! KNTU line; on the suspended platform, whose static tensions are 4-12 N, the cables go slack,
-//! the motor-encoder pose estimate is lost and the run diverges to 0.3 m). The run keeps every
-//! cable taut, never falls back from the tension distribution, and stays within 2e-4 m and
-//! 6e-4 rad, two to six times a measured run (measured with this file's settings, max position
-//! and orientation error: KNTU line 5.9e-5 m, 9.5e-5 rad, rotation 1.3e-5 m, 2.8e-4 rad;
-//! suspended line 3.5e-5 m, 9.1e-5 rad, rotation 3.3e-5 m, 1.2e-4 rad).
+//! need room) and the smooth timing (the time-optimal profile averaged over the body's natural
+//! period, verified by the planner): the time-optimal profile's acceleration steps are tension
+//! steps the elastic cables and drives cannot follow (measured: 13 slack intervals and 155 N
+//! peaks on the KNTU line; on the suspended platform, whose static tensions are 4-12 N, the
+//! cables go slack, the motor-encoder pose estimate is lost and the run diverges to 0.3 m). The
+//! run keeps every cable taut, never falls back from the tension distribution, and stays within
+//! 2e-4 m and 6e-4 rad, two to ten times a measured run (measured with this file's settings,
+//! max position and orientation error: KNTU line 5.7e-5 m, 9.8e-5 rad, rotation 1.3e-5 m,
+//! 2.7e-4 rad; suspended line 1.9e-5 m, 6.9e-5 rad, rotation 2.5e-5 m, 1.3e-4 rad).
 
 mod body_common;
 
@@ -20,7 +20,6 @@ use taut_planner::body_plan::{gyration_radius_m, plan_body, BodyLimits, BodyPlan
 use taut_planner::path::Line;
 use taut_planner::path_spec::PathSpec;
 use taut_planner::pose_path::{Orientation, PosePath};
-use taut_planner::profile::{Profile, SmoothProfile};
 use taut_robot::{Robot, TensionBounds};
 use taut_sim::prelude::*;
 
@@ -31,21 +30,14 @@ fn narrowed(robot: &Robot, lo: f64, hi: f64) -> Robot {
     r
 }
 
-/// The time-optimal plan of `path` (path acceleration at most `acc`, m/s^2, if given), its
-/// profile averaged over 20 ms.
+/// The smooth plan of `path` (path acceleration at most `acc`, m/s^2, if given).
 fn plan(robot: &Robot, path: &PosePath, acc: Option<f64>) -> BodyPlan {
     let limits = BodyLimits {
         speed_limit: None,
         acceleration_limit: acc,
         grid_points: 300,
     };
-    let mut p = plan_body(robot, path, BodyTiming::TimeOptimal, &limits, 10).unwrap();
-    let Profile::Table(t) = &p.profile else {
-        panic!("a single-piece time-optimal plan has a table profile");
-    };
-    p.profile = Profile::Smooth(SmoothProfile::new(t.clone(), 0.02));
-    p.duration_s = p.profile.duration();
-    p
+    plan_body(robot, path, BodyTiming::Smooth, &limits, 10).unwrap()
 }
 
 fn line(robot: &Robot, a: [f64; 2], b: [f64; 2], phi: f64) -> PosePath {
@@ -93,7 +85,7 @@ fn track(name: &str, robot: &Robot, plan: &BodyPlan, max_error_m: f64, max_orien
 }
 
 #[test]
-fn kntu_vertical_tracks_a_time_optimal_line_and_a_rotation() {
+fn kntu_vertical_tracks_a_smooth_line_and_a_rotation() {
     let robot = load("kntu_planar_4cable_vertical");
     let planning = narrowed(&robot, 5.0, 50.0);
     let rho = gyration_radius_m(&robot.body().unwrap());
@@ -105,7 +97,7 @@ fn kntu_vertical_tracks_a_time_optimal_line_and_a_rotation() {
 }
 
 #[test]
-fn suspended_body_tracks_a_time_optimal_line_and_a_rotation() {
+fn suspended_body_tracks_a_smooth_line_and_a_rotation() {
     let robot = load("suspended_3cable_body");
     let planning = narrowed(&robot, 3.0, 95.0);
     let rho = gyration_radius_m(&robot.body().unwrap());
