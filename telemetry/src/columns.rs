@@ -39,13 +39,20 @@ pub(crate) struct TickColumns {
     plant_torque: Vec<f64>,
     /// Plant: guide wrap 1..m (rad).
     plant_wrap: Vec<f64>,
+    /// A rigid body's run: orientation planned, actual (rad) and the error (mrad).
+    body: bool,
+    orientation: Vec<f64>,
+    orientation_error: Vec<f64>,
 }
 
 impl TickColumns {
-    /// Empty buffers for `m` cables.
-    pub(crate) fn new(m: usize) -> Self {
+    /// Empty buffers for `m` cables (and a rigid body's orientation if `body`).
+    pub(crate) fn new(m: usize, body: bool) -> Self {
         TickColumns {
             m,
+            body,
+            orientation: Vec::new(),
+            orientation_error: Vec::new(),
             time: Vec::new(),
             position: Vec::new(),
             velocity: Vec::new(),
@@ -83,6 +90,15 @@ impl TickColumns {
         self.plant_torque
             .extend(s.drive_torque_nm.iter().chain(&s.friction_torque_nm));
         self.plant_wrap.extend(&s.wrap_angle_rad);
+        if self.body {
+            let nan = f64::NAN;
+            let (p, a) = (
+                s.planned_orientation_rad.unwrap_or(nan),
+                s.orientation_rad.unwrap_or(nan),
+            );
+            self.orientation.extend([p, a]);
+            self.orientation_error.push(1e3 * (p - a));
+        }
     }
 
     /// The last row of every series entity: `(entity, its values)`.
@@ -91,7 +107,7 @@ impl TickColumns {
         fn tail(v: &[f64], k: usize) -> &[f64] {
             &v[v.len().saturating_sub(k)..]
         }
-        vec![
+        let mut out = vec![
             (POSITION, tail(&self.position, 4)),
             (VELOCITY, tail(&self.velocity, 4)),
             (ERROR_TRUE, tail(&self.error_true, 2)),
@@ -102,7 +118,12 @@ impl TickColumns {
             (TORQUE, tail(&self.torque, m)),
             (PLANT_TORQUE, tail(&self.plant_torque, 2 * m)),
             (PLANT_WRAP, tail(&self.plant_wrap, m)),
-        ]
+        ];
+        if self.body {
+            out.push((ORIENTATION, tail(&self.orientation, 2)));
+            out.push((ORIENTATION_ERROR, tail(&self.orientation_error, 1)));
+        }
+        out
     }
 
     /// Send every series against the timeline `time`, then empty the buffers (keeping their
@@ -118,7 +139,16 @@ impl TickColumns {
             .and_then(|_| send_scalars(rec, TENSION_ESTIMATED, TIME, t, &self.estimated, m))
             .and_then(|_| send_scalars(rec, TORQUE, TIME, t, &self.torque, m))
             .and_then(|_| send_scalars(rec, PLANT_TORQUE, TIME, t, &self.plant_torque, 2 * m))
-            .and_then(|_| send_scalars(rec, PLANT_WRAP, TIME, t, &self.plant_wrap, m));
+            .and_then(|_| send_scalars(rec, PLANT_WRAP, TIME, t, &self.plant_wrap, m))
+            .and_then(|_| {
+                if self.body {
+                    send_scalars(rec, ORIENTATION, TIME, t, &self.orientation, 2).and_then(|_| {
+                        send_scalars(rec, ORIENTATION_ERROR, TIME, t, &self.orientation_error, 1)
+                    })
+                } else {
+                    Ok(())
+                }
+            });
         for v in [
             &mut self.time,
             &mut self.position,
@@ -131,6 +161,8 @@ impl TickColumns {
             &mut self.torque,
             &mut self.plant_torque,
             &mut self.plant_wrap,
+            &mut self.orientation,
+            &mut self.orientation_error,
         ] {
             v.clear();
         }
@@ -227,6 +259,8 @@ pub(crate) struct SceneColumns {
     pub(crate) planned: Vec<[f32; 2]>,
     /// The trace pieces touched since the last flush.
     trace: Vec<TracePiece>,
+    /// A rigid body's outline, axis, attachments and planned outline.
+    pub(crate) body: crate::body::BodyColumns,
 }
 
 impl SceneColumns {
@@ -274,6 +308,7 @@ impl SceneColumns {
         for (i, c) in self.cables.into_iter().enumerate() {
             c.send(rec, &cable(i), time())?;
         }
+        self.body.send(rec, time)?;
         send(
             PAYLOAD,
             time(),

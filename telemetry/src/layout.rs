@@ -28,6 +28,14 @@ pub const ARM: &str = "/world/arm";
 pub const CABLE: &str = "/world/cable";
 pub const PAYLOAD: &str = "/world/payload";
 pub const PLANNED_TCP: &str = "/world/planned_tcp";
+/// A rigid body's outline at its pose, `x + R(phi) v_k` for the robot file's `outline_body_m`.
+pub const BODY_OUTLINE: &str = "/world/body/outline";
+/// A rigid body's orientation: a line from its origin along its body-frame x axis.
+pub const BODY_AXIS: &str = "/world/body/axis";
+/// A rigid body's cable attachment points `x + R(phi) b_i`.
+pub const BODY_ATTACHMENTS: &str = "/world/body/attachments";
+/// The planned pose's outline (faint).
+pub const BODY_PLANNED: &str = "/world/body/planned";
 /// Prefix of the TCP trace pieces `/world/trace/0000`, `/world/trace/0001`, ...
 pub const TRACE: &str = "/world/trace";
 
@@ -50,6 +58,10 @@ pub const TORQUE_LIMITS: &str = "/plots/torque/limits";
 pub const PLANT_TORQUE: &str = "/plots/plant/torque";
 /// Plant signals: guide wrap angle of each cable, rad.
 pub const PLANT_WRAP: &str = "/plots/plant/wrap";
+/// A rigid body's orientation, planned and actual, rad.
+pub const ORIENTATION: &str = "/plots/orientation/body";
+/// A rigid body's orientation error, planned - actual, mrad.
+pub const ORIENTATION_ERROR: &str = "/plots/orientation/error";
 /// The tension colour scale of the scene: the ramp of the cables' colours with its ends labelled.
 pub const TENSION_SCALE: &str = "/world/tension_scale";
 

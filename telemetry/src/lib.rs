@@ -44,6 +44,10 @@
 //! | `/world/tension_scale/bar`, `/world/tension_scale/labels` | the colour scale of the cables' tension colouring (`tension_min` ... `tension_max`, slack grey), right of the base | 1 static each |
 //! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
 //! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
+//! | `/world/body/outline` | a rigid body's outline at its true pose, `x + R(phi) v_k` for the robot file's `outline_body_m` (closed `LineStrips2D`; only a body) | scene rows + 1 style |
+//! | `/world/body/axis` | its orientation: a line from the body origin along its x axis (0.6 of its outline's radius) | scene rows + 1 style |
+//! | `/world/body/attachments` | its cable attachments `x + R(phi) b_i` (`Points2D`, in the cables' colours); each cable is drawn from its exit to its attachment | scene rows + 1 style |
+//! | `/world/body/planned` | the planned pose's outline (faint magenta) | scene rows + 1 style |
 //! | `/world/trace/NNNN` | TCP trace, piece `NNNN` of [`TRACE_PIECE_ROWS`] scene rows (each row: the piece so far) | up to 50 each |
 //! | `/plots/position/tcp` | x, y planned / actual `[m]` (`Scalars`, 4 series) | ticks + 1 style |
 //! | `/plots/velocity/tcp` | xd, yd planned / actual `[m/s]` | ticks + 1 |
@@ -53,6 +57,8 @@
 //! | `/plots/rig/true` | the true tension 1..m `[N]` (the plant's), beside the estimate in the plant tab's "what the rig measures" panel | ticks + 1 |
 //! | `/plots/rig/estimated` | the drives' tension estimate 1..m `[N]` (what a rig would log: applied torque and motor encoder through the controller's pulley model; the cable's colour darkened, narrow) | ticks + 1 |
 //! | `/plots/tension/limits` | the slack line (0 N), and tension_min (if above 0), tension_max `[N]` only when near the planned tensions (else named in the panel's title, "off scale"), at t = 0, tf and the run's end | 3 + 1 |
+//! | `/plots/orientation/body` | a rigid body's orientation planned / actual `[rad]` (only a body) | ticks + 1 |
+//! | `/plots/orientation/error` | its orientation error planned - actual `[mrad]` (only a body) | ticks + 1 |
 //! | `/plots/torque/motors` | applied motor torques 1..m `[N m]` | ticks + 1 |
 //! | `/plots/torque/limits` | +- motor torque limit `[N m]` (one pair per cable if they differ), same times | 3 + 1 |
 //! | `/plots/plant/torque` | drive torque 1..m, friction torque 1..m `[N m]` | ticks + 1 |
@@ -68,6 +74,9 @@
 //! Per-cable series are coloured by cable ([`layout::series_rgb`]; the plan in the lighter
 //! [`layout::planned_rgb`]).
 //!
+//! A rigid body's recording ([`RerunRecorder::new_body`]) has no `/world/sew` and no
+//! `/envelope/...` entities (nor the "vs l" tab), and its payload dot marks the body origin.
+//!
 //! "ticks" = calls of `Recorder::tick` = `RunResult::control_ticks + 1`; "scene rows" = every
 //! `d = round(control rate / scene rate)`-th tick starting with the first, plus the last tick.
 //!
@@ -77,6 +86,7 @@
 //! plot's legend in the corner its data leaves free; side and time panels collapsed.
 
 mod blueprint;
+mod body;
 mod columns;
 mod envelopes;
 mod error;
@@ -106,7 +116,47 @@ pub const VIEWER_INSTALL: &str = "pip install rerun-sdk==0.36.3";
 
 /// The usual imports.
 pub mod prelude {
-    pub use crate::{read_back, RerunRecorder, Sink, TelemetryError, RERUN_VERSION, VIEWER_INSTALL};
+    pub use crate::{
+        read_back, read_strips, RerunRecorder, Sink, TelemetryError, RERUN_VERSION, VIEWER_INSTALL,
+    };
+}
+
+/// One row of line strips: its time, s, and its strips (points, m).
+pub type StripRow = (f64, Vec<Vec<[f32; 2]>>);
+
+/// The line strips of `entity` per row on the `time` timeline: `(time_s, strips)`, in the
+/// order they were logged (static rows, such as styles, left out). For checking a recording's
+/// geometry.
+pub fn read_strips(path: impl AsRef<Path>, entity: &str) -> Result<Vec<StripRow>, TelemetryError> {
+    use re_sdk::external::re_log_encoding::DecoderApp;
+    use re_sdk::log::{Chunk, LogMsg};
+    use re_sdk_types::archetypes::LineStrips2D;
+    use re_sdk_types::components::LineStrip2D;
+    let path = path.as_ref();
+    let err = |reason: String| TelemetryError::Decode {
+        path: path.display().to_string(),
+        reason,
+    };
+    let file = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
+    let component = LineStrips2D::descriptor_strips().component;
+    let mut out = Vec::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).map_err(|e| err(e.to_string()))? {
+        if let LogMsg::ArrowMsg(store_id, arrow) = msg.map_err(|e| err(e.to_string()))? {
+            if store_id.kind() != re_sdk::StoreKind::Recording {
+                continue;
+            }
+            let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| err(e.to_string()))?;
+            if chunk.entity_path().to_string() != entity || chunk.is_static() {
+                continue;
+            }
+            let times = chunk.iter_component_indices(layout::TIME.into(), component);
+            for ((t, _), strips) in times.zip(chunk.iter_component::<LineStrip2D>(component)) {
+                let strips = strips.iter().map(|s| s.0.iter().map(|v| v.0).collect()).collect();
+                out.push((t.as_i64() as f64 * 1e-9, strips));
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// Rows per entity path of the recording (data store only, not the blueprint), static rows

@@ -6,12 +6,14 @@ use crate::layout::*;
 use crate::scene::{Scene, SceneTick};
 use crate::sink::{self, Opened, Sink};
 use crate::views::{Notes, Plots};
-use crate::{blueprint, logs, statics, views, TelemetryError};
+use crate::{blueprint, body, logs, statics, views, TelemetryError};
 use re_sdk::RecordingStream;
 use re_sdk_types::components::TextLogLevel;
+use taut_planner::body_plan::BodyPlan;
 use taut_planner::path::Path as _;
 use taut_planner::Plan;
 use taut_robot::Robot;
+use taut_robot::TensionBounds;
 use taut_sim::{Recorder, RunResult, SimEvent, TickSample};
 
 /// Default rate of the 2-D scene, Hz (every 20th tick at the default 1 kHz control rate).
@@ -76,16 +78,82 @@ impl RerunRecorder {
     /// (where the robot has an arm), planned path, static equilibrium workspace, the limit lines
     /// and the plan's envelopes against `l`.
     pub fn new(sink: Sink, scenario_name: &str, robot: &Robot, plan: &Plan) -> Result<Self, TelemetryError> {
-        let b = plan.request.bounds;
         let v = &plan.verification;
-        let extreme = |v: &[f64], f: fn(f64, f64) -> f64| v.iter().copied().reduce(f);
-        let planned = match (
-            extreme(&v.tension_min_n, f64::min),
-            extreme(&v.tension_max_n, f64::max),
-        ) {
-            (Some(lo), Some(hi)) if lo <= hi => (lo, hi),
-            _ => (b.min_n(), b.max_n()),
-        };
+        let planned = planned_range(&v.tension_min_n, &v.tension_max_n, plan.request.bounds);
+        let unit = plan.request.path.unit().to_string();
+        let (tf, bounds) = (plan.tf_s, plan.request.bounds);
+        let mut this = Self::open(sink, scenario_name, robot, (tf, bounds, planned), unit, false)?;
+        if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
+            statics::log_all(rec, robot, plan, &this.tension_lines, &mut this.plots)?;
+        }
+        this.send_blueprint(0)?;
+        this.run_log
+            .push(0.0, TextLogLevel::INFO, logs::legend(scenario_name, plan));
+        Ok(this)
+    }
+
+    /// [`RerunRecorder::new`] for a rigid-body payload's plan: the body drawn with its outline,
+    /// orientation axis and attachments (the planned pose's outline faint), the orientation and
+    /// its error plotted; no workspace map or path envelopes (a point payload's).
+    pub fn new_body(
+        sink: Sink,
+        scenario_name: &str,
+        robot: &Robot,
+        plan: &BodyPlan,
+    ) -> Result<Self, TelemetryError> {
+        if robot.body().is_none() {
+            return Err(TelemetryError::Option {
+                key: "robot",
+                value: robot.params.name.clone(),
+                reason: "carries a point payload, not a rigid body: record it with RerunRecorder::new",
+            });
+        }
+        let v = &plan.verification;
+        let planned = planned_range(&v.tension_min_n, &v.tension_max_n, robot.params.limits);
+        let timing = (plan.duration_s, robot.params.limits, planned);
+        let mut this = Self::open(sink, scenario_name, robot, timing, "m".into(), true)?;
+        if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
+            body::statics(rec, robot, plan)?;
+            this.plots.names = crate::styles::series_styles(rec, robot, &this.tension_lines)?;
+            body::series_styles(rec, &mut this.plots.names)?;
+            statics::limits(
+                rec,
+                &this.tension_lines,
+                &this.torque_limits,
+                &[0.0, plan.duration_s.max(0.0)],
+            )?;
+        }
+        this.send_blueprint(0)?;
+        let b = robot.params.limits;
+        this.run_log.push(
+            0.0,
+            TextLogLevel::INFO,
+            format!(
+                "{scenario_name}: rigid body, {:?} plan tf = {:.4} s (time scale {:.4}), path {:.4} m. Scene: the \
+                 body's outline (grey) with its orientation axis (orange) and attachments, the planned \
+                 pose's outline faint magenta; cables cyan at {:.0} N to red at {:.0} N, grey dashed \
+                 when slack; magenta dot = planned body origin; yellow = its trace.",
+                plan.timing,
+                plan.duration_s,
+                plan.time_scale,
+                plan.path.length(),
+                b.min_n(),
+                b.max_n()
+            ),
+        );
+        Ok(this)
+    }
+
+    /// The recorder without its static content: the stream opened, the buffers empty; `plan` is
+    /// the plan's duration, its tension bounds and the range of its planned tensions.
+    fn open(
+        sink: Sink,
+        scenario_name: &str,
+        robot: &Robot,
+        (plan_tf_s, b, planned): (f64, TensionBounds, (f64, f64)),
+        unit: String,
+        body: bool,
+    ) -> Result<Self, TelemetryError> {
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
         let torque_limits = crate::layout::torque_limit_values(&robot.params.cables);
         let r_max = robot
@@ -95,11 +163,12 @@ impl RerunRecorder {
             .map(|c| c.pulley_radius_m)
             .fold(0.0, f64::max);
         let notes = Notes {
-            unit: plan.request.path.unit().to_string(),
+            unit,
             tension_lines: tension_lines.iter().map(|l| l.1).collect(),
             tension_note: note,
             torque_limits: torque_limits.clone(),
             torque_expected: (r_max * planned.0, r_max * planned.1),
+            body,
         };
         let opened = sink::open(&sink, scenario_name)?;
         opened.stream().set_log_time_enabled(false);
@@ -110,12 +179,12 @@ impl RerunRecorder {
                 .store_info()
                 .map_or_else(|| scenario_name.to_string(), |i| i.recording_id().to_string())
         );
-        // owned by `this` at once: an error below drops it, which removes a temporary file
-        let mut this = RerunRecorder {
+        // owned by the recorder at once: an error later drops it, which removes a temporary file
+        Ok(RerunRecorder {
             opened: Some(opened),
             robot: robot.clone(),
-            plan_tf_s: plan.tf_s,
-            tension_lines: tension_lines.clone(),
+            plan_tf_s,
+            tension_lines,
             torque_limits,
             scene_rate_hz: DEFAULT_SCENE_RATE_HZ,
             batch_ticks: DEFAULT_BATCH_TICKS,
@@ -123,7 +192,7 @@ impl RerunRecorder {
             first_time_s: None,
             decimation: None,
             last: None,
-            cols: TickColumns::new(robot.cable_count()),
+            cols: TickColumns::new(robot.cable_count(), body),
             scene: Scene::new(robot, (b.min_n(), b.max_n())),
             slack_log: LogColumns::default(),
             run_log: LogColumns::default(),
@@ -132,14 +201,7 @@ impl RerunRecorder {
             blueprint_store,
             finished: false,
             error: None,
-        };
-        if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
-            statics::log_all(rec, robot, plan, &tension_lines, &mut this.plots)?;
-        }
-        this.send_blueprint(0)?;
-        this.run_log
-            .push(0.0, TextLogLevel::INFO, logs::legend(scenario_name, plan));
-        Ok(this)
+        })
     }
 
     /// Sample the 2-D scene at `hz` instead of [`DEFAULT_SCENE_RATE_HZ`] (at most the control
@@ -227,7 +289,7 @@ impl RerunRecorder {
     fn flush(&mut self) -> Result<(), TelemetryError> {
         let scene = self.scene.take();
         let Some(rec) = self.opened.as_ref().map(Opened::stream) else {
-            self.cols = TickColumns::new(self.robot.cable_count());
+            self.cols = TickColumns::new(self.robot.cable_count(), self.notes.body);
             self.slack_log = LogColumns::default();
             self.run_log = LogColumns::default();
             return Ok(());
@@ -246,6 +308,16 @@ impl RerunRecorder {
                 self.scene.row(&self.robot, last);
             }
         }
+    }
+}
+
+/// The range of the planned tensions (the verification's extremes), or `bounds` if unknown.
+fn planned_range(min_n: &[f64], max_n: &[f64], bounds: TensionBounds) -> (f64, f64) {
+    let lo = min_n.iter().copied().reduce(f64::min);
+    let hi = max_n.iter().copied().reduce(f64::max);
+    match (lo, hi) {
+        (Some(lo), Some(hi)) if lo <= hi => (lo, hi),
+        _ => (bounds.min_n(), bounds.max_n()),
     }
 }
 

@@ -1,7 +1,9 @@
 //! The 2-D scene of a run at the scene rate: the arm (where the robot has one), every cable from
-//! its exit to the payload coloured by its tension (dashed when slack), the payload, the planned
+//! its exit to the payload (a rigid body's attachment) coloured by its tension (dashed when
+//! slack), the payload (a body's outline, axis and attachments, [`crate::body`]), the planned
 //! TCP and the TCP trace, buffered in [`SceneColumns`] until the recorder sends a batch.
 
+use crate::body::BodyDrawing;
 use crate::columns::SceneColumns;
 use crate::layout::tension_color;
 use crate::send::p2;
@@ -22,6 +24,9 @@ pub(crate) struct SceneTick {
     arm: Option<ArmState>,
     tension_n: Vec<f64>,
     slack: Vec<bool>,
+    /// A rigid body's true and planned orientation, rad.
+    phi_rad: Option<f64>,
+    planned_phi_rad: Option<f64>,
 }
 
 impl SceneTick {
@@ -34,6 +39,8 @@ impl SceneTick {
         self.arm = s.arm;
         self.tension_n.clone_from(&s.tension_n);
         self.slack.clone_from(&s.slack);
+        self.phi_rad = s.orientation_rad;
+        self.planned_phi_rad = s.planned_orientation_rad;
     }
 }
 
@@ -43,6 +50,8 @@ pub(crate) struct Scene {
     exits: Vec<Vector2<f64>>,
     /// Tensions of the colour ramp's ends (cyan, red), N.
     tension_range: (f64, f64),
+    /// A rigid body's geometry, if the payload is one.
+    body: Option<BodyDrawing>,
     /// Buffered rows, sent and replaced by [`Scene::take`].
     columns: SceneColumns,
     /// The current piece of the trace.
@@ -59,6 +68,7 @@ impl Scene {
         Scene {
             exits: (0..m).map(|i| robot.exit_point(i)).collect(),
             tension_range,
+            body: BodyDrawing::of(robot),
             columns: SceneColumns::new(m),
             trace_points: Vec::new(),
             rows: 0,
@@ -83,13 +93,20 @@ impl Scene {
             sc.arm.push(vec![p2(o.x, o.y), p2(e.x, e.y), pp]);
         }
         let (lo, hi) = self.tension_range;
+        // a body's pose: without an orientation in the tick (not a body run) it is drawn at 0
+        let phi = s.phi_rad.unwrap_or(0.0);
         for (i, c) in sc.cables.iter_mut().enumerate() {
             let a = self.exits[i];
+            let end = self.body.as_ref().map_or(p, |d| d.attachment(p, phi, i));
             if s.slack[i] {
-                c.push_slack(a, p);
+                c.push_slack(a, end);
             } else {
-                c.push_taut(a, p, tension_color(s.tension_n[i], lo, hi));
+                c.push_taut(a, end, tension_color(s.tension_n[i], lo, hi));
             }
+        }
+        if let Some(d) = &self.body {
+            let planned = (s.planned_x_m, s.planned_phi_rad.unwrap_or(phi));
+            sc.body.push(d, (p, phi), planned);
         }
         sc.payload.push(pp);
         sc.planned.push(p2(s.planned_x_m.x, s.planned_x_m.y));

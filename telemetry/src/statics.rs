@@ -38,6 +38,22 @@ pub(crate) fn log_all(
 }
 
 fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), TelemetryError> {
+    let b = &plan.request.bounds;
+    machine(rec, robot, (b.min_n(), b.max_n()))?;
+    let path: Vec<Vector2<f64>> = plan.grid.iter().map(|g| g.x).collect();
+    let ends = (plan.request.path.at(0.0).x, plan.request.path.at(plan.length).x);
+    path_line(rec, &path, ends)?;
+    payload_styles(rec, robot.params.payload.disk_radius_m)
+}
+
+/// The machine: the Y flip, base, frame, the workspace map (a point payload's), the tension
+/// colour scale from `tension_range.0` to `.1` N, the exits, the arm's base joint, and the
+/// styles of the arm and the cables.
+pub(crate) fn machine(
+    rec: &RecordingStream,
+    robot: &Robot,
+    tension_range: (f64, f64),
+) -> Result<(), TelemetryError> {
     // Rerun's 2-D views draw +Y down; the view is rooted at `/`, so this flip applies
     put(rec, WORLD, &Transform3D::from_scale([1.0, -1.0, 1.0]))?;
     let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
@@ -66,9 +82,10 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
             .with_colors([Color::TRANSPARENT])
             .with_radii([0.0005f32]),
     )?;
-    sew_image(rec, robot)?;
-    let b = &plan.request.bounds;
-    crate::scene::tension_scale(rec, ex + margin, ey, (b.min_n(), b.max_n()))?;
+    if robot.body().is_none() {
+        sew_image(rec, robot)?;
+    }
+    crate::scene::tension_scale(rec, ex + margin, ey, tension_range)?;
     // each exit in its cable's colour: the scene is the colour key of the plots
     put(
         rec,
@@ -91,32 +108,6 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
                 .with_draw_order(6.0),
         )?;
     }
-    let path: Vec<[f32; 2]> = plan.grid.iter().map(|g| p2(g.x.x, g.x.y)).collect();
-    put(
-        rec,
-        PATH,
-        &LineStrips2D::new([path])
-            .with_colors([PATH_COLOR])
-            .with_radii([0.0045f32])
-            .with_draw_order(0.0),
-    )?;
-    // a closed path (a full circle) has one end: two labels on one point would overprint
-    let (s, e) = (plan.request.path.at(0.0).x, plan.request.path.at(plan.length).x);
-    let (ends, labels) = if (e - s).norm() < 1e-6 {
-        (vec![p2(s.x, s.y)], vec!["start = end"])
-    } else {
-        (vec![p2(s.x, s.y), p2(e.x, e.y)], vec!["start", "end"])
-    };
-    put(
-        rec,
-        PATH_ENDS,
-        &Points2D::new(ends)
-            .with_labels(labels)
-            .with_colors([PATH_COLOR])
-            .with_radii([0.008f32])
-            .with_draw_order(0.5),
-    )?;
-    // styles of the per-tick entities (their rows carry only the geometry)
     if robot.arm().is_some() {
         put(
             rec,
@@ -134,7 +125,39 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
             &LineStrips2D::update_fields().with_draw_order(3.0),
         )?;
     }
-    payload_styles(rec, robot.params.payload.disk_radius_m)
+    Ok(())
+}
+
+/// The planned path through `points` and its ends `(start, end)`.
+pub(crate) fn path_line(
+    rec: &RecordingStream,
+    points: &[Vector2<f64>],
+    (s, e): (Vector2<f64>, Vector2<f64>),
+) -> Result<(), TelemetryError> {
+    let path: Vec<[f32; 2]> = points.iter().map(|x| p2(x.x, x.y)).collect();
+    put(
+        rec,
+        PATH,
+        &LineStrips2D::new([path])
+            .with_colors([PATH_COLOR])
+            .with_radii([0.0045f32])
+            .with_draw_order(0.0),
+    )?;
+    // a closed path (a full circle) has one end: two labels on one point would overprint
+    let (ends, labels) = if (e - s).norm() < 1e-6 {
+        (vec![p2(s.x, s.y)], vec!["start = end"])
+    } else {
+        (vec![p2(s.x, s.y), p2(e.x, e.y)], vec!["start", "end"])
+    };
+    put(
+        rec,
+        PATH_ENDS,
+        &Points2D::new(ends)
+            .with_labels(labels)
+            .with_colors([PATH_COLOR])
+            .with_radii([0.008f32])
+            .with_draw_order(0.5),
+    )
 }
 
 /// The payload disk (radius `radius_m`) and the planned payload point, drawn over the cables.

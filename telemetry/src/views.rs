@@ -35,6 +35,8 @@ pub(crate) struct Notes {
     pub(crate) torque_limits: Vec<f64>,
     /// The torques expected before the run (static: `r T` over the planned tensions), N m.
     pub(crate) torque_expected: (f64, f64),
+    /// A rigid body's run: the orientation plots instead of the path envelopes.
+    pub(crate) body: bool,
 }
 
 /// One plot: title, entities shown, constant lines drawn across it, nominal size.
@@ -68,7 +70,11 @@ impl Plot {
             .filter_map(|e| plots.extents.get(e))
             .collect();
         let f: Fit = fit(&data, &self.lines, &entries, self.px);
-        let name = if f.legend_visible || entries.is_empty() {
+        let per_cable = !self
+            .entities
+            .iter()
+            .any(|e| [ORIENTATION, ORIENTATION_ERROR].contains(e));
+        let name = if f.legend_visible || entries.is_empty() || !per_cable {
             self.name
         } else if self.entities.contains(&TENSION_ESTIMATED) {
             format!(
@@ -157,28 +163,38 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
             GRID_PLOT_PX,
         )
     };
+    let mut plots_vs_time = vec![
+        Plot::new("TCP position [m]".into(), &[POSITION], GRID_PLOT_PX),
+        Plot::new("TCP velocity [m/s]".into(), &[VELOCITY], GRID_PLOT_PX),
+        Plot::new(
+            "tracking error, true TCP [mm]".into(),
+            &[ERROR_TRUE],
+            GRID_PLOT_PX,
+        ),
+        Plot::new(
+            "tracking error, encoders [mm]".into(),
+            &[ERROR_ENCODER],
+            GRID_PLOT_PX,
+        ),
+        tension,
+        torque,
+    ];
+    if notes.body {
+        plots_vs_time.push(Plot::new(
+            "orientation [rad]".into(),
+            &[ORIENTATION],
+            GRID_PLOT_PX,
+        ));
+        plots_vs_time.push(Plot::new(
+            "orientation error [mrad]".into(),
+            &[ORIENTATION_ERROR],
+            GRID_PLOT_PX,
+        ));
+    }
     let vs_time = Node::Container {
         kind: ContainerKind::Grid,
         name: Some("vs time".into()),
-        children: [
-            Plot::new("TCP position [m]".into(), &[POSITION], GRID_PLOT_PX),
-            Plot::new("TCP velocity [m/s]".into(), &[VELOCITY], GRID_PLOT_PX),
-            Plot::new(
-                "tracking error, true TCP [mm]".into(),
-                &[ERROR_TRUE],
-                GRID_PLOT_PX,
-            ),
-            Plot::new(
-                "tracking error, encoders [mm]".into(),
-                &[ERROR_ENCODER],
-                GRID_PLOT_PX,
-            ),
-            tension,
-            torque,
-        ]
-        .into_iter()
-        .map(|p| p.view(plots))
-        .collect(),
+        children: plots_vs_time.into_iter().map(|p| p.view(plots)).collect(),
         shares: Vec::new(),
         grid_columns: Some(2),
     };
@@ -232,6 +248,12 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
         .collect(),
         Vec::new(),
     );
-    let right = container(ContainerKind::Tabs, None, vec![vs_time, vs_l, plant], Vec::new());
+    // a body's plan has no path envelopes
+    let tabs = if notes.body {
+        vec![vs_time, plant]
+    } else {
+        vec![vs_time, vs_l, plant]
+    };
+    let right = container(ContainerKind::Tabs, None, tabs, Vec::new());
     container(ContainerKind::Horizontal, None, vec![left, right], vec![2.0, 3.0])
 }
