@@ -223,6 +223,7 @@ impl BodyPlanSummary {
             timing: match plan.timing {
                 BodyTiming::Quintic => "quintic",
                 BodyTiming::TimeOptimal => "time-optimal",
+                BodyTiming::Smooth => "smooth",
             }
             .into(),
             tf_s: plan.duration_s,

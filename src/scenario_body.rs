@@ -154,16 +154,17 @@ pub fn orientation(p: &RawPath) -> Result<(Orientation, bool), FieldError> {
     Ok((Orientation::Constant { phi_rad: 0.0 }, true))
 }
 
-/// The timing of a rigid body's plan: quintic or time-optimal.
+/// The timing of a rigid body's plan: quintic, time-optimal or smooth.
 pub fn body_timing(t: TimingMethod) -> Result<BodyTiming, FieldError> {
     match t {
         TimingMethod::Quintic => Ok(BodyTiming::Quintic),
         TimingMethod::TimeOptimal => Ok(BodyTiming::TimeOptimal),
+        TimingMethod::Smooth => Ok(BodyTiming::Smooth),
         other => Err(FieldError::new(
             "planner.timing",
             format!("\"{other}\""),
-            "a rigid body is timed \"quintic\" or \"time-optimal\" (on the facets of its wrench zonotope); the smooth \
-             and rate-limited timings are built for a point payload",
+            "a rigid body is timed \"quintic\", \"time-optimal\" or \"smooth\" (on the facets of its wrench zonotope); \
+             the rate-limited timing is built for a point payload",
         )),
     }
 }
