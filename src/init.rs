@@ -230,17 +230,6 @@ tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the
         bx = b[0],
         by = b[1],
     );
-    if robot.params.cables.iter().any(|c| c.damping_ns_per_m < 50.0) {
-        s.push_str(
-            r#"
-[controller]
-# The robot's cables are lightly damped (below 50 N s/m): with the default TCP observer
-# (150 rad/s) the loop excites the drive-cable mode and the run slacks; 30 rad/s holds, as in
-# scenarios/paper_t1_realistic.toml.
-observer_bandwidth_rad_per_s = 30.0
-"#,
-        );
-    }
     s
 }
 

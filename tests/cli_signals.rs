@@ -133,7 +133,7 @@ fn sigterm_ends_check_sweep_robust_and_a_point_mass_run_with_one_message() {
             let mut c = taut();
             c.arg("sweep")
                 .arg(&s)
-                .args(["--vary", "controller.kp_per_s2=300..400:2", "--csv"])
+                .args(["--vary", "controller.pulley_kp_nm_per_rad=1..3:2", "--csv"])
                 .arg(d.join("s.csv"));
             c
         }),

@@ -195,7 +195,7 @@ fn bounds(valid: &str) -> Option<Vec<Bound>> {
 
 /// Keys whose valid range depends on `key`, set so that only `key` decides: the control rate
 /// must divide the physics rate and bounds the observer bandwidths and the tension estimate's
-/// filter (`0.5 R`).
+/// filter (`0.5 R`); a structure's gains need that structure.
 fn companions(name: &str, key: &str) -> &'static [(&'static str, &'static str, &'static str)] {
     match (name, key) {
         ("sim", "dt_s") => &[
@@ -208,6 +208,10 @@ fn companions(name: &str, key: &str) -> &'static [(&'static str, &'static str, &
             ("controller", "pulley_observer_bandwidth_rad_per_s", "1e-10"),
             ("sensors", "estimate_filter_hz", "1e-10"),
         ],
+        // the computed-torque structure's gains mean something only with that structure
+        ("controller", "kp_per_s2" | "kd_per_s" | "ki_per_s3" | "integral_limit_mps2") => {
+            &[("controller", "structure", "\"computed_torque\"")]
+        }
         // a link's length and inertia fed near 0 need its centre of gravity at the joint
         ("plant", "link1_length_m") | ("plant", "link1_inertia_o_kgm2") => &[("plant", "link1_cog_m", "0.0")],
         ("plant", "link2_length_m") => &[("plant", "link2_cog_m", "0.0")],

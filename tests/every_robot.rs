@@ -202,7 +202,7 @@ fn every_command_runs_on_every_robot() {
                 "sweep",
                 sc_s,
                 "--vary",
-                "controller.kp_per_s2=300..500:2",
+                "controller.pulley_kp_nm_per_rad=1..3:2",
                 "--csv",
                 sweep.to_str().unwrap(),
             ]),

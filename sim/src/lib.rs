@@ -85,8 +85,8 @@ pub mod tension;
 pub mod world;
 
 pub use config::{
-    ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig, SimConfig,
-    Stepper,
+    ControlStructure, ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables,
+    SensorConfig, SimConfig, Stepper,
 };
 pub use error::SimError;
 pub use recorder::{MemoryRecorder, NullRecorder, Recorder, SimEvent, SlackEvent, TickSample};
@@ -99,8 +99,8 @@ pub use world::{ArmState, TrueState, World};
 pub mod prelude {
     pub use crate::cable::{Cable, CableReading};
     pub use crate::config::{
-        ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables, SensorConfig,
-        SimConfig, Stepper,
+        ControlStructure, ControllerConfig, PayloadJoint, PulleyLayout, Quantise, RunConfig, RunTables,
+        SensorConfig, SimConfig, Stepper,
     };
     pub use crate::controller::{ActuatorSetpoints, ControlOutput, Controller};
     pub use crate::error::SimError;

@@ -62,6 +62,7 @@
 //! tensions of its own model ([`crate::tension::static_tensions`]). Its cable model is the robot
 //! file's cables with the simulation's stiffness and damping scales (it knows the cables it drives).
 
+mod cascade;
 mod estimate;
 mod feedforward;
 mod setpoints;
@@ -70,11 +71,12 @@ pub use crate::locate::{multilaterate, trilaterate};
 pub use setpoints::ActuatorSetpoints;
 
 use crate::cable::Cable;
-use crate::config::{ControllerConfig, RunConfig};
+use crate::config::{ControlStructure, ControllerConfig, RunConfig};
 use crate::error::SimError;
 use crate::observer::Observer;
 use crate::sensors::Measurement;
 use crate::tension::static_tensions;
+use cascade::TaskCorrection;
 use estimate::MotorLocator;
 use feedforward::{model_tensions, DriveModel, Feedforward};
 use nalgebra::Vector2;
@@ -131,6 +133,10 @@ pub struct Controller {
     stretch_tension: Vec<f64>,
     /// `z = sum T (x_d - x^)`, m s (integral action, `ki_per_s3 > 0` only).
     integral: Vector2<f64>,
+    /// The cascaded structure's task-space loop, and the offset of the pulley targets it gave
+    /// this tick, m.
+    cascade: TaskCorrection,
+    target_offset: Vector2<f64>,
     /// Scratch: the model's dynamic terms (their storage reused every tick).
     terms: DynamicTerms,
     /// Scratch: the acting pulley accelerations, the predicted pulley states.
@@ -193,6 +199,12 @@ impl Controller {
             locator: MotorLocator::new(&drives),
             stretch_tension: t0,
             integral: Vector2::zeros(),
+            cascade: TaskCorrection::new(
+                cfg.cascade_integral_rate_per_s,
+                cfg.cascade_proportional_gain,
+                cfg.cascade_correction_limit_m,
+            ),
+            target_offset: Vector2::zeros(),
             terms: DynamicTerms::default(),
             acting_pulley: vec![0.0; m],
             pulley_p: vec![0.0; m],
@@ -374,7 +386,15 @@ impl Controller {
 
         let planned = self.ff[0].sample;
         let floor = self.cfg.tension_floor_n;
-        let (accel, failed) = if self.cfg.feedback {
+        let cascaded = self.cfg.structure == ControlStructure::Cascaded;
+        let (accel, failed) = if self.cfg.feedback && cascaded {
+            // the planned tensions; the payload error moves the pulley targets
+            self.target_offset = self.cascade.update(planned_now.x_m - x_hat, t);
+            self.out
+                .commanded_tension_n
+                .copy_from_slice(&self.ff[0].tension_n);
+            (planned.xdd_mps2, false)
+        } else if self.cfg.feedback {
             let a = planned.xdd_mps2
                 + self.cfg.kd_per_s * (planned.xd_mps - xd_p)
                 + self.cfg.kp_per_s2 * (planned.x_m - x_p);
@@ -405,7 +425,12 @@ impl Controller {
             let (ff_k, ff_m) = (&self.ff[0], &self.ff[1]);
             let tension_c = self.out.commanded_tension_n[i];
             let r = d.cable.radius_m;
-            let beta_r = d.beta_for(ff_k.length_m[i], tension_c);
+            let length = if cascaded {
+                d.length_m(planned.x_m + self.target_offset)
+            } else {
+                ff_k.length_m[i]
+            };
+            let beta_r = d.beta_for(length, tension_c);
             let lead = ff_m.tension_n[i].max(floor) - ff_k.tension_n[i].max(floor);
             let (betad_f, betadd_f) = (self.betad_f[i], self.betadd_f[i]);
             let mut u = r * (tension_c + lead)
