@@ -230,6 +230,22 @@ tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the
         bx = b[0],
         by = b[1],
     );
+    // the drives' own dry friction (in the robot file the controller keeps) fed forward
+    let friction = robot
+        .params
+        .cables
+        .iter()
+        .map(|c| c.drive_coulomb_friction_nm)
+        .fold(f64::INFINITY, f64::min);
+    if friction > 0.0 {
+        let _ = write!(
+            s,
+            r#"
+[controller]
+friction_compensation_nm = {friction:?}  # N m, the robot file's drive friction fed forward
+"#
+        );
+    }
     s
 }
 
