@@ -36,7 +36,7 @@ fn no_output_flag_may_name_a_file_the_command_reads() {
     let hard = d.join("hard.csv");
     std::fs::hard_link(&r, &hard).unwrap();
     let before = snapshot(&d);
-    let vary = "controller.kp_per_s2=300..400:2";
+    let vary = "controller.pulley_kp_nm_per_rad=1..3:2";
     let cases: Vec<(Vec<std::ffi::OsString>, &Path)> = vec![
         (args(&[&"run", &s, &"--csv", &s]), &s),
         (args(&[&"run", &s, &"--rrd", &r]), &r),

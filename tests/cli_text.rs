@@ -66,7 +66,8 @@ fn timings_are_named_as_the_command_line_spells_them() {
         }
     }
     let (code, text) = stdout_of(taut().arg("run").arg(&s).args(["--timing", "smooth"]));
-    assert_eq!(code, Some(0), "{text}");
+    // ran (the T1 file's 0.1 mm bound is the quintic's, not the smooth timing's: 0 or 1)
+    assert!(matches!(code, Some(0) | Some(1)), "{text}");
     assert!(
         line(&text, "plan ").starts_with("plan         smooth timing, "),
         "{text}"
@@ -90,7 +91,7 @@ fn a_count_of_one_is_singular() {
         taut()
             .arg("sweep")
             .arg(&s)
-            .args(["--vary", "controller.kp_per_s2=400..500:1"]),
+            .args(["--vary", "controller.pulley_kp_nm_per_rad=2..3:1"]),
         LIMIT,
     );
     // the rows go to stdout, the summary to stderr

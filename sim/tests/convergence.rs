@@ -11,7 +11,7 @@ use taut_sim::prelude::*;
 fn run(dt_s: f64, quantise: bool) -> (RunResult, MemoryRecorder) {
     let robot = common::robot();
     let plan = common::t1(&robot);
-    let mut cfg = RunTables::default();
+    let mut cfg = common::computed_torque();
     cfg.sim.dt_s = dt_s;
     cfg.sensors.quantise = if quantise { Quantise::Round } else { Quantise::Off };
     let cfg = cfg.validate().unwrap();

@@ -13,7 +13,7 @@ use taut_sim::prelude::*;
 fn t1_error_m(delay_ticks: usize, lead_s: f64) -> f64 {
     let robot = common::robot();
     let plan = common::t1(&robot);
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     t.sim.actuation_delay_ticks = delay_ticks;
     t.controller.delay_compensation_s = lead_s;
     let cfg = t.validate().unwrap();

@@ -12,7 +12,7 @@ use taut_sim::prelude::*;
 fn run(dt_s: f64, payload_joint: PayloadJoint) -> MemoryRecorder {
     let robot = common::robot();
     let plan = common::t1(&robot);
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     t.sim.dt_s = dt_s;
     t.sim.payload_joint = payload_joint;
     t.sensors.quantise = Quantise::Off;

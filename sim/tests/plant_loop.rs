@@ -21,7 +21,7 @@ fn nothing_set_reproduces_todays_t1_bit_for_bit() {
     let plant = ROBOT_DEFAULTS
         .iter()
         .fold(nominal.clone(), |r, &(k, v)| r.with_scalar(k, v, k).unwrap());
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     t.sim.actuation_delay_ticks = 0;
     t.sim.torque_time_constant_s = 0.0;
     t.sensors.quantise = Quantise::Round;
@@ -50,7 +50,7 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
         at_s: 0.02,
     };
     let run = |n: usize| {
-        let mut t = RunTables::default();
+        let mut t = common::computed_torque();
         t.sim.actuation_delay_ticks = n;
         t.sim.settle_s = 0.0;
         let mut rec = MemoryRecorder::new();
@@ -111,7 +111,7 @@ fn an_unknown_payload_leaves_a_tracking_error_the_integral_removes() {
         x_m: Vector2::new(0.1, -0.3),
     };
     let offset = |ki: f64| {
-        let mut t = RunTables::default();
+        let mut t = common::computed_torque();
         t.sim.settle_s = 3.0;
         t.controller.ki_per_s3 = ki;
         t.sensors.quantise = Quantise::Off;
@@ -137,7 +137,7 @@ fn friction_feed_forward_recovers_tracking_on_a_plant_with_drive_friction() {
     .fold(nominal.clone(), |r, &(k, v)| r.with_scalar(k, v, k).unwrap());
     let plan = common::t1(&nominal);
     let run = |fc: f64| {
-        let mut t = RunTables::default();
+        let mut t = common::computed_torque();
         t.controller.friction_compensation_nm = fc;
         simulate_plant(&plant, &nominal, &plan, &t.validate().unwrap(), &mut NullRecorder).unwrap()
     };

@@ -12,7 +12,7 @@ use taut_sim::prelude::*;
 /// The run settings of a robot file: the default ones, with the slower TCP observer a cable
 /// damping of 10 N s/m needs (`tests/plant_damping.rs`).
 fn tables(robot: &Robot) -> RunTables {
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     if robot.params.cables.iter().any(|c| c.damping_ns_per_m < 50.0) {
         t.controller.observer_bandwidth_rad_per_s = 50.0;
     }
@@ -220,7 +220,7 @@ fn a_reference_faster_than_gravity_slacks_the_cables() {
         }
     }
     let t_cross = 0.5 * (lo + hi);
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     t.sim.settle_s = 0.5;
     let mut rec = MemoryRecorder::new();
     let res = simulate(&r, &line, &t.validate().unwrap(), &mut rec).expect("run");
@@ -293,7 +293,7 @@ fn keys_without_meaning_for_the_robot_are_refused() {
     ];
     for (name, r) in common::robots() {
         for (key, set) in settings {
-            let mut t = RunTables::default();
+            let mut t = common::computed_torque();
             t.sim.settle_s = 0.01;
             set(&mut t);
             let res = simulate(&r, &hold, &t.validate().unwrap(), &mut NullRecorder);

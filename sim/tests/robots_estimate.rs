@@ -83,7 +83,7 @@ fn run(
     model: &Robot,
     edit: impl Fn(&mut RunTables),
 ) -> (MemoryRecorder, RunResult, RunConfig) {
-    let mut t = RunTables::default();
+    let mut t = common::computed_torque();
     t.sim.settle_s = 0.3;
     edit(&mut t);
     let cfg = t.validate().unwrap();

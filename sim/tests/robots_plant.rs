@@ -39,7 +39,7 @@ fn a_heavier_payload_leaves_the_closed_form_offset_that_integral_action_removes(
             .with_scalar("payload.mass_kg", 1.1 * nominal.params.payload.mass_kg, "plant")
             .unwrap();
         let run = |kpb: f64, ki: f64| {
-            let mut t = RunTables::default();
+            let mut t = common::computed_torque();
             t.sim.settle_s = 3.0;
             t.sensors.quantise = Quantise::Off;
             t.controller.pulley_kp_nm_per_rad = kpb;
@@ -107,7 +107,7 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
             at_s: 0.02,
         };
         let run = |n: usize| {
-            let mut t = RunTables::default();
+            let mut t = common::computed_torque();
             t.sim.actuation_delay_ticks = n;
             t.sim.settle_s = 0.0;
             let mut rec = MemoryRecorder::new();
@@ -161,7 +161,7 @@ fn the_delay_shifts_the_step_response_by_exactly_n_ticks() {
 fn the_current_loop_is_the_first_order_lag_at_the_ticks() {
     let tau = 2e-3;
     for (name, r) in common::nominal_robots() {
-        let mut t = RunTables::default();
+        let mut t = common::computed_torque();
         t.sim.settle_s = 0.3;
         t.sim.torque_time_constant_s = tau;
         let cfg = t.validate().unwrap();
@@ -193,7 +193,7 @@ fn the_current_loop_is_the_first_order_lag_at_the_ticks() {
 fn delay_compensation_restores_the_undelayed_tracking() {
     for (name, r) in common::nominal_robots() {
         let run = |n: usize, lead_s: f64| {
-            let mut t = RunTables::default();
+            let mut t = common::computed_torque();
             t.sim.settle_s = 0.3;
             t.sensors.quantise = Quantise::Off;
             t.sim.actuation_delay_ticks = n;
@@ -244,7 +244,7 @@ fn friction_feed_forward_recovers_tracking_on_a_plant_with_drive_friction() {
             ],
         );
         let run = |plant: &Robot, fc: f64| {
-            let mut t = RunTables::default();
+            let mut t = common::computed_torque();
             t.sim.settle_s = 0.3;
             t.controller.friction_compensation_nm = fc;
             let mut rec = MemoryRecorder::new();
@@ -296,7 +296,7 @@ fn every_plant_effect_runs_on_every_robot() {
             ],
         );
         plant.params.cables[0].exit_point_m[0] += 1e-3;
-        let mut t = RunTables::default();
+        let mut t = common::computed_torque();
         t.sim.settle_s = 0.3;
         t.sim.actuation_delay_ticks = 1;
         t.sim.torque_time_constant_s = 5e-4;

@@ -68,7 +68,7 @@ fn pulley_layouts_give_the_same_motion() {
 #[test]
 fn config_tables_parse_with_defaults_and_reject_unknown_keys() {
     let cfg: RunConfig = toml::from_str(
-        "[sim]\ndt_s = 5e-5\n[controller]\nkp_per_s2 = 900.0\npayload_mass_kg = 2.2\n[sensors]\nseed = 3\n",
+        "[sim]\ndt_s = 5e-5\n[controller]\nstructure = \"computed_torque\"\nkp_per_s2 = 900.0\npayload_mass_kg = 2.2\n[sensors]\nseed = 3\n",
     )
     .unwrap();
     assert_eq!(cfg.sim().dt_s, 5e-5);

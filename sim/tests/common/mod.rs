@@ -201,3 +201,14 @@ pub fn with(robot: &Robot, keys: &[(&str, f64)]) -> Robot {
     keys.iter()
         .fold(robot.clone(), |r, &(k, v)| r.with_scalar(k, v, k).unwrap())
 }
+
+/// The computed-torque structure with the drive loop it was tuned with
+/// (`pulley_kp_nm_per_rad = 5`, pulley observer 300 rad/s, the defaults before the cascaded
+/// structure): for the tests of that law and the measurements made with it.
+pub fn computed_torque() -> taut_sim::RunTables {
+    let mut t = taut_sim::RunTables::default();
+    t.controller.structure = taut_sim::ControlStructure::ComputedTorque;
+    t.controller.pulley_kp_nm_per_rad = 5.0;
+    t.controller.pulley_observer_bandwidth_rad_per_s = 300.0;
+    t
+}
