@@ -1,5 +1,6 @@
-//! Computed-torque control of the payload through elastic cables (MODEL.md section 5), one
-//! controller for every robot.
+//! Control of the payload through elastic cables (docs/model.md section 5), one controller for
+//! every robot, with two structures (`controller.structure`): `cascaded` (the default: step 2b)
+//! and `computed_torque` (the paper's: step 2). Steps 1, 3 and 4 are shared.
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!
@@ -22,10 +23,16 @@
 //!    `w` the minimum-norm tensions clamped to the bounds ([`crate::tension::distribute`],
 //!    counted in [`ControlOutput::distribution_failed`]). With `feedback = false`:
 //!    `tau_c = tau_d`, the model's tensions along the plan (at `x_d, xd_d, xdd_d`).
+//!
+//! **2b. Cascaded**, in place of 2 (`cascade.rs`): `tau_c = tau_d`, and the payload error moves
+//! the pulley targets to those of `x_t = x_d + dx + k_p (x_d - x^)`, `dx += T w_i (x_d - x^)`
+//! (clamped).
+//!
 //! 3. **Elastic cables.** The planned pulley angle `beta_f(t) = (l0 - l_free(l(x_d), tau_d)) / r`,
 //!    `l_free(l, tau) = (l + l_route) / (1 + tau / (E A))`, is evaluated at `t_k`, `t_k + T/2` and
 //!    `t_k + T`; central differences give `betad_f`, `betadd_f` at the middle of the hold interval
-//!    `t_m = t_k + T/2`. The pulley-angle target is `beta_r = (l0 - l_free(l(x_d), tau_c)) / r`.
+//!    `t_m = t_k + T/2`. The pulley-angle target is `beta_r = (l0 - l_free(l(x_d), tau_c)) / r`
+//!    (`l(x_t)` with the cascade).
 //! 4. **Motor torque** of each drive from the pulley equation `J betadd + cv betad = u - r tau`:
 //!    `u = r (tau_c + tau_d(t_m) - tau_d(t_k)) + J betadd_f + cv betad_f
 //!         + K_pb (beta_r - beta_enc) + K_db (betad_f - betad^)`,
@@ -33,7 +40,8 @@
 //!    encoder driven by `betadd_f`. The feed-forward is taken at `t_m` because a held torque acts
 //!    on average at the middle of its interval.
 //!
-//! Options a real machine would run (all off by default): integral action on the payload error,
+//! Options a real machine would run (all off by default): integral action on the payload error
+//! (computed torque),
 //! `a += K_I z` with `z = sum T (x_d - x^)` and each component of `K_I z` clamped
 //! (anti-windup, `ki_per_s3`, `integral_limit_mps2`; the observer is not told about `K_I z`, which
 //! balances a force the model lacks rather than accelerating the payload); nominal Coulomb
@@ -47,10 +55,10 @@
 //! the estimated `ed^ = -e(x_p) . xd_p + r betad_p` (`e` the model's pull direction): a damper on
 //! the fast drive-cable modes acting through the motor (the singular-perturbation fast part).
 //!
-//! Cable damping: with the default observer bandwidth (150 rad/s) the motor-encoder fusion feeds
-//! the lightly damped drive-cable mode back and the Padova loop goes unstable below ~0.3x of the
-//! 150 N s/m cable damping; `observer_bandwidth_rad_per_s = 50` keeps T1 tracking at 0.1x and
-//! 0.05x with fusion on (test `sim/tests/plant_damping.rs`).
+//! Cable damping: under computed torque the motor-encoder fusion feeds the lightly damped
+//! drive-cable mode back and the Padova loop goes unstable below ~0.3x of the 150 N s/m cable
+//! damping; the cascade holds from 0.02x to 1x with 0-3 ticks of delay (`cascade.rs` says why;
+//! `sim/tests/plant_damping.rs`, `tests/controller_grid.rs`).
 //!
 //! Guide pulleys: the controller models the guide pulleys of ITS robot file (a design dimension:
 //! `l = rho theta + |P - T|` in the lengths above, and the motor-encoder position less the wrap's
@@ -105,7 +113,7 @@ pub struct ControlOutput {
     pub distribution_failed: bool,
 }
 
-/// The computed-torque controller with its observers.
+/// The controller (either structure) with its observers.
 #[derive(Debug, Clone)]
 pub struct Controller {
     model: Robot,
