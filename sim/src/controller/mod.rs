@@ -1,6 +1,7 @@
-//! Computed-torque control of the payload through elastic cables (MODEL.md section 5), one
-//! controller for every point-payload robot; a rigid-body payload has the same law in pose space
-//! ([`BodyController`], `body.rs`).
+//! Control of the payload through elastic cables (docs/model.md section 5), one controller for
+//! every point-payload robot, with two structures (`controller.structure`): `cascaded` (the
+//! default: step 2b) and `computed_torque` (the paper's: step 2). Steps 1, 3 and 4 are shared. A
+//! rigid-body payload has the computed-torque law in pose space ([`BodyController`], `body.rs`).
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!
@@ -23,10 +24,16 @@
 //!    `w` the minimum-norm tensions clamped to the bounds ([`crate::tension::distribute`],
 //!    counted in [`ControlOutput::distribution_failed`]). With `feedback = false`:
 //!    `tau_c = tau_d`, the model's tensions along the plan (at `x_d, xd_d, xdd_d`).
+//!
+//! **2b. Cascaded**, in place of 2 (`cascade.rs`): `tau_c = tau_d`, and the payload error moves
+//! the pulley targets to those of `x_t = x_d + dx + k_p (x_d - x^)`, `dx += T w_i (x_d - x^)`
+//! (clamped).
+//!
 //! 3. **Elastic cables.** The planned pulley angle `beta_f(t) = (l0 - l_free(l(x_d), tau_d)) / r`,
 //!    `l_free(l, tau) = (l + l_route) / (1 + tau / (E A))`, is evaluated at `t_k`, `t_k + T/2` and
 //!    `t_k + T`; central differences give `betad_f`, `betadd_f` at the middle of the hold interval
-//!    `t_m = t_k + T/2`. The pulley-angle target is `beta_r = (l0 - l_free(l(x_d), tau_c)) / r`.
+//!    `t_m = t_k + T/2`. The pulley-angle target is `beta_r = (l0 - l_free(l(x_d), tau_c)) / r`
+//!    (`l(x_t)` with the cascade).
 //! 4. **Motor torque** of each drive from the pulley equation `J betadd + cv betad = u - r tau`:
 //!    `u = r (tau_c + tau_d(t_m) - tau_d(t_k)) + J betadd_f + cv betad_f
 //!         + K_pb (beta_r - beta_enc) + K_db (betad_f - betad^)`,
@@ -34,7 +41,8 @@
 //!    encoder driven by `betadd_f`. The feed-forward is taken at `t_m` because a held torque acts
 //!    on average at the middle of its interval.
 //!
-//! Options a real machine would run (all off by default): integral action on the payload error,
+//! Options a real machine would run (all off by default): integral action on the payload error
+//! (computed torque),
 //! `a += K_I z` with `z = sum T (x_d - x^)` and each component of `K_I z` clamped
 //! (anti-windup, `ki_per_s3`, `integral_limit_mps2`; the observer is not told about `K_I z`, which
 //! balances a force the model lacks rather than accelerating the payload); nominal Coulomb
@@ -48,10 +56,10 @@
 //! the estimated `ed^ = -e(x_p) . xd_p + r betad_p` (`e` the model's pull direction): a damper on
 //! the fast drive-cable modes acting through the motor (the singular-perturbation fast part).
 //!
-//! Cable damping: with the default observer bandwidth (150 rad/s) the motor-encoder fusion feeds
-//! the lightly damped drive-cable mode back and the Padova loop goes unstable below ~0.3x of the
-//! 150 N s/m cable damping; `observer_bandwidth_rad_per_s = 50` keeps T1 tracking at 0.1x and
-//! 0.05x with fusion on (test `sim/tests/plant_damping.rs`).
+//! Cable damping: under computed torque the motor-encoder fusion feeds the lightly damped
+//! drive-cable mode back and the Padova loop goes unstable below ~0.3x of the 150 N s/m cable
+//! damping; the cascade holds from 0.02x to 1x with 0-3 ticks of delay (`cascade.rs` says why;
+//! `sim/tests/plant_damping.rs`, `tests/controller_grid.rs`).
 //!
 //! Guide pulleys: the controller models the guide pulleys of ITS robot file (a design dimension:
 //! `l = rho theta + |P - T|` in the lengths above, and the motor-encoder position less the wrap's
@@ -65,6 +73,7 @@
 
 mod body;
 mod body_model;
+mod cascade;
 mod estimate;
 mod feedforward;
 mod setpoints;
@@ -74,11 +83,12 @@ pub use body::{BodyController, OrientationEstimate};
 pub use setpoints::ActuatorSetpoints;
 
 use crate::cable::Cable;
-use crate::config::{ControllerConfig, RunConfig};
+use crate::config::{ControlStructure, ControllerConfig, RunConfig};
 use crate::error::SimError;
 use crate::observer::Observer;
 use crate::sensors::Measurement;
 use crate::tension::static_tensions;
+use cascade::TaskCorrection;
 use estimate::MotorLocator;
 use feedforward::{model_tensions, DriveModel, Feedforward};
 use nalgebra::Vector2;
@@ -109,7 +119,7 @@ pub struct ControlOutput {
     pub orientation: Option<OrientationEstimate>,
 }
 
-/// The computed-torque controller with its observers.
+/// The controller (either structure) with its observers.
 #[derive(Debug, Clone)]
 pub struct Controller {
     model: Robot,
@@ -137,6 +147,10 @@ pub struct Controller {
     stretch_tension: Vec<f64>,
     /// `z = sum T (x_d - x^)`, m s (integral action, `ki_per_s3 > 0` only).
     integral: Vector2<f64>,
+    /// The cascaded structure's task-space loop, and the offset of the pulley targets it gave
+    /// this tick, m.
+    cascade: TaskCorrection,
+    target_offset: Vector2<f64>,
     /// Scratch: the model's dynamic terms (their storage reused every tick).
     terms: DynamicTerms,
     /// Scratch: the acting pulley accelerations, the predicted pulley states.
@@ -199,6 +213,12 @@ impl Controller {
             locator: MotorLocator::new(&drives),
             stretch_tension: t0,
             integral: Vector2::zeros(),
+            cascade: TaskCorrection::new(
+                cfg.cascade_integral_rate_per_s,
+                cfg.cascade_proportional_gain,
+                cfg.cascade_correction_limit_m,
+            ),
+            target_offset: Vector2::zeros(),
             terms: DynamicTerms::default(),
             acting_pulley: vec![0.0; m],
             pulley_p: vec![0.0; m],
@@ -380,7 +400,15 @@ impl Controller {
 
         let planned = self.ff[0].sample;
         let floor = self.cfg.tension_floor_n;
-        let (accel, failed) = if self.cfg.feedback {
+        let cascaded = self.cfg.structure == ControlStructure::Cascaded;
+        let (accel, failed) = if self.cfg.feedback && cascaded {
+            // the planned tensions; the payload error moves the pulley targets
+            self.target_offset = self.cascade.update(planned_now.x_m - x_hat, t);
+            self.out
+                .commanded_tension_n
+                .copy_from_slice(&self.ff[0].tension_n);
+            (planned.xdd_mps2, false)
+        } else if self.cfg.feedback {
             let a = planned.xdd_mps2
                 + self.cfg.kd_per_s * (planned.xd_mps - xd_p)
                 + self.cfg.kp_per_s2 * (planned.x_m - x_p);
@@ -411,7 +439,12 @@ impl Controller {
             let (ff_k, ff_m) = (&self.ff[0], &self.ff[1]);
             let tension_c = self.out.commanded_tension_n[i];
             let r = d.cable.radius_m;
-            let beta_r = d.beta_for(ff_k.length_m[i], tension_c);
+            let length = if cascaded {
+                d.length_m(planned.x_m + self.target_offset)
+            } else {
+                ff_k.length_m[i]
+            };
+            let beta_r = d.beta_for(length, tension_c);
             let lead = ff_m.tension_n[i].max(floor) - ff_k.tension_n[i].max(floor);
             let (betad_f, betadd_f) = (self.betad_f[i], self.betadd_f[i]);
             let mut u = r * (tension_c + lead)
