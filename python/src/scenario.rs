@@ -104,7 +104,7 @@ impl Scenario {
     }
 
     /// Set a numeric key, as `taut run --set KEY=VALUE` does (`plant.payload_mass_kg`,
-    /// `controller.kp_per_s2`, `cables.2.diameter_m`, ...); whole numbers are written as integers.
+    /// `controller.pulley_kp_nm_per_rad`, `cables.2.diameter_m`, ...); whole numbers are written as integers.
     /// The scenario with the key set is checked at once: a key that is not a scenario key, or a
     /// value out of range, raises `ScenarioError` with the key named and the scenario unchanged.
     fn set(&mut self, key: &str, value: f64) -> PyResult<()> {

@@ -231,8 +231,8 @@ fn sweep_error(e: taut::sweep::SweepError, vary: &[Vary]) -> PyErr {
 }
 
 /// A grid (default) or Monte Carlo (`samples`, seeded by `seed`) design over numeric scenario
-/// keys (`taut sweep`): `vary = {"controller.kp_per_s2": (400, 1600, 5)}` is `--vary
-/// controller.kp_per_s2=400..1600:5`. Runs in parallel, without the GIL.
+/// keys (`taut sweep`): `vary = {"controller.pulley_kp_nm_per_rad": (1, 4, 4)}` is `--vary
+/// controller.pulley_kp_nm_per_rad=1..4:4`. Runs in parallel, without the GIL.
 #[pyfunction]
 #[pyo3(signature = (scenario, vary, samples=None, seed=1))]
 pub fn sweep(

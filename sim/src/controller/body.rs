@@ -22,8 +22,10 @@
 //!    `u = r (tau_c + tau_d(t_m) - tau_d(t_k)) + J betadd_f + cv betad_f + K_pb (beta_r - beta)
 //!    + K_db (betad_f - betad^)` (plus the nominal friction feed-forward when configured).
 //!
-//! Integral action, delay compensation and the stretch-rate damper of the point controller are
-//! not part of the body law: their keys are refused for a body ([`BodyController::new`]).
+//! Integral action, delay compensation, the stretch-rate damper and the cascaded structure's
+//! task-space loop (`cascade_*`) of the point controller are not part of the body law: their keys
+//! are refused for a body ([`BodyController::new`]); `controller.structure` does not change the
+//! body's law (its gains `kp_per_s2`, `kd_per_s` are set with `structure = "computed_torque"`).
 //!
 //! The controller calibrates `l0` like the world: `beta = 0` at the start pose with the static
 //! tensions of its own model.
@@ -81,6 +83,34 @@ fn refuse_point_only(cfg: &ControllerConfig) -> Result<(), SimError> {
             cfg.delay_compensation_s,
             why,
         ));
+    }
+    let d = ControllerConfig::default();
+    for (key, v, default) in [
+        (
+            "controller.cascade_integral_rate_per_s",
+            cfg.cascade_integral_rate_per_s,
+            d.cascade_integral_rate_per_s,
+        ),
+        (
+            "controller.cascade_proportional_gain",
+            cfg.cascade_proportional_gain,
+            d.cascade_proportional_gain,
+        ),
+        (
+            "controller.cascade_correction_limit_m",
+            cfg.cascade_correction_limit_m,
+            d.cascade_correction_limit_m,
+        ),
+    ] {
+        if v != default {
+            return Err(SimError::config(
+                key,
+                v,
+                "a rigid body is controlled by computed torque in pose space (the cascaded \
+                 structure is built for point payloads); remove the key, and tune the body's \
+                 loop with structure = \"computed_torque\" and kp_per_s2, kd_per_s",
+            ));
+        }
     }
     if cfg.stretch_damping_ns_per_m != 0.0 {
         return Err(SimError::config(
