@@ -320,7 +320,7 @@ fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
     let file = scenario("kntu_vertical_line");
     let d = tmpdir("plan-body", "refused");
     refused(
-        taut().arg("plan").arg(&file).args(["--timing", "rate_limited"]),
+        taut().arg("plan").arg(&file).args(["--timing", "rate-limited"]),
         &["planner.timing", "\"quintic\", \"time-optimal\" or \"smooth\""],
     );
     let act = d.join("a.csv");

@@ -4,7 +4,10 @@
 //! with the 15 mm guide pulleys, no friction, nominal cable damping), then run the realistic T1
 //! and T2 with the fitted file as the controller's model and the fitted Coulomb level fed
 //! forward. Target: at most 0.5 mm of tracking error and no slack on every sensor seed (the
-//! nominal model: 4.26 mm on T1).
+//! nominal model: 4.26 mm on T1). Met by the computed-torque structure tuned for this plant (the
+//! realistic scenarios' former settings: 0.24-0.30 mm on T1, 0.33-0.45 mm on T2); the default
+//! cascaded structure, which holds on every plant without tuning, gives 0.48-0.52 mm and
+//! 0.67-0.79 mm with the same fitted file (bound 0.9 mm: the trade-off, measured).
 
 mod common;
 use common::{root, stderr, taut, tmpdir};
@@ -26,7 +29,13 @@ fn run(scenario: &Path, seed: u64) -> serde_json::Value {
 
 /// The library scenario `name` in `dir` with `robot` as the controller's model and `[controller]`
 /// keys `set` (replacing the file's own values).
-fn with_model(dir: &Path, name: &str, robot: &Path, set: &[(&str, f64)]) -> std::path::PathBuf {
+fn with_model(
+    dir: &Path,
+    name: &str,
+    robot: &Path,
+    set: &[(&str, toml::Value)],
+    tag: &str,
+) -> std::path::PathBuf {
     let text = std::fs::read_to_string(root().join(format!("scenarios/{name}.toml"))).unwrap();
     let mut doc: toml::Table = toml::from_str(&text).unwrap();
     doc.insert("robot".into(), robot.display().to_string().into());
@@ -34,9 +43,9 @@ fn with_model(dir: &Path, name: &str, robot: &Path, set: &[(&str, f64)]) -> std:
     doc.insert("plant_robot".into(), plant.display().to_string().into());
     let ctl = doc["controller"].as_table_mut().unwrap();
     for (k, v) in set {
-        ctl.insert(k.to_string(), toml::Value::Float(*v));
+        ctl.insert(k.to_string(), v.clone());
     }
-    let p = dir.join(format!("{name}.toml"));
+    let p = dir.join(format!("{name}{tag}.toml"));
     std::fs::write(&p, toml::to_string(&doc).unwrap()).unwrap();
     p
 }
@@ -95,19 +104,31 @@ fn the_identified_model_tracks_the_realistic_t1_and_t2_to_half_a_millimetre() {
         text.contains(&format!("controller.friction_compensation_nm = {fc:.4}")),
         "{text}"
     );
-    let set = [("friction_compensation_nm", format!("{fc:.4}").parse().unwrap())];
-    for name in ["paper_t1_realistic", "paper_t2_realistic"] {
-        let sc = with_model(&dir, name, &fitted, &set);
-        for seed in 1..=8 {
-            let j = run(&sc, seed);
-            let err = j["tracking_error_max_m"].as_f64().unwrap();
-            assert!(err <= 0.5e-3, "{name} seed {seed}: {:.3} mm", 1e3 * err);
-            assert_eq!(
-                j["slack_events"].as_array().unwrap().len(),
-                0,
-                "{name} seed {seed}"
-            );
-            assert_eq!(j["passed"], true, "{name} seed {seed}: {}", j["checks"]);
+    let fc: f64 = format!("{fc:.4}").parse().unwrap();
+    let cascaded = [("friction_compensation_nm", toml::Value::Float(fc))];
+    let tuned = [
+        ("friction_compensation_nm", toml::Value::Float(fc)),
+        ("structure", toml::Value::String("computed_torque".into())),
+        ("observer_bandwidth_rad_per_s", toml::Value::Float(30.0)),
+        ("ki_per_s3", toml::Value::Float(4000.0)),
+        ("integral_limit_mps2", toml::Value::Float(10.0)),
+        ("pulley_kp_nm_per_rad", toml::Value::Float(5.0)),
+        ("pulley_observer_bandwidth_rad_per_s", toml::Value::Float(300.0)),
+    ];
+    for (set, tag, bound) in [(&tuned[..], "_tuned", 0.5e-3), (&cascaded[..], "", 0.9e-3)] {
+        for name in ["paper_t1_realistic", "paper_t2_realistic"] {
+            let sc = with_model(&dir, name, &fitted, set, tag);
+            for seed in 1..=8 {
+                let j = run(&sc, seed);
+                let err = j["tracking_error_max_m"].as_f64().unwrap();
+                assert!(err <= bound, "{name}{tag} seed {seed}: {:.3} mm", 1e3 * err);
+                assert_eq!(
+                    j["slack_events"].as_array().unwrap().len(),
+                    0,
+                    "{name}{tag} seed {seed}"
+                );
+                assert_eq!(j["passed"], true, "{name}{tag} seed {seed}: {}", j["checks"]);
+            }
         }
     }
 }

@@ -57,7 +57,8 @@ fn star(r: &Robot, reach: f64) -> Vec<[f64; 2]> {
     points
 }
 
-/// The scenario text: the robot as its own plant, the star at 0.6 m/s, ideal encoders.
+/// The scenario text: the robot as its own plant, the star at 0.6 m/s, ideal encoders, the
+/// computed-torque controller the excitation was designed with (as `identification_*.toml`).
 fn scenario_text(file: &Path, r: &Robot) -> String {
     let points: Vec<String> = star(r, 0.15)
         .iter()
@@ -68,7 +69,9 @@ fn scenario_text(file: &Path, r: &Robot) -> String {
         "name = \"identify_{}\"\nrobot = \"{}\"\n[path]\nkind = \"waypoints\"\npoints_m = [{}]\n\
          [limits]\nspeed_limit_mps = 0.6\ntension_min_n = {}\ntension_max_n = {}\n\
          [planner]\ngrid_points = 200\n[sim]\nsettle_s = 0.2\n\
-         [controller]\nobserver_bandwidth_rad_per_s = 30.0\n[sensors]\nquantise = false\n",
+         [controller]\nstructure = \"computed_torque\"\npulley_kp_nm_per_rad = 5.0\n\
+         pulley_observer_bandwidth_rad_per_s = 300.0\nobserver_bandwidth_rad_per_s = 30.0\n\
+         [sensors]\nquantise = false\n",
         r.params.name,
         file.display(),
         points.join(", "),
