@@ -1,4 +1,4 @@
-//! `import taut`: the scenarios, the planner, the simulation and the studies of the taut CLI,
+//! `import taut`: the scenarios, the planner, the simulation, the studies and identification of the taut CLI,
 //! from Python, with numpy arrays. Every function here calls the CLI crate's library (`taut`):
 //! the same loading, the same `--set` keys, the same plan, run and study code; this crate only
 //! converts between Python values and Rust ones.
@@ -9,6 +9,7 @@
 
 mod arrays;
 mod errors;
+mod identify;
 mod plan;
 mod robot;
 mod run;
@@ -30,10 +31,12 @@ fn _taut(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<studies::Robust>()?;
     m.add_class::<studies::Sweep>()?;
     m.add_class::<studies::Sew>()?;
+    m.add_class::<identify::Identification>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(studies::robust, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sew, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     Ok(())
 }

@@ -7,7 +7,8 @@ use crate::scenario::Scenario;
 use pyo3::prelude::*;
 use pyo3::types::IntoPyDict;
 use std::cell::{Cell, RefCell};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use taut_sim::identify::RigLogWriter;
 use taut_sim::{Recorder, TickSample};
 
 /// Control ticks between two looks for a pending KeyboardInterrupt.
@@ -225,11 +226,15 @@ impl Recorder for Ticks {
 
 /// Plan, simulate and check the scenario (`taut run`): the timing of `[planner]`, or `timing`;
 /// every `every`-th control tick kept in the arrays; with `rrd`, a Rerun recording written to
-/// that file as `taut run --rrd` writes it. The GIL is released while planning and simulating;
+/// that file as `taut run --rrd` writes it; with `rig_log`, the rig log (what a real machine
+/// records: time, applied motor torques, encoder counts; the input of `identify`) written to that
+/// file as `taut run --rig-log` writes it (a temporary renamed over it when the run is done; the
+/// scenario's own files are never overwritten). The GIL is released while planning and simulating;
 /// Ctrl-C stops the run (KeyboardInterrupt). A run of more than 1e9 physics steps is refused
 /// unless `allow_long_run`.
 #[pyfunction]
-#[pyo3(signature = (scenario, timing=None, every=1, rrd=None, rate_hz=1000.0, allow_long_run=false))]
+#[pyo3(signature = (scenario, timing=None, every=1, rrd=None, rate_hz=1000.0, allow_long_run=false, rig_log=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
     scenario: &Scenario,
@@ -238,11 +243,26 @@ pub fn run(
     rrd: Option<PathBuf>,
     rate_hz: f64,
     allow_long_run: bool,
+    rig_log: Option<PathBuf>,
 ) -> PyResult<Run> {
     if every == 0 {
         return Err(errors::argument("every = 0: must be a whole number >= 1"));
     }
     let sc = crate::plan::with_timing(scenario, timing)?;
+    // the rig log's path is checked and its temporary staged before any work
+    let rig_fail = |e: String| errors::argument(e);
+    let mut staged = taut::output::Outputs::new();
+    let mut rig = match &rig_log {
+        Some(p) => {
+            staged.scenario(Path::new(&sc.file));
+            let id = staged
+                .file("rig_log", p)
+                .map_err(|e| rig_fail(format!("{e:#}")))?;
+            let file = staged.open(id).map_err(|e| rig_fail(format!("{e:#}")))?;
+            Some(RigLogWriter::new(std::io::BufWriter::new(file), &sc.plant))
+        }
+        None => None,
+    };
     let planned = py.detach(|| sc.plan()).map_err(|e| errors::scenario(&e))?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, planned.tf_s + sc.run.sim().settle_s);
     if !allow_long_run {
@@ -269,12 +289,20 @@ pub fn run(
         if let Some(r) = rerun.as_mut() {
             tee.recorders.push(r as &mut dyn Recorder);
         }
+        if let Some(r) = rig.as_mut() {
+            tee.recorders.push(r);
+        }
         taut::run::run_plan(&sc, planned, &mut tee)
     });
     if let Some(e) = ticks.signal.borrow_mut().take() {
         return Err(e);
     }
     let outcome = outcome.map_err(|e| errors::scenario(&e))?;
+    if let (Some(r), Some(p)) = (rig, &rig_log) {
+        r.finish_file()
+            .map_err(|e| rig_fail(format!("rig_log {}: cannot write: {e}", p.display())))?;
+        staged.commit().map_err(|e| rig_fail(format!("{e:#}")))?;
+    }
     if let (Some(r), Some(f)) = (rerun, &rrd) {
         py.detach(|| r.finish_recording())
             .map_err(|e| errors::argument(format!("rrd = {}: {e}", f.display())))?;

@@ -157,6 +157,38 @@ class Sew:
     nx: int
     ny: int
 
+class Identification:
+    """A fit of a robot to a rig log (``taut identify``); ``summary`` is ``taut identify --json``."""
+
+    summary: Dict[str, Any]
+    @property
+    def estimates(self) -> Dict[str, Dict[str, Any]]:
+        """``{key: {"value", "standard_error", "given", "identified", "why"}}`` (NaN: none)"""
+    def value(self, key: str) -> float: ...
+    def standard_error(self, key: str) -> float: ...
+    def identified(self, key: str) -> bool: ...
+    @property
+    def not_in_model(self) -> List[Tuple[str, str]]:
+        """``(key, why)`` of the parameters never fitted"""
+    @property
+    def residual_rms_n(self) -> float:
+        """rms of the force-balance residual, N"""
+    @property
+    def friction_feedforward_nm(self) -> Optional[float]:
+        """``controller.friction_compensation_nm``: the smallest identified Coulomb level, N m"""
+    @property
+    def samples_used(self) -> int: ...
+    def report(self) -> str:
+        """the text report of ``taut identify``"""
+    def to_toml(self) -> str:
+        """the fitted robot file (``taut identify --out``)"""
+    def save(self, path: StrPath) -> None: ...
+
+def identify(
+    log_path: StrPath, robot: StrPath, half_window_s: Optional[float] = None
+) -> Identification:
+    """Fit the robot file's payload mass and drive parameters to a rig log (``taut identify``)."""
+
 def plan(scenario: Scenario, timing: Optional[Timing] = None, rate_hz: float = 1000.0) -> Plan:
     """Plan the scenario's path (``taut plan``); the GIL is released while planning."""
 
@@ -167,8 +199,10 @@ def run(
     rrd: Optional[StrPath] = None,
     rate_hz: float = 1000.0,
     allow_long_run: bool = False,
+    rig_log: Optional[StrPath] = None,
 ) -> Run:
-    """Plan, simulate and check (``taut run``); the GIL is released; Ctrl-C stops the run."""
+    """Plan, simulate and check (``taut run``); the GIL is released; Ctrl-C stops the run.
+    ``rig_log``: write the rig log there (``taut run --rig-log``), the input of ``identify``."""
 
 def robust(
     scenario: Scenario, samples: int = 100, seed: int = 1, allow_sample_errors: bool = False
