@@ -4,15 +4,19 @@
 //! unquantised encoders, and `taut_sim::identify` (40 ms half-window: no noise to average) must
 //! give back the file's own parameters.
 //!
+//! The torques are taken as the simulated plant applies them: half a physics step earlier than a
+//! continuous machine would ([`as_simulated`]; without that the viscous coefficients come back
+//! 0.1-2.4e-5 N m s high, a bias proportional to `sim.dt_s`, tested below).
+//!
 //! Tolerance: `|estimate - truth| <= 4 SE + floor`, the standard error the fit reports (already
 //! the conservative window-inflated one) and a floor for what the noise-free log still does not
 //! hold exactly: the elastic cables' stretch (neglected in the location without an arm, 0.1 mm
 //! at 20 N), the smoothing window's bias on the accelerations, the samples the reversals leave.
 //! The floors: 0.5 % of the mass and of each inertia, 2e-3 N m on a Coulomb level or an offset
-//! (0.05 N of tension), 3e-5 N m s on a viscous coefficient (measured: it comes back 0.1-2.4e-5
-//! N m s high on every file, a bias of up to 60 % of the files' 4e-5 that no standard error
-//! covers). On a file with guide pulleys of efficiency `eta < 1` the guide's loss acts as dry
-//! friction: the Coulomb level may exceed the drive's by up to `(1 / eta - 1) r T_max`. The mass
+//! (0.05 N of tension), 1e-6 N m s on a viscous coefficient (2.5 % of the files' 4e-5; measured:
+//! within 4 SE of the truth on every file with no floor at all). On a file with guide pulleys of
+//! efficiency `eta < 1` the guide's loss acts as dry friction: the Coulomb level may exceed the
+//! drive's by up to `(1 / eta - 1) r T_max`. The mass
 //! and every inertia must come out identified; a drive's Coulomb level must be identified where
 //! the file has dry friction and unidentified where it has none (the fit does not invent it);
 //! stiction and cable damping are reported as not in the model.
@@ -77,10 +81,18 @@ fn scenario_text(file: &Path, r: &Robot) -> String {
     )
 }
 
-/// The rig log of the run and the true tensions' maxima.
-fn rig_log(file: &Path, r: &Robot) -> (RigLog, Vec<f64>) {
-    let text = scenario_text(file, r);
+/// The rig log of the run (physics step `dt_s`, or the default), the true tensions' maxima and
+/// half the physics step as a share of the control period.
+fn rig_log(file: &Path, r: &Robot, dt_s: Option<f64>) -> (RigLog, Vec<f64>, f64) {
+    let mut text = scenario_text(file, r);
+    if let Some(dt) = dt_s {
+        text = text.replace(
+            "[sim]\nsettle_s = 0.2\n",
+            &format!("[sim]\nsettle_s = 0.2\ndt_s = {dt}\n"),
+        );
+    }
     let sc = taut::Scenario::load_text(&text, file).unwrap();
+    let half_step = 0.5 * sc.run.sim().dt_s * sc.run.sim().control_rate_hz;
     struct Both<'a>(RigLogWriter<&'a mut Vec<u8>>, MemoryRecorder);
     impl Recorder for Both<'_> {
         fn tick(&mut self, s: &TickSample) {
@@ -111,7 +123,22 @@ fn rig_log(file: &Path, r: &Robot) -> (RigLog, Vec<f64>) {
         r.arm().is_some(),
     )
     .unwrap();
-    (log, t_max)
+    (log, t_max, half_step)
+}
+
+/// The torques of `log` as they act on the simulated plant. Its semi-implicit Euler integrator
+/// (velocity first, then the position with the new velocity) makes the positions' second
+/// differences at the steps `n .. n + N - 1` of a control period carry that period's torque:
+/// the torque acts centred half a physics step before the middle of its hold interval, where
+/// the fit places it (right for a machine, whose motion is continuous). Each torque is replaced
+/// by its linear interpolation `share` of a period later, which the fit then places
+/// `share` periods early.
+fn as_simulated(log: &mut RigLog, share: f64) {
+    for u in &mut log.torque_nm {
+        for k in 0..u.len().saturating_sub(1) {
+            u[k] += share * (u[k + 1] - u[k]);
+        }
+    }
 }
 
 /// One parameter's check: the line of the report, and whether it failed.
@@ -141,11 +168,15 @@ fn check(f: &Fit, key: &str, truth: f64, floor: f64, extra: f64, identified: Opt
     (line, bad)
 }
 
+/// The floor on a viscous coefficient, N m s.
+const CV_FLOOR_NMS: f64 = 1e-6;
+
 #[test]
 fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
     let mut failed = Vec::new();
     for (name, file, r) in robots() {
-        let (log, t_max) = rig_log(&file, &r);
+        let (mut log, t_max, half_step) = rig_log(&file, &r, None);
+        as_simulated(&mut log, half_step);
         let opts = Options {
             half_window_s: 0.04,
             ..Options::default()
@@ -179,7 +210,7 @@ fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
                 &f,
                 &key("pulley_damping_nms"),
                 c.pulley_damping_nms,
-                3e-5,
+                CV_FLOOR_NMS,
                 0.0,
                 None,
             ));
@@ -217,4 +248,40 @@ fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
         }
     }
     assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
+
+/// The viscous coefficient's bias on a noise-free log is the simulator's half physics step
+/// ([`as_simulated`]): proportional to `dt_s`, and gone when the torques are shifted by it.
+#[test]
+fn the_viscous_bias_of_a_simulated_log_is_the_integrators_half_step() {
+    let (_, file, r) = robots()
+        .into_iter()
+        .find(|(n, _, _)| n == "padova_2cable")
+        .unwrap();
+    let opts = Options {
+        half_window_s: 0.04,
+        ..Options::default()
+    };
+    let cv = |dt: f64, shifted: bool| {
+        let (mut log, _, half_step) = rig_log(&file, &r, Some(dt));
+        if shifted {
+            as_simulated(&mut log, half_step);
+        }
+        let f = identify(&r, &log, &opts).unwrap();
+        let e = f.get("cables[0].pulley_damping_nms").unwrap().clone();
+        (e.value - r.params.cables[0].pulley_damping_nms, e.standard_error)
+    };
+    let (b1, se1) = cv(1e-4, false);
+    let (b2, se2) = cv(2e-4, false);
+    // measured: +2.41e-5 +- 1.3e-6 at 1e-4 s, +4.82e-5 +- 2.6e-6 at 2e-4 s
+    assert!(b1 > 10.0 * se1, "{b1:.3e} +- {se1:.1e}");
+    assert!((b2 / b1 - 2.0).abs() < 0.1, "{b2:.3e} +- {se2:.1e} vs {b1:.3e}");
+    for dt in [1e-4, 2e-4] {
+        // measured: +5e-8 +- 1.2e-7 and +8e-8 +- 2.2e-7
+        let (b, se) = cv(dt, true);
+        assert!(
+            b.abs() < 0.05 * b1 && b.abs() < 4.0 * se,
+            "dt {dt}: {b:.3e} +- {se:.1e}"
+        );
+    }
 }
