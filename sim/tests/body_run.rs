@@ -100,17 +100,27 @@ fn mixed_payload_kinds_and_point_only_terms_are_refused() {
     let cfg = RunConfig::default();
     let e = simulate_plant(&body, &point, &hold, &cfg, &mut NullRecorder).unwrap_err();
     assert!(e.to_string().contains("same kind of payload"), "{e}");
-    for key in ["ki_per_s3", "delay_compensation_s", "stretch_damping_ns_per_m"] {
+    for key in [
+        "ki_per_s3",
+        "delay_compensation_s",
+        "stretch_damping_ns_per_m",
+        "cascade_proportional_gain",
+    ] {
         let mut t = RunTables::default();
         match key {
-            "ki_per_s3" => t.controller.ki_per_s3 = 10.0,
+            "ki_per_s3" => {
+                // a key of the computed-torque structure, the one a body's gains are set with
+                t.controller.structure = ControlStructure::ComputedTorque;
+                t.controller.ki_per_s3 = 10.0
+            }
+            "cascade_proportional_gain" => t.controller.cascade_proportional_gain = 1.0,
             "delay_compensation_s" => t.controller.delay_compensation_s = 0.001,
             _ => t.controller.stretch_damping_ns_per_m = 100.0,
         }
         let cfg = t.validate().unwrap();
         let e = simulate(&body, &hold, &cfg, &mut NullRecorder).unwrap_err();
         assert!(
-            e.to_string().contains(&format!("controller.{key}")) && e.to_string().contains("rigid-body"),
+            e.to_string().contains(&format!("controller.{key}")) && e.to_string().contains("rigid"),
             "{e}"
         );
     }
