@@ -42,13 +42,15 @@ pub fn csv(map: &SewMap) -> Csv {
     out
 }
 
-/// The `taut sew --json` object.
-pub fn json(robot: &Robot, map: &SewMap) -> serde_json::Value {
+/// The `taut sew --json` object (`orientation_rad`: the orientation of a rigid body's map, `None` for a point payload).
+pub fn json(robot: &Robot, map: &SewMap, orientation_rad: Option<f64>) -> serde_json::Value {
     let mut obj = serde_json::json!({
         "robot": robot.params.name,
         "nx": map.nx, "ny": map.ny,
         "fraction": map.fraction(),
         "fraction_within_tension_max": map.fraction_within_limits(),
+        "orientation_rad": orientation_rad,
+        "orientations": serde_json::Value::Null,
     });
     for (k, v) in counts(map) {
         obj[k] = v.into();

@@ -402,7 +402,7 @@ pub fn sew(py: Python<'_>, robot: &Bound<'_, PyAny>, nx: usize, ny: usize) -> Py
         table.set_item(format!("tension{}_n", i + 1), arrays::vector(py, t))?;
     }
     Ok(Sew {
-        summary: crate::values::json(py, &taut::sew::json(&robot, &map))?.unbind(),
+        summary: crate::values::json(py, &taut::sew::json(&robot, &map, None))?.unbind(),
         table: table.into_any().unbind(),
         nx,
         ny,

@@ -145,9 +145,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     out.commit()?;
     if a.json {
-        let mut json = crate::sew::json(&robot, &map);
-        json["orientation_rad"] = phi.into();
-        json["orientations"] = serde_json::Value::Null;
+        let mut json = crate::sew::json(&robot, &map, phi);
         if scenario {
             json["scenario"] = a.file.display().to_string().into();
         }
