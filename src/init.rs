@@ -137,7 +137,8 @@ fn relative(from: &Path, to: &Path) -> PathBuf {
 /// side), ends rounded to the millimetre.
 fn line_in_workspace(robot: &Robot) -> Option<([f64; 2], [f64; 2])> {
     let (n, (w, h)) = (41, (robot.params.base.width_m, robot.params.base.height_m));
-    let map = sew_map(robot, n, n);
+    // a rigid body's workspace at orientation 0 (the scenario's)
+    let map = taut_robot::body::body_sew_map(robot, 0.0, n, n).unwrap_or_else(|| sew_map(robot, n, n));
     // the depth of each feasible point: its distance to the nearest other point or the border
     let bad: Vec<[f64; 2]> = map
         .points
@@ -212,10 +213,10 @@ robot = "{robot_key}"   # the robot file, relative to this file
 kind = "line"              # or "arc", "waypoints", "spline"
 start_m = [{ax:?}, {ay:?}]    # m
 end_m = [{bx:?}, {by:?}]      # m
-
+{orientation}
 [limits]
 speed_limit_mps = {speed}    # m/s on the path speed (ld_lim), or "auto": as fast as the tensions allow
-
+{floor}
 [planner]
 timing = "quintic"         # or "time-optimal", "smooth", "rate-limited"
 
@@ -225,6 +226,19 @@ tension_max_n = {t_max:?}      # N, every simulated tension
 tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the plan
 "#,
         robot_name = robot.params.name,
+        orientation = if robot.body().is_some() {
+            "orientation_rad = 0.0        # rad: the rigid body's orientation along the line\n"
+        } else {
+            ""
+        },
+        floor = match robot.body() {
+            // the shortest quintic touches the tension floor; a rigid body tracks it with 2 N
+            Some(_) => format!(
+                "tension_min_n = {:?}          # N: a floor above the robot file's, so no cable slacks in the run\n",
+                robot.params.limits.min_n().max(2.0)
+            ),
+            None => String::new(),
+        },
         ax = a[0],
         ay = a[1],
         bx = b[0],
@@ -278,7 +292,10 @@ pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
         let text = scenario_text(&name, &key, &robot, line, speed);
         let planned = Scenario::from_text(&text, &file.display().to_string(), robot.clone())
             .map_err(anyhow::Error::from)
-            .and_then(|sc| sc.plan().map_err(anyhow::Error::from));
+            .and_then(|sc| match sc.body {
+                Some(_) => sc.plan_body().map(|_| ()).map_err(anyhow::Error::from),
+                None => sc.plan().map(|_| ()).map_err(anyhow::Error::from),
+            });
         match planned {
             Ok(_) => return Ok(text),
             Err(e) => last = Some(e),

@@ -21,6 +21,7 @@ pub mod report;
 pub mod report_body;
 pub mod robust;
 pub mod run;
+pub mod run_body;
 pub mod scenario;
 pub mod scenario_body;
 pub mod scenario_file;

@@ -39,85 +39,97 @@ impl RunOutcome {
 
     /// The readable report of `taut run`.
     pub fn text(&self, sc: &Scenario) -> String {
-        let r = &self.summary;
-        let mm = 1e3;
-        let mut s = String::new();
-        s += &format!("scenario     {}\n", sc.spec.name);
-        if !sc.spec.description.is_empty() {
-            s += &format!("             {}\n", sc.spec.description);
-        }
-        if sc.plant != sc.robot {
-            let keys = if sc.spec.plant.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    " with [plant] {}",
-                    sc.spec.plant.0.keys().cloned().collect::<Vec<_>>().join(", ")
-                )
-            };
-            s += &format!(
-                "plant        {}{keys} (the simulated world; planner and controller: {})\n",
-                sc.plant.params.name, sc.robot.params.name
-            );
-        }
-        s += &format!(
-            "plan         {} timing, tf {:.4} s ({} bound){}\n",
-            r.timing,
-            r.tf_s,
-            r.binding,
-            if self.plan.verification.ok {
-                ""
-            } else {
-                ", DOES NOT pass the dense tension verification"
-            }
-        );
-        s += &format!(
-            "simulated    {:.4} s (motion + {} s settle): {} of {} ms, wall {:.3} s, {:.1}x real time ({:.2} us/step)\n",
-            r.sim_time_s,
-            sc.run.sim().settle_s,
-            crate::message::count(r.steps, "step"),
-            sc.run.sim().dt_s * 1e3,
-            r.wall_s,
-            r.real_time_factor,
-            r.us_per_step
-        );
-        s += &format!(
-            "tracking     max {:.4} mm, rms {:.4} mm (true TCP); max {:.4} mm, rms {:.4} mm (from encoders)\n",
-            r.tracking_error_max_m * mm,
-            r.tracking_error_rms_m * mm,
-            r.encoder_tracking_error_max_m * mm,
-            r.encoder_tracking_error_rms_m * mm
-        );
-        for i in 0..r.tension_min_n.len() {
-            s += &format!(
-                "{:<12} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
-                cable_label(sc, i),
-                r.tension_min_n[i],
-                r.tension_max_n[i],
-                r.planned_tension_min_n[i],
-                r.planned_tension_max_n[i],
-                r.torque_max_nm[i]
-            );
-            s += &format!(
-                "{:<12} drive estimate of the tension: min {:8.3} N, |estimate - tension| max {:.3} N\n",
-                "", r.estimated_tension_min_n[i], r.estimated_tension_error_max_n[i]
-            );
-        }
-        if r.slack_events.is_empty() {
-            s += "slack        none\n";
-        } else {
-            for e in &r.slack_events {
-                s += &format!(
-                    "slack        {} at t = {:.4} s for {:.2} ms\n",
-                    cable_label(sc, e.cable - 1),
-                    e.start_s,
-                    e.duration_s * 1e3
-                );
-            }
-        }
-        s += &crate::checks::checks_text(&r.checks, r.passed);
-        s
+        run_text(sc, &self.summary, self.plan.verification.ok)
     }
+}
+
+/// The readable report of `taut run` of `sc`: its summary `r`, of a plan that passed its dense
+/// verification or not (`verified`).
+pub fn run_text(sc: &Scenario, r: &RunSummary, verified: bool) -> String {
+    let mm = 1e3;
+    let mut s = String::new();
+    s += &format!("scenario     {}\n", sc.spec.name);
+    if !sc.spec.description.is_empty() {
+        s += &format!("             {}\n", sc.spec.description);
+    }
+    if sc.plant != sc.robot {
+        let keys = if sc.spec.plant.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " with [plant] {}",
+                sc.spec.plant.0.keys().cloned().collect::<Vec<_>>().join(", ")
+            )
+        };
+        s += &format!(
+            "plant        {}{keys} (the simulated world; planner and controller: {})\n",
+            sc.plant.params.name, sc.robot.params.name
+        );
+    }
+    s += &format!(
+        "plan         {} timing, tf {:.4} s ({} bound){}\n",
+        r.timing,
+        r.tf_s,
+        r.binding,
+        if verified {
+            ""
+        } else {
+            ", DOES NOT pass the dense tension verification"
+        }
+    );
+    s += &format!(
+        "simulated    {:.4} s (motion + {} s settle): {} of {} ms, wall {:.3} s, {:.1}x real time ({:.2} us/step)\n",
+        r.sim_time_s,
+        sc.run.sim().settle_s,
+        crate::message::count(r.steps, "step"),
+        sc.run.sim().dt_s * 1e3,
+        r.wall_s,
+        r.real_time_factor,
+        r.us_per_step
+    );
+    s += &format!(
+        "tracking     max {:.4} mm, rms {:.4} mm (true TCP); max {:.4} mm, rms {:.4} mm (from encoders)\n",
+        r.tracking_error_max_m * mm,
+        r.tracking_error_rms_m * mm,
+        r.encoder_tracking_error_max_m * mm,
+        r.encoder_tracking_error_rms_m * mm
+    );
+    if let (Some(max), Some(rms)) = (r.orientation_error_max_rad, r.orientation_error_rms_rad) {
+        s += &format!(
+            "orientation  error max {:.4} mrad, rms {:.4} mrad (true body)\n",
+            max * 1e3,
+            rms * 1e3
+        );
+    }
+    for i in 0..r.tension_min_n.len() {
+        s += &format!(
+            "{:<12} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
+            cable_label(sc, i),
+            r.tension_min_n[i],
+            r.tension_max_n[i],
+            r.planned_tension_min_n[i],
+            r.planned_tension_max_n[i],
+            r.torque_max_nm[i]
+        );
+        s += &format!(
+            "{:<12} drive estimate of the tension: min {:8.3} N, |estimate - tension| max {:.3} N\n",
+            "", r.estimated_tension_min_n[i], r.estimated_tension_error_max_n[i]
+        );
+    }
+    if r.slack_events.is_empty() {
+        s += "slack        none\n";
+    } else {
+        for e in &r.slack_events {
+            s += &format!(
+                "slack        {} at t = {:.4} s for {:.2} ms\n",
+                cable_label(sc, e.cable - 1),
+                e.start_s,
+                e.duration_s * 1e3
+            );
+        }
+    }
+    s += &crate::checks::checks_text(&r.checks, r.passed);
+    s
 }
 
 /// Cable `i` (from 0) as the reports name it: its name in the robot file (`cable N` by default),
@@ -172,10 +184,11 @@ pub struct CsvRecorder {
 }
 
 impl CsvRecorder {
-    /// Write the header of a run of a robot with `cables` cables (and an arm or not) to `file`.
-    pub fn new(file: std::fs::File, cables: usize, arm: bool) -> std::io::Result<CsvRecorder> {
+    /// Write the header of a run of `robot` (its cables, its arm or rigid body, if any) to `file`.
+    pub fn new(file: std::fs::File, robot: &taut_robot::Robot) -> std::io::Result<CsvRecorder> {
         let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
-        let header = MemoryRecorder::csv_header(cables, arm);
+        let header =
+            MemoryRecorder::csv_header_of(robot.cable_count(), robot.arm().is_some(), robot.body().is_some());
         writeln!(out, "{header}")?;
         Ok(CsvRecorder {
             out,

@@ -322,19 +322,19 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
     Ok((path, request))
 }
 
-/// Why a command that simulates refuses a rigid body.
-pub const BODY_NO_SIMULATION: &str = "its payload is a rigid body ([payload] kind = \"body\"): `taut plan` \
-    and `taut sew` take it, but run, compare, sweep, robust and check simulate the plan, and the simulation \
-    of a rigid body is not available yet";
+/// Why `taut compare`, `sweep` and `robust` refuse a rigid body.
+pub const BODY_POINT_ONLY: &str = "its payload is a rigid body ([payload] kind = \"body\"): `taut run`, \
+    `check`, `plan` and `sew` take it, but compare, sweep and robust tabulate a point payload's plans (every \
+    point timing, the path envelopes, the point planner's keys) and do not take a rigid body yet";
 
 impl crate::Scenario {
-    /// Refuse a rigid-body scenario (for the commands that simulate it).
+    /// Refuse a rigid-body scenario (for the commands that take a point payload only).
     pub fn require_point(&self) -> Result<(), crate::scenario::ScenarioError> {
         match self.body {
             None => Ok(()),
             Some(_) => Err(crate::scenario::ScenarioError::Field {
                 file: self.file.clone(),
-                field: FieldError::new("robot", format!("\"{}\"", self.spec.robot), BODY_NO_SIMULATION),
+                field: FieldError::new("robot", format!("\"{}\"", self.spec.robot), BODY_POINT_ONLY),
             }),
         }
     }

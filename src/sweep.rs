@@ -165,8 +165,7 @@ impl Sweep {
     /// Check the file, the keys, both corners and the size of the design (`samples` draws, or the
     /// grid).
     pub fn new(path: &Path, vary: Vec<Vary>, samples: Option<usize>) -> Result<Sweep, SweepError> {
-        Self::check_design(&vary, samples)?;
-        Self::checked(Editable::load(path)?, vary)
+        Self::from_editable(Editable::load(path)?, vary, samples)
     }
 
     /// [`Sweep::new`] of a scenario already loaded (from text, say).

@@ -163,18 +163,26 @@ fn a_control_rate_of_one_tick_per_step_is_valid() {
 }
 
 #[test]
-fn a_rigid_body_is_refused_by_the_commands_that_simulate_it() {
-    let scenario = root().join("tests/body_scenarios/kntu_vertical_line.toml");
+fn a_rigid_body_s_rerun_recording_is_refused_with_nothing_written() {
+    let scenario = root().join("scenarios/kntu_vertical_line.toml");
     let dir = tmpdir("body", "run");
-    let csv = dir.join("run.csv");
+    let (csv, rrd) = (dir.join("run.csv"), dir.join("run.rrd"));
     let err = says(
-        taut().arg("run").arg(&scenario).arg("--csv").arg(&csv),
+        taut()
+            .arg("run")
+            .arg(&scenario)
+            .arg("--csv")
+            .arg(&csv)
+            .arg("--rrd")
+            .arg(&rrd),
         &[
             "kntu_vertical_line.toml",
+            "--rrd",
             "rigid body",
-            "the simulation of a rigid body is not available yet",
+            "not available yet",
         ],
     );
-    assert!(!csv.exists(), "{err}");
+    assert!(!csv.exists() && !rrd.exists(), "{err}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

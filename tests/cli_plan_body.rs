@@ -2,7 +2,7 @@
 //! satisfies Newton-Euler for the platform (written here from the robot file's numbers, not the
 //! model's code) with the tensions it reports, inside the bounds; the duration is the library's
 //! `plan_body` on the same pose path; the JSON has the point payload's keys; the scenarios of
-//! `tests/body_scenarios/` plan, and the turning line is slower than the same line at a constant
+//! `scenarios/` plan, and the turning line is slower than the same line at a constant
 //! orientation because of the moment. Bad input is exit 2 with the reason.
 
 mod common;
@@ -15,7 +15,7 @@ use std::time::Duration;
 const LIMIT: Duration = Duration::from_secs(300);
 
 fn scenario(name: &str) -> PathBuf {
-    root().join(format!("tests/body_scenarios/{name}.toml"))
+    root().join(format!("scenarios/{name}.toml"))
 }
 
 /// The numbers of a body robot file, read from its TOML.
@@ -187,8 +187,15 @@ fn the_duration_is_the_library_plan_of_the_same_pose_path() {
     use taut_planner::pose_path::{Orientation, PosePath};
     let file = scenario("kntu_horizontal_turning_line");
     let robot =
-        taut_robot::Robot::load(&root().join("robot/tests/robots/kntu_planar_4cable_horizontal.toml"))
-            .unwrap();
+        taut_robot::Robot::load(&root().join("assets/robots/kntu_planar_4cable_horizontal.toml")).unwrap();
+    // the scenario's own tension floor, if it sets one
+    let sc: toml::Table = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let robot = match sc.get("limits").and_then(|l| l.get("tension_min_n")) {
+        Some(t) => robot.with_bounds(
+            taut_robot::TensionBounds::new(t.as_float().unwrap(), robot.params.limits.max_n()).unwrap(),
+        ),
+        None => robot,
+    };
     let rho = gyration_radius_m(&robot.body().unwrap());
     let line = PathSpec::Line(Line {
         start_m: [-0.3, 0.0],
@@ -259,14 +266,14 @@ fn the_turning_line_is_slowed_down_by_the_moment() {
     let file = scenario("kntu_horizontal_turning_line");
     let d = tmpdir("plan-body", "constant");
     let text = std::fs::read_to_string(&file).unwrap();
-    let robot = root().join("robot/tests/robots/kntu_planar_4cable_horizontal.toml");
+    let robot = root().join("assets/robots/kntu_planar_4cable_horizontal.toml");
     let constant = text
         .replace(
             "orientation_start_rad = -0.5\norientation_end_rad = 0.5",
             "orientation_rad = 0.0",
         )
         .replace(
-            "\"../../robot/tests/robots/kntu_planar_4cable_horizontal.toml\"",
+            "\"../assets/robots/kntu_planar_4cable_horizontal.toml\"",
             &format!("{:?}", robot.display().to_string()),
         );
     assert_ne!(constant, text);
@@ -326,18 +333,30 @@ fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
     let act = d.join("a.csv");
     refused(
         taut().arg("plan").arg(&file).arg("--actuators").arg(&act),
-        &["--actuators", "simulation of a rigid body is not available yet"],
+        &["--actuators", "a rigid body's", "not available yet"],
     );
     assert!(!act.exists());
+    for cmd in ["compare", "robust"] {
+        refused(
+            taut().arg(cmd).arg(&file),
+            &[
+                "kntu_vertical_line.toml",
+                "rigid body",
+                "compare, sweep and robust",
+            ],
+        );
+    }
     refused(
-        taut().arg("run").arg(&file),
+        taut()
+            .arg("sweep")
+            .arg(&file)
+            .args(["--vary", "controller.kp_per_s2=300..500:2"]),
         &[
             "kntu_vertical_line.toml",
             "rigid body",
-            "simulation of a rigid body is not available yet",
+            "compare, sweep and robust",
         ],
     );
-    refused(taut().arg("compare").arg(&file), &["simulation of a rigid body"]);
     refused(
         taut()
             .arg("sew")
@@ -345,7 +364,7 @@ fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
             .args(["--orientation-rad", "0.1"]),
         &["--orientation-rad", "has no orientation"],
     );
-    let robot = root().join("robot/tests/robots/kntu_planar_4cable_vertical.toml");
+    let robot = root().join("assets/robots/kntu_planar_4cable_vertical.toml");
     for bad in ["0.5..-0.5:3", "0..1", "0..1:1", "a..1:3", "0..1:100000"] {
         refused(
             taut()

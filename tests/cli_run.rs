@@ -290,6 +290,11 @@ fn the_scenario_library_covers_the_paths_and_plans_within_bounds() {
             free_cables.insert(sc.robot.cable_count());
         }
         kinds.insert(sc.request.path.kind());
+        if sc.body.is_some() {
+            // a rigid body: the body planner's plan, verified
+            assert!(sc.plan_body().unwrap().verification.ok, "{}", p.display());
+            continue;
+        }
         let plan = sc.plan().unwrap();
         if !sc.request.settings.allow_violation {
             assert!(plan.verification.ok, "{}", p.display());

@@ -40,7 +40,7 @@ fn mirrored(a: &BTreeMap<(i64, i64), String>, b: &BTreeMap<(i64, i64), String>) 
 
 #[test]
 fn the_symmetric_platform_maps_symmetrically_and_the_total_orientation_map_is_smaller() {
-    let robot = root().join("robot/tests/robots/kntu_planar_4cable_vertical.toml");
+    let robot = root().join("assets/robots/kntu_planar_4cable_vertical.toml");
     let d = tmpdir("sew-body", "kntu");
     let (c0, cp, cm) = (d.join("0.csv"), d.join("p.csv"), d.join("m.csv"));
     let grid = ["--nx", "40", "--ny", "30"];
@@ -117,7 +117,7 @@ fn sew_prints_one_set_of_json_keys_for_points_bodies_and_orientation_ranges() {
         &root().join("assets/robots/padova_2cable.toml"),
         &["--nx", "8", "--ny", "8"],
     );
-    let robot = root().join("robot/tests/robots/suspended_3cable_body.toml");
+    let robot = root().join("assets/robots/suspended_3cable_body.toml");
     let body = sew(&robot, &["--nx", "8", "--ny", "8", "--orientation-rad", "0.1"]);
     let range = sew(
         &robot,

@@ -4,12 +4,14 @@
 //! `check`, `sweep`, `robust` and `sew` run on it, then `run` again on a plant with each
 //! non-ideal effect. The assertions hold for every robot: the documented exit codes, per-cable
 //! outputs sized by the robot's cables, determinism, no slack where the plan is verified on the
-//! ideal plant, the CSV's tensions equal to the JSON's extremes.
+//! ideal plant, the CSV's tensions equal to the JSON's extremes. A rigid-body robot file runs
+//! `plan`, `run`, `check` and `sew`; what is refused for it (the actuator setpoints, the Rerun
+//! recording, `compare`, `sweep`, `robust`) is asserted refused with its reason.
 
 mod common;
 
 use common::robots::{line_for, robots, scenario};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn taut(args: &[&str]) -> Output {
@@ -53,6 +55,10 @@ fn strip_wall(mut v: serde_json::Value) -> serde_json::Value {
 #[test]
 fn every_command_runs_on_every_robot() {
     for (name, file, r) in robots() {
+        if r.body().is_some() {
+            every_command_on_a_body(&name, &file, &r);
+            continue;
+        }
         let m = r.cable_count();
         let d = tmpdir(&name);
         let sc = scenario(&d, &name, &file, &r, "[checks]\nslack = \"forbidden\"\n");
@@ -251,6 +257,96 @@ fn every_command_runs_on_every_robot() {
     }
 }
 
+/// Exit 2 with every one of `needles` in the message.
+fn refused(out: &Output, what: &str, needles: &[&str]) {
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {e}");
+    for n in needles {
+        assert!(e.contains(n), "{what}: lacks {n:?}: {e}");
+    }
+}
+
+/// The commands on a rigid-body robot file: plan, run (CSV, plots), check and sew take it; the
+/// actuator setpoints, the Rerun recording, compare, sweep and robust are refused with the reason.
+fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::Robot) {
+    let m = r.cable_count();
+    let d = tmpdir(name);
+    let sc = scenario(&d, name, file, r, "[checks]\nslack = \"forbidden\"\n");
+    let sc_s = sc.to_str().unwrap();
+    let plan = json(&ok(&taut(&["plan", sc_s, "--json"]), &format!("{name} plan")));
+    assert_eq!(plan["tension_min_n"].as_array().unwrap().len(), m, "{name}");
+    assert_eq!(plan["verified"], true, "{name}");
+    let act = d.join("act.csv");
+    let out = taut(&["plan", sc_s, "--actuators", act.to_str().unwrap()]);
+    refused(&out, name, &["--actuators", "a rigid body's"]);
+    assert!(!act.exists(), "{name}");
+    let run_csv = d.join("run.csv");
+    let a = json(&ok(
+        &taut(&["run", sc_s, "--json", "--csv", run_csv.to_str().unwrap()]),
+        &format!("{name} run"),
+    ));
+    let b = json(&ok(&taut(&["run", sc_s, "--json"]), name));
+    assert_eq!(strip_wall(a.clone()), strip_wall(b), "{name}: two runs differ");
+    assert_eq!(a["slack_events"].as_array().unwrap().len(), 0, "{name}");
+    assert!(a["orientation_error_max_rad"].as_f64().is_some(), "{name}: {a}");
+    let text = std::fs::read_to_string(&run_csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert!(header.ends_with(&[
+        "orientation_rad",
+        "planned_orientation_rad",
+        "orientation_error_rad"
+    ]));
+    for i in 1..=m {
+        let col = header.iter().position(|h| *h == format!("tension{i}_n")).unwrap();
+        let min = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        let lo = a["tension_min_n"][i - 1].as_f64().unwrap();
+        assert!(
+            min >= lo - 1e-9,
+            "{name} cable {i}: CSV {min} below the run's minimum {lo}"
+        );
+    }
+    let rrd = d.join("run.rrd");
+    refused(
+        &taut(&["run", sc_s, "--rrd", rrd.to_str().unwrap()]),
+        name,
+        &["--rrd", "rigid body"],
+    );
+    assert!(!rrd.exists(), "{name}");
+    ok(
+        &taut(&["run", sc_s, "--plots", d.join("run").to_str().unwrap()]),
+        name,
+    );
+    for f in ["tensions.svg", "orientation_error.svg", "scene.svg"] {
+        assert!(d.join("run").join(f).is_file(), "{name}: no {f}");
+    }
+    ok(&taut(&["check", sc_s]), &format!("{name} check"));
+    let why = "compare, sweep and robust";
+    refused(&taut(&["compare", sc_s]), name, &[why]);
+    refused(
+        &taut(&["sweep", sc_s, "--vary", "controller.kp_per_s2=300..500:2"]),
+        name,
+        &[why],
+    );
+    refused(&taut(&["robust", sc_s, "--samples", "4"]), name, &[why]);
+    let sew = json(&ok(
+        &taut(&[
+            "sew",
+            file.to_str().unwrap(),
+            "--json",
+            "--nx",
+            "20",
+            "--ny",
+            "20",
+        ]),
+        name,
+    ));
+    assert!(sew["fraction"].as_f64().unwrap() > 0.0, "{name}");
+}
+
 #[test]
 fn every_plant_effect_runs_on_every_robot() {
     let effects = [
@@ -283,8 +379,13 @@ fn every_plant_effect_runs_on_every_robot() {
             let extra = table.replacen("[sim]\n", "", 1);
             let sc = if table.starts_with("[sim]") {
                 let (a, b) = line_for(&r);
+                let orientation = if r.body().is_some() {
+                    "orientation_rad = 0.0\n"
+                } else {
+                    ""
+                };
                 let text = format!(
-                    "name = \"x\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n\
+                    "name = \"x\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n{orientation}\
                      [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n{extra}\
                      [controller]\nobserver_bandwidth_rad_per_s = 30.0\n[checks]\nslack = \"allowed\"\n",
                     file.display(),

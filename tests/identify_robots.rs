@@ -15,17 +15,18 @@
 //! friction: the Coulomb level may exceed the drive's by up to `(1 / eta - 1) r T_max`. The mass
 //! and every inertia must come out identified; a drive's Coulomb level must be identified where
 //! the file has dry friction and unidentified where it has none (the fit does not invent it);
-//! stiction and cable damping are reported as not in the model.
+//! stiction and cable damping are reported as not in the model. A rigid-body robot file writes its
+//! rig log (its run on the same line) and its fit is refused: identification models a point payload.
 
 mod common;
 
-use common::robots::{line_for, robots};
+use common::robots::{line_for, robots, scenario};
 use nalgebra::Vector2;
 use std::path::Path;
 use taut::run::run_scenario;
 use taut_robot::sew::{classify, SewClass};
 use taut_robot::{Robot, TensionBounds};
-use taut_sim::identify::{identify, Fit, Options, RigLog, RigLogWriter};
+use taut_sim::identify::{identify, Fit, IdentifyError, Options, RigLog, RigLogWriter};
 use taut_sim::{MemoryRecorder, Recorder, RunResult, SimEvent, TickSample};
 
 /// The lower tension bound of the excitation: the file's, at least 2 N.
@@ -141,10 +142,30 @@ fn check(f: &Fit, key: &str, truth: f64, floor: f64, extra: f64, identified: Opt
     (line, bad)
 }
 
+/// A rigid body's rig log (its run on the line of [`line_for`]) parses, and its fit is refused.
+fn a_body_is_refused(name: &str, file: &Path, r: &Robot) {
+    let d = common::tmpdir("identify-body", name);
+    let sc = taut::Scenario::load(&scenario(&d, name, file, r, "")).unwrap();
+    let mut bytes = Vec::new();
+    let mut w = RigLogWriter::new(&mut bytes, &sc.plant);
+    taut::run_body::run_body(&sc, &mut w).unwrap();
+    w.finish_file().unwrap();
+    let log = RigLog::parse(std::str::from_utf8(&bytes).unwrap(), r.cable_count(), false).unwrap();
+    assert!(log.len() > 100, "{name}: {} rows", log.len());
+    let e = identify(r, &log, &Options::default()).unwrap_err();
+    assert!(matches!(e, IdentifyError::Body), "{name}: {e}");
+    assert!(e.to_string().contains("models a point payload"), "{name}: {e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
     let mut failed = Vec::new();
     for (name, file, r) in robots() {
+        if r.body().is_some() {
+            a_body_is_refused(&name, &file, &r);
+            continue;
+        }
         let (log, t_max) = rig_log(&file, &r);
         let opts = Options {
             half_window_s: 0.04,

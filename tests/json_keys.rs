@@ -2,9 +2,9 @@
 //! `compare`, `check` and `robust` with `--json` on a scenario of each robot file of `assets/robots/` (point payloads, the
 //! paper's arm, redundant and horizontal robots) print the same keys at every level; a key that
 //! means nothing for a robot is present with `null` (docs/outputs.md). The comparison is of key
-//! paths, not values: an element of an array stands for every element (`checks[].name`), and an
+//! paths, not values (a rigid body's `compare` and `robust` are refused, asserted so): an element of an array stands for every element (`checks[].name`), and an
 //! empty array's element keys are not known, so a robot with no slack event is not compared below
-//! `slack_events[]`.
+//! `slack_events[]`; nor are a `null` key's (a rigid body's `quintic_rule`).
 
 mod common;
 
@@ -33,7 +33,11 @@ fn paths(v: &serde_json::Value, at: &str, keys: &mut BTreeSet<String>, empty: &m
             }
         }
         serde_json::Value::Array(a) if a.is_empty() => {
-            empty.insert(at.to_string());
+            empty.insert(format!("{at}[]"));
+        }
+        // a key that means nothing for this robot: present with null, its inner keys unknown
+        serde_json::Value::Null => {
+            empty.insert(format!("{at}."));
         }
         serde_json::Value::Array(a) => {
             for x in a {
@@ -47,7 +51,7 @@ fn paths(v: &serde_json::Value, at: &str, keys: &mut BTreeSet<String>, empty: &m
 /// Where the key sets of `got` differ from the union over every robot, beyond what `got`'s empty
 /// arrays hide.
 fn differences(all: &BTreeSet<String>, keys: &BTreeSet<String>, empty: &BTreeSet<String>) -> Vec<String> {
-    let hidden = |p: &str| empty.iter().any(|e| p.starts_with(&format!("{e}[]")));
+    let hidden = |p: &str| empty.iter().any(|e| p.starts_with(e.as_str()));
     all.iter()
         .filter(|p| !keys.contains(*p) && !hidden(p))
         .map(|p| format!("lacks {p}"))
@@ -80,7 +84,7 @@ fn every_robot_prints_the_same_json_keys_for_every_command() {
             1.02 * m
         );
         let sc = scenario(&d, name, file, r, &extra);
-        let outputs = [
+        let mut outputs = vec![
             (
                 "sew",
                 json_of(
@@ -100,27 +104,39 @@ fn every_robot_prints_the_same_json_keys_for_every_command() {
                 json_of(taut().arg("run").arg(&sc).arg("--json"), &format!("{name} run")),
             ),
             (
-                "compare",
-                json_of(
-                    taut().arg("compare").arg(&sc).arg("--json"),
-                    &format!("{name} compare"),
-                ),
-            ),
-            (
                 "check",
                 json_of(
                     taut().arg("check").arg(&sc).arg("--json"),
                     &format!("{name} check"),
                 ),
             ),
-            (
-                "robust",
-                json_of(
-                    taut().arg("robust").arg(&sc).args(["--samples", "4", "--json"]),
-                    &format!("{name} robust"),
-                ),
-            ),
         ];
+        if r.body().is_some() {
+            // a rigid body: compare and robust are refused with the reason
+            for command in ["compare", "robust"] {
+                let out = run_within(taut().arg(command).arg(&sc).arg("--json"), LIMIT);
+                let e = stderr(&out);
+                assert_eq!(out.status.code(), Some(2), "{name} {command}: {e}");
+                assert!(e.contains("compare, sweep and robust"), "{name} {command}: {e}");
+            }
+        } else {
+            outputs.extend([
+                (
+                    "compare",
+                    json_of(
+                        taut().arg("compare").arg(&sc).arg("--json"),
+                        &format!("{name} compare"),
+                    ),
+                ),
+                (
+                    "robust",
+                    json_of(
+                        taut().arg("robust").arg(&sc).args(["--samples", "4", "--json"]),
+                        &format!("{name} robust"),
+                    ),
+                ),
+            ]);
+        }
         for (command, v) in outputs {
             let (mut keys, mut empty) = (BTreeSet::new(), BTreeSet::new());
             paths(&v, "", &mut keys, &mut empty);
@@ -142,12 +158,12 @@ fn every_robot_prints_the_same_json_keys_for_every_command() {
     // the comparison can fail: a key set that lacks a key is found
     let (mut keys, mut empty) = (BTreeSet::new(), BTreeSet::new());
     paths(
-        &serde_json::json!({"a": 1, "b": [{"c": 2}], "e": []}),
+        &serde_json::json!({"a": 1, "b": [{"c": 2}], "e": [], "n": null}),
         "",
         &mut keys,
         &mut empty,
     );
-    let all: BTreeSet<String> = ["a", "b", "b[].c", "b[].d", "e", "e[].f", "g"]
+    let all: BTreeSet<String> = ["a", "b", "b[].c", "b[].d", "e", "e[].f", "g", "n", "n.x"]
         .map(String::from)
         .into();
     assert_eq!(differences(&all, &keys, &empty), ["lacks b[].d", "lacks g"]);

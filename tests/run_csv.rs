@@ -14,7 +14,7 @@ fn the_streamed_csv_is_the_memory_recorders_csv() {
     .unwrap();
     let path = std::env::temp_dir().join(format!("taut-run-csv-{}.csv", std::process::id()));
     let mut memory = MemoryRecorder::new();
-    let mut streamed = CsvRecorder::new(std::fs::File::create(&path).unwrap(), 2, true).unwrap();
+    let mut streamed = CsvRecorder::new(std::fs::File::create(&path).unwrap(), &sc.plant).unwrap();
     let mut tee = Tee::default();
     tee.recorders.push(&mut memory);
     tee.recorders.push(&mut streamed);
@@ -49,10 +49,19 @@ fn the_documented_columns_are_the_header() {
                 .collect()
         })
         .collect();
-    for (m, arm) in [(2, true), (2, false), (3, false), (4, false)] {
+    for (m, arm, body) in [
+        (2, true, false),
+        (2, false, false),
+        (3, false, false),
+        (4, false, false),
+        (4, false, true),
+    ] {
         let mut want = Vec::new();
         for names in &rows {
             if names[0] == "phi1_rad" && !arm {
+                continue;
+            }
+            if names[0].contains("orientation") && !body {
                 continue;
             }
             if names[0].contains("{i}") {
@@ -63,8 +72,8 @@ fn the_documented_columns_are_the_header() {
                 want.extend(names.iter().cloned());
             }
         }
-        let header = MemoryRecorder::csv_header(m, arm);
+        let header = MemoryRecorder::csv_header_of(m, arm, body);
         let got: Vec<&str> = header.split(',').collect();
-        assert_eq!(got, want, "{m} cables, arm {arm}");
+        assert_eq!(got, want, "{m} cables, arm {arm}, rigid body {body}");
     }
 }

@@ -4,7 +4,9 @@
 //! off-grid times by a route independent of the planner's rows and of its verification: the
 //! robot crate's eq. 3-4 (`Robot::tensions`, Jacobian form) for robots whose cables span exactly
 //! the payload's freedom, and the exact QP distribution of the required wrench
-//! (`Robot::distribute_exact`) for redundant ones, which must exist at every sample.
+//! (`Robot::distribute_exact`) for redundant ones, which must exist at every sample. A rigid-body
+//! robot file is planned with the body planner (`plan_body`: every body timing on a line at
+//! orientation 0, verified, the time-optimal never slower than the quintic).
 
 use std::path::Path as FsPath;
 use taut_planner::prelude::*;
@@ -12,7 +14,8 @@ use taut_planner::settings::TensionRateLimit;
 use taut_robot::sew::{sew_map, SewClass};
 use taut_robot::Robot;
 
-fn robots() -> Vec<(String, Robot)> {
+/// Every robot file of `assets/robots/` (point payloads and rigid bodies).
+fn all_robots() -> Vec<(String, Robot)> {
     let dir = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -20,7 +23,7 @@ fn robots() -> Vec<(String, Robot)> {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 7, "{files:?}");
+    assert!(files.len() >= 10, "{files:?}");
     files
         .into_iter()
         .map(|p| {
@@ -28,6 +31,90 @@ fn robots() -> Vec<(String, Robot)> {
             (name, Robot::load(&p).unwrap())
         })
         .collect()
+}
+
+/// The point-payload robot files (the point planner's).
+fn robots() -> Vec<(String, Robot)> {
+    all_robots()
+        .into_iter()
+        .filter(|(_, r)| r.body().is_none())
+        .collect()
+}
+
+/// A short line at orientation 0 inside a rigid body's static workspace: from the feasible cell
+/// nearest the centre of the feasible ones, 0.08 m in the first of eight directions whose end
+/// and midpoint rest feasibly too.
+fn body_line(r: &Robot) -> PathSpec {
+    let b = r.body().unwrap();
+    let map = taut_robot::body::body_sew_map(r, 0.0, 40, 40).unwrap();
+    let ok = |x: f64, y: f64| b.classify_at_rest(nalgebra::Vector3::new(x, y, 0.0)).0 == SewClass::Feasible;
+    let feasible: Vec<_> = map
+        .points
+        .iter()
+        .filter(|p| p.class == SewClass::Feasible)
+        .collect();
+    assert!(feasible.len() > 20, "{}", r.params.name);
+    let n = feasible.len() as f64;
+    let (cx, cy) = feasible
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p.x_m / n, y + p.y_m / n));
+    let d = |p: &&&taut_robot::sew::SewPoint| (p.x_m - cx).powi(2) + (p.y_m - cy).powi(2);
+    let start = feasible.iter().min_by(|a, b| d(a).total_cmp(&d(b))).unwrap();
+    for k in 0..8 {
+        let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
+        let (ex, ey) = (start.x_m + 0.08 * a.cos(), start.y_m + 0.08 * a.sin());
+        if ok(ex, ey) && ok(0.5 * (start.x_m + ex), 0.5 * (start.y_m + ey)) {
+            return PathSpec::Line(Line {
+                start_m: [start.x_m, start.y_m],
+                end_m: [ex, ey],
+            });
+        }
+    }
+    panic!("{}: no short line inside the static workspace", r.params.name);
+}
+
+#[test]
+fn every_body_timing_plans_every_rigid_body_robot() {
+    use taut_planner::body_plan::{gyration_radius_m, plan_body, BodyLimits, BodyTiming};
+    use taut_planner::pose_path::{Orientation, PosePath};
+    let bodies: Vec<_> = all_robots()
+        .into_iter()
+        .filter(|(_, r)| r.body().is_some())
+        .collect();
+    assert!(bodies.len() >= 3, "{} rigid-body robot files", bodies.len());
+    for (name, r) in bodies {
+        let rho = gyration_radius_m(&r.body().unwrap());
+        let path = PosePath::new(&body_line(&r), &Orientation::Constant { phi_rad: 0.0 }, rho).unwrap();
+        let limits = BodyLimits {
+            speed_limit: Some(0.5),
+            acceleration_limit: None,
+            grid_points: 200,
+        };
+        let mut tf = Vec::new();
+        for timing in [BodyTiming::Quintic, BodyTiming::TimeOptimal] {
+            let p =
+                plan_body(&r, &path, timing, &limits, 4).unwrap_or_else(|e| panic!("{name} {timing:?}: {e}"));
+            let v = &p.verification;
+            assert!(v.ok && v.worst_violation_n == 0.0, "{name} {timing:?}: {v:?}");
+            assert_eq!(v.tension_min_n.len(), r.cable_count(), "{name}");
+            assert!(
+                v.tension_min_n.iter().all(|t| *t >= v.bound_min_n - 1e-6),
+                "{name}"
+            );
+            assert!(
+                v.tension_max_n.iter().all(|t| *t <= v.bound_max_n + 1e-6),
+                "{name}"
+            );
+            assert!(p.duration_s > 0.0 && p.duration_s.is_finite(), "{name}");
+            tf.push(p.duration_s);
+        }
+        assert!(
+            tf[1] <= tf[0] * (1.0 + 1e-6),
+            "{name}: time-optimal {} s, quintic {} s",
+            tf[1],
+            tf[0]
+        );
+    }
 }
 
 /// A short line inside the static workspace: from the feasible grid cell nearest to the centroid

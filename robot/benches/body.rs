@@ -13,7 +13,7 @@ fn load(rel: &str) -> Robot {
 }
 
 fn bench(c: &mut Criterion) {
-    let body_robot = load("tests/robots/kntu_planar_4cable_vertical.toml");
+    let body_robot = load("../assets/robots/kntu_planar_4cable_vertical.toml");
     let point = load("../assets/robots/point_mass_4cable.toml");
     let b = body_robot.body().unwrap();
     let (lo, hi) = (body_robot.params.limits.min_n(), body_robot.params.limits.max_n());

@@ -2,7 +2,7 @@
 //! microseconds per physics step of the world alone (cables and pulleys included) and of the
 //! whole closed loop (world, sensors, observers, controller at 1 kHz; a body's controller runs the
 //! forward kinematics every tick) with a `NullRecorder`, for the vertical KNTU platform
-//! (`robot/tests/robots/kntu_planar_4cable_vertical.toml`) and `point_mass_4cable`, each over a
+//! (`assets/robots/kntu_planar_4cable_vertical.toml`) and `point_mass_4cable`, each over a
 //! quintic line.
 //!
 //! `cargo bench --workspace --bench body_step`
@@ -53,7 +53,7 @@ fn load(path: &str) -> Robot {
 }
 
 fn body() -> Robot {
-    load("robot/tests/robots/kntu_planar_4cable_vertical")
+    load("assets/robots/kntu_planar_4cable_vertical")
 }
 
 fn point() -> Robot {

@@ -97,10 +97,9 @@ pub fn run(a: Args) -> Result<ExitCode> {
     if let Some(b) = &sc.body {
         anyhow::ensure!(
             actuators.is_none(),
-            "{}: --actuators: the setpoints come from the drives' model in the simulation, which a rigid body does \
-             not have yet ({})",
-            sc.file,
-            crate::scenario_body::BODY_NO_SIMULATION
+            "{}: --actuators: the setpoints are computed from a point payload's plan; a rigid body's ([payload] \
+             kind = \"body\") are not available yet (`taut run --csv` records the body's simulated drives)",
+            sc.file
         );
         return plan_body(&sc, b, a.json, (out, csv, plots), rate_hz);
     }

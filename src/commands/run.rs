@@ -2,7 +2,8 @@
 
 use super::timing::Edits;
 use crate::output::{DirId, FileId, Outputs};
-use crate::run::{run_plan, CsvRecorder, Tee};
+use crate::run::{run_plan, CsvRecorder, RunOutcome, Tee};
+use crate::run_body::{run_body_plan, BodyOutcome};
 use crate::scenario::ScenarioError;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -111,10 +112,17 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
-    sc.require_point()?;
+    if sc.body.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
+        anyhow::bail!(
+            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \
+             of a rigid body ([payload] kind = \"body\") is not available yet; run without it (--csv and \
+             --plots record the body's orientation)",
+            sc.file
+        );
+    }
     let mut staged = a.outputs()?;
-    let plan = sc.plan()?;
-    let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.tf_s + sc.run.sim().settle_s);
+    let plan = Planned::of(&sc)?;
+    let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.duration_s() + sc.run.sim().settle_s);
     let steps = crate::long_run::steps(simulated_s, dt_s);
     if !a.allow_long_run {
         crate::long_run::check_steps(steps, simulated_s, dt_s)
@@ -124,12 +132,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let mut memory = MemoryRecorder::new();
     let mut csv = match staged.csv {
         Some(id) => Some(
-            CsvRecorder::new(
-                staged.out.open(id)?,
-                sc.plant.cable_count(),
-                sc.plant.arm().is_some(),
-            )
-            .with_context(|| format!("writing {}", staged.out.shown(id).display()))?,
+            CsvRecorder::new(staged.out.open(id)?, &sc.plant)
+                .with_context(|| format!("writing {}", staged.out.shown(id).display()))?,
         ),
         None => None,
     };
@@ -140,9 +144,9 @@ pub fn run(a: Args) -> Result<ExitCode> {
         )),
         None => None,
     };
-    let mut rerun = match a.sink(staged.rrd_tmp().as_deref()) {
-        Some(s) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, &plan)?),
-        None => None,
+    let mut rerun = match (a.sink(staged.rrd_tmp().as_deref()), &plan) {
+        (Some(s), Planned::Point(p)) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, p)?),
+        _ => None,
     };
     let mut tee = Tee::default();
     if a.plots.is_some() {
@@ -161,7 +165,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         tee.recorders.push(p);
     }
     let cooperation = crate::interrupt::cooperate();
-    let ran = run_plan(&sc, plan, &mut tee);
+    let ran = plan.run(&sc, &mut tee);
     drop(tee);
     let interrupted_at = match &ran {
         Err(ScenarioError::Sim {
@@ -195,20 +199,90 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     if let Some(dir) = staged.plots {
         let name = &sc.spec.name;
-        let mut figs =
-            crate::plots::plan_figures(name, &sc.robot, &outcome.plan).map_err(anyhow::Error::msg)?;
+        let mut figs = outcome.plan_figures(&sc)?;
         figs.extend(crate::plots::run_figures(name, &sc.plant, &memory.samples).map_err(anyhow::Error::msg)?);
+        figs.extend(crate::plots::orientation_error_figure(name, &memory.samples));
         staged.out.figures(dir, figs);
     }
     staged.out.commit()?;
+    let (json, text) = match &outcome {
+        Ran::Point(o) => (serde_json::to_string_pretty(&o.json(&sc))?, o.text(&sc)),
+        Ran::Body(o) => (serde_json::to_string_pretty(&o.json(&sc))?, o.text(&sc)),
+    };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&outcome.json(&sc))?);
+        println!("{json}");
     } else {
-        print!("{}", outcome.text(&sc));
+        print!("{text}");
     }
-    Ok(if outcome.summary.passed {
+    Ok(if outcome.summary().passed {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The plan of a run: a point payload's or a rigid body's.
+enum Planned {
+    Point(Box<taut_planner::Plan>),
+    Body(Box<taut_planner::body_plan::BodyPlan>),
+}
+
+impl Planned {
+    fn of(sc: &crate::Scenario) -> Result<Planned, ScenarioError> {
+        Ok(match sc.body {
+            None => Planned::Point(Box::new(sc.plan()?)),
+            Some(_) => Planned::Body(Box::new(sc.plan_body()?)),
+        })
+    }
+
+    fn duration_s(&self) -> f64 {
+        match self {
+            Planned::Point(p) => p.tf_s,
+            Planned::Body(p) => p.duration_s,
+        }
+    }
+
+    fn run(self, sc: &crate::Scenario, recorder: &mut dyn Recorder) -> Result<Ran, ScenarioError> {
+        Ok(match self {
+            Planned::Point(p) => Ran::Point(Box::new(run_plan(sc, *p, recorder)?)),
+            Planned::Body(p) => Ran::Body(Box::new(run_body_plan(sc, *p, recorder)?)),
+        })
+    }
+}
+
+/// What a run gave: a point payload's outcome or a rigid body's.
+enum Ran {
+    Point(Box<RunOutcome>),
+    Body(Box<BodyOutcome>),
+}
+
+impl Ran {
+    fn summary(&self) -> &crate::summary::RunSummary {
+        match self {
+            Ran::Point(o) => &o.summary,
+            Ran::Body(o) => &o.summary,
+        }
+    }
+
+    /// The plan's figures: a point's envelopes, or a body's profile and scene (the run's
+    /// `tensions.svg` draws the simulated tensions).
+    fn plan_figures(&self, sc: &crate::Scenario) -> Result<Vec<(String, String)>> {
+        let name = &sc.spec.name;
+        match (self, &sc.body) {
+            (Ran::Point(o), _) => {
+                crate::plots::plan_figures(name, &sc.robot, &o.plan).map_err(anyhow::Error::msg)
+            }
+            (Ran::Body(o), Some(b)) => {
+                let drawn = crate::report_body::samples(
+                    &sc.robot,
+                    b,
+                    &o.plan,
+                    crate::report_body::even_times(&o.plan, 2000),
+                );
+                let figs = crate::plots::body_plan_figures(name, &sc.robot, &drawn, b.limits.speed_limit);
+                Ok(figs.into_iter().filter(|(f, _)| f != "tensions.svg").collect())
+            }
+            (Ran::Body(_), None) => Ok(Vec::new()),
+        }
+    }
 }

@@ -235,3 +235,44 @@ pub fn body_plan_figures(
         ("scene.svg".into(), scene),
     ]
 }
+
+/// A rigid body's simulated orientation against its plan, and the orientation error, against
+/// time (`None` when the samples carry no orientation: a point payload).
+pub fn orientation_error_figure(name: &str, samples: &[taut_sim::TickSample]) -> Option<(String, String)> {
+    let ser = |f: &dyn Fn(&taut_sim::TickSample) -> Option<f64>| -> Vec<(f64, f64)> {
+        samples
+            .iter()
+            .filter_map(|s| f(s).map(|v| (s.time_s, v)))
+            .collect()
+    };
+    let error = ser(&|s| s.orientation_error_rad);
+    if error.is_empty() {
+        return None;
+    }
+    let (dark, light) = colors(0);
+    let fig = Figure {
+        scenario: name.into(),
+        title: format!("{name}: planned and simulated orientation of the rigid body"),
+        x_label: "time [s]".into(),
+        panels: vec![
+            Panel {
+                y_label: "orientation [rad]".into(),
+                series: vec![
+                    Series::solid("phi actual", dark, ser(&|s| s.orientation_rad)),
+                    Series::dashed("phi planned", light, ser(&|s| s.planned_orientation_rad)),
+                ],
+                ..Panel::default()
+            },
+            Panel {
+                y_label: "planned - actual [mrad]".into(),
+                series: vec![Series::solid(
+                    "orientation error",
+                    colors(1).0,
+                    error.iter().map(|&(t, e)| (t, 1e3 * e)).collect(),
+                )],
+                ..Panel::default()
+            },
+        ],
+    };
+    Some(("orientation_error.svg".into(), fig.svg()))
+}

@@ -40,7 +40,7 @@ mod sew;
 mod svg;
 mod sweep;
 
-pub use body::{body_plan_figures, body_scene, orientation_figure};
+pub use body::{body_plan_figures, body_scene, orientation_error_figure, orientation_figure};
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
 pub use heatmap::{FAILED, NOT_RUN};

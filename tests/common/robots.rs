@@ -1,7 +1,9 @@
 //! The robot files of `assets/robots/` and a scenario for each: a short line through the middle
-//! of its static workspace (the feature-matrix tests run every command on them).
+//! of its static workspace (at orientation 0 for a rigid body; the feature-matrix tests run every
+//! command on them).
 
 use std::path::{Path, PathBuf};
+use taut_robot::body::body_sew_map;
 use taut_robot::sew::{classify, sew_map, SewClass};
 use taut_robot::Robot;
 
@@ -26,9 +28,19 @@ pub fn robots() -> Vec<(String, PathBuf, Robot)> {
         .collect()
 }
 
-/// A line of 0.08 m from the feasible cell nearest the centroid of the static workspace.
+/// Is `x` in the static workspace of `r` (a rigid body's at orientation 0)?
+fn rests_feasibly(r: &Robot, x: nalgebra::Vector2<f64>) -> bool {
+    let class = match r.body() {
+        Some(b) => b.classify_at_rest(nalgebra::Vector3::new(x.x, x.y, 0.0)).0,
+        None => classify(r, x).0,
+    };
+    class == SewClass::Feasible
+}
+
+/// A line of 0.08 m from the feasible cell nearest the centroid of the static workspace (a
+/// rigid body's at orientation 0).
 pub fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
-    let map = sew_map(r, 40, 40);
+    let map = body_sew_map(r, 0.0, 40, 40).unwrap_or_else(|| sew_map(r, 40, 40));
     let feasible: Vec<_> = map
         .points
         .iter()
@@ -49,29 +61,36 @@ pub fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
         let a = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
         let e = [s.x_m + 0.08 * a.cos(), s.y_m + 0.08 * a.sin()];
         let mid = nalgebra::Vector2::new(0.5 * (s.x_m + e[0]), 0.5 * (s.y_m + e[1]));
-        if classify(r, nalgebra::Vector2::from(e)).0 == SewClass::Feasible
-            && classify(r, mid).0 == SewClass::Feasible
-        {
+        if rests_feasibly(r, nalgebra::Vector2::from(e)) && rests_feasibly(r, mid) {
             return ([s.x_m, s.y_m], e);
         }
     }
     panic!("{}: no line", r.params.name)
 }
 
-/// The scenario of `robot` in `dir` with `extra` tables appended. The TCP observer runs at 30 rad/s
+/// The scenario of `robot` in `dir` with `extra` tables appended (a rigid body's at orientation 0). The TCP observer runs at 30 rad/s
 /// (as the library's realistic scenarios do): with the default 150 rad/s the loop is unstable on
 /// the realistic robot files' lightly damped cables (10 N s/m), which are in `assets/robots/` too.
 pub fn scenario(dir: &Path, name: &str, robot: &Path, r: &Robot, extra: &str) -> PathBuf {
     let (a, b) = line_for(r);
+    // a rigid body at orientation 0 with a 2 N tension floor (its shortest quintic touches the
+    // floor; at the suspended file's 0 N a cable slacks in the run)
+    let (orientation, floor) = match r.body() {
+        Some(_) => (
+            "orientation_rad = 0.0\n",
+            format!("tension_min_n = {:?}\n", r.params.limits.min_n().max(2.0)),
+        ),
+        None => ("", String::new()),
+    };
     let text = format!(
-        "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n\
-         [limits]\nspeed_limit_mps = 0.5\n[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n\
+        "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [{}, {}]\nend_m = [{}, {}]\n{orientation}\
+         [limits]\nspeed_limit_mps = 0.5\n{floor}[planner]\ngrid_points = 300\n[sim]\nsettle_s = 0.2\n\
          [controller]\nobserver_bandwidth_rad_per_s = 30.0\n{extra}",
         robot.display(),
         a[0],
         a[1],
         b[0],
-        b[1]
+        b[1],
     );
     let p = dir.join(format!("{name}.toml"));
     std::fs::write(&p, text).unwrap();

@@ -1,4 +1,4 @@
-//! Helpers of the rigid-body planning tests: the test robot files of `robot/tests/robots/`, an
+//! Helpers of the rigid-body planning tests: the test robot files of `assets/robots/`, an
 //! LP by a second solver (clarabel's interior-point method), and an independent time-optimal
 //! bang-bang motion along a coordinate with position-dependent acceleration bounds.
 #![allow(dead_code)]
@@ -11,7 +11,7 @@ use taut_planner::profile::Profile;
 use taut_robot::Robot;
 
 pub fn load(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../robot/tests/robots/{name}.toml"));
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"));
     Robot::load(&p).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 

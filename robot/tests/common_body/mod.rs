@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use std::path::PathBuf;
 use taut_robot::Robot;
 
-/// The rigid-body robot files of `robot/tests/robots/`.
+/// The rigid-body robot files of `assets/robots/`.
 pub const BODY_ROBOTS: &[&str] = &[
     "kntu_planar_4cable_horizontal",
     "kntu_planar_4cable_vertical",
@@ -16,7 +16,7 @@ pub const BODY_ROBOTS: &[&str] = &[
 ];
 
 pub fn path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/robots/{name}.toml"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/robots/{name}.toml"))
 }
 
 pub fn load(name: &str) -> Robot {

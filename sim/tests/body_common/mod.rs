@@ -1,4 +1,4 @@
-//! Shared fixtures of the rigid-body tests: the body test robots of `robot/tests/robots/`, a
+//! Shared fixtures of the rigid-body tests: the body test robots of `assets/robots/`, a
 //! world of one at rest with its drives locked, and the closed-form stiffness matrix of its
 //! elastic cables.
 #![allow(dead_code)]
@@ -10,9 +10,9 @@ use taut_robot::model::perp;
 use taut_robot::Robot;
 use taut_sim::prelude::*;
 
-/// The body test robot `robot/tests/robots/{name}.toml`.
+/// The body test robot `assets/robots/{name}.toml`.
 pub fn load(name: &str) -> Robot {
-    let path = format!("{}/../robot/tests/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../assets/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     Robot::load(Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 

@@ -17,7 +17,8 @@ pub fn load(name: &str) -> Robot {
     Robot::load(Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// Every robot file of `assets/robots/` (name without `.toml`, robot), sorted by name.
+/// Every point-payload robot file of `assets/robots/` (name without `.toml`, robot), sorted by
+/// name; the rigid-body files are the body tests' robots (`robots_bodies.rs` checks that).
 pub fn robots() -> Vec<(String, Robot)> {
     let dir = format!("{}/../assets/robots", env!("CARGO_MANIFEST_DIR"));
     let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -28,8 +29,12 @@ pub fn robots() -> Vec<(String, Robot)> {
         })
         .collect();
     names.sort();
-    assert!(names.len() >= 7, "{names:?}");
-    names.into_iter().map(|n| (n.clone(), load(&n))).collect()
+    assert!(names.len() >= 10, "{names:?}");
+    names
+        .into_iter()
+        .map(|n| (n.clone(), load(&n)))
+        .filter(|(_, r)| r.body().is_none())
+        .collect()
 }
 
 /// The nominal robot of a robot file: `*_realistic` and `*_guided` files describe a plant (or a
