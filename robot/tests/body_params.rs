@@ -40,6 +40,12 @@ fn point_payload_files_are_unchanged() {
             continue;
         }
         let r = Robot::load(&p).unwrap();
+        if r.params.payload.kind() == PayloadKind::Body {
+            // the library's rigid-body files: three dof, an attachment for every cable
+            assert_eq!(r.dof(), 3, "{}", p.display());
+            assert!(r.params.cables.iter().all(|c| c.attachment_body_m.is_some()));
+            continue;
+        }
         assert_eq!(r.params.payload.kind(), PayloadKind::Point);
         assert!(r.body().is_none());
         assert_eq!(r.dof(), 2);

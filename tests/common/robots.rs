@@ -40,6 +40,16 @@ fn rests_feasibly(r: &Robot, x: nalgebra::Vector2<f64>) -> bool {
 /// A line of 0.08 m from the feasible cell nearest the centroid of the static workspace (a
 /// rigid body's at orientation 0).
 pub fn line_for(r: &Robot) -> ([f64; 2], [f64; 2]) {
+    // a rigid body's line lies in the workspace of the scenario's 2 N floor ([`scenario`])
+    let floored;
+    let r = match r.body() {
+        Some(_) => {
+            let b = r.params.limits;
+            floored = r.with_bounds(taut_robot::TensionBounds::new(b.min_n().max(2.0), b.max_n()).unwrap());
+            &floored
+        }
+        None => r,
+    };
     let map = body_sew_map(r, 0.0, 40, 40).unwrap_or_else(|| sew_map(r, 40, 40));
     let feasible: Vec<_> = map
         .points
