@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Peer benchmark of a rigid platform: the vertical KNTU platform in MuJoCo against taut's body world.
 
-Builds a MuJoCo model FROM THE ROBOT FILE (`robot/tests/robots/kntu_planar_4cable_vertical.toml`):
+Builds a MuJoCo model FROM THE ROBOT FILE (`assets/robots/kntu_planar_4cable_vertical.toml`):
 
 * the vertical plane X-Y of the robot file is MuJoCo's x-z plane (z up), gravity `-g z`;
 * a free planar body: slide x, slide z (taut's Y), hinge about -y (so a positive angle turns +x
@@ -47,7 +47,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from peer_mujoco import import_mujoco, machine  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
-ROBOT = REPO / "robot/tests/robots/kntu_planar_4cable_vertical.toml"
+ROBOT = REPO / "assets/robots/kntu_planar_4cable_vertical.toml"
 # agreement required before the timing is reported
 TRAJECTORY_TOLERANCE = 0.02  # of the oscillation's amplitude, per coordinate
 PERIOD_TOLERANCE = 0.01  # relative

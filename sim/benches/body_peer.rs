@@ -1,5 +1,5 @@
 //! taut's side of the MuJoCo peer for a rigid platform (`bench/peer_mujoco_body.py`): the
-//! vertical KNTU platform (`robot/tests/robots/kntu_planar_4cable_vertical.toml`) on its elastic
+//! vertical KNTU platform (`assets/robots/kntu_planar_4cable_vertical.toml`) on its elastic
 //! cables, drives locked, cable damping off.
 //!
 //! Prints one JSON object: the static pose `q0`, the tensions and free lengths taut starts it
@@ -19,7 +19,7 @@ use taut_planner::path_spec::PathSpec;
 use taut_planner::pose_path::{Orientation, PosePath};
 use taut_sim::prelude::*;
 
-const ROBOT: &str = "robot/tests/robots/kntu_planar_4cable_vertical.toml";
+const ROBOT: &str = "assets/robots/kntu_planar_4cable_vertical.toml";
 const STEPS: usize = 20_000;
 
 fn list(v: impl IntoIterator<Item = f64>) -> String {

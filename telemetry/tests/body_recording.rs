@@ -39,8 +39,8 @@ impl Recorder for Poses<'_> {
 
 #[test]
 fn a_body_recording_draws_the_outline_at_the_pose() {
-    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../robot/tests/robots/kntu_planar_4cable_vertical.toml");
+    let file =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/kntu_planar_4cable_vertical.toml");
     let robot = Robot::load(&file).unwrap();
     let rho = gyration_radius_m(&robot.body().unwrap());
     let path = PosePath::new(
