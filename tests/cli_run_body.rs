@@ -109,7 +109,16 @@ fn the_point_controllers_terms_are_refused_for_a_body_naming_the_key() {
         "controller.delay_compensation_s=0.001",
         "controller.stretch_damping_ns_per_m=10.0",
     ] {
-        let out = run_within(taut().arg("run").arg(&file).args(["--set", key]), LIMIT);
+        // integral action is a key of the computed-torque structure (a body's law)
+        let out = run_within(
+            taut().arg("run").arg(&file).args([
+                "--set",
+                "controller.structure=computed_torque",
+                "--set",
+                key,
+            ]),
+            LIMIT,
+        );
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{key}: {err}");
         let name = key.split('=').next().unwrap();

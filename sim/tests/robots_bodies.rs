@@ -43,8 +43,21 @@ fn every_body_file_is_a_body_test_robot_and_the_point_files_are_the_point_matrix
 #[test]
 fn the_point_only_keys_are_refused_for_every_body_naming_the_key() {
     let why = "the rigid-body controller has no such term";
-    let settings: [(&str, Setter, &str); 5] = [
-        ("controller.ki_per_s3", |t| t.controller.ki_per_s3 = 1.0, why),
+    let settings: [(&str, Setter, &str); 6] = [
+        (
+            "controller.ki_per_s3",
+            |t| {
+                // a key of the computed-torque structure, the one a body's gains are set with
+                t.controller.structure = ControlStructure::ComputedTorque;
+                t.controller.ki_per_s3 = 1.0
+            },
+            why,
+        ),
+        (
+            "controller.cascade_proportional_gain",
+            |t| t.controller.cascade_proportional_gain = 1.0,
+            "controlled by computed torque in pose space",
+        ),
         (
             "controller.delay_compensation_s",
             |t| t.controller.delay_compensation_s = 1e-3,
