@@ -103,22 +103,23 @@ fn a_body_run_has_the_keys_of_a_point_run() {
 
 #[test]
 fn the_point_controllers_terms_are_refused_for_a_body_naming_the_key() {
-    let file = root().join("scenarios/kntu_vertical_line.toml");
+    // integral action is a key of the computed-torque structure (a body's law): the scenario
+    // chooses that structure, beside the library's robot file
+    let d = tmpdir("run-body", "point-terms");
+    let text = std::fs::read_to_string(root().join("scenarios/kntu_vertical_line.toml")).unwrap();
+    let robot = root().join("assets/robots/kntu_planar_4cable_vertical.toml");
+    let text = text.replace(
+        "../assets/robots/kntu_planar_4cable_vertical.toml",
+        &robot.display().to_string(),
+    ) + "\n[controller]\nstructure = \"computed_torque\"\n";
+    let file = d.join("kntu_vertical_line.toml");
+    std::fs::write(&file, text).unwrap();
     for key in [
         "controller.ki_per_s3=1.0",
         "controller.delay_compensation_s=0.001",
         "controller.stretch_damping_ns_per_m=10.0",
     ] {
-        // integral action is a key of the computed-torque structure (a body's law)
-        let out = run_within(
-            taut().arg("run").arg(&file).args([
-                "--set",
-                "controller.structure=computed_torque",
-                "--set",
-                key,
-            ]),
-            LIMIT,
-        );
+        let out = run_within(taut().arg("run").arg(&file).args(["--set", key]), LIMIT);
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{key}: {err}");
         let name = key.split('=').next().unwrap();
@@ -128,4 +129,5 @@ fn the_point_controllers_terms_are_refused_for_a_body_naming_the_key() {
         );
         assert!(!err.contains("panicked"), "{err}");
     }
+    let _ = std::fs::remove_dir_all(&d);
 }
