@@ -126,6 +126,11 @@ impl ChainParams {
         self.links.len()
     }
 
+    /// The degrees of freedom: the `n` joint angles, plus the orientation of a pivoted body.
+    pub fn freedom(&self) -> usize {
+        self.links.len() + usize::from(matches!(self.payload, ChainPayload::PivotBody(_)))
+    }
+
     /// Every value that breaks a physical constraint, for a chain carried by `cables` cables
     /// (keys under `chain.`).
     pub fn problems(&self, cables: usize) -> Vec<FieldError> {

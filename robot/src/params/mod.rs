@@ -80,6 +80,11 @@ pub struct RobotParams {
     /// The passive two-link arm carrying the payload, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<ArmParams>,
+    /// The passive serial chain of 1-3 links carrying the payload, if any (`[chain]`): its links,
+    /// base joint and how the payload sits at its end, with the payload's own values taken from
+    /// `[payload]` and each cable's `attachment_body_m` (built once, when the file is read).
+    #[serde(skip)]
+    pub chain: Option<crate::chain::ChainParams>,
     /// The payload: a point, or a rigid body (`kind = "body"`).
     pub payload: PayloadParams,
     /// The admissible tensions (docs/model.md eq. 5), the same for every cable.
@@ -177,8 +182,12 @@ impl RobotParams {
     }
 
     /// The degrees of freedom of the payload the cables must control: 2 (a point in the plane,
-    /// free or carried by the passive arm) or 3 (a rigid body: position and orientation).
+    /// free or carried by the passive arm), 3 (a rigid body: position and orientation) or, with a
+    /// `[chain]`, the chain's (its joint angles and a pivoted body's orientation).
     pub fn dof(&self) -> usize {
+        if let Some(chain) = &self.chain {
+            return chain.freedom();
+        }
         match self.payload.kind() {
             PayloadKind::Point => 2,
             PayloadKind::Body => 3,

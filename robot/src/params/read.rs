@@ -181,6 +181,7 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes, Vec<S
         gravity_mps2: gravity,
         base,
         arm,
+        chain: None,
         payload,
         limits,
         cables: list,
