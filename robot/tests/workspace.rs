@@ -5,7 +5,7 @@
 mod common_point_mass;
 use common_point_mass::*;
 use nalgebra::{DMatrix, DVector, Vector2};
-use taut_robot::sew::SewClass;
+use taut_robot::sew::{sew_map, SewClass};
 use taut_robot::Robot;
 
 #[test]
@@ -19,7 +19,7 @@ fn two_cable_static_workspace_is_below_and_between_the_exits_up_to_the_overload_
     r.params.cables[1].exit_point_m = [0.35, 0.3];
     r.params.limits = taut_robot::TensionBounds::new(0.0, 60.0).unwrap();
     let mg = r.params.payload.mass_kg * r.params.gravity_mps2.magnitude();
-    let map = r.static_workspace(41, 45);
+    let map = sew_map(&r, 41, 45);
     let (a1, a2) = (Vector2::new(-0.3, 0.2), Vector2::new(0.35, 0.3));
     let mut counts = [0usize; 3];
     for p in &map.points {
@@ -94,7 +94,7 @@ fn static_workspace_points_by_hand() {
     let (c, t4) = r4.classify_static_point(Vector2::zeros());
     assert_eq!(c, SewClass::Feasible);
     assert_eq!(t4.len(), 4);
-    assert!(r4.static_workspace(20, 20).fraction() > 0.9);
+    assert!(sew_map(&r4, 20, 20).fraction() > 0.9);
 }
 
 #[test]
@@ -102,7 +102,7 @@ fn static_workspace_classes_agree_with_the_distribution_with_and_without_the_upp
     // second formulation of the overload / slack split: the exact distribution with t_max raised
     // to 1e7 N (instead of the cone test the map uses)
     for r in robots() {
-        let map = r.static_workspace(25, 25);
+        let map = sew_map(&r, 25, 25);
         let b = r.params.limits;
         let w = r.payload_wrench(Vector2::zeros());
         let mut seen = std::collections::BTreeSet::new();

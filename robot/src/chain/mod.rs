@@ -101,6 +101,18 @@ pub(crate) fn rot(angle: f64, v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
+impl crate::model::Robot {
+    /// The passive chain carrying the payload, if the robot has one (`[chain]`), built on the
+    /// robot's gravity and cable exits. Its parameters were checked when the file was read, so
+    /// an error here means parameters assembled in code that no file would pass.
+    pub fn chain(&self) -> Option<Result<Chain, ChainError>> {
+        self.params.chain.as_ref().map(|c| {
+            let exits = (0..self.cable_count()).map(|i| self.exit_point(i)).collect();
+            Chain::new(c.clone(), self.gravity(), exits)
+        })
+    }
+}
+
 impl Chain {
     /// Validate the parameters for `exits.len()` cables, build the chain and check that its cables
     /// determine its motion ([`Chain::determinacy`] at [`Chain::reference_configuration`], and

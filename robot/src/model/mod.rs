@@ -211,16 +211,6 @@ impl Robot {
         })
     }
 
-    /// The passive chain carrying the payload, if the robot has one (`[chain]`), built on the
-    /// robot's gravity and cable exits. Its parameters were checked when the file was read, so
-    /// an error here means parameters assembled in code that no file would pass.
-    pub fn chain(&self) -> Option<std::result::Result<crate::chain::Chain, crate::chain::ChainError>> {
-        self.params.chain.as_ref().map(|c| {
-            let exits = (0..self.cable_count()).map(|i| self.exit_point(i)).collect();
-            crate::chain::Chain::new(c.clone(), self.gravity(), exits)
-        })
-    }
-
     /// Cable exit point `A_i`, m.
     pub fn exit_point(&self, i: usize) -> Vector2<f64> {
         Vector2::from(self.params.cables[i].exit_point_m)
@@ -407,10 +397,5 @@ impl Robot {
     /// an arm; with one, [`DynamicTerms::required_wrench`] adds the arm's share).
     pub fn payload_wrench(&self, xdd: Vector2<f64>) -> Vector2<f64> {
         self.params.payload.mass_kg * (xdd - self.gravity())
-    }
-
-    /// The static equilibrium workspace on an `nx` x `ny` grid ([`crate::sew::sew_map`]).
-    pub fn static_workspace(&self, nx: usize, ny: usize) -> crate::sew::SewMap {
-        crate::sew::sew_map(self, nx, ny)
     }
 }
