@@ -11,8 +11,13 @@
 //! its line phase drawn from the seed by [`crate::encoder::encoder_phases`]): the reading is
 //! `edge.read(q + res n)`, off by up to one count and biased by the phase.
 //!
+//! A passive chain's joint encoders (on the links whose `encoder_counts_per_rev` is set) are
+//! absolute, as the model reads them ([`taut_robot::Chain::encoder_counts`]): the count
+//! `floor(a / res + n)` of the joint's angle `a` (the first link's from +X, every other link's
+//! relative to the link before), `n ~ N(0, sigma^2)` with `sigma = link_noise_counts`.
+//!
 //! Order of the noise draws and of the line phases: `phi1`, `phi2r` (with an arm), then the motor
-//! encoders in cable order.
+//! encoders in cable order, then a chain's joint encoders from the base.
 
 use crate::config::{Quantise, SensorConfig};
 use crate::encoder::{encoder_phases, EdgeEncoder};
@@ -38,6 +43,9 @@ pub struct Measurement {
     pub link: Option<LinkReading>,
     /// `beta_i`, rad, one per cable.
     pub pulley_angle_rad: Vec<f64>,
+    /// A chain's joint encoder counts, one per link (`None`: that joint has no encoder; empty
+    /// without a chain).
+    pub joint_counts: Vec<Option<i64>>,
 }
 
 impl Measurement {
@@ -49,6 +57,7 @@ impl Measurement {
                 phi2r_rad: a.phi2r_rad,
             }),
             pulley_angle_rad: s.pulley_angle_rad.clone(),
+            joint_counts: Vec::new(),
         }
     }
 }
@@ -77,6 +86,8 @@ pub struct Sensors {
     /// `phi1`, `phi2r`.
     link: Option<[Encoder; 2]>,
     motors: Vec<Encoder>,
+    /// A chain's joint encoders' resolutions, rad (`None`: no encoder on that joint).
+    joints: Vec<Option<f64>>,
     link_noise: f64,
     motor_noise: f64,
     quantise: Quantise,
@@ -108,9 +119,16 @@ impl Sensors {
                 )
             })
             .collect();
+        let joints = p.chain.as_ref().map_or(Vec::new(), |c| {
+            c.links
+                .iter()
+                .map(|l| l.encoder_counts_per_rev.map(|n| TAU / n as f64))
+                .collect()
+        });
         Sensors {
             link,
             motors,
+            joints,
             link_noise: cfg.link_noise_counts,
             motor_noise: cfg.motor_noise_counts,
             quantise: cfg.quantise,
@@ -151,6 +169,20 @@ impl Sensors {
         out.pulley_angle_rad.resize(self.motors.len(), 0.0);
         for (i, e) in self.motors.iter().enumerate() {
             out.pulley_angle_rad[i] = Self::quantise(&mut self.rng, q, e, s.pulley_angle_rad[i], mn);
+        }
+        out.joint_counts.clear();
+        if let Some(c) = &s.chain {
+            for (k, res) in self.joints.iter().enumerate() {
+                out.joint_counts.push(res.map(|res| {
+                    let a = if k == 0 {
+                        c.q_rad[0]
+                    } else {
+                        c.q_rad[k] - c.q_rad[k - 1]
+                    };
+                    let noise = if ln > 0.0 { ln * self.rng.normal() } else { 0.0 };
+                    (a / res + noise).floor() as i64
+                }));
+            }
         }
     }
 

@@ -43,7 +43,12 @@ pub fn check_for_robot(cfg: &RunConfig, robot: &Robot) -> Result<(), SimError> {
             why("there are no link encoders to fuse the motor encoders with"),
         ));
     }
-    if s.link_noise_counts != SensorConfig::default().link_noise_counts {
+    let joint_encoders = robot
+        .params
+        .chain
+        .as_ref()
+        .is_some_and(|c| c.links.iter().any(|l| l.encoder_counts_per_rev.is_some()));
+    if s.link_noise_counts != SensorConfig::default().link_noise_counts && !joint_encoders {
         return Err(SimError::config(
             "sensors.link_noise_counts",
             s.link_noise_counts,

@@ -163,6 +163,9 @@ impl World {
     /// else the payload point, m.
     #[inline]
     pub(super) fn attachment_point(&self, i: usize) -> Vector2<f64> {
+        if let Some(p) = self.chain_attachment(i) {
+            return p;
+        }
         match (&self.carrier, self.state.body) {
             (Carrier::Body(b), Some(st)) => self.state.x_m + rotation(st.phi_rad) * b.attachment_m[i],
             _ => self.state.x_m,

@@ -2,6 +2,7 @@
 //! and multibody joints, or one free body), the pulleys, their degrees of freedom.
 
 use super::body::BodyPayload;
+use super::chain::insert_chain;
 use super::rotor::{Pulley, Rotor};
 use super::{ArmBodies, Carrier, Dof, Drive, Stepper, TrueState, World};
 use crate::cable::{Cable, CableReading};
@@ -106,7 +107,7 @@ impl Engine {
         );
     }
 
-    fn dof(&self, h: RigidBodyHandle) -> Result<Dof, SimError> {
+    pub(crate) fn dof(&self, h: RigidBodyHandle) -> Result<Dof, SimError> {
         let id = *self
             .multibody_joints
             .rigid_body_link(h)
@@ -149,19 +150,19 @@ pub fn link2_mass_properties(a: &ArmParams, payload_kg: f64) -> (f64, f64, f64) 
 /// Nominal translational mass of a pulley body, kg (it sits on a fixed axis: irrelevant to the dynamics).
 const PULLEY_BODY_MASS_KG: f64 = 1.0;
 
-fn dynamic_body(com: Vector, mass: f64, inertia: f64) -> RigidBodyBuilder {
+pub(super) fn dynamic_body(com: Vector, mass: f64, inertia: f64) -> RigidBodyBuilder {
     RigidBodyBuilder::dynamic()
         .additional_mass_properties(MassProperties::new(com, mass, inertia))
         .can_sleep(false)
 }
 
-fn revolute(anchor1: Vector) -> RevoluteJointBuilder {
+pub(super) fn revolute(anchor1: Vector) -> RevoluteJointBuilder {
     RevoluteJointBuilder::new()
         .local_anchor1(anchor1)
         .local_anchor2(Vector::ZERO)
 }
 
-fn world_err(what: &str) -> SimError {
+pub(super) fn world_err(what: &str) -> SimError {
     SimError::World(what.to_string())
 }
 
@@ -221,11 +222,12 @@ impl World {
         let p = &robot.params;
         let mut engine = Engine::new(sim, robot.gravity());
         let e = &mut engine;
-        // the ground: the arm's base joint O (the origin without an arm)
-        let origin = p
-            .arm
-            .as_ref()
-            .map_or(Vector2::zeros(), |a| Vector2::from(a.base_joint_m));
+        // the ground: the arm's or the chain's base joint O (the origin without either)
+        let origin = match (&p.arm, &p.chain) {
+            (Some(a), _) => Vector2::from(a.base_joint_m),
+            (None, Some(c)) => Vector2::from(c.base_joint_m),
+            (None, None) => Vector2::zeros(),
+        };
         let ground = e
             .bodies
             .insert(RigidBodyBuilder::fixed().translation(to_rapier(origin)));
@@ -234,9 +236,18 @@ impl World {
             Some(a) => Some((a, insert_arm(e, robot, a, ground, folded)?)),
             None => None,
         };
+        let chain = match (&arm, &p.chain) {
+            (None, Some(c)) => {
+                if let Some(Err(err)) = robot.chain() {
+                    return Err(SimError::World(err.to_string()));
+                }
+                Some(insert_chain(e, c, ground, p.cables.len())?)
+            }
+            _ => None,
+        };
         let m = p.payload.mass_kg;
         let rigid = p.payload.body.as_ref();
-        let free = arm.is_none().then(|| match rigid {
+        let free = (arm.is_none() && chain.is_none()).then(|| match rigid {
             // the body frame's origin is the rapier body's, the centre of mass offset from it
             Some(b) => e.bodies.insert(dynamic_body(
                 Vector::new(b.com_body_m[0], b.com_body_m[1]),
@@ -282,6 +293,7 @@ impl World {
         let roots = arm
             .iter()
             .map(|(_, h)| h.0)
+            .chain(chain.as_ref().map(|c| c.root()))
             .chain(pulley_bodies.iter().flatten().copied());
         for h in roots {
             if let Some(id) = e.multibody_joints.rigid_body_link(h) {
@@ -310,6 +322,9 @@ impl World {
             Stepper::Pipeline
         };
         let carrier = match (arm, free) {
+            (None, None) if chain.is_some() => {
+                Carrier::Chain(chain.ok_or_else(|| world_err("chain"))?.into_bodies(e)?)
+            }
             (Some((a, (link1, link2, disk, c2, disk_inertia))), _) => Carrier::Arm(ArmBodies {
                 base: Vector2::from(a.base_joint_m),
                 z1: a.link1_length_m,

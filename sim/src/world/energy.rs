@@ -27,6 +27,7 @@ impl World {
                 let c = to_na(rb.center_of_mass());
                 parts.push((*h, rb.angvel(), c, to_na(rb.linvel())));
             }
+            Carrier::Chain(_) => parts.extend(self.chain_energy_parts()),
             Carrier::Arm(arm) => {
                 let w1 = self.coord(arm.dofs[0]).1;
                 let w2 = w1 + self.coord(arm.dofs[1]).1;
@@ -84,6 +85,7 @@ impl World {
         let b = &self.engine.bodies;
         match &self.carrier {
             Carrier::Free(h) | Carrier::Body(BodyPayload { handle: h, .. }) => to_na(b[*h].translation()),
+            Carrier::Chain(_) => self.state.x_m,
             Carrier::Arm(arm) => match arm.disk {
                 Some((disk, _)) => to_na(b[disk].translation()),
                 None => to_na(*b[arm.link2].position() * Vector::new(arm.z2, 0.0)),
@@ -96,7 +98,7 @@ impl World {
     pub fn link_body_angles_rad(&self) -> Option<[f64; 2]> {
         let b = &self.engine.bodies;
         match &self.carrier {
-            Carrier::Free(_) | Carrier::Body(_) => None,
+            Carrier::Free(_) | Carrier::Body(_) | Carrier::Chain(_) => None,
             Carrier::Arm(arm) => Some([b[arm.link1].rotation().angle(), b[arm.link2].rotation().angle()]),
         }
     }

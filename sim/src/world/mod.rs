@@ -18,6 +18,10 @@
 //! * A rigid-body payload ([`taut_robot::Body`]): one dynamic body with the payload's mass, its
 //!   inertia about the centre of mass and the centre of mass offset, each cable pulling at its
 //!   attachment point (a force and a moment, `world/body.rs`).
+//! * A passive chain ([`taut_robot::Chain`]): links 1..n on multibody revolute joints, the
+//!   payload pivoting at the end (a point folded into the last link, or a body on one more
+//!   revolute joint) or welded (folded into the last link), each cable pulling at its attachment
+//!   on the body it belongs to (`world/chain.rs`).
 //! * Pulleys: inertias `J_i` turning about a fixed axis (see
 //!   [`PulleyLayout`](crate::config::PulleyLayout): Locked, 1-dof rotors integrated here exactly
 //!   as rapier integrates a body with locked translations, or rapier bodies on multibody revolute
@@ -36,6 +40,7 @@
 
 mod body;
 pub(crate) mod build;
+mod chain;
 mod direct;
 mod energy;
 mod pose;
@@ -43,6 +48,7 @@ mod rotor;
 
 pub use body::BodyState;
 pub use build::{link1_mass_properties, link2_mass_properties};
+pub use chain::{fold_mass, ChainState};
 pub use direct::Stepper;
 
 use crate::cable::{Cable, CableReading};
@@ -73,8 +79,10 @@ pub struct TrueState {
     pub time_s: f64,
     /// The arm's joints (`None`: the robot has no arm).
     pub arm: Option<ArmState>,
-    /// A rigid-body payload's orientation (`None`: a point payload).
+    /// A rigid-body payload's orientation (`None`: a point payload), a chain's body's included.
     pub body: Option<BodyState>,
+    /// A passive chain's coordinates (`None`: the robot has no chain).
+    pub chain: Option<ChainState>,
     /// Payload P (a rigid body's origin), m, and its velocity, m/s (from the joint coordinates
     /// and generalized velocities with an arm, from the payload body without).
     pub x_m: Vector2<f64>,
@@ -97,7 +105,12 @@ impl TrueState {
         let body = self
             .body
             .is_none_or(|b| b.phi_rad.is_finite() && b.phid_radps.is_finite());
+        let chain = self
+            .chain
+            .as_ref()
+            .is_none_or(|c| c.q_rad.iter().chain(&c.qd_radps).all(|v| v.is_finite()));
         arm && body
+            && chain
             && self.x_m.iter().chain(&self.xd_mps).all(|v| v.is_finite())
             && self
                 .pulley_angle_rad
@@ -155,6 +168,8 @@ pub(crate) enum Carrier {
     Free(RigidBodyHandle),
     /// A rigid-body payload: one free dynamic body, the cables at its attachments.
     Body(BodyPayload),
+    /// A passive chain: its links (and a pivoted body) on multibody joints.
+    Chain(chain::ChainBodies),
 }
 
 /// The testbed world. Build it with [`World::new`], place it with [`World::start_at_rest`],
@@ -283,6 +298,8 @@ impl World {
         assert_eq!(motor_torque_nm.len(), m, "one motor torque per cable");
         if self.has_body() {
             self.apply_body_cable_wrench();
+        } else if self.has_chain() {
+            self.apply_chain_cable_forces();
         } else {
             let mut force = Vector2::zeros();
             if self.cables.is_some() {
@@ -368,6 +385,7 @@ impl World {
         let body = match &self.carrier {
             Carrier::Free(h) => *h,
             Carrier::Body(b) => b.handle,
+            Carrier::Chain(_) => return,
             Carrier::Arm(arm) => match arm.disk {
                 Some((disk, _)) => disk,
                 None => {

@@ -24,6 +24,10 @@ impl World {
         if self.has_body() {
             return self.start_pose_at_rest(Vector3::new(x0.x, x0.y, 0.0));
         }
+        if self.has_chain() {
+            let q0 = self.chain_configuration(x0)?;
+            return self.start_chain_at_rest(&q0);
+        }
         let m = self.cable_count();
         let t0 = if let Some(cables) = &self.cables {
             let t = static_tensions(&self.robot, x0)?;
@@ -70,6 +74,20 @@ impl World {
     /// ([`World::set_pose`]). An error where the arm cannot reach `x_m` or is singular.
     pub fn set_payload(&mut self, x_m: Vector2<f64>, xd_mps: Vector2<f64>) -> Result<(), SimError> {
         match &self.carrier {
+            Carrier::Chain(_) => {
+                let q = self.chain_configuration(x_m)?;
+                let chain = self.true_chain()?;
+                let qd = if xd_mps == Vector2::zeros() {
+                    vec![0.0; q.len()]
+                } else {
+                    let dx = ::nalgebra::DVector::from_column_slice(xd_mps.as_slice());
+                    let (dq, _) = chain
+                        .joint_path(&::nalgebra::DVector::from_column_slice(&q), &dx, &dx)
+                        .map_err(|e| SimError::World(e.to_string()))?;
+                    dq.iter().copied().collect()
+                };
+                self.set_chain_state(&q, &qd)
+            }
             Carrier::Body(_) => {
                 let phi = self.state.body.map_or(0.0, |b| b.phi_rad);
                 self.set_pose(
@@ -154,7 +172,7 @@ impl World {
         self.last_cables.clone_from(&self.state.cables);
     }
 
-    fn set_dofs(&mut self, dofs: &[Dof], targets: &[(f64, f64)]) {
+    pub(super) fn set_dofs(&mut self, dofs: &[Dof], targets: &[(f64, f64)]) {
         let e = &mut self.engine;
         for (dof, &(q, qd)) in dofs.iter().zip(targets) {
             let Some(mb) = e.multibody_joints.get_multibody_mut(dof.mb) else {
@@ -183,6 +201,9 @@ impl World {
     /// Read the state from rapier and the rotors, and evaluate every cable there.
     #[inline]
     pub(super) fn refresh(&mut self) {
+        if self.refresh_chain() {
+            return;
+        }
         if let Some((x, xd, body)) = self.read_body() {
             self.read_pulleys();
             let s = &mut self.state;
@@ -195,7 +216,7 @@ impl World {
             return;
         }
         let (x, xd, arm) = match &self.carrier {
-            Carrier::Body(_) => return,
+            Carrier::Body(_) | Carrier::Chain(_) => return,
             Carrier::Free(h) => {
                 let b = &self.engine.bodies[*h];
                 (to_na(b.translation()), to_na(b.linvel()), None)
@@ -241,7 +262,7 @@ impl World {
 impl World {
     /// Every pulley's angle and rate into the state.
     #[inline]
-    fn read_pulleys(&mut self) {
+    pub(super) fn read_pulleys(&mut self) {
         let s = &mut self.state;
         let rows = self
             .pulleys
