@@ -73,6 +73,11 @@ pub struct TickSample {
     pub orientation_rad: Option<f64>,
     pub planned_orientation_rad: Option<f64>,
     pub orientation_error_rad: Option<f64>,
+    /// A passive chain's true coordinates, its planned ones and the errors `planned - true`,
+    /// rad (empty without a chain).
+    pub joint_rad: Vec<f64>,
+    pub planned_joint_rad: Vec<f64>,
+    pub joint_error_rad: Vec<f64>,
 }
 
 impl TickSample {
@@ -168,6 +173,13 @@ motor_encoder1_rad,motor_encoder2_rad,estimated_tension1_n,estimated_tension2_n"
     /// [`MemoryRecorder::csv_header`] with, for a rigid-body payload (`body`), the orientation
     /// columns `orientation_rad,planned_orientation_rad,orientation_error_rad` at the end.
     pub fn csv_header_of(cables: usize, arm: bool, body: bool) -> String {
+        Self::csv_header_with_joints(cables, arm, body, 0)
+    }
+
+    /// [`MemoryRecorder::csv_header_of`] with, for a passive chain of `joints` coordinates, the
+    /// columns `joint{k}_rad`, `planned_joint{k}_rad`, `joint_error{k}_rad` (`k = 1..joints`) at
+    /// the end.
+    pub fn csv_header_with_joints(cables: usize, arm: bool, body: bool, joints: usize) -> String {
         let mut h = String::from(
             "time_s,planned_x_m,planned_y_m,planned_xd_mps,planned_yd_mps,\
 true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_mps,estimated_yd_mps",
@@ -190,17 +202,27 @@ true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_m
         if body {
             h.push_str(BODY_COLUMNS);
         }
+        for prefix in ["joint", "planned_joint", "joint_error"] {
+            for k in 1..=joints {
+                let _ = write!(h, ",{prefix}{k}_rad");
+            }
+        }
         h
     }
 
-    /// Write all samples as CSV (the header of [`MemoryRecorder::csv_header_of`] for the first
-    /// sample's cable count, arm and body, or [`MemoryRecorder::CSV_HEADER`] without samples;
+    /// Write all samples as CSV (the header of [`MemoryRecorder::csv_header_with_joints`] for the
+    /// first sample's cable count, arm, body and chain coordinates, or [`MemoryRecorder::CSV_HEADER`] without samples;
     /// then one row per tick, full f64 precision).
     pub fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        let (m, arm, body) = self.samples.first().map_or((2, true, false), |s| {
-            (s.cable_count(), s.arm.is_some(), s.orientation_rad.is_some())
+        let (m, arm, body, joints) = self.samples.first().map_or((2, true, false, 0), |s| {
+            (
+                s.cable_count(),
+                s.arm.is_some(),
+                s.orientation_rad.is_some(),
+                s.joint_rad.len(),
+            )
         });
-        writeln!(w, "{}", Self::csv_header_of(m, arm, body))?;
+        writeln!(w, "{}", Self::csv_header_with_joints(m, arm, body, joints))?;
         let mut line = String::with_capacity(512);
         for s in &self.samples {
             line.clear();
@@ -258,6 +280,11 @@ true_x_m,true_y_m,true_xd_mps,true_yd_mps,encoder_x_m,encoder_y_m,estimated_xd_m
                 s.orientation_error_rad,
             ) {
                 let _ = write!(line, ",{phi},{planned},{err}");
+            }
+            for group in [&s.joint_rad, &s.planned_joint_rad, &s.joint_error_rad] {
+                for x in group {
+                    let _ = write!(line, ",{x}");
+                }
             }
             writeln!(w, "{line}")?;
         }

@@ -67,6 +67,10 @@ pub struct RunResult {
     pub orientation_error_rms_rad: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time_of_max_orientation_error_s: Option<f64>,
+    /// A passive chain's largest joint error `|q_planned,k(t) - q_k(t)|` over its coordinates
+    /// and the control ticks, rad (absent without a chain).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_error_max_rad: Option<f64>,
 }
 
 impl RunResult {

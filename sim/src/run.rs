@@ -4,7 +4,9 @@
 
 use crate::actuator::{Delay, FirstOrderLag};
 use crate::config::{check_for_robot, RunConfig};
-use crate::controller::{BodyController, ControlOutput, Controller};
+use crate::controller::{
+    chain_model, joint_reference, BodyController, ChainController, ControlOutput, Controller,
+};
 use crate::error::SimError;
 use crate::recorder::{Recorder, TickSample};
 use crate::result::RunResult;
@@ -85,6 +87,18 @@ fn check_plant(plant: &Robot, model: &Robot) -> Result<(), SimError> {
             ),
         ));
     }
+    if plant.params.chain.is_some() != model.params.chain.is_some() {
+        let has = |r: &Robot| if r.params.chain.is_some() { "has" } else { "has no" };
+        return Err(SimError::config(
+            "plant chain",
+            has(plant),
+            format!(
+                "the plant {} [chain] and the controller's model {}: both must, or neither",
+                has(plant),
+                has(model)
+            ),
+        ));
+    }
     if plant.body().is_some() != model.body().is_some() {
         let has = |r: &Robot| {
             if r.body().is_some() {
@@ -110,6 +124,7 @@ fn check_plant(plant: &Robot, model: &Robot) -> Result<(), SimError> {
 enum Control {
     Point(Box<Controller>),
     Body(Box<BodyController>),
+    Chain(Box<ChainController>),
 }
 
 impl Control {
@@ -122,6 +137,7 @@ impl Control {
         match self {
             Control::Point(c) => c.update(time_s, r, m),
             Control::Body(c) => c.update(time_s, r, m),
+            Control::Chain(c) => c.update(time_s, r, m),
         }
     }
 }
@@ -137,7 +153,10 @@ impl Control {
 /// both a rigid-body payload or neither. A rigid body starts at rest at the reference's pose at
 /// `t = 0` ([`World::start_pose_at_rest`]) and is controlled in pose space
 /// ([`BodyController`]); its orientation, reference and error fill the samples' and the result's
-/// orientation fields.
+/// orientation fields. A passive chain starts at rest at its inverse kinematics of the
+/// reference's pose at `t = 0` ([`World::start_chain_at_rest`]) and is controlled in joint space
+/// ([`ChainController`]); its coordinates fill the samples' joint fields and
+/// `joint_error_max_rad`.
 pub fn simulate_plant(
     plant: &Robot,
     model: &Robot,
@@ -152,7 +171,17 @@ pub fn simulate_plant(
     let start = reference.start_m();
     let m = plant.cable_count();
     let mut world = World::new(plant, cfg, true)?;
-    let (mut torque, mut controller) = if plant.body().is_some() {
+    let (mut torque, mut controller) = if plant.params.chain.is_some() {
+        // each side's own inverse kinematics of the reference's start
+        let s0 = reference.reference_at(0.0);
+        let q_plant = joint_reference(&chain_model(plant)?, &s0, 0.0)?[0].clone();
+        let q_model = joint_reference(&chain_model(model)?, &s0, 0.0)?[0].clone();
+        let torque = world.start_chain_at_rest(q_plant.as_slice())?;
+        (
+            torque,
+            Control::Chain(Box::new(ChainController::new(model, cfg, &q_model)?)),
+        )
+    } else if plant.body().is_some() {
         let q0 = reference.reference_at(0.0).pose()[0];
         let torque = world.start_pose_at_rest(q0)?;
         (
@@ -197,6 +226,7 @@ pub fn simulate_plant(
     let mut applied = vec![0.0; m];
     let mut drive = vec![0.0; m];
     let mut sum = vec![0.0; m];
+    let mut joint_max: f64 = 0.0;
     let wall = Instant::now();
 
     for k in 0..=ticks {
@@ -231,6 +261,9 @@ pub fn simulate_plant(
         fill_sample(&mut sample, s, out, &applied, &lag, world.last_friction_nm());
         if let Some(e) = sample.orientation_error_rad {
             st.orientation(s.time_s, e);
+        }
+        for e in &sample.joint_error_rad {
+            joint_max = joint_max.max(e.abs());
         }
         sample.motor_encoder_rad.clone_from(&meas.pulley_angle_rad);
         let estimate = rig.update(&meas.pulley_angle_rad, &applied);
@@ -304,6 +337,7 @@ pub fn simulate_plant(
         orientation_error_max_rad: end.body.map(|_| st.orient_max),
         orientation_error_rms_rad: end.body.map(|_| (st.orient_sq / n).sqrt()),
         time_of_max_orientation_error_s: end.body.map(|_| st.orient_time),
+        joint_error_max_rad: end.chain.as_ref().map(|_| joint_max),
     };
     recorder.finish(&result);
     Ok(result)
@@ -358,4 +392,13 @@ fn fill_sample(
     sample.orientation_rad = body.map(|b| b.0);
     sample.planned_orientation_rad = body.map(|b| b.1);
     sample.orientation_error_rad = body.map(|b| b.1 - b.0);
+    sample.joint_rad.clear();
+    sample.planned_joint_rad.clear();
+    sample.joint_error_rad.clear();
+    if let Some(c) = &s.chain {
+        sample.joint_rad.extend_from_slice(&c.q_rad);
+        sample.planned_joint_rad.extend_from_slice(&out.planned_joint_rad);
+        let errors = out.planned_joint_rad.iter().zip(&c.q_rad).map(|(p, q)| p - q);
+        sample.joint_error_rad.extend(errors);
+    }
 }

@@ -30,7 +30,7 @@
 //! The controller calibrates `l0` like the world: `beta = 0` at the start pose with the static
 //! tensions of its own model.
 
-use super::body_model::{body_tensions, locate_pose, BodyFeedforward};
+use super::body_model::{body_tensions, drive_torques, locate_pose, BodyFeedforward};
 use super::feedforward::DriveModel;
 use super::ControlOutput;
 use crate::cable::Cable;
@@ -71,9 +71,30 @@ pub struct BodyController {
     out: ControlOutput,
 }
 
-/// The point controller's keys the body law does not have, when set.
-fn refuse_point_only(cfg: &ControllerConfig) -> Result<(), SimError> {
-    let why = "the rigid-body controller has no such term; remove the key";
+/// Which law refuses the point controller's keys, in its messages.
+pub(crate) struct Law {
+    /// "the rigid-body controller"
+    pub(crate) controller: &'static str,
+    /// "a rigid body"
+    pub(crate) payload: &'static str,
+    /// "pose"
+    pub(crate) space: &'static str,
+    /// "the body's"
+    pub(crate) owner: &'static str,
+}
+
+/// The rigid body's law.
+const BODY_LAW: Law = Law {
+    controller: "the rigid-body controller",
+    payload: "a rigid body",
+    space: "pose",
+    owner: "the body's",
+};
+
+/// The point controller's keys the pose- or joint-space law does not have, when set.
+pub(crate) fn refuse_point_only(cfg: &ControllerConfig, law: &Law) -> Result<(), SimError> {
+    let why = format!("{} has no such term; remove the key", law.controller);
+    let why = why.as_str();
     if cfg.ki_per_s3 != 0.0 {
         return Err(SimError::config("controller.ki_per_s3", cfg.ki_per_s3, why));
     }
@@ -106,9 +127,12 @@ fn refuse_point_only(cfg: &ControllerConfig) -> Result<(), SimError> {
             return Err(SimError::config(
                 key,
                 v,
-                "a rigid body is controlled by computed torque in pose space (the cascaded \
-                 structure is built for point payloads); remove the key, and tune the body's \
-                 loop with structure = \"computed_torque\" and kp_per_s2, kd_per_s",
+                format!(
+                    "{} is controlled by computed torque in {} space (the cascaded structure is \
+                     built for point payloads); remove the key, and tune {} loop with structure = \
+                     \"computed_torque\" and kp_per_s2, kd_per_s",
+                    law.payload, law.space, law.owner
+                ),
             ));
         }
     }
@@ -127,7 +151,7 @@ impl BodyController {
     /// if given) with the settings of `run`, calibrated at rest at the pose `start`.
     pub fn new(robot: &Robot, run: &RunConfig, start: Vector3<f64>) -> Result<Self, SimError> {
         let (cfg, sim): (&ControllerConfig, _) = (run.controller(), run.sim());
-        refuse_point_only(cfg)?;
+        refuse_point_only(cfg, &BODY_LAW)?;
         let model = match cfg.payload_mass_kg {
             Some(m) => robot.with_payload_mass(m),
             None => robot.clone(),
@@ -289,25 +313,17 @@ impl BodyController {
             *v = v.max(floor);
         }
 
-        let fc = self.cfg.friction_compensation_nm;
-        for i in 0..n {
-            let d = &self.drives[i];
-            let (ff_k, ff_m) = (&self.ff[0], &self.ff[1]);
-            let tension_c = self.out.commanded_tension_n[i];
-            let r = d.cable.radius_m;
-            let beta_r = d.beta_for(ff_k.length_m[i], tension_c);
-            let lead = ff_m.tension_n[i].max(floor) - ff_k.tension_n[i].max(floor);
-            let (betad_f, betadd_f) = (self.betad_f[i], self.betadd_f[i]);
-            let mut u = r * (tension_c + lead)
-                + d.inertia_kgm2 * betadd_f
-                + d.damping_nms * betad_f
-                + self.cfg.pulley_kp_nm_per_rad * (beta_r - m.pulley_angle_rad[i])
-                + self.cfg.pulley_kd_nms_per_rad * (betad_f - self.pulleys[i].rate[0]);
-            if fc > 0.0 && betad_f.abs() > self.cfg.friction_deadband_radps {
-                u += fc.copysign(betad_f);
-            }
-            self.out.torque_nm[i] = u;
-        }
+        drive_torques(
+            &self.cfg,
+            &self.drives,
+            (&self.ff[0].length_m, &self.ff[0].tension_n),
+            &self.ff[1].tension_n,
+            (&self.betad_f, &self.betadd_f),
+            &self.out.commanded_tension_n,
+            &m.pulley_angle_rad,
+            &self.pulleys,
+            &mut self.out.torque_nm,
+        );
         // the acceleration expected over the hold interval, at its middle
         let [_, _, qdd_mid] = self.ff[1].sample.pose();
         let accel = accel + qdd_mid - qdd_d;

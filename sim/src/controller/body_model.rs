@@ -1,12 +1,15 @@
 //! The body controller's model along the plan and from the encoders: tensions for a pose
 //! wrench, the planned tensions, attachment lengths and pulley angles at one time, and the pose
-//! from the motor encoders.
+//! from the motor encoders; the parts the chain controller shares (the lengths the motor
+//! encoders imply, the fallback tensions, the drives' torques).
 
 use super::feedforward::DriveModel;
+use crate::config::ControllerConfig;
 use crate::error::SimError;
-use nalgebra::{DMatrix, DVector, Vector3};
+use crate::observer::Observer;
+use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 use taut_robot::body::{Body, BodyError};
-use taut_robot::{Reference, ReferenceSample};
+use taut_robot::{Reference, ReferenceSample, TensionBounds};
 
 /// Tensions for the wrench `w` at the pose `q`, written to `out`: `W^-1 w` when the cables
 /// equal the freedom (three: unique, unfloored), else the exact distribution within the tension
@@ -43,19 +46,32 @@ pub(crate) fn body_tensions(
             Ok(false)
         }
         Err(_) => {
-            let (lo, hi) = (b.min_n().max(floor), b.max_n());
-            let mid = 0.5 * (b.min_n() + b.max_n());
-            let tm = DVector::from_element(wm.ncols(), mid);
-            let gram: DMatrix<f64> = &wm * wm.transpose();
-            let t = match gram.try_inverse() {
-                Some(inv) => &tm + wm.transpose() * (inv * (target - &wm * &tm)),
-                None => tm,
-            };
-            for (o, v) in out.iter_mut().zip(t.iter()) {
-                *o = v.clamp(lo, hi.max(lo));
-            }
+            least_norm_clamped(&wm, &target, b, floor, out);
             Ok(true)
         }
+    }
+}
+
+/// Where no tensions within the bounds `b` give the generalised force `target` through `wm`:
+/// the minimum-norm `T_mid + W^+ (target - W T_mid)` clamped to `[max(t_min, floor), t_max]`,
+/// written to `out`.
+pub(crate) fn least_norm_clamped(
+    wm: &DMatrix<f64>,
+    target: &DVector<f64>,
+    b: TensionBounds,
+    floor: f64,
+    out: &mut [f64],
+) {
+    let (lo, hi) = (b.min_n().max(floor), b.max_n());
+    let mid = 0.5 * (b.min_n() + b.max_n());
+    let tm = DVector::from_element(wm.ncols(), mid);
+    let gram: DMatrix<f64> = wm * wm.transpose();
+    let t = match gram.try_inverse() {
+        Some(inv) => &tm + wm.transpose() * (inv * (target - wm * &tm)),
+        None => tm,
+    };
+    for (o, v) in out.iter_mut().zip(t.iter()) {
+        *o = v.clamp(lo, hi.max(lo));
     }
 }
 
@@ -114,18 +130,76 @@ pub(crate) fn locate_pose(
     guess: Vector3<f64>,
     lengths: &mut Vec<f64>,
 ) -> Vector3<f64> {
+    encoder_lengths(
+        drives,
+        pulley_angle_rad,
+        stretch_tension_n,
+        |i| body.attachment_world(guess, i),
+        lengths,
+    );
+    body.forward_kinematics(lengths, guess, FK_TOLERANCE_M)
+        .map_or(guess, |s| s.pose)
+}
+
+/// The point-exit cable lengths the motor encoders imply, into `lengths`:
+/// `l_i = l0_i - r_i beta_i - l_route_i + e_i` (stretch `e_i = T_i l_free_i / (E A)` of the
+/// tensions `stretch_tension_n`), less a guide's wrap excess `rho theta + |P - T| - |A - P|` at
+/// the attachment `attachment(i)` of the current estimate.
+pub(crate) fn encoder_lengths(
+    drives: &[DriveModel],
+    pulley_angle_rad: &[f64],
+    stretch_tension_n: &[f64],
+    attachment: impl Fn(usize) -> Vector2<f64>,
+    lengths: &mut Vec<f64>,
+) {
     lengths.clear();
     for (i, d) in drives.iter().enumerate() {
         let c = &d.cable;
         let free = c.rest_length_m - c.radius_m * pulley_angle_rad[i];
         let l = free - c.route_m + stretch_tension_n[i].max(0.0) * free / c.axial_rigidity_n;
         lengths.push(if c.guide.is_some() {
-            let p = body.attachment_world(guess, i);
+            let p = attachment(i);
             l - (c.geometry(p).0 - (c.exit_m - p).norm())
         } else {
             l
         });
     }
-    body.forward_kinematics(lengths, guess, FK_TOLERANCE_M)
-        .map_or(guess, |s| s.pose)
+}
+
+/// The drives' motor torques of the pose- and joint-space laws (`body.rs`, step 3), into `out`:
+/// per drive the pulley-angle target `beta_r` for the commanded tension over the planned length,
+/// `u = r (tau_c + tau_d(t_m) - tau_d(t_k)) + J betadd_f + cv betad_f + K_pb (beta_r - beta) +
+/// K_db (betad_f - betad^)` (tensions floored at `tension_floor_n` in the lead), plus the
+/// nominal friction feed-forward outside its dead band.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn drive_torques(
+    cfg: &ControllerConfig,
+    drives: &[DriveModel],
+    planned: (&[f64], &[f64]),
+    mid_tension_n: &[f64],
+    rates: (&[f64], &[f64]),
+    commanded_n: &[f64],
+    pulley_angle_rad: &[f64],
+    pulleys: &[Observer<1>],
+    out: &mut [f64],
+) {
+    let floor = cfg.tension_floor_n;
+    let fc = cfg.friction_compensation_nm;
+    let (length_m, tension_n) = planned;
+    for (i, d) in drives.iter().enumerate() {
+        let tension_c = commanded_n[i];
+        let r = d.cable.radius_m;
+        let beta_r = d.beta_for(length_m[i], tension_c);
+        let lead = mid_tension_n[i].max(floor) - tension_n[i].max(floor);
+        let (betad_f, betadd_f) = (rates.0[i], rates.1[i]);
+        let mut u = r * (tension_c + lead)
+            + d.inertia_kgm2 * betadd_f
+            + d.damping_nms * betad_f
+            + cfg.pulley_kp_nm_per_rad * (beta_r - pulley_angle_rad[i])
+            + cfg.pulley_kd_nms_per_rad * (betad_f - pulleys[i].rate[0]);
+        if fc > 0.0 && betad_f.abs() > cfg.friction_deadband_radps {
+            u += fc.copysign(betad_f);
+        }
+        out[i] = u;
+    }
 }

@@ -1,7 +1,8 @@
 //! Control of the payload through elastic cables (docs/model.md section 5), one controller for
 //! every point-payload robot, with two structures (`controller.structure`): `cascaded` (the
 //! default: step 2b) and `computed_torque` (the paper's: step 2). Steps 1, 3 and 4 are shared. A
-//! rigid-body payload has the computed-torque law in pose space ([`BodyController`], `body.rs`).
+//! rigid-body payload has the computed-torque law in pose space ([`BodyController`], `body.rs`),
+//! a passive chain the same law in joint space ([`ChainController`], `chain.rs`).
 //!
 //! Every control period `T`, with the encoders read at `t_k`:
 //!
@@ -74,12 +75,14 @@
 mod body;
 mod body_model;
 mod cascade;
+mod chain;
 mod estimate;
 mod feedforward;
 mod setpoints;
 
 pub use crate::locate::{multilaterate, trilaterate};
 pub use body::{BodyController, OrientationEstimate};
+pub use chain::{chain_model, joint_reference, ChainController};
 pub use setpoints::ActuatorSetpoints;
 
 use crate::cable::Cable;
@@ -117,6 +120,10 @@ pub struct ControlOutput {
     pub distribution_failed: bool,
     /// A rigid-body payload's orientation as the controller saw it (`None`: a point payload).
     pub orientation: Option<OrientationEstimate>,
+    /// A passive chain's planned coordinates `q_d` and the observer's `q^`, rad (empty without
+    /// a chain).
+    pub planned_joint_rad: Vec<f64>,
+    pub estimated_joint_rad: Vec<f64>,
 }
 
 /// The controller (either structure) with its observers.

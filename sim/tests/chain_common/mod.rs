@@ -143,6 +143,16 @@ pub fn two_link_pivot_body() -> ChainRobot {
     }
 }
 
+/// The robot with the joint encoders taken off its links (located from the motor encoders).
+pub fn without_joint_encoders(mut r: ChainRobot) -> ChainRobot {
+    if let Some(c) = r.robot.params.chain.as_mut() {
+        for l in &mut c.links {
+            l.encoder_counts_per_rev = None;
+        }
+    }
+    r
+}
+
 /// Every chain test robot.
 pub fn robots() -> Vec<ChainRobot> {
     vec![two_link_point(), three_link_welded(), two_link_pivot_body()]
