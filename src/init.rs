@@ -266,6 +266,8 @@ friction_compensation_nm = {friction:?}  # N m, the robot file's drive friction 
 /// A scenario file at `file` for the robot file `robot_path`: its text, planned once to be sure.
 pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
     let robot = Robot::load(robot_path)?;
+    crate::scenario_chain::refuse_chain(&robot, "--robot", &robot_path.display().to_string())
+        .map_err(|e| anyhow::anyhow!("{}: {e}", robot_path.display()))?;
     let folder = match file.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

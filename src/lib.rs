@@ -24,6 +24,7 @@ pub mod run;
 pub mod run_body;
 pub mod scenario;
 pub mod scenario_body;
+pub mod scenario_chain;
 pub mod scenario_file;
 pub mod sew;
 pub mod sew_body;

@@ -168,6 +168,8 @@ impl Scenario {
         if let Some(p) = &plant_robot {
             check_plant_matches(&robot, p, spec.plant_robot.as_deref().unwrap_or("")).map_err(field)?;
         }
+        crate::scenario_chain::refuse_chain(&robot, "robot", &format!("\"{}\"", spec.robot))
+            .map_err(field)?;
         let params = spec.overrides.apply(&robot.params).map_err(field)?;
         let bounds = spec.limits.bounds(params.limits).map_err(field)?;
         let plant_params = match &plant_robot {

@@ -403,3 +403,23 @@ fn documented_cable_keys_are_the_robot_file_keys() {
         .collect();
     assert_eq!(keys, taut_robot::RobotParams::cable_keys());
 }
+
+/// The keys of a documented robot-file table (under `heading`), in order.
+fn robot_table_keys(heading: &str) -> Vec<String> {
+    let doc = doc();
+    let start = doc.find(heading).unwrap_or_else(|| panic!("a {heading} heading"));
+    let body = &doc[start + heading.len()..];
+    let body = &body[..body.find("\n#").unwrap_or(body.len())];
+    body.lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| l[3..].split('`').next().unwrap().to_string())
+        .collect()
+}
+
+/// The `[chain]` and `[[chain.links]]` tables list exactly the keys the reader takes, in order.
+#[test]
+fn documented_chain_keys_are_the_robot_file_keys() {
+    let (chain, link) = taut_robot::RobotParams::chain_keys();
+    assert_eq!(robot_table_keys("## `[chain]`"), chain);
+    assert_eq!(robot_table_keys("## `[[chain.links]]`"), link);
+}

@@ -220,6 +220,7 @@ impl RobotParams {
                 }
             }
         }
+        p.chain = p.chain.as_ref().map(|c| c.with_payload_of(&p));
         p.check().map_err(|e| rename(e, &set_keys))?;
         Ok(p)
     }

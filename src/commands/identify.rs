@@ -47,6 +47,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let robot_text = crate::input::read_text(&a.robot, crate::input::MAX_TEXT_BYTES)
         .map_err(|e| anyhow!("{}: cannot read: {e}", a.robot.display()))?;
     let robot = Robot::from_toml_str(&robot_text, &a.robot.display().to_string())?;
+    crate::scenario_chain::refuse_chain(&robot, "--robot", &a.robot.display().to_string())
+        .map_err(|e| anyhow!("{}: {e}", a.robot.display()))?;
     let log_text = crate::input::read_text(&a.log, MAX_LOG_BYTES)
         .map_err(|e| anyhow!("{}: cannot read: {e}", a.log.display()))?;
     let m = robot.cable_count();

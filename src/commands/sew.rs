@@ -80,6 +80,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
         Robot::from_toml_str(&text, &a.file.display().to_string())?
     };
     let name = robot.params.name.clone();
+    crate::scenario_chain::refuse_chain(&robot, "robot", &a.file.display().to_string())
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
     if robot.body().is_none() {
         let flag = if a.orientation_rad.is_some() {
             Some("--orientation-rad")

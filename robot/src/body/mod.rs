@@ -107,8 +107,12 @@ pub struct Body<'a> {
 }
 
 impl Robot {
-    /// The rigid-body payload, if the robot carries one.
+    /// The free rigid-body payload, if the robot carries one (a body on a `[chain]` is the
+    /// chain's: [`Robot::chain`]).
     pub fn body(&self) -> Option<Body<'_>> {
+        if self.params.chain.is_some() {
+            return None;
+        }
         self.params.payload.body.as_ref().map(|params| Body {
             robot: &self.params,
             params,

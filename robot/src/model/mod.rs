@@ -180,6 +180,7 @@ impl Robot {
     pub fn with_payload_mass(&self, mass_kg: f64) -> Self {
         let mut params = self.params.clone();
         params.payload.mass_kg = mass_kg;
+        params.chain = params.chain.as_ref().map(|c| c.with_payload_of(&params));
         Robot { params }
     }
 

@@ -6,12 +6,14 @@
 
 mod arm;
 mod cable;
+mod chain;
 mod keys;
 mod payload;
 mod read;
 
 pub use arm::{ArmParams, ElbowBranch};
 pub use cable::CableParams;
+pub use chain::joint_word;
 pub use payload::{BodyParams, PayloadKind, PayloadParams, RawPayload, BODY_MAX_CABLES, OUTLINE_MAX_POINTS};
 
 use crate::bounds::TensionBounds;
@@ -83,7 +85,11 @@ pub struct RobotParams {
     /// The passive serial chain of 1-3 links carrying the payload, if any (`[chain]`): its links,
     /// base joint and how the payload sits at its end, with the payload's own values taken from
     /// `[payload]` and each cable's `attachment_body_m` (built once, when the file is read).
-    #[serde(skip)]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "chain::serialize"
+    )]
     pub chain: Option<crate::chain::ChainParams>,
     /// The payload: a point, or a rigid body (`kind = "body"`).
     pub payload: PayloadParams,
@@ -181,6 +187,12 @@ impl RobotParams {
         read::cable_keys()
     }
 
+    /// The keys of a `[chain]` table and of one `[[chain.links]]` table, in the order of the file
+    /// format.
+    pub fn chain_keys() -> (Vec<&'static str>, Vec<&'static str>) {
+        chain::chain_keys()
+    }
+
     /// The degrees of freedom of the payload the cables must control: 2 (a point in the plane,
     /// free or carried by the passive arm), 3 (a rigid body: position and orientation) or, with a
     /// `[chain]`, the chain's (its joint angles and a pivoted body's orientation).
@@ -224,6 +236,9 @@ impl RobotParams {
         if let Some(arm) = &self.arm {
             arm.problems(&self.base, base_ok, &mut out);
         }
+        if let Some(c) = &self.chain {
+            chain::problems(self, c, base_ok, &mut out);
+        }
         for r in [
             FieldError::positive("payload.mass_kg", self.payload.mass_kg),
             FieldError::positive("payload.disk_radius_m", self.payload.disk_radius_m),
@@ -234,16 +249,39 @@ impl RobotParams {
             out.extend(FieldError::positive("payload.inertia_kgm2", body.inertia_kgm2).err());
             out.extend(finite_point("payload.com_body_m", body.com_body_m).err());
         }
-        out.extend(payload::check_attachments(&self.payload, self.arm.is_some(), &self.cables).err());
+        out.extend(
+            payload::check_attachments(
+                &self.payload,
+                self.arm.is_some(),
+                self.chain.is_some(),
+                &self.cables,
+            )
+            .err(),
+        );
         let n = self.dof();
         if self.cables.len() < n {
+            let what = match (&self.chain, &self.payload.body) {
+                (Some(c), _) => format!(
+                    "the joint angles of its {} links{}",
+                    c.link_count(),
+                    if n > c.link_count() {
+                        " and the pivoted body's orientation"
+                    } else {
+                        ""
+                    }
+                ),
+                (None, Some(_)) => "a rigid body in the plane".to_string(),
+                (None, None) if self.arm.is_some() => {
+                    "a point in the plane, carried by a passive arm".to_string()
+                }
+                (None, None) => "a point in the plane".to_string(),
+            };
             out.push(bad(
                 "cables",
                 format!("{} entries", self.cables.len()),
                 format!(
-                    "the payload has {n} degrees of freedom (a point in the plane{}): at least {n} [[cables]] \
-                     tables are needed to control them",
-                    if self.arm.is_some() { ", carried by a passive arm" } else { "" }
+                    "the payload has {n} degrees of freedom ({what}): at least {n} [[cables]] tables are needed \
+                     to control them"
                 ),
             ));
         }
@@ -263,6 +301,9 @@ impl RobotParams {
                     ));
                 }
             }
+        }
+        if let (Some(c), true) = (&self.chain, out.is_empty()) {
+            out.extend(chain::determinacy(self, c));
         }
         out
     }

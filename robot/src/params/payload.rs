@@ -234,10 +234,12 @@ fn check_outline(outline: &[[f64; 2]]) -> Result<(), FieldError> {
 pub const BODY_MAX_CABLES: usize = crate::distribution::active_set::ENUMERATION_MAX_CABLES;
 
 /// The payload's demands on the cables: a body's cables each carry `attachment_body_m` (3 to
-/// [`BODY_MAX_CABLES`] of them, no `[arm]`), a point's carry none.
+/// [`BODY_MAX_CABLES`] of them, no `[arm]`; on a `[chain]`, 1 to [`BODY_MAX_CABLES`]: the
+/// chain's determinacy says how many), a point's carry none.
 pub(crate) fn check_attachments(
     payload: &PayloadParams,
     has_arm: bool,
+    has_chain: bool,
     cables: &[CableParams],
 ) -> Result<(), FieldError> {
     match payload.body {
@@ -262,7 +264,17 @@ pub(crate) fn check_attachments(
                      point payload); remove the [arm] table for a free platform, or use kind = \"point\"",
                 ));
             }
-            if cables.len() < 3 || cables.len() > BODY_MAX_CABLES {
+            if has_chain && cables.len() > BODY_MAX_CABLES {
+                return Err(bad(
+                    "cables",
+                    format!("{} entries", cables.len()),
+                    format!(
+                        "the tensions of a rigid body on a chain are distributed by enumerating active sets: at \
+                         most {BODY_MAX_CABLES} [[cables]] tables"
+                    ),
+                ));
+            }
+            if !has_chain && (cables.len() < 3 || cables.len() > BODY_MAX_CABLES) {
                 return Err(bad(
                     "cables",
                     format!("{} entries", cables.len()),

@@ -3,7 +3,8 @@
 //! key (with the nearest valid key), then each value outside its range (from
 //! [`RobotParams::problems`]), every cable's keys under their index (`cables[2].diameter_m`).
 //! `[cable_defaults]` holds keys every cable inherits unless it sets them; a mistake in an
-//! inherited value is reported once, under `cable_defaults.KEY`.
+//! inherited value is reported once, under `cable_defaults.KEY`. `[chain]` is read in
+//! `chain.rs` and assembled with the payload's values once the cables are read.
 
 use super::keys::{Keys, Mistakes};
 use super::{
@@ -32,6 +33,10 @@ pub(crate) fn read(text: &str, file: &str) -> Result<RobotParams> {
         }
         // nor are attachment points judged against a payload table that did not parse
         if e.key.ends_with(".attachment_body_m") && mistakes.iter().any(|m| m.key == "payload") {
+            continue;
+        }
+        // nor is the determinacy of a chain whose payload joint was a stand-in
+        if e.key == "chain" && mistakes.iter().any(|m| m.key.starts_with("chain.payload_joint")) {
             continue;
         }
         if let Some(d) = inherited_key(&e.key, &inherited) {
@@ -82,6 +87,7 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes, Vec<S
     };
     let base = top.table("base", "the base rectangle: width_m, height_m");
     let arm = top.table("arm", "");
+    let chain = top.table("chain", "");
     let payload = top.table("payload", "the payload: mass_kg, disk_radius_m");
     let limits = top.table("limits", "the tension bounds: tension_min_n, tension_max_n");
     let defaults = top.table("cable_defaults", "");
@@ -108,6 +114,11 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes, Vec<S
         let (a, m) = read_arm(t);
         mistakes.extend(m);
         a
+    });
+    let chain = chain.map(|t| {
+        let (c, m) = super::chain::read_chain(t);
+        mistakes.extend(m);
+        c
     });
     let payload = read_payload(table(payload, "payload", "[payload]"), &mut mistakes);
     let mut l = table(limits, "limits", "[limits]");
@@ -176,7 +187,7 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes, Vec<S
         )),
         None => {}
     }
-    let params = RobotParams {
+    let mut params = RobotParams {
         name,
         gravity_mps2: gravity,
         base,
@@ -186,6 +197,7 @@ fn read_doc(doc: toml::Table) -> (RobotParams, Vec<Vec<String>>, Mistakes, Vec<S
         limits,
         cables: list,
     };
+    params.chain = chain.map(|c| super::chain::assemble(c, &params, &mut mistakes));
     (params, inherited, mistakes, unset)
 }
 
