@@ -72,6 +72,13 @@ fn a_scenario_for_every_library_robot_passes_check() {
         let r = e.unwrap().path();
         let s = d.join(format!("s_{}", r.file_name().unwrap().to_string_lossy()));
         let out = init(&[&"scenario", &s, &"--robot", &r]);
+        // a robot on a passive [chain] is refused, with the reason, and no file is written
+        if taut_robot::Robot::load(&r).unwrap().params.chain.is_some() {
+            assert_eq!(out.status.code(), Some(2), "{}: {}", r.display(), stderr(&out));
+            assert!(stderr(&out).contains("passive [chain]"), "{}", stderr(&out));
+            assert!(!s.exists());
+            continue;
+        }
         assert_eq!(out.status.code(), Some(0), "{}: {}", r.display(), stderr(&out));
         n += 1;
     }

@@ -33,11 +33,12 @@ fn all_robots() -> Vec<(String, Robot)> {
         .collect()
 }
 
-/// The point-payload robot files (the point planner's).
+/// The point-payload robot files (the point planner's; the free point, on a passive `[arm]`, not
+/// on a `[chain]`).
 fn robots() -> Vec<(String, Robot)> {
     all_robots()
         .into_iter()
-        .filter(|(_, r)| r.body().is_none())
+        .filter(|(_, r)| r.body().is_none() && r.params.chain.is_none())
         .collect()
 }
 

@@ -130,3 +130,44 @@ fn every_mistake_of_a_chain_is_reported_in_one_run() {
     let outside = text.replace("base_joint_m = [0.0, 0.554]", "base_joint_m = [0.0, 0.9]");
     assert_eq!(mistakes(&outside), ["chain.base_joint_m"]);
 }
+
+fn hybrid() -> Robot {
+    Robot::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/robots/hybrid_3link_welded_3cable.toml"
+    )))
+    .unwrap()
+}
+
+/// The library's hybrid: three links, a welded platform, three cables that determine it; at its
+/// home pose (0.1, -0.1) m, 0 rad the tensions that hold it are within its bounds, and they do
+/// the virtual work of gravity (finite differences of the cable lengths and of the potential
+/// energy, a route independent of `W` and `g`).
+#[test]
+fn the_hybrid_is_determined_and_held_at_home_within_its_bounds() {
+    let r = hybrid();
+    let c = r.chain().unwrap().unwrap();
+    assert_eq!((c.link_count(), c.freedom(), c.cable_count()), (3, 3, 3));
+    assert!(matches!(c.params.payload, ChainPayload::Welded { .. }));
+    assert_eq!(r.dof(), 3);
+    let q = c.ik(nalgebra::Vector2::new(0.1, -0.1), Some(0.0)).unwrap();
+    let d = c.determinacy(&q).unwrap();
+    assert_eq!((d.rank, d.redundant()), (3, false));
+    let zero = nalgebra::DVector::zeros(3);
+    let (lo, hi) = (r.params.limits.min_n(), r.params.limits.max_n());
+    let t = c.inverse_dynamics(&q, &zero, &zero, lo, hi).unwrap();
+    assert!(t.iter().all(|&x| x >= lo && x <= hi), "{t}");
+    let h = 1e-6;
+    for k in 0..3 {
+        let mut e = nalgebra::DVector::zeros(3);
+        e[k] = h;
+        let (lp, lm) = (c.cable_lengths(&(&q + &e)), c.cable_lengths(&(&q - &e)));
+        let dl: f64 = (0..3).map(|i| t[i] * (lp[i] - lm[i]) / (2.0 * h)).sum();
+        let dv = (c.potential_energy(&(&q + &e)) - c.potential_energy(&(&q - &e))) / (2.0 * h);
+        // the cables do work -T dl, gravity -dV: at rest they cancel
+        assert!(
+            (dl + dv).abs() < 1e-6 * (1.0 + dv.abs()),
+            "coordinate {k}: {dl} {dv}"
+        );
+    }
+}

@@ -11,8 +11,25 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every robot file of `assets/robots/`, sorted: its stem, path and model.
+/// Every robot file of `assets/robots/` but the ones on a passive `[chain]` ([`chain_robots`]),
+/// sorted: its stem, path and model.
 pub fn robots() -> Vec<(String, PathBuf, Robot)> {
+    library()
+        .into_iter()
+        .filter(|(_, _, r)| r.params.chain.is_none())
+        .collect()
+}
+
+/// The robot files of `assets/robots/` on a passive `[chain]`.
+#[allow(dead_code)]
+pub fn chain_robots() -> Vec<(String, PathBuf, Robot)> {
+    library()
+        .into_iter()
+        .filter(|(_, _, r)| r.params.chain.is_some())
+        .collect()
+}
+
+fn library() -> Vec<(String, PathBuf, Robot)> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("assets/robots"))
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -33,7 +33,7 @@ pub fn robots() -> Vec<(String, Robot)> {
     names
         .into_iter()
         .map(|n| (n.clone(), load(&n)))
-        .filter(|(_, r)| r.body().is_none())
+        .filter(|(_, r)| r.body().is_none() && r.params.chain.is_none())
         .collect()
 }
 
