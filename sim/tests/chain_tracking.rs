@@ -6,7 +6,10 @@
 //!   (4096 counts per revolution) and from the motor encoders alone (Gauss-Newton on `q`);
 //! * a rotation about a fixed point of the platform welded to three links (joint encoders, 8192
 //!   counts per revolution);
-//! * a line of the platform pivoting on two links from ideal (unquantised) motor encoders.
+//! * a line of the platform pivoting on two links from ideal (unquantised) motor encoders;
+//! * the library's hybrid (`hybrid_3link_welded_3cable.toml`): the chain planner's quintic line,
+//!   its plan's pose samples as the reference (measured 9.1e-5 rad, 1.4e-5 m; tensions down to
+//!   0.5 N).
 //!
 //! Every run keeps its cables taut and never falls back from the tension distribution. Measured
 //! (joint error max, position error max): point from the joint encoders 4.7e-4 rad, 1.9e-4 m;
@@ -24,6 +27,11 @@ use chain_common::{
     three_link_welded, two_link_pivot_body, two_link_point, without_joint_encoders, ChainRobot,
 };
 use nalgebra::{Vector2, Vector3};
+use taut_planner::body_plan::BodyLimits;
+use taut_planner::chain_plan::{plan_chain, ChainPlan, ChainTiming};
+use taut_planner::path::Line;
+use taut_planner::path_spec::PathSpec;
+use taut_planner::pose_path::{Orientation, PosePath};
 use taut_robot::{Reference, ReferenceSample};
 use taut_sim::prelude::*;
 
@@ -58,6 +66,32 @@ impl Reference for Quintic {
             phi_rad: x.z,
             phid_radps: xd.z,
             phidd_radps2: xdd.z,
+        }
+    }
+}
+
+/// A chain's plan as the controller's reference: the planned pose `q(s(t))`, `qd = q' sd`,
+/// `qdd = q' sdd + q'' sd^2`.
+struct Planned(ChainPlan);
+
+impl Reference for Planned {
+    fn duration_s(&self) -> f64 {
+        self.0.duration_s
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        self.reference_at(0.0).x_m
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let e = self.0.profile.eval_piece(time_s);
+        let p = self.0.path.at_piece(e.piece, e.local_l, e.l);
+        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
+        ReferenceSample {
+            x_m: p.q.xy(),
+            xd_mps: qd.xy(),
+            xdd_mps2: qdd.xy(),
+            phi_rad: p.q.z,
+            phid_radps: qd.z,
+            phidd_radps2: qdd.z,
         }
     }
 }
@@ -164,5 +198,63 @@ fn a_pivoting_platform_tracks_a_quintic_line_from_ideal_motor_encoders() {
         1e-2,
         1e-2,
         false,
+    );
+}
+
+/// The library's hybrid (`hybrid_3link_welded_3cable.toml`): the chain planner's quintic line at
+/// constant orientation, run from the joint encoders.
+#[test]
+fn the_library_hybrid_tracks_its_planned_line() {
+    let robot = chain_common::load("hybrid_3link_welded_3cable");
+    let body = robot
+        .params
+        .chain
+        .as_ref()
+        .unwrap()
+        .payload
+        .body()
+        .unwrap()
+        .clone();
+    let path = PosePath::new(
+        &PathSpec::Line(Line {
+            start_m: [0.05, -0.1],
+            end_m: [0.15, -0.1],
+        }),
+        &Orientation::Constant { phi_rad: 0.0 },
+        (body.inertia_kgm2 / body.mass_kg).sqrt(),
+    )
+    .unwrap();
+    let limits = BodyLimits {
+        speed_limit: Some(0.2),
+        acceleration_limit: None,
+        grid_points: 100,
+    };
+    let plan = plan_chain(&robot, &path, ChainTiming::Quintic, &limits, 10).unwrap();
+    let reference = Planned(plan);
+    let cfg = RunConfig::with_sim(SimConfig {
+        settle_s: 0.2,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let r = simulate(&robot, &reference, &cfg, &mut NullRecorder).unwrap();
+    let joint = r.joint_error_max_rad.unwrap();
+    println!(
+        "hybrid: {:.3} s line: joint error max {joint:.3e} rad, position error max {:.3e} m, orientation {:.3e} rad, \
+         tensions {:.2?}..{:.2?} N, slack events {}, fallbacks {}",
+        reference.duration_s(),
+        r.tracking_error_max_m,
+        r.orientation_error_max_rad.unwrap_or(f64::NAN),
+        r.tension_min_n,
+        r.tension_max_n,
+        r.slack_events.len(),
+        r.distribution_failed_ticks
+    );
+    assert!(r.slack_events.is_empty(), "hybrid: slack");
+    assert_eq!(r.distribution_failed_ticks, 0, "hybrid: fallbacks");
+    assert!(joint < 3e-4, "hybrid: joint error {joint:.3e} rad");
+    assert!(
+        r.tracking_error_max_m < 5e-5,
+        "hybrid: position error {:.3e} m",
+        r.tracking_error_max_m
     );
 }
