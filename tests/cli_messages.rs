@@ -1,8 +1,8 @@
 //! Error messages name what the user wrote: the `[plant]` key (not the robot-file key it
 //! reaches), the flag and key of `--set`/`--vary` (not a position in an internal copy), the flag
 //! of a negative number, the `plant_robot` key of a file that is no robot file; and numbers print
-//! short (`1e300`, not 301 digits); a robot file with a rigid-body payload is refused by the
-//! commands with what they lack.
+//! short (`1e300`, not 301 digits); a rigid body's Rerun recording is written with the run's
+//! other outputs.
 
 mod common;
 
@@ -163,11 +163,11 @@ fn a_control_rate_of_one_tick_per_step_is_valid() {
 }
 
 #[test]
-fn a_rigid_body_s_rerun_recording_is_refused_with_nothing_written() {
-    let scenario = root().join("scenarios/kntu_vertical_line.toml");
+fn a_rigid_body_s_rerun_recording_is_written_with_the_other_outputs() {
+    let scenario = root().join("scenarios/kntu_vertical_rotation.toml");
     let dir = tmpdir("body", "run");
     let (csv, rrd) = (dir.join("run.csv"), dir.join("run.rrd"));
-    let err = says(
+    let out = run_within(
         taut()
             .arg("run")
             .arg(&scenario)
@@ -175,14 +175,15 @@ fn a_rigid_body_s_rerun_recording_is_refused_with_nothing_written() {
             .arg(&csv)
             .arg("--rrd")
             .arg(&rrd),
-        &[
-            "kntu_vertical_line.toml",
-            "--rrd",
-            "rigid body",
-            "not available yet",
-        ],
+        LIMIT,
     );
-    assert!(!csv.exists() && !rrd.exists(), "{err}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{err}");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // one outline row per scene row, as many as the cables' rows; nothing else left in the folder
+    let rows = taut_telemetry::read_back(&rrd).unwrap();
+    let outline = rows[taut_telemetry::layout::BODY_OUTLINE];
+    assert!(outline > 10, "{rows:?}");
+    assert_eq!(rows[&taut_telemetry::layout::cable(0)], outline, "{rows:?}");
+    assert!(csv.is_file());
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -310,12 +310,13 @@ fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::Robot) {
         );
     }
     let rrd = d.join("run.rrd");
-    refused(
-        &taut(&["run", sc_s, "--rrd", rrd.to_str().unwrap()]),
-        name,
-        &["--rrd", "rigid body"],
-    );
-    assert!(!rrd.exists(), "{name}");
+    ok(&taut(&["run", sc_s, "--rrd", rrd.to_str().unwrap()]), name);
+    let rows = taut_telemetry::read_back(&rrd).unwrap();
+    let cables = (0..m)
+        .filter(|&i| rows.contains_key(&taut_telemetry::layout::cable(i)))
+        .count();
+    assert_eq!(cables, m, "{name}: {rows:?}");
+    assert!(rows.contains_key(taut_telemetry::layout::BODY_OUTLINE), "{name}");
     ok(
         &taut(&["run", sc_s, "--plots", d.join("run").to_str().unwrap()]),
         name,

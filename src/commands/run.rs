@@ -112,14 +112,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
-    if sc.body.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
-        anyhow::bail!(
-            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \
-             of a rigid body ([payload] kind = \"body\") is not available yet; run without it (--csv and \
-             --plots record the body's orientation)",
-            sc.file
-        );
-    }
     let mut staged = a.outputs()?;
     let plan = Planned::of(&sc)?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.duration_s() + sc.run.sim().settle_s);
@@ -146,7 +138,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     };
     let mut rerun = match (a.sink(staged.rrd_tmp().as_deref()), &plan) {
         (Some(s), Planned::Point(p)) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, p)?),
-        _ => None,
+        (Some(s), Planned::Body(p)) => Some(RerunRecorder::new_body(s, &sc.spec.name, &sc.plant, p)?),
+        (None, _) => None,
     };
     let mut tee = Tee::default();
     if a.plots.is_some() {

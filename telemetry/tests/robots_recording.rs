@@ -1,12 +1,14 @@
-//! The one recorder on every kind of robot: the paper's machine (two cables and the arm), a point
-//! mass on two cables, and the redundant point masses on three cables (gravity) and four cables
-//! (horizontal, no gravity in the plane).
+//! The one recorder on every robot file of `assets/robots/`: the paper's machine (two cables and
+//! the arm), the point masses on two, three and four cables (gravity in the plane or not), and the
+//! rigid bodies (`robots_recording/body.rs`).
 //!
 //! Independent routes: the recording is decoded with the Rerun SDK's own decoder; the ticks, the
 //! tensions, the motor torques, the payload and the slack flags are those the same run handed to
 //! a [`MemoryRecorder`] (not the Rerun recorder's buffers); the cable exits are read from the
 //! robot file's text with the `toml` crate, not through `taut_robot`.
 
+#[path = "robots_recording/body.rs"]
+mod body;
 mod common;
 
 use common::*;
@@ -118,6 +120,11 @@ fn ns(t_s: f64) -> i64 {
 
 /// A line plan on `robot` with the robot file's tension bounds.
 fn line_plan(robot: &Robot, start_m: [f64; 2], end_m: [f64; 2], timing: TimingMethod) -> Plan {
+    try_line_plan(robot, start_m, end_m, timing).unwrap()
+}
+
+/// [`line_plan`], `None` where it does not plan (outside the robot's workspace).
+fn try_line_plan(robot: &Robot, start_m: [f64; 2], end_m: [f64; 2], timing: TimingMethod) -> Option<Plan> {
     let req = PlanRequest {
         path: PathSpec::Line(Line { start_m, end_m }),
         speed_limit: SpeedLimit::Value(1.5),
@@ -128,7 +135,7 @@ fn line_plan(robot: &Robot, start_m: [f64; 2], end_m: [f64; 2], timing: TimingMe
             ..Default::default()
         },
     };
-    plan(robot, &req).unwrap()
+    plan(robot, &req).ok()
 }
 
 /// Record a run of `plan` on the robot file `name` (settle 0.1 s, in a scratch directory named by
@@ -268,35 +275,52 @@ fn check(test: &str, name: &str, plan: &Plan) -> usize {
     slack_rows
 }
 
-#[test]
-fn the_paper_machine_s_recording_holds_its_ticks_arm_and_cables() {
-    let robot = robot();
-    assert!(robot.arm().is_some());
-    assert_eq!(check("paper", "padova_2cable", &t1_plan(&robot, 1.0)), 0);
-}
+/// Candidate lines of a point payload without an arm, tried in order: the first that plans on
+/// the robot file is recorded.
+const POINT_LINES: [([f64; 2], [f64; 2]); 2] = [([-0.2, -0.3], [0.25, 0.1]), ([-0.2, -0.2], [0.2, 0.15])];
 
 #[test]
-fn a_two_cable_point_mass_recording_has_no_arm() {
-    let robot = Robot::load(&robot_file("point_mass_2cable")).unwrap();
-    assert!(robot.arm().is_none() && !robot.is_redundant());
-    let plan = line_plan(&robot, [-0.2, -0.3], [0.25, 0.1], TimingMethod::Quintic);
-    assert_eq!(check("two", "point_mass_2cable", &plan), 0);
+fn every_robot_file_s_recording_holds_its_ticks_and_cables() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "toml").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    // one thread per file (the runs are independent)
+    let bodies = std::thread::scope(|scope| {
+        let runs: Vec<_> = names
+            .iter()
+            .map(|name| scope.spawn(move || record(name)))
+            .collect();
+        runs.into_iter()
+            .map(|r| usize::from(r.join().unwrap()))
+            .sum::<usize>()
+    });
+    assert!(names.len() >= 11 && bodies >= 3, "{names:?}");
 }
 
-#[test]
-fn a_three_cable_recording_has_every_tension_per_tick_and_the_file_s_exits() {
-    let robot = Robot::load(&robot_file("point_mass_3cable")).unwrap();
-    assert!(robot.arm().is_none() && robot.is_redundant());
-    let plan = line_plan(&robot, [-0.2, -0.3], [0.25, 0.1], TimingMethod::Quintic);
-    assert_eq!(check("three", "point_mass_3cable", &plan), 0);
-}
-
-#[test]
-fn a_horizontal_four_cable_recording_has_every_tension_per_tick_and_the_file_s_exits() {
-    let robot = Robot::load(&robot_file("point_mass_4cable_horizontal")).unwrap();
-    assert!(robot.arm().is_none() && robot.is_redundant() && robot.gravity().norm() == 0.0);
-    let plan = line_plan(&robot, [-0.2, -0.2], [0.2, 0.15], TimingMethod::Quintic);
-    assert_eq!(check("four", "point_mass_4cable_horizontal", &plan), 0);
+/// Record and check a run of the robot file `name`; whether it carries a rigid body.
+fn record(name: &str) -> bool {
+    let robot = Robot::load(&robot_file(name)).unwrap();
+    if robot.body().is_some() {
+        body::check_body(name, &robot_file(name));
+        return true;
+    }
+    let plan = if robot.arm().is_some() {
+        t1_plan(&robot, 1.0)
+    } else {
+        POINT_LINES
+            .iter()
+            .find_map(|&(a, b)| try_line_plan(&robot, a, b, TimingMethod::Quintic))
+            .unwrap_or_else(|| panic!("{name}: no test line plans; add one to POINT_LINES"))
+    };
+    // a quintic plan within the bounds: no cable goes slack, none is drawn dashed
+    assert_eq!(check(name, name, &plan), 0, "{name}");
+    false
 }
 
 #[test]
