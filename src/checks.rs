@@ -25,6 +25,8 @@ pub struct ChecksSpec {
     pub tracking_error_max_m: Option<f64>,
     /// Max |x_planned - x_encoders| over the run, m.
     pub encoder_tracking_error_max_m: Option<f64>,
+    /// A rigid body: max |phi_planned - phi_true| over the run, rad.
+    pub orientation_error_max_rad: Option<f64>,
     /// Every simulated tension >= this, N.
     pub tension_min_n: Option<f64>,
     /// Every simulated tension <= this, N.
@@ -56,6 +58,8 @@ pub struct CheckInputs<'a> {
     pub tracking_error_max_m: f64,
     /// From the position the controller measured (link encoders, or motor encoders).
     pub encoder_tracking_error_max_m: f64,
+    /// A rigid body's largest orientation error, rad (`None` for a point payload).
+    pub orientation_error_max_rad: Option<f64>,
     /// Lowest simulated tension of any cable, N.
     pub tension_min_n: f64,
     /// Highest simulated tension of any cable, N.
@@ -84,15 +88,24 @@ fn num(v: f64) -> serde_json::Value {
 }
 
 impl ChecksSpec {
-    /// Check the values for a robot with `cables` cables; the error names the key, the value and
-    /// the valid range.
-    pub fn validate(&self, cables: usize) -> Result<(), FieldError> {
+    /// Check the values for a robot with `cables` cables (a rigid body's if `body`); the error
+    /// names the key, the value and the valid range.
+    pub fn validate(&self, cables: usize, body: bool) -> Result<(), FieldError> {
         let pos = |k: &str, v: Option<f64>| match v {
             Some(x) => FieldError::positive(&format!("checks.{k}"), x).map(|_| ()),
             None => Ok(()),
         };
         pos("tracking_error_max_m", self.tracking_error_max_m)?;
         pos("encoder_tracking_error_max_m", self.encoder_tracking_error_max_m)?;
+        pos("orientation_error_max_rad", self.orientation_error_max_rad)?;
+        if let (Some(x), false) = (self.orientation_error_max_rad, body) {
+            return Err(FieldError::new(
+                "checks.orientation_error_max_rad",
+                x,
+                "the robot's payload is a point, which has no orientation: the check applies to a rigid \
+                 body ([payload] kind = \"body\"); remove the key",
+            ));
+        }
         pos("torque_max_nm", self.torque_max_nm)?;
         pos("real_time_factor_min", self.real_time_factor_min)?;
         for (k, v) in [
@@ -171,6 +184,7 @@ impl ChecksSpec {
         self.evaluate_inputs(&CheckInputs {
             tracking_error_max_m: m.tracking_error_max_m,
             encoder_tracking_error_max_m: m.encoder_tracking_error_max_m,
+            orientation_error_max_rad: m.orientation_error_max_rad,
             tension_min_n: fold(&m.tension_min_n, f64::min, f64::INFINITY),
             tension_max_n: fold(&m.tension_max_n, f64::max, f64::NEG_INFINITY),
             estimated_tension_min_n: fold(&m.estimated_tension_min_n, f64::min, f64::INFINITY),
@@ -198,6 +212,11 @@ impl ChecksSpec {
         if let Some(lim) = self.encoder_tracking_error_max_m {
             let v = m.encoder_tracking_error_max_m;
             push("encoder_tracking_error_max_m", v <= lim, num(v), num(lim));
+        }
+        if let Some(lim) = self.orientation_error_max_rad {
+            // a run without an orientation (not a body's) fails the check rather than passing it
+            let v = m.orientation_error_max_rad.unwrap_or(f64::NAN);
+            push("orientation_error_max_rad", v <= lim, num(v), num(lim));
         }
         if let Some(lim) = self.tension_min_n {
             let v = m.tension_min_n;
@@ -251,7 +270,9 @@ impl ChecksSpec {
 /// Full precision stays in `--json`.
 pub fn shown(name: &str, v: &serde_json::Value) -> String {
     let one = |x: f64| {
-        if name.ends_with("_m") {
+        if name.ends_with("_rad") {
+            format!("{:.4} mrad", x * 1e3)
+        } else if name.ends_with("_m") {
             format!("{:.4} mm", x * 1e3)
         } else if name.ends_with("_nm") {
             format!("{x:.3} N m")

@@ -212,7 +212,9 @@ impl Scenario {
             file: file.clone(),
             source,
         })?;
-        spec.checks.validate(robot.cable_count()).map_err(field)?;
+        spec.checks
+            .validate(robot.cable_count(), robot.body().is_some())
+            .map_err(field)?;
         crate::robust::spec::parse(&spec.uncertainty).map_err(|e| {
             let name = e.key.strip_prefix("uncertainty.").unwrap_or(&e.key);
             let value: String = spec

@@ -221,7 +221,12 @@ fn companions(name: &str, key: &str) -> &'static [(&'static str, &'static str, &
 
 /// Paper T1 with `[name] key = value` (and its companions).
 fn scenario_with(name: &str, key: &str, value: &str) -> String {
-    let t1 = std::fs::read_to_string(root().join("scenarios/paper_t1_line.toml")).unwrap();
+    scenario_from("paper_t1_line", name, key, value)
+}
+
+/// `scenarios/BASE.toml` with `[name] key = value` (and its companions).
+fn scenario_from(base: &str, name: &str, key: &str, value: &str) -> String {
+    let t1 = std::fs::read_to_string(root().join(format!("scenarios/{base}.toml"))).unwrap();
     let mut doc: toml::Table = toml::from_str(&t1).unwrap();
     for (n, k, v) in companions(name, key) {
         let t = doc
@@ -254,6 +259,8 @@ fn accepts(text: &str, robot: &Robot, file: &Path) -> Result<(), String> {
 fn documented_ranges_are_the_validators_ranges() {
     let doc = doc();
     let robot = Robot::load(&root().join("assets/robots/padova_2cable.toml")).unwrap();
+    // a key of a rigid body only: its bounds on the KNTU platform's line, and an error on T1
+    let body = Robot::load(&root().join("assets/robots/kntu_planar_4cable_vertical.toml")).unwrap();
     let file = root().join("scenarios/docs_check.toml");
     let mut checked = 0;
     let mut failures = Vec::new();
@@ -298,7 +305,19 @@ fn documented_ranges_are_the_validators_ranges() {
                     } else {
                         format!("{x:?}")
                     };
-                    let got = accepts(&scenario_with(name, &r.key, &lit), &robot, &file);
+                    let got = if r.valid.contains("a rigid body only") {
+                        let point = accepts(&scenario_with(name, &r.key, &lit), &robot, &file);
+                        if !point
+                            .as_ref()
+                            .is_err_and(|e| e.contains(&format!("{name}.{}", r.key)))
+                        {
+                            failures.push(format!("{name}.{} on a point payload: {point:?}", r.key));
+                        }
+                        let text = scenario_from("kntu_vertical_line", name, &r.key, &lit);
+                        accepts(&text, &body, &file)
+                    } else {
+                        accepts(&scenario_with(name, &r.key, &lit), &robot, &file)
+                    };
                     let key = format!("{name}.{}", r.key);
                     match (&got, want_ok) {
                         (Ok(()), true) => {}
