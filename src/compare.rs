@@ -15,11 +15,29 @@ pub struct TimingRow {
     pub timing: String,
     /// The quintic's `planner.quintic_rule` (`null` for the other timings).
     pub quintic_rule: Option<QuinticRule>,
-    pub plan: Option<PlanSummary>,
+    pub plan: Option<PlanColumn>,
     /// The simulated run of the plan (serialised as a few of its columns).
     #[serde(flatten, serialize_with = "sim_columns")]
     pub run: Option<RunSummary>,
     pub error: Option<String>,
+}
+
+/// A column's plan: a point payload's summary or a rigid body's (the same keys, `body` filled).
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum PlanColumn {
+    Point(Box<PlanSummary>),
+    Body(Box<crate::report_body::BodyPlanSummary>),
+}
+
+impl TimingRow {
+    /// The point payload's plan summary, if this column has one.
+    fn point(&self) -> Option<&PlanSummary> {
+        match &self.plan {
+            Some(PlanColumn::Point(p)) => Some(p),
+            _ => None,
+        }
+    }
 }
 
 /// The columns of the simulated run in `taut compare --json` (each `null` without a run).
@@ -27,6 +45,8 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
     #[derive(Serialize)]
     struct Columns {
         tracking_error_max_m: Option<f64>,
+        /// A rigid body's (`null` for a point payload or without a run).
+        orientation_error_max_rad: Option<f64>,
         tension_min_sim_n: Option<Vec<f64>>,
         slack_events: Option<usize>,
         passed: Option<bool>,
@@ -34,6 +54,7 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
     let r = run.as_ref();
     Columns {
         tracking_error_max_m: r.map(|r| r.tracking_error_max_m),
+        orientation_error_max_rad: r.and_then(|r| r.orientation_error_max_rad),
         tension_min_sim_n: r.map(|r| r.tension_min_n.clone()),
         slack_events: r.map(|r| r.slack_events.len()),
         passed: r.map(|r| r.passed),
@@ -41,8 +62,12 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
     .serialize(s)
 }
 
-/// Plan `sc` with every timing and simulate each plan.
+/// Plan `sc` with every timing and simulate each plan (a rigid body's: its three timings,
+/// [`crate::compare_body`]).
 pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
+    if sc.body.is_some() {
+        return crate::compare_body::compare(sc);
+    }
     let cmp = taut_planner::plan_all(&sc.robot, &sc.request);
     let rate = cmp
         .rate_limited
@@ -77,7 +102,10 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
                     error: Some(e),
                 },
                 Ok(plan) => {
-                    let summary = Some(PlanSummary::new(&sc.spec.name, &plan));
+                    let summary = Some(PlanColumn::Point(Box::new(PlanSummary::new(
+                        &sc.spec.name,
+                        &plan,
+                    ))));
                     let (run, error) = match run_plan(sc, plan, &mut taut_sim::NullRecorder) {
                         Ok(o) => (Some(o.summary), None),
                         Err(e) => (None, Some(e.to_string())),
@@ -97,63 +125,72 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
 
 /// The side-by-side table.
 pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
+    if sc.body.is_some() {
+        return crate::compare_body::table(sc, rows);
+    }
     let u = rows
         .iter()
-        .find_map(|r| r.plan.as_ref().map(|p| p.path_unit.clone()))
+        .find_map(|r| r.point().map(|p| p.path_unit.clone()))
         .unwrap_or_default();
     let mut s = format!("scenario {}\n", sc.spec.name);
     let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
         rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
     };
     let m = sc.robot.cable_count();
-    let mut lines: Vec<(String, Vec<String>)> = vec![
+    let mut lines: Vec<Line> = vec![
         ("".into(), rows.iter().map(label).collect()),
         (
             "tf [s]".into(),
-            cell(&|r| r.plan.as_ref().map(|p| format!("{:.4}", p.tf_s))),
+            cell(&|r| r.point().map(|p| format!("{:.4}", p.tf_s))),
         ),
         (
             "limited by".into(),
-            cell(&|r| r.plan.as_ref().map(|p| p.binding.to_string())),
+            cell(&|r| r.point().map(|p| p.binding.to_string())),
         ),
         (
             "quintic binds".into(),
-            cell(&|r| {
-                r.plan
-                    .as_ref()
-                    .and_then(|p| p.quintic_rule.as_ref())
-                    .map(bound_cell)
-            }),
+            cell(&|r| r.point().and_then(|p| p.quintic_rule.as_ref()).map(bound_cell)),
         ),
         (
             format!("quintic binds at l [{u}]"),
             cell(&|r| {
-                r.plan
-                    .as_ref()
+                r.point()
                     .and_then(|p| p.quintic_rule.as_ref())
                     .map(|b| format!("{:.4}", b.l))
             }),
         ),
         (
             format!("peak speed [{u}/s]"),
-            cell(&|r| r.plan.as_ref().map(|p| format!("{:.4}", p.peak_ld))),
+            cell(&|r| r.point().map(|p| format!("{:.4}", p.peak_ld))),
         ),
         (
             format!("peak accel [{u}/s^2]"),
-            cell(&|r| r.plan.as_ref().map(|p| format!("{:.3}", p.peak_ldd))),
+            cell(&|r| r.point().map(|p| format!("{:.3}", p.peak_ldd))),
         ),
     ];
     for i in 0..m {
         lines.push((
             format!("planned tension {} [N]", i + 1),
             cell(&|r| {
-                r.plan
-                    .as_ref()
+                r.point()
                     .map(|p| format!("{:.2}..{:.2}", p.tension_min_n[i], p.tension_max_n[i]))
             }),
         ));
     }
-    lines.extend([
+    lines.extend(sim_lines(rows));
+    render(&mut s, &lines, rows);
+    s
+}
+
+/// A row of the table: its heading and one cell per column.
+pub(crate) type Line = (String, Vec<String>);
+
+/// The simulated runs' rows of the table (every payload's).
+pub(crate) fn sim_lines(rows: &[TimingRow]) -> Vec<Line> {
+    let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
+        rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
+    };
+    vec![
         (
             "sim min tension [N]".into(),
             cell(&|r| {
@@ -186,7 +223,11 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
                     .map(|o| if o.passed { "pass" } else { "FAIL" }.to_string())
             }),
         ),
-    ]);
+    ]
+}
+
+/// Append the table of `lines` (headings left, cells right-aligned) and the columns' errors.
+pub(crate) fn render(s: &mut String, lines: &[Line], rows: &[TimingRow]) {
     let w0 = lines.iter().map(|(h, _)| h.len()).max().unwrap_or(0);
     let w = lines
         .iter()
@@ -194,23 +235,22 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         .max()
         .unwrap_or(8)
         .max(12);
-    for (h, cells) in &lines {
-        s += &format!("{h:<w0$}");
+    for (h, cells) in lines {
+        *s += &format!("{h:<w0$}");
         for c in cells {
-            s += &format!("  {c:>w$}");
+            *s += &format!("  {c:>w$}");
         }
-        s += "\n";
+        *s += "\n";
     }
     for r in rows {
         if let Some(e) = &r.error {
-            s += &format!("{}: {e}\n", label(r));
+            *s += &format!("{}: {e}\n", label(r));
         }
     }
-    s
 }
 
 /// A column's heading: the timing, and the quintic's rule.
-fn label(r: &TimingRow) -> String {
+pub(crate) fn label(r: &TimingRow) -> String {
     match r.quintic_rule {
         Some(rule) => format!("{} {rule}", r.timing),
         None => r.timing.clone(),

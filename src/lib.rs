@@ -6,6 +6,7 @@
 pub mod checks;
 pub mod commands;
 pub mod compare;
+pub mod compare_body;
 pub mod design;
 pub mod edit;
 pub mod init;

@@ -27,11 +27,30 @@ pub fn run_body_plan(
     plan: BodyPlan,
     recorder: &mut dyn Recorder,
 ) -> Result<BodyOutcome, ScenarioError> {
-    let result =
-        simulate_plant(&sc.plant, &sc.robot, &plan, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
-    let facts = plan_facts(sc, &plan)?;
-    let summary = RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks);
+    let summary = simulate_body(sc, &plan, recorder)?;
     Ok(BodyOutcome { plan, summary })
+}
+
+/// Simulate the body plan `plan` on the scenario's plant (world and encoders from `sc.plant`),
+/// controlled with its model `sc.robot`, and judge it by the scenario's checks.
+pub fn simulate_body(
+    sc: &Scenario,
+    plan: &BodyPlan,
+    recorder: &mut dyn Recorder,
+) -> Result<RunSummary, ScenarioError> {
+    let result =
+        simulate_plant(&sc.plant, &sc.robot, plan, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
+    let facts = plan_facts(sc, plan)?;
+    Ok(RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks))
+}
+
+/// Plan and simulate `sc`, whichever its payload (a point's plan or a rigid body's), reporting
+/// every tick to `recorder`: the run's summary.
+pub fn run_any(sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError> {
+    match sc.body {
+        None => crate::run::run_scenario(sc, recorder).map(|o| o.summary),
+        Some(_) => run_body(sc, recorder).map(|o| o.summary),
+    }
 }
 
 /// The timing, binding limit and planned tensions of a body plan, as the run summary names them.

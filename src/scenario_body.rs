@@ -323,13 +323,13 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
     Ok((path, request))
 }
 
-/// Why `taut compare`, `sweep` and `robust` refuse a rigid body.
-pub const BODY_POINT_ONLY: &str = "its payload is a rigid body ([payload] kind = \"body\"): `taut run`, \
-    `check`, `plan` and `sew` take it, but compare, sweep and robust tabulate a point payload's plans (every \
-    point timing, the path envelopes, the point planner's keys) and do not take a rigid body yet";
+/// Why the point payload's planner refuses a rigid body.
+pub const BODY_POINT_ONLY: &str = "its payload is a rigid body ([payload] kind = \"body\"): the point \
+    payload's planner (path envelopes, the rate-limited timing, the quintic rules) does not take it; the \
+    body's planner does (`Scenario::plan_body`)";
 
 impl crate::Scenario {
-    /// Refuse a rigid-body scenario (for the commands that take a point payload only).
+    /// Refuse a rigid-body scenario (for the point payload's planner).
     pub fn require_point(&self) -> Result<(), crate::scenario::ScenarioError> {
         match self.body {
             None => Ok(()),

@@ -6,7 +6,7 @@ pub use crate::design::{Design, Shard, Vary};
 use crate::edit::{Assignment, Editable};
 use crate::message::count;
 use crate::output::Csv;
-use crate::run::run_scenario;
+use crate::run_body::run_any;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
 use rayon::prelude::*;
@@ -52,6 +52,8 @@ pub struct Output {
     pub unit: &'static str,
     pub scale: f64,
     pub per_cable: bool,
+    /// A rigid body's output only (no column for a point payload).
+    pub body_only: bool,
     /// The value, or every cable's value.
     pub values: fn(&RunSummary) -> Vec<f64>,
 }
@@ -69,8 +71,13 @@ impl Output {
     }
 }
 
-/// The numeric outputs of a run, in the CSV's order.
-pub const OUTPUTS: [Output; 8] = [
+/// The numeric outputs of a run of a rigid body (`body`) or a point payload, in the CSV's order.
+pub fn outputs(body: bool) -> impl Iterator<Item = &'static Output> {
+    OUTPUTS.iter().filter(move |o| body || !o.body_only)
+}
+
+/// Every numeric output of a run, in the CSV's order ([`outputs`] selects a payload's).
+pub const OUTPUTS: [Output; 9] = [
     Output {
         stem: "tf",
         suffix: "_s",
@@ -78,6 +85,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "s",
         scale: 1.0,
         per_cable: false,
+        body_only: false,
         values: |o| vec![o.tf_s],
     },
     Output {
@@ -87,6 +95,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "mm",
         scale: 1e3,
         per_cable: false,
+        body_only: false,
         values: |o| vec![o.tracking_error_max_m],
     },
     Output {
@@ -96,7 +105,18 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "mm",
         scale: 1e3,
         per_cable: false,
+        body_only: false,
         values: |o| vec![o.tracking_error_rms_m],
+    },
+    Output {
+        stem: "orientation_error_max",
+        suffix: "_rad",
+        label: "max orientation error",
+        unit: "mrad",
+        scale: 1e3,
+        per_cable: false,
+        body_only: true,
+        values: |o| vec![o.orientation_error_max_rad.unwrap_or(f64::NAN)],
     },
     Output {
         stem: "tension_min",
@@ -105,6 +125,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
+        body_only: false,
         values: |o| o.tension_min_n.clone(),
     },
     Output {
@@ -114,6 +135,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
+        body_only: false,
         values: |o| o.tension_max_n.clone(),
     },
     Output {
@@ -123,6 +145,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "count",
         scale: 1.0,
         per_cable: false,
+        body_only: false,
         values: |o| vec![o.slack_events.len() as f64],
     },
     Output {
@@ -132,6 +155,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "N m",
         scale: 1.0,
         per_cable: true,
+        body_only: false,
         values: |o| o.torque_max_nm.clone(),
     },
     Output {
@@ -141,6 +165,7 @@ pub const OUTPUTS: [Output; 8] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
+        body_only: false,
         values: |o| o.estimated_tension_min_n.clone(),
     },
 ];
@@ -174,7 +199,6 @@ impl Sweep {
         vary: Vec<Vary>,
         samples: Option<usize>,
     ) -> Result<Sweep, SweepError> {
-        edit.base.require_point()?;
         Self::check_design(&vary, samples)?;
         Self::checked(edit, vary)
     }
@@ -224,6 +248,11 @@ impl Sweep {
         &self.edit.base
     }
 
+    /// Whether the scenario's payload is a rigid body (its runs have an orientation error).
+    fn body(&self) -> bool {
+        self.edit.base.body.is_some()
+    }
+
     /// `key = value, ...` of one run.
     fn assignments(&self, values: &[f64]) -> String {
         self.vary
@@ -253,11 +282,10 @@ impl Sweep {
     pub fn run(&self, runs: &[(usize, Vec<f64>)], progress: &(dyn Fn() + Sync)) -> Vec<SweepRow> {
         runs.par_iter()
             .map(|(index, values)| {
-                let outcome = self.scenario(values).map_err(|e| e.to_string()).and_then(|sc| {
-                    run_scenario(&sc, &mut taut_sim::NullRecorder)
-                        .map(|o| o.summary)
-                        .map_err(|e| e.to_string())
-                });
+                let outcome = self
+                    .scenario(values)
+                    .map_err(|e| e.to_string())
+                    .and_then(|sc| run_any(&sc, &mut taut_sim::NullRecorder).map_err(|e| e.to_string()));
                 progress();
                 SweepRow {
                     index: *index,
@@ -298,7 +326,7 @@ impl Sweep {
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         let m = self.edit.base.robot.cable_count();
         cols.extend(["passed", "failed_checks"].map(String::from));
-        cols.extend(OUTPUTS.iter().flat_map(|o| o.columns(m)));
+        cols.extend(outputs(self.body()).flat_map(|o| o.columns(m)));
         cols.push("error".into());
         Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
     }
@@ -315,14 +343,15 @@ impl Sweep {
             match &r.outcome {
                 Ok(o) => {
                     line += &format!(",{},{}", o.passed, failed_names(o).join(";"));
-                    for v in OUTPUTS.iter().flat_map(|out| (out.values)(o)) {
+                    for v in outputs(self.body()).flat_map(|out| (out.values)(o)) {
                         line += &format!(",{v}");
                     }
                     line.push(',');
                 }
                 Err(e) => {
                     line += ",false";
-                    line += &",".repeat(1 + OUTPUTS.iter().map(|o| o.columns(m).len()).sum::<usize>() + 1);
+                    let columns: usize = outputs(self.body()).map(|o| o.columns(m).len()).sum();
+                    line += &",".repeat(1 + columns + 1);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }
             }
@@ -361,6 +390,13 @@ impl Sweep {
                 fmt_vals(values)
             );
         }
+        if let Some((i, values, e)) = &tally.worst_orientation {
+            s += &format!(
+                "worst orientation err {:.4} mrad at run {i} ({})\n",
+                e * 1e3,
+                fmt_vals(values)
+            );
+        }
         if !tally.failed_checks.is_empty() {
             let list: Vec<String> = tally
                 .failed_checks
@@ -387,6 +423,8 @@ pub struct Tally {
     pub worst_tension: Option<(usize, Vec<f64>, f64, usize)>,
     /// `(run, values, error m)` of the largest tracking error (the last among equals).
     pub worst_tracking: Option<(usize, Vec<f64>, f64)>,
+    /// `(run, values, error rad)` of a rigid body's largest orientation error (the last among equals).
+    pub worst_orientation: Option<(usize, Vec<f64>, f64)>,
     /// The first three runs that could not run, with their messages.
     pub first_errors: Vec<(usize, Vec<f64>, String)>,
     /// How many runs failed each check, by the check's name.
@@ -432,6 +470,15 @@ impl Tally {
                     .is_none_or(|w| e.total_cmp(&w.2).is_ge())
                 {
                     self.worst_tracking = Some((r.index, r.values.clone(), e));
+                }
+                if let Some(e) = o.orientation_error_max_rad {
+                    if self
+                        .worst_orientation
+                        .as_ref()
+                        .is_none_or(|w| e.total_cmp(&w.2).is_ge())
+                    {
+                        self.worst_orientation = Some((r.index, r.values.clone(), e));
+                    }
                 }
             }
             Err(e) => {

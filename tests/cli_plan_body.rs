@@ -323,7 +323,7 @@ fn refused(cmd: &mut std::process::Command, needles: &[&str]) {
 }
 
 #[test]
-fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
+fn what_means_nothing_for_a_body_is_refused_with_the_reason() {
     let file = scenario("kntu_vertical_line");
     let d = tmpdir("plan-body", "refused");
     refused(
@@ -336,26 +336,13 @@ fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
         &["--actuators", "a rigid body's", "not available yet"],
     );
     assert!(!act.exists());
-    for cmd in ["compare", "robust"] {
-        refused(
-            taut().arg(cmd).arg(&file),
-            &[
-                "kntu_vertical_line.toml",
-                "rigid body",
-                "compare, sweep and robust",
-            ],
-        );
-    }
+    // a sweep of a key that means nothing for a body's planner: refused naming the key and why
     refused(
         taut()
             .arg("sweep")
             .arg(&file)
-            .args(["--vary", "controller.kp_per_s2=300..500:2"]),
-        &[
-            "kntu_vertical_line.toml",
-            "rigid body",
-            "compare, sweep and robust",
-        ],
+            .args(["--vary", "planner.time_scale=0.9..1.1:2"]),
+        &["kntu_vertical_line.toml", "planner.time_scale", "rigid body"],
     );
     refused(
         taut()

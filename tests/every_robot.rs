@@ -5,8 +5,7 @@
 //! non-ideal effect. The assertions hold for every robot: the documented exit codes, per-cable
 //! outputs sized by the robot's cables, determinism, no slack where the plan is verified on the
 //! ideal plant, the CSV's tensions equal to the JSON's extremes. A rigid-body robot file runs
-//! `plan`, `run`, `check` and `sew`; what is refused for it (the actuator setpoints, the Rerun
-//! recording, `compare`, `sweep`, `robust`) is asserted refused with its reason.
+//! every command (`every_robot/body.rs`); the actuator setpoints are asserted refused with the reason.
 
 #[path = "every_robot/body.rs"]
 mod body;

@@ -2,7 +2,7 @@
 //! `compare`, `check` and `robust` with `--json` on a scenario of each robot file of `assets/robots/` (point payloads, the
 //! paper's arm, redundant and horizontal robots) print the same keys at every level; a key that
 //! means nothing for a robot is present with `null` (docs/outputs.md). The comparison is of key
-//! paths, not values (a rigid body's `compare` and `robust` are refused, asserted so): an element of an array stands for every element (`checks[].name`), and an
+//! paths, not values: an element of an array stands for every element (`checks[].name`), and an
 //! empty array's element keys are not known, so a robot with no slack event is not compared below
 //! `slack_events[]`; nor are a `null` key's (a rigid body's `quintic_rule`).
 
@@ -111,32 +111,22 @@ fn every_robot_prints_the_same_json_keys_for_every_command() {
                 ),
             ),
         ];
-        if r.body().is_some() {
-            // a rigid body: compare and robust are refused with the reason
-            for command in ["compare", "robust"] {
-                let out = run_within(taut().arg(command).arg(&sc).arg("--json"), LIMIT);
-                let e = stderr(&out);
-                assert_eq!(out.status.code(), Some(2), "{name} {command}: {e}");
-                assert!(e.contains("compare, sweep and robust"), "{name} {command}: {e}");
-            }
-        } else {
-            outputs.extend([
-                (
-                    "compare",
-                    json_of(
-                        taut().arg("compare").arg(&sc).arg("--json"),
-                        &format!("{name} compare"),
-                    ),
+        outputs.extend([
+            (
+                "compare",
+                json_of(
+                    taut().arg("compare").arg(&sc).arg("--json"),
+                    &format!("{name} compare"),
                 ),
-                (
-                    "robust",
-                    json_of(
-                        taut().arg("robust").arg(&sc).args(["--samples", "4", "--json"]),
-                        &format!("{name} robust"),
-                    ),
+            ),
+            (
+                "robust",
+                json_of(
+                    taut().arg("robust").arg(&sc).args(["--samples", "4", "--json"]),
+                    &format!("{name} robust"),
                 ),
-            ]);
-        }
+            ),
+        ]);
         for (command, v) in outputs {
             let (mut keys, mut empty) = (BTreeSet::new(), BTreeSet::new());
             paths(&v, "", &mut keys, &mut empty);

@@ -29,6 +29,7 @@ fn record(k: usize) -> Record {
             tension_min_n: None,
             slack: vec![false; 2],
             tracking_error_max_m: None,
+            orientation_error_max_rad: None,
             error: Some("the simulation diverged".into()),
             checks: Default::default(),
         }
@@ -39,6 +40,7 @@ fn record(k: usize) -> Record {
             tension_min_n: Some(vec![10.0 + k as f64, 1.0 - 0.1 * k as f64]),
             slack: vec![false, k % 4 == 0],
             tracking_error_max_m: Some(1e-5 * k as f64),
+            orientation_error_max_rad: None,
             error: None,
             checks: [
                 ("no_slack".to_string(), k % 4 != 0),

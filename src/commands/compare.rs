@@ -1,4 +1,4 @@
-//! `taut compare`: the three timings of one scenario side by side.
+//! `taut compare`: every timing of one scenario side by side (a rigid body's three).
 
 use crate::Scenario;
 use anyhow::Result;
@@ -17,7 +17,6 @@ pub struct Args {
 /// Plan with every timing, simulate each, print the table or JSON.
 pub fn run(a: Args) -> Result<ExitCode> {
     let sc = Scenario::load(&a.scenario)?;
-    sc.require_point()?;
     let rows = crate::compare::compare(&sc);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);

@@ -6,7 +6,7 @@ use super::figures::{cable_label, FLOOR};
 use super::heatmap::{HeatMap, FAILED, NOT_RUN};
 use super::model::{Dots, Figure, Limit, Panel, Series, Stroke};
 use super::svg::{colors, Rgb, RED};
-use crate::sweep::{Output, SweepRow, OUTPUTS};
+use crate::sweep::{outputs, Output, SweepRow};
 use taut_robot::Robot;
 
 /// Most runs a sweep may have to be plotted (a figure of more points is not read point by point).
@@ -67,8 +67,7 @@ pub fn sweep_figures(
 ) -> Result<Vec<(String, String)>, String> {
     let m = robot.cable_count();
     match keys {
-        [key] => Ok(OUTPUTS
-            .iter()
+        [key] => Ok(outputs(robot.body().is_some())
             .map(|out| {
                 let file = format!("{}{}.svg", out.stem, out.suffix);
                 (file, response(name, robot, key, out, rows).svg())
@@ -76,7 +75,7 @@ pub fn sweep_figures(
             .collect()),
         [kx, ky] => {
             let mut figs = Vec::new();
-            for out in &OUTPUTS {
+            for out in outputs(robot.body().is_some()) {
                 for (j, column) in out.columns(m).into_iter().enumerate() {
                     let what = if out.per_cable {
                         format!("{} of {}", out.label, cable_label(robot, j))

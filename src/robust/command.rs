@@ -6,7 +6,7 @@ use crate::sweep::Shard;
 use anyhow::{bail, Result};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use taut_telemetry::{RerunRecorder, Sink};
+use taut_telemetry::Sink;
 
 #[derive(clap::Args)]
 #[command(
@@ -209,7 +209,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     let shard = a.shard.unwrap_or(Shard { k: 1, n: 1 });
     let range = shard.range(a.samples);
-    let plan = study.base().plan()?;
+    let plan = super::Nominal::of(study.base())?;
     let stride = study.series_stride(&plan);
     let bar = crate::progress::bar(range.len(), "samples");
     let started = std::time::Instant::now();
@@ -255,7 +255,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
                 let values: Vec<f64> = meta.keys.iter().map(|k| w.parameters[k]).collect();
                 let sc = study.scenario(&values, None)?;
                 let sink = Sink::File(out.tmp(id).to_path_buf());
-                let mut rec = RerunRecorder::new(sink, &sc.spec.name, &sc.plant, &plan)?;
+                let mut rec = plan.recorder(sink, &sc)?;
                 super::simulate_sample(&sc, &plan, &mut rec)?;
                 rec.finish_recording()?;
             }

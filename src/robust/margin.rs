@@ -61,7 +61,7 @@ pub fn tune(
     let mut simulations = 0usize;
     // (tf, slack count, upper end) at margin m
     let mut eval = |m: f64, steps: &mut Vec<MarginStep>| -> Option<(f64, usize, [f64; 2])> {
-        let plan = study.nominal(Some(m)).and_then(|sc| sc.plan()).ok();
+        let plan = study.nominal(Some(m)).and_then(|sc| super::Nominal::of(&sc)).ok();
         let Some(plan) = plan else {
             steps.push(MarginStep {
                 tension_min_n: m,
@@ -81,14 +81,16 @@ pub fn tune(
         let ci = stats::wilson_interval(k, samples, stats::Z95);
         steps.push(MarginStep {
             tension_min_n: m,
-            tf_s: Some(plan.tf_s),
+            tf_s: Some(plan.tf_s()),
             slack_samples: k,
             slack_probability_ci95_hi: Some(ci[1]),
         });
-        Some((plan.tf_s, k, ci))
+        Some((plan.tf_s(), k, ci))
     };
     let nominal_min = study.base().request.bounds.min_n();
-    let nominal_tf = study.base().plan().map_err(|e| e.to_string())?.tf_s;
+    let nominal_tf = super::Nominal::of(study.base())
+        .map_err(|e| e.to_string())?
+        .tf_s();
     let (tf0, k0, ci0) = eval(nominal_min, &mut steps).ok_or("the nominal scenario does not plan")?;
     let (mut lo, mut hi, mut best) = (nominal_min, nominal_min, (tf0, k0, ci0));
     if ci0[1] > target {

@@ -2,12 +2,13 @@
 //! `[uncertainty]` key drawn and written into its `[plant]` table; the nominal plan (the planner
 //! and the controller keep the nominal model) is simulated on each sampled plant, and the study
 //! reports the probability that a cable goes slack (Wilson 95 % interval), quantiles of the
-//! minimum tensions and of the tracking error, and the worst sample with the command that
+//! minimum tensions and of the tracking error (a rigid body's orientation error too), and the worst sample with the command that
 //! replays it.
 
 pub mod command;
 pub mod dist;
 pub mod margin;
+pub mod nominal;
 pub mod part;
 pub mod plots;
 pub mod spec;
@@ -18,6 +19,7 @@ use crate::edit::{Assignment, Editable};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
 use dist::Distribution;
+pub use nominal::Nominal;
 pub use part::{merge, Meta, Partial, Record};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -25,7 +27,6 @@ use spec::{UncertaintyError, PLANT_TABLE};
 use std::collections::BTreeMap;
 use std::path::Path;
 pub use summary::{replay_command, summarize, CableStats, CheckStats, Summary, Worst, Q3};
-use taut_planner::Plan;
 use taut_sim::rng::{splitmix64, Rng};
 use taut_sim::{Recorder, TickSample};
 use thiserror::Error;
@@ -91,7 +92,6 @@ impl Study {
 
     /// [`Study::load`] of a scenario already loaded (from text, say).
     pub fn from_editable(edit: Editable) -> Result<Study, RobustError> {
-        edit.base.require_point()?;
         let keys: Vec<(String, Distribution)> =
             spec::parse(&edit.base.spec.uncertainty)?.into_iter().collect();
         if keys.is_empty() {
@@ -131,9 +131,9 @@ impl Study {
 
     /// The stride of the error series kept for `plan`'s quantile figure: at most
     /// [`SERIES_POINTS`] of its control ticks.
-    pub fn series_stride(&self, plan: &Plan) -> usize {
+    pub fn series_stride(&self, plan: &Nominal) -> usize {
         let sim = self.edit.base.run.sim();
-        let ticks = ((plan.tf_s + sim.settle_s) * sim.control_rate_hz).ceil() + 1.0;
+        let ticks = ((plan.tf_s() + sim.settle_s) * sim.control_rate_hz).ceil() + 1.0;
         ((ticks / SERIES_POINTS as f64).ceil() as usize).max(1)
     }
 
@@ -199,7 +199,7 @@ impl Study {
     /// `stride`-th control tick is kept too (for the quantiles over time; [`Study::series_stride`]).
     pub fn run(
         &self,
-        plan: &Plan,
+        plan: &Nominal,
         seed: u64,
         indices: std::ops::Range<usize>,
         tension_min_n: Option<f64>,
@@ -231,6 +231,7 @@ impl Study {
                             .collect(),
                         tension_min_n: Some(s.tension_min_n),
                         tracking_error_max_m: Some(s.tracking_error_max_m),
+                        orientation_error_max_rad: s.orientation_error_max_rad,
                         error: None,
                         checks: s.checks.iter().map(|c| (c.name.clone(), c.passed)).collect(),
                     },
@@ -240,6 +241,7 @@ impl Study {
                         tension_min_n: None,
                         slack: vec![false; self.base().robot.cable_count()],
                         tracking_error_max_m: None,
+                        orientation_error_max_rad: None,
                         error: Some(part::short_error(cause(&e))),
                         checks: BTreeMap::new(),
                     },
@@ -254,12 +256,10 @@ impl Study {
 /// its nominal model `sc.robot`, and judge it by the scenario's checks.
 pub fn simulate_sample(
     sc: &Scenario,
-    plan: &Plan,
+    plan: &Nominal,
     recorder: &mut dyn Recorder,
 ) -> Result<RunSummary, ScenarioError> {
-    let result = taut_sim::simulate_plant(&sc.plant, &sc.robot, plan, &sc.run, recorder)
-        .map_err(|e| sc.sim_error(e))?;
-    Ok(RunSummary::new(plan, &result, sc.run.sim().dt_s, &sc.spec.checks))
+    plan.simulate(sc, recorder)
 }
 
 /// The message of a scenario error without the file name (every sample has the same file).
@@ -297,7 +297,7 @@ pub fn check(path: &Path, sc: &Scenario) -> Result<Option<crate::checks::CheckOu
     };
     let n = sc.spec.checks.robust_samples.unwrap_or(CHECK_SAMPLES);
     let study = Study::load(path).map_err(|e| format!("checks.slack_probability_max: {e}"))?;
-    let plan = study.base().plan().map_err(|e| e.to_string())?;
+    let plan = Nominal::of(study.base()).map_err(|e| e.to_string())?;
     let recs: Vec<Record> = study
         .run(&plan, 1, 0..n, None, None, &|| {})
         .into_iter()

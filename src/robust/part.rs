@@ -85,6 +85,10 @@ pub struct Record {
     pub slack: Vec<bool>,
     #[serde(with = "exact::opt")]
     pub tracking_error_max_m: Option<f64>,
+    /// A rigid body's largest orientation error, rad (none for a point payload, or if the
+    /// sample could not run).
+    #[serde(default, with = "exact::opt")]
+    pub orientation_error_max_rad: Option<f64>,
     /// Why the sample could not run.
     pub error: Option<String>,
     /// The scenario's checks judged on the sample, by name: whether each passed (none if the

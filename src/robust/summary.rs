@@ -71,6 +71,9 @@ pub struct Summary {
     pub per_check: Vec<CheckStats>,
     /// Quantiles p50, p95, p99 of the sample's maximum tracking error, m.
     pub tracking_error_max_m: Option<Q3>,
+    /// A rigid body's: quantiles p50, p95, p99 of the sample's maximum orientation error, rad
+    /// (`null` for a point payload).
+    pub orientation_error_max_rad: Option<Q3>,
     pub worst: Option<Worst>,
     /// The first errors (at most 3), `index: message`.
     pub error_messages: Vec<String>,
@@ -143,6 +146,7 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
         })
         .collect();
     let errs: Vec<f64> = ok.iter().filter_map(|r| r.tracking_error_max_m).collect();
+    let orientation: Vec<f64> = ok.iter().filter_map(|r| r.orientation_error_max_rad).collect();
     let worst = ok
         .iter()
         .filter_map(|r| r.tension_min_n.as_ref().map(|t| (r, t)))
@@ -181,6 +185,7 @@ pub fn summarize(meta: &Meta, records: &[Record]) -> Summary {
         per_cable,
         per_check,
         tracking_error_max_m: q(&errs, &[("p50", 0.5), ("p95", 0.95), ("p99", 0.99)]),
+        orientation_error_max_rad: q(&orientation, &[("p50", 0.5), ("p95", 0.95), ("p99", 0.99)]),
         worst,
         error_messages: recs
             .iter()
@@ -268,6 +273,14 @@ impl Summary {
                     .collect::<Vec<_>>()
                     .join(", ")
             );
+        }
+        if let Some(q) = &self.orientation_error_max_rad {
+            let values: Vec<String> = q
+                .values
+                .iter()
+                .map(|(k, v)| format!("{k} {:.4}", v * 1e3))
+                .collect();
+            s += &format!("orientation  max error mrad: {}\n", values.join(", "));
         }
         if let Some(w) = &self.worst {
             s += &format!(

@@ -4,8 +4,8 @@ use super::{json, ok, refused, strip_wall, taut, tmpdir};
 use crate::common::robots::scenario;
 use std::path::Path;
 
-/// The commands on a rigid-body robot file: plan, run (CSV, plots), check and sew take it; the
-/// actuator setpoints, the Rerun recording, compare, sweep and robust are refused with the reason.
+/// The commands on a rigid-body robot file: plan, run (CSV, plots, a Rerun file), check, compare,
+/// sweep, robust and sew take it; the actuator setpoints are refused with the reason.
 pub(crate) fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::Robot) {
     let m = r.cable_count();
     let d = tmpdir(name);
@@ -101,14 +101,7 @@ pub(crate) fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::R
         assert!(d.join("run").join(f).is_file(), "{name}: no {f}");
     }
     ok(&taut(&["check", sc_s]), &format!("{name} check"));
-    let why = "compare, sweep and robust";
-    refused(&taut(&["compare", sc_s]), name, &[why]);
-    refused(
-        &taut(&["sweep", sc_s, "--vary", "controller.kp_per_s2=300..500:2"]),
-        name,
-        &[why],
-    );
-    refused(&taut(&["robust", sc_s, "--samples", "4"]), name, &[why]);
+    studies(name, &d, file, r, sc_s);
     let sew = json(&ok(
         &taut(&[
             "sew",
@@ -122,4 +115,100 @@ pub(crate) fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::R
         name,
     ));
     assert!(sew["fraction"].as_f64().unwrap() > 0.0, "{name}");
+}
+
+/// `compare`, `sweep` and `robust` on the body scenario `sc_s` of robot file `file`: the
+/// time-optimal timing is no longer than the quintic for the same limits, every verified plan's
+/// tensions lie within the scenario's bounds; the sweep's CSV has each run's orientation error;
+/// the study's quantiles of the orientation error are ordered.
+fn studies(name: &str, d: &Path, file: &Path, r: &taut_robot::Robot, sc_s: &str) {
+    let m = r.cable_count();
+    let cmp = json(&ok(
+        &taut(&["compare", sc_s, "--json"]),
+        &format!("{name} compare"),
+    ));
+    let rows = cmp.as_array().unwrap();
+    let timings: Vec<&str> = rows.iter().map(|c| c["timing"].as_str().unwrap()).collect();
+    assert_eq!(timings, ["quintic", "time-optimal", "smooth"], "{name}");
+    let tf = |k: usize| rows[k]["plan"]["tf_s"].as_f64().unwrap();
+    assert!(
+        tf(1) <= tf(0) * (1.0 + 1e-9),
+        "{name}: time-optimal {} > quintic {}",
+        tf(1),
+        tf(0)
+    );
+    // the scenario's floor is max(file's, 2 N); the ceiling the file's
+    let (lo, hi) = (r.params.limits.min_n().max(2.0), r.params.limits.max_n());
+    for c in rows {
+        let p = &c["plan"];
+        assert_eq!(p["verified"], true, "{name}: {c}");
+        for i in 0..m {
+            let (a, b) = (
+                p["tension_min_n"][i].as_f64().unwrap(),
+                p["tension_max_n"][i].as_f64().unwrap(),
+            );
+            assert!(
+                a >= lo - 1e-6 && b <= hi + 1e-6,
+                "{name} {}: cable {i}: {a}..{b}",
+                c["timing"]
+            );
+        }
+        assert!(c["orientation_error_max_rad"].as_f64().is_some(), "{name}: {c}");
+    }
+    let text = ok(&taut(&["compare", sc_s]), &format!("{name} compare"));
+    assert!(
+        text.contains(&format!("planned tension {m} [N]")),
+        "{name}: {text}"
+    );
+    assert!(
+        text.contains("sim max orientation error [mrad]"),
+        "{name}: {text}"
+    );
+
+    let sweep = d.join("sweep.csv");
+    let mass = r.params.payload.mass_kg;
+    let vary = format!("plant.payload_mass_kg={:?}..{:?}:2", 0.99 * mass, 1.01 * mass);
+    ok(
+        &taut(&["sweep", sc_s, "--vary", &vary, "--csv", sweep.to_str().unwrap()]),
+        &format!("{name} sweep"),
+    );
+    let csv = std::fs::read_to_string(&sweep).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = head
+        .iter()
+        .position(|h| *h == "orientation_error_max_rad")
+        .unwrap();
+    assert_eq!(
+        head.iter().filter(|h| h.starts_with("tension_min")).count(),
+        m,
+        "{name}"
+    );
+    for row in csv.lines().skip(1) {
+        let e: f64 = row.split(',').nth(col).unwrap().parse().unwrap();
+        assert!(e.is_finite() && e >= 0.0, "{name}: {row}");
+    }
+
+    let unc = scenario(
+        d,
+        &format!("{name}_uncertain"),
+        file,
+        r,
+        &format!(
+            "[uncertainty]\npayload_mass_kg = {{ uniform = [{:?}, {:?}] }}\n",
+            0.99 * mass,
+            1.01 * mass
+        ),
+    );
+    let robust = json(&ok(
+        &taut(&["robust", unc.to_str().unwrap(), "--samples", "4", "--json"]),
+        &format!("{name} robust"),
+    ));
+    assert_eq!(
+        robust["per_cable"].as_array().map(|a| a.len()),
+        Some(m),
+        "{name}: {robust}"
+    );
+    let q = &robust["orientation_error_max_rad"];
+    let (p50, p95) = (q["p50"].as_f64().unwrap(), q["p95"].as_f64().unwrap());
+    assert!(0.0 <= p50 && p50 <= p95, "{name}: {q}");
 }
