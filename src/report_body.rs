@@ -184,6 +184,7 @@ fn run_of(b: &taut_planner::body_plan::BodyBinding) -> BindingRun {
         ),
         BodyLimit::Speed => ("velocity", None, None, None),
         BodyLimit::Acceleration => ("acceleration", None, None, None),
+        BodyLimit::Torque { upper, .. } => ("torque", None, None, Some(upper)),
     };
     BindingRun {
         limit,

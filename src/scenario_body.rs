@@ -29,6 +29,8 @@ pub struct BodyRequest {
     pub path: PosePath,
     pub limits: BodyLimits,
     pub dense_factor: usize,
+    /// The drives' torque limits are rows of the timing (`planner.motor_torque_limits`).
+    pub motor_torque_limits: bool,
 }
 
 /// The orientation keys of `[path]` that are set, by name.
@@ -224,13 +226,6 @@ fn check_planner(s: &PlannerSettings, limits: &crate::scenario_file::LimitsSpec)
             "it belongs to the smooth and rate-limited timings, which a body does not have",
         );
     }
-    if !s.motor_torque_limits {
-        return refuse(
-            "planner.motor_torque_limits",
-            "false".into(),
-            "a body's planner does not model the motors (their torques are not checked)",
-        );
-    }
     Ok(())
 }
 
@@ -319,6 +314,7 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
         path: pose,
         limits,
         dense_factor: s.dense_factor,
+        motor_torque_limits: s.motor_torque_limits,
     };
     Ok((path, request))
 }
@@ -358,11 +354,22 @@ impl crate::Scenario {
             file: self.file.clone(),
             field,
         })?;
-        taut_planner::body_plan::plan_body(&self.robot, &b.path, timing, &b.limits, b.dense_factor).map_err(
-            |source| ScenarioError::Plan {
-                file: self.file.clone(),
-                source: Box::new(PlanError::Body(Box::new(source))),
-            },
+        let drives = self
+            .robot
+            .body()
+            .filter(|_| b.motor_torque_limits)
+            .map(|body| taut_planner::body_drives::body_drives(&body));
+        taut_planner::body_plan::plan_body_with(
+            &self.robot,
+            &b.path,
+            timing,
+            &b.limits,
+            b.dense_factor,
+            drives.as_deref(),
         )
+        .map_err(|source| ScenarioError::Plan {
+            file: self.file.clone(),
+            source: Box::new(PlanError::Body(Box::new(source))),
+        })
     }
 }

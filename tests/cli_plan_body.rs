@@ -330,12 +330,6 @@ fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
         taut().arg("plan").arg(&file).args(["--timing", "rate-limited"]),
         &["planner.timing", "\"quintic\", \"time-optimal\" or \"smooth\""],
     );
-    let act = d.join("a.csv");
-    refused(
-        taut().arg("plan").arg(&file).arg("--actuators").arg(&act),
-        &["--actuators", "a rigid body's", "not available yet"],
-    );
-    assert!(!act.exists());
     for cmd in ["compare", "robust"] {
         refused(
             taut().arg(cmd).arg(&file),

@@ -2,21 +2,24 @@
 //! time-optimal (TOPP-RA on the wrench facets), the shortest rest-to-rest quintic on the same
 //! rows (`body_timing.rs`) or the time-optimal profile smoothed over the body's natural period
 //! (`body_smooth.rs`), each piece of a polyline rest to rest, then the dense verification of
-//! `body_verify.rs`. A timing whose samples break a bound is slowed down by the closed-form time
+//! `body_verify.rs`; with the drives (by default) every motor's torque limit is a row of the
+//! timing and a check of the verification (`body_drives.rs`). A timing whose samples break a bound is slowed down by the closed-form time
 //! scale that makes them pass and verified again (a few rounds); a plan that still fails is
 //! refused.
 
+use crate::actuation::Drive;
+use crate::body_drives::body_drives;
 use crate::body_smooth::{smooth_piece, SMOOTH_MARGIN};
 use crate::body_timing;
-use crate::body_verify::{verify_body, verify_body_within, BodyVerification};
+use crate::body_verify::{verify_body_within, BodyVerification};
 use crate::pose_path::PosePath;
 use crate::profile::{Piece, Profile, SegmentedProfile};
 use serde::Serialize;
 use taut_robot::body::Body;
 use taut_robot::Robot;
-use thiserror::Error;
 
 pub use crate::body_timing::{BodyBinding, BodyLimit, BodyLimits};
+pub use crate::error::BodyPlanError;
 
 /// The timing law of a body's plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -48,25 +51,6 @@ pub struct BodyPlan {
     pub verification: BodyVerification,
 }
 
-/// Why a body cannot be planned.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum BodyPlanError {
-    #[error("the robot carries no rigid body (payload kind \"point\"): plan it with taut_planner::plan")]
-    NotABody,
-    #[error("grid_points = {0}: needs at least 3")]
-    Grid(usize),
-    #[error("s = {s_m:.4} m: {what}")]
-    NoTiming { s_m: f64, what: String },
-    #[error("the dense verification fails{}: worst violation {worst_n:.3e} N at t = {time_s:.4} s (s = {s_m:.4} m){}", if *.scaled { " after slowing down" } else { "" }, model.as_ref().map(|m| format!("; {m}")).unwrap_or_default())]
-    Verification {
-        worst_n: f64,
-        time_s: f64,
-        s_m: f64,
-        scaled: bool,
-        model: Option<String>,
-    },
-}
-
 /// Rounds of slowing down by the verification's closed-form time scale (the samples move along
 /// the path when the profile is scaled, so one round can fall just short).
 const SCALE_ROUNDS: usize = 6;
@@ -77,8 +61,9 @@ pub fn gyration_radius_m(body: &Body) -> f64 {
     (body.params.inertia_kgm2 / body.mass_kg()).sqrt()
 }
 
-/// Time `path` for the robot's body with `timing` and `limits` and verify it on
-/// `dense_factor x grid_points` samples per piece (at least 10 per grid point).
+/// Time `path` for the robot's body with `timing` and `limits`, its drives' torque limits
+/// included, and verify it on `dense_factor x grid_points` samples per piece (at least 10 per
+/// grid point).
 pub fn plan_body(
     robot: &Robot,
     path: &PosePath,
@@ -87,6 +72,33 @@ pub fn plan_body(
     dense_factor: usize,
 ) -> Result<BodyPlan, BodyPlanError> {
     let body = robot.body().ok_or(BodyPlanError::NotABody)?;
+    plan_body_with(
+        robot,
+        path,
+        timing,
+        limits,
+        dense_factor,
+        Some(&body_drives(&body)),
+    )
+}
+
+/// [`plan_body`] with the motor torque limits of `drives` (the cables' drives, in cable order),
+/// or without any (`None`: the tensions alone limit the timing).
+pub fn plan_body_with(
+    robot: &Robot,
+    path: &PosePath,
+    timing: BodyTiming,
+    limits: &BodyLimits,
+    dense_factor: usize,
+    drives: Option<&[Drive]>,
+) -> Result<BodyPlan, BodyPlanError> {
+    let body = robot.body().ok_or(BodyPlanError::NotABody)?;
+    if drives.is_some_and(|d| d.len() != body.cable_count()) {
+        return Err(BodyPlanError::Drives {
+            drives: drives.map_or(0, <[Drive]>::len),
+            cables: body.cable_count(),
+        });
+    }
     if limits.grid_points < 3 {
         return Err(BodyPlanError::Grid(limits.grid_points));
     }
@@ -95,12 +107,11 @@ pub fn plan_body(
     let mut binding = Vec::new();
     let (mut start_s, mut l0) = (0.0, 0.0);
     for piece in &pieces {
-        let grid = body_timing::body_grid(&body, piece, limits.grid_points).map_err(|(s, e)| {
-            BodyPlanError::NoTiming {
+        let grid = body_timing::body_grid(&body, piece, limits.grid_points, drives, limits.speed_limit)
+            .map_err(|(s, e)| BodyPlanError::NoTiming {
                 s_m: l0 + s,
                 what: e.to_string(),
-            }
-        })?;
+            })?;
         let fail = |(s, what): (f64, String)| BodyPlanError::NoTiming { s_m: l0 + s, what };
         let (profile, runs) = match timing {
             BodyTiming::TimeOptimal => body_timing::time_optimal(&body, &grid, limits).map_err(fail)?,
@@ -140,7 +151,14 @@ pub fn plan_body(
     let mut profile = raw.clone();
     let mut time_scale = 1.0;
     for _ in 0..SCALE_ROUNDS {
-        let aim = verify_body_within(&body, path, &profile, samples, limits.speed_limit, margin);
+        let aim = verify_body_within(
+            &body,
+            path,
+            &profile,
+            samples,
+            (limits.speed_limit, drives),
+            margin,
+        );
         if aim.ok {
             break;
         }
@@ -150,7 +168,19 @@ pub fn plan_body(
         time_scale *= lambda.max(1.0) * (1.0 + 1e-6);
         profile = raw.time_scaled(time_scale);
     }
-    let verification = verify_body(&body, path, &profile, samples, limits.speed_limit);
+    let verification = verify_body_within(&body, path, &profile, samples, (limits.speed_limit, drives), 0.0);
+    if let (false, Some(w)) = (verification.ok, verification.torque_worst) {
+        if verification.worst_violation_n == 0.0 && verification.model_error.is_none() {
+            return Err(BodyPlanError::TorqueVerification {
+                motor: w.motor + 1,
+                torque_nm: w.torque_nm,
+                limit_nm: w.limit_nm,
+                time_s: w.time_s,
+                s_m: w.s_m,
+                scaled: time_scale != 1.0,
+            });
+        }
+    }
     if !verification.ok {
         return Err(BodyPlanError::Verification {
             worst_n: verification.worst_violation_n,

@@ -5,19 +5,23 @@
 //! At a grid point with pose `q(s)`, `q'`, `q''` the wrench is `w = a sdd + b sd^2 + c`
 //! ([`Body::path_wrench`]) and each facet of the wrench zonotope with normal `nu` is one row
 //! `lo <= (nu . a) sdd + (nu . b) sd^2 + nu . c <= hi` ([`Body::wrench_rows`]), tightened by
-//! [`GRID_MARGIN`] of its range as the point payload's rows are.
+//! [`GRID_MARGIN`] of its range as the point payload's rows are. With the drives, each motor's
+//! torque is two more rows ([`crate::body_drives`]), valid up to the point's tension-only maximum
+//! velocity curve, which the point's speed is then held below.
 //!
 //! The quintic `s = L sigma(tau)`, `tau = t / tf`, has `sd = L sigma'(tau) / tf` and
 //! `sdd = L sigma''(tau) / tf^2` at the grid point where `sigma(tau_k) = s_k / L`: each row is
 //! `c + mu (a L sigma'' + b L^2 sigma'^2)` with `mu = 1 / tf^2`, linear in `mu`, so the shortest
 //! `tf` that meets every row at every grid point is in closed form (the largest admissible `mu`).
 
+use crate::actuation::{Drive, TorqueCoefficients};
+use crate::body_drives::{torque_coefficients, torque_rows, TAG_TORQUE};
 use crate::constraints::grid_coordinates;
 use crate::optimal::GRID_MARGIN;
 use crate::pose_path::PosePath;
 use crate::profile::{Profile, TableProfile};
 use crate::quintic::Quintic;
-use crate::toppra::{self, Discretization, LinearConstraint, Problem};
+use crate::toppra::{self, Discretization, LinearConstraint, Problem, Projector};
 use nalgebra::Vector3;
 use serde::Serialize;
 use taut_robot::body::{Body, BodyError};
@@ -37,6 +41,9 @@ pub enum BodyLimit {
     Speed,
     /// The acceleration limit on the path coordinate.
     Acceleration,
+    /// The torque limit of the drive of cable `motor` (0-based), `+motor_torque_max_nm`
+    /// (`upper`) or `-motor_torque_max_nm`.
+    Torque { motor: usize, upper: bool },
 }
 
 /// A limit active over `[s_from, s_to]` (m, on the piece).
@@ -61,20 +68,34 @@ pub struct BodyLimits {
 /// The tag of the acceleration row; facet rows carry `i * m + j` for cables `i < j`.
 const TAG_ACCELERATION: u32 = u32::MAX;
 
-/// One grid point: its coordinate and rows (with the facets' normals, for reporting).
+/// The grid points: their coordinates, rows (with the facets' normals, for reporting) and the
+/// bound on `sd^2` each needs (infinite without drives).
 pub(crate) struct BodyGrid {
     pub s: Vec<f64>,
     pub rows: Vec<Vec<LinearConstraint>>,
     pub normals: Vec<Vec<Vector3<f64>>>,
+    pub x_max: Vec<f64>,
+    /// Whether the rows include the drives' torques.
+    pub drives: bool,
 }
 
-/// The wrench rows at the grid points of `path` (tightened), or where the cables do not span the
-/// freedom or cannot hold the body at rest at an end.
-pub(crate) fn body_grid(body: &Body, path: &PosePath, n: usize) -> Result<BodyGrid, (f64, BodyError)> {
+/// The wrench rows at the grid points of `path` (tightened), with the torque rows of `drives`
+/// if given, for `sd <= speed_limit`; or where the cables do not span the freedom or cannot hold
+/// the body at rest at an end.
+pub(crate) fn body_grid(
+    body: &Body,
+    path: &PosePath,
+    n: usize,
+    drives: Option<&[Drive]>,
+    speed_limit: Option<f64>,
+) -> Result<BodyGrid, (f64, BodyError)> {
+    let x_speed = speed_limit.map_or(f64::INFINITY, |v| v * v);
+    let mut proj = Projector::default();
     let m = body.cable_count() as u32;
     let s = grid_coordinates(path.length(), n.max(3), &path.breakpoints());
     let mut rows = Vec::with_capacity(s.len());
     let mut normals = Vec::with_capacity(s.len());
+    let mut x_max = Vec::with_capacity(s.len());
     for &sk in &s {
         let p = path.at(sk);
         let pw = body.path_wrench(p.q, p.dq, p.ddq);
@@ -108,16 +129,67 @@ pub(crate) fn body_grid(body: &Body, path: &PosePath, n: usize) -> Result<BodyGr
             });
             nus.push(r.normal);
         }
+        let mut x_here = f64::INFINITY;
+        if let Some(drives) = drives {
+            // the viscous envelope holds on 0 <= sd^2 <= x_m, which is imposed: the tension-only
+            // maximum velocity curve, or four times that of the tensions and the torques
+            // without their (small) viscous term if lower (along a straight line the wrench may
+            // not depend on the speed at all, while the pulleys' inertia does)
+            let coeffs = torque_coefficients(body, drives, (p.q, p.dq, p.ddq), &pw)
+                .ok_or_else(|| (sk, singular(body, p.q)))?;
+            let rigid: Vec<_> = coeffs
+                .iter()
+                .map(|c| TorqueCoefficients { k: 0.0, ..*c })
+                .collect();
+            let mut with_rigid = here.clone();
+            with_rigid.extend(torque_rows(&rigid, drives, 0.0));
+            let x_rigid = proj.max_x(&with_rigid, x_speed).unwrap_or(0.0);
+            let mut x_m = proj
+                .max_x(&here, x_speed)
+                .unwrap_or(0.0)
+                .min(x_speed)
+                .min(4.0 * x_rigid);
+            if !x_m.is_finite() {
+                x_m = 1e8;
+            }
+            x_here = x_m;
+            let torque = torque_rows(&coeffs, drives, x_m);
+            nus.extend(torque.iter().map(|_| Vector3::zeros()));
+            here.extend(torque);
+        }
         rows.push(here);
         normals.push(nus);
+        x_max.push(x_here);
     }
-    Ok(BodyGrid { s, rows, normals })
+    Ok(BodyGrid {
+        s,
+        rows,
+        normals,
+        x_max,
+        drives: drives.is_some(),
+    })
+}
+
+/// The error of a pose where the cables do not span the freedom.
+fn singular(body: &Body, q: Vector3<f64>) -> BodyError {
+    body.spanning_structure_matrix(q)
+        .err()
+        .unwrap_or(BodyError::Singular {
+            pose: q,
+            sigma_min: 0.0,
+        })
 }
 
 impl BodyGrid {
     fn limit(&self, k: usize, tag: u32, upper: bool, m: usize) -> BodyLimit {
         if tag == TAG_ACCELERATION {
             return BodyLimit::Acceleration;
+        }
+        if tag >= TAG_TORQUE {
+            return BodyLimit::Torque {
+                motor: (tag - TAG_TORQUE) as usize,
+                upper,
+            };
         }
         let (i, j) = ((tag as usize) / m, (tag as usize) % m);
         let nu = self.rows[k]
@@ -148,6 +220,9 @@ fn push_run(runs: &mut Vec<BodyBinding>, limit: BodyLimit, a: f64, b: f64) {
                 ..
             },
         ) => c1 == c2 && u1 == u2,
+        (BodyLimit::Torque { motor: m1, upper: u1 }, BodyLimit::Torque { motor: m2, upper: u2 }) => {
+            m1 == m2 && u1 == u2
+        }
         (x, y) => std::mem::discriminant(x) == std::mem::discriminant(y),
     };
     if let Some(r) = runs.iter_mut().rev().find(|r| same(&r.limit) && r.s_to == a) {
@@ -177,7 +252,7 @@ pub(crate) fn time_optimal(
         Discretization::Interpolation,
     );
     for (k, &sk) in grid.s.iter().enumerate() {
-        p.push_point(sk, x_max);
+        p.push_point(sk, x_max.min(grid.x_max[k]));
         for r in &grid.rows[k] {
             p.push_constraint(*r);
         }
@@ -190,7 +265,11 @@ pub(crate) fn time_optimal(
         match e {
             toppra::Infeasibility::Empty { index } => (
                 at(index),
-                "no tensions within the bounds hold the body here at any speed (the static wrench is outside the wrench-feasible set)".to_string(),
+                if grid.drives {
+                    "no tensions within the bounds and motor torques within motor_torque_max_nm hold the body here at any speed (the static wrench is outside the wrench-feasible set, or its static torques beyond the drives' limits)".to_string()
+                } else {
+                    "no tensions within the bounds hold the body here at any speed (the static wrench is outside the wrench-feasible set)".to_string()
+                },
             ),
             toppra::Infeasibility::Unbounded { index } => (
                 at(index),
@@ -275,7 +354,8 @@ pub(crate) fn quintic(
             if !(r.c >= r.lo && r.c <= r.hi) {
                 return Err((
                     sk,
-                    "no tensions within the bounds hold the body here at rest".into(),
+                    "no tensions within the bounds (and motor torques within their limits) hold the body here at rest"
+                        .into(),
                 ));
             }
             let d = r.a * len * d2 + r.b * len * len * d1 * d1;

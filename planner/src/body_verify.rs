@@ -9,7 +9,15 @@
 //! Besides pass/fail it gives the smallest time scale `lambda >= 1` at which the same samples
 //! would pass, in closed form from the wrench facets: slowing down by `lambda` turns the wrench
 //! `a sdd + b sd^2 + c` into `c + (a sdd + b sd^2) / lambda^2`.
+//!
+//! With the drives it checks every motor torque `u_i = r_i T_i + J_i betadd_i + cv_i betad_i`
+//! of those tensions against `motor_torque_max_nm` ([`crate::body_drives::drive_torques`]);
+//! where one is exceeded the time scale that brings it back is found by bisection on the
+//! slowed-down motion `(q, qd / lambda, qdd / lambda^2)` (the viscous term makes it no closed
+//! form).
 
+use crate::actuation::Drive;
+use crate::body_drives::{body_drives, drive_torques};
 use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Profile};
 use nalgebra::{DVector, Vector3};
@@ -42,6 +50,24 @@ pub struct BodyVerification {
     /// The smallest `lambda >= 1` with which these samples would pass, `None` if slowing down
     /// cannot help (a static load outside the wrench-feasible set, or a model error).
     pub min_time_scale: Option<f64>,
+    /// The largest `|u_i|` of each drive over the samples, N m (empty when the drives are not
+    /// checked).
+    pub torque_abs_max_nm: Vec<f64>,
+    /// The drives' limits `motor_torque_max_nm`, N m (empty when not checked).
+    pub torque_limit_nm: Vec<f64>,
+    /// The sample where a torque exceeds its limit the most, if any.
+    pub torque_worst: Option<TorqueExcess>,
+}
+
+/// A motor torque beyond its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TorqueExcess {
+    /// The drive (0-based, the cable's index).
+    pub motor: usize,
+    pub torque_nm: f64,
+    pub limit_nm: f64,
+    pub time_s: f64,
+    pub s_m: f64,
 }
 
 /// Violations up to this fraction of the bound range count as round-off.
@@ -122,7 +148,7 @@ fn largest_rate(c: f64, d: f64, lo: f64, hi: f64) -> Option<f64> {
 }
 
 /// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against
-/// the robot's tension bounds, and `|sd| <= speed_limit` if given.
+/// the robot's tension bounds, its drives' torque limits, and `|sd| <= speed_limit` if given.
 pub fn verify_body(
     body: &Body,
     path: &PosePath,
@@ -130,7 +156,45 @@ pub fn verify_body(
     samples: usize,
     speed_limit: Option<f64>,
 ) -> BodyVerification {
-    verify_body_within(body, path, profile, samples, speed_limit, 0.0)
+    let drives = body_drives(body);
+    verify_body_within(body, path, profile, samples, (speed_limit, Some(&drives)), 0.0)
+}
+
+/// The largest `mu in (0, 1]` (`mu = 1 / lambda^2`) at which the motion `(q, qd sqrt(mu),
+/// qdd mu)` keeps every motor torque within its limit (bisection), `None` if even at rest it
+/// does not.
+fn torque_rate(
+    body: &Body,
+    drives: &[Drive],
+    q: Vector3<f64>,
+    qd: Vector3<f64>,
+    qdd: Vector3<f64>,
+) -> Option<f64> {
+    let b = body.robot.limits;
+    let ok = |mu: f64| {
+        let (qd, qdd) = (qd * mu.sqrt(), qdd * mu);
+        let w = body.required_wrench(q, qd, qdd);
+        match tensions(body, q, w, b.min_n(), b.max_n()) {
+            Ok((t, _)) => drive_torques(body, drives, (q, qd, qdd), t.as_slice())
+                .iter()
+                .zip(drives)
+                .all(|(u, d)| u.abs() <= d.torque_max_nm),
+            Err(_) => false,
+        }
+    };
+    if !ok(0.0) {
+        return None;
+    }
+    let (mut good, mut bad) = (0.0, 1.0);
+    for _ in 0..40 {
+        let mid = 0.5 * (good + bad);
+        if ok(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    (good > 0.0).then_some(good)
 }
 
 /// [`verify_body`] against the tension bounds narrowed by `margin` of their range at each side
@@ -142,7 +206,7 @@ pub(crate) fn verify_body_within(
     path: &PosePath,
     profile: &Profile,
     samples: usize,
-    speed_limit: Option<f64>,
+    (speed_limit, drives): (Option<f64>, Option<&[Drive]>),
     margin: f64,
 ) -> BodyVerification {
     let b = body.robot.limits;
@@ -163,6 +227,9 @@ pub(crate) fn verify_body_within(
         ok: true,
         model_error: None,
         min_time_scale: Some(1.0),
+        torque_abs_max_nm: drives.map_or(Vec::new(), |d| vec![0.0; d.len()]),
+        torque_limit_nm: drives.map_or(Vec::new(), |d| d.iter().map(|d| d.torque_max_nm).collect()),
+        torque_worst: None,
     };
     let tol = VIOLATION_TOLERANCE * (hi - lo).max(1.0);
     let n = samples.max(2);
@@ -200,6 +267,34 @@ pub(crate) fn verify_body_within(
         for i in 0..m {
             v.tension_min_n[i] = v.tension_min_n[i].min(tn[i]);
             v.tension_max_n[i] = v.tension_max_n[i].max(tn[i]);
+        }
+        if let Some(drives) = drives {
+            let u = drive_torques(body, drives, (pp.q, qd, qdd), tn.as_slice());
+            let mut over = false;
+            for (i, (ui, d)) in u.iter().zip(drives).enumerate() {
+                v.torque_abs_max_nm[i] = v.torque_abs_max_nm[i].max(ui.abs());
+                let excess = ui.abs() - d.torque_max_nm;
+                if excess > VIOLATION_TOLERANCE * d.torque_max_nm.max(1.0) {
+                    over = true;
+                    let worst = v.torque_worst.map_or(0.0, |w| w.torque_nm.abs() - w.limit_nm);
+                    if excess > worst {
+                        v.torque_worst = Some(TorqueExcess {
+                            motor: i,
+                            torque_nm: *ui,
+                            limit_nm: d.torque_max_nm,
+                            time_s: t,
+                            s_m: e.l,
+                        });
+                    }
+                }
+            }
+            if over {
+                v.ok = false;
+                match torque_rate(body, drives, pp.q, qd, qdd) {
+                    Some(mu) => mu_min = mu_min.min(mu),
+                    None => hopeless = true,
+                }
+            }
         }
         if viol > v.worst_violation_n {
             v.worst_violation_n = viol;

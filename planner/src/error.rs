@@ -12,7 +12,7 @@ pub enum PlanError {
     Field(#[from] FieldError),
     /// A rigid body's plan ([`crate::body_plan`]).
     #[error(transparent)]
-    Body(Box<crate::body_plan::BodyPlanError>),
+    Body(Box<BodyPlanError>),
     /// The robot model is undefined at a path point (unreachable, singular, parallel cables).
     #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m: {source}", x = point.x, y = point.y)]
     Model {
@@ -105,6 +105,40 @@ pub enum PlanError {
         time_s: f64,
         l: f64,
         hint: String,
+    },
+}
+
+/// Why a body cannot be planned ([`crate::body_plan::plan_body`]).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum BodyPlanError {
+    #[error("the robot carries no rigid body (payload kind \"point\"): plan it with taut_planner::plan")]
+    NotABody,
+    /// [`crate::plan`] was given a robot whose payload is a rigid body.
+    #[error("the robot carries a rigid body ([payload] kind = \"body\"), which has an orientation the point planner does not time: plan its pose path with taut_planner::body_plan::plan_body")]
+    NotAPoint,
+    #[error("grid_points = {0}: needs at least 3")]
+    Grid(usize),
+    #[error("{drives} drive(s) for {cables} cables: give one drive per cable, in cable order")]
+    Drives { drives: usize, cables: usize },
+    /// The dense verification found a motor torque beyond its limit.
+    #[error("the dense verification fails{}: motor {motor} reaches {torque_nm:.4} N m at t = {time_s:.4} s (s = {s_m:.4} m), limit +-{limit_nm} N m (motor_torque_max_nm); refine planner.grid_points", if *.scaled { " after slowing down" } else { "" })]
+    TorqueVerification {
+        motor: usize,
+        torque_nm: f64,
+        limit_nm: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+    },
+    #[error("s = {s_m:.4} m: {what}")]
+    NoTiming { s_m: f64, what: String },
+    #[error("the dense verification fails{}: worst violation {worst_n:.3e} N at t = {time_s:.4} s (s = {s_m:.4} m){}", if *.scaled { " after slowing down" } else { "" }, model.as_ref().map(|m| format!("; {m}")).unwrap_or_default())]
+    Verification {
+        worst_n: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+        model: Option<String>,
     },
 }
 

@@ -31,7 +31,8 @@
 //! * [`body_plan`]: a rigid-body payload along a [`pose_path`]: the wrench zonotope's facets as
 //!   TOPP-RA rows (time-optimal), the shortest quintic on them or the time-optimal profile
 //!   smoothed over the body's natural period ([`body_smooth`]), verified densely by the exact
-//!   tension distribution ([`body_verify`]).
+//!   tension distribution ([`body_verify`]); the drives' torque limits as rows and checks
+//!   ([`body_drives`]).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
@@ -40,6 +41,7 @@
 #![allow(clippy::result_large_err)]
 
 pub mod actuation;
+pub mod body_drives;
 pub mod body_plan;
 mod body_reference;
 pub mod body_smooth;

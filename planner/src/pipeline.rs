@@ -7,7 +7,7 @@
 //! is set. A polyline is planned segment by segment (`waypoint_plan.rs`).
 
 use crate::constraints::{self, CriticalAcceleration, Envelope, GridPoint};
-use crate::error::PlanError;
+use crate::error::{BodyPlanError, PlanError};
 use crate::fastmodel::FastModel;
 use crate::optimal::{self, optimal_limits, ActiveLimit};
 use crate::path::Path;
@@ -25,8 +25,13 @@ use crate::violation::violation;
 use crate::waypoint_plan::plan_waypoints;
 use taut_robot::{FieldError, Robot, TensionBounds};
 
-/// Plan with the requested timing, then verify densely (and repair if needed).
+/// Plan with the requested timing, then verify densely (and repair if needed). A robot whose
+/// payload is a rigid body is refused ([`BodyPlanError::NotAPoint`]): its pose path, with an
+/// orientation the request does not carry, is timed by [`crate::body_plan::plan_body`].
 pub fn plan(robot: &Robot, req: &PlanRequest) -> Result<Plan, PlanError> {
+    if robot.body().is_some() {
+        return Err(PlanError::Body(Box::new(BodyPlanError::NotAPoint)));
+    }
     req.validate()?;
     let m = req.settings.smooth_tension_margin_n;
     let narrowed_timing = matches!(

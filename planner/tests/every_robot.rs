@@ -117,6 +117,31 @@ fn every_body_timing_plans_every_rigid_body_robot() {
     }
 }
 
+/// The point planner's entry point refuses a rigid body (it would time the body's origin as a
+/// point and drop its orientation and moments) and names the body's planner.
+#[test]
+fn the_point_planner_refuses_every_rigid_body_robot() {
+    for (name, r) in all_robots().into_iter().filter(|(_, r)| r.body().is_some()) {
+        for timing in [TimingMethod::Quintic, TimingMethod::TimeOptimal] {
+            let req = PlanRequest {
+                path: body_line(&r),
+                speed_limit: SpeedLimit::Value(0.5),
+                bounds: r.params.limits,
+                settings: PlannerSettings {
+                    timing,
+                    grid_points: 50,
+                    ..Default::default()
+                },
+            };
+            let e = plan(&r, &req).expect_err(&name).to_string();
+            assert!(
+                e.contains("body_plan::plan_body") && e.contains("rigid body"),
+                "{name}: {e}"
+            );
+        }
+    }
+}
+
 /// A short line inside the static workspace: from the feasible grid cell nearest to the centroid
 /// of the feasible cells, 0.08 m in the first of eight directions whose end and midpoint are
 /// feasible too.

@@ -88,21 +88,16 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let sc = a.edits.load(Some(&a.scenario))?;
     let rate_hz = a.rate_hz(1000.0)?;
     let setpoint_rate_hz = a.rate_hz(sc.run.sim().control_rate_hz)?;
+    let staged = a.outputs()?;
+    if let Some(b) = &sc.body {
+        return plan_body(&sc, b, a.json, staged, (rate_hz, setpoint_rate_hz));
+    }
     let Staged {
         mut out,
         csv,
         actuators,
         plots,
-    } = a.outputs()?;
-    if let Some(b) = &sc.body {
-        anyhow::ensure!(
-            actuators.is_none(),
-            "{}: --actuators: the setpoints are computed from a point payload's plan; a rigid body's ([payload] \
-             kind = \"body\") are not available yet (`taut run --csv` records the body's simulated drives)",
-            sc.file
-        );
-        return plan_body(&sc, b, a.json, (out, csv, plots), rate_hz);
-    }
+    } = staged;
     let plan = sc.plan()?;
     let summary = PlanSummary::new(&sc.spec.name, &plan);
     if let Some((envelopes, timed)) = csv {
@@ -132,8 +127,13 @@ fn plan_body(
     sc: &crate::Scenario,
     b: &crate::scenario_body::BodyRequest,
     json: bool,
-    (mut out, csv, plots): (Outputs, Option<(FileId, FileId)>, Option<DirId>),
-    rate_hz: f64,
+    Staged {
+        mut out,
+        csv,
+        actuators,
+        plots,
+    }: Staged,
+    (rate_hz, setpoint_rate_hz): (f64, f64),
 ) -> Result<ExitCode> {
     use crate::report_body::{even_times, path_csv, rate_times, samples, timed_csv, BodyPlanSummary};
     let plan = sc.plan_body()?;
@@ -145,6 +145,12 @@ fn plan_body(
         out.write(path, path_csv(&sc.robot, b, points).as_bytes())?;
         let at = samples(&sc.robot, b, &plan, rate_times(&plan, rate_hz).into_iter());
         out.write(timed, timed_csv(sc.robot.cable_count(), &at).as_bytes())?;
+    }
+    if let Some(file) = actuators {
+        let start = plan.sample_pose(0.0).pose()[0];
+        let mut controller = taut_sim::controller::BodyController::new(&sc.robot, &sc.run, start)?;
+        let setpoints = controller.actuator_setpoints(&plan, setpoint_rate_hz)?;
+        out.write(file, actuator_csv(&setpoints).as_bytes())?;
     }
     if let Some(dir) = plots {
         let drawn = samples(&sc.robot, b, &plan, even_times(&plan, 2000));

@@ -30,6 +30,8 @@
 //! The controller calibrates `l0` like the world: `beta = 0` at the start pose with the static
 //! tensions of its own model.
 
+mod setpoints;
+
 use super::body_model::{body_tensions, locate_pose, BodyFeedforward};
 use super::feedforward::DriveModel;
 use super::ControlOutput;
