@@ -4,7 +4,8 @@
 //! that give it: `W^-1 w` when the cables equal the freedom (unique), else the exact distribution
 //! within the bounds ([`Body::distribute`]). Where no tensions within the bounds exist the
 //! violation is the smallest widening `delta` of the bounds, `[lo - delta, hi + delta]`, for
-//! which they do (by bisection), so every failure is measured in newtons.
+//! which they do (in closed form from the wrench facets, whose slabs widening scales about their
+//! centres; by bisection if that fails numerically), so every failure is measured in newtons.
 //!
 //! Besides pass/fail it gives the smallest time scale `lambda >= 1` at which the same samples
 //! would pass, in closed form from the wrench facets: slowing down by `lambda` turns the wrench
@@ -22,7 +23,7 @@ use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Profile};
 use nalgebra::{DVector, Vector3};
 use serde::Serialize;
-use taut_robot::body::{Body, BodyError};
+use taut_robot::body::{zonotope_facets, Body, BodyError};
 
 /// What the dense verification of a body's plan found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -96,6 +97,30 @@ fn tensions(
     match body.distribute(q, w, lo, hi) {
         Ok(t) => Ok((t, 0.0)),
         Err(BodyError::Infeasible { .. }) => {
+            // widening every bound by delta widens each facet's slab about its centre by the
+            // factor 1 + 2 delta / (hi - lo), the generators unchanged: the smallest delta is in
+            // closed form from the facets' excesses
+            let wm = body.spanning_structure_matrix(q)?;
+            let delta = zonotope_facets(&wm, lo, hi)
+                .iter()
+                .map(|f| {
+                    let v = f.normal[0] * w.x + f.normal[1] * w.y + f.normal[2] * w.z;
+                    let excess = (f.lo - v).max(v - f.hi).max(0.0);
+                    if excess == 0.0 {
+                        0.0
+                    } else if f.hi > f.lo {
+                        (hi - lo) * excess / (f.hi - f.lo)
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .fold(0.0, f64::max);
+            if delta.is_finite() {
+                let wide = delta * (1.0 + 1e-9) + 1e-12 * (hi - lo).max(1.0);
+                if let Ok(t) = body.distribute(q, w, lo - wide, hi + wide) {
+                    return Ok((t, delta));
+                }
+            }
             // widen until feasible, then bisect
             let range = (hi - lo).max(1.0);
             let mut bad = 0.0;
