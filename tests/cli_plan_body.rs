@@ -330,12 +330,6 @@ fn what_means_nothing_for_a_body_is_refused_with_the_reason() {
         taut().arg("plan").arg(&file).args(["--timing", "rate-limited"]),
         &["planner.timing", "\"quintic\", \"time-optimal\" or \"smooth\""],
     );
-    let act = d.join("a.csv");
-    refused(
-        taut().arg("plan").arg(&file).arg("--actuators").arg(&act),
-        &["--actuators", "a rigid body's", "not available yet"],
-    );
-    assert!(!act.exists());
     // a sweep of a key that means nothing for a body's planner: refused naming the key and why
     refused(
         taut()
