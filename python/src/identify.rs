@@ -1,4 +1,5 @@
-//! `taut.identify`: fit a robot's payload mass and drive parameters to a rig log (the CLI's
+//! `taut.identify`: fit a robot's payload (a point's mass, a rigid body's mass, centre of mass
+//! and inertia) and drive parameters to a rig log (the CLI's
 //! `taut identify`; the algorithm is `taut_sim::identify`, the fitted file its `fitted` writer).
 
 use crate::errors::{self, Parts};
@@ -201,7 +202,7 @@ pub fn identify(
     });
     let fit = fitted.map_err(|e| match &e {
         IdentifyError::Log(l) => log_parts(&log_path, l).raise(),
-        IdentifyError::Body => {
+        IdentifyError::Body | IdentifyError::BodyGuide(_) | IdentifyError::PointPayload => {
             let mut p = Parts::message(format!("{}: {e}", robot.display()));
             p.file = Some(robot.display().to_string());
             p.reason = e.to_string();

@@ -85,7 +85,7 @@ pub fn text(fit: &Fit) -> String {
         fit.dropped_reversal,
         fit.dropped_model,
         fit.rank,
-        fit.estimates.len(),
+        fit.unknowns,
         fit.condition,
         fit.residual_rms_n
     );

@@ -1,7 +1,9 @@
 //! The fitted robot file: the given one with the identified values replaced (`payload.mass_kg`,
-//! and per cable `pulley_inertia_kgm2`, `pulley_damping_nms`, `drive_coulomb_friction_nm`, set in
-//! each `[[cables]]` table, where they override `[cable_defaults]`). Parameters the log did not
-//! identify keep the given value. The file is re-serialised (comments are not kept) under a
+//! a rigid body's `payload.inertia_kgm2` and each component of `payload.com_body_m`, and per
+//! cable `pulley_inertia_kgm2`, `pulley_damping_nms`, `drive_coulomb_friction_nm`, set in each
+//! `[[cables]]` table, where they override `[cable_defaults]`). Parameters the log did not
+//! identify keep the given value; estimates that are not robot-file keys (a torque offset, a
+//! body's first moment and inertia about its origin) are not written. The file is re-serialised (comments are not kept) under a
 //! comment naming the log and listing what was replaced.
 
 use super::Fit;
@@ -11,28 +13,34 @@ pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, 
     let mut doc: toml::Table =
         toml::from_str(text).map_err(|e| format!("the robot file does not parse: {e}"))?;
     let mut replaced = Vec::new();
-    for e in fit
-        .estimates
-        .iter()
-        .filter(|e| e.identified && e.given.is_finite())
-    {
+    for e in fit.estimates.iter().filter(|e| e.identified && file_key(&e.key)) {
         let v = toml::Value::Float(e.value);
-        if e.key == "payload.mass_kg" {
+        if let Some(key) = e.key.strip_prefix("payload.") {
             let p = doc
                 .entry("payload")
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            if let Some(t) = p.as_table_mut() {
-                t.insert("mass_kg".into(), v);
-                replaced.push(e.key.clone());
+            let Some(t) = p.as_table_mut() else {
+                return Err("the robot file's `payload` is not a table".into());
+            };
+            match key.strip_prefix("com_body_m[").and_then(|k| k.strip_suffix(']')) {
+                Some(k) => {
+                    let k: usize = k.parse().map_err(|_| format!("no robot-file key {}", e.key))?;
+                    let c = t.entry("com_body_m").or_insert_with(|| {
+                        toml::Value::Array(vec![toml::Value::Float(0.0), toml::Value::Float(0.0)])
+                    });
+                    let slot = c.as_array_mut().and_then(|a| a.get_mut(k)).ok_or_else(|| {
+                        "the robot file's `payload.com_body_m` is not a pair [x, y]".to_string()
+                    })?;
+                    *slot = v;
+                }
+                None => {
+                    t.insert(key.to_string(), v);
+                }
             }
+            replaced.push(e.key.clone());
             continue;
         }
-        let Some((i, key)) = e
-            .key
-            .strip_prefix("cables[")
-            .and_then(|r| r.split_once("]."))
-            .and_then(|(i, k)| i.parse::<usize>().ok().map(|i| (i, k)))
-        else {
+        let Some((i, key)) = cable_key(&e.key) else {
             continue;
         };
         let cable = doc
@@ -53,7 +61,7 @@ pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, 
     let kept: Vec<&str> = fit
         .estimates
         .iter()
-        .filter(|e| !e.identified && e.given.is_finite())
+        .filter(|e| !e.identified && file_key(&e.key))
         .map(|e| e.key.as_str())
         .collect();
     if let Some(fc) = fit.friction_feedforward_nm() {
@@ -68,4 +76,27 @@ pub fn fitted_robot_toml(text: &str, fit: &Fit, source: &str) -> Result<String, 
         ));
     }
     Ok(head + &body)
+}
+
+/// `cables[I].KEY` as `(I, KEY)`.
+fn cable_key(key: &str) -> Option<(usize, &str)> {
+    key.strip_prefix("cables[")
+        .and_then(|r| r.split_once("]."))
+        .and_then(|(i, k)| i.parse::<usize>().ok().map(|i| (i, k)))
+}
+
+/// Is the estimate's `key` a robot-file key (written to the fitted file)?
+fn file_key(key: &str) -> bool {
+    const PAYLOAD: [&str; 4] = [
+        "payload.mass_kg",
+        "payload.inertia_kgm2",
+        "payload.com_body_m[0]",
+        "payload.com_body_m[1]",
+    ];
+    const CABLE: [&str; 3] = [
+        "pulley_inertia_kgm2",
+        "pulley_damping_nms",
+        "drive_coulomb_friction_nm",
+    ];
+    PAYLOAD.contains(&key) || cable_key(key).is_some_and(|(_, k)| CABLE.contains(&k))
 }

@@ -6,6 +6,7 @@
 //!
 //! * `motor_encoder_counts_per_rev = c1, ..., cm` (required): one per cable;
 //! * `home_x_m = x, y` (required): the payload position where the encoders were zeroed (homing);
+//! * `home_phi_rad = phi` (a rigid-body payload only): its orientation at homing;
 //! * `link_encoder_counts_per_rev = c` and `home_link_rad = phi1, phi2r` (robots with an arm
 //!   only): the link encoders' resolution and the joint angles at homing.
 //!
@@ -35,8 +36,10 @@ pub struct RigLog {
     pub motor_counts: Vec<Vec<f64>>,
     /// Per cable: the motor encoder's counts per revolution.
     pub motor_counts_per_rev: Vec<f64>,
-    /// The payload position at homing, m.
+    /// The payload position at homing (a rigid body's origin), m.
     pub home_x_m: Vector2<f64>,
+    /// A rigid body's orientation at homing, rad (`None`: the log has no `home_phi_rad`).
+    pub home_phi_rad: Option<f64>,
     /// The link encoders (robots with an arm).
     pub link: Option<LinkLog>,
 }
@@ -149,6 +152,12 @@ impl RigLog {
         }
         let v = key("home_x_m", "the payload position at homing, x, y")?;
         let home = exactly("home_x_m", v, parse_list("home_x_m", v)?, 2, "x, y")?;
+        let home_phi_rad = match keys.iter().find(|(n, _)| n == "home_phi_rad") {
+            Some((_, v)) => {
+                Some(exactly("home_phi_rad", v, parse_list("home_phi_rad", v)?, 1, "one value")?[0])
+            }
+            None => None,
+        };
         let link_keys = if arm {
             let v = key("link_encoder_counts_per_rev", "the link encoders' resolution")?;
             let c = exactly(
@@ -243,6 +252,7 @@ impl RigLog {
             motor_counts,
             motor_counts_per_rev: cpr,
             home_x_m: Vector2::new(home[0], home[1]),
+            home_phi_rad,
             link,
         })
     }
@@ -305,6 +315,9 @@ impl<W: Write> RigLogWriter<W> {
             join(&self.motor_cpr)
         )?;
         writeln!(self.out, "# home_x_m = {}, {}", s.true_x_m.x, s.true_x_m.y)?;
+        if let Some(phi) = s.orientation_rad {
+            writeln!(self.out, "# home_phi_rad = {phi}")?;
+        }
         let arm = match (self.link_cpr, s.arm) {
             (Some(c), Some(a)) => {
                 writeln!(self.out, "# link_encoder_counts_per_rev = {c}")?;

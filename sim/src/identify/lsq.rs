@@ -31,6 +31,9 @@ pub struct Solution {
     pub condition: f64,
     /// Root mean square residual.
     pub residual_rms: f64,
+    /// The covariance `sigma^2 (A^T A)^-1` over the kept directions (`se` is the root of its
+    /// diagonal; rows and columns of collinear parameters are not meaningful).
+    pub cov: DMatrix<f64>,
 }
 
 /// Solve; `a` has more rows than columns (checked by the caller).
@@ -83,6 +86,10 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
             (sigma2 * w).sqrt() / d[j]
         })
         .collect();
+    let cov = DMatrix::from_fn(p, p, |i, j| {
+        let w: f64 = kept.iter().map(|&k| v[(i, k)] * v[(j, k)] / (s[k] * s[k])).sum();
+        sigma2 * w / (d[i] * d[j])
+    });
     let collinear: Vec<bool> = null_share.iter().map(|&x| x > NULL_SHARE).collect();
     let nan_if = |v: &[f64]| -> Vec<f64> {
         v.iter()
@@ -98,6 +105,7 @@ pub fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Solution {
         rank: kept.len(),
         condition: s_max / s_min,
         residual_rms: (r.norm_squared() / rows.max(1) as f64).sqrt(),
+        cov,
     }
 }
 
@@ -131,6 +139,13 @@ mod tests {
         for j in 0..2 {
             assert!((s.theta[j] - th[j]).abs() < 1e-10);
             assert!((s.se[j] - (sig2 * ata_inv[(j, j)]).sqrt()).abs() < 1e-10 * s.se[j].max(1e-3));
+            for k in 0..2 {
+                let want = sig2 * ata_inv[(j, k)];
+                assert!(
+                    (s.cov[(j, k)] - want).abs() < 1e-9 * (sig2 * ata_inv[(j, j)]).abs(),
+                    "{j} {k}"
+                );
+            }
         }
     }
 }

@@ -37,6 +37,10 @@
 //! torques' side, which biases the estimates towards zero by about the noise's share of the
 //! regressor's variance (errors in variables): the wide window keeps that share small.
 //!
+//! **A rigid body** (`[payload] kind = "body"`) has its own rows: its pose from the motor
+//! encoders' forward kinematics and its Newton-Euler equations, linear in its mass, first moment
+//! and inertia ([`body`]); the drives' terms, the windows and the standard errors are these.
+//!
 //! **What is not identified.** A parameter whose column the log cannot tell from the others
 //! (e.g. `Fc_i` without a speed reversal of drive `i`: its column is then the offset's) or whose
 //! estimate is within three standard errors of zero, or negative for a mass, inertia or friction,
@@ -44,6 +48,8 @@
 //! Stiction (its rows are dropped) and cable damping (the rigid force balance does not contain
 //! the cables' constitutive law) are never in the regressor and are always reported so.
 
+pub mod body;
+mod estimates;
 pub mod fitted;
 pub mod geometry;
 pub mod log;
@@ -51,6 +57,8 @@ pub mod lsq;
 pub mod smooth;
 
 pub use log::{LinkLog, LogError, RigLog, RigLogWriter, RIG_LOG_MAGIC};
+
+use estimates::{drive_estimates, judge, not_in_model, Sign, COLLINEAR};
 
 use geometry::CableGeometry;
 use nalgebra::{DMatrix, DVector, Vector2};
@@ -121,6 +129,8 @@ pub struct Fit {
     pub dropped_reversal: usize,
     pub dropped_model: usize,
     pub rank: usize,
+    /// The number of unknowns in the regressor (the columns the rank is of).
+    pub unknowns: usize,
     pub condition: f64,
     /// Root mean square of the force-balance residual, N.
     pub residual_rms_n: f64,
@@ -163,12 +173,18 @@ pub enum IdentifyError {
     },
     #[error("{used} usable samples for {params} parameters: the motion must move every drive away from rest (speed reversals, accelerations, several speeds)")]
     TooFewSamples { used: usize, params: usize },
-    #[error("the robot has a body payload: identification models a point payload")]
+    #[error("the robot has a rigid-body payload: the point payload's rows do not apply (`identify` fits a body with its own)")]
     Body,
+    #[error("cables[{0}] wraps a guide pulley: a rigid body's forward kinematics and structure matrix model point exits, so its identification does not handle guide pulleys (set guide_pulley_radius_m = 0 or fit without them)")]
+    BodyGuide(usize),
+    #[error("the robot has a point payload: a rigid body's rows do not apply (`identify` fits a point with its own)")]
+    PointPayload,
+    #[error("row {row} (t = {time_s} s): the body's pose from the motor encoders: {why}")]
+    Kinematics { row: usize, time_s: f64, why: String },
 }
 
 /// Per drive, the parameter names in `theta` order after the mass.
-const DRIVE_KEYS: [&str; 4] = [
+pub(crate) const DRIVE_KEYS: [&str; 4] = [
     "pulley_inertia_kgm2",
     "pulley_damping_nms",
     "drive_coulomb_friction_nm",
@@ -180,8 +196,12 @@ pub fn parameter_count(m: usize) -> usize {
     1 + DRIVE_KEYS.len() * m
 }
 
-/// Identify `robot`'s payload mass and drive parameters from `log`.
+/// Identify `robot`'s payload (a point's mass, or a rigid body's mass, first moment and inertia,
+/// [`body`]) and drive parameters from `log`.
 pub fn identify(robot: &Robot, log: &RigLog, opts: &Options) -> Result<Fit, IdentifyError> {
+    if robot.body().is_some() {
+        return body::identify(robot, log, opts);
+    }
     let (samples, stats) = samples(robot, log, opts)?;
     let window = stats.window;
     let mut fit = fit(robot, &samples, (window as f64).sqrt())?;
@@ -192,25 +212,17 @@ pub fn identify(robot: &Robot, log: &RigLog, opts: &Options) -> Result<Fit, Iden
     Ok(fit)
 }
 
-/// How [`samples`] went: samples taken (every row with a full window), dropped near a speed
-/// reversal, rows per window.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SampleCounts {
-    pub taken: usize,
-    pub reversal: usize,
+/// What every fit needs from the log: the window's half-width `h` in rows, the torques' hold
+/// times and the pulley angles `beta_i`, rad.
+pub(crate) struct Prepared {
+    pub h: usize,
     pub window: usize,
+    pub t_hold: Vec<f64>,
+    pub beta: Vec<Vec<f64>>,
 }
 
-/// The samples of `log`, and how many were taken and dropped.
-pub fn samples(
-    robot: &Robot,
-    log: &RigLog,
-    opts: &Options,
-) -> Result<(Vec<Sample>, SampleCounts), IdentifyError> {
-    if robot.body().is_some() {
-        return Err(IdentifyError::Body);
-    }
-    let m = robot.cable_count();
+/// The window for `opts` on `log`, checked to leave enough rows for `params` unknowns.
+pub(crate) fn prepare(log: &RigLog, opts: &Options, params: usize) -> Result<Prepared, IdentifyError> {
     let n = log.len();
     let span = log.time_s.last().copied().unwrap_or(0.0) - log.time_s.first().copied().unwrap_or(0.0);
     let dt = if n > 1 { span / (n - 1) as f64 } else { 0.0 };
@@ -220,7 +232,6 @@ pub fn samples(
         1
     };
     let window = 2 * h + 1;
-    let params = parameter_count(m);
     let need = window * (params + 1);
     if n < need {
         return Err(IdentifyError::TooShort {
@@ -247,36 +258,83 @@ pub fn samples(
         .zip(&log.motor_counts_per_rev)
         .map(|(c, &cpr)| c.iter().map(|&c| TAU * c / cpr).collect())
         .collect();
-    let x = positions(robot, log, &beta);
+    Ok(Prepared {
+        h,
+        window,
+        t_hold,
+        beta,
+    })
+}
+
+/// The drives at row `k` (a full window around it): `betad`, `betadd`, the smoothed torque, and
+/// whether a drive's speed could change sign within the window.
+pub(crate) fn drives_at(
+    log: &RigLog,
+    p: &Prepared,
+    k: usize,
+    opts: &Options,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>, bool) {
+    let (t, h) = (&log.time_s, p.h);
+    let m = p.beta.len();
+    let half = (t[k + h] - t[k]).max(t[k] - t[k - h]);
+    let (mut bd, mut bdd, mut tau) = (
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+    );
+    let mut near_reversal = false;
+    for (b, u) in p.beta.iter().zip(&log.torque_nm) {
+        let b = smooth::at(t, t, b, k, h);
+        near_reversal |= b[1].abs() <= b[2].abs() * half + opts.speed_floor_radps;
+        bd.push(b[1]);
+        bdd.push(b[2]);
+        tau.push(smooth::at(t, &p.t_hold, u, k, h)[0]);
+    }
+    (bd, bdd, tau, near_reversal)
+}
+
+/// How [`samples`] went: samples taken (every row with a full window), dropped near a speed
+/// reversal, rows per window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SampleCounts {
+    pub taken: usize,
+    pub reversal: usize,
+    pub window: usize,
+}
+
+/// The samples of `log`, and how many were taken and dropped.
+pub fn samples(
+    robot: &Robot,
+    log: &RigLog,
+    opts: &Options,
+) -> Result<(Vec<Sample>, SampleCounts), IdentifyError> {
+    if robot.body().is_some() {
+        return Err(IdentifyError::Body);
+    }
+    let m = robot.cable_count();
+    let p = prepare(log, opts, parameter_count(m))?;
+    let (n, h, t) = (log.len(), p.h, &log.time_s);
+    let x = positions(robot, log, &p.beta);
     let xs: [Vec<f64>; 2] = [x.iter().map(|p| p.x).collect(), x.iter().map(|p| p.y).collect()];
     let mut out = Vec::new();
     let (mut taken, mut reversal) = (0, 0);
     let mut k = h;
     while k + h < n {
         taken += 1;
-        let half = (t[k + h] - t[k]).max(t[k] - t[k - h]);
         let px = smooth::at(t, t, &xs[0], k, h);
         let py = smooth::at(t, t, &xs[1], k, h);
-        let mut s = Sample {
-            x_m: Vector2::new(px[0], py[0]),
-            xd_mps: Vector2::new(px[1], py[1]),
-            xdd_mps2: Vector2::new(px[2], py[2]),
-            betad_radps: Vec::with_capacity(m),
-            betadd_radps2: Vec::with_capacity(m),
-            torque_nm: Vec::with_capacity(m),
-        };
-        let mut near_reversal = false;
-        for (b, u) in beta.iter().zip(&log.torque_nm) {
-            let b = smooth::at(t, t, b, k, h);
-            near_reversal |= b[1].abs() <= b[2].abs() * half + opts.speed_floor_radps;
-            s.betad_radps.push(b[1]);
-            s.betadd_radps2.push(b[2]);
-            s.torque_nm.push(smooth::at(t, &t_hold, u, k, h)[0]);
-        }
+        let (betad_radps, betadd_radps2, torque_nm, near_reversal) = drives_at(log, &p, k, opts);
         if near_reversal {
             reversal += 1;
         } else {
-            out.push(s);
+            out.push(Sample {
+                x_m: Vector2::new(px[0], py[0]),
+                xd_mps: Vector2::new(px[1], py[1]),
+                xdd_mps2: Vector2::new(px[2], py[2]),
+                betad_radps,
+                betadd_radps2,
+                torque_nm,
+            });
         }
         k += 1;
     }
@@ -285,7 +343,7 @@ pub fn samples(
         SampleCounts {
             taken,
             reversal,
-            window,
+            window: p.window,
         },
     ))
 }
@@ -374,58 +432,13 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
     let a = DMatrix::from_row_slice(b_rows.len(), p, &a_rows);
     let b = DVector::from_vec(b_rows);
     let sol = lsq::solve(&a, &b);
-    let mut estimates = Vec::with_capacity(p);
-    for j in 0..p {
-        let (key, given) = if j == 0 {
-            ("payload.mass_kg".to_string(), robot.params.payload.mass_kg)
-        } else {
-            let (i, q) = ((j - 1) / DRIVE_KEYS.len(), (j - 1) % DRIVE_KEYS.len());
-            let c = &robot.params.cables[i];
-            let given = [
-                c.pulley_inertia_kgm2,
-                c.pulley_damping_nms,
-                c.drive_coulomb_friction_nm,
-                f64::NAN,
-            ][q];
-            (format!("cables[{i}].{}", DRIVE_KEYS[q]), given)
-        };
-        let (value, se) = (sol.theta[j], sol.se[j] * se_scale);
-        let why = if sol.collinear[j] {
-            if j > 0 && (j - 1) % DRIVE_KEYS.len() >= 2 {
-                "collinear: this drive's Coulomb friction and torque offset cannot be told apart (its speed never reverses in the usable samples)".to_string()
-            } else {
-                "collinear with other parameters: the motion does not excite it".to_string()
-            }
-        } else if value < 0.0 && !(j > 0 && (j - 1) % DRIVE_KEYS.len() == 3) {
-            format!("negative ({value:.3e} +- {se:.1e}): a mass, inertia or friction cannot be; the log does not determine it")
-        } else if value.abs() <= 3.0 * se {
-            format!("within three standard errors of zero ({value:.3e} +- {se:.1e}): the motion does not excite it above the noise and model mismatch")
-        } else {
-            String::new()
-        };
-        estimates.push(Estimate {
-            key,
-            value,
-            standard_error: se,
-            given,
-            identified: why.is_empty(),
-            why,
-        });
-    }
-    let not_in_model = (0..m)
-        .flat_map(|i| {
-            [
-                (
-                    format!("cables[{i}].drive_stiction_nm"),
-                    "samples near a speed reversal are dropped: breakaway is not in the regressor".to_string(),
-                ),
-                (
-                    format!("cables[{i}].damping_ns_per_m"),
-                    "the force balance takes the tensions from the payload's motion, not from the cable's stretch: cable damping is not in the regressor".to_string(),
-                ),
-            ]
-        })
-        .collect();
+    let mut estimates = vec![{
+        let (value, se) = (sol.theta[0], sol.se[0] * se_scale);
+        let why = judge(value, se, sol.collinear[0], COLLINEAR, Sign::Positive, &sol);
+        Estimate::new("payload.mass_kg", value, se, robot.params.payload.mass_kg, why)
+    }];
+    estimates.extend(drive_estimates(robot, &sol, 1, se_scale));
+    let not_in_model = not_in_model(m);
     Ok(Fit {
         estimates,
         not_in_model,
@@ -435,6 +448,7 @@ pub fn fit(robot: &Robot, samples: &[Sample], se_scale: f64) -> Result<Fit, Iden
         dropped_reversal: 0,
         dropped_model,
         rank: sol.rank,
+        unknowns: p,
         condition: sol.condition,
         residual_rms_n: sol.residual_rms,
         half_window_s: 0.0,
