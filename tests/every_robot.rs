@@ -258,15 +258,6 @@ fn every_command_runs_on_every_robot() {
     }
 }
 
-/// Exit 2 with every one of `needles` in the message.
-fn refused(out: &Output, what: &str, needles: &[&str]) {
-    let e = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{what}: {e}");
-    for n in needles {
-        assert!(e.contains(n), "{what}: lacks {n:?}: {e}");
-    }
-}
-
 #[test]
 fn every_plant_effect_runs_on_every_robot() {
     let effects = [

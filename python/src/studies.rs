@@ -101,7 +101,7 @@ pub fn robust(
     };
     let (records, summary) = py
         .detach(|| {
-            let plan = study.base().plan()?;
+            let plan = taut::robust::Nominal::of(study.base())?;
             let records: Vec<_> = study
                 .run(&plan, seed, 0..samples, None, None, &|| {})
                 .into_iter()

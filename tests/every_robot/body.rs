@@ -1,6 +1,6 @@
 //! The commands on a rigid-body robot file (the body part of the feature matrix).
 
-use super::{json, ok, refused, strip_wall, taut, tmpdir};
+use super::{json, ok, strip_wall, taut, tmpdir};
 use crate::common::robots::scenario;
 use std::path::Path;
 
