@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 use taut::robust::dist::Distribution;
-use taut::robust::{simulate_sample, stats, Study};
+use taut::robust::{simulate_sample, stats, Nominal, NominalPlan, Study};
 
 fn scenario(name: &str, uncertainty: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -31,7 +31,7 @@ fn slack_probability_matches_the_tail_mass_beyond_the_slack_threshold() {
         "payload_mass_kg = { uniform = [1.0, 2.6] }\n",
     ))
     .unwrap();
-    let plan = wide.base().plan().unwrap();
+    let plan = Nominal::of(wide.base()).unwrap();
     let slack = |m: f64| {
         let sc = wide.scenario(&[m], None).unwrap();
         !simulate_sample(&sc, &plan, &mut taut_sim::NullRecorder)
@@ -105,13 +105,13 @@ fn the_tuned_margin_meets_the_target_and_a_margin_within_the_tolerance_below_doe
     let r = taut::robust::margin::tune(&study, n, seed, target, &|| {}).unwrap();
     // an independent evaluation at the margin and just below it (beyond the bisection tolerance)
     let upper = |m: f64| {
-        let plan = study.nominal(Some(m)).unwrap().plan().unwrap();
+        let plan = Nominal::of(&study.nominal(Some(m)).unwrap()).unwrap();
         let k = study
             .run(&plan, seed, 0..n, Some(m), None, &|| {})
             .iter()
             .filter(|(r, _)| r.error.is_some() || r.slack[0] || r.slack[1])
             .count();
-        (stats::wilson_interval(k, n, stats::Z95)[1], plan.tf_s)
+        (stats::wilson_interval(k, n, stats::Z95)[1], plan.tf_s())
     };
     let (at, tf) = upper(r.tension_min_n);
     assert!(at <= target, "{r:?}");

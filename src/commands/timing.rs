@@ -30,8 +30,9 @@ pub struct Edits {
     /// Override the scenario's timing method.
     #[arg(long, value_enum)]
     pub timing: Option<Timing>,
-    /// Set a numeric scenario key first, as if the file said so, e.g. overrides.payload_mass_kg=2.1
-    /// or plant.payload_mass_kg=2.1 (repeatable; `taut run --set` replays a `taut robust` sample).
+    /// Set a scenario key first, as if the file said so: a number, true/false or a word, e.g.
+    /// overrides.payload_mass_kg=2.1 or controller.structure=computed_torque (repeatable; `taut run
+    /// --set` replays a `taut robust` sample).
     #[arg(long = "set", value_name = "KEY=V", requires = "scenario")]
     pub set: Vec<String>,
 }

@@ -3,6 +3,7 @@
 //! the same samples at every step (common random numbers: the estimate then changes with the
 //! margin only, not with the draw).
 
+use super::NominalPlan;
 use super::{stats, Study};
 use serde::Serialize;
 

@@ -19,7 +19,7 @@ use crate::edit::{Assignment, Editable};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
 use dist::Distribution;
-pub use nominal::Nominal;
+pub use nominal::{Nominal, NominalPlan};
 pub use part::{merge, Meta, Partial, Record};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -131,7 +131,7 @@ impl Study {
 
     /// The stride of the error series kept for `plan`'s quantile figure: at most
     /// [`SERIES_POINTS`] of its control ticks.
-    pub fn series_stride(&self, plan: &Nominal) -> usize {
+    pub fn series_stride(&self, plan: &dyn NominalPlan) -> usize {
         let sim = self.edit.base.run.sim();
         let ticks = ((plan.tf_s() + sim.settle_s) * sim.control_rate_hz).ceil() + 1.0;
         ((ticks / SERIES_POINTS as f64).ceil() as usize).max(1)
@@ -197,9 +197,9 @@ impl Study {
     /// Simulate `plan` (the nominal plan) on the plant of each sample in `indices`, in parallel;
     /// `progress` is told after each. With `series = Some(stride)`, the tracking error at every
     /// `stride`-th control tick is kept too (for the quantiles over time; [`Study::series_stride`]).
-    pub fn run(
+    pub fn run<P: NominalPlan>(
         &self,
-        plan: &Nominal,
+        plan: &P,
         seed: u64,
         indices: std::ops::Range<usize>,
         tension_min_n: Option<f64>,
@@ -256,7 +256,7 @@ impl Study {
 /// its nominal model `sc.robot`, and judge it by the scenario's checks.
 pub fn simulate_sample(
     sc: &Scenario,
-    plan: &Nominal,
+    plan: &dyn NominalPlan,
     recorder: &mut dyn Recorder,
 ) -> Result<RunSummary, ScenarioError> {
     plan.simulate(sc, recorder)

@@ -24,32 +24,49 @@ impl Nominal {
         })
     }
 
+    /// A Rerun recorder of a run of this plan on the plant of `sc`.
+    pub fn recorder(&self, sink: Sink, sc: &Scenario) -> Result<RerunRecorder, TelemetryError> {
+        match self {
+            Nominal::Point(p) => RerunRecorder::new(sink, &sc.spec.name, &sc.plant, p),
+            Nominal::Body(p) => RerunRecorder::new_body(sink, &sc.spec.name, &sc.plant, p),
+        }
+    }
+}
+
+/// What a study simulates on every sampled plant: a point payload's [`Plan`] or a [`Nominal`].
+pub trait NominalPlan: Sync {
     /// The plan's duration, s.
-    pub fn tf_s(&self) -> f64 {
+    fn tf_s(&self) -> f64;
+
+    /// Simulate the plan on the plant of `sc` (world and encoders from `sc.plant`), controlled
+    /// with its nominal model `sc.robot`, and judge it by the scenario's checks.
+    fn simulate(&self, sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError>;
+}
+
+impl NominalPlan for Plan {
+    fn tf_s(&self) -> f64 {
+        self.tf_s
+    }
+
+    fn simulate(&self, sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError> {
+        let result = taut_sim::simulate_plant(&sc.plant, &sc.robot, self, &sc.run, recorder)
+            .map_err(|e| sc.sim_error(e))?;
+        Ok(RunSummary::new(self, &result, sc.run.sim().dt_s, &sc.spec.checks))
+    }
+}
+
+impl NominalPlan for Nominal {
+    fn tf_s(&self) -> f64 {
         match self {
             Nominal::Point(p) => p.tf_s,
             Nominal::Body(p) => p.duration_s,
         }
     }
 
-    /// Simulate the plan on the plant of `sc` (world and encoders from `sc.plant`), controlled
-    /// with its nominal model `sc.robot`, and judge it by the scenario's checks.
-    pub fn simulate(&self, sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError> {
+    fn simulate(&self, sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError> {
         match self {
-            Nominal::Point(plan) => {
-                let result = taut_sim::simulate_plant(&sc.plant, &sc.robot, plan.as_ref(), &sc.run, recorder)
-                    .map_err(|e| sc.sim_error(e))?;
-                Ok(RunSummary::new(plan, &result, sc.run.sim().dt_s, &sc.spec.checks))
-            }
+            Nominal::Point(plan) => plan.as_ref().simulate(sc, recorder),
             Nominal::Body(plan) => crate::run_body::simulate_body(sc, plan, recorder),
-        }
-    }
-
-    /// A Rerun recorder of a run of this plan on the plant of `sc`.
-    pub fn recorder(&self, sink: Sink, sc: &Scenario) -> Result<RerunRecorder, TelemetryError> {
-        match self {
-            Nominal::Point(p) => RerunRecorder::new(sink, &sc.spec.name, &sc.plant, p),
-            Nominal::Body(p) => RerunRecorder::new_body(sink, &sc.spec.name, &sc.plant, p),
         }
     }
 }
