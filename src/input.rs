@@ -105,7 +105,7 @@ pub fn scenario_parts(path: &Path) -> Vec<(&'static str, PathBuf)> {
         .into_iter()
         .filter_map(|key| {
             let target = doc.get(key)?.as_str()?;
-            Some((key, crate::scenario::resolve(path, target)))
+            Some((key, resolve(path, target)))
         })
         .collect()
 }
@@ -123,6 +123,17 @@ pub fn preflight_scenario(path: &Path) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// `target` as named in the file at `scenario`: an absolute path as it is, a relative one from
+/// the file's folder.
+pub(crate) fn resolve(scenario: &Path, target: &str) -> PathBuf {
+    let t = Path::new(target);
+    if t.is_absolute() {
+        t.to_path_buf()
+    } else {
+        scenario.parent().unwrap_or(Path::new(".")).join(t)
+    }
 }
 
 #[cfg(test)]

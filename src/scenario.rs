@@ -1,10 +1,8 @@
 //! Scenario files: which robot, which path, which limits, how to plan, simulate and check.
 //! Every key carries its unit; unknown keys are errors. See `docs/scenarios.md`.
 
-use crate::plant::PlantSpec;
-use crate::scenario_file::{LimitsSpec, Overrides, RawPath};
-use serde::Deserialize;
-use std::path::{Path, PathBuf};
+pub use crate::scenario_file::ScenarioFile;
+use std::path::Path;
 use taut_planner::prelude::*;
 use taut_robot::{Robot, RobotError};
 use thiserror::Error;
@@ -39,48 +37,6 @@ pub enum ScenarioError {
     },
     #[error("{file}: cannot plan: {source}")]
     Plan { file: String, source: Box<PlanError> },
-}
-
-/// A scenario file as written.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioFile {
-    pub name: String,
-    #[serde(default)]
-    pub description: String,
-    /// Robot file, relative to the scenario file: the planner's and the controller's model.
-    pub robot: String,
-    /// Robot file the simulated world is built from, relative to the scenario file (default: the
-    /// same file as `robot`).
-    #[serde(default)]
-    pub plant_robot: Option<String>,
-    pub path: RawPath,
-    #[serde(default)]
-    pub limits: LimitsSpec,
-    /// Changes to the robot file.
-    #[serde(default)]
-    pub overrides: Overrides,
-    /// Changes to the simulated machine only, applied after `[overrides]` ([`crate::plant`]).
-    #[serde(default)]
-    pub plant: PlantSpec,
-    #[serde(default)]
-    pub planner: PlannerSettings,
-    /// Physics settings.
-    #[serde(default)]
-    pub sim: taut_sim::SimConfig,
-    /// Computed-torque controller settings.
-    #[serde(default)]
-    pub controller: taut_sim::ControllerConfig,
-    /// Encoder noise and seed.
-    #[serde(default)]
-    pub sensors: taut_sim::SensorConfig,
-    /// Pass/fail criteria of `taut run` and `taut check`.
-    #[serde(default)]
-    pub checks: crate::checks::ChecksSpec,
-    /// Distributions of `[plant]` keys for `taut robust` and `checks.slack_probability_max`
-    /// (their shape and parameters are checked when the scenario loads, by `crate::robust::spec`).
-    #[serde(default)]
-    pub uncertainty: toml::Table,
 }
 
 /// Most grid points of a plan (`grid_points` times the segments of a `waypoints` path): planning
@@ -359,7 +315,7 @@ pub fn short_value(mut e: FieldError) -> FieldError {
 
 /// The robot file `target` named by the scenario's `key`, relative to the scenario file.
 fn load_robot(scenario: &Path, file: &str, key: &str, target: &str) -> Result<Robot, ScenarioError> {
-    let robot_path = resolve(scenario, target);
+    let robot_path = crate::input::resolve(scenario, target);
     let field = |reason: String| ScenarioError::Field {
         field: FieldError::new(key, format!("\"{target}\""), reason),
         file: file.to_string(),
@@ -432,11 +388,46 @@ fn check_plant_matches(robot: &Robot, plant: &Robot, target: &str) -> Result<(),
     Ok(())
 }
 
-pub(crate) fn resolve(scenario: &Path, target: &str) -> PathBuf {
-    let t = Path::new(target);
-    if t.is_absolute() {
-        t.to_path_buf()
-    } else {
-        scenario.parent().unwrap_or(Path::new(".")).join(t)
+impl Scenario {
+    /// Refuse a rigid-body scenario (for the point payload's planner).
+    pub fn require_point(&self) -> Result<(), ScenarioError> {
+        match self.body {
+            None => Ok(()),
+            Some(_) => Err(ScenarioError::Field {
+                file: self.file.clone(),
+                field: FieldError::new(
+                    "robot",
+                    format!("\"{}\"", self.spec.robot),
+                    crate::scenario_body::BODY_POINT_ONLY,
+                ),
+            }),
+        }
+    }
+
+    /// Plan a rigid body's pose path with the scenario's timing (`planner.timing`, or
+    /// `--timing`) and verify it ([`taut_planner::body_plan::plan_body`]).
+    pub fn plan_body(&self) -> Result<taut_planner::body_plan::BodyPlan, ScenarioError> {
+        let Some(b) = &self.body else {
+            return Err(ScenarioError::Field {
+                file: self.file.clone(),
+                field: FieldError::new(
+                    "robot",
+                    format!("\"{}\"", self.spec.robot),
+                    "its payload is a point: plan it with the point planner",
+                ),
+            });
+        };
+        let timing = crate::scenario_body::body_timing(self.request.settings.timing).map_err(|field| {
+            ScenarioError::Field {
+                file: self.file.clone(),
+                field,
+            }
+        })?;
+        taut_planner::body_plan::plan_body(&self.robot, &b.path, timing, &b.limits, b.dense_factor).map_err(
+            |source| ScenarioError::Plan {
+                file: self.file.clone(),
+                source: Box::new(PlanError::Body(Box::new(source))),
+            },
+        )
     }
 }

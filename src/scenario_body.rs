@@ -7,7 +7,7 @@
 //! `orientations_rad` (one per point of `points_m`, waypoints and splines). Without any of them
 //! the orientation is constant at 0 rad. On a point payload each of them is an error.
 
-use crate::scenario::ScenarioFile;
+use crate::scenario_file::ScenarioFile;
 use crate::scenario_file::{LimitValue, PathKind, RawPath};
 use taut_planner::body_plan::{gyration_radius_m, BodyLimits, BodyTiming};
 use taut_planner::pose_path::{Orientation, PosePath};
@@ -323,46 +323,7 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
     Ok((path, request))
 }
 
-/// Why the point payload's planner refuses a rigid body.
+/// Why the point payload's planner refuses a rigid body ([`crate::Scenario::require_point`]).
 pub const BODY_POINT_ONLY: &str = "its payload is a rigid body ([payload] kind = \"body\"): the point \
     payload's planner (path envelopes, the rate-limited timing, the quintic rules) does not take it; the \
     body's planner does (`Scenario::plan_body`)";
-
-impl crate::Scenario {
-    /// Refuse a rigid-body scenario (for the point payload's planner).
-    pub fn require_point(&self) -> Result<(), crate::scenario::ScenarioError> {
-        match self.body {
-            None => Ok(()),
-            Some(_) => Err(crate::scenario::ScenarioError::Field {
-                file: self.file.clone(),
-                field: FieldError::new("robot", format!("\"{}\"", self.spec.robot), BODY_POINT_ONLY),
-            }),
-        }
-    }
-
-    /// Plan a rigid body's pose path with the scenario's timing (`planner.timing`, or
-    /// `--timing`) and verify it ([`taut_planner::body_plan::plan_body`]).
-    pub fn plan_body(&self) -> Result<taut_planner::body_plan::BodyPlan, crate::scenario::ScenarioError> {
-        use crate::scenario::ScenarioError;
-        let Some(b) = &self.body else {
-            return Err(ScenarioError::Field {
-                file: self.file.clone(),
-                field: FieldError::new(
-                    "robot",
-                    format!("\"{}\"", self.spec.robot),
-                    "its payload is a point: plan it with the point planner",
-                ),
-            });
-        };
-        let timing = body_timing(self.request.settings.timing).map_err(|field| ScenarioError::Field {
-            file: self.file.clone(),
-            field,
-        })?;
-        taut_planner::body_plan::plan_body(&self.robot, &b.path, timing, &b.limits, b.dense_factor).map_err(
-            |source| ScenarioError::Plan {
-                file: self.file.clone(),
-                source: Box::new(PlanError::Body(Box::new(source))),
-            },
-        )
-    }
-}

@@ -259,3 +259,45 @@ impl RawPath {
         Ok(spec)
     }
 }
+
+/// A scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Robot file, relative to the scenario file: the planner's and the controller's model.
+    pub robot: String,
+    /// Robot file the simulated world is built from, relative to the scenario file (default: the
+    /// same file as `robot`).
+    #[serde(default)]
+    pub plant_robot: Option<String>,
+    pub path: RawPath,
+    #[serde(default)]
+    pub limits: LimitsSpec,
+    /// Changes to the robot file.
+    #[serde(default)]
+    pub overrides: Overrides,
+    /// Changes to the simulated machine only, applied after `[overrides]` ([`crate::plant`]).
+    #[serde(default)]
+    pub plant: crate::plant::PlantSpec,
+    #[serde(default)]
+    pub planner: PlannerSettings,
+    /// Physics settings.
+    #[serde(default)]
+    pub sim: taut_sim::SimConfig,
+    /// Computed-torque controller settings.
+    #[serde(default)]
+    pub controller: taut_sim::ControllerConfig,
+    /// Encoder noise and seed.
+    #[serde(default)]
+    pub sensors: taut_sim::SensorConfig,
+    /// Pass/fail criteria of `taut run` and `taut check`.
+    #[serde(default)]
+    pub checks: crate::checks::ChecksSpec,
+    /// Distributions of `[plant]` keys for `taut robust` and `checks.slack_probability_max`
+    /// (their shape and parameters are checked when the scenario loads, by `crate::robust::spec`).
+    #[serde(default)]
+    pub uncertainty: toml::Table,
+}
