@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 use taut::robust::dist::Distribution;
-use taut::robust::{simulate_sample, stats, Nominal, Study};
+use taut::robust::{simulate_sample, stats, Nominal, NominalPlan, Study};
 
 fn scenario(name: &str, uncertainty: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
