@@ -19,6 +19,7 @@ pub mod plots;
 pub mod progress;
 pub mod report;
 pub mod report_body;
+pub mod report_chain;
 pub mod robust;
 pub mod run;
 pub mod run_body;

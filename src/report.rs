@@ -35,6 +35,8 @@ pub struct PlanSummary {
     pub quintic_rule: Option<RuleBinding>,
     /// What a rigid body's plan adds (`null` for a point payload: [`crate::report_body`]).
     pub body: Option<crate::report_body::BodyExtra>,
+    /// What a passive chain's plan adds (`null` without a chain: [`crate::report_chain`]).
+    pub chain: Option<crate::report_chain::ChainExtra>,
 }
 
 impl PlanSummary {
@@ -71,6 +73,7 @@ impl PlanSummary {
             peak_ldd,
             quintic_rule: plan.quintic_rule,
             body: None,
+            chain: None,
         }
     }
 

@@ -168,6 +168,8 @@ pub struct BodyPlanSummary {
     pub peak_ldd: f64,
     pub quintic_rule: Option<()>,
     pub body: BodyExtra,
+    /// `null`: a free body rides on no chain.
+    pub chain: Option<()>,
 }
 
 fn run_of(b: &taut_planner::body_plan::BodyBinding) -> BindingRun {
@@ -263,6 +265,7 @@ impl BodyPlanSummary {
                 verification_time_scale: plan.time_scale,
                 binding_runs: runs,
             },
+            chain: None,
         }
     }
 

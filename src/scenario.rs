@@ -102,6 +102,8 @@ pub struct Scenario {
     pub request: PlanRequest,
     /// A rigid-body payload's orientation profile, pose path and limits (`None` for a point).
     pub body: Option<crate::scenario_body::BodyRequest>,
+    /// The pose path and limits of a payload on a passive `[chain]` (`None` without one).
+    pub chain: Option<crate::scenario_body::BodyRequest>,
     /// Simulation, controller and sensor settings.
     pub run: taut_sim::RunConfig,
 }
@@ -168,8 +170,6 @@ impl Scenario {
         if let Some(p) = &plant_robot {
             check_plant_matches(&robot, p, spec.plant_robot.as_deref().unwrap_or("")).map_err(field)?;
         }
-        crate::scenario_chain::refuse_chain(&robot, "robot", &format!("\"{}\"", spec.robot))
-            .map_err(field)?;
         let params = spec.overrides.apply(&robot.params).map_err(field)?;
         let bounds = spec.limits.bounds(params.limits).map_err(field)?;
         let plant_params = match &plant_robot {
@@ -179,14 +179,17 @@ impl Scenario {
         let plant_params = spec.plant.apply(&plant_params).map_err(field)?;
         let plant = Robot::new(plant_params).with_bounds(bounds);
         let robot = Robot::new(params).with_bounds(bounds);
-        let (path, body) = if robot.body().is_some() {
+        let (path, body, chain) = if robot.params.chain.is_some() {
+            let (path, c) = crate::scenario_chain::chain_request(&spec, &robot).map_err(field)?;
+            (path, None, Some(c))
+        } else if robot.body().is_some() {
             let (path, b) = crate::scenario_body::body_request(&spec, &robot).map_err(field)?;
-            (path, Some(b))
+            (path, Some(b), None)
         } else {
             crate::scenario_body::check_point(&spec.path).map_err(field)?;
-            (spec.path.to_spec().map_err(field)?, None)
+            (spec.path.to_spec().map_err(field)?, None, None)
         };
-        let speed_limit = match &body {
+        let speed_limit = match body.as_ref().or(chain.as_ref()) {
             Some(b) => b.limits.speed_limit.map_or(SpeedLimit::Auto, SpeedLimit::Value),
             None => spec.limits.speed_limit(&path).map_err(field)?,
         };
@@ -242,6 +245,7 @@ impl Scenario {
             plant,
             request,
             body,
+            chain,
             run,
         })
     }

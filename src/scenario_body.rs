@@ -170,13 +170,17 @@ pub fn body_timing(t: TimingMethod) -> Result<BodyTiming, FieldError> {
 }
 
 /// `[planner]` keys that mean nothing for a rigid body's planner, set away from their defaults.
-fn check_planner(s: &PlannerSettings, limits: &crate::scenario_file::LimitsSpec) -> Result<(), FieldError> {
+pub(crate) fn check_planner(
+    s: &PlannerSettings,
+    limits: &crate::scenario_file::LimitsSpec,
+    what: &str,
+) -> Result<(), FieldError> {
     let d = PlannerSettings::default();
     let refuse = |key: &str, value: String, why: &str| {
         Err(FieldError::new(
             key,
             value,
-            format!("does not apply to a rigid body: {why}; remove the key"),
+            format!("does not apply to {what}: {why}; remove the key"),
         ))
     };
     if s.quintic_rule != d.quintic_rule {
@@ -270,6 +274,18 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
     let body = robot
         .body()
         .ok_or_else(|| FieldError::new("robot", "(point)", "not a rigid body"))?;
+    check_planner(&spec.planner, &spec.limits, "a rigid body")?;
+    body_timing(spec.planner.timing)?;
+    pose_request(spec, gyration_radius_m(&body))
+}
+
+/// A pose path's request (a rigid body's, or a chain's payload's): the path with its orientation
+/// profile and `rho` (default `rho_default_m`), the limits; the position path for
+/// [`PlanRequest`]. The planner's keys are checked by the caller.
+pub(crate) fn pose_request(
+    spec: &ScenarioFile,
+    rho_default_m: f64,
+) -> Result<(PathSpec, BodyRequest), FieldError> {
     let path = spec.path.build()?;
     if !matches!(path, PathSpec::Line(_)) {
         path.validate()?;
@@ -286,7 +302,7 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
             }
             (r, false)
         }
-        None => (gyration_radius_m(&body), true),
+        None => (rho_default_m, true),
     };
     let pose = PosePath::new(&path, &orientation, rho_m).map_err(|mut e| {
         // the pose path's own names for the profile, as the scenario spells it
@@ -302,8 +318,6 @@ pub fn body_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bod
         }
         e
     })?;
-    check_planner(&spec.planner, &spec.limits)?;
-    body_timing(spec.planner.timing)?;
     let s = &spec.planner;
     s.validate()?;
     let limits = BodyLimits {
@@ -331,6 +345,7 @@ pub const BODY_POINT_ONLY: &str = "its payload is a rigid body ([payload] kind =
 impl crate::Scenario {
     /// Refuse a rigid-body scenario (for the commands that take a point payload only).
     pub fn require_point(&self) -> Result<(), crate::scenario::ScenarioError> {
+        self.refuse_chain()?;
         match self.body {
             None => Ok(()),
             Some(_) => Err(crate::scenario::ScenarioError::Field {
@@ -344,6 +359,7 @@ impl crate::Scenario {
     /// `--timing`) and verify it ([`taut_planner::body_plan::plan_body`]).
     pub fn plan_body(&self) -> Result<taut_planner::body_plan::BodyPlan, crate::scenario::ScenarioError> {
         use crate::scenario::ScenarioError;
+        self.refuse_chain()?;
         let Some(b) = &self.body else {
             return Err(ScenarioError::Field {
                 file: self.file.clone(),

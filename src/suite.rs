@@ -184,6 +184,7 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
 fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
     crate::input::preflight_scenario(f)?;
     let sc = Scenario::load(f).map_err(|e| e.to_string())?;
+    sc.refuse_chain().map_err(|e| e.to_string())?;
     let ran = match sc.body {
         None => run_scenario(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
         Some(_) => crate::run_body::run_body(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),

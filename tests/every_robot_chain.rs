@@ -1,6 +1,7 @@
-//! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: every
-//! command refuses them with the reason (exit 2, nothing written) until the planner and the
-//! simulator carry chains.
+//! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
+//! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures); every
+//! other command refuses them with the reason (exit 2, nothing written) until the simulator's chain
+//! is wired into them.
 
 mod common;
 
@@ -32,7 +33,7 @@ fn chain_scenario(dir: &Path, name: &str, robot: &Path) -> std::path::PathBuf {
 fn every_command_refuses_a_chain_robot_naming_the_reason() {
     let robots = chain_robots();
     assert!(!robots.is_empty(), "no chain robot file in assets/robots");
-    for (name, file, _) in robots {
+    for (name, file, r) in robots {
         let d = std::env::temp_dir().join(format!("taut-every-chain-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
@@ -41,8 +42,19 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
         let out_csv = d.join("out.csv");
         let out_csv = out_csv.to_str().unwrap();
         let init = d.join("init.toml");
+        let plan = taut(&["plan", sc, "--json"]);
+        assert_eq!(
+            plan.status.code(),
+            Some(0),
+            "{name} plan: {}",
+            String::from_utf8_lossy(&plan.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
+        assert_eq!(v["verified"], true, "{name}");
+        assert_eq!(v["chain"]["freedom"].as_u64(), Some(r.dof() as u64), "{name}");
+        assert!(v["body"].is_null() && v["quintic_rule"].is_null(), "{name}");
         for args in [
-            vec!["plan", sc, "--csv", out_csv],
+            vec!["plan", sc, "--actuators", out_csv],
             vec!["run", sc, "--csv", out_csv],
             vec!["check", sc],
             vec!["compare", sc],

@@ -145,6 +145,19 @@ fn every_robot_prints_the_same_json_keys_for_every_command() {
                 .insert(name.clone(), (keys, empty));
         }
     }
+    // a robot on a passive chain: `taut plan` prints the same keys (`null` where meaningless)
+    let chains = common::robots::chain_robots();
+    assert!(!chains.is_empty());
+    for (name, _, _) in &chains {
+        let sc = root().join("tests/data/chain/hybrid_line.toml");
+        let v = json_of(taut().arg("plan").arg(&sc).arg("--json"), &format!("{name} plan"));
+        assert_eq!(v["chain"]["links"].as_u64(), Some(3), "{name}");
+        let (mut keys, mut empty) = (BTreeSet::new(), BTreeSet::new());
+        paths(&v, "", &mut keys, &mut empty);
+        seen.entry("plan")
+            .or_default()
+            .insert(name.clone(), (keys, empty));
+    }
     let mut wrong = Vec::new();
     for (command, by_robot) in &seen {
         let all: BTreeSet<String> = by_robot.values().flat_map(|(k, _)| k.iter().cloned()).collect();

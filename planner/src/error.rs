@@ -13,6 +13,9 @@ pub enum PlanError {
     /// A rigid body's plan ([`crate::body_plan`]).
     #[error(transparent)]
     Body(Box<crate::body_plan::BodyPlanError>),
+    /// A plan of a payload on a passive chain ([`crate::chain_plan`]).
+    #[error(transparent)]
+    Chain(Box<crate::chain_plan::ChainPlanError>),
     /// The robot model is undefined at a path point (unreachable, singular, parallel cables).
     #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m: {source}", x = point.x, y = point.y)]
     Model {
@@ -151,7 +154,8 @@ impl PlanError {
             | PlanError::RateViolation { l, .. }
             | PlanError::SpeedViolation { l, .. }
             | PlanError::NoTiming { l, .. } => *l += dl,
-            PlanError::Field(_) | PlanError::Infeasible { .. } | PlanError::Body(_) => {}
+            PlanError::Field(_) | PlanError::Infeasible { .. } | PlanError::Body(_) | PlanError::Chain(_) => {
+            }
         }
         self
     }

@@ -94,6 +94,15 @@ pub fn run(a: Args) -> Result<ExitCode> {
         actuators,
         plots,
     } = a.outputs()?;
+    if sc.chain.is_some() {
+        anyhow::ensure!(
+            actuators.is_none(),
+            "{}: --actuators: the setpoints are computed from a point payload's plan; those of a payload on a \
+             passive [chain] are not available yet",
+            sc.file
+        );
+        return plan_chain(&sc, a.json, (out, csv, plots), rate_hz);
+    }
     if let Some(b) = &sc.body {
         anyhow::ensure!(
             actuators.is_none(),
@@ -150,6 +159,50 @@ fn plan_body(
         let drawn = samples(&sc.robot, b, &plan, even_times(&plan, 2000));
         let figs = crate::plots::body_plan_figures(&sc.spec.name, &sc.robot, &drawn, b.limits.speed_limit);
         out.figures(dir, figs);
+    }
+    out.commit()?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.text(|i| crate::run::cable_label(sc, i)));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `taut plan` of a payload on a passive chain: the chain's plan, its timed CSV and figures, the
+/// summary.
+fn plan_chain(
+    sc: &crate::Scenario,
+    json: bool,
+    (mut out, csv, plots): (Outputs, Option<(FileId, FileId)>, Option<DirId>),
+    rate_hz: f64,
+) -> Result<ExitCode> {
+    use crate::report_chain::{even_times, rate_times, samples, timed_csv, ChainPlanSummary};
+    let c = sc
+        .chain
+        .as_ref()
+        .ok_or_else(|| anyhow::anyhow!("{}: no chain", sc.file))?;
+    let plan = sc.plan_chain()?;
+    let chain = taut_planner::chain_plan::chain_of(&sc.robot)?;
+    let (lo, hi) = (sc.robot.params.limits.min_n(), sc.robot.params.limits.max_n());
+    let at = |times: &mut dyn Iterator<Item = f64>| {
+        samples(&chain, &plan, times, lo, hi).map_err(|e| anyhow::anyhow!("{}: {e}", sc.file))
+    };
+    let n = plan.verification.samples.clamp(2, 100_000);
+    let dense = at(&mut even_times(&plan, n))?;
+    let summary = ChainPlanSummary::new(&sc.spec.name, &chain, c, sc.request.path.kind(), &plan, &dense);
+    if let Some((path, timed)) = csv {
+        // the plan's own samples, then the timed plan at the rate
+        out.write(path, timed_csv(&chain, &dense).as_bytes())?;
+        let rows = at(&mut rate_times(&plan, rate_hz).into_iter())?;
+        out.write(timed, timed_csv(&chain, &rows).as_bytes())?;
+    }
+    if let Some(dir) = plots {
+        let drawn = at(&mut even_times(&plan, 2000))?;
+        out.figures(
+            dir,
+            crate::plots::chain_plan_figures(&sc.spec.name, &sc.robot, &drawn, c.limits.speed_limit),
+        );
     }
     out.commit()?;
     if json {

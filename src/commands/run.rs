@@ -112,6 +112,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
+    sc.refuse_chain()?;
     if sc.body.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
         anyhow::bail!(
             "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \

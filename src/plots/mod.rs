@@ -32,6 +32,7 @@
 
 mod axes;
 mod body;
+mod chain;
 mod figures;
 mod heatmap;
 mod model;
@@ -41,6 +42,7 @@ mod svg;
 mod sweep;
 
 pub use body::{body_plan_figures, body_scene, orientation_error_figure, orientation_figure};
+pub use chain::chain_plan_figures;
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
 pub use heatmap::{FAILED, NOT_RUN};
