@@ -112,6 +112,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
+    sc.refuse_chain()?;
     let mut staged = a.outputs()?;
     let plan = Planned::of(&sc)?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.duration_s() + sc.run.sim().settle_s);
