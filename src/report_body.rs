@@ -163,6 +163,9 @@ pub struct BodyPlanSummary {
     pub tension_bounds_n: [f64; 2],
     pub verified: bool,
     pub verification_samples: usize,
+    /// The largest `|u_i| / motor_torque_max_nm` of the verification, if the drives were checked.
+    #[serde(skip)]
+    pub torque_ratio: Option<f64>,
     pub grid_points: usize,
     pub peak_ld: f64,
     pub peak_ldd: f64,
@@ -185,6 +188,7 @@ fn run_of(b: &taut_planner::body_plan::BodyBinding) -> BindingRun {
         BodyLimit::Speed => ("velocity", None, None, None),
         BodyLimit::Acceleration => ("acceleration", None, None, None),
         BodyLimit::Torque { upper, .. } => ("torque", None, None, Some(upper)),
+        BodyLimit::TensionRate => ("tension_rate", None, None, None),
     };
     BindingRun {
         limit,
@@ -225,6 +229,7 @@ impl BodyPlanSummary {
                 BodyTiming::Quintic => "quintic",
                 BodyTiming::TimeOptimal => "time-optimal",
                 BodyTiming::Smooth => "smooth",
+                BodyTiming::RateLimited => "rate-limited",
             }
             .into(),
             tf_s: plan.duration_s,
@@ -240,6 +245,13 @@ impl BodyPlanSummary {
             tension_bounds_n: [v.bound_min_n, v.bound_max_n],
             verified: v.ok,
             verification_samples: v.samples,
+            torque_ratio: (!v.torque_limit_nm.is_empty()).then(|| {
+                v.torque_abs_max_nm
+                    .iter()
+                    .zip(&v.torque_limit_nm)
+                    .map(|(u, l)| u / l)
+                    .fold(0.0, f64::max)
+            }),
             grid_points: req.limits.grid_points * req.path.pieces().len(),
             peak_ld,
             peak_ldd: peak(&|p| p.sdd),
@@ -340,9 +352,17 @@ impl BodyPlanSummary {
                 self.tension_max_n[i]
             );
         }
+        let drives = match self.torque_ratio {
+            Some(r) => format!("motor torques up to {:.1} % of their limits", 100.0 * r),
+            None => "motor torques not checked (planner.motor_torque_limits = false)".into(),
+        };
         s += &format!(
-            "verified     {} ({}, bounds [{}, {}] N; the drives are not modelled: motor torques not checked)\n",
-            if self.verified { "yes" } else { "NO: the plan breaks the tension bounds" },
+            "verified     {} ({}, bounds [{}, {}] N; {drives})\n",
+            if self.verified {
+                "yes"
+            } else {
+                "NO: the plan breaks the tension bounds"
+            },
             crate::message::count(self.verification_samples as u64, "sample"),
             self.tension_bounds_n[0],
             self.tension_bounds_n[1]

@@ -156,19 +156,14 @@ pub fn orientation(p: &RawPath) -> Result<(Orientation, bool), FieldError> {
     Ok((Orientation::Constant { phi_rad: 0.0 }, true))
 }
 
-/// The timing of a rigid body's plan: quintic, time-optimal or smooth.
+/// The timing of a rigid body's plan.
 pub fn body_timing(t: TimingMethod) -> Result<BodyTiming, FieldError> {
-    match t {
-        TimingMethod::Quintic => Ok(BodyTiming::Quintic),
-        TimingMethod::TimeOptimal => Ok(BodyTiming::TimeOptimal),
-        TimingMethod::Smooth => Ok(BodyTiming::Smooth),
-        other => Err(FieldError::new(
-            "planner.timing",
-            format!("\"{other}\""),
-            "a rigid body is timed \"quintic\", \"time-optimal\" or \"smooth\" (on the facets of its wrench zonotope); \
-             the rate-limited timing is built for a point payload",
-        )),
-    }
+    Ok(match t {
+        TimingMethod::Quintic => BodyTiming::Quintic,
+        TimingMethod::TimeOptimal => BodyTiming::TimeOptimal,
+        TimingMethod::Smooth => BodyTiming::Smooth,
+        TimingMethod::RateLimited => BodyTiming::RateLimited,
+    })
 }
 
 /// `[planner]` keys that mean nothing for a rigid body's planner, set away from their defaults.
@@ -205,25 +200,37 @@ fn check_planner(s: &PlannerSettings, limits: &crate::scenario_file::LimitsSpec)
     for (key, set) in [
         ("planner.jerk_limit", s.jerk_limit.is_some()),
         ("planner.smooth_window_s", s.smooth_window_s.is_some()),
-        ("planner.rate_grid_points", s.rate_grid_points.is_some()),
-        (
-            "limits.tension_rate_max_n_per_s",
-            limits.tension_rate_max_n_per_s.is_some(),
-        ),
     ] {
         if set {
             return refuse(
                 key,
                 "(set)".into(),
-                "it belongs to the smooth and rate-limited timings, which a body does not have",
+                "a body's smooth timing averages over its natural period and is slowed down until it verifies",
             );
+        }
+    }
+    if s.timing != TimingMethod::RateLimited {
+        for (key, set) in [
+            ("planner.rate_grid_points", s.rate_grid_points.is_some()),
+            (
+                "limits.tension_rate_max_n_per_s",
+                limits.tension_rate_max_n_per_s.is_some(),
+            ),
+        ] {
+            if set {
+                return refuse(
+                    key,
+                    "(set)".into(),
+                    "a body's tension rate is bounded and checked by its rate-limited timing only (timing = \"rate-limited\")",
+                );
+            }
         }
     }
     if s.smooth_tension_margin_n != d.smooth_tension_margin_n {
         return refuse(
             "planner.smooth_tension_margin_n",
             s.smooth_tension_margin_n.to_string(),
-            "it belongs to the smooth and rate-limited timings, which a body does not have",
+            "a body's timings plan inside the tension bounds themselves",
         );
     }
     Ok(())
@@ -359,15 +366,49 @@ impl crate::Scenario {
             .body()
             .filter(|_| b.motor_torque_limits)
             .map(|body| taut_planner::body_drives::body_drives(&body));
-        taut_planner::body_plan::plan_body_with(
-            &self.robot,
-            &b.path,
-            timing,
-            &b.limits,
-            b.dense_factor,
-            drives.as_deref(),
-        )
-        .map_err(|source| ScenarioError::Plan {
+        let planned = if timing == BodyTiming::RateLimited {
+            let s = &self.request.settings;
+            let body = self.robot.body().expect("a body scenario");
+            let rate = match s.tension_rate_max_n_per_s {
+                Some(taut_planner::settings::TensionRateLimit::Value(v)) => Some(v),
+                _ => taut_planner::body_rate::body_auto_rate(&body, &b.path),
+            };
+            let Some(rate_n_per_s) = rate else {
+                return Err(ScenarioError::Field {
+                    file: self.file.clone(),
+                    field: FieldError::new(
+                        "limits.tension_rate_max_n_per_s",
+                        "\"auto\"",
+                        "the body's natural period is undefined on this path; give a number of N/s",
+                    ),
+                });
+            };
+            let rate = taut_planner::body_plan::BodyRate {
+                rate_n_per_s,
+                grid_points: s.rate_grid_points.unwrap_or(
+                    s.grid_points
+                        .min(taut_planner::rate_limited::DEFAULT_RATE_GRID_POINTS),
+                ),
+            };
+            taut_planner::body_plan::plan_body_rate_limited(
+                &self.robot,
+                &b.path,
+                &b.limits,
+                b.dense_factor,
+                drives.as_deref(),
+                &rate,
+            )
+        } else {
+            taut_planner::body_plan::plan_body_with(
+                &self.robot,
+                &b.path,
+                timing,
+                &b.limits,
+                b.dense_factor,
+                drives.as_deref(),
+            )
+        };
+        planned.map_err(|source| ScenarioError::Plan {
             file: self.file.clone(),
             source: Box::new(PlanError::Body(Box::new(source))),
         })

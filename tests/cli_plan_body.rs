@@ -326,10 +326,16 @@ fn refused(cmd: &mut std::process::Command, needles: &[&str]) {
 fn what_a_body_cannot_do_yet_is_refused_with_the_reason() {
     let file = scenario("kntu_vertical_line");
     let d = tmpdir("plan-body", "refused");
+    // the rate-limited timing cannot rest a cable at a bound (the line's end), and says so; it
+    // plans the rotation (its rate "auto": the span per natural period)
     refused(
         taut().arg("plan").arg(&file).args(["--timing", "rate-limited"]),
-        &["planner.timing", "\"quintic\", \"time-optimal\" or \"smooth\""],
+        &["cable 1", "active set", "timing = \"smooth\""],
     );
+    let j = json(&scenario("kntu_vertical_rotation"), &["--timing", "rate-limited"]);
+    assert_eq!(j["timing"], "rate-limited", "{j}");
+    assert_eq!(j["verified"], true, "{j}");
+    assert_eq!(j["body"]["binding_runs"][0]["limit"], "tension_rate", "{j}");
     for cmd in ["compare", "robust"] {
         refused(
             taut().arg(cmd).arg(&file),

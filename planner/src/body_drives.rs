@@ -70,7 +70,7 @@ pub fn body_cable_rates(body: &Body, q: Vector3<f64>, dq: Vector3<f64>, ddq: Vec
 
 /// The affine tensions `T = P w + t0` at `q` (see the module doc), `None` where the cables do
 /// not span the freedom.
-fn affine_tensions(body: &Body, q: Vector3<f64>) -> Option<(DMatrix<f64>, DVector<f64>)> {
+pub(crate) fn affine_tensions(body: &Body, q: Vector3<f64>) -> Option<(DMatrix<f64>, DVector<f64>)> {
     let w = body.spanning_structure_matrix(q).ok()?;
     let p = w.clone().pseudo_inverse(1e-12).ok()?;
     let b = body.robot.limits;

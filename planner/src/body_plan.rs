@@ -9,11 +9,13 @@
 
 use crate::actuation::Drive;
 use crate::body_drives::body_drives;
+use crate::body_rate::{check_body_rate, rate_limited_piece, BodyRateCheck};
 use crate::body_smooth::{smooth_piece, SMOOTH_MARGIN};
 use crate::body_timing;
 use crate::body_verify::{verify_body_within, BodyVerification};
 use crate::pose_path::PosePath;
 use crate::profile::{Piece, Profile, SegmentedProfile};
+use crate::topp3::RateOptions;
 use serde::Serialize;
 use taut_robot::body::Body;
 use taut_robot::Robot;
@@ -33,6 +35,18 @@ pub enum BodyTiming {
     /// cables (continuous tensions, bounded jerk: a timing the cables and drives can follow),
     /// slowed down until the dense verification passes.
     Smooth,
+    /// Minimum time with every cable's tension rate bounded (`body_rate.rs`,
+    /// [`plan_body_rate_limited`]).
+    RateLimited,
+}
+
+/// The tension rate bound of a body's rate-limited timing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyRate {
+    /// `R`, N/s.
+    pub rate_n_per_s: f64,
+    /// Points of the third-order grid per piece.
+    pub grid_points: usize,
 }
 
 /// A body's plan: the profile of the pose coordinate, what limits it, its verification.
@@ -49,6 +63,8 @@ pub struct BodyPlan {
     /// The time scale applied after the first verification (1 if it passed).
     pub time_scale: f64,
     pub verification: BodyVerification,
+    /// The dense check of the tension rates (the rate-limited timing).
+    pub rate_check: Option<BodyRateCheck>,
 }
 
 /// Rounds of slowing down by the verification's closed-form time scale (the samples move along
@@ -92,6 +108,52 @@ pub fn plan_body_with(
     dense_factor: usize,
     drives: Option<&[Drive]>,
 ) -> Result<BodyPlan, BodyPlanError> {
+    if timing == BodyTiming::RateLimited {
+        return Err(BodyPlanError::RateNeeded);
+    }
+    plan_pieces(robot, path, timing, limits, dense_factor, drives, None)
+}
+
+/// The rate-limited timing of `path` ([`BodyTiming::RateLimited`]) with the bound `rate`, the
+/// torque limits of `drives` if given; verified as the other timings and by the dense check of
+/// the tension rates (finite differences of the exact tensions), slowed down if that fails.
+pub fn plan_body_rate_limited(
+    robot: &Robot,
+    path: &PosePath,
+    limits: &BodyLimits,
+    dense_factor: usize,
+    drives: Option<&[Drive]>,
+    rate: &BodyRate,
+) -> Result<BodyPlan, BodyPlanError> {
+    if !(rate.rate_n_per_s.is_finite() && rate.rate_n_per_s > 0.0) || rate.grid_points < 3 {
+        return Err(BodyPlanError::RateSetting {
+            rate_n_per_s: rate.rate_n_per_s,
+            grid_points: rate.grid_points,
+        });
+    }
+    plan_pieces(
+        robot,
+        path,
+        BodyTiming::RateLimited,
+        limits,
+        dense_factor,
+        drives,
+        Some(rate),
+    )
+}
+
+/// Rounds of slowing down a rate-limited plan whose dense rate check fails.
+const RATE_ROUNDS: usize = 3;
+
+fn plan_pieces(
+    robot: &Robot,
+    path: &PosePath,
+    timing: BodyTiming,
+    limits: &BodyLimits,
+    dense_factor: usize,
+    drives: Option<&[Drive]>,
+    rate: Option<&BodyRate>,
+) -> Result<BodyPlan, BodyPlanError> {
     let body = robot.body().ok_or(BodyPlanError::NotABody)?;
     if drives.is_some_and(|d| d.len() != body.cable_count()) {
         return Err(BodyPlanError::Drives {
@@ -120,6 +182,21 @@ pub fn plan_body_with(
                 (Profile::Table(t), runs) => (Profile::Smooth(smooth_piece(&body, piece, t)), runs),
                 other => other,
             },
+            BodyTiming::RateLimited => {
+                let r = rate.ok_or(BodyPlanError::RateNeeded)?;
+                let opts = RateOptions {
+                    grid_points: r.grid_points,
+                    ..Default::default()
+                };
+                let p =
+                    rate_limited_piece(&body, piece, limits, drives, r.rate_n_per_s, &opts).map_err(fail)?;
+                let whole = BodyBinding {
+                    limit: BodyLimit::TensionRate,
+                    s_from: 0.0,
+                    s_to: piece.length(),
+                };
+                (p, vec![whole])
+            }
         };
         binding.extend(runs.into_iter().map(|r| BodyBinding {
             s_from: r.s_from + l0,
@@ -147,9 +224,25 @@ pub fn plan_body_with(
     } else {
         0.0
     };
-    let raw = profile;
-    let mut profile = raw.clone();
+    let mut raw = profile;
     let mut time_scale = 1.0;
+    if let Some(r) = rate {
+        // between the stations the rates can pass R: slow down by the overshoot (every term of
+        // a rate scales by 1 / lambda or faster)
+        for _ in 0..RATE_ROUNDS {
+            let Some(c) = check_body_rate(&body, path, &raw, samples, r.rate_n_per_s) else {
+                break;
+            };
+            if c.ok {
+                break;
+            }
+            let lambda = c.worst() / r.rate_n_per_s * (1.0 + 1e-6);
+            raw = raw.time_scaled(lambda);
+            time_scale *= lambda;
+        }
+    }
+    let mut profile = raw.clone();
+    let rate_scale = time_scale;
     for _ in 0..SCALE_ROUNDS {
         let aim = verify_body_within(
             &body,
@@ -166,7 +259,7 @@ pub fn plan_body_with(
             break;
         };
         time_scale *= lambda.max(1.0) * (1.0 + 1e-6);
-        profile = raw.time_scaled(time_scale);
+        profile = raw.time_scaled(time_scale / rate_scale);
     }
     let verification = verify_body_within(&body, path, &profile, samples, (limits.speed_limit, drives), 0.0);
     if let (false, Some(w)) = (verification.ok, verification.torque_worst) {
@@ -190,7 +283,24 @@ pub fn plan_body_with(
             model: verification.model_error.clone(),
         });
     }
+    let rate_check = match rate {
+        Some(r) => {
+            let c = check_body_rate(&body, path, &profile, samples, r.rate_n_per_s);
+            match c {
+                Some(c) if c.ok => Some(c),
+                other => {
+                    return Err(BodyPlanError::RateVerification {
+                        rate_n_per_s: other.as_ref().map_or(f64::NAN, BodyRateCheck::worst),
+                        limit_n_per_s: r.rate_n_per_s,
+                        time_s: other.as_ref().map_or(f64::NAN, |c| c.time_of_max_s),
+                    })
+                }
+            }
+        }
+        None => None,
+    };
     Ok(BodyPlan {
+        rate_check,
         path: path.clone(),
         timing,
         duration_s: profile.duration(),

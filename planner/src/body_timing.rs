@@ -44,6 +44,8 @@ pub enum BodyLimit {
     /// The torque limit of the drive of cable `motor` (0-based), `+motor_torque_max_nm`
     /// (`upper`) or `-motor_torque_max_nm`.
     Torque { motor: usize, upper: bool },
+    /// The tension rate bound (the rate-limited timing: over the whole piece).
+    TensionRate,
 }
 
 /// A limit active over `[s_from, s_to]` (m, on the piece).

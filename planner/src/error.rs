@@ -120,6 +120,18 @@ pub enum BodyPlanError {
     Grid(usize),
     #[error("{drives} drive(s) for {cables} cables: give one drive per cable, in cable order")]
     Drives { drives: usize, cables: usize },
+    /// The rate-limited timing was asked for without a bound.
+    #[error("the rate-limited timing of a body needs its tension rate bound: plan it with body_plan::plan_body_rate_limited")]
+    RateNeeded,
+    #[error("tension rate bound {rate_n_per_s} N/s on {grid_points} third-order grid points: needs a finite bound > 0 and at least 3 points")]
+    RateSetting { rate_n_per_s: f64, grid_points: usize },
+    /// The dense check found a tension rate beyond the bound after slowing down.
+    #[error("the timed plan breaks the tension rate bound: a cable changes at {rate_n_per_s:.1} N/s near t = {time_s:.4} s, limit {limit_n_per_s:.1} N/s (limits.tension_rate_max_n_per_s); refine planner.rate_grid_points")]
+    RateVerification {
+        rate_n_per_s: f64,
+        limit_n_per_s: f64,
+        time_s: f64,
+    },
     /// The dense verification found a motor torque beyond its limit.
     #[error("the dense verification fails{}: motor {motor} reaches {torque_nm:.4} N m at t = {time_s:.4} s (s = {s_m:.4} m), limit +-{limit_nm} N m (motor_torque_max_nm); refine planner.grid_points", if *.scaled { " after slowing down" } else { "" })]
     TorqueVerification {

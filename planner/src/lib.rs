@@ -32,7 +32,7 @@
 //!   TOPP-RA rows (time-optimal), the shortest quintic on them or the time-optimal profile
 //!   smoothed over the body's natural period ([`body_smooth`]), verified densely by the exact
 //!   tension distribution ([`body_verify`]); the drives' torque limits as rows and checks
-//!   ([`body_drives`]).
+//!   ([`body_drives`]); the tension-rate-limited timing on the third-order solver ([`body_rate`]).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
@@ -43,6 +43,7 @@
 pub mod actuation;
 pub mod body_drives;
 pub mod body_plan;
+pub mod body_rate;
 mod body_reference;
 pub mod body_smooth;
 mod body_timing;

@@ -64,6 +64,7 @@ fn facets(p: &BodyPlan) -> Vec<String> {
             ),
             BodyLimit::Speed => format!("speed on s {:.3}..{:.3}", b.s_from, b.s_to),
             BodyLimit::Acceleration => format!("acceleration on s {:.3}..{:.3}", b.s_from, b.s_to),
+            BodyLimit::TensionRate => format!("tension rate on s {:.3}..{:.3}", b.s_from, b.s_to),
             BodyLimit::Torque { motor, upper } => format!(
                 "motor {} {} on s {:.3}..{:.3}",
                 motor + 1,
