@@ -436,15 +436,49 @@ impl Scenario {
             .body()
             .filter(|_| b.motor_torque_limits)
             .map(|body| taut_planner::body_drives::body_drives(&body));
-        taut_planner::body_plan::plan_body_with(
-            &self.robot,
-            &b.path,
-            timing,
-            &b.limits,
-            b.dense_factor,
-            drives.as_deref(),
-        )
-        .map_err(|source| ScenarioError::Plan {
+        let planned = if timing == taut_planner::body_plan::BodyTiming::RateLimited {
+            let s = &self.request.settings;
+            let body = self.robot.body().expect("a body scenario");
+            let rate = match s.tension_rate_max_n_per_s {
+                Some(taut_planner::settings::TensionRateLimit::Value(v)) => Some(v),
+                _ => taut_planner::body_rate::body_auto_rate(&body, &b.path),
+            };
+            let Some(rate_n_per_s) = rate else {
+                return Err(ScenarioError::Field {
+                    file: self.file.clone(),
+                    field: FieldError::new(
+                        "limits.tension_rate_max_n_per_s",
+                        "\"auto\"",
+                        "the body's natural period is undefined on this path; give a number of N/s",
+                    ),
+                });
+            };
+            let rate = taut_planner::body_plan::BodyRate {
+                rate_n_per_s,
+                grid_points: s.rate_grid_points.unwrap_or(
+                    s.grid_points
+                        .min(taut_planner::rate_limited::DEFAULT_RATE_GRID_POINTS),
+                ),
+            };
+            taut_planner::body_plan::plan_body_rate_limited(
+                &self.robot,
+                &b.path,
+                &b.limits,
+                b.dense_factor,
+                drives.as_deref(),
+                &rate,
+            )
+        } else {
+            taut_planner::body_plan::plan_body_with(
+                &self.robot,
+                &b.path,
+                timing,
+                &b.limits,
+                b.dense_factor,
+                drives.as_deref(),
+            )
+        };
+        planned.map_err(|source| ScenarioError::Plan {
             file: self.file.clone(),
             source: Box::new(PlanError::Body(Box::new(source))),
         })

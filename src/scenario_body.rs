@@ -156,19 +156,14 @@ pub fn orientation(p: &RawPath) -> Result<(Orientation, bool), FieldError> {
     Ok((Orientation::Constant { phi_rad: 0.0 }, true))
 }
 
-/// The timing of a rigid body's plan: quintic, time-optimal or smooth.
+/// The timing of a rigid body's plan.
 pub fn body_timing(t: TimingMethod) -> Result<BodyTiming, FieldError> {
-    match t {
-        TimingMethod::Quintic => Ok(BodyTiming::Quintic),
-        TimingMethod::TimeOptimal => Ok(BodyTiming::TimeOptimal),
-        TimingMethod::Smooth => Ok(BodyTiming::Smooth),
-        other => Err(FieldError::new(
-            "planner.timing",
-            format!("\"{other}\""),
-            "a rigid body is timed \"quintic\", \"time-optimal\" or \"smooth\" (on the facets of its wrench zonotope); \
-             the rate-limited timing is built for a point payload",
-        )),
-    }
+    Ok(match t {
+        TimingMethod::Quintic => BodyTiming::Quintic,
+        TimingMethod::TimeOptimal => BodyTiming::TimeOptimal,
+        TimingMethod::Smooth => BodyTiming::Smooth,
+        TimingMethod::RateLimited => BodyTiming::RateLimited,
+    })
 }
 
 /// `[planner]` keys that mean nothing for a rigid body's planner, set away from their defaults.
@@ -209,25 +204,37 @@ pub(crate) fn check_planner(
     for (key, set) in [
         ("planner.jerk_limit", s.jerk_limit.is_some()),
         ("planner.smooth_window_s", s.smooth_window_s.is_some()),
-        ("planner.rate_grid_points", s.rate_grid_points.is_some()),
-        (
-            "limits.tension_rate_max_n_per_s",
-            limits.tension_rate_max_n_per_s.is_some(),
-        ),
     ] {
         if set {
             return refuse(
                 key,
                 "(set)".into(),
-                "it belongs to the smooth and rate-limited timings, which a body does not have",
+                "a body's smooth timing averages over its natural period and is slowed down until it verifies",
             );
+        }
+    }
+    if s.timing != TimingMethod::RateLimited {
+        for (key, set) in [
+            ("planner.rate_grid_points", s.rate_grid_points.is_some()),
+            (
+                "limits.tension_rate_max_n_per_s",
+                limits.tension_rate_max_n_per_s.is_some(),
+            ),
+        ] {
+            if set {
+                return refuse(
+                    key,
+                    "(set)".into(),
+                    "a body's tension rate is bounded and checked by its rate-limited timing only (timing = \"rate-limited\")",
+                );
+            }
         }
     }
     if s.smooth_tension_margin_n != d.smooth_tension_margin_n {
         return refuse(
             "planner.smooth_tension_margin_n",
             s.smooth_tension_margin_n.to_string(),
-            "it belongs to the smooth and rate-limited timings, which a body does not have",
+            "a body's timings plan inside the tension bounds themselves",
         );
     }
     Ok(())
