@@ -101,6 +101,9 @@ pub fn run_text(sc: &Scenario, r: &RunSummary, verified: bool) -> String {
             rms * 1e3
         );
     }
+    if let Some(max) = r.joint_error_max_rad {
+        s += &format!("joints       error max {:.4} mrad (true chain)\n", max * 1e3);
+    }
     for i in 0..r.tension_min_n.len() {
         s += &format!(
             "{:<12} tension {:8.3} .. {:8.3} N (planned {:8.3} .. {:8.3} N), motor torque max {:.3} N m\n",
@@ -184,11 +187,17 @@ pub struct CsvRecorder {
 }
 
 impl CsvRecorder {
-    /// Write the header of a run of `robot` (its cables, its arm or rigid body, if any) to `file`.
+    /// Write the header of a run of `robot` (its cables, its arm, rigid body or chain, if any) to
+    /// `file`.
     pub fn new(file: std::fs::File, robot: &taut_robot::Robot) -> std::io::Result<CsvRecorder> {
         let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+        // a chain's rows end with its coordinates, and a body on it with its orientation
+        let (body, joints) = match &robot.params.chain {
+            Some(c) => (c.payload.body().is_some(), c.freedom()),
+            None => (robot.body().is_some(), 0),
+        };
         let header =
-            MemoryRecorder::csv_header_of(robot.cable_count(), robot.arm().is_some(), robot.body().is_some());
+            MemoryRecorder::csv_header_with_joints(robot.cable_count(), robot.arm().is_some(), body, joints);
         writeln!(out, "{header}")?;
         Ok(CsvRecorder {
             out,

@@ -34,6 +34,8 @@ pub struct RunSummary {
     /// A rigid body's largest and rms `|planned - true|` orientation, rad (`null` for a point).
     pub orientation_error_max_rad: Option<f64>,
     pub orientation_error_rms_rad: Option<f64>,
+    /// A passive chain's largest `|planned - true|` joint angle, rad (`null` without a chain).
+    pub joint_error_max_rad: Option<f64>,
     pub steps: u64,
     pub sim_time_s: f64,
     /// Physics step, s.
@@ -80,6 +82,7 @@ impl RunSummary {
             torque_max_nm: result.torque_max_nm.clone(),
             orientation_error_max_rad: result.orientation_error_max_rad,
             orientation_error_rms_rad: result.orientation_error_rms_rad,
+            joint_error_max_rad: result.joint_error_max_rad,
             steps: result.steps,
             sim_time_s: result.sim_time_s,
             dt_s,

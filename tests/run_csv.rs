@@ -31,8 +31,8 @@ fn the_streamed_csv_is_the_memory_recorders_csv() {
 }
 
 /// `docs/outputs.md` lists the columns of `taut run --csv` in the header's order: its table,
-/// `{i}` expanded over the cables and the arm's row kept only for a robot with an arm, is the
-/// header of every robot kind.
+/// `{i}` expanded over the cables, `{k}` over a chain's coordinates and the arm's row kept only
+/// for a robot with an arm, is the header of every robot kind.
 #[test]
 fn the_documented_columns_are_the_header() {
     let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/outputs.md")).unwrap();
@@ -49,12 +49,14 @@ fn the_documented_columns_are_the_header() {
                 .collect()
         })
         .collect();
-    for (m, arm, body) in [
-        (2, true, false),
-        (2, false, false),
-        (3, false, false),
-        (4, false, false),
-        (4, false, true),
+    for (m, arm, body, joints) in [
+        (2, true, false, 0),
+        (2, false, false, 0),
+        (3, false, false, 0),
+        (4, false, false, 0),
+        (4, false, true, 0),
+        (3, false, false, 2),
+        (3, false, true, 3),
     ] {
         let mut want = Vec::new();
         for names in &rows {
@@ -68,12 +70,19 @@ fn the_documented_columns_are_the_header() {
                 for i in 1..=m {
                     want.push(names[0].replace("{i}", &i.to_string()));
                 }
+            } else if names[0].contains("{k}") {
+                for k in 1..=joints {
+                    want.push(names[0].replace("{k}", &k.to_string()));
+                }
             } else {
                 want.extend(names.iter().cloned());
             }
         }
-        let header = MemoryRecorder::csv_header_of(m, arm, body);
+        let header = MemoryRecorder::csv_header_with_joints(m, arm, body, joints);
         let got: Vec<&str> = header.split(',').collect();
-        assert_eq!(got, want, "{m} cables, arm {arm}, rigid body {body}");
+        assert_eq!(
+            got, want,
+            "{m} cables, arm {arm}, rigid body {body}, {joints} joints"
+        );
     }
 }

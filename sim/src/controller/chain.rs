@@ -184,19 +184,16 @@ pub struct ChainController {
 }
 
 impl ChainController {
-    /// A controller for the chain robot `robot` with the settings of `run`, calibrated at rest at
-    /// the configuration `start` (its model's static tensions there).
+    /// A controller for the chain robot `robot` (its model uses `controller.payload_mass_kg` if
+    /// given) with the settings of `run`, calibrated at rest at the configuration `start` (its
+    /// model's static tensions there).
     pub fn new(robot: &Robot, run: &RunConfig, start: &DVector<f64>) -> Result<Self, SimError> {
         let (cfg, sim): (&ControllerConfig, _) = (run.controller(), run.sim());
         refuse_point_only(cfg, &CHAIN_LAW)?;
-        if let Some(m) = cfg.payload_mass_kg {
-            return Err(SimError::config(
-                "controller.payload_mass_kg",
-                m,
-                "a chain's model is its robot file's [chain] table; give the controller another robot file instead",
-            ));
-        }
-        let model = robot.clone();
+        let model = match cfg.payload_mass_kg {
+            Some(m) => robot.with_payload_mass(m),
+            None => robot.clone(),
+        };
         let chain = chain_model(&model)?;
         let b = model.params.limits;
         let t0 = chain
