@@ -23,6 +23,7 @@ pub mod report_chain;
 pub mod robust;
 pub mod run;
 pub mod run_body;
+pub mod run_chain;
 pub mod scenario;
 pub mod scenario_body;
 pub mod scenario_chain;

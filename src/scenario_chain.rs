@@ -14,8 +14,8 @@ use taut_robot::Robot;
 
 /// Why a command refuses a robot on a passive chain (after the robot's name and chain).
 pub const CHAIN_NOT_YET: &str =
-    "`taut plan` plans it; run, check, compare, sweep, robust, sew, init and identify \
-    do not take a chain yet";
+    "`taut plan`, `taut run` and `taut check` take it; compare, sweep, robust, sew, init \
+    and identify do not take a chain yet";
 
 /// Refuse a robot on a passive chain, on `key` with `value` (a flag, a file).
 pub fn refuse_chain(robot: &Robot, key: &str, value: &str) -> Result<(), FieldError> {

@@ -184,10 +184,10 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
 fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
     crate::input::preflight_scenario(f)?;
     let sc = Scenario::load(f).map_err(|e| e.to_string())?;
-    sc.refuse_chain().map_err(|e| e.to_string())?;
-    let ran = match sc.body {
-        None => run_scenario(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
-        Some(_) => crate::run_body::run_body(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
+    let ran = match (&sc.chain, &sc.body) {
+        (Some(_), _) => crate::run_chain::run_chain(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
+        (None, None) => run_scenario(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
+        (None, Some(_)) => crate::run_body::run_body(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
     };
     let mut run = ran.map_err(|e| e.to_string())?;
     // `checks.slack_probability_max`: a small study over the `[uncertainty]` table

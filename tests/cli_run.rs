@@ -286,10 +286,15 @@ fn the_scenario_library_covers_the_paths_and_plans_within_bounds() {
     for e in std::fs::read_dir(root().join("scenarios")).unwrap() {
         let p = e.unwrap().path();
         let sc = taut::Scenario::load(&p).unwrap();
-        if sc.robot.arm().is_none() {
+        if sc.robot.arm().is_none() && sc.chain.is_none() {
             free_cables.insert(sc.robot.cable_count());
         }
         kinds.insert(sc.request.path.kind());
+        if sc.chain.is_some() {
+            // a payload on a passive chain: the chain planner's plan, verified
+            assert!(sc.plan_chain().unwrap().verification.ok, "{}", p.display());
+            continue;
+        }
         if sc.body.is_some() {
             // a rigid body: the body planner's plan, verified
             assert!(sc.plan_body().unwrap().verification.ok, "{}", p.display());

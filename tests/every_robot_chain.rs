@@ -1,7 +1,7 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
-//! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures); every
-//! other command refuses them with the reason (exit 2, nothing written) until the simulator's chain
-//! is wired into them.
+//! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures), `taut
+//! run` and `taut check` simulate them; every other command refuses them with the reason (exit 2,
+//! nothing written).
 
 mod common;
 
@@ -55,8 +55,6 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
         assert!(v["body"].is_null() && v["quintic_rule"].is_null(), "{name}");
         for args in [
             vec!["plan", sc, "--actuators", out_csv],
-            vec!["run", sc, "--csv", out_csv],
-            vec!["check", sc],
             vec!["compare", sc],
             vec!["sweep", sc, "--vary", "controller.kp_per_s2=300..500:2"],
             vec!["robust", sc, "--samples", "4"],
@@ -66,9 +64,8 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
             let out = taut(&args);
             let e = String::from_utf8_lossy(&out.stderr);
             let what = format!("{name} {}", args[0]);
-            // `taut check` reports a scenario that does not load as an error of the suite
             assert!(
-                out.status.code() == Some(2) || (args[0] == "check" && out.status.code() != Some(0)),
+                out.status.code() == Some(2),
                 "{what}: exit {:?}: {e}",
                 out.status.code()
             );
@@ -79,6 +76,67 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
                 "{what} wrote a file"
             );
         }
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+/// `taut run` and `taut check` take a chain robot: the joint-space controller's run, its JSON's
+/// `joint_error_max_rad`, the CSV's joint columns, the suite's verdict.
+#[test]
+fn run_and_check_take_a_chain_robot() {
+    for (name, file, r) in chain_robots() {
+        let d = std::env::temp_dir().join(format!("taut-run-chain-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let sc = chain_scenario(&d, &name, &file);
+        let csv = d.join("run.csv");
+        let out = taut(&[
+            "run",
+            sc.to_str().unwrap(),
+            "--json",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{name} run: {e}");
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let joint = json["joint_error_max_rad"].as_f64().unwrap();
+        assert!(
+            joint.is_finite() && joint < 1e-2,
+            "{name}: joint error {joint} rad"
+        );
+        assert!(
+            json["slack_events"].as_array().unwrap().is_empty(),
+            "{name}: {json}"
+        );
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let header = text.lines().next().unwrap();
+        let f = r.params.chain.as_ref().unwrap().freedom();
+        for k in 1..=f {
+            for col in [
+                format!("joint{k}_rad"),
+                format!("planned_joint{k}_rad"),
+                format!("joint_error{k}_rad"),
+            ] {
+                assert!(
+                    header.split(',').any(|c| c == col),
+                    "{name}: no {col} in {header}"
+                );
+            }
+        }
+        let width = header.split(',').count();
+        assert!(
+            text.lines().skip(1).all(|l| l.split(',').count() == width),
+            "{name}: ragged rows"
+        );
+        let out = taut(&["check", sc.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} check: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
         let _ = std::fs::remove_dir_all(&d);
     }
 }

@@ -4,6 +4,7 @@ use super::timing::Edits;
 use crate::output::{DirId, FileId, Outputs};
 use crate::run::{run_plan, CsvRecorder, RunOutcome, Tee};
 use crate::run_body::{run_body_plan, BodyOutcome};
+use crate::run_chain::{run_chain_plan, ChainOutcome};
 use crate::scenario::ScenarioError;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -112,7 +113,14 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
-    sc.refuse_chain()?;
+    if sc.chain.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
+        anyhow::bail!(
+            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \
+             of a passive [chain] is not available yet; run without it (--csv and --plots record the chain's \
+             joint angles)",
+            sc.file
+        );
+    }
     if sc.body.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
         anyhow::bail!(
             "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \
@@ -209,6 +217,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let (json, text) = match &outcome {
         Ran::Point(o) => (serde_json::to_string_pretty(&o.json(&sc))?, o.text(&sc)),
         Ran::Body(o) => (serde_json::to_string_pretty(&o.json(&sc))?, o.text(&sc)),
+        Ran::Chain(o) => (serde_json::to_string_pretty(&o.json(&sc))?, o.text(&sc)),
     };
     if a.json {
         println!("{json}");
@@ -226,13 +235,15 @@ pub fn run(a: Args) -> Result<ExitCode> {
 enum Planned {
     Point(Box<taut_planner::Plan>),
     Body(Box<taut_planner::body_plan::BodyPlan>),
+    Chain(Box<taut_planner::chain_plan::ChainPlan>),
 }
 
 impl Planned {
     fn of(sc: &crate::Scenario) -> Result<Planned, ScenarioError> {
-        Ok(match sc.body {
-            None => Planned::Point(Box::new(sc.plan()?)),
-            Some(_) => Planned::Body(Box::new(sc.plan_body()?)),
+        Ok(match (&sc.chain, &sc.body) {
+            (Some(_), _) => Planned::Chain(Box::new(sc.plan_chain()?)),
+            (None, None) => Planned::Point(Box::new(sc.plan()?)),
+            (None, Some(_)) => Planned::Body(Box::new(sc.plan_body()?)),
         })
     }
 
@@ -240,6 +251,7 @@ impl Planned {
         match self {
             Planned::Point(p) => p.tf_s,
             Planned::Body(p) => p.duration_s,
+            Planned::Chain(p) => p.duration_s,
         }
     }
 
@@ -247,6 +259,7 @@ impl Planned {
         Ok(match self {
             Planned::Point(p) => Ran::Point(Box::new(run_plan(sc, *p, recorder)?)),
             Planned::Body(p) => Ran::Body(Box::new(run_body_plan(sc, *p, recorder)?)),
+            Planned::Chain(p) => Ran::Chain(Box::new(run_chain_plan(sc, *p, recorder)?)),
         })
     }
 }
@@ -255,6 +268,7 @@ impl Planned {
 enum Ran {
     Point(Box<RunOutcome>),
     Body(Box<BodyOutcome>),
+    Chain(Box<ChainOutcome>),
 }
 
 impl Ran {
@@ -262,6 +276,7 @@ impl Ran {
         match self {
             Ran::Point(o) => &o.summary,
             Ran::Body(o) => &o.summary,
+            Ran::Chain(o) => &o.summary,
         }
     }
 
@@ -283,7 +298,8 @@ impl Ran {
                 let figs = crate::plots::body_plan_figures(name, &sc.robot, &drawn, b.limits.speed_limit);
                 Ok(figs.into_iter().filter(|(f, _)| f != "tensions.svg").collect())
             }
-            (Ran::Body(_), None) => Ok(Vec::new()),
+            // a chain's run figures draw the simulated motion; its plan's are `taut plan --plots`
+            (Ran::Body(_), None) | (Ran::Chain(_), _) => Ok(Vec::new()),
         }
     }
 }

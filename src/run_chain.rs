@@ -1,0 +1,124 @@
+//! `taut run` of a payload on a passive chain: the chain's plan ([`crate::Scenario::plan_chain`])
+//! simulated with the joint-space controller, judged by the scenario's checks like a point's run.
+
+use crate::scenario::{Scenario, ScenarioError};
+use crate::summary::{PlanFacts, RunJson, RunSummary};
+use nalgebra::Vector2;
+use taut_planner::chain_plan::{ChainPlan, ChainTiming};
+use taut_robot::{Reference, ReferenceSample};
+use taut_sim::{simulate_plant, Recorder};
+
+/// A chain's plan as the controller's reference: the planned pose `q(s(t))` of the payload, its
+/// rate `q' sd` and acceleration `q' sdd + q'' sd^2` (the controller maps them to joint space
+/// with its model's inverse kinematics).
+#[derive(Debug, Clone)]
+pub struct ChainReference(pub ChainPlan);
+
+impl Reference for ChainReference {
+    fn duration_s(&self) -> f64 {
+        self.0.duration_s
+    }
+    fn start_m(&self) -> Vector2<f64> {
+        self.reference_at(0.0).x_m
+    }
+    fn reference_at(&self, time_s: f64) -> ReferenceSample {
+        let e = self.0.profile.eval_piece(time_s);
+        let p = self.0.path.at_piece(e.piece, e.local_l, e.l);
+        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
+        ReferenceSample {
+            x_m: p.q.xy(),
+            xd_mps: qd.xy(),
+            xdd_mps2: qdd.xy(),
+            phi_rad: p.q.z,
+            phid_radps: qd.z,
+            phidd_radps2: qdd.z,
+        }
+    }
+}
+
+/// A chain's plan and what its simulated run gave.
+#[derive(Debug, Clone)]
+pub struct ChainOutcome {
+    pub plan: ChainPlan,
+    pub summary: RunSummary,
+}
+
+/// Plan and simulate the chain of `sc`, reporting every tick to `recorder`.
+pub fn run_chain(sc: &Scenario, recorder: &mut dyn Recorder) -> Result<ChainOutcome, ScenarioError> {
+    let plan = sc.plan_chain()?;
+    run_chain_plan(sc, plan, recorder)
+}
+
+/// Simulate an existing chain plan of `sc` (the world from the scenario's plant, the controller
+/// from its robot) and judge it by the scenario's checks.
+pub fn run_chain_plan(
+    sc: &Scenario,
+    plan: ChainPlan,
+    recorder: &mut dyn Recorder,
+) -> Result<ChainOutcome, ScenarioError> {
+    let reference = ChainReference(plan);
+    let result =
+        simulate_plant(&sc.plant, &sc.robot, &reference, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
+    let plan = reference.0;
+    let v = &plan.verification;
+    let facts = PlanFacts {
+        tf_s: plan.duration_s,
+        timing: match plan.timing {
+            ChainTiming::TimeOptimal => "time-optimal",
+            ChainTiming::Quintic => "quintic",
+        }
+        .to_string(),
+        binding: binding_text(&plan),
+        tension_min_n: v.tension_min_n.clone(),
+        tension_max_n: v.tension_max_n.clone(),
+    };
+    let summary = RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks);
+    Ok(ChainOutcome { plan, summary })
+}
+
+/// The limits that bind the plan, in order (1-based cables).
+fn binding_text(plan: &ChainPlan) -> String {
+    use taut_planner::chain_plan::ChainLimit;
+    let mut out: Vec<String> = Vec::new();
+    for b in &plan.binding {
+        let side = |upper: bool| if upper { "max" } else { "min" };
+        let name = match &b.limit {
+            ChainLimit::Cable { cable, upper } => format!("tension{} {}", cable + 1, side(*upper)),
+            ChainLimit::Facet { cables, upper } => format!(
+                "facet ({}) {}",
+                cables
+                    .iter()
+                    .map(|c| (c + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                side(*upper)
+            ),
+            ChainLimit::Speed => "speed".to_string(),
+            ChainLimit::Acceleration => "acceleration".to_string(),
+        };
+        if out.last() != Some(&name) {
+            out.push(name);
+        }
+    }
+    if out.is_empty() {
+        "none".to_string()
+    } else {
+        out.join(", ")
+    }
+}
+
+impl ChainOutcome {
+    /// The `taut run --json` object (the keys of a point's run; the joint error, and a body's
+    /// orientation errors, filled).
+    pub fn json<'a>(&'a self, sc: &'a Scenario) -> RunJson<'a> {
+        RunJson {
+            scenario: &sc.spec.name,
+            run: &self.summary,
+        }
+    }
+
+    /// The readable report of `taut run`.
+    pub fn text(&self, sc: &Scenario) -> String {
+        crate::run::run_text(sc, &self.summary, self.plan.verification.ok)
+    }
+}
