@@ -19,18 +19,18 @@
 //! drive's by up to `(1 / eta - 1) r T_max`. The mass
 //! and every inertia must come out identified; a drive's Coulomb level must be identified where
 //! the file has dry friction and unidentified where it has none (the fit does not invent it);
-//! stiction and cable damping are reported as not in the model. A rigid-body robot file writes its
-//! rig log (its run on the same line) and its fit is refused: identification models a point payload.
+//! stiction and cable damping are reported as not in the model. The rigid-body robot files have
+//! their own matrix: tests/identify_bodies.rs.
 
 mod common;
 
-use common::robots::{line_for, robots, scenario};
+use common::robots::{line_for, robots};
 use nalgebra::Vector2;
 use std::path::Path;
 use taut::run::run_scenario;
 use taut_robot::sew::{classify, SewClass};
 use taut_robot::{Robot, TensionBounds};
-use taut_sim::identify::{identify, Fit, IdentifyError, Options, RigLog, RigLogWriter};
+use taut_sim::identify::{identify, Fit, Options, RigLog, RigLogWriter};
 use taut_sim::{MemoryRecorder, Recorder, RunResult, SimEvent, TickSample};
 
 /// The lower tension bound of the excitation: the file's, at least 2 N.
@@ -175,28 +175,12 @@ fn check(f: &Fit, key: &str, truth: f64, floor: f64, extra: f64, identified: Opt
 /// The floor on a viscous coefficient, N m s.
 const CV_FLOOR_NMS: f64 = 1e-6;
 
-/// A rigid body's rig log (its run on the line of [`line_for`]) parses, and its fit is refused.
-fn a_body_is_refused(name: &str, file: &Path, r: &Robot) {
-    let d = common::tmpdir("identify-body", name);
-    let sc = taut::Scenario::load(&scenario(&d, name, file, r, "")).unwrap();
-    let mut bytes = Vec::new();
-    let mut w = RigLogWriter::new(&mut bytes, &sc.plant);
-    taut::run_body::run_body(&sc, &mut w).unwrap();
-    w.finish_file().unwrap();
-    let log = RigLog::parse(std::str::from_utf8(&bytes).unwrap(), r.cable_count(), false).unwrap();
-    assert!(log.len() > 100, "{name}: {} rows", log.len());
-    let _ = identify(r, &log, &Options::default());
-    let _ = IdentifyError::Body;
-    let _ = std::fs::remove_dir_all(&d);
-}
-
 #[test]
 fn every_robot_gets_its_own_parameters_back_from_a_noise_free_log() {
     let mut failed = Vec::new();
     for (name, file, r) in robots() {
         if r.body().is_some() {
-            a_body_is_refused(&name, &file, &r);
-            continue;
+            continue; // tests/identify_bodies.rs
         }
         let (mut log, t_max, half_step) = rig_log(&file, &r, None);
         as_simulated(&mut log, half_step);
