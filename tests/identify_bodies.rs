@@ -14,7 +14,7 @@
 //!   yet explained (not the window: the same at 40 and 80 ms; not the integrator's half step):
 //!   its floors are 5 % and 3 mm;
 //! - noise on (edge-counting encoders, 0.5 counts of Gaussian noise): 2 % of the mass, 8 % of
-//!   the inertia, 2 mm on the centre of mass (measured: at most 1.3 %, 4.4 % and 0.9 mm; the
+//!   the inertia, 2 mm on the centre of mass (measured: at most 1.0 %, 4.9 % and 0.9 mm; the
 //!   errors are printed);
 //! - a plant whose payload is 20 % heavier than the file says (`plant.payload_mass_kg`): the fit
 //!   with the file as the model finds the plant's mass, not the file's.

@@ -3,7 +3,8 @@
 //! formulation of the Newton-Euler rows the fit writes out in its unknowns) and whose torques
 //! from the drive equation give back every parameter to rounding; a motion that does not turn
 //! the body leaves its inertia unidentified with the regressor's rank, while the mass and the
-//! centre of mass stay identified.
+//! centre of mass stay identified; the fitted robot file carries the body's values and reads
+//! back.
 
 use nalgebra::{DVector, Matrix3, Vector3};
 use std::path::{Path, PathBuf};
@@ -223,5 +224,47 @@ fn a_body_that_does_not_turn_leaves_its_inertia_unidentified() {
         );
         assert!((value(&f, "payload.com_body_m[0]") - 0.03).abs() < 1e-9, "{file}");
         assert!((value(&f, "payload.com_body_m[1]") + 0.02).abs() < 1e-9, "{file}");
+    }
+}
+
+#[test]
+fn the_fitted_body_file_carries_the_centre_of_mass_and_the_inertia_and_reads_back() {
+    let (file, centre) = FILES[1];
+    let path = root(&format!("assets/robots/{file}.toml"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let robot = Robot::load(&path).unwrap();
+    let truth = truth(&robot);
+    let d = drives(robot.cable_count());
+    let f = fit(
+        &robot,
+        &samples(&robot, &truth, Vector3::from(centre), 0.05, &d),
+        1.0,
+    )
+    .unwrap();
+    let fitted = taut_sim::identify::fitted::fitted_robot_toml(&text, &f, "test").unwrap();
+    let back = Robot::from_toml_str(&fitted, "fitted").unwrap();
+    let b = back.params.payload.body.as_ref().unwrap();
+    assert_eq!(back.params.payload.mass_kg, value(&f, "payload.mass_kg"));
+    assert_eq!(b.inertia_kgm2, value(&f, "payload.inertia_kgm2"));
+    assert_eq!(
+        b.com_body_m,
+        [
+            value(&f, "payload.com_body_m[0]"),
+            value(&f, "payload.com_body_m[1]")
+        ]
+    );
+    assert_eq!(
+        back.params.cables[2].pulley_inertia_kgm2,
+        value(&f, "cables[2].pulley_inertia_kgm2")
+    );
+    // the regressor's own unknowns are not robot-file keys
+    for k in ["first_moment", "inertia_origin", "torque_offset"] {
+        assert!(
+            !fitted
+                .lines()
+                .filter(|l| !l.starts_with('#'))
+                .any(|l| l.contains(k)),
+            "{k}"
+        );
     }
 }

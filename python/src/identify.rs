@@ -42,6 +42,24 @@ impl Identification {
         Ok(d)
     }
 
+    /// The payload's robot-file values: `{"mass_kg": M}` for a point, with `"com_body_m": [x, y]`
+    /// and `"inertia_kgm2": I_G` (about the centre of mass) for a rigid body; `None` where the
+    /// log does not determine the value.
+    #[getter]
+    fn payload<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let v = |key: &str| self.fit.get(key).filter(|e| e.identified).map(|e| e.value);
+        d.set_item("mass_kg", v("payload.mass_kg"))?;
+        if self.fit.get("payload.inertia_kgm2").is_some() {
+            d.set_item(
+                "com_body_m",
+                [v("payload.com_body_m[0]"), v("payload.com_body_m[1]")],
+            )?;
+            d.set_item("inertia_kgm2", v("payload.inertia_kgm2"))?;
+        }
+        Ok(d)
+    }
+
     /// The estimate of `key` (NaN when the log does not determine it).
     fn value(&self, key: &str) -> PyResult<f64> {
         self.get(key).map(|e| e.value)

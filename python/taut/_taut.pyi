@@ -164,6 +164,10 @@ class Identification:
     @property
     def estimates(self) -> Dict[str, Dict[str, Any]]:
         """``{key: {"value", "standard_error", "given", "identified", "why"}}`` (NaN: none)"""
+    @property
+    def payload(self) -> Dict[str, Any]:
+        """``{"mass_kg"}``, and for a rigid body ``"com_body_m": [x, y]`` and ``"inertia_kgm2"``
+        (about the centre of mass); None where the log does not determine it"""
     def value(self, key: str) -> float: ...
     def standard_error(self, key: str) -> float: ...
     def identified(self, key: str) -> bool: ...
@@ -187,7 +191,8 @@ class Identification:
 def identify(
     log_path: StrPath, robot: StrPath, half_window_s: Optional[float] = None
 ) -> Identification:
-    """Fit the robot file's payload mass and drive parameters to a rig log (``taut identify``)."""
+    """Fit the robot file's payload (a point's mass; a rigid body's mass, centre of mass and
+    inertia) and drive parameters to a rig log (``taut identify``)."""
 
 def plan(scenario: Scenario, timing: Optional[Timing] = None, rate_hz: float = 1000.0) -> Plan:
     """Plan the scenario's path (``taut plan``); the GIL is released while planning."""
