@@ -6,6 +6,7 @@
 pub mod checks;
 pub mod commands;
 pub mod compare;
+pub mod compare_body;
 pub mod design;
 pub mod edit;
 pub mod init;
@@ -24,6 +25,7 @@ pub mod run;
 pub mod run_body;
 pub mod scenario;
 pub mod scenario_body;
+pub mod scenario_chain;
 pub mod scenario_file;
 pub mod sew;
 pub mod sew_body;

@@ -168,6 +168,8 @@ impl Scenario {
         if let Some(p) = &plant_robot {
             check_plant_matches(&robot, p, spec.plant_robot.as_deref().unwrap_or("")).map_err(field)?;
         }
+        crate::scenario_chain::refuse_chain(&robot, "robot", &format!("\"{}\"", spec.robot))
+            .map_err(field)?;
         let params = spec.overrides.apply(&robot.params).map_err(field)?;
         let bounds = spec.limits.bounds(params.limits).map_err(field)?;
         let plant_params = match &plant_robot {
@@ -212,7 +214,9 @@ impl Scenario {
             file: file.clone(),
             source,
         })?;
-        spec.checks.validate(robot.cable_count()).map_err(field)?;
+        spec.checks
+            .validate(robot.cable_count(), robot.body().is_some())
+            .map_err(field)?;
         crate::robust::spec::parse(&spec.uncertainty).map_err(|e| {
             let name = e.key.strip_prefix("uncertainty.").unwrap_or(&e.key);
             let value: String = spec

@@ -180,6 +180,7 @@ impl Robot {
     pub fn with_payload_mass(&self, mass_kg: f64) -> Self {
         let mut params = self.params.clone();
         params.payload.mass_kg = mass_kg;
+        params.chain = params.chain.as_ref().map(|c| c.with_payload_of(&params));
         Robot { params }
     }
 
@@ -208,16 +209,6 @@ impl Robot {
         self.params.arm.as_ref().map(|params| Arm {
             params,
             gravity: self.gravity(),
-        })
-    }
-
-    /// The passive chain carrying the payload, if the robot has one (`[chain]`), built on the
-    /// robot's gravity and cable exits. Its parameters were checked when the file was read, so
-    /// an error here means parameters assembled in code that no file would pass.
-    pub fn chain(&self) -> Option<std::result::Result<crate::chain::Chain, crate::chain::ChainError>> {
-        self.params.chain.as_ref().map(|c| {
-            let exits = (0..self.cable_count()).map(|i| self.exit_point(i)).collect();
-            crate::chain::Chain::new(c.clone(), self.gravity(), exits)
         })
     }
 
@@ -407,10 +398,5 @@ impl Robot {
     /// an arm; with one, [`DynamicTerms::required_wrench`] adds the arm's share).
     pub fn payload_wrench(&self, xdd: Vector2<f64>) -> Vector2<f64> {
         self.params.payload.mass_kg * (xdd - self.gravity())
-    }
-
-    /// The static equilibrium workspace on an `nx` x `ny` grid ([`crate::sew::sew_map`]).
-    pub fn static_workspace(&self, nx: usize, ny: usize) -> crate::sew::SewMap {
-        crate::sew::sew_map(self, nx, ny)
     }
 }
