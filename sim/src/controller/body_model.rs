@@ -14,9 +14,11 @@ use taut_robot::{Reference, ReferenceSample, TensionBounds};
 /// Tensions for the wrench `w` at the pose `q`, written to `out`: `W^-1 w` when the cables
 /// equal the freedom (three: unique, unfloored), else the exact distribution within the tension
 /// bounds floored at `floor`; where no tensions within the bounds give `w` (a reference too fast
-/// for the cables), the minimum-norm `T_mid + W^+ (w - W T_mid)` clamped to
-/// `[max(t_min, floor), t_max]`. Returns whether that fallback was used. An error where `W` does
-/// not span the three degrees of freedom.
+/// for the cables, or the feedback's correction of a plan that rides a bound), the tensions in
+/// `[max(t_min, floor), t_max]` whose wrench is nearest to `w` ([`nearest_wrench_tensions`]:
+/// continuous across the edge of the feasible wrenches, where the distribution's choice shrinks
+/// to the same point). Returns whether that fallback was used. An error where `W` does not span
+/// the three degrees of freedom.
 pub(crate) fn body_tensions(
     body: &Body,
     q: Vector3<f64>,
@@ -46,10 +48,71 @@ pub(crate) fn body_tensions(
             Ok(false)
         }
         Err(_) => {
-            least_norm_clamped(&wm, &target, b, floor, out);
+            nearest_wrench_tensions(&wm, &target, b.min_n().max(floor), b.max_n(), out);
             Ok(true)
         }
     }
+}
+
+/// Weight of the tie-break `|T - T_mid|^2` against the wrench residual in
+/// [`nearest_wrench_tensions`] (it makes the minimiser unique).
+const TIE_BREAK: f64 = 1e-9;
+
+/// The tensions within `[lo, hi]` whose generalised force through `wm` is nearest to `target`:
+/// the minimiser of `|W T - target|^2 + eps |T - T_mid|^2` over the box (`eps` =
+/// [`TIE_BREAK`]), written to `out`, by its active sets (every cable free, at `lo` or at `hi`:
+/// the best of the `3^m` candidates whose free tensions fall within the bounds). Unlike clamping
+/// the minimum-norm tensions it is continuous in `target`, and it gives `target` wherever that is
+/// reachable.
+pub(crate) fn nearest_wrench_tensions(
+    wm: &DMatrix<f64>,
+    target: &DVector<f64>,
+    lo: f64,
+    hi: f64,
+    out: &mut [f64],
+) {
+    let m = wm.ncols();
+    let hi = hi.max(lo);
+    let mid = 0.5 * (lo + hi);
+    let tol = 1e-9 * hi.abs().max(1.0);
+    let cost =
+        |t: &DVector<f64>| (wm * t - target).norm_squared() + TIE_BREAK * t.add_scalar(-mid).norm_squared();
+    let mut best = (f64::INFINITY, DVector::from_element(m, mid));
+    let mut t = DVector::zeros(m);
+    for code in 0..3usize.pow(m as u32) {
+        let (mut c, mut free) = (code, Vec::with_capacity(m));
+        for i in 0..m {
+            match c % 3 {
+                0 => free.push(i),
+                1 => t[i] = lo,
+                _ => t[i] = hi,
+            }
+            c /= 3;
+        }
+        if !free.is_empty() {
+            for &i in &free {
+                t[i] = 0.0;
+            }
+            let wf = wm.select_columns(&free);
+            let rest = target - wm * &t;
+            let lhs = wf.transpose() * &wf + DMatrix::identity(free.len(), free.len()) * TIE_BREAK;
+            let rhs = wf.transpose() * rest + DVector::from_element(free.len(), TIE_BREAK * mid);
+            let Some(x) = lhs.cholesky().map(|ch| ch.solve(&rhs)) else {
+                continue;
+            };
+            if x.iter().any(|v| !(lo - tol..=hi + tol).contains(v)) {
+                continue;
+            }
+            for (k, &i) in free.iter().enumerate() {
+                t[i] = x[k].clamp(lo, hi);
+            }
+        }
+        let f = cost(&t);
+        if f < best.0 {
+            best = (f, t.clone());
+        }
+    }
+    out.copy_from_slice(best.1.as_slice());
 }
 
 /// Where no tensions within the bounds `b` give the generalised force `target` through `wm`:
@@ -201,5 +264,61 @@ pub(crate) fn drive_torques(
             u += fc.copysign(betad_f);
         }
         out[i] = u;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+    use taut_robot::Robot;
+
+    /// The commanded tensions on either side of the edge of the feasible wrenches (a feedback
+    /// wrench just outside what the bounds allow, as when the plan rides a bound) differ by as
+    /// little as the wrenches: the fallback continues the exact distribution. The clamped
+    /// minimum-norm tensions jumped by up to 15.2 N there.
+    #[test]
+    fn the_fallback_continues_the_distribution_at_the_edge() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/kntu_planar_4cable_vertical.toml");
+        let robot = Robot::load(&path).unwrap();
+        let body = robot.body().unwrap();
+        let (lo, hi) = (robot.params.limits.min_n(), robot.params.limits.max_n());
+        let q = Vector3::new(0.05, -0.05, 0.1);
+        let w0 = body.required_wrench(q, Vector3::zeros(), Vector3::zeros());
+        let mut worst: f64 = 0.0;
+        for d in [
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.3, -1.0, 0.05),
+            Vector3::new(0.0, 0.0, 1.0),
+        ] {
+            // bisect the largest scale of `d` the bounds still give
+            let fits = |s: f64| body.distribute(q, w0 + d * s, lo, hi).is_ok();
+            let (mut a, mut b) = (0.0, 1.0);
+            while fits(b) {
+                b *= 2.0;
+            }
+            for _ in 0..60 {
+                let c = 0.5 * (a + b);
+                if fits(c) {
+                    a = c;
+                } else {
+                    b = c;
+                }
+            }
+            let (mut inside, mut outside) = (vec![0.0; 4], vec![0.0; 4]);
+            assert!(!body_tensions(&body, q, w0 + d * a, 0.0, &mut inside).unwrap());
+            assert!(body_tensions(&body, q, w0 + d * (b + 1e-6 * b), 0.0, &mut outside).unwrap());
+            let jump = inside
+                .iter()
+                .zip(&outside)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "direction {d:?}: edge at {a:.4}, tensions {inside:.3?} -> {outside:.3?}, jump {jump:.3e} N"
+            );
+            worst = worst.max(jump);
+        }
+        assert!(worst < 1e-2, "the fallback jumps {worst:.3} N at the edge");
     }
 }
