@@ -123,6 +123,18 @@ fn terminate() -> ! {
     std::process::exit(exit_code().into())
 }
 
+/// The reader of stdout has gone (`taut ... | head`): remove the temporaries the command has made
+/// ([`track`]; skipped if they are locked, as a signal's end would wait), print nothing and end
+/// the process with 141, the shell's code for a process ended by SIGPIPE.
+pub fn broken_pipe() -> ! {
+    if let Ok(temps) = TEMPS.try_lock() {
+        for t in temps.iter() {
+            let _ = std::fs::remove_file(t);
+        }
+    }
+    std::process::exit(128 + libc::SIGPIPE)
+}
+
 /// The command stopped by itself after a signal ([`cooperate`]) and has removed its outputs:
 /// print `message` (once: a later signal ends the process silently) and return the exit code.
 pub fn report(message: &str) -> std::process::ExitCode {

@@ -1,7 +1,8 @@
 //! `taut`: plan tension-safe trajectories for cable robots, simulate them, report.
 //!
 //! This file parses the command line and dispatches; each subcommand lives in
-//! `src/commands/`.
+//! `src/commands/`. A reader that closes stdout early (`taut ... | head`) ends every command
+//! quietly with exit code 141 ([`quiet_broken_pipe`]).
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -43,7 +44,35 @@ enum Command {
     Init(init::Args),
 }
 
+/// Whether `text` (a panic's message or an error's) is a write to a closed pipe.
+fn is_broken_pipe(text: &str) -> bool {
+    text.contains(&std::io::Error::from(std::io::ErrorKind::BrokenPipe).to_string())
+        || text.contains(&std::io::Error::from_raw_os_error(libc::EPIPE).to_string())
+}
+
+/// Rust ignores SIGPIPE, so a write to stdout after its reader has gone fails with EPIPE:
+/// `println!` then panics ("failed printing to stdout") and an explicit write returns the error.
+/// Both end the process quietly with 141 instead ([`taut::interrupt::broken_pipe`]): the panic
+/// hook for the first, [`main`]'s error path for the second; any other panic is reported as
+/// before.
+fn quiet_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let text = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.contains("failed printing to stdout") && is_broken_pipe(text) {
+            taut::interrupt::broken_pipe();
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_broken_pipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         // help and version go to stdout as clap prints them; a usage error to stderr, bounded
@@ -77,6 +106,13 @@ fn main() -> ExitCode {
         Command::Robust(a) => taut::robust::command::run(a),
     };
     result.unwrap_or_else(|e| {
+        let pipe = e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        });
+        if pipe {
+            taut::interrupt::broken_pipe();
+        }
         eprintln!("error: {}", taut::message::tidy(&describe(&e)));
         ExitCode::from(2)
     })
