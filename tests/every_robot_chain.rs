@@ -42,6 +42,7 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
         let out_csv = d.join("out.csv");
         let out_csv = out_csv.to_str().unwrap();
         let init = d.join("init.toml");
+        let rrd = d.join("run.rrd");
         let plan = taut(&["plan", sc, "--json"]);
         assert_eq!(
             plan.status.code(),
@@ -60,6 +61,7 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
             vec!["robust", sc, "--samples", "4"],
             vec!["sew", f, "--csv", out_csv],
             vec!["init", "scenario", init.to_str().unwrap(), "--robot", f],
+            vec!["run", sc, "--rrd", rrd.to_str().unwrap()],
         ] {
             let out = taut(&args);
             let e = String::from_utf8_lossy(&out.stderr);
@@ -72,7 +74,7 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
             let all = format!("{e}{}", String::from_utf8_lossy(&out.stdout));
             assert!(all.contains("passive [chain]"), "{what}: {all}");
             assert!(
-                !Path::new(out_csv).exists() && !init.exists(),
+                !Path::new(out_csv).exists() && !init.exists() && !rrd.exists(),
                 "{what} wrote a file"
             );
         }

@@ -115,9 +115,9 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let sc = a.edits.load(a.scenario.as_deref())?;
     if sc.chain.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
         anyhow::bail!(
-            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload's plan, and the recording \
-             of a passive [chain] is not available yet; run without it (--csv and --plots record the chain's \
-             joint angles)",
+            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload or a free rigid body; \
+             the recording of a payload on a passive [chain] is not available yet; run without it (--csv and \
+             --plots record the chain's joint angles)",
             sc.file
         );
     }
@@ -148,6 +148,8 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let mut rerun = match (a.sink(staged.rrd_tmp().as_deref()), &plan) {
         (Some(s), Planned::Point(p)) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, p)?),
         (Some(s), Planned::Body(p)) => Some(RerunRecorder::new_body(s, &sc.spec.name, &sc.plant, p)?),
+        // refused above, before any output was staged
+        (Some(_), Planned::Chain(_)) => anyhow::bail!("{}: --rrd: a chain is not recorded", sc.file),
         (None, _) => None,
     };
     let mut tee = Tee::default();

@@ -306,6 +306,11 @@ fn every_robot_file_s_recording_holds_its_ticks_and_cables() {
 /// Record and check a run of the robot file `name`; whether it carries a rigid body.
 fn record(name: &str) -> bool {
     let robot = Robot::load(&robot_file(name)).unwrap();
+    // a payload on a passive chain has no Rerun recording yet (the CLI refuses `--rrd` for it
+    // with the reason, tests/every_robot_chain.rs)
+    if robot.params.chain.is_some() {
+        return false;
+    }
     if robot.body().is_some() {
         body::check_body(name, &robot_file(name));
         return true;

@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::observer::Observer;
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 use taut_robot::body::{Body, BodyError};
-use taut_robot::{Reference, ReferenceSample, TensionBounds};
+use taut_robot::{Reference, ReferenceSample};
 
 /// Tensions for the wrench `w` at the pose `q`, written to `out`: `W^-1 w` when the cables
 /// equal the freedom (three: unique, unfloored), else the exact distribution within the tension
@@ -113,29 +113,6 @@ pub(crate) fn nearest_wrench_tensions(
         }
     }
     out.copy_from_slice(best.1.as_slice());
-}
-
-/// Where no tensions within the bounds `b` give the generalised force `target` through `wm`:
-/// the minimum-norm `T_mid + W^+ (target - W T_mid)` clamped to `[max(t_min, floor), t_max]`,
-/// written to `out`.
-pub(crate) fn least_norm_clamped(
-    wm: &DMatrix<f64>,
-    target: &DVector<f64>,
-    b: TensionBounds,
-    floor: f64,
-    out: &mut [f64],
-) {
-    let (lo, hi) = (b.min_n().max(floor), b.max_n());
-    let mid = 0.5 * (b.min_n() + b.max_n());
-    let tm = DVector::from_element(wm.ncols(), mid);
-    let gram: DMatrix<f64> = wm * wm.transpose();
-    let t = match gram.try_inverse() {
-        Some(inv) => &tm + wm.transpose() * (inv * (target - wm * &tm)),
-        None => tm,
-    };
-    for (o, v) in out.iter_mut().zip(t.iter()) {
-        *o = v.clamp(lo, hi.max(lo));
-    }
 }
 
 /// The model along the plan at one time (one entry per cable).

@@ -27,7 +27,7 @@
 //! compensation, stretch-rate damper and cascade are refused as for a body.
 
 use super::body::{refuse_point_only, Law, OrientationEstimate};
-use super::body_model::{drive_torques, encoder_lengths, least_norm_clamped, FK_TOLERANCE_M};
+use super::body_model::{drive_torques, encoder_lengths, nearest_wrench_tensions, FK_TOLERANCE_M};
 use super::feedforward::DriveModel;
 use super::ControlOutput;
 use crate::cable::Cable;
@@ -107,7 +107,13 @@ fn chain_tensions(
             Ok(false)
         }
         Err(ChainError::Infeasible { .. }) => {
-            least_norm_clamped(&chain.structure_matrix(q), force, b, floor, out);
+            nearest_wrench_tensions(
+                &chain.structure_matrix(q),
+                force,
+                b.min_n().max(floor),
+                b.max_n(),
+                out,
+            );
             Ok(true)
         }
         Err(e) => Err(SimError::Reference(format!("the controller's chain model: {e}"))),
