@@ -34,7 +34,7 @@ pub fn refuse_chain(robot: &Robot, key: &str, value: &str) -> Result<(), FieldEr
 }
 
 impl Scenario {
-    /// Refuse a scenario whose robot rides on a passive chain (every command but `taut plan`).
+    /// Refuse a scenario whose robot rides on a passive chain (the commands that do not take one).
     pub fn refuse_chain(&self) -> Result<(), ScenarioError> {
         refuse_chain(&self.robot, "robot", &format!("\"{}\"", self.spec.robot)).map_err(|field| {
             ScenarioError::Field {

@@ -199,6 +199,7 @@ impl Sweep {
         vary: Vec<Vary>,
         samples: Option<usize>,
     ) -> Result<Sweep, SweepError> {
+        edit.base.refuse_chain()?;
         Self::check_design(&vary, samples)?;
         Self::checked(edit, vary)
     }

@@ -30,6 +30,14 @@ fn cases() -> Vec<(PathBuf, Vec<String>)> {
         })
         .collect();
     v.sort();
+    // one number a mistake: two files with one number are two mistakes filed as one
+    let mut numbers: Vec<&str> = v
+        .iter()
+        .filter_map(|(p, _)| p.file_name()?.to_str()?.split('_').next())
+        .collect();
+    let all = numbers.len();
+    numbers.dedup();
+    assert_eq!(numbers.len(), all, "two files in tests/bad share a number");
     v
 }
 

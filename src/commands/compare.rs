@@ -17,6 +17,7 @@ pub struct Args {
 /// Plan with every timing, simulate each, print the table or JSON.
 pub fn run(a: Args) -> Result<ExitCode> {
     let sc = Scenario::load(&a.scenario)?;
+    sc.refuse_chain()?;
     let rows = crate::compare::compare(&sc);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
