@@ -232,6 +232,7 @@ impl ChainPlanSummary {
             timing: match plan.timing {
                 ChainTiming::TimeOptimal => "time-optimal",
                 ChainTiming::Quintic => "quintic",
+                ChainTiming::Smooth => "smooth",
             }
             .into(),
             tf_s: plan.duration_s,

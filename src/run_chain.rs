@@ -66,6 +66,7 @@ pub fn run_chain_plan(
         timing: match plan.timing {
             ChainTiming::TimeOptimal => "time-optimal",
             ChainTiming::Quintic => "quintic",
+            ChainTiming::Smooth => "smooth",
         }
         .to_string(),
         binding: binding_text(&plan),

@@ -66,17 +66,17 @@ impl Scenario {
     }
 }
 
-/// The timing of a chain's plan: quintic or time-optimal.
+/// The timing of a chain's plan: quintic, time-optimal or smooth.
 pub fn chain_timing(t: TimingMethod) -> Result<ChainTiming, FieldError> {
     match t {
         TimingMethod::Quintic => Ok(ChainTiming::Quintic),
         TimingMethod::TimeOptimal => Ok(ChainTiming::TimeOptimal),
+        TimingMethod::Smooth => Ok(ChainTiming::Smooth),
         other => Err(FieldError::new(
             "planner.timing",
             format!("\"{other}\""),
-            "a chain is timed \"quintic\" or \"time-optimal\" (on its tension rows); the smooth timing averages \
-             over a free payload's natural period on its cables and the rate-limited one is built for a point \
-             payload, neither computed for a chain",
+            "a chain is timed \"quintic\", \"time-optimal\" or \"smooth\" (on its tension rows); the \
+             rate-limited timing is built for a point payload and a rigid body, not computed for a chain",
         )),
     }
 }

@@ -88,14 +88,17 @@ fn plan_reports_a_chain_in_text_json_csv_and_figures() {
 }
 
 #[test]
-fn plan_times_a_rotation_at_a_fixed_point_and_refuses_the_smooth_timing() {
+fn plan_times_a_rotation_at_a_fixed_point_and_refuses_the_rate_limited_timing() {
     let sc = data("hybrid_rotation.toml");
     let out = run_within(taut().arg("plan").arg(&sc).arg("--json"), LIMIT);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["timing"], "quintic");
     assert_eq!(v["verified"], true);
-    let out = run_within(taut().arg("plan").arg(&sc).args(["--timing", "smooth"]), LIMIT);
+    let out = run_within(
+        taut().arg("plan").arg(&sc).args(["--timing", "rate-limited"]),
+        LIMIT,
+    );
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("a chain is timed"), "{}", stderr(&out));
 }

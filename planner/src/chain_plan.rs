@@ -1,12 +1,15 @@
 //! Timed, verified plans of a payload on a passive chain along a pose path: the joint path and
-//! its tension rows at the grid points (`chain_rows.rs`), time-optimal (TOPP-RA on the rows) or
-//! the shortest rest-to-rest quintic meeting them, each piece of a polyline rest to rest, then
+//! its tension rows at the grid points (`chain_rows.rs`), time-optimal (TOPP-RA on the rows), the
+//! time-optimal profile smoothed over the chain's natural period on its cables
+//! (`chain_smooth.rs`) or the shortest rest-to-rest quintic meeting the rows, each piece of a
+//! polyline rest to rest, then
 //! the dense verification of `chain_verify.rs` at times that are not the grid's. A timing whose
 //! samples break a bound is slowed down by the closed-form time scale that makes them pass and
 //! verified again (a few rounds); a plan that still fails is refused.
 
 use crate::body_plan::BodyLimits;
 use crate::chain_rows::{facet_cables, joint_point, path_form, tension_rows, unplannable, JointPoint};
+use crate::chain_smooth::{smooth_piece, SMOOTH_MARGIN};
 use crate::chain_verify::{verify_chain, ChainVerification};
 use crate::constraints::grid_coordinates;
 use crate::optimal::GRID_MARGIN;
@@ -28,6 +31,8 @@ pub enum ChainTiming {
     TimeOptimal,
     /// The shortest rest-to-rest quintic meeting every row at every grid point.
     Quintic,
+    /// The time-optimal profile averaged over the chain's longest natural period on its cables.
+    Smooth,
 }
 
 /// What limits a chain's timing.
@@ -365,6 +370,13 @@ pub fn plan_chain(
         let (profile, runs) = match timing {
             ChainTiming::TimeOptimal => time_optimal(&chain, &g, limits, l0)?,
             ChainTiming::Quintic => quintic(&chain, &g, limits, l0)?,
+            ChainTiming::Smooth => match time_optimal(&chain, &g, limits, l0)? {
+                (Profile::Table(t), runs) => (
+                    Profile::Smooth(smooth_piece(&chain, &robot.params.cables, piece, t)),
+                    runs,
+                ),
+                other => other,
+            },
         };
         binding.extend(runs);
         let d = profile.duration();
@@ -378,9 +390,27 @@ pub fn plan_chain(
         Profile::Segments(SegmentedProfile { pieces: timed })
     };
     let samples = dense_factor.max(10) * limits.grid_points * pieces.len();
+    // the smooth timing's tensions are continuous: its samples aim inside by a margin so that
+    // the tensions between them stay within the bounds
+    let margin = if timing == ChainTiming::Smooth {
+        SMOOTH_MARGIN * (hi - lo)
+    } else {
+        0.0
+    };
     let mut profile = raw.clone();
     let mut time_scale = 1.0;
-    let mut verification = verify_chain(&chain, lo, hi, path, &profile, samples, limits.speed_limit);
+    let aim = |p: &Profile| {
+        verify_chain(
+            &chain,
+            lo + margin,
+            hi - margin,
+            path,
+            p,
+            samples,
+            limits.speed_limit,
+        )
+    };
+    let mut verification = aim(&profile);
     for _ in 0..SCALE_ROUNDS {
         if verification.ok {
             break;
@@ -390,6 +420,9 @@ pub fn plan_chain(
         };
         time_scale *= lambda.max(1.0) * (1.0 + 1e-6);
         profile = raw.time_scaled(time_scale);
+        verification = aim(&profile);
+    }
+    if margin > 0.0 {
         verification = verify_chain(&chain, lo, hi, path, &profile, samples, limits.speed_limit);
     }
     if !verification.ok {

@@ -50,6 +50,7 @@ mod body_timing;
 pub mod body_verify;
 pub mod chain_plan;
 pub mod chain_rows;
+pub mod chain_smooth;
 pub mod chain_verify;
 pub mod compare;
 pub mod constraints;

@@ -50,7 +50,11 @@ fn hybrid_plans() -> Vec<(String, Robot, ChainPlan)> {
     ];
     let mut out = Vec::new();
     for (what, path) in paths {
-        for timing in [ChainTiming::TimeOptimal, ChainTiming::Quintic] {
+        for timing in [
+            ChainTiming::TimeOptimal,
+            ChainTiming::Quintic,
+            ChainTiming::Smooth,
+        ] {
             let p = plan_chain(&r, &path, timing, &limits(120), 4)
                 .unwrap_or_else(|e| panic!("{what} {timing:?}: {e}"));
             assert!(p.verification.ok && p.duration_s > 0.0, "{what} {timing:?}");
