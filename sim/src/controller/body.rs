@@ -12,7 +12,12 @@
 //!    `K_P` (1/s^2) and `K_D` (1/s) for the orientation as for the position: the law is
 //!    decoupled by the mass matrix, so each coordinate's error obeys `e'' + K_D e' + K_P e = 0`
 //!    whatever its unit, and equal gains give the rotation the translation's bandwidth. The
-//!    wrench `w = M(q^) a + h(q^, qd^) - g(q^)` of the controller's model, and the tensions
+//!    wrench `w = M(q^) qdd_d + h(q^, qd^) - g(q^) + w_fb` of the controller's model, the
+//!    feedback's share `w_fb = M(q^) a_fb` (`a_fb = a - qdd_d`) bounded in cable space
+//!    ([`bounded_feedback_wrench`]: the eigenvalues of `W^+ M W^+T` clipped at
+//!    [`feedback_mass_bound_kg`], so that the motor encoders' view of the drive-cable modes is not
+//!    fed back with more gain than the cables' damping carries; docs/model.md section 11.2), and
+//!    the tensions
 //!    [`body_tensions`] (unique for three cables, the exact distribution for more, floored at
 //!    `tension_floor_n`; the fallback counted in [`ControlOutput::distribution_failed`]). With
 //!    `feedback = false` the planned tensions.
@@ -32,7 +37,10 @@
 
 mod setpoints;
 
-use super::body_model::{body_tensions, drive_torques, locate_pose, BodyFeedforward};
+use super::body_model::{
+    body_tensions, bounded_feedback_wrench, drive_torques, feedback_mass_bound_kg, locate_pose,
+    BodyFeedforward,
+};
 use super::feedforward::DriveModel;
 use super::ControlOutput;
 use crate::cable::Cable;
@@ -60,6 +68,8 @@ pub struct BodyController {
     cfg: ControllerConfig,
     period_s: f64,
     drives: Vec<DriveModel>,
+    /// The bound on the feedback's cable-space mass, kg ([`feedback_mass_bound_kg`]).
+    feedback_mass_max_kg: f64,
     pose: Observer<3>,
     pulleys: Vec<Observer<1>>,
     accel_prev: [f64; 3],
@@ -191,6 +201,7 @@ impl BodyController {
         let m = drives.len();
         let period_s = 1.0 / sim.control_rate_hz;
         Ok(BodyController {
+            feedback_mass_max_kg: feedback_mass_bound_kg(&drives),
             cfg: cfg.clone(),
             period_s,
             pose: Observer::new(cfg.observer_bandwidth_rad_per_s, period_s, start.into()),
@@ -301,8 +312,13 @@ impl BodyController {
         let floor = self.cfg.tension_floor_n;
         let [q_d, qd_d, qdd_d] = planned.pose();
         let (accel, failed) = if self.cfg.feedback {
-            let a = qdd_d + self.cfg.kd_per_s * (qd_d - qd_hat) + self.cfg.kp_per_s2 * (q_d - q_hat);
-            let w = body.required_wrench(q_hat, qd_hat, a);
+            let a_fb = self.cfg.kd_per_s * (qd_d - qd_hat) + self.cfg.kp_per_s2 * (q_d - q_hat);
+            let a = qdd_d + a_fb;
+            let bound = self.feedback_mass_max_kg;
+            let w = match bounded_feedback_wrench(&body, q_hat, a_fb, bound)? {
+                Some(feedback) => body.required_wrench(q_hat, qd_hat, qdd_d) + feedback,
+                None => body.required_wrench(q_hat, qd_hat, a),
+            };
             let failed = body_tensions(&body, q_hat, w, floor, &mut self.out.commanded_tension_n)?;
             (a, failed)
         } else {

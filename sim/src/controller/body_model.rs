@@ -54,6 +54,52 @@ pub(crate) fn body_tensions(
     }
 }
 
+/// How many times the smallest reflected drive inertia `J_i / r_i^2` the feedback's cable-space
+/// mass may reach ([`feedback_mass_bound_kg`]).
+pub(crate) const FEEDBACK_MASS_RATIO: f64 = 20.0;
+
+/// The bound on the feedback's cable-space mass, kg: [`FEEDBACK_MASS_RATIO`] times the smallest
+/// `J_i / r_i^2` of the drives.
+pub(crate) fn feedback_mass_bound_kg(drives: &[DriveModel]) -> f64 {
+    FEEDBACK_MASS_RATIO
+        * drives
+            .iter()
+            .map(|d| d.inertia_kgm2 / (d.cable.radius_m * d.cable.radius_m))
+            .fold(f64::INFINITY, f64::min)
+}
+
+/// The feedback's share of the wrench, `M(q) a_fb` for the pose-space feedback acceleration
+/// `a_fb`, bounded in cable space: with `W^+` the pseudo-inverse of the structure matrix (`W^-1`
+/// for three cables), `M_c = W^+ M W^+T` is the tension the feedback asks per unit acceleration of
+/// the cable lengths `W^T a_fb`; its eigenvalues are clipped at `mass_max_kg` and the wrench is
+/// `W min(M_c, mass_max_kg) W^T a_fb`. `None` where no eigenvalue exceeds the bound (the wrench
+/// is then `M a_fb`, the law unchanged).
+pub(crate) fn bounded_feedback_wrench(
+    body: &Body,
+    q: Vector3<f64>,
+    a_fb: Vector3<f64>,
+    mass_max_kg: f64,
+) -> Result<Option<Vector3<f64>>, SimError> {
+    if !mass_max_kg.is_finite() {
+        return Ok(None);
+    }
+    let singular = |e: BodyError| SimError::Reference(format!("the controller's body model: {e}"));
+    let wm = body.spanning_structure_matrix(q).map_err(singular)?;
+    let Some(inv) = (&wm * wm.transpose()).try_inverse() else {
+        return Ok(None);
+    };
+    let pinv = wm.transpose() * inv;
+    let mass = DMatrix::from_column_slice(3, 3, body.mass_matrix(q.z).as_slice());
+    let eig = (&pinv * mass * pinv.transpose()).symmetric_eigen();
+    if eig.eigenvalues.iter().all(|&v| v <= mass_max_kg) {
+        return Ok(None);
+    }
+    let clipped = eig.eigenvalues.map(|v| v.min(mass_max_kg));
+    let bounded = &eig.eigenvectors * DMatrix::from_diagonal(&clipped) * eig.eigenvectors.transpose();
+    let w = &wm * (bounded * (wm.transpose() * DVector::from_column_slice(a_fb.as_slice())));
+    Ok(Some(Vector3::new(w[0], w[1], w[2])))
+}
+
 /// Weight of the tie-break `|T - T_mid|^2` against the wrench residual in
 /// [`nearest_wrench_tensions`] (it makes the minimiser unique).
 const TIE_BREAK: f64 = 1e-9;
