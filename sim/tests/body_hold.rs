@@ -444,8 +444,8 @@ fn the_held_platform_settles_on_the_hand_statics_with_the_decay_its_linearisatio
         );
         assert!(r.slack_events.is_empty(), "{model} kg: slack");
         assert!(
-            last < 0.02 * plant * 9.81,
-            "{model} kg: {last:.3} N off the statics"
+            worst < 0.03 * plant * 9.81,
+            "{model} kg: {worst:.3} N off the statics"
         );
     }
     // ideal encoders: the tensions converge on the plant's own statics, as fast as the slowest
