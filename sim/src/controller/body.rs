@@ -312,8 +312,8 @@ impl BodyController {
         let floor = self.cfg.tension_floor_n;
         let [q_d, qd_d, qdd_d] = planned.pose();
         let (accel, failed) = if self.cfg.feedback {
-            let a_fb = self.cfg.kd_per_s * (qd_d - qd_hat) + self.cfg.kp_per_s2 * (q_d - q_hat);
-            let a = qdd_d + a_fb;
+            let a = qdd_d + self.cfg.kd_per_s * (qd_d - qd_hat) + self.cfg.kp_per_s2 * (q_d - q_hat);
+            let a_fb = a - qdd_d;
             let bound = self.feedback_mass_max_kg;
             let w = match bounded_feedback_wrench(&body, q_hat, a_fb, bound)? {
                 Some(feedback) => body.required_wrench(q_hat, qd_hat, qdd_d) + feedback,
