@@ -11,7 +11,11 @@
 //! run keeps every cable taut, never falls back from the tension distribution, and stays within
 //! 2e-4 m and 6e-4 rad, two to ten times a measured run (measured with this file's settings,
 //! max position and orientation error: KNTU line 5.7e-5 m, 9.8e-5 rad, rotation 1.3e-5 m,
-//! 2.7e-4 rad; suspended line 1.9e-5 m, 6.9e-5 rad, rotation 2.5e-5 m, 1.3e-4 rad).
+//! 2.7e-4 rad; suspended line 5.2e-5 m, 1.2e-4 rad, rotation 1.9e-5 m, 1.0e-4 rad), and ends
+//! within a tenth of the bound. The suspended platform settles for 1.5 s: the controller's
+//! correction in the direction its feedback bound clips (docs/model.md, section 11.2) decays at
+//! about 2 /s, and after the 0.5 s of the KNTU runs its line still ends 3.6e-5 m off (1.2e-5 m
+//! after 1.5 s).
 
 mod body_common;
 
@@ -50,10 +54,19 @@ fn line(robot: &Robot, a: [f64; 2], b: [f64; 2], phi: f64) -> PosePath {
     .unwrap()
 }
 
-/// Run `plan` on `robot` and check it against the bounds (m, rad).
-fn track(name: &str, robot: &Robot, plan: &BodyPlan, max_error_m: f64, max_orientation_rad: f64) {
+/// Run `plan` on `robot` with `settle_s` after it and check it against the bounds (m, rad).
+fn track(
+    name: &str,
+    robot: &Robot,
+    plan: &BodyPlan,
+    settle_s: f64,
+    max_error_m: f64,
+    max_orientation_rad: f64,
+) {
     let mut rec = NullRecorder;
-    let r = simulate(robot, plan, &RunConfig::default(), &mut rec).unwrap();
+    let mut cfg = RunTables::default();
+    cfg.sim.settle_s = settle_s;
+    let r = simulate(robot, plan, &cfg.validate().unwrap(), &mut rec).unwrap();
     let orient = r.orientation_error_max_rad.unwrap();
     println!(
         "{name}: {:.3} s plan: max error {:.3e} m (rms {:.3e}), max orientation error {:.3e} rad (rms {:.3e}), \
@@ -90,10 +103,10 @@ fn kntu_vertical_tracks_a_smooth_line_and_a_rotation() {
     let planning = narrowed(&robot, 5.0, 50.0);
     let rho = gyration_radius_m(&robot.body().unwrap());
     let l = plan(&planning, &line(&robot, [-0.2, -0.2], [0.2, 0.1], 0.0), None);
-    track("kntu vertical line", &robot, &l, 2e-4, 6e-4);
+    track("kntu vertical line", &robot, &l, 0.5, 2e-4, 6e-4);
     let rotation = PosePath::rotation([0.0, -0.3], -0.15, 0.2, rho).unwrap();
     let rot = plan(&planning, &rotation, None);
-    track("kntu vertical rotation", &robot, &rot, 2e-4, 6e-4);
+    track("kntu vertical rotation", &robot, &rot, 0.5, 2e-4, 6e-4);
 }
 
 #[test]
@@ -106,8 +119,8 @@ fn suspended_body_tracks_a_smooth_line_and_a_rotation() {
         &line(&robot, [-0.02, -0.25], [0.02, -0.15], 0.0),
         Some(1.0),
     );
-    track("suspended line", &robot, &l, 2e-4, 6e-4);
+    track("suspended line", &robot, &l, 1.5, 2e-4, 6e-4);
     let rotation = PosePath::rotation([0.0, -0.2], -0.03, 0.04, rho).unwrap();
     let rot = plan(&planning, &rotation, None);
-    track("suspended rotation", &robot, &rot, 2e-4, 6e-4);
+    track("suspended rotation", &robot, &rot, 1.5, 2e-4, 6e-4);
 }
