@@ -20,7 +20,7 @@ use crate::constraints::grid_coordinates;
 use crate::optimal::GRID_MARGIN;
 use crate::pose_path::PosePath;
 use crate::profile::{Profile, TableProfile};
-use crate::quintic::Quintic;
+use crate::quintic_rows::{shortest_quintic, QuinticDecider, QuinticFailure};
 use crate::toppra::{self, Discretization, LinearConstraint, Problem, Projector};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -308,22 +308,6 @@ pub(crate) fn time_optimal(
     Ok((Profile::Table(profile), runs))
 }
 
-/// `tau` in `[0, 1]` with `sigma(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 = f` (bisection; `sigma`
-/// increases).
-fn quintic_tau(f: f64) -> f64 {
-    let (mut a, mut b) = (0.0f64, 1.0f64);
-    for _ in 0..60 {
-        let t = 0.5 * (a + b);
-        let sg = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
-        if sg < f {
-            a = t;
-        } else {
-            b = t;
-        }
-    }
-    0.5 * (a + b)
-}
-
 /// The shortest rest-to-rest quintic of one piece meeting every row at every grid point, the
 /// speed and the acceleration limit, and what decides its duration.
 pub(crate) fn quintic(
@@ -331,66 +315,29 @@ pub(crate) fn quintic(
     body: &Body,
     limits: &BodyLimits,
 ) -> Result<(Profile, Vec<BodyBinding>), TimingFailure> {
-    let len = *grid.s.last().unwrap_or(&0.0);
     let m = body.cable_count();
-    // the smallest admissible mu = 1/tf^2 and what gives it
-    let mut mu = f64::INFINITY;
-    let mut decided = (BodyLimit::Speed, 0.0);
-    if let Some(v) = limits.speed_limit {
-        // peak speed 15 L / (8 tf)
-        mu = (8.0 * v / (15.0 * len)).powi(2);
-    }
-    if let Some(acc) = limits.acceleration_limit {
-        // peak acceleration 10 L / (sqrt(3) tf^2)
-        let m_acc = acc * 3f64.sqrt() / (10.0 * len);
-        if m_acc < mu {
-            mu = m_acc;
-            decided = (BodyLimit::Acceleration, 0.0);
-        }
-    }
-    for (k, &sk) in grid.s.iter().enumerate() {
-        let t = quintic_tau(sk / len);
-        let d1 = 30.0 * t * t * (1.0 - t) * (1.0 - t);
-        let d2 = 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t);
-        for r in &grid.rows[k] {
-            if !(r.c >= r.lo && r.c <= r.hi) {
-                return Err((
-                    sk,
-                    "no tensions within the bounds (and motor torques within their limits) hold the body here at rest"
-                        .into(),
-                ));
-            }
-            let d = r.a * len * d2 + r.b * len * len * d1 * d1;
-            let (lim, upper) = if d > 0.0 {
-                ((r.hi - r.c) / d, true)
-            } else if d < 0.0 {
-                ((r.lo - r.c) / d, false)
-            } else {
-                continue;
-            };
-            if lim < mu {
-                mu = lim;
-                decided = (grid.limit(k, r.tag, upper, m), sk);
-            }
-        }
-    }
-    if !(mu.is_finite() && mu > 0.0) {
-        return Err((
-            decided.1,
-            "the quintic's duration is unbounded (nothing limits the motion) or zero: set a speed or acceleration limit".into(),
-        ));
-    }
-    let tf = 1.0 / mu.sqrt();
-    let binding = BodyBinding {
-        limit: decided.0,
-        s_from: decided.1,
-        s_to: decided.1,
+    let (q, decided) = shortest_quintic(&grid.s, &grid.rows, limits.speed_limit, limits.acceleration_limit)
+        .map_err(|f| match f {
+            QuinticFailure::AtRest { point } => (
+                grid.s[point],
+                "no tensions within the bounds (and motor torques within their limits) hold the body here at rest"
+                    .into(),
+            ),
+            QuinticFailure::Unbounded { point } => (
+                grid.s[point],
+                "the quintic's duration is unbounded (nothing limits the motion) or zero: set a speed or acceleration limit"
+                    .into(),
+            ),
+        })?;
+    let (limit, at) = match decided {
+        QuinticDecider::Speed => (BodyLimit::Speed, 0.0),
+        QuinticDecider::Acceleration => (BodyLimit::Acceleration, 0.0),
+        QuinticDecider::Row { point, tag, upper } => (grid.limit(point, tag, upper, m), grid.s[point]),
     };
-    Ok((
-        Profile::Quintic(Quintic {
-            length: len,
-            tf_s: tf,
-        }),
-        vec![binding],
-    ))
+    let binding = BodyBinding {
+        limit,
+        s_from: at,
+        s_to: at,
+    };
+    Ok((Profile::Quintic(q), vec![binding]))
 }

@@ -15,7 +15,7 @@ use crate::constraints::grid_coordinates;
 use crate::optimal::GRID_MARGIN;
 use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Piece, Profile, SegmentedProfile, TableProfile};
-use crate::quintic::Quintic;
+use crate::quintic_rows::{shortest_quintic, QuinticDecider, QuinticFailure};
 use crate::toppra::{self, Discretization, LinearConstraint, Problem};
 use nalgebra::DVector;
 use serde::Serialize;
@@ -269,82 +269,35 @@ fn time_optimal(chain: &Chain, g: &Grid, limits: &BodyLimits, l0: f64) -> Timed 
     Ok((Profile::Table(TableProfile::from_speeds(g.s.clone(), ld)), runs))
 }
 
-/// `tau` in `[0, 1]` with `10 tau^3 - 15 tau^4 + 6 tau^5 = f` (bisection).
-fn quintic_tau(f: f64) -> f64 {
-    let (mut a, mut b) = (0.0f64, 1.0f64);
-    for _ in 0..60 {
-        let t = 0.5 * (a + b);
-        if t * t * t * (10.0 - 15.0 * t + 6.0 * t * t) < f {
-            a = t;
-        } else {
-            b = t;
-        }
-    }
-    0.5 * (a + b)
-}
-
 /// The shortest rest-to-rest quintic `s = L sigma(t / tf)`: every row is
 /// `c + mu (a L sigma'' + b L^2 sigma'^2)` with `mu = 1 / tf^2`, so the largest admissible `mu`
 /// is in closed form.
 fn quintic(chain: &Chain, g: &Grid, limits: &BodyLimits, l0: f64) -> Timed {
-    let len = *g.s.last().unwrap_or(&0.0);
-    let mut mu = f64::INFINITY;
-    let mut decided = (ChainLimit::Speed, 0.0);
-    if let Some(v) = limits.speed_limit {
-        mu = (8.0 * v / (15.0 * len)).powi(2);
-    }
-    if let Some(acc) = limits.acceleration_limit {
-        let m_acc = acc * 3f64.sqrt() / (10.0 * len);
-        if m_acc < mu {
-            mu = m_acc;
-            decided = (ChainLimit::Acceleration, 0.0);
-        }
-    }
-    for (k, &sk) in g.s.iter().enumerate() {
-        let t = quintic_tau(sk / len);
-        let d1 = 30.0 * t * t * (1.0 - t) * (1.0 - t);
-        let d2 = 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t);
-        for r in &g.rows[k] {
-            if !(r.c >= r.lo && r.c <= r.hi) {
-                return Err(ChainPlanError::NoTiming {
-                    s_m: l0 + sk,
-                    what: "no tensions within the bounds hold the chain here at rest".into(),
-                });
-            }
-            let d = r.a * len * d2 + r.b * len * len * d1 * d1;
-            let (lim, upper) = if d > 0.0 {
-                ((r.hi - r.c) / d, true)
-            } else if d < 0.0 {
-                ((r.lo - r.c) / d, false)
-            } else {
-                continue;
-            };
-            if lim < mu {
-                mu = lim;
-                decided = (limit_of(chain, r.tag, upper), sk);
-            }
-        }
-    }
-    if !(mu.is_finite() && mu > 0.0) {
-        return Err(ChainPlanError::NoTiming {
-            s_m: l0 + decided.1,
-            what: "the quintic's duration is unbounded (nothing limits the motion) or zero: set a speed or \
-                   acceleration limit"
-                .into(),
-        });
-    }
-    let binding = ChainBinding {
-        limit: decided.0,
-        s_from: l0 + decided.1,
-        s_to: l0 + decided.1,
+    let (q, decided) = shortest_quintic(&g.s, &g.rows, limits.speed_limit, limits.acceleration_limit)
+        .map_err(|f| match f {
+            QuinticFailure::AtRest { point } => ChainPlanError::NoTiming {
+                s_m: l0 + g.s[point],
+                what: "no tensions within the bounds hold the chain here at rest".into(),
+            },
+            QuinticFailure::Unbounded { point } => ChainPlanError::NoTiming {
+                s_m: l0 + g.s[point],
+                what:
+                    "the quintic's duration is unbounded (nothing limits the motion) or zero: set a speed or \
+                       acceleration limit"
+                        .into(),
+            },
+        })?;
+    let (limit, at) = match decided {
+        QuinticDecider::Speed => (ChainLimit::Speed, 0.0),
+        QuinticDecider::Acceleration => (ChainLimit::Acceleration, 0.0),
+        QuinticDecider::Row { point, tag, upper } => (limit_of(chain, tag, upper), g.s[point]),
     };
-    Ok((
-        Profile::Quintic(Quintic {
-            length: len,
-            tf_s: 1.0 / mu.sqrt(),
-        }),
-        vec![binding],
-    ))
+    let binding = ChainBinding {
+        limit,
+        s_from: l0 + at,
+        s_to: l0 + at,
+    };
+    Ok((Profile::Quintic(q), vec![binding]))
 }
 
 /// Time `path` for the robot's chain with `timing` and `limits` and verify it on

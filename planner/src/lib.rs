@@ -69,6 +69,7 @@ pub mod plan;
 pub mod pose_path;
 pub mod profile;
 pub mod quintic;
+pub mod quintic_rows;
 pub mod quintic_rule;
 pub mod rate_limited;
 mod reference;
