@@ -21,6 +21,7 @@ use crate::actuation::Drive;
 use crate::body_drives::{body_drives, drive_torques};
 use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Profile};
+use crate::widening::{largest_rate, smallest_widening};
 use nalgebra::{DVector, Vector3};
 use serde::Serialize;
 use taut_robot::body::{zonotope_facets, Body, BodyError};
@@ -122,54 +123,15 @@ fn tensions(
                 }
             }
             // widen until feasible, then bisect
-            let range = (hi - lo).max(1.0);
-            let mut bad = 0.0;
-            let mut good = 1e-6 * range;
-            let mut found = None;
-            while good < 1e6 * range {
-                if let Ok(t) = body.distribute(q, w, lo - good, hi + good) {
-                    found = Some(t);
-                    break;
-                }
-                bad = good;
-                good *= 4.0;
-            }
-            let mut t = found.ok_or(BodyError::Infeasible {
+            smallest_widening(lo, hi, |a, b| body.distribute(q, w, a, b).ok()).ok_or(BodyError::Infeasible {
                 pose: q,
                 wrench: w,
                 min_n: lo,
                 max_n: hi,
-            })?;
-            for _ in 0..40 {
-                let mid = 0.5 * (bad + good);
-                match body.distribute(q, w, lo - mid, hi + mid) {
-                    Ok(tm) => {
-                        good = mid;
-                        t = tm;
-                    }
-                    Err(_) => bad = mid,
-                }
-            }
-            Ok((t, good))
+            })
         }
         Err(e) => Err(e),
     }
-}
-
-/// The largest `mu in (0, 1]` with `lo <= c + mu d <= hi` for all smaller `mu` (`None` if `c`
-/// itself is outside).
-fn largest_rate(c: f64, d: f64, lo: f64, hi: f64) -> Option<f64> {
-    if !(c >= lo && c <= hi) {
-        return None;
-    }
-    let mut mu = 1.0f64;
-    if d > 0.0 && c + d > hi {
-        mu = mu.min((hi - c) / d);
-    }
-    if d < 0.0 && c + d < lo {
-        mu = mu.min((lo - c) / d);
-    }
-    Some(mu)
 }
 
 /// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against

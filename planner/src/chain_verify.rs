@@ -15,6 +15,7 @@ use crate::chain_plan::state_at;
 use crate::chain_rows::{joint_point, path_form, tension_rows};
 use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Profile};
+use crate::widening::{largest_rate, smallest_widening};
 use nalgebra::DVector;
 use serde::Serialize;
 use taut_robot::chain::{Chain, ChainError};
@@ -60,52 +61,17 @@ pub fn tensions_and_violation(
     match chain.tensions_for(q, force, lo, hi) {
         Ok(t) => Ok((t, 0.0)),
         Err(ChainError::Infeasible { .. }) => {
-            let range = (hi - lo).max(1.0);
-            let (mut bad, mut good) = (0.0, 1e-6 * range);
-            let mut found = None;
-            while good < 1e6 * range {
-                if let Ok(t) = chain.tensions_for(q, force, lo - good, hi + good) {
-                    found = Some(t);
-                    break;
-                }
-                bad = good;
-                good *= 4.0;
-            }
-            let mut t = found.ok_or(ChainError::Infeasible {
-                q: q.iter().copied().collect(),
-                force: force.iter().copied().collect(),
-                min_n: lo,
-                max_n: hi,
-            })?;
-            for _ in 0..40 {
-                let mid = 0.5 * (bad + good);
-                match chain.tensions_for(q, force, lo - mid, hi + mid) {
-                    Ok(tm) => {
-                        good = mid;
-                        t = tm;
-                    }
-                    Err(_) => bad = mid,
-                }
-            }
-            Ok((t, good))
+            smallest_widening(lo, hi, |a, b| chain.tensions_for(q, force, a, b).ok()).ok_or(
+                ChainError::Infeasible {
+                    q: q.iter().copied().collect(),
+                    force: force.iter().copied().collect(),
+                    min_n: lo,
+                    max_n: hi,
+                },
+            )
         }
         Err(e) => Err(e),
     }
-}
-
-/// The largest `mu in (0, 1]` with `lo <= c + mu d <= hi` (`None` if `c` itself is outside).
-fn largest_rate(c: f64, d: f64, lo: f64, hi: f64) -> Option<f64> {
-    if !(c >= lo && c <= hi) {
-        return None;
-    }
-    let mut mu = 1.0f64;
-    if d > 0.0 && c + d > hi {
-        mu = mu.min((hi - c) / d);
-    }
-    if d < 0.0 && c + d < lo {
-        mu = mu.min((lo - c) / d);
-    }
-    Some(mu)
 }
 
 /// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against the

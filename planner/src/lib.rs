@@ -82,6 +82,7 @@ pub mod verify;
 pub mod violation;
 pub mod waypoint_plan;
 pub mod waypoints;
+pub mod widening;
 
 pub use compare::{plan_all, Comparison};
 pub use error::PlanError;
