@@ -6,9 +6,10 @@
 //! Keys (robot-file spelling): `gravity_mps2[0]` / `[1]` (the components of the gravity vector),
 //! `base.width_m`, `base.height_m`, `arm.base_joint_m[0]` / `[1]` and every `f64` key of `[arm]`
 //! (robots with an arm), every `f64` key of `[payload]`, `limits.tension_min_n`,
-//! `limits.tension_max_n`, and per cable `cables[i].KEY` (`0 <= i < m`) or `cables[*].KEY` (every
+//! `limits.tension_max_n`, per cable `cables[i].KEY` (`0 <= i < m`) or `cables[*].KEY` (every
 //! cable), where `KEY` is `exit_point_m[0]`, `exit_point_m[1]` or any `f64` key of a `[[cables]]`
-//! table ([`CABLE_KEYS`]).
+//! table ([`CABLE_KEYS`]), and per link of a passive chain `chain.links[k].KEY` (`0 <= k < n`),
+//! where `KEY` is one of [`LINK_KEYS`].
 
 use crate::field::FieldError;
 use crate::params::{CableParams, RobotParams};
@@ -56,6 +57,66 @@ pub const CABLE_KEYS: &[&str] = &[
     "guide_arrival_deg",
     "guide_pulley_efficiency",
 ];
+
+/// The scalar keys of one link of a passive `[chain]`, after `chain.links[k].`.
+pub const LINK_KEYS: &[&str] = &["length_m", "mass_kg", "com_m[0]", "com_m[1]", "inertia_kgm2"];
+
+fn link_slot<'a>(l: &'a mut crate::chain::LinkParams, key: &str) -> Option<&'a mut f64> {
+    Some(match key {
+        "length_m" => &mut l.length_m,
+        "mass_kg" => &mut l.mass_kg,
+        "com_m[0]" => &mut l.com_m[0],
+        "com_m[1]" => &mut l.com_m[1],
+        "inertia_kgm2" => &mut l.inertia_kgm2,
+        _ => return None,
+    })
+}
+
+/// `chain.links[2].mass_kg` -> (2, `mass_kg`).
+fn link_key(key: &str) -> Option<(usize, &str)> {
+    let rest = key.strip_prefix("chain.links[")?;
+    let (index, field) = rest.split_once("].")?;
+    if index.is_empty() || index.len() > 9 || !index.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((index.parse().ok()?, field))
+}
+
+/// Set the link key `key` of the chain of `p` (`Ok(false)`: not a link key), the key the
+/// validators name pushed to `set_keys`.
+fn set_link(
+    p: &mut RobotParams,
+    key: &str,
+    value: f64,
+    user_key: &str,
+    set_keys: &mut Vec<String>,
+) -> Result<bool, FieldError> {
+    let Some((k, field)) = link_key(key) else {
+        return Ok(false);
+    };
+    let Some(chain) = p.chain.as_mut() else {
+        return Err(FieldError::new(
+            user_key,
+            value,
+            format!("`{key}` is a key of a passive [chain], and this robot has no chain"),
+        ));
+    };
+    let n = chain.links.len();
+    let Some(link) = chain.links.get_mut(k) else {
+        return Err(FieldError::new(
+            user_key,
+            value,
+            format!(
+                "`{key}` names link index {k}, but the chain has {n} links (indices 0 to {})",
+                n - 1
+            ),
+        ));
+    };
+    let slot = link_slot(link, field).ok_or_else(|| unknown(key, value, user_key))?;
+    *slot = value;
+    set_keys.push(format!("chain.links[{k}].{}", checked_key(field)));
+    Ok(true)
+}
 
 /// Where `key` lives: `Ok(None)` for a key that is not a robot scalar, `Err` (why) for an `[arm]`
 /// key of a robot without an arm or a point's key of a rigid-body payload.
@@ -155,9 +216,11 @@ fn unknown(key: &str, value: f64, user_key: &str) -> FieldError {
         user_key,
         value,
         format!(
-            "`{key}` is not a scalar robot key; valid: {}, or cables[i|*].{{{}}} (i a cable index from 0)",
+            "`{key}` is not a scalar robot key; valid: {}, cables[i|*].{{{}}} (i a cable index from 0), or \
+             chain.links[k].{{{}}} (k a link index from 0)",
             ROBOT_KEYS.join(", "),
-            CABLE_KEYS.join(", ")
+            CABLE_KEYS.join(", "),
+            LINK_KEYS.join(", ")
         ),
     )
 }
@@ -184,6 +247,7 @@ impl RobotParams {
             "limits.tension_max_n" => {
                 p.limits = p.limits.with_max_n(value).map_err(|e| rename(e, &[key.into()]))?;
             }
+            _ if set_link(&mut p, key, value, user_key, &mut set_keys)? => {}
             _ => {
                 let m = p.cables.len();
                 match robot_slot(&mut p, key) {
@@ -330,5 +394,64 @@ mod tests {
         assert_eq!(e.key, "plant.colour");
         assert!(p.with_scalar("cables[2].diameter_m", 1.0, "k").is_err());
         assert!(p.with_scalar("cables[0].name", 1.0, "k").is_err());
+    }
+
+    #[test]
+    fn chain_link_keys_set_their_field_and_are_validated() {
+        let p = RobotParams::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../assets/robots/hybrid_3link_welded_3cable.toml"
+        )))
+        .unwrap();
+        let n = p.chain.as_ref().unwrap().links.len();
+        for k in 0..n {
+            for field in LINK_KEYS {
+                let key = format!("chain.links[{k}].{field}");
+                let mut old = p.clone();
+                let before = *link_slot(&mut old.chain.as_mut().unwrap().links[k], field).unwrap();
+                let new = before * 0.99 + 1e-4;
+                let mut q = p
+                    .with_scalar(&key, new, "x")
+                    .unwrap_or_else(|e| panic!("{key}: {e}"));
+                assert_eq!(
+                    *link_slot(&mut q.chain.as_mut().unwrap().links[k], field).unwrap(),
+                    new,
+                    "{key}"
+                );
+                // every other link value unchanged
+                let (a, b) = (p.chain.as_ref().unwrap(), q.chain.as_ref().unwrap());
+                let mut changed = 0;
+                for j in 0..n {
+                    for f in LINK_KEYS {
+                        let mut pa = a.links[j].clone();
+                        let mut pb = b.links[j].clone();
+                        if link_slot(&mut pa, f) != link_slot(&mut pb, f) {
+                            changed += 1;
+                        }
+                    }
+                }
+                assert_eq!(changed, 1, "{key}");
+            }
+        }
+        let e = p
+            .with_scalar("chain.links[1].mass_kg", -1.0, "plant.chain.links.1.mass_kg")
+            .unwrap_err();
+        assert_eq!(e.key, "plant.chain.links.1.mass_kg");
+        let e = p
+            .with_scalar(
+                "chain.links[0].com_m[1]",
+                f64::NAN,
+                "overrides.chain.links.0.com_off_m",
+            )
+            .unwrap_err();
+        assert_eq!(e.key, "overrides.chain.links.0.com_off_m");
+        let e = p.with_scalar("chain.links[3].mass_kg", 1.0, "k").unwrap_err();
+        assert!(e.reason.contains("3 links (indices 0 to 2)"), "{e}");
+        let e = p.with_scalar("chain.links[0].colour", 1.0, "k").unwrap_err();
+        assert!(e.reason.contains("chain.links[k]"), "{e}");
+        let e = padova()
+            .with_scalar("chain.links[0].mass_kg", 1.0, "k")
+            .unwrap_err();
+        assert!(e.reason.contains("has no chain"), "{e}");
     }
 }
