@@ -22,12 +22,14 @@ pub struct TimingRow {
     pub error: Option<String>,
 }
 
-/// A column's plan: a point payload's summary or a rigid body's (the same keys, `body` filled).
+/// A column's plan: a point payload's summary, a rigid body's or a chain's (the same keys, `body`
+/// or `chain` filled).
 #[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
 pub enum PlanColumn {
     Point(Box<PlanSummary>),
     Body(Box<crate::report_body::BodyPlanSummary>),
+    Chain(Box<crate::report_chain::ChainPlanSummary>),
 }
 
 impl TimingRow {
@@ -63,8 +65,11 @@ fn sim_columns<S: serde::Serializer>(run: &Option<RunSummary>, s: S) -> Result<S
 }
 
 /// Plan `sc` with every timing and simulate each plan (a rigid body's: its three timings,
-/// [`crate::compare_body`]).
+/// [`crate::compare_body`]; a chain's: its two, [`crate::compare_chain`]).
 pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
+    if sc.chain.is_some() {
+        return crate::compare_chain::compare(sc);
+    }
     if sc.body.is_some() {
         return crate::compare_body::compare(sc);
     }
@@ -125,6 +130,9 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
 
 /// The side-by-side table.
 pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
+    if sc.chain.is_some() {
+        return crate::compare_chain::table(sc, rows);
+    }
     if sc.body.is_some() {
         return crate::compare_body::table(sc, rows);
     }

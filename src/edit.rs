@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 /// Longest dotted key accepted from the command line, characters.
 pub const MAX_KEY_LEN: usize = 200;
-/// Most parts of a dotted key (every numeric scenario key has two: `table.key`).
-pub const MAX_KEY_DEPTH: usize = 4;
+/// Most parts of a dotted key (most numeric scenario keys have two, `table.key`; a chain link's
+/// has five, `plant.chain.links.0.mass_kg`).
+pub const MAX_KEY_DEPTH: usize = 5;
 
 /// Check a dotted scenario key given with `flag` (`--set`, `--vary`): non-empty parts, at most
 /// [`MAX_KEY_LEN`] characters and [`MAX_KEY_DEPTH`] parts, and not in `[uncertainty]` (which holds
@@ -349,8 +350,9 @@ mod tests {
         let deep = vec!["a"; 20_000].join(".");
         let e = check_key("--set", &deep, ex).unwrap_err();
         assert!(e.contains("characters") && e.len() < 400, "{e}");
-        let e = check_key("--vary", "a.b.c.d.e", ex).unwrap_err();
-        assert!(e.contains("5 dotted parts"), "{e}");
+        assert!(check_key("--vary", "plant.chain.links.0.mass_kg", ex).is_ok());
+        let e = check_key("--vary", "a.b.c.d.e.f", ex).unwrap_err();
+        assert!(e.contains("6 dotted parts"), "{e}");
         assert!(check_key("--set", "a..b", ex).unwrap_err().contains("dotted"));
         let e = check_key("--set", "uncertainty.payload_mass_kg", ex).unwrap_err();
         assert!(e.contains("plant.payload_mass_kg"), "{e}");

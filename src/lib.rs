@@ -3,10 +3,12 @@
 //! The command-line front of the taut testbed: scenario files, reports and output files. The
 //! mathematics lives in `taut-robot` and `taut-planner`, the physics in `taut-sim`.
 
+pub mod chain_keys;
 pub mod checks;
 pub mod commands;
 pub mod compare;
 pub mod compare_body;
+pub mod compare_chain;
 pub mod design;
 pub mod edit;
 pub mod init;

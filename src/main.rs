@@ -26,7 +26,9 @@ enum Command {
     /// Plan a scenario, simulate it with elastic cables, motors and the controller, and check it.
     /// Without a file, runs the paper's T1 built into the binary.
     Run(run::Args),
-    /// The three timings (quintic, time-optimal, smooth) side by side, planned and simulated.
+    /// Every timing side by side, planned and simulated (a point's quintic rules, time-optimal,
+    /// smooth and rate-limited; a rigid body's three; a chain's quintic and time-optimal, with the
+    /// reason it has no other).
     Compare(compare::Args),
     /// Run every scenario found (in parallel) and summarise; exit 1 if any check failed.
     Check(check::Args),

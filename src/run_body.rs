@@ -44,12 +44,13 @@ pub fn simulate_body(
     Ok(RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks))
 }
 
-/// Plan and simulate `sc`, whichever its payload (a point's plan or a rigid body's), reporting
-/// every tick to `recorder`: the run's summary.
+/// Plan and simulate `sc`, whichever its payload (a point's plan, a rigid body's or a chain's),
+/// reporting every tick to `recorder`: the run's summary.
 pub fn run_any(sc: &Scenario, recorder: &mut dyn Recorder) -> Result<RunSummary, ScenarioError> {
-    match sc.body {
-        None => crate::run::run_scenario(sc, recorder).map(|o| o.summary),
-        Some(_) => run_body(sc, recorder).map(|o| o.summary),
+    match (&sc.chain, &sc.body) {
+        (Some(_), _) => crate::run_chain::run_chain(sc, recorder).map(|o| o.summary),
+        (None, None) => crate::run::run_scenario(sc, recorder).map(|o| o.summary),
+        (None, Some(_)) => run_body(sc, recorder).map(|o| o.summary),
     }
 }
 

@@ -12,9 +12,9 @@ use taut_sim::{simulate_plant, Recorder};
 /// rate `q' sd` and acceleration `q' sdd + q'' sd^2` (the controller maps them to joint space
 /// with its model's inverse kinematics).
 #[derive(Debug, Clone)]
-pub struct ChainReference(pub ChainPlan);
+pub struct ChainReference<'a>(pub &'a ChainPlan);
 
-impl Reference for ChainReference {
+impl Reference for ChainReference<'_> {
     fn duration_s(&self) -> f64 {
         self.0.duration_s
     }
@@ -56,28 +56,41 @@ pub fn run_chain_plan(
     plan: ChainPlan,
     recorder: &mut dyn Recorder,
 ) -> Result<ChainOutcome, ScenarioError> {
-    let reference = ChainReference(plan);
-    let result =
-        simulate_plant(&sc.plant, &sc.robot, &reference, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
-    let plan = reference.0;
-    let v = &plan.verification;
-    let facts = PlanFacts {
-        tf_s: plan.duration_s,
-        timing: match plan.timing {
-            ChainTiming::TimeOptimal => "time-optimal",
-            ChainTiming::Quintic => "quintic",
-        }
-        .to_string(),
-        binding: binding_text(&plan),
-        tension_min_n: v.tension_min_n.clone(),
-        tension_max_n: v.tension_max_n.clone(),
-    };
-    let summary = RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks);
+    let summary = simulate_chain(sc, &plan, recorder)?;
     Ok(ChainOutcome { plan, summary })
 }
 
+/// Simulate the chain plan `plan` on the scenario's plant (world and encoders from `sc.plant`),
+/// controlled with its model `sc.robot`, and judge it by the scenario's checks.
+pub fn simulate_chain(
+    sc: &Scenario,
+    plan: &ChainPlan,
+    recorder: &mut dyn Recorder,
+) -> Result<RunSummary, ScenarioError> {
+    let reference = ChainReference(plan);
+    let result =
+        simulate_plant(&sc.plant, &sc.robot, &reference, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
+    let v = &plan.verification;
+    let facts = PlanFacts {
+        tf_s: plan.duration_s,
+        timing: timing_word(plan.timing).to_string(),
+        binding: binding_text(plan),
+        tension_min_n: v.tension_min_n.clone(),
+        tension_max_n: v.tension_max_n.clone(),
+    };
+    Ok(RunSummary::of(facts, &result, sc.run.sim().dt_s, &sc.spec.checks))
+}
+
+/// A chain timing's name, as `planner.timing` spells it.
+pub fn timing_word(t: ChainTiming) -> &'static str {
+    match t {
+        ChainTiming::TimeOptimal => "time-optimal",
+        ChainTiming::Quintic => "quintic",
+    }
+}
+
 /// The limits that bind the plan, in order (1-based cables).
-fn binding_text(plan: &ChainPlan) -> String {
+pub fn binding_text(plan: &ChainPlan) -> String {
     use taut_planner::chain_plan::ChainLimit;
     let mut out: Vec<String> = Vec::new();
     for b in &plan.binding {

@@ -103,6 +103,8 @@ pub struct Overrides {
     pub cable_damping_ns_per_m: Option<f64>,
     /// Route length (drive pulley to exit point) of both cables, m.
     pub route_length_m: Option<f64>,
+    /// A passive chain's links: `chain.links.K.FIELD` ([`crate::chain_keys`]).
+    pub chain: Option<toml::Table>,
 }
 
 impl Overrides {
@@ -142,8 +144,18 @@ impl Overrides {
     /// The robot file's parameters with these changes, each validated like the robot file (an
     /// error names the scenario's key).
     pub fn apply(&self, params: &RobotParams) -> Result<RobotParams, FieldError> {
-        self.set()
-            .try_fold(params.clone(), |p, (user, key, v)| p.with_scalar(key, v, user))
+        let p = self
+            .set()
+            .try_fold(params.clone(), |p, (user, key, v)| p.with_scalar(key, v, user))?;
+        let Some(chain) = &self.chain else {
+            return Ok(p);
+        };
+        let mut links = Vec::new();
+        crate::chain_keys::flatten("chain", chain, &mut links)
+            .map_err(|e| FieldError::new("overrides.chain", "(a table)", e))?;
+        links.iter().try_fold(p, |p, (name, v)| {
+            crate::chain_keys::apply_link(&p, name, *v, &format!("overrides.{name}"))
+        })
     }
 }
 

@@ -184,12 +184,7 @@ fn summarise(file: &Path, result: Result<(String, CaseRun), String>, wall_s: f64
 fn run_file(f: &Path) -> Result<(String, CaseRun), String> {
     crate::input::preflight_scenario(f)?;
     let sc = Scenario::load(f).map_err(|e| e.to_string())?;
-    let ran = match (&sc.chain, &sc.body) {
-        (Some(_), _) => crate::run_chain::run_chain(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
-        (None, None) => run_scenario(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
-        (None, Some(_)) => crate::run_body::run_body(&sc, &mut taut_sim::NullRecorder).map(|o| o.summary),
-    };
-    let mut run = ran.map_err(|e| e.to_string())?;
+    let mut run = crate::run_body::run_any(&sc, &mut taut_sim::NullRecorder).map_err(|e| e.to_string())?;
     // `checks.slack_probability_max`: a small study over the `[uncertainty]` table
     if let Some(c) = crate::robust::check(f, &sc)? {
         run.passed &= c.passed;

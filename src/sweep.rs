@@ -52,8 +52,8 @@ pub struct Output {
     pub unit: &'static str,
     pub scale: f64,
     pub per_cable: bool,
-    /// A rigid body's output only (no column for a point payload).
-    pub body_only: bool,
+    /// The payloads that have the output (its column).
+    pub only: Only,
     /// The value, or every cable's value.
     pub values: fn(&RunSummary) -> Vec<f64>,
 }
@@ -71,13 +71,30 @@ impl Output {
     }
 }
 
-/// The numeric outputs of a run of a rigid body (`body`) or a point payload, in the CSV's order.
-pub fn outputs(body: bool) -> impl Iterator<Item = &'static Output> {
-    OUTPUTS.iter().filter(move |o| body || !o.body_only)
+/// Which robots' runs have an output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Only {
+    /// Every robot's.
+    Every,
+    /// A rigid body's, free or on a passive chain (an orientation).
+    Body,
+    /// A payload's on a passive chain (joint angles).
+    Chain,
+}
+
+/// The numeric outputs of a run of `robot`'s payload, in the CSV's order.
+pub fn outputs(robot: &taut_robot::Robot) -> impl Iterator<Item = &'static Output> {
+    let chain = robot.params.chain.is_some();
+    let body = robot.params.payload.body.is_some();
+    OUTPUTS.iter().filter(move |o| match o.only {
+        Only::Every => true,
+        Only::Body => body,
+        Only::Chain => chain,
+    })
 }
 
 /// Every numeric output of a run, in the CSV's order ([`outputs`] selects a payload's).
-pub const OUTPUTS: [Output; 9] = [
+pub const OUTPUTS: [Output; 10] = [
     Output {
         stem: "tf",
         suffix: "_s",
@@ -85,7 +102,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "s",
         scale: 1.0,
         per_cable: false,
-        body_only: false,
+        only: Only::Every,
         values: |o| vec![o.tf_s],
     },
     Output {
@@ -95,7 +112,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "mm",
         scale: 1e3,
         per_cable: false,
-        body_only: false,
+        only: Only::Every,
         values: |o| vec![o.tracking_error_max_m],
     },
     Output {
@@ -105,7 +122,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "mm",
         scale: 1e3,
         per_cable: false,
-        body_only: false,
+        only: Only::Every,
         values: |o| vec![o.tracking_error_rms_m],
     },
     Output {
@@ -115,8 +132,18 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "mrad",
         scale: 1e3,
         per_cable: false,
-        body_only: true,
+        only: Only::Body,
         values: |o| vec![o.orientation_error_max_rad.unwrap_or(f64::NAN)],
+    },
+    Output {
+        stem: "joint_error_max",
+        suffix: "_rad",
+        label: "max joint error",
+        unit: "mrad",
+        scale: 1e3,
+        per_cable: false,
+        only: Only::Chain,
+        values: |o| vec![o.joint_error_max_rad.unwrap_or(f64::NAN)],
     },
     Output {
         stem: "tension_min",
@@ -125,7 +152,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
-        body_only: false,
+        only: Only::Every,
         values: |o| o.tension_min_n.clone(),
     },
     Output {
@@ -135,7 +162,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
-        body_only: false,
+        only: Only::Every,
         values: |o| o.tension_max_n.clone(),
     },
     Output {
@@ -145,7 +172,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "count",
         scale: 1.0,
         per_cable: false,
-        body_only: false,
+        only: Only::Every,
         values: |o| vec![o.slack_events.len() as f64],
     },
     Output {
@@ -155,7 +182,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "N m",
         scale: 1.0,
         per_cable: true,
-        body_only: false,
+        only: Only::Every,
         values: |o| o.torque_max_nm.clone(),
     },
     Output {
@@ -165,7 +192,7 @@ pub const OUTPUTS: [Output; 9] = [
         unit: "N",
         scale: 1.0,
         per_cable: true,
-        body_only: false,
+        only: Only::Every,
         values: |o| o.estimated_tension_min_n.clone(),
     },
 ];
@@ -199,7 +226,6 @@ impl Sweep {
         vary: Vec<Vary>,
         samples: Option<usize>,
     ) -> Result<Sweep, SweepError> {
-        edit.base.refuse_chain()?;
         Self::check_design(&vary, samples)?;
         Self::checked(edit, vary)
     }
@@ -249,9 +275,9 @@ impl Sweep {
         &self.edit.base
     }
 
-    /// Whether the scenario's payload is a rigid body (its runs have an orientation error).
-    fn body(&self) -> bool {
-        self.edit.base.body.is_some()
+    /// The numeric outputs of the scenario's runs.
+    fn outputs(&self) -> impl Iterator<Item = &'static Output> {
+        outputs(&self.edit.base.robot)
     }
 
     /// `key = value, ...` of one run.
@@ -327,7 +353,7 @@ impl Sweep {
         cols.extend(self.vary.iter().map(|v| v.key.clone()));
         let m = self.edit.base.robot.cable_count();
         cols.extend(["passed", "failed_checks"].map(String::from));
-        cols.extend(outputs(self.body()).flat_map(|o| o.columns(m)));
+        cols.extend(self.outputs().flat_map(|o| o.columns(m)));
         cols.push("error".into());
         Csv::new(&cols.iter().map(|s| s.as_str()).collect::<Vec<_>>())
     }
@@ -344,14 +370,14 @@ impl Sweep {
             match &r.outcome {
                 Ok(o) => {
                     line += &format!(",{},{}", o.passed, failed_names(o).join(";"));
-                    for v in outputs(self.body()).flat_map(|out| (out.values)(o)) {
+                    for v in self.outputs().flat_map(|out| (out.values)(o)) {
                         line += &format!(",{v}");
                     }
                     line.push(',');
                 }
                 Err(e) => {
                     line += ",false";
-                    let columns: usize = outputs(self.body()).map(|o| o.columns(m).len()).sum();
+                    let columns: usize = self.outputs().map(|o| o.columns(m).len()).sum();
                     line += &",".repeat(1 + columns + 1);
                     line += &format!("\"{}\"", e.replace('"', "'").replace('\n', " "));
                 }

@@ -351,7 +351,8 @@ fn documented_ranges_are_the_validators_ranges() {
 
 /// `[plant]`: the documented keys are exactly `taut::plant::plant_keys()`, with the same valid
 /// ranges, and every numeric bound is fed just inside (accepted) and just outside (rejected naming
-/// `plant.KEY`), for a `cable_KEY` row also in its one-cable spelling `cables.1.KEY`.
+/// `plant.KEY`), for a `cable_KEY` row also in its one-cable spelling `cables.1.KEY`, a chain's
+/// link row `chain.links.K.FIELD` on the hybrid's first and last links.
 #[test]
 fn documented_plant_keys_are_the_code_keys() {
     let doc = doc();
@@ -361,15 +362,22 @@ fn documented_plant_keys_are_the_code_keys() {
     let mut doc_names: Vec<String> = Vec::new();
     for r in table(&doc, "plant") {
         doc_names.push(r.key.clone());
-        let names = match r.key.strip_prefix("cable_") {
-            Some(k) => vec![r.key.clone(), format!("cables.1.{k}")],
-            None => vec![r.key.clone()],
+        let names = match (r.key.strip_prefix("cable_"), r.key.strip_prefix("chain.links.K.")) {
+            (Some(k), _) => vec![r.key.clone(), format!("cables.1.{k}")],
+            // a chain's link: the first and the last of the hybrid's three
+            (_, Some(k)) => vec![format!("chain.links.0.{k}"), format!("chain.links.2.{k}")],
+            _ => vec![r.key.clone()],
         };
         for name in names {
             documented.push((name, r.clone()));
         }
     }
-    let mut code: Vec<&str> = taut::plant::plant_keys().iter().map(|k| k.name).collect();
+    let mut code: Vec<&str> = taut::plant::plant_keys()
+        .iter()
+        .chain(taut::plant::link_plant_keys())
+        .map(|k| k.name)
+        .collect();
+    let hybrid = Robot::load(&root().join("assets/robots/hybrid_3link_welded_3cable.toml")).unwrap();
     let mut doc_names: Vec<&str> = doc_names.iter().map(String::as_str).collect();
     code.sort();
     doc_names.sort();
@@ -390,7 +398,12 @@ fn documented_plant_keys_are_the_code_keys() {
                 (b.value + toward_inside, b.value)
             };
             for (x, want_ok) in [(inside, true), (outside, false)] {
-                let got = accepts(&scenario_with("plant", name, &format!("{x:?}")), &robot, &file);
+                let got = if name.starts_with("chain.") {
+                    let text = scenario_from("hybrid_line", "plant", name, &format!("{x:?}"));
+                    accepts(&text, &hybrid, &file)
+                } else {
+                    accepts(&scenario_with("plant", name, &format!("{x:?}")), &robot, &file)
+                };
                 let key = format!("plant.{name}");
                 match (&got, want_ok) {
                     (Ok(()), true) => {}

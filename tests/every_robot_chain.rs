@@ -1,7 +1,7 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
 //! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures), `taut
-//! run` and `taut check` simulate them; every other command refuses them with the reason (exit 2,
-//! nothing written).
+//! run`, `taut check`, `taut compare`, `taut sweep` and `taut robust` simulate them; every other
+//! command (and option) refuses them with the reason (exit 2, nothing written).
 
 mod common;
 
@@ -29,8 +29,21 @@ fn chain_scenario(dir: &Path, name: &str, robot: &Path) -> std::path::PathBuf {
     p
 }
 
+/// The scenario at `sc` with a 1 % normal spread of the payload's mass in its `[uncertainty]`.
+fn with_uncertainty(dir: &Path, sc: &Path, r: &taut_robot::Robot) -> std::path::PathBuf {
+    let m = r.params.payload.mass_kg;
+    let text = std::fs::read_to_string(sc).unwrap()
+        + &format!(
+            "[uncertainty]\npayload_mass_kg = {{ normal = [{m}, {}] }}\n",
+            0.01 * m
+        );
+    let p = dir.join("robust.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
 #[test]
-fn every_command_refuses_a_chain_robot_naming_the_reason() {
+fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
     let robots = chain_robots();
     assert!(!robots.is_empty(), "no chain robot file in assets/robots");
     for (name, file, r) in robots {
@@ -43,6 +56,8 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
         let out_csv = out_csv.to_str().unwrap();
         let init = d.join("init.toml");
         let rrd = d.join("run.rrd");
+        let robust = with_uncertainty(&d, Path::new(sc), &r);
+        let robust = robust.to_str().unwrap().to_string();
         let plan = taut(&["plan", sc, "--json"]);
         assert_eq!(
             plan.status.code(),
@@ -56,12 +71,17 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
         assert!(v["body"].is_null() && v["quintic_rule"].is_null(), "{name}");
         for args in [
             vec!["plan", sc, "--actuators", out_csv],
-            vec!["compare", sc],
-            vec!["sweep", sc, "--vary", "controller.kp_per_s2=300..500:2"],
-            vec!["robust", sc, "--samples", "4"],
             vec!["sew", f, "--csv", out_csv],
             vec!["init", "scenario", init.to_str().unwrap(), "--robot", f],
             vec!["run", sc, "--rrd", rrd.to_str().unwrap()],
+            vec![
+                "robust",
+                &robust,
+                "--samples",
+                "2",
+                "--rrd-worst",
+                rrd.to_str().unwrap(),
+            ],
         ] {
             let out = taut(&args);
             let e = String::from_utf8_lossy(&out.stderr);
@@ -138,6 +158,69 @@ fn run_and_check_take_a_chain_robot() {
             "{name} check: {}{}",
             String::from_utf8_lossy(&out.stdout),
             String::from_utf8_lossy(&out.stderr)
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+/// `taut compare`, `taut sweep` (a model key, a plant key and a chain link's) and `taut robust`
+/// take every chain robot: exit 0 or 1 (a check), never 2, and a row or sample for each run.
+#[test]
+fn compare_sweep_and_robust_take_a_chain_robot() {
+    for (name, file, r) in chain_robots() {
+        let d = std::env::temp_dir().join(format!("taut-study-chain-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let sc = chain_scenario(&d, &name, &file);
+        let robust = with_uncertainty(&d, &sc, &r);
+        let sc = sc.to_str().unwrap();
+        let out = taut(&["compare", sc, "--json"]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} compare: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let planned = rows
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| !r["plan"].is_null())
+            .count();
+        assert_eq!(planned, 2, "{name}: {rows}");
+        let m0 = r.params.payload.mass_kg;
+        let l0 = r.params.chain.as_ref().unwrap().links[0].mass_kg;
+        for vary in [
+            format!("overrides.payload_mass_kg={}..{}:2", m0, 1.1 * m0),
+            format!("plant.chain.links.0.mass_kg={}..{}:2", l0, 1.1 * l0),
+            "controller.kp_per_s2=300..500:2".to_string(),
+        ] {
+            let out = taut(&["sweep", sc, "--vary", &vary]);
+            let e = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                matches!(out.status.code(), Some(0 | 1)),
+                "{name} sweep {vary}: {e}"
+            );
+            let csv = String::from_utf8_lossy(&out.stdout);
+            let mut lines = csv.lines();
+            let header = lines.next().unwrap();
+            assert!(header.contains("joint_error_max_rad"), "{name}: {header}");
+            let rows: Vec<&str> = lines.collect();
+            assert_eq!(rows.len(), 2, "{name} {vary}: {csv}");
+            assert!(
+                rows.iter().all(|l| l.ends_with(',')),
+                "{name} {vary}: a run failed: {csv}"
+            );
+        }
+        let out = taut(&["robust", robust.to_str().unwrap(), "--samples", "3", "--json"]);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(matches!(out.status.code(), Some(0 | 1)), "{name} robust: {e}");
+        let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(
+            (s["samples"].as_u64(), s["errors"].as_u64()),
+            (Some(3), Some(0)),
+            "{name}: {s}"
         );
         let _ = std::fs::remove_dir_all(&d);
     }

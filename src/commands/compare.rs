@@ -1,4 +1,5 @@
-//! `taut compare`: every timing of one scenario side by side (a rigid body's three).
+//! `taut compare`: every timing of one scenario side by side (a rigid body's three, a chain's two
+//! and the reason it lacks the others).
 
 use crate::Scenario;
 use anyhow::Result;
@@ -17,7 +18,6 @@ pub struct Args {
 /// Plan with every timing, simulate each, print the table or JSON.
 pub fn run(a: Args) -> Result<ExitCode> {
     let sc = Scenario::load(&a.scenario)?;
-    sc.refuse_chain()?;
     let rows = crate::compare::compare(&sc);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);

@@ -12,7 +12,8 @@ use std::process::ExitCode;
 pub struct Args {
     /// Scenario TOML file.
     scenario: PathBuf,
-    /// `key=a..b:n`: vary a dotted scenario key (e.g. overrides.payload_mass_kg=1.5..2.5:5). Repeatable.
+    /// `key=a..b:n`: vary a dotted scenario key (e.g. overrides.payload_mass_kg=1.5..2.5:5; a chain's
+    /// link: plant.chain.links.0.mass_kg=0.1..0.2:3). Repeatable.
     #[arg(long, required = true)]
     vary: Vec<Vary>,
     /// Monte Carlo: N uniform samples in the ranges instead of a grid.

@@ -58,6 +58,9 @@ type Keyed = (String, f64, Vec<(Option<usize>, String)>, PlantOp);
 /// Why `name` is not a `[plant]` key, with the valid ones (and the spelling of an earlier
 /// per-cable key).
 fn unknown_reason(name: &str) -> String {
+    if crate::chain_keys::is_chain_key(name) {
+        return crate::chain_keys::unknown_reason("plant");
+    }
     for (prefix, i) in [("cable1_", 0), ("cable2_", 1)] {
         if let Some(field) = name.strip_prefix(prefix) {
             if cable_field(field).is_some() {
@@ -78,11 +81,34 @@ fn unknown_reason(name: &str) -> String {
     )
 }
 
-/// The plant key `name`, if it is one: a key of [`plant_keys`], or `cables.I.FIELD` with a
-/// per-cable field (any index; the robot's cable count is checked when the table is applied).
+/// The keys of a passive chain's links, `chain.links.K.FIELD` ([`crate::chain_keys`]), as plant
+/// keys (`K` for any index).
+pub fn link_plant_keys() -> &'static [PlantKey] {
+    static KEYS: std::sync::OnceLock<Vec<PlantKey>> = std::sync::OnceLock::new();
+    KEYS.get_or_init(|| {
+        crate::chain_keys::LINK_FIELDS
+            .iter()
+            .map(|f| {
+                let name: &'static str = Box::leak(format!("chain.links.K.{}", f.field).into_boxed_str());
+                let robot_key: &'static str =
+                    Box::leak(format!("chain.links[K].{}", f.robot_key).into_boxed_str());
+                set(name, f.unit, f.valid, robot_key, f.meaning)
+            })
+            .collect()
+    })
+}
+
+/// The plant key `name`, if it is one: a key of [`plant_keys`], `cables.I.FIELD` with a
+/// per-cable field or `chain.links.K.FIELD` with a link's field (any index; the robot's cable and
+/// link counts are checked when the table is applied).
 pub fn plant_key(name: &str) -> Option<&'static PlantKey> {
     if let Some(k) = plant_keys().iter().find(|k| k.name == name) {
         return Some(k);
+    }
+    if let Some((_, f)) = crate::chain_keys::link_key(name) {
+        return link_plant_keys()
+            .iter()
+            .find(|k| k.name.rsplit('.').next() == Some(f.field));
     }
     let (_, field) = cable_index_key(name)?;
     plant_keys()
@@ -139,7 +165,7 @@ impl<'de> serde::Deserialize<'de> for PlantSpec {
                     toml::Value::Integer(i) => {
                         out.insert(key, *i as f64);
                     }
-                    toml::Value::Table(inner) if depth < 2 => walk(&key, inner, depth + 1, out)?,
+                    toml::Value::Table(inner) if depth < 3 => walk(&key, inner, depth + 1, out)?,
                     other => {
                         return Err(E::custom(format!(
                             "plant.{key}: expected a number, found {}",
@@ -190,6 +216,9 @@ impl PlantSpec {
                         ),
                     ));
                 }
+            } else if crate::chain_keys::link_key(name).is_some() {
+                // the chain's presence and its link count, checked as the robot file would
+                crate::chain_keys::link_target(params, name, *v, &format!("plant.{name}"))?;
             } else if params.arm.is_none() && plant_key(name).is_some_and(|k| k.robot_key.starts_with("arm."))
             {
                 return Err(FieldError::new(
@@ -217,6 +246,12 @@ impl PlantSpec {
                 None => vec![(None, key.robot_key.to_string())],
             };
             keyed.push((key.name.to_string(), v, cables, key.op));
+        }
+        for (name, v) in &self.0 {
+            if crate::chain_keys::link_key(name).is_some() {
+                let key = crate::chain_keys::link_target(params, name, *v, &format!("plant.{name}"))?;
+                keyed.push((name.clone(), *v, vec![(None, key)], PlantOp::Set));
+            }
         }
         for (name, v, i, f) in per_cable {
             keyed.push((

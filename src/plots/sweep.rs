@@ -67,7 +67,7 @@ pub fn sweep_figures(
 ) -> Result<Vec<(String, String)>, String> {
     let m = robot.cable_count();
     match keys {
-        [key] => Ok(outputs(robot.body().is_some())
+        [key] => Ok(outputs(robot)
             .map(|out| {
                 let file = format!("{}{}.svg", out.stem, out.suffix);
                 (file, response(name, robot, key, out, rows).svg())
@@ -75,7 +75,7 @@ pub fn sweep_figures(
             .collect()),
         [kx, ky] => {
             let mut figs = Vec::new();
-            for out in outputs(robot.body().is_some()) {
+            for out in outputs(robot) {
                 for (j, column) in out.columns(m).into_iter().enumerate() {
                     let what = if out.per_cable {
                         format!("{} of {}", out.label, cable_label(robot, j))

@@ -166,6 +166,13 @@ pub fn run(a: Args) -> Result<ExitCode> {
     }
     crate::input::preflight_scenario(&path).map_err(anyhow::Error::msg)?;
     let study = Study::load(&path)?;
+    if study.base().chain.is_some() && a.rrd_worst.is_some() {
+        bail!(
+            "{}: --rrd-worst: {}",
+            study.base().file,
+            super::nominal::CHAIN_NO_RECORDING
+        );
+    }
     let mut out = Outputs::new();
     out.scenario(&path);
     let part_file = a.out.as_deref().map(|f| out.file("--out", f)).transpose()?;

@@ -92,7 +92,6 @@ impl Study {
 
     /// [`Study::load`] of a scenario already loaded (from text, say).
     pub fn from_editable(edit: Editable) -> Result<Study, RobustError> {
-        edit.base.refuse_chain()?;
         let keys: Vec<(String, Distribution)> =
             spec::parse(&edit.base.spec.uncertainty)?.into_iter().collect();
         if keys.is_empty() {

@@ -1,9 +1,10 @@
-//! The nominal plan of a study: a point payload's ([`Plan`]) or a rigid body's ([`BodyPlan`]),
-//! planned once on the nominal model and simulated on every sampled plant.
+//! The nominal plan of a study: a point payload's ([`Plan`]), a rigid body's ([`BodyPlan`]) or a
+//! chain's ([`ChainPlan`]), planned once on the nominal model and simulated on every sampled plant.
 
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::RunSummary;
 use taut_planner::body_plan::BodyPlan;
+use taut_planner::chain_plan::ChainPlan;
 use taut_planner::Plan;
 use taut_sim::Recorder;
 use taut_telemetry::{RerunRecorder, Sink, TelemetryError};
@@ -13,23 +14,34 @@ use taut_telemetry::{RerunRecorder, Sink, TelemetryError};
 pub enum Nominal {
     Point(Box<Plan>),
     Body(Box<BodyPlan>),
+    Chain(Box<ChainPlan>),
 }
+
+/// Why a study of a chain cannot record its worst sample.
+pub const CHAIN_NO_RECORDING: &str =
+    "the Rerun recorder draws a point payload or a free rigid body; the recording \
+     of a payload on a passive [chain] is not available yet: run without --rrd-worst, and replay the worst \
+     sample with `taut run --csv` (the chain's joint angles)";
 
 impl Nominal {
     /// The plan of `sc` (its payload's planner and timing).
     pub fn of(sc: &Scenario) -> Result<Nominal, ScenarioError> {
-        Ok(match sc.body {
-            None => Nominal::Point(Box::new(sc.plan()?)),
-            Some(_) => Nominal::Body(Box::new(sc.plan_body()?)),
+        Ok(match (&sc.chain, &sc.body) {
+            (Some(_), _) => Nominal::Chain(Box::new(sc.plan_chain()?)),
+            (None, None) => Nominal::Point(Box::new(sc.plan()?)),
+            (None, Some(_)) => Nominal::Body(Box::new(sc.plan_body()?)),
         })
     }
 
-    /// A Rerun recorder of a run of this plan on the plant of `sc`.
-    pub fn recorder(&self, sink: Sink, sc: &Scenario) -> Result<RerunRecorder, TelemetryError> {
-        match self {
+    /// A Rerun recorder of a run of this plan on the plant of `sc` (none for a chain:
+    /// [`CHAIN_NO_RECORDING`]).
+    pub fn recorder(&self, sink: Sink, sc: &Scenario) -> anyhow::Result<RerunRecorder> {
+        let r: Result<RerunRecorder, TelemetryError> = match self {
             Nominal::Point(p) => RerunRecorder::new(sink, &sc.spec.name, &sc.plant, p),
             Nominal::Body(p) => RerunRecorder::new_body(sink, &sc.spec.name, &sc.plant, p),
-        }
+            Nominal::Chain(_) => anyhow::bail!("{}: --rrd-worst: {CHAIN_NO_RECORDING}", sc.file),
+        };
+        Ok(r?)
     }
 }
 
@@ -60,6 +72,7 @@ impl NominalPlan for Nominal {
         match self {
             Nominal::Point(p) => p.tf_s,
             Nominal::Body(p) => p.duration_s,
+            Nominal::Chain(p) => p.duration_s,
         }
     }
 
@@ -67,6 +80,7 @@ impl NominalPlan for Nominal {
         match self {
             Nominal::Point(plan) => plan.as_ref().simulate(sc, recorder),
             Nominal::Body(plan) => crate::run_body::simulate_body(sc, plan, recorder),
+            Nominal::Chain(plan) => crate::run_chain::simulate_chain(sc, plan, recorder),
         }
     }
 }

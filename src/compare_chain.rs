@@ -1,0 +1,166 @@
+//! `taut compare` of a payload on a passive chain: the chain planner's timings (quintic,
+//! time-optimal) planned on the chain's tension rows with the scenario's limits, each simulated
+//! with the joint-space controller and judged by the scenario's checks, side by side. The
+//! timings the chain planner does not have (smooth, rate-limited) are columns without a plan,
+//! their reason in the column's `error`.
+
+use crate::compare::{label, render, sim_lines, Line, PlanColumn, TimingRow};
+use crate::report_chain::{even_times, samples, ChainPlanSummary};
+use crate::run_chain::run_chain_plan;
+use crate::scenario::Scenario;
+use crate::scenario_chain::chain_timing;
+use rayon::prelude::*;
+use taut_planner::chain_plan::plan_chain;
+use taut_planner::TimingMethod;
+
+/// Every timing, in the order of the columns (those a chain lacks are listed with the reason).
+const TIMINGS: [TimingMethod; 4] = [
+    TimingMethod::Quintic,
+    TimingMethod::TimeOptimal,
+    TimingMethod::Smooth,
+    TimingMethod::RateLimited,
+];
+
+/// Dense samples of a plan for its peaks (the verification's count, at most this).
+const PEAK_SAMPLES: usize = 20_000;
+
+/// Plan the chain of `sc` with each of its timings and simulate each plan; a timing the chain
+/// planner lacks is a row with its reason (no rows without a chain).
+pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
+    let Some(c) = &sc.chain else {
+        return Vec::new();
+    };
+    let chain = match taut_planner::chain_plan::chain_of(&sc.robot) {
+        Ok(chain) => chain,
+        Err(e) => {
+            let e = e.to_string();
+            return TIMINGS
+                .iter()
+                .map(|t| TimingRow {
+                    timing: t.to_string(),
+                    quintic_rule: None,
+                    plan: None,
+                    run: None,
+                    error: Some(e.clone()),
+                })
+                .collect();
+        }
+    };
+    let (lo, hi) = (sc.robot.params.limits.min_n(), sc.robot.params.limits.max_n());
+    TIMINGS
+        .par_iter()
+        .map(|&t| {
+            let row = |plan, run, error| TimingRow {
+                timing: t.to_string(),
+                quintic_rule: None,
+                plan,
+                run,
+                error,
+            };
+            let timing = match chain_timing(t) {
+                Ok(timing) => timing,
+                Err(why) => return row(None, None, Some(format!("not planned: {}", why.reason))),
+            };
+            let plan = match plan_chain(&sc.robot, &c.path, timing, &c.limits, c.dense_factor) {
+                Ok(p) => p,
+                Err(e) => return row(None, None, Some(e.to_string())),
+            };
+            let n = plan.verification.samples.clamp(2, PEAK_SAMPLES);
+            let column = match samples(&chain, &plan, even_times(&plan, n), lo, hi) {
+                Ok(dense) => {
+                    let summary = ChainPlanSummary::new(
+                        &sc.spec.name,
+                        &chain,
+                        c,
+                        sc.request.path.kind(),
+                        &plan,
+                        &dense,
+                    );
+                    Some(PlanColumn::Chain(Box::new(summary)))
+                }
+                Err(e) => return row(None, None, Some(e)),
+            };
+            match run_chain_plan(sc, plan, &mut taut_sim::NullRecorder) {
+                Ok(o) => row(column, Some(o.summary), None),
+                Err(e) => row(column, None, Some(e.to_string())),
+            }
+        })
+        .collect()
+}
+
+/// The chain's plan of a column, if it has one.
+fn chain(r: &TimingRow) -> Option<&ChainPlanSummary> {
+    match &r.plan {
+        Some(PlanColumn::Chain(p)) => Some(p),
+        _ => None,
+    }
+}
+
+/// The side-by-side table of a chain's timings.
+pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
+    let mut s = format!("scenario {} (payload on a passive chain)\n", sc.spec.name);
+    let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
+        rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
+    };
+    let plan = |f: &dyn Fn(&ChainPlanSummary) -> String| cell(&|r| chain(r).map(f));
+    let mut lines: Vec<Line> = vec![
+        ("".into(), rows.iter().map(label).collect()),
+        ("tf [s]".into(), plan(&|p| format!("{:.4}", p.tf_s))),
+        ("limited by".into(), plan(&|p| p.binding.to_string())),
+        (
+            "peak path speed [1/s]".into(),
+            plan(&|p| format!("{:.4}", p.peak_ld)),
+        ),
+        (
+            "peak path accel [1/s^2]".into(),
+            plan(&|p| format!("{:.3}", p.peak_ldd)),
+        ),
+        (
+            "verified".into(),
+            plan(&|p| if p.verified { "yes" } else { "NO" }.to_string()),
+        ),
+    ];
+    let f = sc.robot.params.chain.as_ref().map_or(0, |c| c.freedom());
+    for k in 0..f {
+        lines.push((
+            format!("peak q{} rate [rad/s]", k + 1),
+            plan(&|p| format!("{:.4}", p.chain.peak_joint_rate_radps[k])),
+        ));
+    }
+    for i in 0..sc.robot.cable_count() {
+        lines.push((
+            format!("planned tension {} [N]", i + 1),
+            plan(&|p| format!("{:.2}..{:.2}", p.tension_min_n[i], p.tension_max_n[i])),
+        ));
+    }
+    let mut sim = sim_lines(rows);
+    sim.insert(
+        2,
+        (
+            "sim max joint error [mrad]".into(),
+            cell(&|r| {
+                r.run
+                    .as_ref()
+                    .and_then(|o| o.joint_error_max_rad)
+                    .map(|e| format!("{:.4}", e * 1e3))
+            }),
+        ),
+    );
+    if sc.robot.params.payload.body.is_some() {
+        sim.insert(
+            3,
+            (
+                "sim max orientation error [mrad]".into(),
+                cell(&|r| {
+                    r.run
+                        .as_ref()
+                        .and_then(|o| o.orientation_error_max_rad)
+                        .map(|e| format!("{:.4}", e * 1e3))
+                }),
+            ),
+        );
+    }
+    lines.extend(sim);
+    render(&mut s, &lines, rows);
+    s
+}
