@@ -1,6 +1,5 @@
 //! `taut check`: every scenario found, run in parallel, summarised as a table, JSON or JUnit XML.
 
-use crate::run::run_scenario;
 use crate::scenario::Scenario;
 use crate::summary::RunSummary;
 use rayon::prelude::*;
