@@ -34,8 +34,10 @@ fn with_uncertainty(dir: &Path, sc: &Path, r: &taut_robot::Robot) -> std::path::
     let m = r.params.payload.mass_kg;
     let text = std::fs::read_to_string(sc).unwrap()
         + &format!(
-            "[uncertainty]\npayload_mass_kg = {{ normal = [{m}, {}] }}\n",
-            0.01 * m
+            "[uncertainty]\npayload_mass_kg = {{ normal = [{m}, {}], within = [{}, {}] }}\n",
+            0.01 * m,
+            0.9 * m,
+            1.1 * m
         );
     let p = dir.join("robust.toml");
     std::fs::write(&p, text).unwrap();
@@ -163,7 +165,7 @@ fn run_and_check_take_a_chain_robot() {
     }
 }
 
-/// `taut compare`, `taut sweep` (a model key, a plant key and a chain link's) and `taut robust`
+/// `taut compare`, `taut sweep` (a model key, a chain link's plant key and a limit) and `taut robust`
 /// take every chain robot: exit 0 or 1 (a check), never 2, and a row or sample for each run.
 #[test]
 fn compare_sweep_and_robust_take_a_chain_robot() {
@@ -194,7 +196,7 @@ fn compare_sweep_and_robust_take_a_chain_robot() {
         for vary in [
             format!("overrides.payload_mass_kg={}..{}:2", m0, 1.1 * m0),
             format!("plant.chain.links.0.mass_kg={}..{}:2", l0, 1.1 * l0),
-            "controller.kp_per_s2=300..500:2".to_string(),
+            "limits.speed_limit_mps=0.1..0.2:2".to_string(),
         ] {
             let out = taut(&["sweep", sc, "--vary", &vary]);
             let e = String::from_utf8_lossy(&out.stderr);
