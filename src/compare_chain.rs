@@ -108,11 +108,11 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         ("tf [s]".into(), plan(&|p| format!("{:.4}", p.tf_s))),
         ("limited by".into(), plan(&|p| p.binding.to_string())),
         (
-            "peak path speed [1/s]".into(),
+            "peak path speed [m/s]".into(),
             plan(&|p| format!("{:.4}", p.peak_ld)),
         ),
         (
-            "peak path accel [1/s^2]".into(),
+            "peak path accel [m/s^2]".into(),
             plan(&|p| format!("{:.3}", p.peak_ldd)),
         ),
         (
