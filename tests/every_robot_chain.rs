@@ -190,7 +190,7 @@ fn compare_sweep_and_robust_take_a_chain_robot() {
             .iter()
             .filter(|r| !r["plan"].is_null())
             .count();
-        assert_eq!(planned, 2, "{name}: {rows}");
+        assert_eq!(planned, 3, "{name}: {rows}");
         let m0 = r.params.payload.mass_kg;
         let l0 = r.params.chain.as_ref().unwrap().links[0].mass_kg;
         for vary in [
