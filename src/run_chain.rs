@@ -1,40 +1,11 @@
 //! `taut run` of a payload on a passive chain: the chain's plan ([`crate::Scenario::plan_chain`])
-//! simulated with the joint-space controller, judged by the scenario's checks like a point's run.
+//! simulated with the joint-space controller (the plan is its reference: the planned payload
+//! pose), judged by the scenario's checks like a point's run.
 
 use crate::scenario::{Scenario, ScenarioError};
 use crate::summary::{PlanFacts, RunJson, RunSummary};
-use nalgebra::Vector2;
 use taut_planner::chain_plan::{ChainPlan, ChainTiming};
-use taut_robot::{Reference, ReferenceSample};
 use taut_sim::{simulate_plant, Recorder};
-
-/// A chain's plan as the controller's reference: the planned pose `q(s(t))` of the payload, its
-/// rate `q' sd` and acceleration `q' sdd + q'' sd^2` (the controller maps them to joint space
-/// with its model's inverse kinematics).
-#[derive(Debug, Clone)]
-pub struct ChainReference(pub ChainPlan);
-
-impl Reference for ChainReference {
-    fn duration_s(&self) -> f64 {
-        self.0.duration_s
-    }
-    fn start_m(&self) -> Vector2<f64> {
-        self.reference_at(0.0).x_m
-    }
-    fn reference_at(&self, time_s: f64) -> ReferenceSample {
-        let e = self.0.profile.eval_piece(time_s);
-        let p = self.0.path.at_piece(e.piece, e.local_l, e.l);
-        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
-        ReferenceSample {
-            x_m: p.q.xy(),
-            xd_mps: qd.xy(),
-            xdd_mps2: qdd.xy(),
-            phi_rad: p.q.z,
-            phid_radps: qd.z,
-            phidd_radps2: qdd.z,
-        }
-    }
-}
 
 /// A chain's plan and what its simulated run gave.
 #[derive(Debug, Clone)]
@@ -56,10 +27,8 @@ pub fn run_chain_plan(
     plan: ChainPlan,
     recorder: &mut dyn Recorder,
 ) -> Result<ChainOutcome, ScenarioError> {
-    let reference = ChainReference(plan);
     let result =
-        simulate_plant(&sc.plant, &sc.robot, &reference, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
-    let plan = reference.0;
+        simulate_plant(&sc.plant, &sc.robot, &plan, &sc.run, recorder).map_err(|e| sc.sim_error(e))?;
     let v = &plan.verification;
     let facts = PlanFacts {
         tf_s: plan.duration_s,

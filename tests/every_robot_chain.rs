@@ -1,7 +1,7 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
 //! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures), `taut
-//! run` and `taut check` simulate them; every other command refuses them with the reason (exit 2,
-//! nothing written).
+//! run` and `taut check` simulate them (`taut run --rrd` records them); every other command
+//! refuses them with the reason (exit 2, nothing written).
 
 mod common;
 
@@ -61,7 +61,6 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
             vec!["robust", sc, "--samples", "4"],
             vec!["sew", f, "--csv", out_csv],
             vec!["init", "scenario", init.to_str().unwrap(), "--robot", f],
-            vec!["run", sc, "--rrd", rrd.to_str().unwrap()],
         ] {
             let out = taut(&args);
             let e = String::from_utf8_lossy(&out.stderr);
@@ -83,7 +82,9 @@ fn every_command_refuses_a_chain_robot_naming_the_reason() {
 }
 
 /// `taut run` and `taut check` take a chain robot: the joint-space controller's run, its JSON's
-/// `joint_error_max_rad`, the CSV's joint columns, the suite's verdict.
+/// `joint_error_max_rad`, the CSV's joint columns, the Rerun recording with the chain's links
+/// and coordinates (its geometry is checked in telemetry/tests/robots_recording.rs), the suite's
+/// verdict.
 #[test]
 fn run_and_check_take_a_chain_robot() {
     for (name, file, r) in chain_robots() {
@@ -92,12 +93,15 @@ fn run_and_check_take_a_chain_robot() {
         std::fs::create_dir_all(&d).unwrap();
         let sc = chain_scenario(&d, &name, &file);
         let csv = d.join("run.csv");
+        let rrd = d.join("run.rrd");
         let out = taut(&[
             "run",
             sc.to_str().unwrap(),
             "--json",
             "--csv",
             csv.to_str().unwrap(),
+            "--rrd",
+            rrd.to_str().unwrap(),
         ]);
         let e = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{name} run: {e}");
@@ -126,6 +130,23 @@ fn run_and_check_take_a_chain_robot() {
                 );
             }
         }
+        let rows = taut_telemetry::read_back(&rrd).unwrap();
+        let ticks = text.lines().count() - 1;
+        for (entity, want) in [
+            (taut_telemetry::layout::JOINTS, ticks + 1),
+            (taut_telemetry::layout::JOINT_ERROR, ticks + 1),
+            (taut_telemetry::layout::TENSION, ticks + 1),
+            (taut_telemetry::layout::CHAIN_BASE, 1),
+        ] {
+            assert_eq!(rows.get(entity).copied(), Some(want), "{name}: {entity} rows");
+        }
+        assert!(
+            rows.get(taut_telemetry::layout::CHAIN_LINKS)
+                .copied()
+                .unwrap_or(0)
+                > 2,
+            "{name}: no links"
+        );
         let width = header.split(',').count();
         assert!(
             text.lines().skip(1).all(|l| l.split(',').count() == width),

@@ -49,6 +49,7 @@ pub mod body_smooth;
 mod body_timing;
 pub mod body_verify;
 pub mod chain_plan;
+mod chain_reference;
 pub mod chain_rows;
 pub mod chain_verify;
 pub mod compare;

@@ -28,7 +28,7 @@ use chain_common::{
 };
 use nalgebra::{Vector2, Vector3};
 use taut_planner::body_plan::BodyLimits;
-use taut_planner::chain_plan::{plan_chain, ChainPlan, ChainTiming};
+use taut_planner::chain_plan::{plan_chain, ChainTiming};
 use taut_planner::path::Line;
 use taut_planner::path_spec::PathSpec;
 use taut_planner::pose_path::{Orientation, PosePath};
@@ -66,32 +66,6 @@ impl Reference for Quintic {
             phi_rad: x.z,
             phid_radps: xd.z,
             phidd_radps2: xdd.z,
-        }
-    }
-}
-
-/// A chain's plan as the controller's reference: the planned pose `q(s(t))`, `qd = q' sd`,
-/// `qdd = q' sdd + q'' sd^2`.
-struct Planned(ChainPlan);
-
-impl Reference for Planned {
-    fn duration_s(&self) -> f64 {
-        self.0.duration_s
-    }
-    fn start_m(&self) -> Vector2<f64> {
-        self.reference_at(0.0).x_m
-    }
-    fn reference_at(&self, time_s: f64) -> ReferenceSample {
-        let e = self.0.profile.eval_piece(time_s);
-        let p = self.0.path.at_piece(e.piece, e.local_l, e.l);
-        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
-        ReferenceSample {
-            x_m: p.q.xy(),
-            xd_mps: qd.xy(),
-            xdd_mps2: qdd.xy(),
-            phi_rad: p.q.z,
-            phid_radps: qd.z,
-            phidd_radps2: qdd.z,
         }
     }
 }
@@ -230,7 +204,8 @@ fn the_library_hybrid_tracks_its_planned_line() {
         grid_points: 100,
     };
     let plan = plan_chain(&robot, &path, ChainTiming::Quintic, &limits, 10).unwrap();
-    let reference = Planned(plan);
+    // the plan is the controller's reference (its planned payload pose)
+    let reference = plan;
     let cfg = RunConfig::with_sim(SimConfig {
         settle_s: 0.2,
         ..SimConfig::default()

@@ -113,14 +113,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
         crate::input::preflight_scenario(p).map_err(anyhow::Error::msg)?;
     }
     let sc = a.edits.load(a.scenario.as_deref())?;
-    if sc.chain.is_some() && (a.rrd.is_some() || a.spawn || a.connect.is_some()) {
-        anyhow::bail!(
-            "{}: --rrd/--spawn/--connect: the Rerun recorder draws a point payload or a free rigid body; \
-             the recording of a payload on a passive [chain] is not available yet; run without it (--csv and \
-             --plots record the chain's joint angles)",
-            sc.file
-        );
-    }
     let mut staged = a.outputs()?;
     let plan = Planned::of(&sc)?;
     let (dt_s, simulated_s) = (sc.run.sim().dt_s, plan.duration_s() + sc.run.sim().settle_s);
@@ -148,8 +140,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let mut rerun = match (a.sink(staged.rrd_tmp().as_deref()), &plan) {
         (Some(s), Planned::Point(p)) => Some(RerunRecorder::new(s, &sc.spec.name, &sc.plant, p)?),
         (Some(s), Planned::Body(p)) => Some(RerunRecorder::new_body(s, &sc.spec.name, &sc.plant, p)?),
-        // refused above, before any output was staged
-        (Some(_), Planned::Chain(_)) => anyhow::bail!("{}: --rrd: a chain is not recorded", sc.file),
+        (Some(s), Planned::Chain(p)) => Some(RerunRecorder::new_chain(s, &sc.spec.name, &sc.plant, p)?),
         (None, _) => None,
     };
     let mut tee = Tee::default();
@@ -226,7 +217,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     })
 }
 
-/// The plan of a run: a point payload's or a rigid body's.
+/// The plan of a run: a point payload's, a rigid body's or a payload's on a passive chain.
 enum Planned {
     Point(Box<taut_planner::Plan>),
     Body(Box<taut_planner::body_plan::BodyPlan>),
@@ -259,7 +250,7 @@ impl Planned {
     }
 }
 
-/// What a run gave: a point payload's outcome or a rigid body's.
+/// What a run gave: a point payload's outcome, a rigid body's or a chain's.
 enum Ran {
     Point(Box<RunOutcome>),
     Body(Box<BodyOutcome>),

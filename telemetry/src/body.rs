@@ -32,18 +32,39 @@ pub(crate) struct BodyDrawing {
 }
 
 impl BodyDrawing {
-    /// The drawing of `robot`'s body, `None` for a point payload.
+    /// The drawing of `robot`'s body (a free body, or a body on its chain), `None` for a point
+    /// payload.
     pub(crate) fn of(robot: &Robot) -> Option<Self> {
-        let body = robot.body()?;
-        Some(BodyDrawing {
-            outline: body
+        let v = |b: &[f64; 2]| Vector2::new(b[0], b[1]);
+        let attachments: Vec<Vector2<f64>> = match robot.body() {
+            Some(body) => (0..body.cable_count()).map(|i| body.attachment(i)).collect(),
+            None => robot
                 .params
-                .outline_body_m
+                .chain
+                .as_ref()?
+                .payload
+                .body()?
+                .attachments_m
                 .iter()
-                .map(|v| Vector2::new(v[0], v[1]))
+                .map(v)
                 .collect(),
-            attachments: (0..body.cable_count()).map(|i| body.attachment(i)).collect(),
-            axis_m: 0.6 * robot.params.payload.disk_radius_m,
+        };
+        // a chain's body assembled without a `[payload]` outline: the polygon of its attachments
+        let outline: Vec<Vector2<f64>> = match &robot.params.payload.body {
+            Some(b) if !b.outline_body_m.is_empty() => b.outline_body_m.iter().map(v).collect(),
+            _ => attachments.clone(),
+        };
+        let radius = outline.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let disk = robot.params.payload.disk_radius_m;
+        Some(BodyDrawing {
+            outline,
+            attachments,
+            axis_m: 0.6
+                * if disk.is_finite() && disk > 0.0 {
+                    disk
+                } else {
+                    radius
+                },
         })
     }
 
@@ -144,7 +165,14 @@ pub(crate) fn statics(rec: &RecordingStream, robot: &Robot, plan: &BodyPlan) -> 
         .collect();
     let ends = (points[0], points[PATH_SAMPLES]);
     crate::statics::path_line(rec, &points, ends)?;
-    let m = robot.cable_count();
+    styles(rec, robot.cable_count())?;
+    // the body origin as a small dot, the planned one magenta
+    crate::statics::payload_styles(rec, 0.006)
+}
+
+/// The styles of the body's scene entities: outline, axis, planned outline and the attachments
+/// of its `m` cables.
+pub(crate) fn styles(rec: &RecordingStream, m: usize) -> Result<(), TelemetryError> {
     put(
         rec,
         BODY_OUTLINE,
@@ -176,9 +204,7 @@ pub(crate) fn statics(rec: &RecordingStream, robot: &Robot, plan: &BodyPlan) -> 
             .with_colors((0..m).map(series_color))
             .with_radii([0.008f32])
             .with_draw_order(4.5),
-    )?;
-    // the body origin as a small dot, the planned one magenta
-    crate::statics::payload_styles(rec, 0.006)
+    )
 }
 
 /// The styles of the orientation series, added to `names`.

@@ -43,14 +43,23 @@ pub(crate) struct TickColumns {
     body: bool,
     orientation: Vec<f64>,
     orientation_error: Vec<f64>,
+    /// A passive chain's run: its `joints` coordinates, per tick planned and actual of each
+    /// (rad), and the errors (mrad).
+    joints: usize,
+    joint: Vec<f64>,
+    joint_error: Vec<f64>,
 }
 
 impl TickColumns {
-    /// Empty buffers for `m` cables (and a rigid body's orientation if `body`).
-    pub(crate) fn new(m: usize, body: bool) -> Self {
+    /// Empty buffers for `m` cables (and a rigid body's orientation if `body`, a passive
+    /// chain's `joints` coordinates).
+    pub(crate) fn new(m: usize, body: bool, joints: usize) -> Self {
         TickColumns {
             m,
             body,
+            joints,
+            joint: Vec::new(),
+            joint_error: Vec::new(),
             orientation: Vec::new(),
             orientation_error: Vec::new(),
             time: Vec::new(),
@@ -99,6 +108,12 @@ impl TickColumns {
             self.orientation.extend([p, a]);
             self.orientation_error.push(1e3 * (p - a));
         }
+        for k in 0..self.joints {
+            let at = |v: &[f64]| v.get(k).copied().unwrap_or(f64::NAN);
+            let (p, a) = (at(&s.planned_joint_rad), at(&s.joint_rad));
+            self.joint.extend([p, a]);
+            self.joint_error.push(1e3 * at(&s.joint_error_rad));
+        }
     }
 
     /// The last row of every series entity: `(entity, its values)`.
@@ -122,6 +137,10 @@ impl TickColumns {
         if self.body {
             out.push((ORIENTATION, tail(&self.orientation, 2)));
             out.push((ORIENTATION_ERROR, tail(&self.orientation_error, 1)));
+        }
+        if self.joints > 0 {
+            out.push((JOINTS, tail(&self.joint, 2 * self.joints)));
+            out.push((JOINT_ERROR, tail(&self.joint_error, self.joints)));
         }
         out
     }
@@ -148,6 +167,15 @@ impl TickColumns {
                 } else {
                     Ok(())
                 }
+            })
+            .and_then(|_| {
+                let f = self.joints;
+                if f > 0 {
+                    send_scalars(rec, JOINTS, TIME, t, &self.joint, 2 * f)
+                        .and_then(|_| send_scalars(rec, JOINT_ERROR, TIME, t, &self.joint_error, f))
+                } else {
+                    Ok(())
+                }
             });
         for v in [
             &mut self.time,
@@ -163,6 +191,8 @@ impl TickColumns {
             &mut self.plant_wrap,
             &mut self.orientation,
             &mut self.orientation_error,
+            &mut self.joint,
+            &mut self.joint_error,
         ] {
             v.clear();
         }
@@ -261,6 +291,8 @@ pub(crate) struct SceneColumns {
     trace: Vec<TracePiece>,
     /// A rigid body's outline, axis, attachments and planned outline.
     pub(crate) body: crate::body::BodyColumns,
+    /// A passive chain's links and joints.
+    pub(crate) chain: crate::chain::ChainColumns,
 }
 
 impl SceneColumns {
@@ -309,6 +341,7 @@ impl SceneColumns {
             c.send(rec, &cable(i), time())?;
         }
         self.body.send(rec, time)?;
+        self.chain.send(rec, time)?;
         send(
             PAYLOAD,
             time(),

@@ -36,6 +36,12 @@ pub const BODY_AXIS: &str = "/world/body/axis";
 pub const BODY_ATTACHMENTS: &str = "/world/body/attachments";
 /// The planned pose's outline (faint).
 pub const BODY_PLANNED: &str = "/world/body/planned";
+/// A passive chain's base joint O (static).
+pub const CHAIN_BASE: &str = "/world/chain/base";
+/// A passive chain's links, one strip through its joints from the base joint to the chain's end.
+pub const CHAIN_LINKS: &str = "/world/chain/links";
+/// A passive chain's joints: the base joint, every joint between links and the chain's end.
+pub const CHAIN_JOINTS: &str = "/world/chain/joints";
 /// Prefix of the TCP trace pieces `/world/trace/0000`, `/world/trace/0001`, ...
 pub const TRACE: &str = "/world/trace";
 
@@ -62,6 +68,11 @@ pub const PLANT_WRAP: &str = "/plots/plant/wrap";
 pub const ORIENTATION: &str = "/plots/orientation/body";
 /// A rigid body's orientation error, planned - actual, mrad.
 pub const ORIENTATION_ERROR: &str = "/plots/orientation/error";
+/// A passive chain's coordinates (every joint angle, a pivoted body's orientation), planned and
+/// actual, rad.
+pub const JOINTS: &str = "/plots/joints/angles";
+/// A passive chain's coordinate errors, planned - actual, mrad.
+pub const JOINT_ERROR: &str = "/plots/joints/error";
 /// The tension colour scale of the scene: the ramp of the cables' colours with its ends labelled.
 pub const TENSION_SCALE: &str = "/world/tension_scale";
 

@@ -3,7 +3,7 @@
 //! The Rerun recording of taut runs, behind one small boundary: the physics and the controller
 //! never call Rerun, they hand [`taut_sim::TickSample`]s and [`taut_sim::SimEvent`]s to a
 //! [`taut_sim::Recorder`], and [`RerunRecorder`] is one, for every robot (`m` cables, with or
-//! without the arm), streaming: it sends the run in batches as it goes, in constant memory.
+//! without the arm, a point, a rigid body or a payload on a passive chain), streaming: it sends the run in batches as it goes, in constant memory.
 //!
 //! ```no_run
 //! use taut_telemetry::prelude::*;
@@ -40,11 +40,14 @@
 //! | `/world/arm_base` | the arm's base joint O (only a robot with an arm) | 1 static |
 //! | `/world/path`, `/world/path_ends` | the planned path and its ends (one "start = end" on a closed path) | 1 static each |
 //! | `/world/arm` | links O-E-P (`LineStrips2D`; only a robot with an arm) | scene rows + 1 style |
+//! | `/world/chain/base` | a passive chain's base joint O (only a chain) | 1 static |
+//! | `/world/chain/links` | its links, one strip through its joints from O to the chain's end at the true coordinates (forward kinematics of the tick's `joint_rad`; only a chain) | scene rows + 1 style |
+//! | `/world/chain/joints` | its joints marked: O, every joint between links, the chain's end (`Points2D`; only a chain) | scene rows + 1 style |
 //! | `/world/cable1` .. `/world/cableM` | A_i-P coloured by tension (cyan `tension_min` ... red `tension_max`), 12 grey dashes when slack | scene rows + 1 style |
 //! | `/world/tension_scale/bar`, `/world/tension_scale/labels` | the colour scale of the cables' tension colouring (`tension_min` ... `tension_max`, slack grey), right of the base | 1 static each |
 //! | `/world/payload` | payload disk at the TCP (`Points2D`, disk radius) | scene rows + 1 style |
 //! | `/world/planned_tcp` | planned TCP (magenta dot) | scene rows + 1 style |
-//! | `/world/body/outline` | a rigid body's outline at its true pose, `x + R(phi) v_k` for the robot file's `outline_body_m` (closed `LineStrips2D`; only a body) | scene rows + 1 style |
+//! | `/world/body/outline` | a rigid body's (a free body's or a chain's) outline at its true pose, `x + R(phi) v_k` for the robot file's `outline_body_m` (closed `LineStrips2D`; only a body) | scene rows + 1 style |
 //! | `/world/body/axis` | its orientation: a line from the body origin along its x axis (0.6 of its outline's radius) | scene rows + 1 style |
 //! | `/world/body/attachments` | its cable attachments `x + R(phi) b_i` (`Points2D`, in the cables' colours); each cable is drawn from its exit to its attachment | scene rows + 1 style |
 //! | `/world/body/planned` | the planned pose's outline (faint magenta) | scene rows + 1 style |
@@ -59,6 +62,8 @@
 //! | `/plots/tension/limits` | the slack line (0 N), and tension_min (if above 0), tension_max `[N]` only when near the planned tensions (else named in the panel's title, "off scale"), at t = 0, tf and the run's end | 3 + 1 |
 //! | `/plots/orientation/body` | a rigid body's orientation planned / actual `[rad]` (only a body) | ticks + 1 |
 //! | `/plots/orientation/error` | its orientation error planned - actual `[mrad]` (only a body) | ticks + 1 |
+//! | `/plots/joints/angles` | a passive chain's coordinates planned / actual, per coordinate (`q1` .. `qn` the links' absolute angles, then a pivoted body's orientation) `[rad]` (only a chain) | ticks + 1 |
+//! | `/plots/joints/error` | their errors planned - actual `[mrad]` (only a chain) | ticks + 1 |
 //! | `/plots/torque/motors` | applied motor torques 1..m `[N m]` | ticks + 1 |
 //! | `/plots/torque/limits` | +- motor torque limit `[N m]` (one pair per cable if they differ), same times | 3 + 1 |
 //! | `/plots/plant/torque` | drive torque 1..m, friction torque 1..m `[N m]` | ticks + 1 |
@@ -75,7 +80,9 @@
 //! [`layout::planned_rgb`]).
 //!
 //! A rigid body's recording ([`RerunRecorder::new_body`]) has no `/world/sew` and no
-//! `/envelope/...` entities (nor the "vs l" tab), and its payload dot marks the body origin.
+//! `/envelope/...` entities (nor the "vs l" tab), and its payload dot marks the body origin. A
+//! chain's recording ([`RerunRecorder::new_chain`]) has none of them either; its payload dot marks
+//! the chain's end (a body's origin), and a body on it is drawn as a free body is.
 //!
 //! "ticks" = calls of `Recorder::tick` = `RunResult::control_ticks + 1`; "scene rows" = every
 //! `d = round(control rate / scene rate)`-th tick starting with the first, plus the last tick.
@@ -87,6 +94,7 @@
 
 mod blueprint;
 mod body;
+mod chain;
 mod columns;
 mod envelopes;
 mod error;

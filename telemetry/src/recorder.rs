@@ -10,6 +10,7 @@ use crate::{blueprint, body, logs, statics, views, TelemetryError};
 use re_sdk::RecordingStream;
 use re_sdk_types::components::TextLogLevel;
 use taut_planner::body_plan::BodyPlan;
+use taut_planner::chain_plan::ChainPlan;
 use taut_planner::path::Path as _;
 use taut_planner::Plan;
 use taut_robot::Robot;
@@ -82,7 +83,12 @@ impl RerunRecorder {
         let planned = planned_range(&v.tension_min_n, &v.tension_max_n, plan.request.bounds);
         let unit = plan.request.path.unit().to_string();
         let (tf, bounds) = (plan.tf_s, plan.request.bounds);
-        let mut this = Self::open(sink, scenario_name, robot, (tf, bounds, planned), unit, false)?;
+        let kind = Payload {
+            body: false,
+            envelopes: true,
+            joints: 0,
+        };
+        let mut this = Self::open(sink, scenario_name, robot, (tf, bounds, planned), unit, kind)?;
         if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
             statics::log_all(rec, robot, plan, &this.tension_lines, &mut this.plots)?;
         }
@@ -105,13 +111,22 @@ impl RerunRecorder {
             return Err(TelemetryError::Option {
                 key: "robot",
                 value: robot.params.name.clone(),
-                reason: "carries a point payload, not a rigid body: record it with RerunRecorder::new",
+                reason: if robot.params.chain.is_some() {
+                    "carries its payload on a passive [chain]: record it with RerunRecorder::new_chain"
+                } else {
+                    "carries a point payload, not a rigid body: record it with RerunRecorder::new"
+                },
             });
         }
         let v = &plan.verification;
         let planned = planned_range(&v.tension_min_n, &v.tension_max_n, robot.params.limits);
         let timing = (plan.duration_s, robot.params.limits, planned);
-        let mut this = Self::open(sink, scenario_name, robot, timing, "m".into(), true)?;
+        let kind = Payload {
+            body: true,
+            envelopes: false,
+            joints: 0,
+        };
+        let mut this = Self::open(sink, scenario_name, robot, timing, "m".into(), kind)?;
         if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
             body::statics(rec, robot, plan)?;
             this.plots.names = crate::styles::series_styles(rec, robot, &this.tension_lines)?;
@@ -144,6 +159,90 @@ impl RerunRecorder {
         Ok(this)
     }
 
+    /// [`RerunRecorder::new`] for a payload on a passive chain (any number of links, a point or a
+    /// body, pivoted or welded): the links drawn joint to joint with the joints marked, the
+    /// payload as a point or as a body (outline, orientation axis, attachments), the cables from
+    /// their exits to their attachments; the chain's coordinates planned and actual and their
+    /// errors plotted, and a body's orientation and its error; no workspace map or path
+    /// envelopes (a point payload's).
+    pub fn new_chain(
+        sink: Sink,
+        scenario_name: &str,
+        robot: &Robot,
+        plan: &ChainPlan,
+    ) -> Result<Self, TelemetryError> {
+        let chain = match robot.chain() {
+            Some(Ok(c)) => c,
+            Some(Err(e)) => {
+                return Err(TelemetryError::Option {
+                    key: "robot",
+                    value: format!("{}: {e}", robot.params.name),
+                    reason: "its [chain] cannot be built",
+                })
+            }
+            None => {
+                return Err(TelemetryError::Option {
+                    key: "robot",
+                    value: robot.params.name.clone(),
+                    reason: "has no passive [chain]: record it with RerunRecorder::new (a point) or \
+                             RerunRecorder::new_body (a rigid body)",
+                })
+            }
+        };
+        let v = &plan.verification;
+        let bounds = TensionBounds::new(v.bound_min_n, v.bound_max_n).unwrap_or(robot.params.limits);
+        let planned = planned_range(&v.tension_min_n, &v.tension_max_n, bounds);
+        let timing = (plan.duration_s, bounds, planned);
+        let body = chain.params.payload.body().is_some();
+        let kind = Payload {
+            body,
+            envelopes: false,
+            joints: chain.freedom(),
+        };
+        let mut this = Self::open(sink, scenario_name, robot, timing, "m".into(), kind)?;
+        if let Some(rec) = this.opened.as_ref().map(Opened::stream) {
+            crate::chain::statics(rec, robot, &chain, plan)?;
+            this.plots.names = crate::styles::series_styles(rec, robot, &this.tension_lines)?;
+            if body {
+                body::series_styles(rec, &mut this.plots.names)?;
+            }
+            crate::chain::series_styles(rec, &chain, &mut this.plots.names)?;
+            statics::limits(
+                rec,
+                &this.tension_lines,
+                &this.torque_limits,
+                &[0.0, plan.duration_s.max(0.0)],
+            )?;
+        }
+        this.send_blueprint(0)?;
+        let payload = if body {
+            "the body's outline (grey) with its orientation axis (orange) and attachments, the planned \
+             pose's outline faint magenta"
+        } else {
+            "the payload point (grey disk)"
+        };
+        this.run_log.push(
+            0.0,
+            TextLogLevel::INFO,
+            format!(
+                "{scenario_name}: payload on a passive chain of {} links ({} coordinates), {:?} plan \
+                 tf = {:.4} s (time scale {:.4}), path {:.4} m. Scene: the links (light grey) joint to \
+                 joint from the base joint O, the joints grey dots; {payload}; cables cyan at {:.0} N \
+                 to red at {:.0} N, grey dashed when slack; magenta dot = planned payload point; \
+                 yellow = its trace.",
+                chain.link_count(),
+                chain.freedom(),
+                plan.timing,
+                plan.duration_s,
+                plan.time_scale,
+                plan.path.length(),
+                bounds.min_n(),
+                bounds.max_n()
+            ),
+        );
+        Ok(this)
+    }
+
     /// The recorder without its static content: the stream opened, the buffers empty; `plan` is
     /// the plan's duration, its tension bounds and the range of its planned tensions.
     fn open(
@@ -152,7 +251,7 @@ impl RerunRecorder {
         robot: &Robot,
         (plan_tf_s, b, planned): (f64, TensionBounds, (f64, f64)),
         unit: String,
-        body: bool,
+        kind: Payload,
     ) -> Result<Self, TelemetryError> {
         let (tension_lines, note) = tension_lines((b.min_n(), b.max_n()), planned);
         let torque_limits = crate::layout::torque_limit_values(&robot.params.cables);
@@ -168,7 +267,9 @@ impl RerunRecorder {
             tension_note: note,
             torque_limits: torque_limits.clone(),
             torque_expected: (r_max * planned.0, r_max * planned.1),
-            body,
+            body: kind.body,
+            envelopes: kind.envelopes,
+            joints: kind.joints,
         };
         let opened = sink::open(&sink, scenario_name)?;
         opened.stream().set_log_time_enabled(false);
@@ -192,7 +293,7 @@ impl RerunRecorder {
             first_time_s: None,
             decimation: None,
             last: None,
-            cols: TickColumns::new(robot.cable_count(), body),
+            cols: TickColumns::new(robot.cable_count(), kind.body, kind.joints),
             scene: Scene::new(robot, (b.min_n(), b.max_n())),
             slack_log: LogColumns::default(),
             run_log: LogColumns::default(),
@@ -289,7 +390,7 @@ impl RerunRecorder {
     fn flush(&mut self) -> Result<(), TelemetryError> {
         let scene = self.scene.take();
         let Some(rec) = self.opened.as_ref().map(Opened::stream) else {
-            self.cols = TickColumns::new(self.robot.cable_count(), self.notes.body);
+            self.cols = TickColumns::new(self.robot.cable_count(), self.notes.body, self.notes.joints);
             self.slack_log = LogColumns::default();
             self.run_log = LogColumns::default();
             return Ok(());
@@ -309,6 +410,15 @@ impl RerunRecorder {
             }
         }
     }
+}
+
+/// What a recording draws of its payload: a body's orientation, a point plan's envelopes, a
+/// chain's coordinates.
+#[derive(Debug, Clone, Copy)]
+struct Payload {
+    body: bool,
+    envelopes: bool,
+    joints: usize,
 }
 
 /// The range of the planned tensions (the verification's extremes), or `bounds` if unknown.
@@ -344,6 +454,27 @@ impl Recorder for RerunRecorder {
                         self.ticks,
                         s.time_s,
                         s.tension_n.len()
+                    ),
+                )
+            });
+            return;
+        }
+        let f = self.notes.joints;
+        if [
+            s.joint_rad.len(),
+            s.planned_joint_rad.len(),
+            s.joint_error_rad.len(),
+        ] != [f; 3]
+        {
+            // a run of another robot (or not of this chain): the coordinate series would not match
+            self.error.get_or_insert_with(|| {
+                TelemetryError::log(
+                    JOINTS,
+                    format!(
+                        "tick {} at {} s carries {} chain coordinates for the robot's {f}",
+                        self.ticks,
+                        s.time_s,
+                        s.joint_rad.len()
                     ),
                 )
             });

@@ -1,4 +1,5 @@
-//! The 2-D scene of a run at the scene rate: the arm (where the robot has one), every cable from
+//! The 2-D scene of a run at the scene rate: the arm or the passive chain (where the robot has
+//! one, [`crate::chain`]), every cable from
 //! its exit to the payload (a rigid body's attachment) coloured by its tension (dashed when
 //! slack), the payload (a body's outline, axis and attachments, [`crate::body`]), the planned
 //! TCP and the TCP trace, buffered in [`SceneColumns`] until the recorder sends a batch.
@@ -9,6 +10,7 @@ use crate::layout::tension_color;
 use crate::send::p2;
 use crate::TRACE_PIECE_ROWS;
 use nalgebra::Vector2;
+use taut_robot::chain::Chain;
 use taut_robot::Robot;
 use taut_sim::{ArmState, TickSample};
 
@@ -27,6 +29,8 @@ pub(crate) struct SceneTick {
     /// A rigid body's true and planned orientation, rad.
     phi_rad: Option<f64>,
     planned_phi_rad: Option<f64>,
+    /// A passive chain's true coordinates, rad (empty without a chain).
+    joint_rad: Vec<f64>,
 }
 
 impl SceneTick {
@@ -41,6 +45,7 @@ impl SceneTick {
         self.slack.clone_from(&s.slack);
         self.phi_rad = s.orientation_rad;
         self.planned_phi_rad = s.planned_orientation_rad;
+        self.joint_rad.clone_from(&s.joint_rad);
     }
 }
 
@@ -52,6 +57,8 @@ pub(crate) struct Scene {
     tension_range: (f64, f64),
     /// A rigid body's geometry, if the payload is one.
     body: Option<BodyDrawing>,
+    /// The passive chain carrying the payload, if the robot has one.
+    chain: Option<Chain>,
     /// Buffered rows, sent and replaced by [`Scene::take`].
     columns: SceneColumns,
     /// The current piece of the trace.
@@ -69,6 +76,7 @@ impl Scene {
             exits: (0..m).map(|i| robot.exit_point(i)).collect(),
             tension_range,
             body: BodyDrawing::of(robot),
+            chain: robot.chain().and_then(Result::ok),
             columns: SceneColumns::new(m),
             trace_points: Vec::new(),
             rows: 0,
@@ -91,6 +99,11 @@ impl Scene {
             let q = Vector2::new(a.phi1_rad, a.phi1_rad + a.phi2r_rad);
             let (o, e) = (arm.base_joint(), arm.elbow(q));
             sc.arm.push(vec![p2(o.x, o.y), p2(e.x, e.y), pp]);
+        }
+        if let Some(chain) = &self.chain {
+            if s.joint_rad.len() == chain.freedom() {
+                sc.chain.push(chain, &s.joint_rad);
+            }
         }
         let (lo, hi) = self.tension_range;
         // a body's pose: without an orientation in the tick (not a body run) it is drawn at 0

@@ -46,7 +46,7 @@ fn scene(rec: &RecordingStream, robot: &Robot, plan: &Plan) -> Result<(), Teleme
     payload_styles(rec, robot.params.payload.disk_radius_m)
 }
 
-/// The machine: the Y flip, base, frame, the workspace map (a point payload's), the tension
+/// The machine: the Y flip, base, frame, the workspace map (a free point payload's), the tension
 /// colour scale from `tension_range.0` to `.1` N, the exits, the arm's base joint, and the
 /// styles of the arm and the cables.
 pub(crate) fn machine(
@@ -82,7 +82,8 @@ pub(crate) fn machine(
             .with_colors([Color::TRANSPARENT])
             .with_radii([0.0005f32]),
     )?;
-    if robot.body().is_none() {
+    // the workspace map is a free point payload's
+    if robot.body().is_none() && robot.params.chain.is_none() {
         sew_image(rec, robot)?;
     }
     crate::scene::tension_scale(rec, ex + margin, ey, tension_range)?;

@@ -35,8 +35,12 @@ pub(crate) struct Notes {
     pub(crate) torque_limits: Vec<f64>,
     /// The torques expected before the run (static: `r T` over the planned tensions), N m.
     pub(crate) torque_expected: (f64, f64),
-    /// A rigid body's run: the orientation plots instead of the path envelopes.
+    /// A rigid body's run (a free body, or a body on a chain): the orientation plots.
     pub(crate) body: bool,
+    /// A point payload's plan: the path envelopes and tension rows against `l` (tab "vs l").
+    pub(crate) envelopes: bool,
+    /// A passive chain's coordinates: the joint angle plots (0 without a chain).
+    pub(crate) joints: usize,
 }
 
 /// One plot: title, entities shown, constant lines drawn across it, nominal size.
@@ -73,7 +77,7 @@ impl Plot {
         let per_cable = !self
             .entities
             .iter()
-            .any(|e| [ORIENTATION, ORIENTATION_ERROR].contains(e));
+            .any(|e| [ORIENTATION, ORIENTATION_ERROR, JOINTS, JOINT_ERROR].contains(e));
         let name = if f.legend_visible || entries.is_empty() || !per_cable {
             self.name
         } else if self.entities.contains(&TENSION_ESTIMATED) {
@@ -191,6 +195,18 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
             GRID_PLOT_PX,
         ));
     }
+    if notes.joints > 0 {
+        plots_vs_time.push(Plot::new(
+            "chain coordinates [rad]".into(),
+            &[JOINTS],
+            GRID_PLOT_PX,
+        ));
+        plots_vs_time.push(Plot::new(
+            "chain coordinate error [mrad]".into(),
+            &[JOINT_ERROR],
+            GRID_PLOT_PX,
+        ));
+    }
     let vs_time = Node::Container {
         kind: ContainerKind::Grid,
         name: Some("vs time".into()),
@@ -248,11 +264,11 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
         .collect(),
         Vec::new(),
     );
-    // a body's plan has no path envelopes
-    let tabs = if notes.body {
-        vec![vs_time, plant]
-    } else {
+    // a body's and a chain's plans have no path envelopes
+    let tabs = if notes.envelopes {
         vec![vs_time, vs_l, plant]
+    } else {
+        vec![vs_time, plant]
     };
     let right = container(ContainerKind::Tabs, None, tabs, Vec::new());
     container(ContainerKind::Horizontal, None, vec![left, right], vec![2.0, 3.0])

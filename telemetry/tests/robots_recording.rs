@@ -1,6 +1,7 @@
 //! The one recorder on every robot file of `assets/robots/`: the paper's machine (two cables and
 //! the arm), the point masses on two, three and four cables (gravity in the plane or not), and the
-//! rigid bodies (`robots_recording/body.rs`).
+//! rigid bodies (`robots_recording/body.rs`) and the payloads on a passive chain
+//! (`robots_recording/chain.rs`).
 //!
 //! Independent routes: the recording is decoded with the Rerun SDK's own decoder; the ticks, the
 //! tensions, the motor torques, the payload and the slack flags are those the same run handed to
@@ -9,6 +10,8 @@
 
 #[path = "robots_recording/body.rs"]
 mod body;
+#[path = "robots_recording/chain.rs"]
+mod chain;
 mod common;
 
 use common::*;
@@ -39,13 +42,17 @@ impl Recorder for Both<'_> {
 
 /// Rows of line strips: (time ns, the strips of the row).
 type StripRows = Vec<(i64, Vec<Vec<[f32; 2]>>)>;
+/// Rows of points: (time ns, the points of the row).
+type PointRows = Vec<(i64, Vec<[f32; 2]>)>;
 
 /// What the test reads back: per entity, the rows of scalars and of strips with their time (ns on
-/// the timeline `time`, or `l`; static rows have none), and the static points of the exits.
+/// the timeline `time`, or `l`; static rows have none), the rows of points, and the static points
+/// of the exits.
 #[derive(Default)]
 struct Decoded {
     scalars: BTreeMap<String, Vec<(i64, Vec<f64>)>>,
     strips: BTreeMap<String, StripRows>,
+    points: BTreeMap<String, PointRows>,
     exits: Vec<[f32; 2]>,
 }
 
@@ -87,6 +94,11 @@ fn decode(rrd: &Path) -> Decoded {
                 for row in chunk.iter_slices::<[f32; 2]>(c) {
                     out.exits.extend_from_slice(row);
                 }
+            } else if name.ends_with(":positions") && !times.is_empty() {
+                let rows = out.points.entry(entity.clone()).or_default();
+                for (k, row) in chunk.iter_slices::<[f32; 2]>(c).enumerate() {
+                    rows.push((times[k], row.to_vec()));
+                }
             }
         }
     }
@@ -94,6 +106,9 @@ fn decode(rrd: &Path) -> Decoded {
         rows.sort_by_key(|r| r.0);
     }
     for rows in out.strips.values_mut() {
+        rows.sort_by_key(|r| r.0);
+    }
+    for rows in out.points.values_mut() {
         rows.sort_by_key(|r| r.0);
     }
     out
@@ -291,29 +306,38 @@ fn every_robot_file_s_recording_holds_its_ticks_and_cables() {
         .collect();
     names.sort();
     // one thread per file (the runs are independent)
-    let bodies = std::thread::scope(|scope| {
+    let kinds: Vec<Payload> = std::thread::scope(|scope| {
         let runs: Vec<_> = names
             .iter()
             .map(|name| scope.spawn(move || record(name)))
             .collect();
-        runs.into_iter()
-            .map(|r| usize::from(r.join().unwrap()))
-            .sum::<usize>()
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
     });
-    assert!(names.len() >= 11 && bodies >= 3, "{names:?}");
+    let of = |k: Payload| kinds.iter().filter(|p| **p == k).count();
+    assert!(
+        names.len() >= 12 && of(Payload::Body) >= 3 && of(Payload::Chain) >= 1,
+        "{names:?}"
+    );
 }
 
-/// Record and check a run of the robot file `name`; whether it carries a rigid body.
-fn record(name: &str) -> bool {
+/// What a robot file carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Payload {
+    Point,
+    Body,
+    Chain,
+}
+
+/// Record and check a run of the robot file `name`; what it carries.
+fn record(name: &str) -> Payload {
     let robot = Robot::load(&robot_file(name)).unwrap();
-    // a payload on a passive chain has no Rerun recording yet (the CLI refuses `--rrd` for it
-    // with the reason, tests/every_robot_chain.rs)
     if robot.params.chain.is_some() {
-        return false;
+        chain::check_chain(name, &robot_file(name));
+        return Payload::Chain;
     }
     if robot.body().is_some() {
         body::check_body(name, &robot_file(name));
-        return true;
+        return Payload::Body;
     }
     let plan = if robot.arm().is_some() {
         t1_plan(&robot, 1.0)
@@ -325,7 +349,7 @@ fn record(name: &str) -> bool {
     };
     // a quintic plan within the bounds: no cable goes slack, none is drawn dashed
     assert_eq!(check(name, name, &plan), 0, "{name}");
-    false
+    Payload::Point
 }
 
 #[test]

@@ -13,11 +13,22 @@ pub fn check_for_robot(cfg: &RunConfig, robot: &Robot) -> Result<(), SimError> {
     if robot.arm().is_some() {
         return Ok(());
     }
+    let chain = robot.params.chain.is_some();
     let why = |what: &str| {
+        let located = if chain {
+            "the chain is located from its joint encoders where every coordinate has one, else from \
+             the motor encoders, without fusing the two"
+        } else {
+            "the payload is located from the motor encoders alone"
+        };
         format!(
-            "robot {:?} has no [arm]: {what}; remove the key (the payload is located from the motor \
-             encoders alone)",
-            robot.params.name
+            "robot {:?} has no [arm]{}: {what}; remove the key ({located})",
+            robot.params.name,
+            if chain {
+                " (its payload is on a passive [chain])"
+            } else {
+                ""
+            }
         )
     };
     let (c, s) = (cfg.controller(), cfg.sensors());
@@ -25,14 +36,23 @@ pub fn check_for_robot(cfg: &RunConfig, robot: &Robot) -> Result<(), SimError> {
         return Err(SimError::config(
             "sim.payload_joint",
             "\"folded\"",
-            why("there is no link 2 to fold the payload into"),
+            why(if chain {
+                "there is no link 2 of the arm to fold the payload into (the [chain] table's \
+                 payload_joint says how the payload sits)"
+            } else {
+                "there is no link 2 to fold the payload into"
+            }),
         ));
     }
     if !c.motor_encoder_fusion {
         return Err(SimError::config(
             "controller.motor_encoder_fusion",
             false,
-            why("there are no link encoders to use instead of the motor encoders"),
+            why(if chain {
+                "the chain's controller does not fuse the motor encoders with the link encoders"
+            } else {
+                "there are no link encoders to use instead of the motor encoders"
+            }),
         ));
     }
     let default_tau = ControllerConfig::default().fusion_time_constant_s;
@@ -40,7 +60,11 @@ pub fn check_for_robot(cfg: &RunConfig, robot: &Robot) -> Result<(), SimError> {
         return Err(SimError::config(
             "controller.fusion_time_constant_s",
             c.fusion_time_constant_s,
-            why("there are no link encoders to fuse the motor encoders with"),
+            why(if chain {
+                "the chain's controller does not fuse the motor encoders with the link encoders"
+            } else {
+                "there are no link encoders to fuse the motor encoders with"
+            }),
         ));
     }
     let joint_encoders = robot
