@@ -84,6 +84,21 @@ fn plan_reports_a_chain_in_text_json_csv_and_figures() {
     for f in ["tensions.svg", "profile.svg", "scene.svg"] {
         assert!(figs.iter().any(|x| x == f), "{figs:?}");
     }
+    // the scene on equal scales: metres per pixel the same along x and y (the panel's data range
+    // over its size in the SVG, sizes written to 0.1 px)
+    let scene = std::fs::read_to_string(d.join("figs/scene.svg")).unwrap();
+    let g = &scene[scene.find("<g class=\"panel\"").expect("a panel")..];
+    let g = &g[..g.find('>').unwrap()];
+    let attr = |name: &str| -> f64 {
+        let at = g.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        g[at..].split('"').next().unwrap().parse().unwrap()
+    };
+    let mx = (attr("data-x1") - attr("data-x0")) / attr("data-width");
+    let my = (attr("data-y1") - attr("data-y0")) / attr("data-height");
+    assert!(
+        (mx / my - 1.0).abs() < 1e-3,
+        "scene scales: {mx} m/px in x, {my} m/px in y"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -89,8 +89,8 @@ pub fn chain_plan_figures(
     ]
 }
 
-/// The scene in the plane (x right, y up, m): the end's path, the links at nine times, the
-/// platform's outline there (a body), the cables at the start, the exits.
+/// The scene in the plane (x right, y up, m, on equal scales): the end's path, the links at nine
+/// times, the platform's outline there (a body), the cables at the start, the exits.
 fn scene(name: &str, robot: &Robot, samples: &[ChainSample]) -> String {
     let m = robot.cable_count();
     let mut series = vec![Series::solid(
@@ -158,6 +158,7 @@ fn scene(name: &str, robot: &Robot, samples: &[ChainSample]) -> String {
             series,
             dots,
             pad_x: true,
+            equal_scale: true,
             ..Panel::default()
         }],
     }

@@ -107,7 +107,14 @@ pub struct Panel {
     /// Widen the shared x axis by 4 % each side, so markers at its ends are drawn whole (discrete
     /// points, such as the runs of a sweep; a time series ends at the axis).
     pub pad_x: bool,
+    /// Draw x and y on one scale (a scene in the plane, m on both axes): the panel's height
+    /// follows its width and the two ranges, the y range widened (about its middle) where the
+    /// panel would be lower than [`MIN_EQUAL_PANEL_H`] px. A figure of one panel.
+    pub equal_scale: bool,
 }
+
+/// The lowest panel drawn on equal scales, px.
+pub const MIN_EQUAL_PANEL_H: f64 = 150.0;
 
 /// A figure: panels sharing the x axis.
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 //! and label under the last panel, the small print at the bottom right.
 
 use super::axes::{label, marks_shown, nice_step, ticks, x_range, y_range};
-use super::model::{Band, Dots, Figure, Limit, Panel, Stroke};
+use super::model::{Band, Dots, Figure, Limit, Panel, Stroke, MIN_EQUAL_PANEL_H};
 use super::svg::{
     esc, header, points_attr, r1, simplify, small_print, small_print_svg, text_w, title_svg, units_of, Rgb,
     AXIS, GRID, TITLE_H,
@@ -190,7 +190,20 @@ impl Figure {
     ) -> String {
         let mut s = String::new();
         // y range: the data, the always-shown limits, and the limits near the data
-        let (y0, y1, shown) = y_range(p);
+        let (mut y0, mut y1, shown) = y_range(p);
+        // equal scales: the height that gives a metre of y the width of a metre of x
+        let ph = if p.equal_scale {
+            let h = pw * (y1 - y0) / (x1 - x0);
+            if h < MIN_EQUAL_PANEL_H {
+                let (mid, half) = (0.5 * (y0 + y1), 0.5 * MIN_EQUAL_PANEL_H / pw * (x1 - x0));
+                (y0, y1) = (mid - half, mid + half);
+                MIN_EQUAL_PANEL_H
+            } else {
+                h
+            }
+        } else {
+            PANEL_H
+        };
         // legend above the plot area, outside it
         let mut items: Vec<(Swatch, String)> = Vec::new();
         for b in &p.bands {
@@ -236,7 +249,6 @@ impl Figure {
         s.push_str(&leg);
         *y += lh + 6.0;
         let top = *y;
-        let ph = PANEL_H;
         let px = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
         let py = |v: f64| top + (y1 - v) / (y1 - y0) * ph;
         let _ = writeln!(
