@@ -196,8 +196,13 @@ pub(crate) fn layout(notes: &Notes, plots: &Plots) -> Node {
         ));
     }
     if notes.joints > 0 {
+        // the legend of 2 f series rarely fits: the title names the coordinates' colours
+        let names = ["blue", "orange", "green", "purple"];
+        let key: Vec<String> = (0..notes.joints)
+            .map(|k| format!("q{} {}", k + 1, names.get(k).unwrap_or(&"")))
+            .collect();
         plots_vs_time.push(Plot::new(
-            "chain coordinates [rad]".into(),
+            format!("chain coordinates [rad] ({}; light: planned)", key.join(", ")),
             &[JOINTS],
             GRID_PLOT_PX,
         ));
