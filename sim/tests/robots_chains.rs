@@ -5,14 +5,17 @@
 //!
 //! * what does not apply is an error naming the key and why: the point controller's terms
 //!   the joint-space law lacks, and the arm's keys (folding, encoder fusion);
-//! * what applies runs: holding the home pose with the drives' plant effects (actuation delay,
-//!   current-loop lag, drive friction, quantised and noisy motor and joint encoders), every cable
-//!   taut, the chain held near its pose (the static balance `W(q) T = g(q)` of the model,
-//!   checked against the recorded tensions and joint angles).
+//! * what applies runs: holding the home pose on a plant 5 % heavier than the model with the
+//!   drives' effects (actuation delay, current-loop lag, quantised and noisy motor and joint
+//!   encoders), every cable taut, the chain held near its pose and, after the settle time, in the
+//!   static balance `W(q) T = g(q)` of the plant's chain model (the recorded tensions and joint
+//!   angles). Drive friction is not exercised: at a hold the drives stick and the chain never
+//!   moves.
 
 mod common;
 
 use nalgebra::{DVector, Vector2};
+use taut_robot::chain::ChainPayload;
 use taut_sim::prelude::*;
 use taut_sim::Hold;
 
@@ -120,10 +123,18 @@ fn the_keys_without_meaning_for_a_chain_are_refused_naming_the_key_and_why() {
 fn every_drive_effect_runs_on_every_chain_holding_it_in_static_balance() {
     for (name, r) in chain_files() {
         let hold = home(&name, &r);
+        // a plant 5 % heavier than the model: the chain must move to a new balance
         let mut plant = r.clone();
-        for c in &mut plant.params.cables {
-            c.drive_stiction_nm = 0.01;
-            c.drive_coulomb_friction_nm = 0.005;
+        plant.params.payload.mass_kg *= 1.05;
+        if let Some(ChainPayload::Welded { body, .. } | ChainPayload::PivotBody(body)) =
+            plant.params.chain.as_mut().map(|c| &mut c.payload)
+        {
+            body.mass_kg *= 1.05;
+        }
+        if let Some(ChainPayload::PivotPoint { mass_kg }) =
+            plant.params.chain.as_mut().map(|c| &mut c.payload)
+        {
+            *mass_kg *= 1.05;
         }
         let mut t = tables();
         t.sim.settle_s = 0.5;
@@ -135,9 +146,17 @@ fn every_drive_effect_runs_on_every_chain_holding_it_in_static_balance() {
         let mut rec = MemoryRecorder::new();
         let res = simulate_plant(&plant, &r, &hold, &t.validate().unwrap(), &mut rec)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        // the model's static balance at the last tick: the generalised forces of the recorded
-        // tensions against gravity's at the recorded coordinates, relative to gravity's
-        let chain = r.chain().unwrap().unwrap();
+        // the hold ran its settle time at the control rate (1 kHz)
+        assert!(rec.samples.len() > 400, "{name}: {} ticks", rec.samples.len());
+        let moved = rec
+            .samples
+            .iter()
+            .any(|s| s.joint_rad != rec.samples[0].joint_rad);
+        assert!(moved, "{name}: the chain never moved");
+        // the plant's static balance at the last tick, in the chain model of the plant's data:
+        // the generalised forces of the recorded tensions against gravity's at the recorded
+        // coordinates, relative to gravity's
+        let chain = plant.chain().unwrap().unwrap();
         let s = rec.samples.last().unwrap();
         let q = DVector::from_column_slice(&s.joint_rad);
         let w = chain.structure_matrix(&q);
@@ -153,7 +172,7 @@ fn every_drive_effect_runs_on_every_chain_holding_it_in_static_balance() {
         );
         assert!(res.slack_events.is_empty(), "{name}: {:?}", res.slack_events);
         assert!(res.joint_error_max_rad.unwrap() < 5e-3, "{name}: {res:?}");
-        assert!(residual < 0.05, "{name}: static balance off by {residual}");
+        assert!(residual < 0.01, "{name}: static balance off by {residual}");
         assert!(
             rec.samples.iter().any(|s| s.drive_torque_nm != s.motor_torque_nm),
             "{name}: the lag shows"
