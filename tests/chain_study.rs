@@ -294,7 +294,7 @@ fn a_study_of_zero_width_reproduces_the_nominal_run() {
             );
         }
     }
-    // the worst sample cannot be recorded for a chain: refused before any sample runs
+    // the worst sample of a chain is recorded (the chain's recording: telemetry/tests)
     let rrd = d.join("worst.rrd");
     let out = taut(&[
         "robust",
@@ -302,9 +302,15 @@ fn a_study_of_zero_width_reproduces_the_nominal_run() {
         "--rrd-worst",
         rrd.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("passive [chain]"));
-    assert!(!rrd.exists());
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::metadata(&rrd).is_ok_and(|m| m.len() > 0),
+        "no recording of the worst sample"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -17,12 +17,6 @@ pub enum Nominal {
     Chain(Box<ChainPlan>),
 }
 
-/// Why a study of a chain cannot record its worst sample.
-pub const CHAIN_NO_RECORDING: &str =
-    "the Rerun recorder draws a point payload or a free rigid body; the recording \
-     of a payload on a passive [chain] is not available yet: run without --rrd-worst, and replay the worst \
-     sample with `taut run --csv` (the chain's joint angles)";
-
 impl Nominal {
     /// The plan of `sc` (its payload's planner and timing).
     pub fn of(sc: &Scenario) -> Result<Nominal, ScenarioError> {
@@ -33,13 +27,12 @@ impl Nominal {
         })
     }
 
-    /// A Rerun recorder of a run of this plan on the plant of `sc` (none for a chain:
-    /// [`CHAIN_NO_RECORDING`]).
+    /// A Rerun recorder of a run of this plan on the plant of `sc`.
     pub fn recorder(&self, sink: Sink, sc: &Scenario) -> anyhow::Result<RerunRecorder> {
         let r: Result<RerunRecorder, TelemetryError> = match self {
             Nominal::Point(p) => RerunRecorder::new(sink, &sc.spec.name, &sc.plant, p),
             Nominal::Body(p) => RerunRecorder::new_body(sink, &sc.spec.name, &sc.plant, p),
-            Nominal::Chain(_) => anyhow::bail!("{}: --rrd-worst: {CHAIN_NO_RECORDING}", sc.file),
+            Nominal::Chain(p) => RerunRecorder::new_chain(sink, &sc.spec.name, &sc.plant, p),
         };
         Ok(r?)
     }
