@@ -309,7 +309,15 @@ pub fn run(
     }
     let json = crate::values::to_py(py, &outcome.json(&sc))?;
     let checks = crate::values::to_py(py, &outcome.summary.checks)?.unbind();
-    let plan = Py::new(py, crate::plan::plan_object(py, &sc, plan_for_object, rate_hz)?)?;
+    let plan = Py::new(
+        py,
+        crate::plan::plan_object(
+            py,
+            &sc,
+            taut::robust::Nominal::Point(Box::new(plan_for_object)),
+            rate_hz,
+        )?,
+    )?;
     let t = ticks;
     let m = |c: Columns| c.array(py);
     Ok(Run {

@@ -78,27 +78,47 @@ class Scenario:
         """The simulated machine."""
 
 class Plan:
-    """A planned trajectory sampled at ``rate_hz``; ``summary`` is ``taut plan --json``."""
+    """A planned trajectory sampled at ``rate_hz``; ``summary`` is ``taut plan --json``. ``kind``
+    is the payload's; an array that means nothing for the kind is None."""
 
     summary: Dict[str, Any]
+    kind: str
+    """``"point"``, ``"body"`` (a free rigid body) or ``"chain"`` (a payload on a passive chain)"""
     time_s: FloatArray
     """(N,) s"""
     l: FloatArray
-    """(N,) path coordinate s: m on a line or spline, rad on an arc"""
+    """(N,) path coordinate s: m on a line or spline, rad on a point's arc, m of the pose
+    coordinate for a body or a chain"""
     ld: FloatArray
     """(N,) s'"""
     ldd: FloatArray
     """(N,) s''"""
     position_m: FloatArray
-    """(N, 2)"""
+    """(N, 2) the payload (a body's origin, a chain's end)"""
     velocity_mps: FloatArray
     """(N, 2)"""
     acceleration_mps2: FloatArray
     """(N, 2)"""
+    pose: Optional[FloatArray]
+    """(N, 3) ``x_m, y_m, phi_rad`` of a body payload (free or on a chain); None for a point"""
+    pose_velocity: Optional[FloatArray]
+    """(N, 3) m/s, m/s, rad/s"""
+    pose_acceleration: Optional[FloatArray]
+    """(N, 3) m/s^2, m/s^2, rad/s^2"""
+    joints_rad: Optional[FloatArray]
+    """(N, freedom) a chain's coordinates: the links' absolute angles, then a pivoted body's
+    orientation; None without a chain"""
+    joint_velocity_radps: Optional[FloatArray]
+    """(N, freedom)"""
+    joint_acceleration_radps2: Optional[FloatArray]
+    """(N, freedom)"""
+    cable_length_m: FloatArray
+    """(N, cables): the model's lengths from each exit point to the payload or attachment"""
     tension_n: FloatArray
     """(N, cables): the model's tensions, NaN where it gives none"""
-    envelope: Dict[str, Any]
-    """``l`` (K,), ``ld_lim`` float, ``ldd_inf``/``ldd_sup`` (K,), ``u_n``/``s_n`` (K, rows)"""
+    envelope: Optional[Dict[str, Any]]
+    """a point's ``l`` (K,), ``ld_lim`` float, ``ldd_inf``/``ldd_sup`` (K,), ``u_n``/``s_n`` (K,
+    rows); None for a body or a chain"""
     tf_s: float
     verified: bool
 
@@ -195,7 +215,8 @@ def identify(
     inertia) and drive parameters to a rig log (``taut identify``)."""
 
 def plan(scenario: Scenario, timing: Optional[Timing] = None, rate_hz: float = 1000.0) -> Plan:
-    """Plan the scenario's path (``taut plan``); the GIL is released while planning."""
+    """Plan the scenario's path (``taut plan``) with its payload's planner (a point's, a rigid
+    body's, a chain's); the GIL is released while planning."""
 
 def run(
     scenario: Scenario,

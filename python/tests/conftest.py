@@ -82,3 +82,47 @@ def unit_vectors(exits, x):
     """Unit vectors from the payload at x (N, 2) to each exit point: shape (N, m, 2)."""
     d = exits[None, :, :] - x[:, None, :]
     return d / np.linalg.norm(d, axis=2, keepdims=True)
+
+
+def rot(phi):
+    """R(phi) for each angle: shape (N, 2, 2)."""
+    c, s = np.cos(phi), np.sin(phi)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def cross(a, b):
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def perp(v):
+    return np.stack([-v[..., 1], v[..., 0]], -1)
+
+
+def body_cables(robot):
+    """Exit points (m, 2) and body-frame attachments (m, 2) of the robot file."""
+    exits = np.array([c["exit_point_m"] for c in robot["cables"]], dtype=float)
+    attach = np.array([c["attachment_body_m"] for c in robot["cables"]], dtype=float)
+    return exits, attach
+
+
+def central(t, y):
+    """Central differences of y (N, ...) over the samples 1 .. N-2."""
+    dt = (t[2:] - t[:-2]).reshape((-1,) + (1,) * (y.ndim - 1))
+    return (y[2:] - y[:-2]) / dt
+
+
+def chain_fk(robot, q):
+    """Every link's proximal joint and the end of a chain (welded or point payload) from its
+    absolute angles q (N, links): joints (N, links + 1, 2); the payload orientation (N,) or None."""
+    ch = robot["chain"]
+    lengths = np.array([lk["length_m"] for lk in ch["links"]], float)
+    n = len(lengths)
+    steps = lengths[None, :, None] * np.stack([np.cos(q[:, :n]), np.sin(q[:, :n])], -1)
+    joints = np.concatenate([np.zeros_like(steps[:, :1]), np.cumsum(steps, axis=1)], axis=1)
+    joints += np.array(ch["base_joint_m"], float)
+    phi = None
+    if ch.get("payload_joint") == "welded":
+        phi = q[:, n - 1] + ch.get("welded_angle_rad", 0.0)
+    elif q.shape[1] > n:
+        phi = q[:, n]
+    return joints, phi
