@@ -1,5 +1,5 @@
-//! `taut.run`: plan, simulate and check a scenario (the CLI's `taut run`), with every control tick
-//! as numpy arrays.
+//! `taut.run`: plan, simulate and check a scenario (the CLI's `taut run`), whichever its payload
+//! (a point, a rigid body, a payload on a passive chain), with every control tick as numpy arrays.
 
 use crate::arrays::{self, Columns};
 use crate::errors::{self, Parts};
@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::IntoPyDict;
 use std::cell::{Cell, RefCell};
 use std::path::{Path, PathBuf};
+use taut::robust::{Nominal, NominalPlan};
 use taut_sim::identify::RigLogWriter;
 use taut_sim::{Recorder, TickSample};
 
@@ -86,6 +87,25 @@ pub struct Run {
     /// The arm's joints `phi1`, `phi2r = phi2 - phi1`, rad, shape (N, 2); None without an arm.
     #[pyo3(get)]
     arm_rad: Py<PyAny>,
+    /// A body payload's planned pose `(x_m, y_m, phi_rad)`, shape (N, 3); None for a point.
+    #[pyo3(get)]
+    planned_pose: Py<PyAny>,
+    /// A body payload's true pose `(x_m, y_m, phi_rad)`, shape (N, 3); None for a point.
+    #[pyo3(get)]
+    true_pose: Py<PyAny>,
+    /// A body payload's orientation error `planned - true`, rad, shape (N,); None for a point.
+    #[pyo3(get)]
+    orientation_error_rad: Py<PyAny>,
+    /// A passive chain's true coordinates (the links' absolute angles, then a pivoted body's
+    /// orientation), rad, shape (N, freedom); None without a chain.
+    #[pyo3(get)]
+    joints_rad: Py<PyAny>,
+    /// The coordinates the controller aims at, rad, shape (N, freedom); None without a chain.
+    #[pyo3(get)]
+    planned_joints_rad: Py<PyAny>,
+    /// `planned - true` of each coordinate, rad, shape (N, freedom); None without a chain.
+    #[pyo3(get)]
+    joint_error_rad: Py<PyAny>,
 }
 
 #[pymethods]
@@ -137,6 +157,14 @@ struct Ticks {
     wrap: Columns,
     slack: Vec<bool>,
     arm_rad: Columns,
+    /// A body's true and planned orientation and its error, rad (empty for a point).
+    orientation: Vec<f64>,
+    planned_orientation: Vec<f64>,
+    orientation_error: Vec<f64>,
+    /// A chain's true and planned coordinates and their errors (width 0 without a chain).
+    joints: Columns,
+    planned_joints: Columns,
+    joint_error: Columns,
     /// A KeyboardInterrupt (or other error) raised by a signal handler during the run.
     signal: RefCell<Option<PyErr>>,
     checks: Cell<usize>,
@@ -169,6 +197,12 @@ impl Ticks {
             wrap: c(),
             slack: Vec::new(),
             arm_rad: two(),
+            orientation: Vec::new(),
+            planned_orientation: Vec::new(),
+            orientation_error: Vec::new(),
+            joints: Columns::new(0),
+            planned_joints: Columns::new(0),
+            joint_error: Columns::new(0),
             signal: RefCell::new(None),
             checks: Cell::new(0),
         }
@@ -202,6 +236,24 @@ impl Recorder for Ticks {
         if let Some(a) = &s.arm {
             self.arm_rad.push(&[a.phi1_rad, a.phi2r_rad]);
         }
+        if let (Some(o), Some(p), Some(e)) = (
+            s.orientation_rad,
+            s.planned_orientation_rad,
+            s.orientation_error_rad,
+        ) {
+            self.orientation.push(o);
+            self.planned_orientation.push(p);
+            self.orientation_error.push(e);
+        }
+        if !s.joint_rad.is_empty() {
+            let f = s.joint_rad.len();
+            for c in [&mut self.joints, &mut self.planned_joints, &mut self.joint_error] {
+                c.width = f;
+            }
+            self.joints.push(&s.joint_rad);
+            self.planned_joints.push(&s.planned_joint_rad);
+            self.joint_error.push(&s.joint_error_rad);
+        }
     }
 
     /// Every [`SIGNAL_TICKS`] ticks, let Python run its signal handlers (Ctrl-C stops the run).
@@ -224,14 +276,14 @@ impl Recorder for Ticks {
     }
 }
 
-/// Plan, simulate and check the scenario (`taut run`): the timing of `[planner]`, or `timing`;
-/// every `every`-th control tick kept in the arrays; with `rrd`, a Rerun recording written to
-/// that file as `taut run --rrd` writes it; with `rig_log`, the rig log (what a real machine
-/// records: time, applied motor torques, encoder counts; the input of `identify`) written to that
-/// file as `taut run --rig-log` writes it (a temporary renamed over it when the run is done; the
-/// scenario's own files are never overwritten). The GIL is released while planning and simulating;
-/// Ctrl-C stops the run (KeyboardInterrupt). A run of more than 1e9 physics steps is refused
-/// unless `allow_long_run`.
+/// Plan, simulate and check the scenario (`taut run`), whichever its payload: the timing of
+/// `[planner]`, or `timing`; every `every`-th control tick kept in the arrays; with `rrd`, a
+/// Rerun recording written to that file as `taut run --rrd` writes it; with `rig_log`, the rig
+/// log (what a real machine records: time, applied motor torques, encoder counts; the input of
+/// `identify`) written to that file as `taut run --rig-log` writes it (a temporary renamed over
+/// it when the run is done; the scenario's own files are never overwritten). The GIL is released
+/// while planning and simulating; Ctrl-C stops the run (KeyboardInterrupt). A run of more than
+/// 1e9 physics steps is refused unless `allow_long_run`.
 #[pyfunction]
 #[pyo3(signature = (scenario, timing=None, every=1, rrd=None, rate_hz=1000.0, allow_long_run=false, rig_log=None))]
 #[allow(clippy::too_many_arguments)]
@@ -263,8 +315,8 @@ pub fn run(
         }
         None => None,
     };
-    let planned = py.detach(|| sc.plan()).map_err(|e| errors::scenario(&e))?;
-    let (dt_s, simulated_s) = (sc.run.sim().dt_s, planned.tf_s + sc.run.sim().settle_s);
+    let planned = py.detach(|| Nominal::of(&sc)).map_err(|e| errors::scenario(&e))?;
+    let (dt_s, simulated_s) = (sc.run.sim().dt_s, planned.tf_s() + sc.run.sim().settle_s);
     if !allow_long_run {
         taut::long_run::check_steps(taut::long_run::steps(simulated_s, dt_s), simulated_s, dt_s)
             .map_err(|m| Parts::message(format!("{}: {m}", sc.file)).raise())?;
@@ -272,17 +324,12 @@ pub fn run(
     let mut ticks = Ticks::new(every, sc.plant.cable_count(), sc.plant.arm().is_some());
     let mut rerun = match &rrd {
         Some(f) => Some(
-            taut_telemetry::RerunRecorder::new(
-                taut_telemetry::Sink::File(f.clone()),
-                &sc.spec.name,
-                &sc.plant,
-                &planned,
-            )
-            .map_err(|e| errors::argument(format!("rrd = {}: {e}", f.display())))?,
+            planned
+                .recorder(taut_telemetry::Sink::File(f.clone()), &sc)
+                .map_err(|e| errors::argument(format!("rrd = {}: {e:#}", f.display())))?,
         ),
         None => None,
     };
-    let plan_for_object = planned.clone();
     let outcome = py.detach(|| {
         let mut tee = taut::run::Tee::default();
         tee.recorders.push(&mut ticks);
@@ -292,12 +339,12 @@ pub fn run(
         if let Some(r) = rig.as_mut() {
             tee.recorders.push(r);
         }
-        taut::run::run_plan(&sc, planned, &mut tee)
+        planned.simulate(&sc, &mut tee)
     });
     if let Some(e) = ticks.signal.borrow_mut().take() {
         return Err(e);
     }
-    let outcome = outcome.map_err(|e| errors::scenario(&e))?;
+    let summary = outcome.map_err(|e| errors::scenario(&e))?;
     if let (Some(r), Some(p)) = (rig, &rig_log) {
         r.finish_file()
             .map_err(|e| rig_fail(format!("rig_log {}: cannot write: {e}", p.display())))?;
@@ -307,22 +354,36 @@ pub fn run(
         py.detach(|| r.finish_recording())
             .map_err(|e| errors::argument(format!("rrd = {}: {e}", f.display())))?;
     }
-    let json = crate::values::to_py(py, &outcome.json(&sc))?;
-    let checks = crate::values::to_py(py, &outcome.summary.checks)?.unbind();
-    let plan = Py::new(
-        py,
-        crate::plan::plan_object(
-            py,
-            &sc,
-            taut::robust::Nominal::Point(Box::new(plan_for_object)),
-            rate_hz,
-        )?,
-    )?;
+    let json = taut::summary::RunJson {
+        scenario: &sc.spec.name,
+        run: &summary,
+    };
+    let json = crate::values::to_py(py, &json)?;
+    let checks = crate::values::to_py(py, &summary.checks)?.unbind();
+    let plan = Py::new(py, crate::plan::plan_object(py, &sc, planned, rate_hz)?)?;
     let t = ticks;
     let m = |c: Columns| c.array(py);
+    let n = t.time_s.len();
+    let body = n > 0 && t.orientation.len() == n;
+    let pose = |x: &Columns, phi: &[f64]| -> PyResult<Py<PyAny>> {
+        if !body {
+            return Ok(py.None());
+        }
+        let mut c = Columns::new(3);
+        for (xy, p) in x.flat.chunks_exact(2).zip(phi) {
+            c.push(&[xy[0], xy[1], *p]);
+        }
+        c.array(py)
+    };
+    let (planned_pose, true_pose) = (
+        pose(&t.planned_x, &t.planned_orientation)?,
+        pose(&t.true_x, &t.orientation)?,
+    );
+    let chain = t.joints.width > 0;
+    let joints = |c: Columns| if chain { c.array(py) } else { Ok(py.None()) };
     Ok(Run {
         summary: json.unbind(),
-        passed: outcome.summary.passed,
+        passed: summary.passed,
         checks,
         plan,
         time_s: arrays::vector(py, t.time_s),
@@ -343,5 +404,15 @@ pub fn run(
         wrap_angle_rad: m(t.wrap)?,
         slack: arrays::matrix(py, t.slack, t.cables)?,
         arm_rad: if t.arm { m(t.arm_rad)? } else { py.None() },
+        planned_pose,
+        true_pose,
+        orientation_error_rad: if body {
+            arrays::vector(py, t.orientation_error)
+        } else {
+            py.None()
+        },
+        joints_rad: joints(t.joints)?,
+        planned_joints_rad: joints(t.planned_joints)?,
+        joint_error_rad: joints(t.joint_error)?,
     })
 }

@@ -151,6 +151,18 @@ class Run:
     """(N, cables)"""
     arm_rad: Optional[FloatArray]
     """(N, 2) ``phi1``, ``phi2 - phi1``; None without an arm"""
+    planned_pose: Optional[FloatArray]
+    """(N, 3) ``x_m, y_m, phi_rad`` of a body payload (free or on a chain); None for a point"""
+    true_pose: Optional[FloatArray]
+    """(N, 3)"""
+    orientation_error_rad: Optional[FloatArray]
+    """(N,) planned - true orientation; None for a point"""
+    joints_rad: Optional[FloatArray]
+    """(N, freedom) a chain's true coordinates; None without a chain"""
+    planned_joints_rad: Optional[FloatArray]
+    """(N, freedom) the coordinates the controller aims at"""
+    joint_error_rad: Optional[FloatArray]
+    """(N, freedom) planned - true"""
     @property
     def tracking_error_m(self) -> FloatArray:
         """(N,) ``|planned - true|``, m"""
@@ -227,7 +239,8 @@ def run(
     allow_long_run: bool = False,
     rig_log: Optional[StrPath] = None,
 ) -> Run:
-    """Plan, simulate and check (``taut run``); the GIL is released; Ctrl-C stops the run.
+    """Plan, simulate and check (``taut run``) a point, a body or a chain; the GIL is released;
+    Ctrl-C stops the run.
     ``rig_log``: write the rig log there (``taut run --rig-log``), the input of ``identify``."""
 
 def robust(
