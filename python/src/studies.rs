@@ -356,12 +356,23 @@ pub fn sweep(
     })
 }
 
+/// Why a point payload's map takes no orientation.
+const POINT_ORIENTATION: &str = "the robot's payload is a point, which has no orientation (it applies to a \
+    rigid body, [payload] kind = \"body\")";
+
 /// The static equilibrium workspace (`taut sew`) of a robot: a `Robot`, the path of a robot file,
 /// or a `Scenario` (its planner's robot: the robot file with `[overrides]` and the scenario's
-/// tension bounds), on an `nx` x `ny` grid of the base polygon.
+/// tension bounds), on an `nx` x `ny` grid of the base polygon; a rigid body's at the orientation
+/// `orientation_rad` (default 0; `--orientation-rad`), which a point payload has not.
 #[pyfunction]
-#[pyo3(signature = (robot, nx=72, ny=112))]
-pub fn sew(py: Python<'_>, robot: &Bound<'_, PyAny>, nx: usize, ny: usize) -> PyResult<Sew> {
+#[pyo3(signature = (robot, nx=72, ny=112, orientation_rad=None))]
+pub fn sew(
+    py: Python<'_>,
+    robot: &Bound<'_, PyAny>,
+    nx: usize,
+    ny: usize,
+    orientation_rad: Option<f64>,
+) -> PyResult<Sew> {
     for (name, n) in [("nx", nx), ("ny", ny)] {
         if !(2..=2000).contains(&n) {
             return Err(errors::argument(format!(
@@ -369,19 +380,53 @@ pub fn sew(py: Python<'_>, robot: &Bound<'_, PyAny>, nx: usize, ny: usize) -> Py
             )));
         }
     }
-    let robot: taut_robot::Robot = if let Ok(r) = robot.cast::<crate::robot::Robot>() {
-        r.get().robot.clone()
-    } else if let Ok(s) = robot.cast::<Scenario>() {
-        s.borrow().base().robot.clone()
-    } else if let Ok(p) = robot.extract::<std::path::PathBuf>() {
-        let r = py.import("taut")?.getattr("Robot")?.call_method1("load", (p,))?;
-        r.cast::<crate::robot::Robot>()?.get().robot.clone()
-    } else {
-        return Err(errors::argument(
-            "robot: give a taut.Robot, a taut.Scenario or a robot file's path",
-        ));
+    // the robot and the file it came from (none for a `Robot`)
+    let (robot, file): (taut_robot::Robot, Option<String>) =
+        if let Ok(r) = robot.cast::<crate::robot::Robot>() {
+            (r.get().robot.clone(), None)
+        } else if let Ok(s) = robot.cast::<Scenario>() {
+            let s = s.borrow();
+            (s.base().robot.clone(), Some(s.base().file.clone()))
+        } else if let Ok(p) = robot.extract::<std::path::PathBuf>() {
+            let r = py.import("taut")?.getattr("Robot")?.call_method1("load", (&p,))?;
+            (
+                r.cast::<crate::robot::Robot>()?.get().robot.clone(),
+                Some(p.display().to_string()),
+            )
+        } else {
+            return Err(errors::argument(
+                "robot: give a taut.Robot, a taut.Scenario or a robot file's path",
+            ));
+        };
+    let shown = file.clone().unwrap_or_else(|| robot.params.name.clone());
+    taut::scenario_chain::refuse_chain(&robot, "robot", &shown).map_err(|f| {
+        let mut p = Parts::key(&f.key, &f.value, f.reason.clone());
+        (p.message, p.file) = (format!("{shown}: {f}"), file.clone());
+        p.raise()
+    })?;
+    let phi = match (robot.body().is_some(), orientation_rad) {
+        (true, phi) => {
+            let phi = phi.unwrap_or(0.0);
+            let max = taut::scenario_body::MAX_ORIENTATION_RAD;
+            if !(phi.is_finite() && phi.abs() <= max) {
+                return Err(errors::argument(format!(
+                    "orientation_rad = {phi}: must be a finite orientation with |value| <= {max} (rad)"
+                )));
+            }
+            Some(phi)
+        }
+        (false, None) => None,
+        (false, Some(phi)) => {
+            return Err(errors::argument(format!(
+                "orientation_rad = {phi}: {POINT_ORIENTATION}"
+            )))
+        }
     };
-    let map = py.detach(|| taut_robot::prelude::sew_map(&robot, nx, ny));
+    let map = py.detach(|| match phi {
+        Some(phi) => taut_robot::body::body_sew_map(&robot, phi, nx, ny),
+        None => Some(taut_robot::prelude::sew_map(&robot, nx, ny)),
+    });
+    let map = map.ok_or_else(|| errors::argument("robot: not a rigid body"))?;
     let table = PyDict::new(py);
     table.set_item(
         "x_m",
@@ -402,7 +447,7 @@ pub fn sew(py: Python<'_>, robot: &Bound<'_, PyAny>, nx: usize, ny: usize) -> Py
         table.set_item(format!("tension{}_n", i + 1), arrays::vector(py, t))?;
     }
     Ok(Sew {
-        summary: crate::values::json(py, &taut::sew::json(&robot, &map, None))?.unbind(),
+        summary: crate::values::json(py, &taut::sew::json(&robot, &map, phi))?.unbind(),
         table: table.into_any().unbind(),
         nx,
         ny,

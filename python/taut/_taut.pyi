@@ -256,5 +256,11 @@ def sweep(
 ) -> Sweep:
     """A grid or Monte Carlo design over numeric keys (``taut sweep``), in parallel."""
 
-def sew(robot: Union[Robot, Scenario, StrPath], nx: int = 72, ny: int = 112) -> Sew:
-    """The static equilibrium workspace over the robot's base polygon (``taut sew``)."""
+def sew(
+    robot: Union[Robot, Scenario, StrPath],
+    nx: int = 72,
+    ny: int = 112,
+    orientation_rad: Optional[float] = None,
+) -> Sew:
+    """The static equilibrium workspace over the robot's base polygon (``taut sew``); a rigid
+    body's at ``orientation_rad`` (default 0, ``--orientation-rad``); a chain is refused."""
