@@ -213,6 +213,13 @@ pub fn identify(
     let robot_text = read(&robot, taut::input::MAX_TEXT_BYTES)?;
     let model = taut_robot::Robot::from_toml_str(&robot_text, &robot.display().to_string())
         .map_err(|e| errors::robot(&e))?;
+    // as `taut identify`: the fit is a point's or a free body's
+    let shown = robot.display().to_string();
+    taut::scenario_chain::refuse_chain(&model, "robot", &shown).map_err(|f| {
+        let mut p = Parts::key(&f.key, &f.value, f.reason.clone());
+        (p.message, p.file) = (format!("{shown}: {f}"), Some(shown.clone()));
+        p.raise()
+    })?;
     let log_text = read(&log_path, taut::commands::identify::MAX_LOG_BYTES)?;
     let fitted = py.detach(|| {
         let log = RigLog::parse(&log_text, model.cable_count(), model.arm().is_some())?;

@@ -224,7 +224,7 @@ def identify(
     log_path: StrPath, robot: StrPath, half_window_s: Optional[float] = None
 ) -> Identification:
     """Fit the robot file's payload (a point's mass; a rigid body's mass, centre of mass and
-    inertia) and drive parameters to a rig log (``taut identify``)."""
+    inertia) and drive parameters to a rig log (``taut identify``); a chain is refused."""
 
 def plan(scenario: Scenario, timing: Optional[Timing] = None, rate_hz: float = 1000.0) -> Plan:
     """Plan the scenario's path (``taut plan``) with its payload's planner (a point's, a rigid

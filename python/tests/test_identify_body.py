@@ -53,3 +53,14 @@ def test_the_fitted_body_file_is_the_cli_s(log, cli, tmp_path):
     assert back["inertia_kgm2"] == fit.payload["inertia_kgm2"]
     assert back["com_body_m"] == fit.payload["com_body_m"]
 
+
+
+def test_a_chain_is_refused_with_the_cli_s_reason(tmp_path):
+    """`taut identify` fits a point's or a free body's payload: a robot on a passive chain is
+    refused before the log is read (the log need not exist)."""
+    robot = ROBOTS / "hybrid_3link_welded_3cable.toml"
+    with pytest.raises(taut.ScenarioError) as e:
+        taut.identify(tmp_path / "no_log.csv", robot)
+    assert e.value.key == "robot" and e.value.value == str(robot) and e.value.file == str(robot)
+    assert "passive [chain] (3 links, welded body)" in e.value.reason
+    assert "identify" in e.value.reason
