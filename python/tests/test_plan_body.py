@@ -51,8 +51,8 @@ def test_the_body_s_rates_are_the_derivatives_of_its_pose(body):
         if scale_v == 0.0:
             assert np.max(np.abs(q[:, k] - q[0, k])) < 1e-12  # a coordinate that does not move
             continue
-        assert np.max(v_err[:, k]) < 2e-3 * scale_v, k
-        assert np.max(a_err[:, k]) < 2e-2 * scale_a, k
+        assert np.max(v_err[:, k]) < 5e-4 * scale_v, k
+        assert np.max(a_err[:, k]) < 1e-2 * scale_a, k
     assert np.max(np.abs(central(t, p.l) - p.ld[1:-1])[inner]) < 2e-3 * np.max(p.ld)
 
 
