@@ -1,6 +1,6 @@
 """Runs of a rigid body and of a payload on a passive chain: the arrays against the CLI's
-`taut run --json`, the simulated body by its momentum balance, the simulated chain by its forward
-kinematics recomputed in numpy."""
+`taut run --json` and its rig log, the simulated body by its momentum balance, the simulated chain
+by its forward kinematics recomputed in numpy."""
 
 import json
 
@@ -13,22 +13,28 @@ from conftest import body_cables, chain_fk, gravity_vector, rot, scenario_path
 BODY, CHAIN = "kntu_vertical_line", "hybrid_line"
 
 
-@pytest.fixture(scope="module")
-def body_run(cli):
-    path = scenario_path(BODY)
+def run_both(cli, d, name, **kw):
+    """The scenario, its Python run (writing a rig log), `taut run --json --rig-log` and the
+    folder of both logs."""
+    path = scenario_path(name)
     sc = taut.Scenario.load(path)
-    return sc, taut.run(sc), json.loads(cli("run", path, "--json"))
+    r = taut.run(sc, rig_log=d / "py.csv", **kw)
+    return sc, r, json.loads(cli("run", path, "--json", "--rig-log", d / "cli.csv")), d
 
 
 @pytest.fixture(scope="module")
-def chain_run(cli):
-    path = scenario_path(CHAIN)
-    sc = taut.Scenario.load(path)
-    return sc, taut.run(sc), json.loads(cli("run", path, "--json"))
+def body_run(cli, tmp_path_factory):
+    return run_both(cli, tmp_path_factory.mktemp("body_run"), BODY)
+
+
+@pytest.fixture(scope="module")
+def chain_run(cli, tmp_path_factory):
+    d = tmp_path_factory.mktemp("chain_run")
+    return run_both(cli, d, CHAIN, rrd=d / "run.rrd")
 
 
 def test_a_body_run_has_the_body_s_arrays(body_run):
-    sc, r, _ = body_run
+    sc, r, _, _ = body_run
     n, m = len(r.time_s), sc.cable_count
     assert r.plan.kind == "body"
     assert r.true_pose.shape == (n, 3) and r.planned_pose.shape == (n, 3)
@@ -42,7 +48,7 @@ def test_a_body_run_has_the_body_s_arrays(body_run):
 
 @pytest.mark.parametrize("which", ["body", "chain"])
 def test_the_run_s_errors_and_tensions_are_the_cli_s(which, body_run, chain_run):
-    sc, r, want = body_run if which == "body" else chain_run
+    sc, r, want, _ = body_run if which == "body" else chain_run
     assert r.summary == {**want, "wall_s": r.summary["wall_s"],
                          "real_time_factor": r.summary["real_time_factor"],
                          "us_per_step": r.summary["us_per_step"]}
@@ -63,7 +69,7 @@ def test_the_run_s_errors_and_tensions_are_the_cli_s(which, body_run, chain_run)
 def test_the_simulated_body_obeys_the_impulse_momentum_balance(body_run):
     """M (v_k - v_{k-1}) = T (sum_i mean(t_i) u_i + M g) over each control period T, at the
     centre of mass (the body origin of this robot), with u_i from the robot file's geometry."""
-    sc, r, _ = body_run
+    sc, r, _, _ = body_run
     plant = sc.plant.to_dict()
     assert plant["payload"]["com_body_m"] == [0.0, 0.0]
     mass, g = plant["payload"]["mass_kg"], gravity_vector(plant)
@@ -82,7 +88,7 @@ def test_the_simulated_body_obeys_the_impulse_momentum_balance(body_run):
 
 
 def test_the_simulated_chain_s_payload_is_the_forward_kinematics_of_its_joints(chain_run):
-    sc, r, _ = chain_run
+    sc, r, _, _ = chain_run
     assert r.plan.kind == "chain" and r.true_pose.shape == (len(r.time_s), 3)
     assert r.joints_rad.shape == r.planned_joints_rad.shape == (len(r.time_s), 3)
     assert np.array_equal(r.joint_error_rad, r.planned_joints_rad - r.joints_rad)
@@ -96,3 +102,14 @@ def test_the_simulated_chain_s_payload_is_the_forward_kinematics_of_its_joints(c
     planned, planned_phi = chain_fk(sc.robot.to_dict(), r.planned_joints_rad)
     assert np.max(np.linalg.norm(planned[:, -1] - r.planned_position_m, axis=1)) < 1e-9
     assert np.max(np.abs(planned_phi - r.planned_pose[:, 2])) < 1e-9
+
+
+@pytest.mark.parametrize("which", ["body", "chain"])
+def test_the_run_s_files_are_the_cli_s(which, body_run, chain_run):
+    """The rig log of a body's and a chain's run is the CLI's, byte for byte; a chain's Rerun
+    recording is written."""
+    _, r, _, d = body_run if which == "body" else chain_run
+    py, cli_log = (d / "py.csv").read_text(), (d / "cli.csv").read_text()
+    assert py == cli_log and len(py.splitlines()) > len(r.time_s) // 2
+    if which == "chain":
+        assert (d / "run.rrd").stat().st_size > 1000
