@@ -143,3 +143,14 @@ pub fn robot(e: &RobotError) -> PyErr {
 pub fn argument(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
+
+/// The Python exception of a command that does not take a robot on a passive chain (the CLI's
+/// refusal, [`taut::scenario_chain::refuse_chain`]): `key` the argument naming the robot, `shown`
+/// its value, `file` the robot or scenario file it came from.
+pub fn refuse_chain(robot: &taut_robot::Robot, key: &str, shown: &str, file: Option<String>) -> PyResult<()> {
+    taut::scenario_chain::refuse_chain(robot, key, shown).map_err(|f| {
+        let mut p = Parts::key(&f.key, &f.value, f.reason.clone());
+        (p.message, p.file) = (format!("{shown}: {f}"), file);
+        p.raise()
+    })
+}

@@ -215,11 +215,7 @@ pub fn identify(
         .map_err(|e| errors::robot(&e))?;
     // as `taut identify`: the fit is a point's or a free body's
     let shown = robot.display().to_string();
-    taut::scenario_chain::refuse_chain(&model, "robot", &shown).map_err(|f| {
-        let mut p = Parts::key(&f.key, &f.value, f.reason.clone());
-        (p.message, p.file) = (format!("{shown}: {f}"), Some(shown.clone()));
-        p.raise()
-    })?;
+    errors::refuse_chain(&model, "robot", &shown, Some(shown.clone()))?;
     let log_text = read(&log_path, taut::commands::identify::MAX_LOG_BYTES)?;
     let fitted = py.detach(|| {
         let log = RigLog::parse(&log_text, model.cable_count(), model.arm().is_some())?;

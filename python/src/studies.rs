@@ -399,11 +399,7 @@ pub fn sew(
             ));
         };
     let shown = file.clone().unwrap_or_else(|| robot.params.name.clone());
-    taut::scenario_chain::refuse_chain(&robot, "robot", &shown).map_err(|f| {
-        let mut p = Parts::key(&f.key, &f.value, f.reason.clone());
-        (p.message, p.file) = (format!("{shown}: {f}"), file.clone());
-        p.raise()
-    })?;
+    errors::refuse_chain(&robot, "robot", &shown, file)?;
     let phi = match (robot.body().is_some(), orientation_rad) {
         (true, phi) => {
             let phi = phi.unwrap_or(0.0);
