@@ -62,6 +62,13 @@ def test_a_sweep_of_a_chain_is_the_cli_s_and_its_plans(cli, tmp_path):
         one = sc.copy()
         one.set("limits.speed_limit_mps", v)
         assert tf == taut.plan(one, rate_hz=10.0).tf_s
+    # the quintic's closed form where the speed limit binds (0.2 m/s: 15/8 L / v); at 0.4 m/s the
+    # tensions bind first and the plan is slower than the closed form
+    spec = sc.to_dict()["path"]
+    length = np.linalg.norm(np.subtract(spec["end_m"], spec["start_m"]))
+    closed = 15.0 / 8.0 * length / s.table["limits.speed_limit_mps"]
+    assert s.table["tf_s"][0] == pytest.approx(closed[0], rel=1e-9)
+    assert s.table["tf_s"][1] > 1.5 * closed[1]
     assert s.summary["runs"] == 2 and s.passed
 
 
