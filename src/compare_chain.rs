@@ -1,16 +1,18 @@
 //! `taut compare` of a payload on a passive chain: the chain planner's timings (quintic,
-//! time-optimal, smooth) planned on the chain's tension rows with the scenario's limits, each
-//! simulated with the joint-space controller and judged by the scenario's checks, side by side.
-//! The timing the chain planner does not have (rate-limited) is a column without a plan, its
-//! reason in the column's `error`.
+//! time-optimal, smooth) planned on the chain's tension rows (and its drives' torque rows, unless
+//! `planner.motor_torque_limits = false`) with the scenario's limits, each simulated with the
+//! joint-space controller and judged by the scenario's checks, side by side. As for a rigid body
+//! the rate-limited timing (which needs the scenario's tension rate bound, `taut plan` with
+//! `planner.timing = "rate-limited"`) is not compared: a column without a plan, its reason in the
+//! column's `error`.
 
 use crate::compare::{label, render, sim_lines, Line, PlanColumn, TimingRow};
 use crate::report_chain::{even_times, samples, ChainPlanSummary};
 use crate::run_chain::run_chain_plan;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use crate::scenario_chain::chain_timing;
 use rayon::prelude::*;
-use taut_planner::chain_plan::plan_chain;
+use taut_planner::chain_plan::ChainTiming;
 use taut_planner::TimingMethod;
 
 /// Every timing, in the order of the columns (those a chain lacks are listed with the reason).
@@ -20,6 +22,11 @@ const TIMINGS: [TimingMethod; 4] = [
     TimingMethod::Smooth,
     TimingMethod::RateLimited,
 ];
+
+/// Why the rate-limited column has no plan.
+const RATE_NOT_COMPARED: &str = "compare plans a chain's quintic, time-optimal and smooth timings, as a rigid \
+    body's; the rate-limited timing needs the scenario's tension rate bound: `taut plan` with planner.timing = \
+    \"rate-limited\" (limits.tension_rate_max_n_per_s, a number of N/s or \"auto\")";
 
 /// Dense samples of a plan for its peaks (the verification's count, at most this).
 const PEAK_SAMPLES: usize = 20_000;
@@ -57,12 +64,13 @@ pub fn compare(sc: &Scenario) -> Vec<TimingRow> {
                 run,
                 error,
             };
-            let timing = match chain_timing(t) {
-                Ok(timing) => timing,
-                Err(why) => return row(None, None, Some(format!("not planned: {}", why.reason))),
-            };
-            let plan = match plan_chain(&sc.robot, &c.path, timing, &c.limits, c.dense_factor) {
+            let timing = chain_timing(t);
+            if timing == ChainTiming::RateLimited {
+                return row(None, None, Some(format!("not planned: {RATE_NOT_COMPARED}")));
+            }
+            let plan = match sc.plan_chain_timing(timing) {
                 Ok(p) => p,
+                Err(ScenarioError::Plan { source, .. }) => return row(None, None, Some(source.to_string())),
                 Err(e) => return row(None, None, Some(e.to_string())),
             };
             let n = plan.verification.samples.clamp(2, PEAK_SAMPLES);
@@ -118,6 +126,34 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         (
             "verified".into(),
             plan(&|p| if p.verified { "yes" } else { "NO" }.to_string()),
+        ),
+        (
+            "peak tension rate [N/s]".into(),
+            plan(&|p| {
+                let r = p
+                    .chain
+                    .peak_tension_rate_n_per_s
+                    .iter()
+                    .fold(0.0f64, |a, b| a.max(*b));
+                format!("{r:.1}")
+            }),
+        ),
+        (
+            "peak motor torque [% of limit]".into(),
+            plan(&|p| {
+                let c = &p.chain;
+                if c.torque_limit_nm.is_empty() {
+                    "not checked".to_string()
+                } else {
+                    let r = c
+                        .torque_abs_max_nm
+                        .iter()
+                        .zip(&c.torque_limit_nm)
+                        .map(|(u, l)| u / l)
+                        .fold(0.0, f64::max);
+                    format!("{:.1}", 100.0 * r)
+                }
+            }),
         ),
     ];
     let f = sc.robot.params.chain.as_ref().map_or(0, |c| c.freedom());

@@ -5,7 +5,7 @@
 use crate::output::Csv;
 use nalgebra::{DVector, Vector2};
 use serde::Serialize;
-use taut_planner::chain_plan::{ChainLimit, ChainPlan, ChainTiming};
+use taut_planner::chain_plan::{ChainLimit, ChainPlan};
 use taut_planner::chain_verify::tensions_and_violation;
 use taut_planner::profile::Cursor;
 use taut_robot::chain::{Chain, ChainPayload};
@@ -138,16 +138,26 @@ pub struct ChainExtra {
     pub acceleration_limit: Option<f64>,
     pub verification_time_scale: f64,
     pub binding_runs: Vec<ChainRun>,
+    /// Each cable's largest `|dT_i/dt|` over the summary's evenly spaced samples (their
+    /// differences over the spacing), N/s.
+    pub peak_tension_rate_n_per_s: Vec<f64>,
+    /// The rate-limited timing's bound `R`, N/s (`null` for the other timings).
+    pub tension_rate_bound_n_per_s: Option<f64>,
+    /// Each drive's largest `|u_i|` of the verification, N m, and its limit (both empty when the
+    /// drives are not checked: `planner.motor_torque_limits = false`).
+    pub torque_abs_max_nm: Vec<f64>,
+    pub torque_limit_nm: Vec<f64>,
 }
 
 /// A limit of a chain's timing, as the JSON names it.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChainRun {
-    /// `"tension"` (a cable's bound, or a facet of the wrench zonotope), `"velocity"` or
-    /// `"acceleration"`.
+    /// `"tension"` (a cable's bound, or a facet of the wrench zonotope), `"velocity"`,
+    /// `"acceleration"`, `"torque"` (a drive's torque limit) or `"tension_rate"` (the
+    /// rate-limited timing's bound).
     pub limit: &'static str,
-    /// The cables (from 1): the one at its bound, or those the facet is parallel to; `null`
-    /// otherwise.
+    /// The cables (from 1): the one at its bound, those the facet is parallel to, or the one
+    /// whose drive is at its torque limit; `null` otherwise.
     pub cables: Option<Vec<usize>>,
     pub upper: Option<bool>,
     pub s_from_m: f64,
@@ -158,6 +168,7 @@ fn run_of(b: &taut_planner::chain_plan::ChainBinding) -> ChainRun {
     let (cables, upper) = match &b.limit {
         ChainLimit::Cable { cable, upper } => (Some(vec![cable + 1]), Some(*upper)),
         ChainLimit::Facet { cables, upper } => (Some(cables.iter().map(|i| i + 1).collect()), Some(*upper)),
+        ChainLimit::Torque { motor, upper } => (Some(vec![motor + 1]), Some(*upper)),
         _ => (None, None),
     };
     ChainRun {
@@ -205,7 +216,23 @@ fn limit_word(l: &ChainLimit) -> &'static str {
         ChainLimit::Cable { .. } | ChainLimit::Facet { .. } => "tension",
         ChainLimit::Speed => "velocity",
         ChainLimit::Acceleration => "acceleration",
+        ChainLimit::Torque { .. } => "torque",
+        ChainLimit::TensionRate => "tension_rate",
     }
+}
+
+/// Each cable's largest `|dT_i/dt|` over evenly spaced samples, N/s.
+fn peak_tension_rates(samples: &[ChainSample], m: usize) -> Vec<f64> {
+    let mut out = vec![0.0f64; m];
+    for w in samples.windows(2) {
+        let dt = w[1].time_s - w[0].time_s;
+        if dt > 0.0 {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = o.max(((w[1].tension_n[i] - w[0].tension_n[i]) / dt).abs());
+            }
+        }
+    }
+    out
 }
 
 impl ChainPlanSummary {
@@ -229,12 +256,7 @@ impl ChainPlanSummary {
             path_length: plan.path.length(),
             path_length_m: samples.windows(2).map(|w| (w[1].end - w[0].end).norm()).sum(),
             path_unit: "m".into(),
-            timing: match plan.timing {
-                ChainTiming::TimeOptimal => "time-optimal",
-                ChainTiming::Quintic => "quintic",
-                ChainTiming::Smooth => "smooth",
-            }
-            .into(),
+            timing: crate::run_chain::timing_word(plan.timing).into(),
             tf_s: plan.duration_s,
             tf_min_s: plan.duration_s / plan.time_scale,
             time_scale: 1.0,
@@ -274,6 +296,10 @@ impl ChainPlanSummary {
                 acceleration_limit: req.limits.acceleration_limit,
                 verification_time_scale: plan.time_scale,
                 binding_runs: plan.binding.iter().map(run_of).collect(),
+                peak_tension_rate_n_per_s: peak_tension_rates(samples, chain.cable_count()),
+                tension_rate_bound_n_per_s: plan.rate_check.as_ref().map(|c| c.rate_max_n_per_s),
+                torque_abs_max_nm: v.torque_abs_max_nm.clone(),
+                torque_limit_nm: v.torque_limit_nm.clone(),
             },
         }
     }
@@ -310,6 +336,13 @@ impl ChainPlanSummary {
         );
         if let Some(b) = c.binding_runs.first() {
             match (&b.cables, b.upper) {
+                (Some(one), Some(upper)) if b.limit == "torque" => {
+                    s += &format!(
+                        " (the drive of {} at {}motor_torque_max_nm)",
+                        cable(one[0] - 1),
+                        if upper { "+" } else { "-" }
+                    )
+                }
                 (Some(one), Some(upper)) if one.len() == 1 && !c.redundant => {
                     s += &format!(
                         " ({} at its {})",
@@ -350,8 +383,27 @@ impl ChainPlanSummary {
                 self.tension_bounds_n[1]
             );
         }
+        let peak_rate = c.peak_tension_rate_n_per_s.iter().fold(0.0f64, |a, b| a.max(*b));
         s += &format!(
-            "verified     {} ({} samples, the chain's inverse dynamics)\n",
+            "tension rate peak {peak_rate:.1} N/s{}\n",
+            match c.tension_rate_bound_n_per_s {
+                Some(r) => format!(" (bound {r:.1} N/s)"),
+                None => String::new(),
+            }
+        );
+        let drives = if c.torque_limit_nm.is_empty() {
+            "motor torques not checked (planner.motor_torque_limits = false)".to_string()
+        } else {
+            let r = c
+                .torque_abs_max_nm
+                .iter()
+                .zip(&c.torque_limit_nm)
+                .map(|(u, l)| u / l)
+                .fold(0.0, f64::max);
+            format!("motor torques up to {:.1} % of their limits", 100.0 * r)
+        };
+        s += &format!(
+            "verified     {} ({} samples, the chain's inverse dynamics; {drives})\n",
             if self.verified { "yes" } else { "NO" },
             self.verification_samples
         );

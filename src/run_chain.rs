@@ -57,6 +57,7 @@ pub fn timing_word(t: ChainTiming) -> &'static str {
         ChainTiming::TimeOptimal => "time-optimal",
         ChainTiming::Quintic => "quintic",
         ChainTiming::Smooth => "smooth",
+        ChainTiming::RateLimited => "rate-limited",
     }
 }
 
@@ -79,6 +80,8 @@ pub fn binding_text(plan: &ChainPlan) -> String {
             ),
             ChainLimit::Speed => "speed".to_string(),
             ChainLimit::Acceleration => "acceleration".to_string(),
+            ChainLimit::Torque { motor, upper } => format!("torque{} {}", motor + 1, side(*upper)),
+            ChainLimit::TensionRate => "tension rate".to_string(),
         };
         if out.last() != Some(&name) {
             out.push(name);

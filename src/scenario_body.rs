@@ -225,7 +225,9 @@ pub(crate) fn check_planner(
                 return refuse(
                     key,
                     "(set)".into(),
-                    "a body's tension rate is bounded and checked by its rate-limited timing only (timing = \"rate-limited\")",
+                    &format!(
+                        "the tension rate of {what} is bounded and checked by its rate-limited timing only (timing = \"rate-limited\")"
+                    ),
                 );
             }
         }

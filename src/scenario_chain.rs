@@ -4,10 +4,13 @@
 
 use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::scenario_body::{check_planner, pose_request, BodyRequest};
-use taut_planner::chain_plan::{plan_chain, ChainPlan, ChainTiming};
+use taut_planner::actuation::Drive;
+use taut_planner::body_plan::BodyRate;
+use taut_planner::chain_plan::{plan_chain_rate_limited, plan_chain_with, ChainPlan, ChainTiming};
 use taut_planner::path_spec::PathSpec;
 use taut_planner::pose_path::Orientation;
 use taut_planner::prelude::*;
+use taut_planner::settings::TensionRateLimit;
 use taut_robot::chain::ChainPayload;
 use taut_robot::field::FieldError;
 use taut_robot::Robot;
@@ -44,9 +47,17 @@ impl Scenario {
         })
     }
 
-    /// Plan the chain's pose path with the scenario's timing and verify it
-    /// ([`taut_planner::chain_plan::plan_chain`]).
+    /// Plan the chain's pose path with the scenario's timing and verify it, the drives' torque
+    /// limits included unless `planner.motor_torque_limits = false`
+    /// ([`taut_planner::chain_plan::plan_chain_with`], the rate-limited timing
+    /// [`taut_planner::chain_plan::plan_chain_rate_limited`] with the scenario's
+    /// `limits.tension_rate_max_n_per_s`).
     pub fn plan_chain(&self) -> Result<ChainPlan, ScenarioError> {
+        self.plan_chain_timing(chain_timing(self.request.settings.timing))
+    }
+
+    /// [`Scenario::plan_chain`] with `timing` in place of the scenario's.
+    pub fn plan_chain_timing(&self, timing: ChainTiming) -> Result<ChainPlan, ScenarioError> {
         let field = |field: FieldError| ScenarioError::Field {
             file: self.file.clone(),
             field,
@@ -58,26 +69,76 @@ impl Scenario {
                 "has no passive [chain]",
             ))
         })?;
-        let timing = chain_timing(self.request.settings.timing).map_err(field)?;
-        plan_chain(&self.robot, &c.path, timing, &c.limits, c.dense_factor).map_err(|e| ScenarioError::Plan {
+        let drives = c.motor_torque_limits.then(|| Drive::of(&self.robot));
+        let planned = if timing == ChainTiming::RateLimited {
+            let rate = self.chain_rate(c).map_err(field)?;
+            plan_chain_rate_limited(
+                &self.robot,
+                &c.path,
+                &c.limits,
+                c.dense_factor,
+                drives.as_deref(),
+                &rate,
+            )
+        } else {
+            plan_chain_with(
+                &self.robot,
+                &c.path,
+                timing,
+                &c.limits,
+                c.dense_factor,
+                drives.as_deref(),
+            )
+        };
+        planned.map_err(|e| ScenarioError::Plan {
             file: self.file.clone(),
             source: Box::new(PlanError::Chain(Box::new(e))),
         })
     }
+
+    /// The tension rate bound of a chain's rate-limited timing: `limits.tension_rate_max_n_per_s`
+    /// (`"auto"` or unset: the tension span per longest natural period of the chain on its
+    /// cables), on `planner.rate_grid_points` (default `min(grid_points, 200)`).
+    fn chain_rate(&self, c: &BodyRequest) -> Result<BodyRate, FieldError> {
+        let s = &self.request.settings;
+        let bounds = (self.robot.params.limits.min_n(), self.robot.params.limits.max_n());
+        let rate = match s.tension_rate_max_n_per_s {
+            Some(TensionRateLimit::Value(v)) => Some(v),
+            _ => taut_planner::chain_plan::chain_of(&self.robot)
+                .ok()
+                .and_then(|chain| {
+                    taut_planner::chain_rate::chain_auto_rate(
+                        &chain,
+                        &self.robot.params.cables,
+                        &c.path,
+                        bounds,
+                    )
+                }),
+        };
+        let rate_n_per_s = rate.ok_or_else(|| {
+            FieldError::new(
+                "limits.tension_rate_max_n_per_s",
+                "\"auto\"",
+                "the chain's natural period on its cables is undefined on this path; give a number of N/s",
+            )
+        })?;
+        Ok(BodyRate {
+            rate_n_per_s,
+            grid_points: s.rate_grid_points.unwrap_or(
+                s.grid_points
+                    .min(taut_planner::rate_limited::DEFAULT_RATE_GRID_POINTS),
+            ),
+        })
+    }
 }
 
-/// The timing of a chain's plan: quintic, time-optimal or smooth.
-pub fn chain_timing(t: TimingMethod) -> Result<ChainTiming, FieldError> {
+/// The timing of a chain's plan: quintic, time-optimal, smooth or rate-limited.
+pub fn chain_timing(t: TimingMethod) -> ChainTiming {
     match t {
-        TimingMethod::Quintic => Ok(ChainTiming::Quintic),
-        TimingMethod::TimeOptimal => Ok(ChainTiming::TimeOptimal),
-        TimingMethod::Smooth => Ok(ChainTiming::Smooth),
-        other => Err(FieldError::new(
-            "planner.timing",
-            format!("\"{other}\""),
-            "a chain is timed \"quintic\", \"time-optimal\" or \"smooth\" (on its tension rows); the \
-             rate-limited timing is built for a point payload and a rigid body, not computed for a chain",
-        )),
+        TimingMethod::Quintic => ChainTiming::Quintic,
+        TimingMethod::TimeOptimal => ChainTiming::TimeOptimal,
+        TimingMethod::Smooth => ChainTiming::Smooth,
+        TimingMethod::RateLimited => ChainTiming::RateLimited,
     }
 }
 
@@ -101,7 +162,6 @@ pub fn chain_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bo
         }
     };
     check_planner(&spec.planner, &spec.limits, "a chain")?;
-    chain_timing(spec.planner.timing)?;
     let (path, mut req) = pose_request(spec, rho)?;
     if matches!(chain.payload, ChainPayload::PivotPoint { .. }) {
         req.orientation = Orientation::Constant { phi_rad: 0.0 };

@@ -20,7 +20,7 @@
 
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
 use crate::optimal::GRID_MARGIN;
-use crate::toppra::LinearConstraint;
+use crate::toppra::{LinearConstraint, Projector};
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 use taut_robot::body::{Body, BodyPathWrench};
 use taut_robot::PathCoefficients;
@@ -72,10 +72,22 @@ pub fn body_cable_rates(body: &Body, q: Vector3<f64>, dq: Vector3<f64>, ddq: Vec
 /// not span the freedom.
 pub(crate) fn affine_tensions(body: &Body, q: Vector3<f64>) -> Option<(DMatrix<f64>, DVector<f64>)> {
     let w = body.spanning_structure_matrix(q).ok()?;
-    let p = w.clone().pseudo_inverse(1e-12).ok()?;
     let b = body.robot.limits;
-    let mid = DVector::from_element(w.ncols(), 0.5 * (b.min_n() + b.max_n()));
-    let t0 = &mid - &p * (&w * &mid);
+    affine_tensions_of(&w, b.min_n(), b.max_n())
+}
+
+/// The distribution nearest the middle of `[lo, hi]` of the generalised force `w` on the
+/// structure matrix `wm` (f x m, of rank f): `T = P w + t0`, `P = W^+`, `t0 = t_mid 1 - W^+ W
+/// t_mid 1` (`P = W^-1`, `t0 = 0` when the cables equal the freedom). Any payload's: a body's
+/// wrench, a chain's generalised force.
+pub(crate) fn affine_tensions_of(
+    wm: &DMatrix<f64>,
+    lo: f64,
+    hi: f64,
+) -> Option<(DMatrix<f64>, DVector<f64>)> {
+    let p = wm.clone().pseudo_inverse(1e-12).ok()?;
+    let mid = DVector::from_element(wm.ncols(), 0.5 * (lo + hi));
+    let t0 = &mid - &p * (wm * &mid);
     Some((p, t0))
 }
 
@@ -92,13 +104,52 @@ pub(crate) fn torque_coefficients(
     let (ta, tb, tc) = (col(pw.a), col(pw.b), col(pw.c) + t0);
     let coeff = PathCoefficients { a: ta, b: tb, d: tc };
     let rates = body_cable_rates(body, q, dq, ddq);
-    Some(
-        drives
-            .iter()
-            .enumerate()
-            .map(|(i, d)| TorqueCoefficients::new(d, &coeff, &rates, i))
-            .collect(),
-    )
+    Some(drive_coefficients(drives, &coeff, &rates))
+}
+
+/// The torque coefficients of every drive from the tensions along the path `T_i = a_i sdd +
+/// b_i sd^2 + d_i` (`tensions`) and the cable lengths' path derivatives `rates`, any payload's.
+pub(crate) fn drive_coefficients(
+    drives: &[Drive],
+    tensions: &PathCoefficients,
+    rates: &CableRates,
+) -> Vec<TorqueCoefficients> {
+    drives
+        .iter()
+        .enumerate()
+        .map(|(i, d)| TorqueCoefficients::new(d, tensions, rates, i))
+        .collect()
+}
+
+/// The largest `sd^2` on which the viscous envelope of the torque rows is taken at a grid
+/// point, which the point's speed is then held below: the maximum velocity curve of `rows`
+/// (the tensions'), or four times that of the tensions and the torques without their (small)
+/// viscous term if lower (along a straight line the tensions may not depend on the speed at
+/// all, while the pulleys' inertia does); `1e8` where nothing bounds it.
+pub(crate) fn viscous_range(
+    proj: &mut Projector,
+    rows: &[LinearConstraint],
+    coeffs: &[TorqueCoefficients],
+    drives: &[Drive],
+    x_speed: f64,
+) -> f64 {
+    let rigid: Vec<_> = coeffs
+        .iter()
+        .map(|c| TorqueCoefficients { k: 0.0, ..*c })
+        .collect();
+    let mut with_rigid = rows.to_vec();
+    with_rigid.extend(torque_rows(&rigid, drives, 0.0));
+    let x_rigid = proj.max_x(&with_rigid, x_speed).unwrap_or(0.0);
+    let x_m = proj
+        .max_x(rows, x_speed)
+        .unwrap_or(0.0)
+        .min(x_speed)
+        .min(4.0 * x_rigid);
+    if x_m.is_finite() {
+        x_m
+    } else {
+        1e8
+    }
 }
 
 /// The torque rows of every drive at one grid point, for `0 <= sd^2 <= x_m` (the viscous term
@@ -141,7 +192,12 @@ pub fn drive_torques(
     (q, qd, qdd): (Vector3<f64>, Vector3<f64>, Vector3<f64>),
     tensions: &[f64],
 ) -> Vec<f64> {
-    let rates = body_cable_rates(body, q, qd, qdd);
+    torques_of(drives, &body_cable_rates(body, q, qd, qdd), tensions)
+}
+
+/// The motor torques `u_i = r_i T_i - J_i ldd_i / r_i - cv_i ld_i / r_i` of the cable lengths'
+/// time derivatives `rates` (`ld`, `ldd`) and the tensions, N m, any payload's.
+pub fn torques_of(drives: &[Drive], rates: &CableRates, tensions: &[f64]) -> Vec<f64> {
     drives
         .iter()
         .enumerate()

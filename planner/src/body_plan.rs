@@ -9,7 +9,7 @@
 
 use crate::actuation::Drive;
 use crate::body_drives::body_drives;
-use crate::body_rate::{check_body_rate, rate_limited_piece, BodyRateCheck};
+use crate::body_rate::{check_body_rate, rate_limited_piece, slow_to_rate, BodyRateCheck};
 use crate::body_smooth::{smooth_piece, SMOOTH_MARGIN};
 use crate::body_timing;
 use crate::body_verify::{verify_body_within, BodyVerification};
@@ -142,9 +142,6 @@ pub fn plan_body_rate_limited(
     )
 }
 
-/// Rounds of slowing down a rate-limited plan whose dense rate check fails.
-const RATE_ROUNDS: usize = 3;
-
 fn plan_pieces(
     robot: &Robot,
     path: &PosePath,
@@ -224,23 +221,12 @@ fn plan_pieces(
     } else {
         0.0
     };
-    let mut raw = profile;
-    let mut time_scale = 1.0;
-    if let Some(r) = rate {
-        // between the stations the rates can pass R: slow down by the overshoot (every term of
-        // a rate scales by 1 / lambda or faster)
-        for _ in 0..RATE_ROUNDS {
-            let Some(c) = check_body_rate(&body, path, &raw, samples, r.rate_n_per_s) else {
-                break;
-            };
-            if c.ok {
-                break;
-            }
-            let lambda = c.worst() / r.rate_n_per_s * (1.0 + 1e-6);
-            raw = raw.time_scaled(lambda);
-            time_scale *= lambda;
-        }
-    }
+    let (raw, mut time_scale) = match rate {
+        Some(r) => slow_to_rate(profile, r.rate_n_per_s, |p| {
+            check_body_rate(&body, path, p, samples, r.rate_n_per_s)
+        }),
+        None => (profile, 1.0),
+    };
     let mut profile = raw.clone();
     let rate_scale = time_scale;
     for _ in 0..SCALE_ROUNDS {

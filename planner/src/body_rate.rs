@@ -18,7 +18,7 @@
 //! at evenly spaced times, their differences over the spacing against `R (1 + RATE_TOLERANCE)`.
 
 use crate::actuation::{Drive, TorqueCoefficients};
-use crate::body_drives::{affine_tensions, torque_coefficients, torque_rows};
+use crate::body_drives::{affine_tensions, torque_coefficients, viscous_range};
 use crate::body_timing::{BodyLimits, TimingFailure};
 use crate::optimal::GRID_MARGIN;
 use crate::pose_path::PosePath;
@@ -30,18 +30,61 @@ use nalgebra::{DVector, Vector3};
 use serde::Serialize;
 use taut_robot::body::Body;
 
-/// The affine tensions `(m, n, g)` (of `sdd`, `sd^2`, 1) at `s` on `path`.
-fn coefficients(body: &Body, path: &PosePath, s: f64) -> Result<[DVector<f64>; 3], TimingFailure> {
-    let p = path.at(s);
-    let pw = body.path_wrench(p.q, p.dq, p.ddq);
-    let (pm, t0) = affine_tensions(body, p.q).ok_or_else(|| {
-        (
-            s,
-            "the cables do not span the body's three degrees of freedom here".to_string(),
-        )
-    })?;
-    let col = |v: Vector3<f64>| &pm * DVector::from_column_slice(v.as_slice());
-    Ok([col(pw.a), col(pw.b), col(pw.c) + t0])
+/// A payload on a pose path whose tensions are affine in `(sdd, sd^2)` at each point: what the
+/// rate-limited timing's rows need (a rigid body's, a chain's).
+pub(crate) trait AffineTensionPath {
+    /// The payload, for the messages ("body", "chain").
+    fn what(&self) -> &'static str;
+    /// The tension bounds, N.
+    fn bounds(&self) -> (f64, f64);
+    /// The cables.
+    fn cable_count(&self) -> usize;
+    /// The affine tensions `(m, n, g)` (of `sdd`, `sd^2`, 1) at `s`.
+    fn coefficients(&self, s: f64) -> Result<[DVector<f64>; 3], TimingFailure>;
+    /// The torque coefficients of `drives` at `s`.
+    fn torque_coefficients(&self, s: f64, drives: &[Drive])
+        -> Result<Vec<TorqueCoefficients>, TimingFailure>;
+}
+
+/// A rigid body on a pose path.
+struct BodyOnPath<'a> {
+    body: &'a Body<'a>,
+    path: &'a PosePath,
+}
+
+impl AffineTensionPath for BodyOnPath<'_> {
+    fn what(&self) -> &'static str {
+        "body"
+    }
+    fn bounds(&self) -> (f64, f64) {
+        let b = self.body.robot.limits;
+        (b.min_n(), b.max_n())
+    }
+    fn cable_count(&self) -> usize {
+        self.body.cable_count()
+    }
+    fn coefficients(&self, s: f64) -> Result<[DVector<f64>; 3], TimingFailure> {
+        let p = self.path.at(s);
+        let pw = self.body.path_wrench(p.q, p.dq, p.ddq);
+        let (pm, t0) = affine_tensions(self.body, p.q).ok_or_else(|| {
+            (
+                s,
+                "the cables do not span the body's three degrees of freedom here".to_string(),
+            )
+        })?;
+        let col = |v: Vector3<f64>| &pm * DVector::from_column_slice(v.as_slice());
+        Ok([col(pw.a), col(pw.b), col(pw.c) + t0])
+    }
+    fn torque_coefficients(
+        &self,
+        s: f64,
+        drives: &[Drive],
+    ) -> Result<Vec<TorqueCoefficients>, TimingFailure> {
+        let p = self.path.at(s);
+        let pw = self.body.path_wrench(p.q, p.dq, p.ddq);
+        torque_coefficients(self.body, drives, (p.q, p.dq, p.ddq), &pw)
+            .ok_or_else(|| (s, "the cables do not span the body's freedom here".to_string()))
+    }
 }
 
 /// The rate-limited rest-to-rest profile of one piece with the bound `rate_n_per_s`, N/s.
@@ -53,13 +96,33 @@ pub(crate) fn rate_limited_piece(
     rate_n_per_s: f64,
     opts: &RateOptions,
 ) -> Result<Profile, TimingFailure> {
+    rate_limited_rows(
+        &BodyOnPath { body, path },
+        path,
+        limits,
+        drives,
+        rate_n_per_s,
+        opts,
+    )
+}
+
+/// The rate-limited rest-to-rest profile of one piece `path` of `model` with the bound
+/// `rate_n_per_s`, N/s (the module doc's rows).
+pub(crate) fn rate_limited_rows(
+    model: &dyn AffineTensionPath,
+    path: &PosePath,
+    limits: &BodyLimits,
+    drives: Option<&[Drive]>,
+    rate_n_per_s: f64,
+    opts: &RateOptions,
+) -> Result<Profile, TimingFailure> {
     let len = path.length();
     let s = rate_grid(len, opts.grid_points, &path.breakpoints(), opts.end_fraction);
     let n = s.len();
-    let m = body.cable_count();
-    let b = body.robot.limits;
-    let margin = TENSION_MARGIN * (b.max_n() - b.min_n());
-    let (lo, hi) = (b.min_n() + margin, b.max_n() - margin);
+    let m = model.cable_count();
+    let (b_lo, b_hi) = model.bounds();
+    let margin = TENSION_MARGIN * (b_hi - b_lo);
+    let (lo, hi) = (b_lo + margin, b_hi - margin);
     let x_speed = limits.speed_limit.map_or(f64::INFINITY, |v| v * v);
     let r = rate_n_per_s * (1.0 - RATE_MARGIN);
     let h = 1e-6 * len;
@@ -71,26 +134,27 @@ pub(crate) fn rate_limited_piece(
     let mut proj = Projector::default();
     let mut rows: Vec<LinearConstraint> = Vec::with_capacity(3 * m);
     for (k, &sk) in s.iter().enumerate() {
-        let [cm, cn, cg] = coefficients(body, path, sk)?;
+        let [cm, cn, cg] = model.coefficients(sk)?;
         if k == 0 || k + 1 == n {
             if let Some(i) = (0..m).find(|&i| !(cg[i] >= lo && cg[i] <= hi)) {
                 return Err((
                     sk,
                     format!(
-                        "the body rests here with cable {} at {:.3} N, outside [{lo:.3}, {hi:.3}] N, in the \
-                         distribution nearest the middle of the bounds: the rate-limited timing of a body keeps \
+                        "the {what} rests here with cable {} at {:.3} N, outside [{lo:.3}, {hi:.3}] N, in the \
+                         distribution nearest the middle of the bounds: the rate-limited timing of a {what} keeps \
                          every cable of that distribution within the bounds (its rates are then the exact \
                          distribution's) and cannot rest a cable at a bound, which would take the exact \
                          distribution's active set in its rows; end the path where every cable is inside \
                          the bounds at rest, widen them, or use timing = \"smooth\"",
                         i + 1,
-                        cg[i]
+                        cg[i],
+                        what = model.what(),
                     ),
                 ));
             }
         }
         let (sa, sb) = ((sk - h).max(0.0), (sk + h).min(len));
-        let ([ma, na, ga], [mb, nb, gb]) = (coefficients(body, path, sa)?, coefficients(body, path, sb)?);
+        let ([ma, na, ga], [mb, nb, gb]) = (model.coefficients(sa)?, model.coefficients(sb)?);
         let w = 1.0 / (sb - sa);
         rows.clear();
         for i in 0..m {
@@ -117,21 +181,9 @@ pub(crate) fn rate_limited_piece(
         }
         let mut x_m = proj.max_x(&rows, x_speed).unwrap_or(0.0).min(x_speed);
         if let Some(drives) = drives {
-            let p = path.at(sk);
-            let pw = body.path_wrench(p.q, p.dq, p.ddq);
-            let coeffs = torque_coefficients(body, drives, (p.q, p.dq, p.ddq), &pw)
-                .ok_or_else(|| (sk, "the cables do not span the body's freedom here".to_string()))?;
+            let coeffs = model.torque_coefficients(sk, drives)?;
             // as in the other timings: the viscous envelope on [0, x_m], x_m imposed
-            let rigid: Vec<_> = coeffs
-                .iter()
-                .map(|c| TorqueCoefficients { k: 0.0, ..*c })
-                .collect();
-            let mut with_rigid = rows.clone();
-            with_rigid.extend(torque_rows(&rigid, drives, 0.0));
-            x_m = x_m.min(4.0 * proj.max_x(&with_rigid, x_speed).unwrap_or(0.0));
-            if !x_m.is_finite() {
-                x_m = 1e8;
-            }
+            x_m = viscous_range(&mut proj, &rows, &coeffs, drives, x_speed);
             for (i, (tc, d)) in coeffs.iter().zip(drives).enumerate() {
                 let t_max = d.torque_max_nm * (1.0 - GRID_MARGIN);
                 let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
@@ -231,11 +283,29 @@ pub fn check_body_rate(
     samples: usize,
     rate_n_per_s: f64,
 ) -> Option<BodyRateCheck> {
+    let mut cursor = Cursor::default();
+    check_rate(profile, samples, rate_n_per_s, body.cable_count(), |t| {
+        let e = profile.eval_piece_with(t, &mut cursor);
+        let p = path.at_piece(e.piece, e.local_l, e.l);
+        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
+        body.motion_tensions(p.q, qd, qdd).ok()
+    })
+}
+
+/// The dense check of any payload's tension rates: `tensions(t)` (the `m` tensions of the
+/// motion at time `t`, asked at increasing times) at `samples` evenly spaced times of
+/// `profile`, their differences over the spacing against `rate_n_per_s`. `None` where
+/// `tensions` has none.
+pub(crate) fn check_rate(
+    profile: &Profile,
+    samples: usize,
+    rate_n_per_s: f64,
+    m: usize,
+    mut tensions: impl FnMut(f64) -> Option<DVector<f64>>,
+) -> Option<BodyRateCheck> {
     let n = samples.max(3);
     let tf = profile.duration();
     let dt = tf / (n - 1) as f64;
-    let m = body.cable_count();
-    let mut cursor = Cursor::default();
     let mut check = BodyRateCheck {
         samples: n,
         rate_max_n_per_s: rate_n_per_s,
@@ -247,10 +317,7 @@ pub fn check_body_rate(
     let mut worst = 0.0;
     for k in 0..n {
         let t = if k == n - 1 { tf } else { k as f64 * dt };
-        let e = profile.eval_piece_with(t, &mut cursor);
-        let p = path.at_piece(e.piece, e.local_l, e.l);
-        let (qd, qdd) = (p.dq * e.ld, p.dq * e.ldd + p.ddq * (e.ld * e.ld));
-        let tn = body.motion_tensions(p.q, qd, qdd).ok()?;
+        let tn = tensions(t)?;
         if let Some(pt) = &prev {
             for i in 0..m {
                 let rt = ((tn[i] - pt[i]) / dt).abs();
@@ -265,6 +332,32 @@ pub fn check_body_rate(
     }
     check.ok = worst <= rate_n_per_s * (1.0 + RATE_TOLERANCE);
     Some(check)
+}
+
+/// Rounds of slowing down a rate-limited plan whose dense rate check fails.
+const RATE_ROUNDS: usize = 3;
+
+/// Between the third-order grid's stations the rates can pass `R`: `raw` slowed down by the
+/// overshoot of its dense check `check` (every term of a rate scales by `1 / lambda` or
+/// faster), a few rounds, with the time scale applied.
+pub(crate) fn slow_to_rate(
+    mut raw: Profile,
+    rate_n_per_s: f64,
+    check: impl Fn(&Profile) -> Option<BodyRateCheck>,
+) -> (Profile, f64) {
+    let mut time_scale = 1.0;
+    for _ in 0..RATE_ROUNDS {
+        let Some(c) = check(&raw) else {
+            break;
+        };
+        if c.ok {
+            break;
+        }
+        let lambda = c.worst() / rate_n_per_s * (1.0 + 1e-6);
+        raw = raw.time_scaled(lambda);
+        time_scale *= lambda;
+    }
+    (raw, time_scale)
 }
 
 /// `R = "auto"` for a body: the full tension span once per longest natural period of the body

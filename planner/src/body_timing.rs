@@ -14,8 +14,8 @@
 //! `c + mu (a L sigma'' + b L^2 sigma'^2)` with `mu = 1 / tf^2`, linear in `mu`, so the shortest
 //! `tf` that meets every row at every grid point is in closed form (the largest admissible `mu`).
 
-use crate::actuation::{Drive, TorqueCoefficients};
-use crate::body_drives::{torque_coefficients, torque_rows, TAG_TORQUE};
+use crate::actuation::Drive;
+use crate::body_drives::{torque_coefficients, torque_rows, viscous_range, TAG_TORQUE};
 use crate::constraints::grid_coordinates;
 use crate::optimal::GRID_MARGIN;
 use crate::pose_path::PosePath;
@@ -133,27 +133,10 @@ pub(crate) fn body_grid(
         }
         let mut x_here = f64::INFINITY;
         if let Some(drives) = drives {
-            // the viscous envelope holds on 0 <= sd^2 <= x_m, which is imposed: the tension-only
-            // maximum velocity curve, or four times that of the tensions and the torques
-            // without their (small) viscous term if lower (along a straight line the wrench may
-            // not depend on the speed at all, while the pulleys' inertia does)
+            // the viscous envelope holds on 0 <= sd^2 <= x_m, which is imposed
             let coeffs = torque_coefficients(body, drives, (p.q, p.dq, p.ddq), &pw)
                 .ok_or_else(|| (sk, singular(body, p.q)))?;
-            let rigid: Vec<_> = coeffs
-                .iter()
-                .map(|c| TorqueCoefficients { k: 0.0, ..*c })
-                .collect();
-            let mut with_rigid = here.clone();
-            with_rigid.extend(torque_rows(&rigid, drives, 0.0));
-            let x_rigid = proj.max_x(&with_rigid, x_speed).unwrap_or(0.0);
-            let mut x_m = proj
-                .max_x(&here, x_speed)
-                .unwrap_or(0.0)
-                .min(x_speed)
-                .min(4.0 * x_rigid);
-            if !x_m.is_finite() {
-                x_m = 1e8;
-            }
+            let x_m = viscous_range(&mut proj, &here, &coeffs, drives, x_speed);
             x_here = x_m;
             let torque = torque_rows(&coeffs, drives, x_m);
             nus.extend(torque.iter().map(|_| Vector3::zeros()));

@@ -169,6 +169,12 @@ fn torque_rate(
             Err(_) => false,
         }
     };
+    largest_passing_rate(ok)
+}
+
+/// The largest `mu in (0, 1]` (within `2^-40`) at which `ok(mu)` holds, by bisection (`ok`
+/// assumed to hold below a threshold); `None` if even `ok(0)` does not.
+pub(crate) fn largest_passing_rate(ok: impl Fn(f64) -> bool) -> Option<f64> {
     if !ok(0.0) {
         return None;
     }

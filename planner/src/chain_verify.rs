@@ -10,7 +10,17 @@
 //! Besides pass/fail it gives the smallest time scale `lambda >= 1` at which the same samples
 //! would pass, in closed form from the rows: slowing down by `lambda` turns
 //! `a sdd + b sd^2 + c` into `c + (a sdd + b sd^2) / lambda^2`.
+//!
+//! With the drives it checks every motor torque `u_i = r_i T_i - J_i ldd_i / r_i - cv_i ld_i /
+//! r_i` of those tensions against `motor_torque_max_nm`, the cable lengths' time derivatives
+//! from the timed joint motion by the chain's kinematics ([`crate::chain_drives`], not the
+//! rows); where one is exceeded the time scale that brings it back is found by bisection on the
+//! slowed-down motion `(q, qd / lambda, qdd / lambda^2)` (the viscous term makes it no closed
+//! form).
 
+use crate::actuation::Drive;
+use crate::body_verify::{largest_passing_rate, TorqueExcess};
+use crate::chain_drives::chain_drive_torques;
 use crate::chain_plan::state_at;
 use crate::chain_rows::{joint_point, path_form, tension_rows};
 use crate::pose_path::PosePath;
@@ -40,6 +50,13 @@ pub struct ChainVerification {
     pub model_error: Option<String>,
     /// The smallest `lambda >= 1` with which these samples would pass, if slowing down can help.
     pub min_time_scale: Option<f64>,
+    /// The largest `|u_i|` of each drive over the samples, N m (empty when the drives are not
+    /// checked).
+    pub torque_abs_max_nm: Vec<f64>,
+    /// The drives' limits `motor_torque_max_nm`, N m (empty when not checked).
+    pub torque_limit_nm: Vec<f64>,
+    /// The sample where a torque exceeds its limit the most, if any.
+    pub torque_worst: Option<TorqueExcess>,
 }
 
 /// Violations up to this fraction of the bound range count as round-off.
@@ -74,16 +91,40 @@ pub fn tensions_and_violation(
     }
 }
 
-/// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against the
-/// tension bounds `[lo, hi]`, and `|sd| <= speed_limit` if given.
-pub fn verify_chain(
+/// The largest `mu in (0, 1]` (`mu = 1 / lambda^2`) at which the motion `(q, qd sqrt(mu),
+/// qdd mu)` keeps every motor torque within its limit (the tensions of `[lo, hi]`), `None` if
+/// even at rest it does not.
+fn torque_rate(
     chain: &Chain,
+    drives: &[Drive],
+    (q, qd, qdd): (&DVector<f64>, &DVector<f64>, &DVector<f64>),
     lo: f64,
     hi: f64,
+) -> Option<f64> {
+    largest_passing_rate(|mu: f64| {
+        let (qd, qdd) = (qd * mu.sqrt(), qdd * mu);
+        let force = chain.generalised_force(q, &qd, &qdd);
+        match tensions_and_violation(chain, q, &force, lo, hi) {
+            Ok((t, _)) => chain_drive_torques(chain, drives, (q, &qd, &qdd), t.as_slice())
+                .iter()
+                .zip(drives)
+                .all(|(u, d)| u.abs() <= d.torque_max_nm),
+            Err(_) => false,
+        }
+    })
+}
+
+/// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against the
+/// tension bounds `[lo, hi]`, the torque limits of `drives` if given (the torques of those
+/// tensions), and `|sd| <= speed_limit` if given.
+pub fn verify_chain(
+    chain: &Chain,
+    (lo, hi): (f64, f64),
     path: &PosePath,
     profile: &Profile,
     samples: usize,
     speed_limit: Option<f64>,
+    drives: Option<&[Drive]>,
 ) -> ChainVerification {
     let m = chain.cable_count();
     let mut v = ChainVerification {
@@ -100,6 +141,9 @@ pub fn verify_chain(
         ok: true,
         model_error: None,
         min_time_scale: Some(1.0),
+        torque_abs_max_nm: drives.map_or(Vec::new(), |d| vec![0.0; d.len()]),
+        torque_limit_nm: drives.map_or(Vec::new(), |d| d.iter().map(|d| d.torque_max_nm).collect()),
+        torque_worst: None,
     };
     let tol = VIOLATION_TOLERANCE * (hi - lo).max(1.0);
     let n = samples.max(2);
@@ -142,6 +186,35 @@ pub fn verify_chain(
         for i in 0..m {
             v.tension_min_n[i] = v.tension_min_n[i].min(tn[i]);
             v.tension_max_n[i] = v.tension_max_n[i].max(tn[i]);
+        }
+        if let Some(drives) = drives {
+            let motion = (&st.q, &st.qd, &st.qdd);
+            let u = chain_drive_torques(chain, drives, motion, tn.as_slice());
+            let mut over = false;
+            for (i, (ui, d)) in u.iter().zip(drives).enumerate() {
+                v.torque_abs_max_nm[i] = v.torque_abs_max_nm[i].max(ui.abs());
+                let excess = ui.abs() - d.torque_max_nm;
+                if excess > VIOLATION_TOLERANCE * d.torque_max_nm.max(1.0) {
+                    over = true;
+                    let worst = v.torque_worst.map_or(0.0, |w| w.torque_nm.abs() - w.limit_nm);
+                    if excess > worst {
+                        v.torque_worst = Some(TorqueExcess {
+                            motor: i,
+                            torque_nm: *ui,
+                            limit_nm: d.torque_max_nm,
+                            time_s: t,
+                            s_m: st.s_m,
+                        });
+                    }
+                }
+            }
+            if over {
+                v.ok = false;
+                match torque_rate(chain, drives, motion, lo, hi) {
+                    Some(mu) => mu_min = mu_min.min(mu),
+                    None => hopeless = true,
+                }
+            }
         }
         if viol > v.worst_violation_n {
             v.worst_violation_n = viol;

@@ -10,6 +10,7 @@
 //! coordinate `j` (zero for the coordinates the point does not hang on), so its Jacobian column
 //! `j` is `perp(R(q_j) v_j)` and `Jd qd = -sum_j R(q_j) v_j qd_j^2`.
 
+mod cable_rates;
 pub mod determinacy;
 pub mod dynamics;
 pub mod kinematics;
