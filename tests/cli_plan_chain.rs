@@ -103,17 +103,46 @@ fn plan_reports_a_chain_in_text_json_csv_and_figures() {
 }
 
 #[test]
-fn plan_times_a_rotation_at_a_fixed_point_and_refuses_the_rate_limited_timing() {
+fn plan_times_a_rotation_at_a_fixed_point_and_with_its_tension_rates_bounded() {
     let sc = data("hybrid_rotation.toml");
     let out = run_within(taut().arg("plan").arg(&sc).arg("--json"), LIMIT);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["timing"], "quintic");
     assert_eq!(v["verified"], true);
+    let quintic_rate = v["chain"]["peak_tension_rate_n_per_s"]
+        .as_array()
+        .unwrap()
+        .clone();
     let out = run_within(
-        taut().arg("plan").arg(&sc).args(["--timing", "rate-limited"]),
+        taut()
+            .arg("plan")
+            .arg(&sc)
+            .args(["--timing", "rate-limited", "--json"]),
         LIMIT,
     );
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("a chain is timed"), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["timing"], "rate-limited");
+    assert_eq!(r["verified"], true);
+    assert_eq!(r["chain"]["binding_runs"][0]["limit"], "tension_rate");
+    // "auto": the tension span per natural period of the chain on its cables (about 50 ms)
+    let bound = r["chain"]["tension_rate_bound_n_per_s"].as_f64().unwrap();
+    assert!(bound > 99.5 / 0.1 && bound < 99.5 / 0.02, "{bound} N/s");
+    let peaks = r["chain"]["peak_tension_rate_n_per_s"].as_array().unwrap();
+    assert_eq!((peaks.len(), quintic_rate.len()), (3, 3));
+    // the summary's own differences of its evenly spaced tensions, within the bound
+    for p in peaks {
+        assert!(p.as_f64().unwrap() <= bound * 1.01, "{p} N/s against {bound} N/s");
+    }
+    assert!(v["chain"]["tension_rate_bound_n_per_s"].is_null());
+    // the drives are checked: every torque within its limit
+    for (u, l) in r["chain"]["torque_abs_max_nm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(r["chain"]["torque_limit_nm"].as_array().unwrap())
+    {
+        assert!(u.as_f64().unwrap() <= l.as_f64().unwrap(), "{u} N m, limit {l}");
+    }
 }

@@ -1,5 +1,6 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
-//! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures), `taut
+//! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures; every
+//! timing, the rate-limited one within its bound), `taut
 //! run`, `taut check`, `taut compare`, `taut sweep` and `taut robust` simulate them (`taut run
 //! --rrd` and `taut robust --rrd-worst` record them); every other command (and option) refuses
 //! them with the reason (exit 2, nothing written).
@@ -70,6 +71,36 @@ fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
         assert_eq!(v["verified"], true, "{name}");
         assert_eq!(v["chain"]["freedom"].as_u64(), Some(r.dof() as u64), "{name}");
         assert!(v["body"].is_null() && v["quintic_rule"].is_null(), "{name}");
+        // every timing, the drives checked; the rate-limited one within its ("auto") bound
+        for timing in ["time-optimal", "smooth", "rate-limited"] {
+            let out = taut(&["plan", sc, "--timing", timing, "--json"]);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{name} plan {timing}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let c = &v["chain"];
+            assert_eq!(
+                (&v["timing"], &v["verified"]),
+                (&serde_json::json!(timing), &serde_json::json!(true))
+            );
+            assert_eq!(
+                c["torque_limit_nm"].as_array().map(Vec::len),
+                Some(r.cable_count()),
+                "{name} {timing}"
+            );
+            if timing == "rate-limited" {
+                let bound = c["tension_rate_bound_n_per_s"].as_f64().unwrap();
+                for p in c["peak_tension_rate_n_per_s"].as_array().unwrap() {
+                    assert!(
+                        p.as_f64().unwrap() <= 1.01 * bound,
+                        "{name}: {p} N/s against {bound}"
+                    );
+                }
+            }
+        }
         for args in [
             vec!["plan", sc, "--actuators", out_csv],
             vec!["sew", f, "--csv", out_csv],
