@@ -26,9 +26,11 @@ pub enum SewClass {
     Slack,
     /// Tensions `>= t_min` hold it, but not below `t_max`.
     Overload,
-    /// The arm cannot reach the point.
+    /// The arm, or the passive chain, cannot reach the point.
     Unreachable,
-    /// The arm is singular there, or the cables do not span the plane.
+    /// The arm is singular there, or the cables do not span the plane; on a passive chain, the
+    /// cables cannot determine its motion there (the structure matrix's rank is below the
+    /// freedom, [`crate::chain::determinacy`]).
     Singular,
 }
 
@@ -71,6 +73,18 @@ impl SewMap {
     }
 }
 
+/// The class of unique static tensions `d` (as many cables as degrees of freedom): slack if some
+/// `d_i <= lo` (gravity alone cannot keep that cable at the floor), overload if some `d_i > hi`.
+pub fn unique_class(d: &[f64], lo: f64, hi: f64) -> SewClass {
+    if d.iter().any(|&v| v <= lo) {
+        SewClass::Slack
+    } else if d.iter().any(|&v| v > hi) {
+        SewClass::Overload
+    } else {
+        SewClass::Feasible
+    }
+}
+
 /// Classify one point for the payload at rest; the static tensions with it.
 pub fn classify(robot: &Robot, x: Vector2<f64>) -> (SewClass, Vec<f64>) {
     let m = robot.cable_count();
@@ -82,14 +96,7 @@ pub fn classify(robot: &Robot, x: Vector2<f64>) -> (SewClass, Vec<f64>) {
     let b = robot.params.limits;
     if !terms.redundant {
         let d: Vec<f64> = terms.d.iter().copied().collect();
-        let class = if d.iter().any(|&v| v <= b.min_n()) {
-            SewClass::Slack
-        } else if d.iter().any(|&v| v > b.max_n()) {
-            SewClass::Overload
-        } else {
-            SewClass::Feasible
-        };
-        return (class, d);
+        return (unique_class(&d, b.min_n(), b.max_n()), d);
     }
     match robot.distribute_exact(x, terms.weight) {
         Ok(t) => (SewClass::Feasible, t.iter().copied().collect()),

@@ -23,6 +23,7 @@ mod wrench;
 
 pub use fk::FkSolution;
 pub use workspace::{body_sew_map, orientation_map, orientations, OrientationMap, OrientationPoint};
+pub(crate) use workspace::{grid as base_grid, orientation_point};
 pub use wrench::{zonotope_facets, BodyPathWrench, BodyWrenchRow, Facet};
 
 use crate::distribution::active_set::{exact_by_active_sets, MatrixColumns};

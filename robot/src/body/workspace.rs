@@ -23,13 +23,15 @@
 //! run of consecutive feasible orientations.
 
 use super::{Body, BodyError};
+use crate::distribution::cone::held_above;
 use crate::model::Robot;
-use crate::sew::{SewClass, SewMap, SewPoint};
-use nalgebra::{Matrix3, Vector3};
+use crate::sew::{unique_class, SewClass, SewMap, SewPoint};
+use nalgebra::{DVector, Vector3};
 use serde::Serialize;
 
 impl Body<'_> {
     /// Can tensions `T_i >= lo` (no upper bound) give the wrench `w` at `q`?
+    /// ([`crate::distribution::cone::held_above`] on the structure matrix.)
     pub fn wrench_feasible_above(
         &self,
         q: Vector3<f64>,
@@ -37,30 +39,7 @@ impl Body<'_> {
         lo: f64,
     ) -> Result<bool, BodyError> {
         let wm = self.spanning_structure_matrix(q)?;
-        let m = wm.ncols();
-        let rest = (0..m).fold(w, |acc, i| acc - lo * Vector3::from(wm.fixed_view::<3, 1>(0, i)));
-        let tol = 1e-9 * rest.norm().max(1.0);
-        if rest.norm() <= tol {
-            return Ok(true);
-        }
-        let col = |i: usize| Vector3::from(wm.fixed_view::<3, 1>(0, i));
-        for i in 0..m {
-            for j in i + 1..m {
-                for k in j + 1..m {
-                    let a = Matrix3::from_columns(&[col(i), col(j), col(k)]);
-                    let scale = col(i).norm() * col(j).norm() * col(k).norm();
-                    if a.determinant().abs() <= 1e-12 * scale {
-                        continue;
-                    }
-                    if let Some(x) = a.lu().solve(&rest) {
-                        if x.iter().all(|&v| v >= -tol) {
-                            return Ok(true);
-                        }
-                    }
-                }
-            }
-        }
-        Ok(false)
+        Ok(held_above(&wm, &DVector::from_column_slice(w.as_slice()), lo))
     }
 
     /// The class of the pose `q` at rest and its static tensions (the distribution's where
@@ -75,18 +54,11 @@ impl Body<'_> {
             return (SewClass::Singular, nan);
         };
         if m == 3 {
-            let Some(d) = wm.lu().solve(&nalgebra::DVector::from_column_slice(w.as_slice())) else {
+            let Some(d) = wm.lu().solve(&DVector::from_column_slice(w.as_slice())) else {
                 return (SewClass::Singular, nan);
             };
             let d: Vec<f64> = d.iter().copied().collect();
-            let class = if d.iter().any(|&v| v <= lo) {
-                SewClass::Slack
-            } else if d.iter().any(|&v| v > hi) {
-                SewClass::Overload
-            } else {
-                SewClass::Feasible
-            };
-            return (class, d);
+            return (unique_class(&d, lo, hi), d);
         }
         match self.distribute(q, w, lo, hi) {
             Ok(t) => (SewClass::Feasible, t.iter().copied().collect()),
@@ -100,7 +72,7 @@ impl Body<'_> {
 }
 
 /// The cell centres of an `nx` x `ny` grid of the base polygon, row-major from the bottom-left.
-fn grid(robot: &Robot, nx: usize, ny: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
+pub(crate) fn grid(robot: &Robot, nx: usize, ny: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
     let (w, h) = (robot.params.base.width_m, robot.params.base.height_m);
     (0..ny).flat_map(move |iy| {
         (0..nx).map(move |ix| {
@@ -184,6 +156,38 @@ pub fn orientations(from: f64, to: f64, n: usize) -> Vec<f64> {
     }
 }
 
+/// One grid point `(x, y)` of a total-orientation map over `orientations_rad`, whose class at
+/// orientation `phi` is `class(phi)`.
+pub(crate) fn orientation_point(
+    x: f64,
+    y: f64,
+    orientations_rad: &[f64],
+    class: impl Fn(f64) -> SewClass,
+) -> OrientationPoint {
+    let (mut feasible, mut held) = (0, 0);
+    let (mut best, mut run): (Option<(usize, usize)>, Option<usize>) = (None, None);
+    for (k, &phi) in orientations_rad.iter().enumerate() {
+        let class = class(phi);
+        held += usize::from(matches!(class, SewClass::Feasible | SewClass::Overload));
+        if class == SewClass::Feasible {
+            feasible += 1;
+            let start = *run.get_or_insert(k);
+            if best.is_none_or(|(a, b)| k - start > b - a) {
+                best = Some((start, k));
+            }
+        } else {
+            run = None;
+        }
+    }
+    OrientationPoint {
+        x_m: x,
+        y_m: y,
+        feasible,
+        held,
+        range_rad: best.map(|(a, b)| [orientations_rad[a], orientations_rad[b]]),
+    }
+}
+
 /// The total-orientation map over `orientations_rad`; `None` for a point payload.
 pub fn orientation_map(
     robot: &Robot,
@@ -194,28 +198,9 @@ pub fn orientation_map(
     let body = robot.body()?;
     let points = grid(robot, nx, ny)
         .map(|(x, y)| {
-            let (mut feasible, mut held) = (0, 0);
-            let (mut best, mut run): (Option<(usize, usize)>, Option<usize>) = (None, None);
-            for (k, &phi) in orientations_rad.iter().enumerate() {
-                let class = body.classify_at_rest(Vector3::new(x, y, phi)).0;
-                held += usize::from(matches!(class, SewClass::Feasible | SewClass::Overload));
-                if class == SewClass::Feasible {
-                    feasible += 1;
-                    let start = *run.get_or_insert(k);
-                    if best.is_none_or(|(a, b)| k - start > b - a) {
-                        best = Some((start, k));
-                    }
-                } else {
-                    run = None;
-                }
-            }
-            OrientationPoint {
-                x_m: x,
-                y_m: y,
-                feasible,
-                held,
-                range_rad: best.map(|(a, b)| [orientations_rad[a], orientations_rad[b]]),
-            }
+            orientation_point(x, y, orientations_rad, |phi| {
+                body.classify_at_rest(Vector3::new(x, y, phi)).0
+            })
         })
         .collect();
     Some(OrientationMap {

@@ -14,11 +14,13 @@ pub mod determinacy;
 pub mod dynamics;
 pub mod kinematics;
 pub mod params;
+pub mod workspace;
 
 pub use determinacy::Determinacy;
 pub use dynamics::JointPathForm;
 pub use kinematics::ChainPose;
 pub use params::{ChainBody, ChainParams, ChainPayload, LinkParams, MAX_LINKS};
+pub use workspace::{chain_orientation_map, chain_sew_map, ChainRest, ChainSewMap, RestOrientation};
 
 use crate::field::FieldError;
 use crate::model::perp;

@@ -33,6 +33,7 @@
 //! test ([`Robot::wrench_feasible`], `O(m^2)`).
 
 pub(crate) mod active_set;
+pub mod cone;
 
 use crate::model::Robot;
 use active_set::Generators;
