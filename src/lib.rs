@@ -33,6 +33,7 @@ pub mod scenario_chain;
 pub mod scenario_file;
 pub mod sew;
 pub mod sew_body;
+pub mod sew_chain;
 pub mod suite;
 pub mod summary;
 pub mod sweep;

@@ -42,7 +42,8 @@ pub fn csv(map: &SewMap) -> Csv {
     out
 }
 
-/// The `taut sew --json` object (`orientation_rad`: the orientation of a rigid body's map, `None` for a point payload).
+/// The `taut sew --json` object (`orientation_rad`: the orientation of a rigid body's map, `None` for a point payload;
+/// `chain` is `null`: [`crate::sew_chain::json`] fills it).
 pub fn json(robot: &Robot, map: &SewMap, orientation_rad: Option<f64>) -> serde_json::Value {
     let mut obj = serde_json::json!({
         "robot": robot.params.name,
@@ -51,6 +52,7 @@ pub fn json(robot: &Robot, map: &SewMap, orientation_rad: Option<f64>) -> serde_
         "fraction_within_tension_max": map.fraction_within_limits(),
         "orientation_rad": orientation_rad,
         "orientations": serde_json::Value::Null,
+        "chain": serde_json::Value::Null,
     });
     for (k, v) in counts(map) {
         obj[k] = v.into();

@@ -56,7 +56,7 @@ pub fn csv(map: &OrientationMap) -> Csv {
 /// The `taut sew --json` object of the total-orientation map: the keys of the map at one
 /// orientation, over every orientation (`fraction`: held by tensions `>= t_min` at all of them,
 /// `fraction_within_tension_max` and `feasible`: within the bounds at all of them; the other
-/// classes `null`), and `orientations`.
+/// classes `null`), and `orientations` (`chain`: `null`; a chain's map fills it).
 pub fn json(robot: &Robot, map: &OrientationMap) -> serde_json::Value {
     let n = map.orientations_rad.len();
     serde_json::json!({
@@ -75,6 +75,7 @@ pub fn json(robot: &Robot, map: &OrientationMap) -> serde_json::Value {
             "fraction_some": map.fraction_some(),
             "fraction_all_held": map.fraction_all_held(),
         },
+        "chain": null,
     })
 }
 
@@ -85,7 +86,12 @@ pub const LEGEND: &str = "  legend: # feasible at every orientation, + at some, 
 pub fn text(robot: &Robot, map: &OrientationMap) -> String {
     let n = map.orientations_rad.len();
     let b = robot.params.limits;
-    let mut s = format!("robot        {} (rigid body)\n", robot.params.name);
+    let kind = if robot.params.chain.is_some() {
+        "a body on a passive chain"
+    } else {
+        "rigid body"
+    };
+    let mut s = format!("robot        {} ({kind})\n", robot.params.name);
     s += &format!(
         "base polygon {} x {} m, grid {} x {}\n",
         robot.params.base.width_m, robot.params.base.height_m, map.nx, map.ny

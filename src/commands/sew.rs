@@ -1,6 +1,7 @@
 //! `taut sew`: map the static equilibrium workspace of a robot file, or of a scenario's robot
 //! (with its `[overrides]` and tension bounds); for a rigid body at one orientation, or over a
-//! range of orientations (the total-orientation workspace).
+//! range of orientations (the total-orientation workspace); for a payload on a passive chain, in
+//! its joints' static balance ([`crate::sew_chain`]).
 
 use crate::output::Outputs;
 use anyhow::Result;
@@ -16,7 +17,8 @@ pub struct Args {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
-    /// Write one row per grid point (x_m, y_m, class, tension1_n, ..., tensionM_n).
+    /// Write one row per grid point (x_m, y_m, class, tension1_n, ..., tensionM_n; a chain adds
+    /// joint1_rad, ..., jointF_rad before the tensions).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
     /// Grid points along X.
@@ -25,11 +27,12 @@ pub struct Args {
     /// Grid points along Y.
     #[arg(long, default_value_t = 112)]
     ny: usize,
-    /// A rigid body: map it at this orientation, rad (default 0).
+    /// A rigid body, or a body on a passive chain that is pivoted or welded to three links: map it
+    /// at this orientation, rad (default 0).
     #[arg(long, value_name = "PHI", allow_hyphen_values = true)]
     orientation_rad: Option<f64>,
-    /// A rigid body: the total-orientation workspace over N orientations from A to B (rad, both
-    /// included), e.g. -0.5..0.5:21.
+    /// A rigid body (or a body on a chain, as --orientation-rad): the total-orientation workspace
+    /// over N orientations from A to B (rad, both included), e.g. -0.5..0.5:21.
     #[arg(
         long,
         value_name = "A..B:N",
@@ -80,8 +83,10 @@ pub fn run(a: Args) -> Result<ExitCode> {
         Robot::from_toml_str(&text, &a.file.display().to_string())?
     };
     let name = robot.params.name.clone();
-    crate::scenario_chain::refuse_chain(&robot, "robot", &a.file.display().to_string())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
+    if let Some(chain) = robot.chain() {
+        let chain = chain.map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
+        return run_chain(&a, &robot, &chain, out, csv, plots, range, scenario);
+    }
     if robot.body().is_none() {
         let flag = if a.orientation_rad.is_some() {
             Some("--orientation-rad")
@@ -97,14 +102,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
         }
     }
     if let Some((from, to, n)) = range {
-        anyhow::ensure!(
-            nx * ny * n <= crate::sew_body::MAX_EVALUATIONS,
-            "--orientation-range {}: {nx} x {ny} grid points at {n} orientations are {} poses, more than {}; use \
-             fewer orientations or a coarser grid",
-            a.orientation_range.as_deref().unwrap_or(""),
-            nx * ny * n,
-            crate::sew_body::MAX_EVALUATIONS
-        );
+        check_evaluations(&a, n)?;
         let phis = taut_robot::body::orientations(from, to, n);
         let map = taut_robot::body::orientation_map(&robot, &phis, nx, ny)
             .ok_or_else(|| anyhow::anyhow!("not a rigid body"))?;
@@ -168,6 +166,106 @@ pub fn run(a: Args) -> Result<ExitCode> {
             }
             _ => print!("{text}"),
         }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// At most [`crate::sew_body::MAX_EVALUATIONS`] poses: the grid at `n` orientations.
+fn check_evaluations(a: &Args, n: usize) -> Result<()> {
+    let (nx, ny) = (a.nx, a.ny);
+    anyhow::ensure!(
+        nx * ny * n <= crate::sew_body::MAX_EVALUATIONS,
+        "--orientation-range {}: {nx} x {ny} grid points at {n} orientations are {} poses, more than {}; use \
+         fewer orientations or a coarser grid",
+        a.orientation_range.as_deref().unwrap_or(""),
+        nx * ny * n,
+        crate::sew_body::MAX_EVALUATIONS
+    );
+    Ok(())
+}
+
+/// `taut sew` of a payload on a passive chain: its map at one orientation (where the pose takes
+/// one; `--orientation-rad`, default 0), or the total-orientation map over `--orientation-range`.
+#[allow(clippy::too_many_arguments)]
+fn run_chain(
+    a: &Args,
+    robot: &Robot,
+    chain: &taut_robot::chain::Chain,
+    mut out: Outputs,
+    csv: Option<crate::output::FileId>,
+    plots: Option<crate::output::DirId>,
+    range: Option<(f64, f64, usize)>,
+    scenario: bool,
+) -> Result<ExitCode> {
+    let name = &robot.params.name;
+    let flag = if a.orientation_rad.is_some() {
+        Some("--orientation-rad")
+    } else {
+        range.map(|_| "--orientation-range")
+    };
+    if let (Some(flag), Some(why)) = (flag, chain.no_orientation_reason()) {
+        anyhow::bail!("{flag}: {}: {why}", a.file.display());
+    }
+    let chain_err = |e: taut_robot::ChainError| anyhow::anyhow!("{}: {e}", a.file.display());
+    if let Some((from, to, n)) = range {
+        check_evaluations(a, n)?;
+        let phis = taut_robot::body::orientations(from, to, n);
+        let map = taut_robot::chain::chain_orientation_map(robot, &phis, a.nx, a.ny)
+            .ok_or_else(|| anyhow::anyhow!("not a chain"))?
+            .map_err(chain_err)?;
+        if let Some(id) = csv {
+            out.write(id, crate::sew_body::csv(&map).as_bytes())?;
+        }
+        if let Some(dir) = plots {
+            let fig = crate::plots::orientation_figure(name, robot, &map);
+            out.figures(dir, vec![("orientation_workspace.svg".into(), fig)]);
+        }
+        out.commit()?;
+        if a.json {
+            let mut json = crate::sew_body::json(robot, &map);
+            json["chain"] = crate::sew_chain::chain_json(chain);
+            if scenario {
+                json["scenario"] = a.file.display().to_string().into();
+            }
+            println!("{}", serde_json::to_string_pretty(&json)?);
+        } else {
+            let text = crate::sew_body::text(robot, &map);
+            match text.split_once('\n') {
+                Some((first, rest)) => print!("{first}\n{}{rest}", crate::sew_chain::chain_line(chain)),
+                None => print!("{text}"),
+            }
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let phi = match chain.rest_orientation() {
+        taut_robot::chain::RestOrientation::Given => Some(a.orientation_rad.unwrap_or(0.0)),
+        _ => None,
+    };
+    let map = taut_robot::chain::chain_sew_map(robot, phi, a.nx, a.ny)
+        .ok_or_else(|| anyhow::anyhow!("not a chain"))?
+        .map_err(chain_err)?;
+    if let Some(dir) = plots {
+        let fig = crate::plots::chain_sew_figure(name, robot, chain, &map);
+        out.figures(dir, vec![("sew.svg".into(), fig)]);
+    }
+    if let Some(id) = csv {
+        out.write(id, crate::sew_chain::csv(&map).as_bytes())?;
+    }
+    out.commit()?;
+    if a.json {
+        let mut json = crate::sew_chain::json(robot, chain, &map);
+        if scenario {
+            json["scenario"] = a.file.display().to_string().into();
+        }
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        if scenario {
+            println!(
+                "scenario     {} (its robot with [overrides] and tension bounds)",
+                a.file.display()
+            );
+        }
+        print!("{}", crate::sew_chain::text(robot, chain, &map));
     }
     Ok(ExitCode::SUCCESS)
 }

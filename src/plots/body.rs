@@ -43,6 +43,7 @@ fn view(
             .map(|i| with_cable_name(robot, i, format!("A{}", i + 1)))
             .collect(),
         arm_base: None,
+        base_label: String::new(),
         title,
         exits_label: format!("cable exits A1..A{m}"),
         feasible_label,

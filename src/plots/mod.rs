@@ -33,6 +33,7 @@
 mod axes;
 mod body;
 mod chain;
+mod chain_sew;
 mod figures;
 mod heatmap;
 mod model;
@@ -43,6 +44,7 @@ mod sweep;
 
 pub use body::{body_plan_figures, body_scene, orientation_error_figure, orientation_figure};
 pub use chain::chain_plan_figures;
+pub use chain_sew::chain_sew_figure;
 pub use figures::SLACK;
 pub use figures::{envelope_figures, run_figures};
 pub use heatmap::{FAILED, NOT_RUN};

@@ -25,6 +25,8 @@ pub(super) struct WorkspaceView {
     /// The label drawn next to each exit (`A1`, or `A1 (NAME)` for a named cable).
     pub exit_names: Vec<String>,
     pub arm_base: Option<Vector2<f64>>,
+    /// The legend's words for `arm_base`.
+    pub base_label: String,
     pub title: String,
     pub exits_label: String,
     pub feasible_label: String,
@@ -73,6 +75,7 @@ pub fn sew_figure(name: &str, robot: &Robot, path: &[(f64, f64)]) -> Result<Stri
             .map(|i| with_cable_name(robot, i, format!("A{}", i + 1)))
             .collect(),
         arm_base: robot.arm().map(|a| a.base_joint()),
+        base_label: "arm base O".into(),
         title: format!("{name}: static equilibrium workspace"),
         exits_label: if m == 2 {
             "cable exits A1, A2".into()
@@ -259,7 +262,7 @@ pub(super) fn workspace_svg(name: &str, view: &WorkspaceView, path: &[(f64, f64)
         (Swatch::Dot(RED), view.exits_label.clone()),
     ];
     if view.arm_base.is_some() {
-        items.push((Swatch::Dot(Rgb(0, 0, 0)), "arm base O".to_string()));
+        items.push((Swatch::Dot(Rgb(0, 0, 0)), view.base_label.clone()));
     }
     if !view.platforms.is_empty() {
         items.push((
