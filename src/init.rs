@@ -1,7 +1,8 @@
 //! `taut init`: commented starting files. A robot file for `m` cables (with or without the
 //! paper's passive two-link arm) and a scenario for a given robot: a straight line through the
-//! deepest part of the robot's static equilibrium workspace, verified by planning it before the
-//! file is written. What is written passes `taut check` as it is.
+//! deepest part of the robot's static equilibrium workspace (a payload on a passive chain: the
+//! chain's, at orientation 0 where its pose takes one), verified by planning it before the file is
+//! written. What is written passes `taut check` as it is.
 
 use crate::scenario::Scenario;
 use anyhow::{bail, Result};
@@ -132,13 +133,34 @@ fn relative(from: &Path, to: &Path) -> PathBuf {
     out
 }
 
+/// Does the scenario give the payload an orientation (a rigid body; a body on a chain whose pose
+/// takes one)? It is then 0 along the line.
+fn has_orientation(robot: &Robot) -> bool {
+    match robot.chain() {
+        Some(Ok(c)) => c.rest_orientation() == taut_robot::chain::RestOrientation::Given,
+        Some(Err(_)) => false,
+        None => robot.body().is_some(),
+    }
+}
+
+/// The robot's static equilibrium workspace on an `n` x `n` grid, at orientation 0 where the
+/// payload has one (the scenario's); `None` for a chain that cannot be built.
+fn workspace_map(robot: &Robot, n: usize) -> Option<SewMap> {
+    let phi = has_orientation(robot).then_some(0.0);
+    match taut_robot::chain::chain_sew_map(robot, phi, n, n) {
+        Some(map) => map.ok().map(|m| m.map),
+        None => {
+            Some(taut_robot::body::body_sew_map(robot, 0.0, n, n).unwrap_or_else(|| sew_map(robot, n, n)))
+        }
+    }
+}
+
 /// A line through the deepest feasible point of the robot's static equilibrium workspace, along
 /// the direction with the longest run of well-inside points (at most 0.6 of the base's smaller
 /// side), ends rounded to the millimetre.
 fn line_in_workspace(robot: &Robot) -> Option<([f64; 2], [f64; 2])> {
     let (n, (w, h)) = (41, (robot.params.base.width_m, robot.params.base.height_m));
-    // a rigid body's workspace at orientation 0 (the scenario's)
-    let map = taut_robot::body::body_sew_map(robot, 0.0, n, n).unwrap_or_else(|| sew_map(robot, n, n));
+    let map = workspace_map(robot, n)?;
     // the depth of each feasible point: its distance to the nearest other point or the border
     let bad: Vec<[f64; 2]> = map
         .points
@@ -226,7 +248,7 @@ tension_max_n = {t_max:?}      # N, every simulated tension
 tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the plan
 "#,
         robot_name = robot.params.name,
-        orientation = if robot.body().is_some() {
+        orientation = if has_orientation(robot) {
             "orientation_rad = 0.0        # rad: the rigid body's orientation along the line\n"
         } else {
             ""
@@ -266,8 +288,6 @@ friction_compensation_nm = {friction:?}  # N m, the robot file's drive friction 
 /// A scenario file at `file` for the robot file `robot_path`: its text, planned once to be sure.
 pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
     let robot = Robot::load(robot_path)?;
-    crate::scenario_chain::refuse_chain(&robot, "--robot", &robot_path.display().to_string())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", robot_path.display()))?;
     let folder = match file.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -299,9 +319,10 @@ pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
         let text = scenario_text(&name, &key, &robot, line, speed);
         let planned = Scenario::from_text(&text, &file.display().to_string(), robot.clone())
             .map_err(anyhow::Error::from)
-            .and_then(|sc| match sc.body {
-                Some(_) => sc.plan_body().map(|_| ()).map_err(anyhow::Error::from),
-                None => sc.plan().map(|_| ()).map_err(anyhow::Error::from),
+            .and_then(|sc| match (&sc.chain, &sc.body) {
+                (Some(_), _) => sc.plan_chain().map(|_| ()).map_err(anyhow::Error::from),
+                (None, Some(_)) => sc.plan_body().map(|_| ()).map_err(anyhow::Error::from),
+                (None, None) => sc.plan().map(|_| ()).map_err(anyhow::Error::from),
             });
         match planned {
             Ok(_) => return Ok(text),

@@ -1,6 +1,6 @@
 //! Robots whose payload rides on a passive `[chain]`: the scenario's pose path and limits for the
-//! chain planner ([`taut_planner::chain_plan`]), its plan, and the commands that do not take a
-//! chain yet (sew, init, identify).
+//! chain planner ([`taut_planner::chain_plan`]), its plan, and the command that does not take a
+//! chain yet (identify).
 
 use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::scenario_body::{check_planner, pose_request, BodyRequest};
@@ -14,8 +14,8 @@ use taut_robot::Robot;
 
 /// Why a command refuses a robot on a passive chain (after the robot's name and chain).
 pub const CHAIN_NOT_YET: &str =
-    "`taut plan`, `taut run`, `taut check`, `taut compare`, `taut sweep` and `taut robust` take it; \
-    sew, init and identify do not take a chain yet";
+    "`taut plan`, `taut run`, `taut check`, `taut compare`, `taut sweep`, `taut robust`, `taut sew` and \
+    `taut init scenario` take it; identify does not take a chain yet";
 
 /// Refuse a robot on a passive chain, on `key` with `value` (a flag, a file).
 pub fn refuse_chain(robot: &Robot, key: &str, value: &str) -> Result<(), FieldError> {

@@ -72,13 +72,6 @@ fn a_scenario_for_every_library_robot_passes_check() {
         let r = e.unwrap().path();
         let s = d.join(format!("s_{}", r.file_name().unwrap().to_string_lossy()));
         let out = init(&[&"scenario", &s, &"--robot", &r]);
-        // a robot on a passive [chain] is refused, with the reason, and no file is written
-        if taut_robot::Robot::load(&r).unwrap().params.chain.is_some() {
-            assert_eq!(out.status.code(), Some(2), "{}: {}", r.display(), stderr(&out));
-            assert!(stderr(&out).contains("passive [chain]"), "{}", stderr(&out));
-            assert!(!s.exists());
-            continue;
-        }
         assert_eq!(out.status.code(), Some(0), "{}: {}", r.display(), stderr(&out));
         n += 1;
     }
@@ -144,5 +137,82 @@ fn init_never_replaces_a_file_and_a_broken_robot_file_fails_check() {
         "{}",
         stderr(&out)
     );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The nearest cell's class in a `taut sew` CSV (`x_m, y_m, class, ...`) to `p`.
+fn class_near(csv: &Path, p: [f64; 2]) -> String {
+    std::fs::read_to_string(csv)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let d = (f[0].parse::<f64>().unwrap() - p[0]).hypot(f[1].parse::<f64>().unwrap() - p[1]);
+            (d, f[2].to_string())
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap()
+        .1
+}
+
+#[test]
+fn a_chain_robots_scenario_is_a_line_through_its_workspace_that_plans_and_passes_check() {
+    let d = tmpdir("init", "chain");
+    let lib = root().join("assets/robots");
+    let mut n = 0;
+    for e in std::fs::read_dir(&lib).unwrap() {
+        let r = e.unwrap().path();
+        let robot = taut_robot::Robot::load(&r).unwrap();
+        let Some(chain) = robot.params.chain.clone() else {
+            continue;
+        };
+        let stem = r.file_stem().unwrap().to_string_lossy().to_string();
+        let s = d.join(format!("s_{stem}.toml"));
+        let out = init(&[&"scenario", &s, &"--robot", &r]);
+        assert_eq!(out.status.code(), Some(0), "{stem}: {}", stderr(&out));
+        let doc: toml::Table = toml::from_str(&std::fs::read_to_string(&s).unwrap()).unwrap();
+        let path = doc["path"].as_table().unwrap();
+        assert_eq!(path["kind"].as_str(), Some("line"));
+        if chain.payload.body().is_some() {
+            assert_eq!(path["orientation_rad"].as_float(), Some(0.0), "{stem}");
+        }
+        let point = |k: &str| -> [f64; 2] {
+            let a = path[k].as_array().unwrap();
+            [a[0].as_float().unwrap(), a[1].as_float().unwrap()]
+        };
+        // both ends in the chain's map at orientation 0, on a finer grid than init's
+        let csv = d.join(format!("{stem}.csv"));
+        let out = run_within(
+            taut()
+                .arg("sew")
+                .arg(&r)
+                .args(["--nx", "140", "--ny", "140", "--csv"])
+                .arg(&csv),
+            LIMIT,
+        );
+        assert_eq!(out.status.code(), Some(0), "{stem} sew: {}", stderr(&out));
+        for k in ["start_m", "end_m"] {
+            assert_eq!(
+                class_near(&csv, point(k)),
+                "feasible",
+                "{stem}: {k} {:?}",
+                point(k)
+            );
+        }
+        let out = run_within(taut().arg("plan").arg(&s).arg("--json"), LIMIT);
+        assert_eq!(out.status.code(), Some(0), "{stem} plan: {}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["verified"], true, "{stem}");
+        assert_eq!(v["chain"]["freedom"].as_u64(), Some(chain.freedom() as u64));
+        std::fs::remove_file(&csv).unwrap();
+        n += 1;
+    }
+    assert!(n > 0, "no chain robot in assets/robots");
+    let out = check(&d);
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    assert_eq!(out.status.code(), Some(0), "{}\n{stdout}", stderr(&out));
+    assert!(stdout.contains(&format!("{n} passed, 0 failed")), "{stdout}");
     let _ = std::fs::remove_dir_all(&d);
 }
