@@ -1,7 +1,8 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
 //! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures), `taut
 //! run`, `taut check`, `taut compare`, `taut sweep` and `taut robust` simulate them (`taut run
-//! --rrd` and `taut robust --rrd-worst` record them); every other command (and option) refuses
+//! --rrd` and `taut robust --rrd-worst` record them); `taut sew` maps them and `taut init scenario`
+//! writes a scenario for them that `taut check` passes; every other command (and option) refuses
 //! them with the reason (exit 2, nothing written).
 
 mod common;
@@ -54,11 +55,9 @@ fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
         let sc = chain_scenario(&d, &name, &file);
-        let (sc, f) = (sc.to_str().unwrap(), file.to_str().unwrap());
+        let sc = sc.to_str().unwrap();
         let out_csv = d.join("out.csv");
         let out_csv = out_csv.to_str().unwrap();
-        let init = d.join("init.toml");
-        let rrd = d.join("run.rrd");
         let plan = taut(&["plan", sc, "--json"]);
         assert_eq!(
             plan.status.code(),
@@ -70,26 +69,82 @@ fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
         assert_eq!(v["verified"], true, "{name}");
         assert_eq!(v["chain"]["freedom"].as_u64(), Some(r.dof() as u64), "{name}");
         assert!(v["body"].is_null() && v["quintic_rule"].is_null(), "{name}");
-        for args in [
-            vec!["plan", sc, "--actuators", out_csv],
-            vec!["sew", f, "--csv", out_csv],
-            vec!["init", "scenario", init.to_str().unwrap(), "--robot", f],
-        ] {
-            let out = taut(&args);
-            let e = String::from_utf8_lossy(&out.stderr);
-            let what = format!("{name} {}", args[0]);
-            assert!(
-                out.status.code() == Some(2),
-                "{what}: exit {:?}: {e}",
-                out.status.code()
-            );
-            let all = format!("{e}{}", String::from_utf8_lossy(&out.stdout));
-            assert!(all.contains("passive [chain]"), "{what}: {all}");
-            assert!(
-                !Path::new(out_csv).exists() && !init.exists() && !rrd.exists(),
-                "{what} wrote a file"
-            );
-        }
+        // the drive setpoints are not built for a chain
+        let out = taut(&["plan", sc, "--actuators", out_csv]);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.code() == Some(2),
+            "{name} plan --actuators: exit {:?}: {e}",
+            out.status.code()
+        );
+        let all = format!("{e}{}", String::from_utf8_lossy(&out.stdout));
+        assert!(all.contains("passive [chain]"), "{name} plan --actuators: {all}");
+        assert!(
+            !Path::new(out_csv).exists(),
+            "{name} plan --actuators wrote a file"
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+/// `taut sew` maps a chain robot (the JSON's `chain` object and counts, a CSV row per grid point
+/// with a column per coordinate) and `taut init scenario` writes a scenario for it that `taut
+/// check` passes as it is.
+#[test]
+fn sew_and_init_take_a_chain_robot() {
+    for (name, file, r) in chain_robots() {
+        let d = std::env::temp_dir().join(format!("taut-sew-init-chain-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let f = file.to_str().unwrap();
+        let csv = d.join("sew.csv");
+        let out = taut(&[
+            "sew",
+            f,
+            "--json",
+            "--nx",
+            "20",
+            "--ny",
+            "24",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} sew: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let freedom = r.params.chain.as_ref().unwrap().freedom();
+        assert_eq!(v["chain"]["freedom"].as_u64(), Some(freedom as u64), "{name}");
+        assert!(
+            v["fraction_within_tension_max"].as_f64().unwrap() > 0.0,
+            "{name}: {v}"
+        );
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let header = text.lines().next().unwrap();
+        assert!(
+            header.contains(&format!("joint{freedom}_rad")),
+            "{name}: {header}"
+        );
+        assert_eq!(text.lines().count(), 1 + 20 * 24, "{name}");
+        let init = d.join("init.toml");
+        let out = taut(&["init", "scenario", init.to_str().unwrap(), "--robot", f]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} init: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let out = taut(&["check", init.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} check of the written scenario: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
         let _ = std::fs::remove_dir_all(&d);
     }
 }
