@@ -398,8 +398,11 @@ pub fn sew(
                 "robot: give a taut.Robot, a taut.Scenario or a robot file's path",
             ));
         };
-    let shown = file.clone().unwrap_or_else(|| robot.params.name.clone());
-    errors::refuse_chain(&robot, "robot", &shown, file)?;
+    if let Some(chain) = robot.chain() {
+        let shown = file.clone().unwrap_or_else(|| robot.params.name.clone());
+        let chain = chain.map_err(|e| errors::argument(format!("{shown}: {e}")))?;
+        return chain_sew(py, &robot, &chain, nx, ny, orientation_rad);
+    }
     let phi = match (robot.body().is_some(), orientation_rad) {
         (true, phi) => {
             let phi = phi.unwrap_or(0.0);
@@ -444,6 +447,58 @@ pub fn sew(
     }
     Ok(Sew {
         summary: crate::values::json(py, &taut::sew::json(&robot, &map, phi))?.unbind(),
+        table: table.into_any().unbind(),
+        nx,
+        ny,
+    })
+}
+
+/// The map of a payload on a passive chain (`taut sew` of a chain): its static balance at the
+/// orientation where the pose takes one (0 by default), with a column per joint coordinate.
+fn chain_sew(
+    py: Python<'_>,
+    robot: &taut_robot::Robot,
+    chain: &taut_robot::chain::Chain,
+    nx: usize,
+    ny: usize,
+    orientation_rad: Option<f64>,
+) -> PyResult<Sew> {
+    let phi = match (chain.no_orientation_reason(), orientation_rad) {
+        (Some(why), Some(phi)) => {
+            return Err(errors::argument(format!("orientation_rad = {phi}: {why}")));
+        }
+        (Some(_), None) => None,
+        (None, phi) => {
+            let phi = phi.unwrap_or(0.0);
+            let max = taut::scenario_body::MAX_ORIENTATION_RAD;
+            if !(phi.is_finite() && phi.abs() <= max) {
+                return Err(errors::argument(format!(
+                    "orientation_rad = {phi}: must be a finite orientation with |value| <= {max} (rad)"
+                )));
+            }
+            Some(phi)
+        }
+    };
+    let map = py
+        .detach(|| taut_robot::chain::chain_sew_map(robot, phi, nx, ny))
+        .ok_or_else(|| errors::argument("robot: not on a passive chain"))?
+        .map_err(|e| errors::argument(format!("robot: {e}")))?;
+    let points = &map.map.points;
+    let table = PyDict::new(py);
+    table.set_item("x_m", arrays::vector(py, points.iter().map(|p| p.x_m).collect()))?;
+    table.set_item("y_m", arrays::vector(py, points.iter().map(|p| p.y_m).collect()))?;
+    let classes: Vec<String> = points.iter().map(|p| taut::sew::class_name(p.class)).collect();
+    table.set_item("class", numpy_strings(py, classes)?)?;
+    for k in 0..chain.freedom() {
+        let q = map.q_rad.iter().map(|q| q[k]).collect();
+        table.set_item(format!("joint{}_rad", k + 1), arrays::vector(py, q))?;
+    }
+    for i in 0..robot.cable_count() {
+        let t = points.iter().map(|p| p.tension_n[i]).collect();
+        table.set_item(format!("tension{}_n", i + 1), arrays::vector(py, t))?;
+    }
+    Ok(Sew {
+        summary: crate::values::json(py, &taut::sew_chain::json(robot, chain, &map))?.unbind(),
         table: table.into_any().unbind(),
         nx,
         ny,

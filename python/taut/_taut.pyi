@@ -263,4 +263,6 @@ def sew(
     orientation_rad: Optional[float] = None,
 ) -> Sew:
     """The static equilibrium workspace over the robot's base polygon (``taut sew``); a rigid
-    body's at ``orientation_rad`` (default 0, ``--orientation-rad``); a chain is refused."""
+    body's at ``orientation_rad`` (default 0, ``--orientation-rad``); a payload on a passive chain in
+    its joints' static balance (``orientation_rad`` where its pose takes one), with a
+    ``joint{k}_rad`` column per coordinate."""

@@ -40,12 +40,60 @@ def test_the_sew_of_a_body_is_its_static_equilibrium(cli):
     assert w.summary == want and w.summary["orientation_rad"] == phi
 
 
-def test_sew_refuses_a_chain_and_an_orientation_for_a_point():
+def chain_statics(robot, q):
+    """The potential energy (N,) and the cable lengths (N, m) of a chain with a welded body at
+    the absolute link angles q (N, links), recomputed in numpy from the robot file."""
+    ch, pay = robot["chain"], robot["payload"]
+    g = gravity_vector(robot)
+    joints, phi = chain_fk(robot, q)
+    potential = np.zeros(len(q))
+    for k, lk in enumerate(ch["links"]):
+        c = np.einsum("nij,j->ni", rot(q[:, k]), np.array(lk["com_m"], float))
+        potential -= lk["mass_kg"] * (joints[:, k] + c) @ g
+    R = rot(phi)
+    c = np.einsum("nij,j->ni", R, np.array(pay["com_body_m"], float))
+    potential -= pay["mass_kg"] * (joints[:, -1] + c) @ g
+    exits, attach = body_cables(robot)
+    ends = joints[:, -1][:, None, :] + np.einsum("nij,mj->nmi", R, attach)
+    return potential, np.linalg.norm(exits[None] - ends, axis=2)
+
+
+def test_the_sew_of_a_chain_is_its_joints_static_balance(cli):
+    """At every feasible point of the hybrid's map the joints put the platform there at the asked
+    orientation, and the tensions balance gravity by virtual work: dV/dq + (dl/dq)^T T = 0, both
+    derivatives by central differences of numpy's energy and lengths (not the structure matrix)."""
     path = ROBOTS / "hybrid_3link_welded_3cable.toml"
-    with pytest.raises(taut.ScenarioError) as e:
-        taut.sew(path, nx=4, ny=4)
-    assert e.value.key == "robot" and e.value.value == str(path)
-    assert "passive [chain]" in e.value.reason and e.value.file == str(path)
+    robot = taut.Robot.load(path).to_dict()
+    phi = 0.2
+    w = taut.sew(path, nx=12, ny=14, orientation_rad=phi)
+    t = w.table
+    feasible = t["class"] == "feasible"
+    assert feasible.sum() > 5 and (t["class"] == "unreachable").sum() > 0
+    q = np.stack([t[f"joint{k + 1}_rad"] for k in range(3)], -1)[feasible]
+    tension = np.stack([t[f"tension{i + 1}_n"] for i in range(3)], -1)[feasible]
+    joints, phis = chain_fk(robot, q)
+    xy = np.stack([t["x_m"], t["y_m"]], -1)[feasible]
+    assert np.max(np.abs(joints[:, -1] - xy)) < 1e-9
+    assert np.max(np.abs(np.angle(np.exp(1j * (phis - phi))))) < 1e-9
+    h = 1e-6
+    residual, scale = 0.0, 0.0
+    for k in range(3):
+        dq = np.zeros(3)
+        dq[k] = h
+        vp, lp = chain_statics(robot, q + dq)
+        vm, lm = chain_statics(robot, q - dq)
+        dv, dl = (vp - vm) / (2 * h), (lp - lm) / (2 * h)
+        cables = np.sum(dl * tension, axis=1)
+        residual = max(residual, np.max(np.abs(dv + cables)))
+        scale = max(scale, np.max(np.abs(dv)))
+    assert scale > 0.1 and residual < 1e-6 * scale, (residual, scale)
+    lo, hi = robot["limits"]["tension_min_n"], robot["limits"]["tension_max_n"]
+    assert np.all(tension >= lo) and np.all(tension <= hi)
+    want = json.loads(cli("sew", path, "--json", "--nx", 12, "--ny", 14, "--orientation-rad", phi))
+    assert w.summary == want and w.summary["chain"]["freedom"] == 3
+
+
+def test_sew_refuses_an_orientation_for_a_point():
     with pytest.raises(ValueError, match="point, which has no orientation"):
         taut.sew(ROBOTS / "point_mass_3cable.toml", nx=4, ny=4, orientation_rad=0.1)
 
