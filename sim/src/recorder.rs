@@ -78,6 +78,11 @@ pub struct TickSample {
     pub joint_rad: Vec<f64>,
     pub planned_joint_rad: Vec<f64>,
     pub joint_error_rad: Vec<f64>,
+    /// A passive chain's joint encoders, one per link (`None`: that joint has no encoder; empty
+    /// without a chain): the absolute count `floor(a / res + noise)` of each joint's angle `a`
+    /// (the first link's from +X, every other link's relative to the link before), the reading the
+    /// controller got at `time_s`.
+    pub joint_encoder_counts: Vec<Option<i64>>,
 }
 
 impl TickSample {

@@ -275,6 +275,7 @@ pub fn simulate_plant(
             &mut sample.motor_encoder_counts,
             &mut sample.link_encoder_counts,
         );
+        sample.joint_encoder_counts.clone_from(&meas.joint_counts);
         recorder.tick(&sample);
         if recorder.stop_requested() {
             return Err(SimError::Interrupted { time_s: s.time_s });

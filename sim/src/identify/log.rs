@@ -8,12 +8,17 @@
 //! * `home_x_m = x, y` (required): the payload position where the encoders were zeroed (homing);
 //! * `home_phi_rad = phi` (a rigid-body payload only): its orientation at homing;
 //! * `link_encoder_counts_per_rev = c` and `home_link_rad = phi1, phi2r` (robots with an arm
-//!   only): the link encoders' resolution and the joint angles at homing.
+//!   only): the link encoders' resolution and the joint angles at homing;
+//! * `joint_encoder_counts_per_rev = c1, ..., cn` (robots on a passive chain): per link, the
+//!   resolution of the encoder on its proximal joint, or `none` where the link has none.
 //!
 //! Columns (any order; other columns are ignored): `time_s`, and per cable `i = 1..m`
 //! `motor_torque{i}_nm` (the torque applied from this row's time until the next row's: the
 //! command after saturation) and `motor_encoder{i}_counts` (the counter since homing); with an arm
-//! `link_encoder1_counts` (`phi1`) and `link_encoder2_counts` (`phi2r = phi2 - phi1`).
+//! `link_encoder1_counts` (`phi1`) and `link_encoder2_counts` (`phi2r = phi2 - phi1`); on a chain
+//! `joint_encoder{k}_counts` for each link `k = 1..n` with an encoder (the absolute count of the
+//! joint's angle: the first link's from +X, every other link's relative to the link before, in
+//! `[count, count + 1)` resolutions, as [`taut_robot::chain::Chain::joints_from_encoders`] reads it).
 
 use crate::recorder::{Recorder, TickSample};
 use nalgebra::Vector2;
@@ -42,6 +47,17 @@ pub struct RigLog {
     pub home_phi_rad: Option<f64>,
     /// The link encoders (robots with an arm).
     pub link: Option<LinkLog>,
+    /// A passive chain's joint encoders (`None`: the log has no `joint_encoder_counts_per_rev`).
+    pub joints: Option<JointLog>,
+}
+
+/// The joint encoders of a passive chain in a rig log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointLog {
+    /// Per link: the counts per revolution of the encoder on its proximal joint (`None`: none).
+    pub counts_per_rev: Vec<Option<f64>>,
+    /// Per link: its encoder's absolute counts, one per row (empty for a link without one).
+    pub counts: Vec<Vec<f64>>,
 }
 
 /// The link encoders of a rig log.
@@ -100,6 +116,36 @@ fn exactly(key: &str, value: &str, v: Vec<f64>, n: usize, what: &str) -> Result<
     Ok(v)
 }
 
+/// `joint_encoder_counts_per_rev`: per link a resolution > 0 or `none`.
+fn joint_resolutions(value: &str) -> Result<Vec<Option<f64>>, LogError> {
+    const KEY: &str = "joint_encoder_counts_per_rev";
+    let bad = |why: String| LogError::BadKey {
+        key: KEY.into(),
+        value: value.trim().into(),
+        why,
+    };
+    let cpr: Vec<Option<f64>> = value
+        .split(',')
+        .map(|v| match v.trim() {
+            "none" => Ok(None),
+            v => match v.parse::<f64>() {
+                Ok(c) if c.is_finite() && c > 0.0 => Ok(Some(c)),
+                _ => Err(bad(format!(
+                    "`{v}`: each link's value is its encoder's counts per revolution (> 0) or `none`"
+                ))),
+            },
+        })
+        .collect::<Result<_, _>>()?;
+    if cpr.len() > taut_robot::chain::MAX_LINKS {
+        return Err(bad(format!(
+            "{} values: a chain has 1 to {} links",
+            cpr.len(),
+            taut_robot::chain::MAX_LINKS
+        )));
+    }
+    Ok(cpr)
+}
+
 impl RigLog {
     /// The columns a rig log of a robot with `m` cables (and an arm if `arm`) must have.
     pub fn columns(m: usize, arm: bool) -> Vec<String> {
@@ -110,6 +156,15 @@ impl RigLog {
             c.extend(["link_encoder1_counts".into(), "link_encoder2_counts".into()]);
         }
         c
+    }
+
+    /// The joint encoders' columns for the links' resolutions `cpr` (`None`: no encoder).
+    pub fn joint_columns<T>(cpr: &[Option<T>]) -> Vec<String> {
+        cpr.iter()
+            .enumerate()
+            .filter(|(_, c)| c.is_some())
+            .map(|(k, _)| format!("joint_encoder{}_counts", k + 1))
+            .collect()
     }
 
     /// Parse `text` as the rig log of a robot with `m` cables and an arm if `arm`.
@@ -186,8 +241,15 @@ impl RigLog {
         } else {
             None
         };
+        let joint_cpr = match keys.iter().find(|(n, _)| n == "joint_encoder_counts_per_rev") {
+            Some((_, v)) => Some(joint_resolutions(v)?),
+            None => None,
+        };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let want = Self::columns(m, arm);
+        let mut want = Self::columns(m, arm);
+        if let Some(c) = &joint_cpr {
+            want.extend(Self::joint_columns(c));
+        }
         let index = want
             .iter()
             .map(|w| {
@@ -195,8 +257,13 @@ impl RigLog {
                     LogError::MissingColumn(
                         w.clone(),
                         format!(
-                            "{m} cables{}: {}",
+                            "{m} cables{}{}: {}",
                             if arm { " and an arm" } else { "" },
+                            if joint_cpr.is_some() {
+                                " and the joint encoders of its `# joint_encoder_counts_per_rev`"
+                            } else {
+                                ""
+                            },
                             want.join(",")
                         ),
                     )
@@ -246,6 +313,16 @@ impl RigLog {
             counts_per_rev: c,
             home_rad: h,
         });
+        let joints = joint_cpr.map(|cpr| JointLog {
+            counts: cpr
+                .iter()
+                .map(|c| match c {
+                    Some(_) => cols.next().unwrap_or_default(),
+                    None => Vec::new(),
+                })
+                .collect(),
+            counts_per_rev: cpr,
+        });
         Ok(RigLog {
             time_s,
             torque_nm,
@@ -254,6 +331,7 @@ impl RigLog {
             home_x_m: Vector2::new(home[0], home[1]),
             home_phi_rad,
             link,
+            joints,
         })
     }
 
@@ -276,6 +354,8 @@ pub struct RigLogWriter<W: Write> {
     out: W,
     motor_cpr: Vec<u32>,
     link_cpr: Option<u32>,
+    /// A chain's joint encoders, per link (empty without a chain).
+    joint_cpr: Vec<Option<u32>>,
     name: String,
     started: bool,
     line: String,
@@ -294,6 +374,9 @@ impl<W: Write> RigLogWriter<W> {
                 .map(|c| c.motor_encoder_counts_per_rev)
                 .collect(),
             link_cpr: plant.params.arm.as_ref().map(|a| a.link_encoder_counts_per_rev),
+            joint_cpr: plant.params.chain.as_ref().map_or(Vec::new(), |c| {
+                c.links.iter().map(|l| l.encoder_counts_per_rev).collect()
+            }),
             name: plant.params.name.clone(),
             started: false,
             line: String::with_capacity(256),
@@ -326,11 +409,17 @@ impl<W: Write> RigLogWriter<W> {
             }
             _ => false,
         };
-        writeln!(
-            self.out,
-            "{}",
-            RigLog::columns(self.motor_cpr.len(), arm).join(",")
-        )
+        let mut columns = RigLog::columns(self.motor_cpr.len(), arm);
+        if !self.joint_cpr.is_empty() {
+            let cpr: Vec<String> = self
+                .joint_cpr
+                .iter()
+                .map(|c| c.map_or("none".to_string(), |c| c.to_string()))
+                .collect();
+            writeln!(self.out, "# joint_encoder_counts_per_rev = {}", cpr.join(", "))?;
+            columns.extend(RigLog::joint_columns(&self.joint_cpr));
+        }
+        writeln!(self.out, "{}", columns.join(","))
     }
 
     fn row(&mut self, s: &TickSample) -> std::io::Result<()> {
@@ -348,6 +437,17 @@ impl<W: Write> RigLogWriter<W> {
         }
         if let (Some(l), Some(_)) = (s.link_encoder_counts, self.link_cpr) {
             let _ = write!(self.line, ",{},{}", l[0], l[1]);
+        }
+        for (k, c) in self.joint_cpr.iter().enumerate() {
+            if c.is_some() {
+                // a missing reading leaves the field empty: the parser refuses the row
+                match s.joint_encoder_counts.get(k).copied().flatten() {
+                    Some(n) => {
+                        let _ = write!(self.line, ",{n}");
+                    }
+                    None => self.line.push(','),
+                }
+            }
         }
         writeln!(self.out, "{}", self.line)
     }
