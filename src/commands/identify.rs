@@ -15,8 +15,9 @@ pub const MAX_LOG_BYTES: u64 = 1 << 28;
 pub struct Args {
     /// The rig log (CSV; its format: docs/outputs.md, "Rig log"; `taut run --rig-log` writes it).
     log: PathBuf,
-    /// The robot file the log was recorded on (its geometry with the guide pulleys, arm and
-    /// pulley radii are taken as known; the payload mass and the drive parameters are fitted).
+    /// The robot file the log was recorded on (its geometry with the guide pulleys, arm, chain
+    /// links and pulley radii are taken as known; the payload mass, a body's inertia and the
+    /// drive parameters are fitted).
     #[arg(long, value_name = "ROBOT.toml")]
     robot: PathBuf,
     /// Write the robot file with the identified values replaced to FILE.
@@ -47,8 +48,6 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let robot_text = crate::input::read_text(&a.robot, crate::input::MAX_TEXT_BYTES)
         .map_err(|e| anyhow!("{}: cannot read: {e}", a.robot.display()))?;
     let robot = Robot::from_toml_str(&robot_text, &a.robot.display().to_string())?;
-    crate::scenario_chain::refuse_chain(&robot, "--robot", &a.robot.display().to_string())
-        .map_err(|e| anyhow!("{}: {e}", a.robot.display()))?;
     let log_text = crate::input::read_text(&a.log, MAX_LOG_BYTES)
         .map_err(|e| anyhow!("{}: cannot read: {e}", a.log.display()))?;
     let m = robot.cable_count();

@@ -2,7 +2,8 @@
 //! (docs/model.md section "Passive chains"): the data ([`params`]), which combinations the cables
 //! determine ([`determinacy`]), forward and inverse kinematics and the joint encoders
 //! ([`kinematics`]) and the dynamics `M(q) qdd + h(q, qd) + g(q) = W(q) T`, `W = -J_c^T`
-//! ([`dynamics`]). No physics engine.
+//! ([`dynamics`]), split by the payload's mass and inertia for identification ([`regressor`]). No
+//! physics engine.
 //!
 //! The generalised coordinates are absolute angles from +X (Y up): `q_k` the angle of link `k`,
 //! and, for a body pivoting at the chain's end, one more: the body's orientation. Every point of
@@ -14,11 +15,13 @@ pub mod determinacy;
 pub mod dynamics;
 pub mod kinematics;
 pub mod params;
+pub mod regressor;
 
 pub use determinacy::Determinacy;
 pub use dynamics::JointPathForm;
 pub use kinematics::ChainPose;
 pub use params::{ChainBody, ChainParams, ChainPayload, LinkParams, MAX_LINKS};
+pub use regressor::PayloadRegressor;
 
 use crate::field::FieldError;
 use crate::model::perp;

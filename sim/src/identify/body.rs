@@ -90,6 +90,9 @@ pub fn identify(robot: &Robot, log: &RigLog, opts: &Options) -> Result<Fit, Iden
 
 /// The robot's body, refused with the reason where this fit does not apply.
 fn checked(robot: &Robot) -> Result<taut_robot::body::Body<'_>, IdentifyError> {
+    if robot.params.chain.is_some() {
+        return Err(IdentifyError::Chain);
+    }
     let body = robot.body().ok_or(IdentifyError::PointPayload)?;
     if let Some(i) = robot
         .params

@@ -1,5 +1,6 @@
 //! The fitted robot file: the given one with the identified values replaced (`payload.mass_kg`,
-//! a rigid body's `payload.inertia_kgm2` and each component of `payload.com_body_m`, and per
+//! a rigid body's or a chain's body's `payload.inertia_kgm2`, each component of a rigid body's
+//! `payload.com_body_m`, and per
 //! cable `pulley_inertia_kgm2`, `pulley_damping_nms`, `drive_coulomb_friction_nm`, set in each
 //! `[[cables]]` table, where they override `[cable_defaults]`). Parameters the log did not
 //! identify keep the given value; estimates that are not robot-file keys (a torque offset, a

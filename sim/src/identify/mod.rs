@@ -41,6 +41,11 @@
 //! encoders' forward kinematics and its Newton-Euler equations, linear in its mass, first moment
 //! and inertia ([`body`]); the drives' terms, the windows and the standard errors are these.
 //!
+//! **A payload on a passive chain** (`[chain]`) has its own rows: the chain's coordinates from
+//! its joint encoders and its equations of motion `M(q) qdd + h + g = W(q) T`, linear in the
+//! payload's mass and a body's inertia about its centre of mass ([`chain`]); the drives' terms,
+//! the windows and the standard errors are these.
+//!
 //! **What is not identified.** A parameter whose column the log cannot tell from the others
 //! (e.g. `Fc_i` without a speed reversal of drive `i`: its column is then the offset's) or whose
 //! estimate is within three standard errors of zero, or negative for a mass, inertia or friction,
@@ -49,6 +54,7 @@
 //! the cables' constitutive law) are never in the regressor and are always reported so.
 
 pub mod body;
+pub mod chain;
 mod estimates;
 pub mod fitted;
 pub mod geometry;
@@ -56,7 +62,7 @@ pub mod log;
 pub mod lsq;
 pub mod smooth;
 
-pub use log::{LinkLog, LogError, RigLog, RigLogWriter, RIG_LOG_MAGIC};
+pub use log::{JointLog, LinkLog, LogError, RigLog, RigLogWriter, RIG_LOG_MAGIC};
 
 use estimates::{drive_estimates, judge, not_in_model, Sign, COLLINEAR};
 
@@ -179,6 +185,18 @@ pub enum IdentifyError {
     BodyGuide(usize),
     #[error("the robot has a point payload: a rigid body's rows do not apply (`identify` fits a point with its own)")]
     PointPayload,
+    #[error("the robot's payload rides on a passive [chain]: a point's or a rigid body's rows do not apply (`identify` fits a chain with its own)")]
+    Chain,
+    #[error("the robot has no passive [chain]: a chain's rows do not apply")]
+    NoChain,
+    #[error("the chain model: {0}")]
+    ChainModel(String),
+    #[error("the chain's payload is a body pivoting at its end: its orientation is a coordinate no joint encoder reads, and a chain's identification takes its coordinates from the joint encoders (the least-squares location from the motor encoders' cable lengths is not implemented for a chain)")]
+    ChainPivotBody,
+    #[error("chain.links[{0}] has no joint encoder (`encoder_counts_per_rev`): a chain's identification takes its coordinates from the joint encoders (the least-squares location from the motor encoders' cable lengths is not implemented for a chain)")]
+    ChainNoEncoder(usize),
+    #[error("cables[{0}] wraps a guide pulley: the chain's structure matrix models point exits, so its identification does not handle guide pulleys (set guide_pulley_radius_m = 0 or fit without them)")]
+    ChainGuide(usize),
     #[error("row {row} (t = {time_s} s): the body's pose from the motor encoders: {why}")]
     Kinematics { row: usize, time_s: f64, why: String },
 }
@@ -196,9 +214,13 @@ pub fn parameter_count(m: usize) -> usize {
     1 + DRIVE_KEYS.len() * m
 }
 
-/// Identify `robot`'s payload (a point's mass, or a rigid body's mass, first moment and inertia,
-/// [`body`]) and drive parameters from `log`.
+/// Identify `robot`'s payload (a point's mass, a rigid body's mass, first moment and inertia,
+/// [`body`], or the mass and inertia of a payload on a passive chain, [`chain`]) and drive
+/// parameters from `log`.
 pub fn identify(robot: &Robot, log: &RigLog, opts: &Options) -> Result<Fit, IdentifyError> {
+    if robot.params.chain.is_some() {
+        return chain::identify(robot, log, opts);
+    }
     if robot.body().is_some() {
         return body::identify(robot, log, opts);
     }
@@ -308,6 +330,9 @@ pub fn samples(
     log: &RigLog,
     opts: &Options,
 ) -> Result<(Vec<Sample>, SampleCounts), IdentifyError> {
+    if robot.params.chain.is_some() {
+        return Err(IdentifyError::Chain);
+    }
     if robot.body().is_some() {
         return Err(IdentifyError::Body);
     }
