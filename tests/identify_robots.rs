@@ -20,11 +20,15 @@
 //! and every inertia must come out identified; a drive's Coulomb level must be identified where
 //! the file has dry friction and unidentified where it has none (the fit does not invent it);
 //! stiction and cable damping are reported as not in the model. The rigid-body robot files have
-//! their own matrix: tests/identify_bodies.rs.
+//! their own matrix: tests/identify_bodies.rs. The robot files on a passive chain: each its own
+//! plant and model on the excitation of `scenarios/identification_hybrid.toml` (its waypoints
+//! near the library hybrid's home, unquantised motor encoders, the joint encoders' counts), the
+//! payload's mass and a welded body's inertia within 4 SE plus 1 % and 5 %, each pulley inertia
+//! within 4 SE plus 1 % (tests/identify_chain.rs checks the same fit on a heavier plant).
 
 mod common;
 
-use common::robots::{line_for, robots};
+use common::robots::{chain_robots, line_for, robots};
 use nalgebra::Vector2;
 use std::path::Path;
 use taut::run::run_scenario;
@@ -291,4 +295,87 @@ fn the_viscous_bias_of_a_simulated_log_is_the_integrators_half_step() {
             "dt {dt}: {b:.3e} +- {se:.1e}"
         );
     }
+}
+
+#[test]
+fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
+    let robots = chain_robots();
+    assert!(!robots.is_empty(), "no chain robot file in assets/robots");
+    let base = common::root().join("scenarios/identification_hybrid.toml");
+    let text = std::fs::read_to_string(&base).unwrap();
+    let mut failed = Vec::new();
+    for (name, file, r) in robots {
+        let text = text
+            .replace(
+                "robot = \"../assets/robots/hybrid_3link_welded_3cable.toml\"",
+                &format!("robot = {:?}", file.display().to_string()),
+            )
+            .replace("[plant]\npayload_mass_kg = 0.5589\n", "")
+            .replace("quantise = \"edges\"", "quantise = false");
+        assert!(!text.contains("[plant]") && text.contains("quantise = false"));
+        let sc = taut::Scenario::load_text(&text, &base).unwrap();
+        let mut bytes = Vec::new();
+        let mut w = RigLogWriter::new(&mut bytes, &sc.plant);
+        let outcome = taut::run_chain::run_chain(&sc, &mut w).unwrap();
+        assert!(
+            outcome.summary.passed,
+            "{name}: the excitation runs without slack"
+        );
+        w.finish_file().unwrap();
+        let log = RigLog::parse(&String::from_utf8(bytes).unwrap(), r.cable_count(), false).unwrap();
+        let f = identify(&r, &log, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let p = &r.params;
+        let mut report = vec![check(
+            &f,
+            "payload.mass_kg",
+            p.payload.mass_kg,
+            0.01 * p.payload.mass_kg,
+            0.0,
+            Some(true),
+        )];
+        if let Some(b) = p.chain.as_ref().unwrap().payload.body() {
+            report.push(check(
+                &f,
+                "payload.inertia_kgm2",
+                b.inertia_kgm2,
+                0.05 * b.inertia_kgm2,
+                0.0,
+                Some(true),
+            ));
+        }
+        for (i, c) in p.cables.iter().enumerate() {
+            report.push(check(
+                &f,
+                &format!("cables[{i}].pulley_inertia_kgm2"),
+                c.pulley_inertia_kgm2,
+                0.01 * c.pulley_inertia_kgm2,
+                0.0,
+                Some(true),
+            ));
+            report.push(check(
+                &f,
+                &format!("cables[{i}].drive_coulomb_friction_nm"),
+                c.drive_coulomb_friction_nm,
+                2e-3,
+                0.0,
+                Some(c.drive_coulomb_friction_nm > 0.0),
+            ));
+        }
+        let text = format!(
+            "{name}: {} of {} samples used, residual {:.3e} N\n  {}",
+            f.samples_used,
+            f.samples,
+            f.residual_rms_n,
+            report
+                .iter()
+                .map(|(l, _)| l.as_str())
+                .collect::<Vec<_>>()
+                .join("\n  ")
+        );
+        eprintln!("{text}");
+        if report.iter().any(|(_, bad)| *bad) {
+            failed.push(text);
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
