@@ -471,3 +471,40 @@ impl<W: Write> Recorder for RigLogWriter<W> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "# motor_encoder_counts_per_rev = 8192\n# home_x_m = 0.1, -0.1\n";
+
+    #[test]
+    fn a_link_without_an_encoder_has_no_column_and_a_bad_resolution_is_refused() {
+        let text = format!(
+            "{HEAD}# joint_encoder_counts_per_rev = 20000, none, 4096\n\
+             time_s,motor_torque1_nm,motor_encoder1_counts,joint_encoder3_counts,joint_encoder1_counts\n\
+             0,0.1,0,-7,5\n0.001,0.2,1,-8,6\n"
+        );
+        let log = RigLog::parse(&text, 1, false).unwrap();
+        let j = log.joints.unwrap();
+        assert_eq!(j.counts_per_rev, vec![Some(20000.0), None, Some(4096.0)]);
+        assert_eq!(j.counts, vec![vec![5.0, 6.0], vec![], vec![-7.0, -8.0]]);
+        // the column of a link with an encoder is required
+        let e = RigLog::parse(&text.replace(",joint_encoder3_counts", ",other"), 1, false).unwrap_err();
+        assert!(
+            matches!(&e, LogError::MissingColumn(c, _) if c == "joint_encoder3_counts"),
+            "{e}"
+        );
+        for bad in ["20000, 0, 4096", "20000, x, 4096", "1, 1, 1, 1"] {
+            let t = text.replace("20000, none, 4096", bad);
+            let e = RigLog::parse(&t, 1, false).unwrap_err();
+            assert!(
+                matches!(&e, LogError::BadKey { key, .. } if key == "joint_encoder_counts_per_rev"),
+                "{bad}: {e}"
+            );
+        }
+        // a log without the key has no joint encoders
+        let plain = format!("{HEAD}time_s,motor_torque1_nm,motor_encoder1_counts\n0,0.1,0\n");
+        assert!(RigLog::parse(&plain, 1, false).unwrap().joints.is_none());
+    }
+}
