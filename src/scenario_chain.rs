@@ -1,6 +1,6 @@
 //! Robots whose payload rides on a passive `[chain]`: the scenario's pose path and limits for the
-//! chain planner ([`taut_planner::chain_plan`]), its plan, and the command that does not take a
-//! chain yet (identify).
+//! chain planner ([`taut_planner::chain_plan`]), its plan, and the refusal of a chain by the point
+//! payload's and the free body's planners.
 
 use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::scenario_body::{check_planner, pose_request, BodyRequest};
@@ -15,10 +15,11 @@ use taut_robot::chain::ChainPayload;
 use taut_robot::field::FieldError;
 use taut_robot::Robot;
 
-/// Why a command refuses a robot on a passive chain (after the robot's name and chain).
-pub const CHAIN_NOT_YET: &str =
-    "`taut plan`, `taut run`, `taut check`, `taut compare`, `taut sweep`, `taut robust`, `taut sew` and \
-    `taut init scenario` take it; identify does not take a chain yet";
+/// Why the point payload's and the free body's planners refuse a robot on a passive chain (after
+/// the robot's name and chain).
+pub const CHAIN_OWN_PLANNER: &str =
+    "the point payload's and the free body's planners do not take it: every command plans a chain with \
+    the chain's own planner (taut_planner::chain_plan)";
 
 /// Refuse a robot on a passive chain, on `key` with `value` (a flag, a file).
 pub fn refuse_chain(robot: &Robot, key: &str, value: &str) -> Result<(), FieldError> {
@@ -28,7 +29,7 @@ pub fn refuse_chain(robot: &Robot, key: &str, value: &str) -> Result<(), FieldEr
             key,
             value,
             format!(
-                "its payload rides on a passive [chain] ({} links, {}): {CHAIN_NOT_YET}",
+                "its payload rides on a passive [chain] ({} links, {}): {CHAIN_OWN_PLANNER}",
                 c.link_count(),
                 taut_robot::params::joint_word(c)
             ),

@@ -213,9 +213,6 @@ pub fn identify(
     let robot_text = read(&robot, taut::input::MAX_TEXT_BYTES)?;
     let model = taut_robot::Robot::from_toml_str(&robot_text, &robot.display().to_string())
         .map_err(|e| errors::robot(&e))?;
-    // as `taut identify`: the fit is a point's or a free body's
-    let shown = robot.display().to_string();
-    errors::refuse_chain(&model, "robot", &shown, Some(shown.clone()))?;
     let log_text = read(&log_path, taut::commands::identify::MAX_LOG_BYTES)?;
     let fitted = py.detach(|| {
         let log = RigLog::parse(&log_text, model.cable_count(), model.arm().is_some())?;
@@ -223,7 +220,15 @@ pub fn identify(
     });
     let fit = fitted.map_err(|e| match &e {
         IdentifyError::Log(l) => log_parts(&log_path, l).raise(),
-        IdentifyError::Body | IdentifyError::BodyGuide(_) | IdentifyError::PointPayload => {
+        IdentifyError::Body
+        | IdentifyError::BodyGuide(_)
+        | IdentifyError::PointPayload
+        | IdentifyError::Chain
+        | IdentifyError::NoChain
+        | IdentifyError::ChainModel(_)
+        | IdentifyError::ChainPivotBody
+        | IdentifyError::ChainNoEncoder(_)
+        | IdentifyError::ChainGuide(_) => {
             let mut p = Parts::message(format!("{}: {e}", robot.display()));
             p.file = Some(robot.display().to_string());
             p.reason = e.to_string();

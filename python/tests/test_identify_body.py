@@ -1,6 +1,6 @@
-"""Identification of a rigid platform from Python: the fit of the excitation's rig log (written by
-the CLI) is the CLI's, returns the body's mass, centre of mass and inertia, and its fitted robot
-file carries them."""
+"""Identification of a rigid platform and of a chain's payload from Python: the fit of the
+excitation's rig log (written by the CLI) is the CLI's, returns the body's mass, centre of mass and
+inertia, and its fitted robot file carries them."""
 
 import json
 
@@ -55,12 +55,17 @@ def test_the_fitted_body_file_is_the_cli_s(log, cli, tmp_path):
 
 
 
-def test_a_chain_is_refused_with_the_cli_s_reason(tmp_path):
-    """`taut identify` fits a point's or a free body's payload: a robot on a passive chain is
-    refused before the log is read (the log need not exist)."""
+def test_a_chain_s_payload_is_the_cli_s_and_near_the_plant_s(tmp_path, cli):
+    """A platform welded to a passive three-link chain, its plant 15 % heavier than the file: the
+    fit (from the joint encoders) is the CLI's, and the mass is the plant's within 4 standard
+    errors plus 1 %."""
+    log = tmp_path / "hybrid.csv"
+    cli("run", scenario_path("identification_hybrid"), "--rig-log", log)
     robot = ROBOTS / "hybrid_3link_welded_3cable.toml"
-    with pytest.raises(taut.ScenarioError) as e:
-        taut.identify(tmp_path / "no_log.csv", robot)
-    assert e.value.key == "robot" and e.value.value == str(robot) and e.value.file == str(robot)
-    assert "passive [chain] (3 links, welded body)" in e.value.reason
-    assert "identify" in e.value.reason
+    fit = taut.identify(log, robot)
+    assert fit.summary == json.loads(cli("identify", log, "--robot", robot, "--json"))
+    truth = 0.5589  # scenarios/identification_hybrid.toml's [plant]
+    mass, se = fit.value("payload.mass_kg"), fit.standard_error("payload.mass_kg")
+    assert abs(mass - truth) <= 4 * se + 0.01 * truth, (mass, se)
+    assert abs(mass - 0.486) > 0.05  # not the file's own value
+    assert fit.identified("payload.inertia_kgm2")
