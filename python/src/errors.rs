@@ -143,4 +143,3 @@ pub fn robot(e: &RobotError) -> PyErr {
 pub fn argument(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
-
