@@ -75,6 +75,38 @@ pub struct TorqueExcess {
 /// Violations up to this fraction of the bound range count as round-off.
 pub const VIOLATION_TOLERANCE: f64 = 1e-9;
 
+/// Record the motor torques `u` of one sample (at `time_s`, path coordinate `s_m`) against the
+/// `drives`' limits: each drive's largest magnitude in `abs_max_nm`, the largest excess in
+/// `worst`; whether some torque breaks its limit (beyond round-off).
+pub(crate) fn record_torques(
+    abs_max_nm: &mut [f64],
+    worst: &mut Option<TorqueExcess>,
+    drives: &[Drive],
+    u: &[f64],
+    time_s: f64,
+    s_m: f64,
+) -> bool {
+    let mut over = false;
+    for (i, (ui, d)) in u.iter().zip(drives).enumerate() {
+        abs_max_nm[i] = abs_max_nm[i].max(ui.abs());
+        let excess = ui.abs() - d.torque_max_nm;
+        if excess > VIOLATION_TOLERANCE * d.torque_max_nm.max(1.0) {
+            over = true;
+            let largest = worst.map_or(0.0, |w| w.torque_nm.abs() - w.limit_nm);
+            if excess > largest {
+                *worst = Some(TorqueExcess {
+                    motor: i,
+                    torque_nm: *ui,
+                    limit_nm: d.torque_max_nm,
+                    time_s,
+                    s_m,
+                });
+            }
+        }
+    }
+    over
+}
+
 /// The tensions for the wrench `w` at `q` and by how much they break `[lo, hi]` (N).
 fn tensions(
     body: &Body,
@@ -263,24 +295,7 @@ pub(crate) fn verify_body_within(
         }
         if let Some(drives) = drives {
             let u = drive_torques(body, drives, (pp.q, qd, qdd), tn.as_slice());
-            let mut over = false;
-            for (i, (ui, d)) in u.iter().zip(drives).enumerate() {
-                v.torque_abs_max_nm[i] = v.torque_abs_max_nm[i].max(ui.abs());
-                let excess = ui.abs() - d.torque_max_nm;
-                if excess > VIOLATION_TOLERANCE * d.torque_max_nm.max(1.0) {
-                    over = true;
-                    let worst = v.torque_worst.map_or(0.0, |w| w.torque_nm.abs() - w.limit_nm);
-                    if excess > worst {
-                        v.torque_worst = Some(TorqueExcess {
-                            motor: i,
-                            torque_nm: *ui,
-                            limit_nm: d.torque_max_nm,
-                            time_s: t,
-                            s_m: e.l,
-                        });
-                    }
-                }
-            }
+            let over = record_torques(&mut v.torque_abs_max_nm, &mut v.torque_worst, drives, &u, t, e.l);
             if over {
                 v.ok = false;
                 match torque_rate(body, drives, pp.q, qd, qdd) {

@@ -19,7 +19,7 @@
 //! form).
 
 use crate::actuation::Drive;
-use crate::body_verify::{largest_passing_rate, TorqueExcess};
+use crate::body_verify::{largest_passing_rate, record_torques, TorqueExcess};
 use crate::chain_drives::chain_drive_torques;
 use crate::chain_plan::state_at;
 use crate::chain_rows::{joint_point, path_form, tension_rows};
@@ -59,8 +59,8 @@ pub struct ChainVerification {
     pub torque_worst: Option<TorqueExcess>,
 }
 
-/// Violations up to this fraction of the bound range count as round-off.
-pub const VIOLATION_TOLERANCE: f64 = 1e-9;
+/// Violations up to this fraction of the bound range count as round-off (the body's).
+pub use crate::body_verify::VIOLATION_TOLERANCE;
 
 /// The tensions for the generalised force `force` at `q` and by how much they break `[lo, hi]`.
 pub fn tensions_and_violation(
@@ -190,24 +190,14 @@ pub fn verify_chain(
         if let Some(drives) = drives {
             let motion = (&st.q, &st.qd, &st.qdd);
             let u = chain_drive_torques(chain, drives, motion, tn.as_slice());
-            let mut over = false;
-            for (i, (ui, d)) in u.iter().zip(drives).enumerate() {
-                v.torque_abs_max_nm[i] = v.torque_abs_max_nm[i].max(ui.abs());
-                let excess = ui.abs() - d.torque_max_nm;
-                if excess > VIOLATION_TOLERANCE * d.torque_max_nm.max(1.0) {
-                    over = true;
-                    let worst = v.torque_worst.map_or(0.0, |w| w.torque_nm.abs() - w.limit_nm);
-                    if excess > worst {
-                        v.torque_worst = Some(TorqueExcess {
-                            motor: i,
-                            torque_nm: *ui,
-                            limit_nm: d.torque_max_nm,
-                            time_s: t,
-                            s_m: st.s_m,
-                        });
-                    }
-                }
-            }
+            let over = record_torques(
+                &mut v.torque_abs_max_nm,
+                &mut v.torque_worst,
+                drives,
+                &u,
+                t,
+                st.s_m,
+            );
             if over {
                 v.ok = false;
                 match torque_rate(chain, drives, motion, lo, hi) {
