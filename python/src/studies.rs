@@ -404,16 +404,7 @@ pub fn sew(
         return chain_sew(py, &robot, &chain, nx, ny, orientation_rad);
     }
     let phi = match (robot.body().is_some(), orientation_rad) {
-        (true, phi) => {
-            let phi = phi.unwrap_or(0.0);
-            let max = taut::scenario_body::MAX_ORIENTATION_RAD;
-            if !(phi.is_finite() && phi.abs() <= max) {
-                return Err(errors::argument(format!(
-                    "orientation_rad = {phi}: must be a finite orientation with |value| <= {max} (rad)"
-                )));
-            }
-            Some(phi)
-        }
+        (true, phi) => Some(orientation(phi)?),
         (false, None) => None,
         (false, Some(phi)) => {
             return Err(errors::argument(format!(
@@ -453,6 +444,19 @@ pub fn sew(
     })
 }
 
+/// The map's orientation, rad: `orientation_rad` (default 0), finite and within the bound a
+/// scenario's orientation takes.
+fn orientation(orientation_rad: Option<f64>) -> PyResult<f64> {
+    let phi = orientation_rad.unwrap_or(0.0);
+    let max = taut::scenario_body::MAX_ORIENTATION_RAD;
+    if !(phi.is_finite() && phi.abs() <= max) {
+        return Err(errors::argument(format!(
+            "orientation_rad = {phi}: must be a finite orientation with |value| <= {max} (rad)"
+        )));
+    }
+    Ok(phi)
+}
+
 /// The map of a payload on a passive chain (`taut sew` of a chain): its static balance at the
 /// orientation where the pose takes one (0 by default), with a column per joint coordinate.
 fn chain_sew(
@@ -468,16 +472,7 @@ fn chain_sew(
             return Err(errors::argument(format!("orientation_rad = {phi}: {why}")));
         }
         (Some(_), None) => None,
-        (None, phi) => {
-            let phi = phi.unwrap_or(0.0);
-            let max = taut::scenario_body::MAX_ORIENTATION_RAD;
-            if !(phi.is_finite() && phi.abs() <= max) {
-                return Err(errors::argument(format!(
-                    "orientation_rad = {phi}: must be a finite orientation with |value| <= {max} (rad)"
-                )));
-            }
-            Some(phi)
-        }
+        (None, phi) => Some(orientation(phi)?),
     };
     let map = py
         .detach(|| taut_robot::chain::chain_sew_map(robot, phi, nx, ny))
