@@ -114,16 +114,12 @@ pub fn run(a: Args) -> Result<ExitCode> {
             out.figures(dir, vec![("orientation_workspace.svg".into(), fig)]);
         }
         out.commit()?;
-        if a.json {
-            let mut json = crate::sew_body::json(&robot, &map);
-            if scenario {
-                json["scenario"] = a.file.display().to_string().into();
-            }
-            println!("{}", serde_json::to_string_pretty(&json)?);
-        } else {
-            print!("{}", crate::sew_body::text(&robot, &map));
-        }
-        return Ok(ExitCode::SUCCESS);
+        return report(
+            &a,
+            scenario,
+            || crate::sew_body::json(&robot, &map),
+            || crate::sew_body::text(&robot, &map),
+        );
     }
     let phi = robot.body().map(|_| a.orientation_rad.unwrap_or(0.0));
     let map = match phi {
@@ -144,30 +140,20 @@ pub fn run(a: Args) -> Result<ExitCode> {
         out.write(id, crate::sew::csv(&map).as_bytes())?;
     }
     out.commit()?;
-    if a.json {
-        let mut json = crate::sew::json(&robot, &map, phi);
-        if scenario {
-            json["scenario"] = a.file.display().to_string().into();
-        }
-        println!("{}", serde_json::to_string_pretty(&json)?);
-    } else {
-        if scenario {
-            println!(
-                "scenario     {} (its robot with [overrides] and tension bounds)",
-                a.file.display()
-            );
-        }
-        let text = crate::sew::text(&robot, &map);
-        match (phi, text.split_once('\n')) {
-            (Some(phi), Some((first, rest))) => {
-                print!(
-                    "{first}\norientation  {phi} rad (rigid body: the workspace at this orientation)\n{rest}"
-                )
+    report(
+        &a,
+        scenario,
+        || crate::sew::json(&robot, &map, phi),
+        || {
+            let text = crate::sew::text(&robot, &map);
+            match (phi, text.split_once('\n')) {
+                (Some(phi), Some((first, rest))) => {
+                    format!("{first}\norientation  {phi} rad (rigid body: the workspace at this orientation)\n{rest}")
+                }
+                _ => text,
             }
-            _ => print!("{text}"),
-        }
-    }
-    Ok(ExitCode::SUCCESS)
+        },
+    )
 }
 
 /// At most [`crate::sew_body::MAX_EVALUATIONS`] poses: the grid at `n` orientations.
@@ -221,21 +207,22 @@ fn run_chain(
             out.figures(dir, vec![("orientation_workspace.svg".into(), fig)]);
         }
         out.commit()?;
-        if a.json {
-            let mut json = crate::sew_body::json(robot, &map);
-            json["chain"] = crate::sew_chain::chain_json(chain);
-            if scenario {
-                json["scenario"] = a.file.display().to_string().into();
-            }
-            println!("{}", serde_json::to_string_pretty(&json)?);
-        } else {
-            let text = crate::sew_body::text(robot, &map);
-            match text.split_once('\n') {
-                Some((first, rest)) => print!("{first}\n{}{rest}", crate::sew_chain::chain_line(chain)),
-                None => print!("{text}"),
-            }
-        }
-        return Ok(ExitCode::SUCCESS);
+        return report(
+            a,
+            scenario,
+            || {
+                let mut json = crate::sew_body::json(robot, &map);
+                json["chain"] = crate::sew_chain::chain_json(chain);
+                json
+            },
+            || {
+                let text = crate::sew_body::text(robot, &map);
+                match text.split_once('\n') {
+                    Some((first, rest)) => format!("{first}\n{}{rest}", crate::sew_chain::chain_line(chain)),
+                    None => text,
+                }
+            },
+        );
     }
     let phi = match chain.rest_orientation() {
         taut_robot::chain::RestOrientation::Given => Some(a.orientation_rad.unwrap_or(0.0)),
@@ -252,8 +239,24 @@ fn run_chain(
         out.write(id, crate::sew_chain::csv(&map).as_bytes())?;
     }
     out.commit()?;
+    report(
+        a,
+        scenario,
+        || crate::sew_chain::json(robot, chain, &map),
+        || crate::sew_chain::text(robot, chain, &map),
+    )
+}
+
+/// Print a map's report: its JSON object (with the scenario's path when the robot is a
+/// scenario's) or its text (after the scenario's line).
+fn report(
+    a: &Args,
+    scenario: bool,
+    json: impl FnOnce() -> serde_json::Value,
+    text: impl FnOnce() -> String,
+) -> Result<ExitCode> {
     if a.json {
-        let mut json = crate::sew_chain::json(robot, chain, &map);
+        let mut json = json();
         if scenario {
             json["scenario"] = a.file.display().to_string().into();
         }
@@ -265,7 +268,7 @@ fn run_chain(
                 a.file.display()
             );
         }
-        print!("{}", crate::sew_chain::text(robot, chain, &map));
+        print!("{}", text());
     }
     Ok(ExitCode::SUCCESS)
 }
