@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 import taut
-from conftest import ROBOTS, ROOT, body_cables, cross, gravity_vector, read_csv, rot, scenario_path
+from conftest import (
+    ROBOTS, ROOT, body_cables, chain_fk, cross, gravity_vector, read_csv, rot, scenario_path,
+)
 
 
 def test_the_sew_of_a_body_is_its_static_equilibrium(cli):
