@@ -325,3 +325,41 @@ fn compare_sweep_and_robust_take_a_chain_robot() {
         let _ = std::fs::remove_dir_all(&d);
     }
 }
+
+/// The drives' dry friction on a moving chain (a plant effect): `plant.drive_coulomb_friction_nm`
+/// costs the tracking that the frictionless plant has, and the controller's feed-forward of the
+/// same level (`controller.friction_compensation_nm`) recovers most of it.
+#[test]
+fn drive_friction_and_its_feed_forward_act_on_a_chain() {
+    for (name, file, _) in chain_robots() {
+        let d = std::env::temp_dir().join(format!("taut-friction-chain-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let sc = chain_scenario(&d, &name, &file);
+        let error = |plant_nm: f64, fed_nm: f64| {
+            let out = taut(&[
+                "run",
+                sc.to_str().unwrap(),
+                "--json",
+                "--set",
+                &format!("plant.drive_coulomb_friction_nm={plant_nm}"),
+                "--set",
+                &format!("controller.friction_compensation_nm={fed_nm}"),
+            ]);
+            assert!(
+                matches!(out.status.code(), Some(0 | 1)),
+                "{name} run: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            v["tracking_error_max_m"].as_f64().unwrap()
+        };
+        let (clean, rough, fed) = (error(0.0, 0.0), error(0.03, 0.0), error(0.03, 0.03));
+        assert!(
+            rough > 5.0 * clean,
+            "{name}: {rough} m with friction against {clean} m without"
+        );
+        assert!(fed < 0.5 * rough, "{name}: {fed} m fed forward against {rough} m");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
