@@ -19,13 +19,16 @@ fn taut(args: &[&str]) -> Output {
         .unwrap()
 }
 
-/// A short line at a constant orientation near the chain's home (the library hybrid's (0.1, -0.1)
-/// m).
+/// A short line near the chain's home (the library hybrid's (0.1, -0.1) m), at a constant
+/// orientation where the chain's pose takes one (a body welded to three links or pivoting).
 fn chain_scenario(dir: &Path, name: &str, robot: &Path) -> std::path::PathBuf {
+    let r = taut_robot::Robot::from_toml_str(&std::fs::read_to_string(robot).unwrap(), name).unwrap();
+    let given = r.chain().unwrap().unwrap().rest_orientation() == taut_robot::chain::RestOrientation::Given;
     let text = format!(
         "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [0.05, -0.1]\nend_m = [0.15, -0.1]\n\
-         orientation_rad = 0.0\n[limits]\nspeed_limit_mps = 0.2\n",
-        robot.display()
+         {}[limits]\nspeed_limit_mps = 0.2\n",
+        robot.display(),
+        if given { "orientation_rad = 0.0\n" } else { "" }
     );
     let p = dir.join(format!("{name}.toml"));
     std::fs::write(&p, text).unwrap();
@@ -327,8 +330,9 @@ fn compare_sweep_and_robust_take_a_chain_robot() {
 }
 
 /// The drives' dry friction on a moving chain (a plant effect): `plant.drive_coulomb_friction_nm`
-/// costs the tracking that the frictionless plant has, and the controller's feed-forward of the
-/// same level (`controller.friction_compensation_nm`) recovers most of it.
+/// costs more than three times the frictionless plant's tracking error (the hybrid: 70 times, the
+/// paper's arm as a chain: 7), and the controller's feed-forward of the same level
+/// (`controller.friction_compensation_nm`) recovers more than half of it.
 #[test]
 fn drive_friction_and_its_feed_forward_act_on_a_chain() {
     for (name, file, _) in chain_robots() {

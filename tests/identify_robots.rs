@@ -297,6 +297,20 @@ fn the_viscous_bias_of_a_simulated_log_is_the_integrators_half_step() {
     }
 }
 
+/// The rest-to-rest segments of `scenarios/identification_padova.toml` on the chain robot `file`
+/// (ideal encoders, the model's own plant).
+fn pivot_excitation(file: &std::path::Path) -> String {
+    format!(
+        "name = \"pivot_excitation\"\nrobot = {:?}\n[path]\nkind = \"waypoints\"\npoints_m = [\
+         [0, -0.5], [0.25, -0.2], [0, -0.35], [0.2, -0.05], [0.05, -0.45], [0.28, 0], [0.02, -0.2], \
+         [0.15, -0.5], [0.05, -0.3], [0.3, -0.3], [0, -0.45], [0.12, -0.05], [0.08, -0.25], [0.25, -0.1], \
+         [0.22, -0.45], [0.15, -0.15], [0.02, -0.52], [0, -0.5]]\n[limits]\nspeed_limit_mps = 1.0\n\
+         tension_min_n = 2.0\ntension_max_n = 200.0\n[planner]\ntiming = \"quintic\"\ngrid_points = 400\n\
+         [sensors]\nquantise = false\n[checks]\nslack = \"forbidden\"\n",
+        file.display().to_string()
+    )
+}
+
 #[test]
 fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
     let robots = chain_robots();
@@ -305,13 +319,20 @@ fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
     let text = std::fs::read_to_string(&base).unwrap();
     let mut failed = Vec::new();
     for (name, file, r) in robots {
-        let text = text
-            .replace(
+        let given =
+            r.chain().unwrap().unwrap().rest_orientation() == taut_robot::chain::RestOrientation::Given;
+        let text = if given {
+            text.replace(
                 "robot = \"../assets/robots/hybrid_3link_welded_3cable.toml\"",
                 &format!("robot = {:?}", file.display().to_string()),
             )
             .replace("[plant]\npayload_mass_kg = 0.5589\n", "")
-            .replace("quantise = \"edges\"", "quantise = false");
+            .replace("quantise = \"edges\"", "quantise = false")
+        } else {
+            // a payload without an orientation of its own: the paper's excitation
+            // (scenarios/identification_padova.toml's rest-to-rest segments) on the chain
+            pivot_excitation(&file)
+        };
         assert!(!text.contains("[plant]") && text.contains("quantise = false"));
         let sc = taut::Scenario::load_text(&text, &base).unwrap();
         let mut bytes = Vec::new();
