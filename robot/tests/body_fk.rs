@@ -52,7 +52,8 @@ proptest! {
     #[test]
     fn noisy_lengths_give_the_least_squares_pose(x in -0.4f64..0.4, y in -0.4f64..0.4, phi in -0.4f64..0.4,
                                                  noise in proptest::collection::vec(-1e-4f64..1e-4, 4)) {
-        // the residual of the solution is orthogonal to the lengths' Jacobian (normal equations)
+        // the residual of the solution is orthogonal to the lengths' Jacobian (normal equations),
+        // to 1e-5 of its size: a pose off the least-squares one by d gives a gradient of about |d|
         let r = load("kntu_planar_4cable_vertical");
         let b = r.body().unwrap();
         let q = Vector3::new(x, y, phi);
@@ -60,8 +61,9 @@ proptest! {
         let sol = b.forward_kinematics(&lengths, q, 1e-3).unwrap();
         let res: Vec<f64> = b.lengths(sol.pose).iter().zip(&lengths).map(|(a, b)| a - b).collect();
         let w = b.structure_matrix(sol.pose);
-        let g = &w * nalgebra::DVector::from_vec(res);
-        prop_assert!(g.norm() < 1e-10, "gradient {}", g.norm());
+        let res = nalgebra::DVector::from_vec(res);
+        let g = &w * &res;
+        prop_assert!(g.norm() < 1e-5 * res.norm() + 1e-13, "gradient {} of a residual {}", g.norm(), res.norm());
         prop_assert!((sol.pose - q).norm() < 1e-3);
     }
 }
