@@ -4,6 +4,7 @@
 //! mathematics lives in `taut-robot` and `taut-planner`, the physics in `taut-sim`.
 
 pub mod chain_keys;
+pub mod chain_planning;
 pub mod checks;
 pub mod commands;
 pub mod compare;

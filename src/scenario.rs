@@ -395,6 +395,15 @@ fn check_plant_matches(robot: &Robot, plant: &Robot, target: &str) -> Result<(),
 }
 
 impl Scenario {
+    /// Refuse a scenario whose robot rides on a passive chain (the commands that do not take one).
+    pub fn refuse_chain(&self) -> Result<(), ScenarioError> {
+        crate::scenario_chain::refuse_chain(&self.robot, "robot", &format!("\"{}\"", self.spec.robot))
+            .map_err(|field| ScenarioError::Field {
+                file: self.file.clone(),
+                field,
+            })
+    }
+
     /// Refuse a rigid-body scenario (for the point payload's planner).
     pub fn require_point(&self) -> Result<(), ScenarioError> {
         self.refuse_chain()?;
