@@ -1,10 +1,9 @@
 //! The robot files of `assets/robots/` on a passive `[chain]` in the CLI's feature matrix: `taut
 //! plan` plans them (text, JSON, the timed CSV with a column per joint angle, the figures; every
-//! timing, the rate-limited one within its bound), `taut
+//! timing, the rate-limited one within its bound; the drives' setpoints), `taut
 //! run`, `taut check`, `taut compare`, `taut sweep` and `taut robust` simulate them (`taut run
 //! --rrd` and `taut robust --rrd-worst` record them); `taut sew` maps them and `taut init scenario`
-//! writes a scenario for them that `taut check` passes; every other command (and option) refuses
-//! them with the reason (exit 2, nothing written).
+//! writes a scenario for them that `taut check` passes.
 
 mod common;
 
@@ -51,7 +50,7 @@ fn with_uncertainty(dir: &Path, sc: &Path, r: &taut_robot::Robot) -> std::path::
 }
 
 #[test]
-fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
+fn plan_takes_a_chain_robot_with_every_timing_and_its_setpoints() {
     let robots = chain_robots();
     assert!(!robots.is_empty(), "no chain robot file in assets/robots");
     for (name, file, r) in robots {
@@ -103,20 +102,15 @@ fn every_other_command_refuses_a_chain_robot_naming_the_reason() {
                 }
             }
         }
-        // the drive setpoints are not built for a chain
+        // the drive setpoints: at rest at the end each motor holds its cable's tension
         let out = taut(&["plan", sc, "--actuators", out_csv]);
-        let e = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            out.status.code() == Some(2),
-            "{name} plan --actuators: exit {:?}: {e}",
-            out.status.code()
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name} plan --actuators: {}",
+            String::from_utf8_lossy(&out.stderr)
         );
-        let all = format!("{e}{}", String::from_utf8_lossy(&out.stdout));
-        assert!(all.contains("passive [chain]"), "{name} plan --actuators: {all}");
-        assert!(
-            !Path::new(out_csv).exists(),
-            "{name} plan --actuators wrote a file"
-        );
+        common::robots::actuators_hold_at_rest(&name, Path::new(out_csv), &r);
         let _ = std::fs::remove_dir_all(&d);
     }
 }

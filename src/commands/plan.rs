@@ -90,13 +90,7 @@ pub fn run(a: Args) -> Result<ExitCode> {
     let setpoint_rate_hz = a.rate_hz(sc.run.sim().control_rate_hz)?;
     let staged = a.outputs()?;
     if sc.chain.is_some() {
-        anyhow::ensure!(
-            staged.actuators.is_none(),
-            "{}: --actuators: the setpoints are computed from a point payload's or a free body's plan; those of \
-             a payload on a passive [chain] are not available yet",
-            sc.file
-        );
-        return plan_chain(&sc, a.json, (staged.out, staged.csv, staged.plots), rate_hz);
+        return plan_chain(&sc, a.json, staged, (rate_hz, setpoint_rate_hz));
     }
     if let Some(b) = &sc.body {
         return plan_body(&sc, b, a.json, staged, (rate_hz, setpoint_rate_hz));
@@ -180,8 +174,13 @@ fn plan_body(
 fn plan_chain(
     sc: &crate::Scenario,
     json: bool,
-    (mut out, csv, plots): (Outputs, Option<(FileId, FileId)>, Option<DirId>),
-    rate_hz: f64,
+    Staged {
+        mut out,
+        csv,
+        actuators,
+        plots,
+    }: Staged,
+    (rate_hz, setpoint_rate_hz): (f64, f64),
 ) -> Result<ExitCode> {
     use crate::report_chain::{even_times, rate_times, samples, timed_csv, ChainPlanSummary};
     let c = sc
@@ -202,6 +201,13 @@ fn plan_chain(
         out.write(path, timed_csv(&chain, &dense).as_bytes())?;
         let rows = at(&mut rate_times(&plan, rate_hz).into_iter())?;
         out.write(timed, timed_csv(&chain, &rows).as_bytes())?;
+    }
+    if let Some(file) = actuators {
+        // the controller's own start: its model's inverse kinematics of the plan's start
+        let start = taut_sim::controller::joint_reference(&chain, &plan.reference_at(0.0), 0.0)?[0].clone();
+        let mut controller = taut_sim::controller::ChainController::new(&sc.robot, &sc.run, &start)?;
+        let setpoints = controller.actuator_setpoints(&plan, setpoint_rate_hz)?;
+        out.write(file, actuator_csv(&setpoints).as_bytes())?;
     }
     if let Some(dir) = plots {
         let drawn = at(&mut even_times(&plan, 2000))?;

@@ -123,3 +123,39 @@ pub fn scenario(dir: &Path, name: &str, robot: &Path, r: &Robot, extra: &str) ->
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// The actuator setpoints of a plan (`taut plan --actuators`): one column per cable and quantity;
+/// at the end (at rest) each motor holds its cable's tension, `u_i = r_i T_i`; no torque beyond
+/// the drive's limit (the planner's rows and verification keep it there).
+pub fn actuators_hold_at_rest(name: &str, file: &Path, r: &taut_robot::Robot) {
+    let m = r.cable_count();
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 6 * m, "{name}: {header:?}");
+    let col = |h: String| header.iter().position(|c| *c == h).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 10, "{name}");
+    for (i, c) in r.params.cables.iter().enumerate() {
+        let (u, t) = (
+            col(format!("motor_torque{}_nm", i + 1)),
+            col(format!("tension{}_n", i + 1)),
+        );
+        // the last tick's hold interval is past the end, where the body rests
+        let last = &rows[rows.len() - 1];
+        let rest = c.pulley_radius_m * last[t];
+        assert!(
+            (last[u] - rest).abs() <= 1e-6 * rest.abs().max(1e-3),
+            "{name}: {} vs {rest}",
+            last[u]
+        );
+        let peak = rows.iter().map(|row| row[u].abs()).fold(0.0, f64::max);
+        assert!(
+            peak <= c.motor_torque_max_nm * 1.01,
+            "{name}: motor {} at {peak} N m",
+            i + 1
+        );
+    }
+}

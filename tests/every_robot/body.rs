@@ -16,7 +16,7 @@ pub(crate) fn every_command_on_a_body(name: &str, file: &Path, r: &taut_robot::R
     assert_eq!(plan["verified"], true, "{name}");
     let act = d.join("act.csv");
     ok(&taut(&["plan", sc_s, "--actuators", act.to_str().unwrap()]), name);
-    actuators_hold_the_body(name, &act, r);
+    crate::common::robots::actuators_hold_at_rest(name, &act, r);
     let run_csv = d.join("run.csv");
     let a = json(&ok(
         &taut(&["run", sc_s, "--json", "--csv", run_csv.to_str().unwrap()]),
@@ -210,40 +210,4 @@ fn studies(name: &str, d: &Path, file: &Path, r: &taut_robot::Robot, sc_s: &str)
     let q = &robust["orientation_error_max_rad"];
     let (p50, p95) = (q["p50"].as_f64().unwrap(), q["p95"].as_f64().unwrap());
     assert!(0.0 <= p50 && p50 <= p95, "{name}: {q}");
-}
-
-/// The actuator setpoints of a body's plan: one column per cable and quantity; at the end (at
-/// rest) each motor holds its cable's tension, `u_i = r_i T_i`; no torque beyond the drive's limit
-/// (the planner's rows and verification keep it there).
-fn actuators_hold_the_body(name: &str, file: &Path, r: &taut_robot::Robot) {
-    let m = r.cable_count();
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 1 + 6 * m, "{name}: {header:?}");
-    let col = |h: String| header.iter().position(|c| *c == h).unwrap();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert!(rows.len() > 10, "{name}");
-    for (i, c) in r.params.cables.iter().enumerate() {
-        let (u, t) = (
-            col(format!("motor_torque{}_nm", i + 1)),
-            col(format!("tension{}_n", i + 1)),
-        );
-        // the last tick's hold interval is past the end, where the body rests
-        let last = &rows[rows.len() - 1];
-        let rest = c.pulley_radius_m * last[t];
-        assert!(
-            (last[u] - rest).abs() <= 1e-6 * rest.abs().max(1e-3),
-            "{name}: {} vs {rest}",
-            last[u]
-        );
-        let peak = rows.iter().map(|row| row[u].abs()).fold(0.0, f64::max);
-        assert!(
-            peak <= c.motor_torque_max_nm * 1.01,
-            "{name}: motor {} at {peak} N m",
-            i + 1
-        );
-    }
 }

@@ -174,6 +174,18 @@ pub(crate) struct BodyFeedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
+impl super::setpoints::CablePlan for BodyFeedforward {
+    fn tension_n(&self) -> &[f64] {
+        &self.tension_n
+    }
+    fn length_m(&self) -> &[f64] {
+        &self.length_m
+    }
+    fn beta_rad(&self) -> &[f64] {
+        &self.beta_rad
+    }
+}
+
 impl BodyFeedforward {
     /// The model along `reference` at `time_s`.
     pub(crate) fn compute(

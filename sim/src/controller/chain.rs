@@ -26,6 +26,8 @@
 //! ([`taut_robot::Chain::joint_path`]). The point controller's integral action, delay
 //! compensation, stretch-rate damper and cascade are refused as for a body.
 
+mod setpoints;
+
 use super::body::{refuse_point_only, Law, OrientationEstimate};
 use super::body_model::{drive_torques, encoder_lengths, nearest_wrench_tensions, FK_TOLERANCE_M};
 use super::feedforward::DriveModel;
@@ -130,6 +132,18 @@ struct ChainFeedforward {
     tension_n: Vec<f64>,
     length_m: Vec<f64>,
     beta_rad: Vec<f64>,
+}
+
+impl super::setpoints::CablePlan for ChainFeedforward {
+    fn tension_n(&self) -> &[f64] {
+        &self.tension_n
+    }
+    fn length_m(&self) -> &[f64] {
+        &self.length_m
+    }
+    fn beta_rad(&self) -> &[f64] {
+        &self.beta_rad
+    }
 }
 
 impl ChainFeedforward {

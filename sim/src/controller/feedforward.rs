@@ -51,6 +51,18 @@ pub(crate) struct Feedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
+impl super::setpoints::CablePlan for Feedforward {
+    fn tension_n(&self) -> &[f64] {
+        &self.tension_n
+    }
+    fn length_m(&self) -> &[f64] {
+        &self.length_m
+    }
+    fn beta_rad(&self) -> &[f64] {
+        &self.beta_rad
+    }
+}
+
 /// The planned tensions of `model` for the motion `(x, xd, xdd)`, written to `out`: eq. 4
 /// (`DynamicTerms::tensions`) when they are unique, the exact distribution of the required wrench
 /// floored at `floor` when the robot is redundant ([`distribute`]). `terms` is scratch for the
