@@ -1,9 +1,11 @@
 //! `taut init`: commented starting files. A robot file for `m` cables (with or without the
 //! paper's passive two-link arm) and a scenario for a given robot: a straight line through the
 //! deepest part of the robot's static equilibrium workspace (a payload on a passive chain: the
-//! chain's, at orientation 0 where its pose takes one), verified by planning it before the file is
-//! written. What is written passes `taut check` as it is.
+//! chain's, at orientation 0 where its pose takes one; on one link, an arc of its circle,
+//! `init_arc.rs`), verified by planning it before the file is written. What is written passes
+//! `taut check` as it is.
 
+use crate::init_arc::{arc_on_circle, CircleArc};
 use crate::scenario::Scenario;
 use anyhow::{bail, Result};
 use std::fmt::Write;
@@ -210,32 +212,58 @@ fn line_in_workspace(robot: &Robot) -> Option<([f64; 2], [f64; 2])> {
     Some((end(-0.8 * q), end(0.8 * p)))
 }
 
-fn scenario_text(
-    name: &str,
-    robot_key: &str,
-    robot: &Robot,
-    line: ([f64; 2], [f64; 2]),
-    speed: &str,
-) -> String {
-    let (a, b) = line;
+/// The path of a first scenario: a line, or an arc of a one-link chain's circle.
+enum FirstPath {
+    Line([f64; 2], [f64; 2]),
+    Arc(CircleArc),
+}
+
+impl FirstPath {
+    /// The comment's opening words, the description's and the `[path]` keys.
+    fn texts(&self) -> (&'static str, String, String) {
+        match self {
+            FirstPath::Line(a, b) => (
+                "A straight line",
+                format!("line ({}, {}) -> ({}, {}) m", a[0], a[1], b[0], b[1]),
+                format!(
+                    "kind = \"line\"              # or \"arc\", \"waypoints\", \"spline\"\nstart_m = [{:?}, {:?}]    # m\nend_m = [{:?}, {:?}]      # m\n",
+                    a[0], a[1], b[0], b[1]
+                ),
+            ),
+            FirstPath::Arc(c) => (
+                "An arc of the circle the one-link chain's end moves on (a line would leave it),\n#",
+                format!(
+                    "arc of {} rad about the base joint ({}, {}) m",
+                    c.sweep_rad, c.center_m[0], c.center_m[1]
+                ),
+                format!(
+                    "kind = \"arc\"               # the circle of the link's length about its base joint\n\
+                     center_m = [{:?}, {:?}]   # m, the base joint\nradius_m = {:?}         # m, the link's length\n\
+                     start_angle_rad = {:?}   # rad from +X\nsweep_rad = {:?}         # rad, counter-clockwise\n",
+                    c.center_m[0], c.center_m[1], c.radius_m, c.start_angle_rad, c.sweep_rad
+                ),
+            ),
+        }
+    }
+}
+
+fn scenario_text(name: &str, robot_key: &str, robot: &Robot, path: &FirstPath, speed: &str) -> String {
+    let (opening, described, keys) = path.texts();
     let t_max = robot.params.limits.max_n();
     let mut s = String::new();
     let _ = write!(
         s,
         r#"# {name}: a first scenario for the robot {robot_name}, written by `taut init scenario`.
-# A straight line through the middle of the robot's static equilibrium workspace (SEW: where
+# {opening} through the middle of the robot's static equilibrium workspace (SEW: where
 # tensions within the robot's limits hold the payload at rest; `taut sew ROBOT` maps it),
 # planned with the paper's quintic at its minimum time, simulated and checked.
 # Try: `taut plan THIS_FILE`, `taut run THIS_FILE --plots figs/`. Every key: docs/scenarios.md.
 name = "{name}"
-description = "{robot_name}: line ({ax}, {ay}) -> ({bx}, {by}) m, quintic at minimum time"
+description = "{robot_name}: {described}, quintic at minimum time"
 robot = "{robot_key}"   # the robot file, relative to this file
 
 [path]
-kind = "line"              # or "arc", "waypoints", "spline"
-start_m = [{ax:?}, {ay:?}]    # m
-end_m = [{bx:?}, {by:?}]      # m
-{orientation}
+{keys}{orientation}
 [limits]
 speed_limit_mps = {speed}    # m/s on the path speed (ld_lim), or "auto": as fast as the tensions allow
 {floor}
@@ -249,7 +277,7 @@ tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the
 "#,
         robot_name = robot.params.name,
         orientation = if has_orientation(robot) {
-            "orientation_rad = 0.0        # rad: the rigid body's orientation along the line\n"
+            "orientation_rad = 0.0        # rad: the rigid body's orientation along the path\n"
         } else {
             ""
         },
@@ -261,10 +289,6 @@ tracking_error_max_m = 1.0e-3  # m, the true tool centre point (TCP) against the
             ),
             None => String::new(),
         },
-        ax = a[0],
-        ay = a[1],
-        bx = b[0],
-        by = b[1],
     );
     // the drives' own dry friction (in the robot file the controller keeps) fed forward
     let friction = robot
@@ -306,7 +330,11 @@ pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
         .file_stem()
         .map(|s| s.to_string_lossy().replace(['"', '\\'], "_"))
         .unwrap_or_else(|| "scenario".into());
-    let Some(line) = line_in_workspace(&robot) else {
+    let path = match arc_on_circle(&robot) {
+        Some(arc) => Some(FirstPath::Arc(arc)),
+        None => line_in_workspace(&robot).map(|(a, b)| FirstPath::Line(a, b)),
+    };
+    let Some(path) = path else {
         bail!(
             "{}: the robot's static equilibrium workspace has no room for a line (`taut sew {}` maps it): \
              check its cables' exits and its tension limits",
@@ -316,7 +344,7 @@ pub fn scenario_file(file: &Path, robot_path: &Path) -> Result<String> {
     };
     let mut last = None;
     for speed in ["0.5", "0.2", "\"auto\""] {
-        let text = scenario_text(&name, &key, &robot, line, speed);
+        let text = scenario_text(&name, &key, &robot, &path, speed);
         let planned = Scenario::from_text(&text, &file.display().to_string(), robot.clone())
             .map_err(anyhow::Error::from)
             .and_then(|sc| match (&sc.chain, &sc.body) {

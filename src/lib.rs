@@ -13,6 +13,7 @@ pub mod compare_chain;
 pub mod design;
 pub mod edit;
 pub mod init;
+pub mod init_arc;
 pub mod input;
 pub mod interrupt;
 pub mod long_run;

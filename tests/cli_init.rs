@@ -158,7 +158,7 @@ fn class_near(csv: &Path, p: [f64; 2]) -> String {
 }
 
 #[test]
-fn a_chain_robots_scenario_is_a_line_through_its_workspace_that_plans_and_passes_check() {
+fn a_chain_robots_scenario_is_a_line_or_its_circles_arc_through_its_workspace_that_plans_and_passes_check() {
     let d = tmpdir("init", "chain");
     let lib = root().join("assets/robots");
     let mut n = 0;
@@ -174,11 +174,27 @@ fn a_chain_robots_scenario_is_a_line_through_its_workspace_that_plans_and_passes
         assert_eq!(out.status.code(), Some(0), "{stem}: {}", stderr(&out));
         let doc: toml::Table = toml::from_str(&std::fs::read_to_string(&s).unwrap()).unwrap();
         let path = doc["path"].as_table().unwrap();
-        assert_eq!(path["kind"].as_str(), Some("line"));
+        // one link: its end moves on the circle of its length about the base joint, so the
+        // scenario is an arc of that circle
+        let one = chain.links.len() == 1;
+        assert_eq!(path["kind"].as_str(), Some(if one { "arc" } else { "line" }), "{stem}");
         if chain.payload.body().is_some() {
             assert_eq!(path["orientation_rad"].as_float(), Some(0.0), "{stem}");
         }
+        let float = |k: &str| path[k].as_float().unwrap();
         let point = |k: &str| -> [f64; 2] {
+            if one {
+                assert_eq!(float("radius_m"), chain.links[0].length_m, "{stem}");
+                let c = path["center_m"].as_array().unwrap();
+                assert_eq!(
+                    [c[0].as_float().unwrap(), c[1].as_float().unwrap()],
+                    chain.base_joint_m,
+                    "{stem}"
+                );
+                let a = float("start_angle_rad") + if k == "end_m" { float("sweep_rad") } else { 0.0 };
+                let r = float("radius_m");
+                return [chain.base_joint_m[0] + r * a.cos(), chain.base_joint_m[1] + r * a.sin()];
+            }
             let a = path[k].as_array().unwrap();
             [a[0].as_float().unwrap(), a[1].as_float().unwrap()]
         };

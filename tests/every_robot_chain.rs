@@ -20,13 +20,25 @@ fn taut(args: &[&str]) -> Output {
 }
 
 /// A short line near the chain's home (the library hybrid's (0.1, -0.1) m), at a constant
-/// orientation where the chain's pose takes one (a body welded to three links or pivoting).
+/// orientation where the chain's pose takes one (a body welded to three links or pivoting); for
+/// one link, whose end moves on the circle of its length about the base joint, the arc of 0.1 m
+/// of that circle through the point nearest the home.
 fn chain_scenario(dir: &Path, name: &str, robot: &Path) -> std::path::PathBuf {
     let r = taut_robot::Robot::from_toml_str(&std::fs::read_to_string(robot).unwrap(), name).unwrap();
     let given = r.chain().unwrap().unwrap().rest_orientation() == taut_robot::chain::RestOrientation::Given;
+    let c = r.params.chain.as_ref().unwrap();
+    let path = if c.links.len() == 1 {
+        let ([ox, oy], l) = (c.base_joint_m, c.links[0].length_m);
+        format!(
+            "kind = \"arc\"\ncenter_m = [{ox:?}, {oy:?}]\nradius_m = {l:?}\nstart_angle_rad = {:?}\nsweep_rad = {:?}\n",
+            (-0.1 - oy).atan2(0.1 - ox) - 0.05 / l,
+            0.1 / l
+        )
+    } else {
+        "kind = \"line\"\nstart_m = [0.05, -0.1]\nend_m = [0.15, -0.1]\n".to_string()
+    };
     let text = format!(
-        "name = \"{name}\"\nrobot = \"{}\"\n[path]\nkind = \"line\"\nstart_m = [0.05, -0.1]\nend_m = [0.15, -0.1]\n\
-         {}[limits]\nspeed_limit_mps = 0.2\n",
+        "name = \"{name}\"\nrobot = \"{}\"\n[path]\n{path}{}[limits]\nspeed_limit_mps = 0.2\n",
         robot.display(),
         if given { "orientation_rad = 0.0\n" } else { "" }
     );

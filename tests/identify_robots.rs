@@ -24,7 +24,9 @@
 //! plant and model on the excitation of `scenarios/identification_hybrid.toml` (its waypoints
 //! near the library hybrid's home, unquantised motor encoders, the joint encoders' counts), the
 //! payload's mass and a welded body's inertia within 4 SE plus 1 % and 5 %, each pulley inertia
-//! within 4 SE plus 1 % (tests/identify_chain.rs checks the same fit on a heavier plant).
+//! within 4 SE plus 1 % (tests/identify_chain.rs checks the same fit on a heavier plant). A
+//! one-link chain's end moves on its circle: its excitation is an arc of that circle. A body
+//! pivoting at the chain's end is refused with the reason (its orientation has no encoder).
 
 mod common;
 
@@ -311,6 +313,23 @@ fn pivot_excitation(file: &std::path::Path) -> String {
     )
 }
 
+/// An arc of 0.3 m on the circle a one-link chain's end moves on, through the point nearest
+/// the library hybrid's home (0.1, -0.1) m, at orientation 0 where the pose takes one (ideal
+/// encoders, the model's own plant).
+fn circle_excitation(file: &std::path::Path, r: &Robot, given: bool) -> String {
+    let c = r.params.chain.as_ref().unwrap();
+    let ([ox, oy], l) = (c.base_joint_m, c.links[0].length_m);
+    format!(
+        "name = \"circle_excitation\"\nrobot = {:?}\n[path]\nkind = \"arc\"\ncenter_m = [{ox:?}, {oy:?}]\n\
+         radius_m = {l:?}\nstart_angle_rad = {:?}\nsweep_rad = {:?}\n{}[limits]\nspeed_limit_mps = 1.0\n\
+         [planner]\ntiming = \"quintic\"\ngrid_points = 400\n[sensors]\nquantise = false\n[checks]\nslack = \"forbidden\"\n",
+        file.display().to_string(),
+        (-0.1 - oy).atan2(0.1 - ox) - 0.15 / l,
+        0.3 / l,
+        if given { "orientation_rad = 0.0\n" } else { "" }
+    )
+}
+
 #[test]
 fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
     let robots = chain_robots();
@@ -321,7 +340,10 @@ fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
     for (name, file, r) in robots {
         let given =
             r.chain().unwrap().unwrap().rest_orientation() == taut_robot::chain::RestOrientation::Given;
-        let text = if given {
+        let one = r.params.chain.as_ref().unwrap().links.len() == 1;
+        let text = if one {
+            circle_excitation(&file, &r, given)
+        } else if given {
             text.replace(
                 "robot = \"../assets/robots/hybrid_3link_welded_3cable.toml\"",
                 &format!("robot = {:?}", file.display().to_string()),
@@ -344,6 +366,15 @@ fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
         );
         w.finish_file().unwrap();
         let log = RigLog::parse(&String::from_utf8(bytes).unwrap(), r.cable_count(), false).unwrap();
+        if matches!(
+            r.params.chain.as_ref().unwrap().payload,
+            taut_robot::chain::ChainPayload::PivotBody(_)
+        ) {
+            let e = identify(&r, &log, &Options::default()).expect_err(&name).to_string();
+            assert!(e.contains("pivoting at its end") && e.contains("no joint encoder reads"), "{name}: {e}");
+            eprintln!("{name}: refused: {e}");
+            continue;
+        }
         let f = identify(&r, &log, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let p = &r.params;
         let mut report = vec![check(

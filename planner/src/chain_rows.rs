@@ -38,9 +38,13 @@ pub fn task_dim(chain: &Chain) -> usize {
 }
 
 /// Why a chain cannot be planned along a pose path (its pose does not fix its joints), if so.
+/// One link with a point or a pivoting body has a pose of one coordinate more than its freedom:
+/// its end moves on a circle, which the inverse kinematics checks at every point of the path
+/// (`q' = J^+ x'` is then exact).
 pub fn unplannable(chain: &Chain) -> Option<String> {
     let (d, f) = (task_dim(chain), chain.freedom());
-    (d != f).then(|| {
+    let on_circle = chain.link_count() == 1 && d == f + 1;
+    (d != f && !on_circle).then(|| {
         format!(
             "the payload's pose has {d} coordinates and the chain {f} degrees of freedom: a path of the pose {}",
             if d > f {

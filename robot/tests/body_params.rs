@@ -41,8 +41,10 @@ fn point_payload_files_are_unchanged() {
         }
         let r = Robot::load(&p).unwrap();
         if r.params.payload.kind() == PayloadKind::Body {
-            // the library's rigid-body files: three dof, an attachment for every cable
-            assert_eq!(r.dof(), 3, "{}", p.display());
+            // the library's rigid-body files: three dof (on a passive chain, the chain's
+            // freedom), an attachment for every cable
+            let dof = r.params.chain.as_ref().map_or(3, |c| c.freedom());
+            assert_eq!(r.dof(), dof, "{}", p.display());
             assert!(r.params.cables.iter().all(|c| c.attachment_body_m.is_some()));
             continue;
         }

@@ -15,6 +15,11 @@
 //!   `>= t_min` alone ([`crate::distribution::cone::held_above`]) make it [`SewClass::Overload`],
 //!   else it is [`SewClass::Slack`].
 //!
+//! A one-link chain's end moves on the circle of its length about the base joint, which passes
+//! through no cell centre in general: there a cell is classed at the circle's point nearest its
+//! centre where that point lies in the cell (the ring of cells the circle crosses,
+//! [`Chain::cell_point`]), and is unreachable elsewhere.
+//!
 //! The orientation: a point pivoting at the chain's end has none (it spins freely and carries no
 //! moment); a body welded to the last of one or two links has the one its joints give it at each
 //! position; a body welded to three links, or pivoting, takes it with the position (its own
@@ -141,6 +146,27 @@ impl Chain {
         }
     }
 
+    /// The point of the cell centred at `(x, y)` with half-sizes `(hx, hy)` at which a map
+    /// classes the payload: the centre, or for one link the point of its circle nearest the
+    /// centre where that point lies in the cell (else the centre, which it cannot reach).
+    pub fn cell_point(&self, x: f64, y: f64, hx: f64, hy: f64) -> Vector2<f64> {
+        let c = Vector2::new(x, y);
+        if self.link_count() != 1 {
+            return c;
+        }
+        let (o, l) = (self.base_joint(), self.params.links[0].length_m);
+        let d = c - o;
+        if d.norm() == 0.0 {
+            return c;
+        }
+        let p = o + d * (l / d.norm());
+        if (p.x - x).abs() <= hx && (p.y - y).abs() <= hy {
+            p
+        } else {
+            c
+        }
+    }
+
     /// `phi` as the pose takes it: required where it is [`RestOrientation::Given`], refused
     /// elsewhere with the reason.
     fn check_orientation(&self, phi: Option<f64>) -> Result<(), ChainError> {
@@ -153,6 +179,12 @@ impl Chain {
             (Some(_), None) => Ok(()),
         }
     }
+}
+
+/// The half-sizes of a cell of the base polygon's `nx` x `ny` grid, m.
+fn half_cell(robot: &Robot, nx: usize, ny: usize) -> (f64, f64) {
+    let b = &robot.params.base;
+    (0.5 * b.width_m / nx as f64, 0.5 * b.height_m / ny as f64)
 }
 
 /// The chain's map on an `nx` x `ny` grid of the base polygon at orientation `phi` (`Some` exactly
@@ -172,9 +204,10 @@ pub fn chain_sew_map(
         return Some(Err(e));
     }
     let b = robot.params.limits;
+    let (hx, hy) = half_cell(robot, nx, ny);
     let (mut points, mut q_rad) = (Vec::with_capacity(nx * ny), Vec::with_capacity(nx * ny));
     for (x, y) in base_grid(robot, nx, ny) {
-        let rest = chain.classify_at_rest(Vector2::new(x, y), phi, b.min_n(), b.max_n());
+        let rest = chain.classify_at_rest(chain.cell_point(x, y, hx, hy), phi, b.min_n(), b.max_n());
         points.push(SewPoint {
             x_m: x,
             y_m: y,
@@ -206,11 +239,12 @@ pub fn chain_orientation_map(
         return Some(Err(ChainError::Pose(why)));
     }
     let b = robot.params.limits;
+    let (hx, hy) = half_cell(robot, nx, ny);
     let points = base_grid(robot, nx, ny)
         .map(|(x, y)| {
             orientation_point(x, y, orientations_rad, |phi| {
                 chain
-                    .classify_at_rest(Vector2::new(x, y), Some(phi), b.min_n(), b.max_n())
+                    .classify_at_rest(chain.cell_point(x, y, hx, hy), Some(phi), b.min_n(), b.max_n())
                     .class
             })
         })

@@ -85,8 +85,18 @@ fn chain_plan(robot: &Robot) -> ChainPlan {
     LINES
         .iter()
         .find_map(|&(start_m, end_m, phi_rad)| {
+            // one link: its end moves on its circle, so the arc of it through the point nearest the line's start
+            let spec = match c.links.as_slice() {
+                [l] => {
+                    let [ox, oy] = c.base_joint_m;
+                    let a = (start_m[1] - oy).atan2(start_m[0] - ox);
+                    let sweep = 0.1 / l.length_m;
+                    PathSpec::Arc(taut_planner::path::Arc { center_m: c.base_joint_m, radius_m: l.length_m, start_angle_rad: a - 0.5 * sweep, sweep_rad: sweep })
+                }
+                _ => PathSpec::Line(Line { start_m, end_m }),
+            };
             let path = PosePath::new(
-                &PathSpec::Line(Line { start_m, end_m }),
+                &spec,
                 &Orientation::Constant { phi_rad },
                 rho,
             )
