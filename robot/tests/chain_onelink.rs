@@ -160,7 +160,7 @@ fn the_static_tensions_are_the_two_moment_balances() {
     }
     let q = DVector::from_column_slice(&[a.to_radians(), 0.0]);
     let s = chain.structure_matrix(&q).svd(false, false).singular_values;
-    println!("level: the cables' resultant passes the foot at q1 = {a:.4} deg; W's singular values there {s:?}");
+    println!("level: the cables' resultant passes the foot at q1 = {a:.4} deg; W's singular values there {:?}", s.as_slice());
     assert!(s.min() < 1e-9 * s.max(), "{s:?}");
 }
 

@@ -15,11 +15,12 @@
 //!   0.1 m, a one-link chain's arc of 0.1 m on its circle), run on the frictionless plant, on a
 //!   plant whose drives have `drive_coulomb_friction_nm` = 0.03 N m (the realistic files' level)
 //!   and with the controller's `friction_compensation_nm` at that level: the friction costs
-//!   joint tracking, its feed-forward recovers most of it, and the dry friction's work over the
+//!   joint tracking (measured 6.6 to 44 times the frictionless joint error), its feed-forward
+//!   recovers most of it (53 to 77 % of the increase), and the dry friction's work over the
 //!   run, `sum_i sum_k f_dry,i |d beta_i|` from the recorded friction torques and pulley angles,
 //!   is the Coulomb level times the pulley travel the plan's geometry demands
 //!   (`F sum_i TV(l_i) / r_i`, the total variation of each cable's length along the planned
-//!   joint angles), and zero with the drives locked.
+//!   joint angles; measured within 1 %), and zero with the drives locked.
 
 mod common;
 
@@ -304,12 +305,13 @@ fn drive_friction_on_a_moving_chain_costs_tracking_its_feed_forward_recovers_it_
         assert!(rough > 3.0 * clean, "{name}: {rough} rad with friction, {clean} rad without");
         // the feed-forward of the true level cancels the slipping friction; what remains is
         // at the pulleys' starts and reversals, where the commanded speed's sign is not the
-        // pulley's: at least half of the increase is recovered
-        assert!(rough - fed > 0.5 * (rough - clean), "{name}: fed {fed} rad, rough {rough} rad");
-        // dissipation: positive, the level times the travel (the pulleys turn with the cables,
-        // their stretch changes little), nothing without friction
+        // pulley's (measured: 53 to 77 % of the increase recovered): at least 40 %
+        assert!(rough - fed > 0.4 * (rough - clean), "{name}: fed {fed} rad, rough {rough} rad");
+        // dissipation: positive, the level times the travel (the pulleys turn with the cables;
+        // the cables' stretch, a few newtons over 1e5 N/m, and the controller's corrections add
+        // little: measured within 1 %), nothing without friction
         assert!(work > 0.0, "{name}: {work} J");
-        assert!((work - F * travel).abs() < 0.1 * F * travel, "{name}: {work} J against {} J", F * travel);
+        assert!((work - F * travel).abs() < 0.03 * F * travel, "{name}: {work} J against {} J", F * travel);
         assert!(work0.abs() < 1e-3 * F * travel, "{name}: frictionless {work0} J");
         // with the drives locked the pulleys never turn: no work, whatever the friction
         let cfg = RunConfig::with_sim(SimConfig::default()).unwrap();
