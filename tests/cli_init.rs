@@ -177,7 +177,11 @@ fn a_chain_robots_scenario_is_a_line_or_its_circles_arc_through_its_workspace_th
         // one link: its end moves on the circle of its length about the base joint, so the
         // scenario is an arc of that circle
         let one = chain.links.len() == 1;
-        assert_eq!(path["kind"].as_str(), Some(if one { "arc" } else { "line" }), "{stem}");
+        assert_eq!(
+            path["kind"].as_str(),
+            Some(if one { "arc" } else { "line" }),
+            "{stem}"
+        );
         if chain.payload.body().is_some() {
             assert_eq!(path["orientation_rad"].as_float(), Some(0.0), "{stem}");
         }
@@ -193,7 +197,10 @@ fn a_chain_robots_scenario_is_a_line_or_its_circles_arc_through_its_workspace_th
                 );
                 let a = float("start_angle_rad") + if k == "end_m" { float("sweep_rad") } else { 0.0 };
                 let r = float("radius_m");
-                return [chain.base_joint_m[0] + r * a.cos(), chain.base_joint_m[1] + r * a.sin()];
+                return [
+                    chain.base_joint_m[0] + r * a.cos(),
+                    chain.base_joint_m[1] + r * a.sin(),
+                ];
             }
             let a = path[k].as_array().unwrap();
             [a[0].as_float().unwrap(), a[1].as_float().unwrap()]

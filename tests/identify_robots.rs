@@ -370,8 +370,13 @@ fn every_chain_robot_gets_its_payload_and_pulleys_back_from_a_noise_free_log() {
             r.params.chain.as_ref().unwrap().payload,
             taut_robot::chain::ChainPayload::PivotBody(_)
         ) {
-            let e = identify(&r, &log, &Options::default()).expect_err(&name).to_string();
-            assert!(e.contains("pivoting at its end") && e.contains("no joint encoder reads"), "{name}: {e}");
+            let e = identify(&r, &log, &Options::default())
+                .expect_err(&name)
+                .to_string();
+            assert!(
+                e.contains("pivoting at its end") && e.contains("no joint encoder reads"),
+                "{name}: {e}"
+            );
             eprintln!("{name}: refused: {e}");
             continue;
         }

@@ -160,7 +160,10 @@ fn the_static_tensions_are_the_two_moment_balances() {
     }
     let q = DVector::from_column_slice(&[a.to_radians(), 0.0]);
     let s = chain.structure_matrix(&q).svd(false, false).singular_values;
-    println!("level: the cables' resultant passes the foot at q1 = {a:.4} deg; W's singular values there {:?}", s.as_slice());
+    println!(
+        "level: the cables' resultant passes the foot at q1 = {a:.4} deg; W's singular values there {:?}",
+        s.as_slice()
+    );
     assert!(s.min() < 1e-9 * s.max(), "{s:?}");
 }
 
@@ -185,13 +188,17 @@ fn the_mass_matrix_and_the_free_periods_are_the_compound_double_pendulums() {
         let (mut qp, mut qm) = (q0.clone(), q0.clone());
         qp[j] += h;
         qm[j] -= h;
-        k.set_column(j, &((chain.gravity_terms(&qp) - chain.gravity_terms(&qm)) / (2.0 * h)));
+        k.set_column(
+            j,
+            &((chain.gravity_terms(&qp) - chain.gravity_terms(&qm)) / (2.0 * h)),
+        );
     }
     let k = 0.5 * (&k + k.transpose());
     let periods = |m: &DMatrix<f64>, k: &DMatrix<f64>| {
         // det(K - w^2 M) = 0: a quadratic in w^2
         let a = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        let bq = -(k[(0, 0)] * m[(1, 1)] + k[(1, 1)] * m[(0, 0)] - k[(0, 1)] * m[(1, 0)] - k[(1, 0)] * m[(0, 1)]);
+        let bq =
+            -(k[(0, 0)] * m[(1, 1)] + k[(1, 1)] * m[(0, 0)] - k[(0, 1)] * m[(1, 0)] - k[(1, 0)] * m[(0, 1)]);
         let c = k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)];
         let r = (bq * bq - 4.0 * a * c).sqrt();
         let w2 = [(-bq - r) / (2.0 * a), (-bq + r) / (2.0 * a)];
@@ -232,12 +239,18 @@ fn the_one_link_map_is_the_ring_of_cells_its_circle_crosses() {
             // the circle does not pass through this cell's nearest point
             let d = Vector2::new(p.x_m, p.y_m) - b.foot;
             let near = b.foot + d * (b.length / d.norm());
-            assert!((near.x - p.x_m).abs() > hx || (near.y - p.y_m).abs() > hy, "{p:?}");
+            assert!(
+                (near.x - p.x_m).abs() > hx || (near.y - p.y_m).abs() > hy,
+                "{p:?}"
+            );
             continue;
         }
         reached += 1;
         let tip = b.foot + b.length * Vector2::new(q[0].cos(), q[0].sin());
-        assert!((tip.x - p.x_m).abs() <= hx + 1e-12 && (tip.y - p.y_m).abs() <= hy + 1e-12, "{p:?}");
+        assert!(
+            (tip.x - p.x_m).abs() <= hx + 1e-12 && (tip.y - p.y_m).abs() <= hy + 1e-12,
+            "{p:?}"
+        );
         assert_eq!(q[1], 0.0);
         if p.class == SewClass::Feasible {
             feasible += 1;
@@ -251,7 +264,10 @@ fn the_one_link_map_is_the_ring_of_cells_its_circle_crosses() {
     for i in 0..=75 {
         let a = (-20.0 + i as f64).to_radians();
         let tip = b.foot + b.length * Vector2::new(a.cos(), a.sin());
-        let (ix, iy) = (((tip.x + 0.7) / (2.0 * hx)) as usize, ((tip.y + 0.7) / (2.0 * hy)) as usize);
+        let (ix, iy) = (
+            ((tip.x + 0.7) / (2.0 * hx)) as usize,
+            ((tip.y + 0.7) / (2.0 * hy)) as usize,
+        );
         let p = &map.map.points[iy * nx + ix];
         assert_eq!(p.class, SewClass::Feasible, "{i} deg: {p:?}");
     }
@@ -262,5 +278,8 @@ fn the_one_link_map_is_the_ring_of_cells_its_circle_crosses() {
     // is at most its diagonal long, so it crosses at least pi l / (2 sqrt(2) h) cells; at least
     // half of them hold the point nearest their centre
     let crossed = std::f64::consts::PI * b.length / (2.0 * std::f64::consts::SQRT_2 * hx);
-    assert!(reached as f64 >= 0.5 * crossed, "{reached} cells reached, {crossed:.0} crossed at least");
+    assert!(
+        reached as f64 >= 0.5 * crossed,
+        "{reached} cells reached, {crossed:.0} crossed at least"
+    );
 }

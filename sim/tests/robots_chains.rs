@@ -265,9 +265,18 @@ fn drive_friction_on_a_moving_chain_costs_tracking_its_feed_forward_recovers_it_
             t.sim.settle_s = 0.2;
             t.controller.friction_compensation_nm = fed_nm;
             let mut rec = MemoryRecorder::new();
-            let res = simulate_plant(&with_friction(&r, plant_nm), &r, &plan, &t.validate().unwrap(), &mut rec)
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert!(res.slack_events.is_empty(), "{name}: slack at {plant_nm} N m, fed {fed_nm}");
+            let res = simulate_plant(
+                &with_friction(&r, plant_nm),
+                &r,
+                &plan,
+                &t.validate().unwrap(),
+                &mut rec,
+            )
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(
+                res.slack_events.is_empty(),
+                "{name}: slack at {plant_nm} N m, fed {fed_nm}"
+            );
             (res.joint_error_max_rad.unwrap(), rec)
         };
         let (clean, rec0) = run(0.0, 0.0);
@@ -302,21 +311,34 @@ fn drive_friction_on_a_moving_chain_costs_tracking_its_feed_forward_recovers_it_
         );
         // 0.03 N m is 0.78 N of cable tension on a 38 mm pulley, unmodelled: the error grows
         // well beyond the frictionless run's (encoder quantisation, the cables' stretch)
-        assert!(rough > 3.0 * clean, "{name}: {rough} rad with friction, {clean} rad without");
+        assert!(
+            rough > 3.0 * clean,
+            "{name}: {rough} rad with friction, {clean} rad without"
+        );
         // the feed-forward of the true level cancels the slipping friction; what remains is
         // at the pulleys' starts and reversals, where the commanded speed's sign is not the
         // pulley's (measured: 53 to 77 % of the increase recovered): at least 40 %
-        assert!(rough - fed > 0.4 * (rough - clean), "{name}: fed {fed} rad, rough {rough} rad");
+        assert!(
+            rough - fed > 0.4 * (rough - clean),
+            "{name}: fed {fed} rad, rough {rough} rad"
+        );
         // dissipation: positive, the level times the travel (the pulleys turn with the cables;
         // the cables' stretch, a few newtons over 1e5 N/m, and the controller's corrections add
         // little: measured within 1 %), nothing without friction
         assert!(work > 0.0, "{name}: {work} J");
-        assert!((work - F * travel).abs() < 0.03 * F * travel, "{name}: {work} J against {} J", F * travel);
+        assert!(
+            (work - F * travel).abs() < 0.03 * F * travel,
+            "{name}: {work} J against {} J",
+            F * travel
+        );
         assert!(work0.abs() < 1e-3 * F * travel, "{name}: frictionless {work0} J");
         // with the drives locked the pulleys never turn: no work, whatever the friction
         let cfg = RunConfig::with_sim(SimConfig::default()).unwrap();
         let mut w = World::new(&with_friction(&r, F), &cfg, true).unwrap();
-        let q0 = chain.ik(home(&name, &r).x_m, (chain.rest_orientation() == RestOrientation::Given).then_some(0.0));
+        let q0 = chain.ik(
+            home(&name, &r).x_m,
+            (chain.rest_orientation() == RestOrientation::Given).then_some(0.0),
+        );
         w.start_chain_at_rest(q0.unwrap().as_slice()).unwrap();
         w.set_drives_locked(true);
         let beta0 = w.state().pulley_angle_rad.clone();

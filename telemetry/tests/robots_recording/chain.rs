@@ -91,16 +91,16 @@ fn chain_plan(robot: &Robot) -> ChainPlan {
                     let [ox, oy] = c.base_joint_m;
                     let a = (start_m[1] - oy).atan2(start_m[0] - ox);
                     let sweep = 0.1 / l.length_m;
-                    PathSpec::Arc(taut_planner::path::Arc { center_m: c.base_joint_m, radius_m: l.length_m, start_angle_rad: a - 0.5 * sweep, sweep_rad: sweep })
+                    PathSpec::Arc(taut_planner::path::Arc {
+                        center_m: c.base_joint_m,
+                        radius_m: l.length_m,
+                        start_angle_rad: a - 0.5 * sweep,
+                        sweep_rad: sweep,
+                    })
                 }
                 _ => PathSpec::Line(Line { start_m, end_m }),
             };
-            let path = PosePath::new(
-                &spec,
-                &Orientation::Constant { phi_rad },
-                rho,
-            )
-            .ok()?;
+            let path = PosePath::new(&spec, &Orientation::Constant { phi_rad }, rho).ok()?;
             plan_chain(robot, &path, ChainTiming::Quintic, &limits, 10).ok()
         })
         .unwrap_or_else(|| panic!("{}: no test line plans; add one to LINES", robot.params.name))
