@@ -343,7 +343,7 @@ fn compare_sweep_and_robust_take_a_chain_robot() {
 
 /// The drives' dry friction on a moving chain (a plant effect): `plant.drive_coulomb_friction_nm`
 /// costs more than three times the frictionless plant's tracking error (the hybrid: 70 times, the
-/// paper's arm as a chain: 7), and the controller's feed-forward of the same level
+/// paper's arm as a chain: 7, the luffing boom: 58), and the controller's feed-forward of the same level
 /// (`controller.friction_compensation_nm`) recovers more than half of it.
 #[test]
 fn drive_friction_and_its_feed_forward_act_on_a_chain() {
