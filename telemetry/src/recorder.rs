@@ -225,12 +225,13 @@ impl RerunRecorder {
             0.0,
             TextLogLevel::INFO,
             format!(
-                "{scenario_name}: payload on a passive chain of {} links ({} coordinates), {:?} plan \
+                "{scenario_name}: payload on a passive chain of {} link{} ({} coordinates), {:?} plan \
                  tf = {:.4} s (time scale {:.4}), path {:.4} m. Scene: the links (light grey) joint to \
                  joint from the base joint O, the joints grey dots; {payload}; cables cyan at {:.0} N \
                  to red at {:.0} N, grey dashed when slack; magenta dot = planned payload point; \
                  yellow = its trace.",
                 chain.link_count(),
+                if chain.link_count() == 1 { "" } else { "s" },
                 chain.freedom(),
                 plan.timing,
                 plan.duration_s,
