@@ -34,7 +34,7 @@ pub struct BodyRequest {
 }
 
 /// The orientation keys of `[path]` that are set, by name.
-fn orientation_keys(p: &RawPath) -> Vec<&'static str> {
+pub fn orientation_keys(p: &RawPath) -> Vec<&'static str> {
     [
         ("orientation_rad", p.orientation_rad.is_some()),
         ("orientation_start_rad", p.orientation_start_rad.is_some()),

@@ -54,9 +54,25 @@ pub fn chain_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bo
         .ok_or_else(|| FieldError::new("robot", "(no chain)", "has no passive [chain]"))?;
     // a point at the chain's end has no orientation to give a path; a body's radius of gyration
     // weighs its rotation in the path coordinate
+    // a body welded to one or two links takes the orientation its joints give it: no key sets it
+    let fixed = match robot.chain() {
+        Some(Ok(c)) => c.no_orientation_reason().filter(|_| c.task_dim() == 2),
+        _ => None,
+    };
     let rho = match &chain.payload {
         ChainPayload::PivotPoint { .. } => {
             crate::scenario_body::check_point(&spec.path)?;
+            1.0
+        }
+        ChainPayload::Welded { .. } if fixed.is_some() => {
+            if let (Some(k), Some(why)) = (crate::scenario_body::orientation_keys(&spec.path).first(), &fixed)
+            {
+                return Err(FieldError::new(
+                    format!("path.{k}"),
+                    "(set)",
+                    format!("{why}; remove the key"),
+                ));
+            }
             1.0
         }
         ChainPayload::PivotBody(b) | ChainPayload::Welded { body: b, .. } => {
@@ -65,7 +81,8 @@ pub fn chain_request(spec: &ScenarioFile, robot: &Robot) -> Result<(PathSpec, Bo
     };
     check_planner(&spec.planner, &spec.limits, "a chain")?;
     let (path, mut req) = pose_request(spec, rho)?;
-    if matches!(chain.payload, ChainPayload::PivotPoint { .. }) {
+    if matches!(chain.payload, ChainPayload::PivotPoint { .. }) || fixed.is_some() {
+        // a placeholder the planner does not read: the chain's task has no orientation
         req.orientation = Orientation::Constant { phi_rad: 0.0 };
     }
     Ok((path, req))

@@ -146,7 +146,7 @@ fn inverse_dynamics_gives_the_motion_back() {
 #[test]
 fn path_form_matches_the_motion_along_a_payload_path() {
     for (name, c) in every_chain() {
-        if c.freedom() != c.payload_jacobian(&c.reference_configuration()).nrows() {
+        if c.freedom() != c.task_dim() {
             continue; // a one-link chain's end moves on a circle, not along a free path
         }
         // a path through the reference configuration: q(s) = q0 + s v + s^2 w, mapped to the pose
@@ -156,8 +156,9 @@ fn path_form_matches_the_motion_along_a_payload_path() {
         let qs = |s: f64| &q0 + &v * s + &w * (s * s);
         let pose = |s: f64| {
             let p = c.fk(&qs(s));
+            // the task coordinates: the position, and the orientation where the pose takes it
             let mut x = vec![p.end.x, p.end.y];
-            x.extend(p.phi);
+            x.extend(p.phi.filter(|_| c.task_dim() == 3));
             DVector::from_vec(x)
         };
         let h = 1e-3;

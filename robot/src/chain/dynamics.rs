@@ -174,8 +174,8 @@ impl Chain {
     }
 
     /// The coordinates' path derivatives `(q', q'')` for a payload path with pose derivatives
-    /// `x' = dx/ds`, `x'' = d2x/ds2` ((x, y) for a point, (x, y, phi) for a body):
-    /// `q' = J^+ x'`, `q'' = J^+ (x'' - Jd(q, q') q')`, exact when the path stays where the chain
+    /// `x' = dx/ds`, `x'' = d2x/ds2` in the task coordinates ([`Chain::task_dim`]: (x, y), and
+    /// phi where the pose takes it), `J` the payload Jacobian's rows of them: `q' = J^+ x'`, `q'' = J^+ (x'' - Jd(q, q') q')`, exact when the path stays where the chain
     /// can go (`J` of full column rank).
     pub fn joint_path(
         &self,
@@ -183,11 +183,11 @@ impl Chain {
         dx: &DVector<f64>,
         ddx: &DVector<f64>,
     ) -> Result<(DVector<f64>, DVector<f64>), ChainError> {
-        let j = self.payload_jacobian(q);
-        if dx.len() != j.nrows() || ddx.len() != j.nrows() {
+        let d = self.task_dim();
+        let j = self.payload_jacobian(q).rows(0, d).into_owned();
+        if dx.len() != d || ddx.len() != d {
             return Err(ChainError::Pose(format!(
-                "this chain's payload pose has {} coordinates, the path derivatives {} and {}",
-                j.nrows(),
+                "this chain's payload pose has {d} task coordinates, the path derivatives {} and {}",
                 dx.len(),
                 ddx.len()
             )));
@@ -203,7 +203,7 @@ impl Chain {
         }
         let svd = j.svd(true, true);
         let dq = svd.solve(dx, 0.0).map_err(|_| singular.clone())?;
-        let rest = ddx - self.payload_jd_qd(q, &dq);
+        let rest = ddx - self.payload_jd_qd(q, &dq).rows(0, d);
         let ddq = svd.solve(&rest, 0.0).map_err(|_| singular)?;
         Ok((dq, ddq))
     }

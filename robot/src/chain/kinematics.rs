@@ -80,6 +80,14 @@ impl Chain {
         }
     }
 
+    /// The task coordinates a path gives the payload: its position, and its orientation where
+    /// the pose takes one ([`super::RestOrientation::Given`]: a body pivoting, or welded to three
+    /// links), 2 or 3. A body welded to one or two links has the orientation its joints give it:
+    /// an output of the path, not a coordinate of it.
+    pub fn task_dim(&self) -> usize {
+        2 + usize::from(self.rest_orientation() == super::RestOrientation::Given)
+    }
+
     /// The Jacobian of the payload pose w.r.t. `q`: `(x, y)` of the end (2 x f) for a point,
     /// `(x, y, phi)` (3 x f) for a body.
     pub fn payload_jacobian(&self, q: &DVector<f64>) -> DMatrix<f64> {

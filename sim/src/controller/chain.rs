@@ -38,7 +38,7 @@ use crate::error::SimError;
 use crate::observer::Observer;
 use crate::sensors::Measurement;
 use nalgebra::{DVector, Vector2};
-use taut_robot::chain::{Chain, ChainError, ChainPayload};
+use taut_robot::chain::{Chain, ChainError};
 use taut_robot::{Reference, ReferenceSample, Robot};
 
 const CHAIN_LAW: Law = Law {
@@ -65,20 +65,19 @@ fn reference_err(what: &str, t: f64, e: ChainError) -> SimError {
 }
 
 /// The joint-space reference of a pose sample: `(q, qd, qdd)` by the inverse kinematics and
-/// [`Chain::joint_path`] (the pose is `(x, y)` for a point payload, `(x, y, phi)` for a body).
+/// [`Chain::joint_path`] in the chain's task coordinates (`(x, y)`, and `phi` where the pose
+/// takes it: [`Chain::task_dim`]).
 pub fn joint_reference(
     chain: &Chain,
     s: &ReferenceSample,
     time_s: f64,
 ) -> Result<[DVector<f64>; 3], SimError> {
-    let p = &chain.params.payload;
-    let needs_phi = matches!(p, ChainPayload::PivotBody(_))
-        || (chain.link_count() == 3 && matches!(p, ChainPayload::Welded { .. }));
+    let needs_phi = chain.task_dim() == 3;
     let q = chain
         .ik(s.x_m, needs_phi.then_some(s.phi_rad))
         .map_err(|e| reference_err("the chain's inverse kinematics", time_s, e))?;
     let [_, v, a] = s.pose();
-    let rows = if p.body().is_some() { 3 } else { 2 };
+    let rows = chain.task_dim();
     let (dx, ddx) = (
         DVector::from_column_slice(&v.as_slice()[..rows]),
         DVector::from_column_slice(&a.as_slice()[..rows]),
