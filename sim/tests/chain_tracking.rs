@@ -7,6 +7,9 @@
 //! * a rotation about a fixed point of the platform welded to three links (joint encoders, 8192
 //!   counts per revolution);
 //! * a line of the platform pivoting on two links from ideal (unquantised) motor encoders;
+//! * a line of a platform welded to two links on two cables (the joints fix its orientation: the
+//!   planned orientation is the one the joints of the plan give, the simulated welded body's
+//!   orientation error checks it);
 //! * the library's hybrid (`hybrid_3link_welded_3cable.toml`): the chain planner's quintic line,
 //!   its plan's pose samples as the reference (measured 9.1e-5 rad, 1.4e-5 m; tensions down to
 //!   0.5 N).
@@ -24,7 +27,7 @@
 mod chain_common;
 
 use chain_common::{
-    three_link_welded, two_link_pivot_body, two_link_point, without_joint_encoders, ChainRobot,
+    bar, load, three_link_welded, two_link_pivot_body, two_link_point, without_joint_encoders, ChainRobot,
 };
 use nalgebra::{Vector2, Vector3};
 use taut_planner::body_plan::BodyLimits;
@@ -32,6 +35,8 @@ use taut_planner::chain_plan::{plan_chain, ChainTiming};
 use taut_planner::path::Line;
 use taut_planner::path_spec::PathSpec;
 use taut_planner::pose_path::{Orientation, PosePath};
+use taut_robot::chain::{ChainBody, ChainParams, ChainPayload};
+use taut_robot::params::ElbowBranch;
 use taut_robot::{Reference, ReferenceSample};
 use taut_sim::prelude::*;
 
@@ -79,7 +84,7 @@ fn track(
     joint_rad: f64,
     position_m: f64,
     quantise: bool,
-) {
+) -> f64 {
     let chain = r.chain();
     let pose = chain.fk(&r.q0);
     let a = Vector3::new(pose.end.x, pose.end.y, pose.phi.unwrap_or(0.0));
@@ -122,7 +127,12 @@ fn track(
         "{}: the result's joint error is the samples'",
         r.name
     );
-    assert!(result.slack_events.is_empty(), "{}: slack", r.name);
+    assert!(
+        result.slack_events.is_empty(),
+        "{}: slack {:?}",
+        r.name,
+        result.slack_events
+    );
     assert_eq!(result.distribution_failed_ticks, 0, "{}: fallbacks", r.name);
     assert!(joint < joint_rad, "{}: joint error {joint:.3e} rad", r.name);
     assert!(
@@ -130,6 +140,77 @@ fn track(
         "{}: position error {:.3e} m",
         r.name,
         result.tracking_error_max_m
+    );
+    result.orientation_error_max_rad.unwrap_or(0.0)
+}
+
+/// Two links with the platform of `suspended_3cable_body.toml` welded to the last, level at the
+/// start, on that file's outer cables 1 and 3 (2 degrees of freedom on 2 cables), joint encoders
+/// on both links.
+fn two_link_welded() -> ChainRobot {
+    let mut base = load("suspended_3cable_body");
+    base.params.cables.remove(1);
+    let p = &base.params;
+    let b = p.payload.body.as_ref().unwrap();
+    let body = ChainBody {
+        mass_kg: p.payload.mass_kg,
+        inertia_kgm2: b.inertia_kgm2,
+        com_m: b.com_body_m,
+        attachments_m: p.cables.iter().map(|c| c.attachment_body_m.unwrap()).collect(),
+    };
+    let chain = |angle_rad: f64| ChainParams {
+        base_joint_m: [-0.3, -0.55],
+        links: vec![bar(0.3, 0.2, Some(8192)), bar(0.25, 0.15, Some(8192))],
+        elbow_branch: ElbowBranch::Positive,
+        payload: ChainPayload::Welded {
+            body: body.clone(),
+            angle_rad,
+        },
+    };
+    let mut params = base.params.clone();
+    params.chain = Some(chain(0.0));
+    let start = Vector2::new(0.0, -0.2);
+    let q0 = taut_robot::Robot::new(params.clone())
+        .chain()
+        .unwrap()
+        .unwrap()
+        .ik(start, None)
+        .unwrap();
+    // welded so that the platform is level at the start (the joints' positions do not depend on it)
+    params.chain = Some(chain(-q0[1]));
+    let robot = taut_robot::Robot::new(params);
+    ChainRobot {
+        name: "two links, welded platform, 2 cables",
+        robot,
+        q0,
+    }
+}
+
+#[test]
+fn a_platform_welded_to_two_links_tracks_a_line_in_the_orientation_its_joints_give() {
+    let r = two_link_welded();
+    assert_eq!(r.chain().task_dim(), 2);
+    let orientation = track(&r, Vector3::new(0.04, 0.0, 0.0), 1.0, 1e-2, 1e-2, true);
+    // the orientation error compares the world's welded body with the joints' planned one; were
+    // the plan's orientation taken as the path's (0 rad), it would be the platform's turn
+    let turn = {
+        let c = r.chain();
+        let end = c.fk(&c.ik(c.fk(&r.q0).end + Vector2::new(0.04, 0.0), None).unwrap());
+        (end.phi.unwrap() - c.fk(&r.q0).phi.unwrap()).abs()
+    };
+    println!(
+        "{}: orientation error max {orientation:.3e} rad; the platform turns {turn:.3e} rad",
+        r.name
+    );
+    assert!(
+        turn > 0.05,
+        "{}: the line turns the platform by only {turn} rad",
+        r.name
+    );
+    assert!(
+        orientation < 1e-2 * turn,
+        "{}: orientation error {orientation:.3e} rad",
+        r.name
     );
 }
 

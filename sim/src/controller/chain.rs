@@ -163,6 +163,14 @@ impl ChainFeedforward {
         let force = chain.generalised_force(q, qd, qdd);
         chain_tensions(chain, robot, q, &force, 0.0, &mut self.tension_n)?;
         let pose = chain.fk(q);
+        if let (2, Some(phi)) = (chain.task_dim(), pose.phi) {
+            // a body welded to one or two links: the planned orientation is the one its joints give
+            let j = chain.payload_jacobian(q);
+            let jd_qd = chain.payload_jd_qd(q, qd);
+            self.sample.phi_rad = phi;
+            self.sample.phid_radps = j.row(2).dot(&qd.transpose());
+            self.sample.phidd_radps2 = j.row(2).dot(&qdd.transpose()) + jd_qd[2];
+        }
         self.length_m.clear();
         self.beta_rad.clear();
         for (d, (p, t)) in drives.iter().zip(pose.attachments.iter().zip(&self.tension_n)) {
