@@ -32,9 +32,11 @@ pub struct JointPoint {
     pub ddq: DVector<f64>,
 }
 
-/// The number of task coordinates of the chain's payload: 2 (a point) or 3 (a body).
+/// The number of task coordinates of the chain's payload ([`Chain::task_dim`]): 2 (its
+/// position), or 3 where the pose takes the orientation (a body pivoting, or welded to three
+/// links).
 pub fn task_dim(chain: &Chain) -> usize {
-    chain.payload_jacobian(&chain.reference_configuration()).nrows()
+    chain.task_dim()
 }
 
 /// Why a chain cannot be planned along a pose path (its pose does not fix its joints), if so.

@@ -214,6 +214,52 @@ fn a_platform_welded_to_two_links_tracks_a_line_in_the_orientation_its_joints_gi
     );
 }
 
+/// The chain planner's quintic line of the platform welded to two links (its task: the position;
+/// the plan's orientation is what its joints give), simulated from the joint encoders.
+#[test]
+fn a_platform_welded_to_two_links_is_planned_and_tracked() {
+    let r = two_link_welded();
+    let start = r.chain().fk(&r.q0).end;
+    let path = PosePath::new(
+        &PathSpec::Line(Line {
+            start_m: [start.x, start.y],
+            end_m: [start.x + 0.04, start.y],
+        }),
+        &Orientation::Constant { phi_rad: 0.0 },
+        1.0,
+    )
+    .unwrap();
+    let limits = BodyLimits {
+        speed_limit: Some(0.1),
+        acceleration_limit: None,
+        grid_points: 100,
+    };
+    let plan = plan_chain(&r.robot, &path, ChainTiming::Quintic, &limits, 10).unwrap();
+    let cfg = RunConfig::with_sim(SimConfig {
+        settle_s: 0.2,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let res = simulate(&r.robot, &plan, &cfg, &mut NullRecorder).unwrap();
+    let orientation = res.orientation_error_max_rad.unwrap();
+    println!(
+        "{}: planned {:.4} s line: joint error max {:.3e} rad, orientation error max {orientation:.3e} rad, \
+         position {:.3e} m, tensions {:.2?}..{:.2?} N",
+        r.name,
+        plan.duration_s,
+        res.joint_error_max_rad.unwrap(),
+        res.tracking_error_max_m,
+        res.tension_min_n,
+        res.tension_max_n
+    );
+    assert!(res.slack_events.is_empty(), "{}: slack", r.name);
+    assert!(
+        orientation < 2e-3,
+        "{}: orientation error {orientation:.3e} rad",
+        r.name
+    );
+}
+
 #[test]
 fn a_two_link_point_tracks_a_quintic_line() {
     track(
