@@ -1,129 +1,20 @@
-//! Building the world: the rapier sets, the payload (the arm's bodies with their mass properties
+//! Building the world: the payload (the arm's bodies with their mass properties
 //! and multibody joints, or one free body), the pulleys, their degrees of freedom.
 
 use super::body::BodyPayload;
 use super::chain::insert_chain;
+use super::engine::{dynamic_body, revolute, world_err, Engine};
 use super::rotor::{Pulley, Rotor};
-use super::{ArmBodies, Carrier, Dof, Drive, Stepper, TrueState, World};
+use super::{ArmBodies, Carrier, Drive, Stepper, TrueState, World};
 use crate::cable::{Cable, CableReading};
-use crate::config::{PayloadJoint, PulleyLayout, RunConfig, SimConfig};
+use crate::config::{PayloadJoint, PulleyLayout, RunConfig};
 use crate::convert::to_rapier;
 use crate::error::SimError;
 use crate::friction::{DriveFriction, FrictionState};
 use nalgebra::Vector2;
-use rapier2d_f64::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderSet, ImpulseJointSet, IntegrationParameters, IslandManager,
-    MassProperties, MultibodyIndex, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RevoluteJointBuilder,
-    RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
-};
+use rapier2d_f64::prelude::{RigidBodyBuilder, RigidBodyHandle, Vector};
 use taut_robot::params::ArmParams;
 use taut_robot::Robot;
-
-/// The rapier sets (all required by `PhysicsPipeline::step`, most stay empty).
-pub(crate) struct Engine {
-    pub(crate) pipeline: PhysicsPipeline,
-    pub(crate) params: IntegrationParameters,
-    pub(crate) gravity: Vector,
-    pub(crate) islands: IslandManager,
-    pub(crate) broad_phase: BroadPhaseBvh,
-    pub(crate) narrow_phase: NarrowPhase,
-    pub(crate) bodies: RigidBodySet,
-    pub(crate) colliders: ColliderSet,
-    pub(crate) impulse_joints: ImpulseJointSet,
-    pub(crate) multibody_joints: MultibodyJointSet,
-    pub(crate) soft_bodies: SoftBodySet,
-    pub(crate) ccd: CCDSolver,
-    /// The world's multibodies (the arm's, and the pulleys' own in the Separate layout).
-    pub(crate) multibodies: Vec<MultibodyIndex>,
-    /// The dynamic bodies on no joint (the free payload).
-    pub(crate) free_bodies: Vec<RigidBodyHandle>,
-    /// Scratch of the direct multibody step, one entry per dof of the largest multibody.
-    pub(crate) increment: Vec<f64>,
-    /// How [`Engine::step`] advances them.
-    pub(crate) stepper: Stepper,
-}
-
-impl Engine {
-    /// An empty world of `[sim]`'s step and substeps under gravity `g`: nothing can collide (no
-    /// colliders) and no constraint needs stabilising, so CCD and the (empty) stabilization and
-    /// PGS passes are off; rapier's full pipeline until a stepper is chosen.
-    pub(crate) fn new(sim: &SimConfig, gravity_mps2: Vector2<f64>) -> Engine {
-        let params = IntegrationParameters {
-            dt: sim.dt_s,
-            // the number of substeps per step
-            num_solver_iterations: sim.substeps,
-            max_ccd_substeps: 0,
-            num_internal_stabilization_iterations: 0,
-            num_internal_pgs_iterations: 0,
-            ..IntegrationParameters::default()
-        };
-        let mut pipeline = PhysicsPipeline::new();
-        pipeline.counters.disable();
-        Engine {
-            pipeline,
-            params,
-            gravity: to_rapier(gravity_mps2),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-            multibodies: Vec::new(),
-            free_bodies: Vec::new(),
-            increment: Vec::new(),
-            stepper: Stepper::Pipeline,
-        }
-    }
-
-    /// One step: [`Engine::step_direct`] or rapier's full pipeline, as [`Engine::stepper`] says.
-    #[inline]
-    pub(crate) fn step(&mut self) {
-        match self.stepper {
-            Stepper::Direct => self.step_direct(),
-            Stepper::Pipeline => self.step_pipeline(),
-        }
-    }
-
-    /// One `PhysicsPipeline::step`.
-    pub(crate) fn step_pipeline(&mut self) {
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-
-    pub(crate) fn dof(&self, h: RigidBodyHandle) -> Result<Dof, SimError> {
-        let id = *self
-            .multibody_joints
-            .rigid_body_link(h)
-            .ok_or_else(|| world_err("link"))?;
-        let mb = self
-            .multibody_joints
-            .get_multibody(id.multibody)
-            .ok_or_else(|| world_err("multibody"))?;
-        let link = mb.link(id.id).ok_or_else(|| world_err("link id"))?;
-        Ok(Dof {
-            mb: id.multibody,
-            link: id.id,
-            index: link.assembly_id(),
-        })
-    }
-}
 
 /// `MassProperties` of link 1 with the elbow point mass folded in: `(com along the link, mass, inertia about com)`.
 pub fn link1_mass_properties(a: &ArmParams) -> (f64, f64, f64) {
@@ -149,22 +40,6 @@ pub fn link2_mass_properties(a: &ArmParams, payload_kg: f64) -> (f64, f64, f64) 
 
 /// Nominal translational mass of a pulley body, kg (it sits on a fixed axis: irrelevant to the dynamics).
 const PULLEY_BODY_MASS_KG: f64 = 1.0;
-
-pub(super) fn dynamic_body(com: Vector, mass: f64, inertia: f64) -> RigidBodyBuilder {
-    RigidBodyBuilder::dynamic()
-        .additional_mass_properties(MassProperties::new(com, mass, inertia))
-        .can_sleep(false)
-}
-
-pub(super) fn revolute(anchor1: Vector) -> RevoluteJointBuilder {
-    RevoluteJointBuilder::new()
-        .local_anchor1(anchor1)
-        .local_anchor2(Vector::ZERO)
-}
-
-pub(super) fn world_err(what: &str) -> SimError {
-    SimError::World(what.to_string())
-}
 
 /// The arm's bodies before their dofs are known: (link 1, link 2, disk, link 2's com, disk inertia).
 type ArmHandles = (

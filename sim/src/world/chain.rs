@@ -17,7 +17,7 @@
 //! `v = v_o + w perp(p - o)` from the part's origin `o`, whose velocity follows from the base
 //! joint (at rest) link by link.
 
-use super::build::{dynamic_body, revolute, world_err, Engine};
+use super::engine::{dynamic_body, revolute, world_err, Engine};
 use super::{BodyState, Carrier, Dof, World};
 use crate::convert::{to_na, to_rapier};
 use crate::error::SimError;

@@ -37,7 +37,7 @@
 //! [`Engine::step_direct`] makes the calls of 1-4 and the arithmetic of 5-7 in the same order, so
 //! both paths give bit-identical states (tests/stepper.rs).
 
-use super::build::Engine;
+use super::engine::Engine;
 use rapier2d_f64::prelude::{Pose, Rotation};
 
 pub use crate::config::Stepper;

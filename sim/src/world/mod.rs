@@ -43,6 +43,7 @@ pub(crate) mod build;
 mod chain;
 mod direct;
 mod energy;
+mod engine;
 mod pose;
 mod rotor;
 
@@ -57,7 +58,7 @@ use crate::friction::{DriveFriction, FrictionState};
 use crate::guide::guide_drive_side_tension;
 use ::nalgebra::Vector2;
 use body::BodyPayload;
-use build::Engine;
+use engine::Engine;
 use pose::set_rate;
 use rapier2d_f64::prelude::{MultibodyIndex, RigidBodyHandle};
 use rotor::Pulley;

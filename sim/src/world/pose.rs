@@ -1,7 +1,7 @@
 //! Placing the world: static equilibrium, payload, joint and pulley states, and reading the
 //! state back from rapier (the locked pulleys' angles kept continuous by their rotors).
 
-use super::build::Engine;
+use super::engine::Engine;
 use super::rotor::Pulley;
 use super::{ArmState, Carrier, Dof, World};
 use crate::convert::{to_na, to_rapier};
