@@ -3,7 +3,10 @@
 //! scenario's checks, side by side. The rate-limited timing and the quintic rules are a point
 //! payload's (no column for them).
 
-use crate::compare::{label, render, sim_lines, Line, PlanColumn, TimingRow};
+use crate::compare_table::{
+    cells, orientation_error_line, render, sim_lines, tension_lines, timing_lines, verified_line, PlanColumn,
+    TimingRow,
+};
 use crate::report_body::{even_times, samples, BodyPlanSummary};
 use crate::run_body::run_body_plan;
 use crate::scenario::Scenario;
@@ -63,47 +66,18 @@ fn body(r: &TimingRow) -> Option<&BodyPlanSummary> {
 /// The side-by-side table of a rigid body's timings.
 pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
     let mut s = format!("scenario {} (rigid body)\n", sc.spec.name);
-    let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
-        rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
-    };
-    let plan = |f: &dyn Fn(&BodyPlanSummary) -> String| cell(&|r| body(r).map(f));
-    let mut lines: Vec<Line> = vec![
-        ("".into(), rows.iter().map(label).collect()),
-        ("tf [s]".into(), plan(&|p| format!("{:.4}", p.tf_s))),
-        ("limited by".into(), plan(&|p| p.binding.to_string())),
-        ("peak speed [m/s]".into(), plan(&|p| format!("{:.4}", p.peak_ld))),
-        (
-            "peak accel [m/s^2]".into(),
-            plan(&|p| format!("{:.3}", p.peak_ldd)),
-        ),
+    let plan = |f: &dyn Fn(&BodyPlanSummary) -> String| cells(rows, &|r| body(r).map(f));
+    let mut lines = timing_lines(rows, "speed", "accel", "m");
+    lines.extend([
         (
             "peak rotation rate [rad/s]".into(),
             plan(&|p| format!("{:.4}", p.body.peak_orientation_rate_radps)),
         ),
-        (
-            "verified".into(),
-            plan(&|p| if p.verified { "yes" } else { "NO" }.to_string()),
-        ),
-    ];
-    for i in 0..sc.robot.cable_count() {
-        lines.push((
-            format!("planned tension {} [N]", i + 1),
-            plan(&|p| format!("{:.2}..{:.2}", p.tension_min_n[i], p.tension_max_n[i])),
-        ));
-    }
+        verified_line(rows),
+    ]);
+    lines.extend(tension_lines(rows, sc.robot.cable_count()));
     let mut sim = sim_lines(rows);
-    sim.insert(
-        2,
-        (
-            "sim max orientation error [mrad]".into(),
-            cell(&|r| {
-                r.run
-                    .as_ref()
-                    .and_then(|o| o.orientation_error_max_rad)
-                    .map(|e| format!("{:.4}", e * 1e3))
-            }),
-        ),
-    );
+    sim.insert(2, orientation_error_line(rows));
     lines.extend(sim);
     render(&mut s, &lines, rows);
     s

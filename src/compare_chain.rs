@@ -6,7 +6,10 @@
 //! `planner.timing = "rate-limited"`) is not compared: a column without a plan, its reason in the
 //! column's `error`.
 
-use crate::compare::{label, render, sim_lines, Line, PlanColumn, TimingRow};
+use crate::compare_table::{
+    cells, orientation_error_line, render, sim_lines, tension_lines, timing_lines, verified_line, PlanColumn,
+    TimingRow,
+};
 use crate::report_chain::{even_times, samples, ChainPlanSummary};
 use crate::run_chain::run_chain_plan;
 use crate::scenario::{Scenario, ScenarioError};
@@ -107,26 +110,10 @@ fn chain(r: &TimingRow) -> Option<&ChainPlanSummary> {
 /// The side-by-side table of a chain's timings.
 pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
     let mut s = format!("scenario {} (payload on a passive chain)\n", sc.spec.name);
-    let cell = |f: &dyn Fn(&TimingRow) -> Option<String>| -> Vec<String> {
-        rows.iter().map(|r| f(r).unwrap_or_else(|| "-".into())).collect()
-    };
-    let plan = |f: &dyn Fn(&ChainPlanSummary) -> String| cell(&|r| chain(r).map(f));
-    let mut lines: Vec<Line> = vec![
-        ("".into(), rows.iter().map(label).collect()),
-        ("tf [s]".into(), plan(&|p| format!("{:.4}", p.tf_s))),
-        ("limited by".into(), plan(&|p| p.binding.to_string())),
-        (
-            "peak path speed [m/s]".into(),
-            plan(&|p| format!("{:.4}", p.peak_ld)),
-        ),
-        (
-            "peak path accel [m/s^2]".into(),
-            plan(&|p| format!("{:.3}", p.peak_ldd)),
-        ),
-        (
-            "verified".into(),
-            plan(&|p| if p.verified { "yes" } else { "NO" }.to_string()),
-        ),
+    let plan = |f: &dyn Fn(&ChainPlanSummary) -> String| cells(rows, &|r| chain(r).map(f));
+    let mut lines = timing_lines(rows, "path speed", "path accel", "m");
+    lines.extend([
+        verified_line(rows),
         (
             "peak tension rate [N/s]".into(),
             plan(&|p| {
@@ -155,7 +142,7 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
                 }
             }),
         ),
-    ];
+    ]);
     let f = sc.robot.params.chain.as_ref().map_or(0, |c| c.freedom());
     for k in 0..f {
         lines.push((
@@ -163,18 +150,13 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
             plan(&|p| format!("{:.4}", p.chain.peak_joint_rate_radps[k])),
         ));
     }
-    for i in 0..sc.robot.cable_count() {
-        lines.push((
-            format!("planned tension {} [N]", i + 1),
-            plan(&|p| format!("{:.2}..{:.2}", p.tension_min_n[i], p.tension_max_n[i])),
-        ));
-    }
+    lines.extend(tension_lines(rows, sc.robot.cable_count()));
     let mut sim = sim_lines(rows);
     sim.insert(
         2,
         (
             "sim max joint error [mrad]".into(),
-            cell(&|r| {
+            cells(rows, &|r| {
                 r.run
                     .as_ref()
                     .and_then(|o| o.joint_error_max_rad)
@@ -183,18 +165,7 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
         ),
     );
     if sc.robot.params.payload.body.is_some() {
-        sim.insert(
-            3,
-            (
-                "sim max orientation error [mrad]".into(),
-                cell(&|r| {
-                    r.run
-                        .as_ref()
-                        .and_then(|o| o.orientation_error_max_rad)
-                        .map(|e| format!("{:.4}", e * 1e3))
-                }),
-            ),
-        );
+        sim.insert(3, orientation_error_line(rows));
     }
     lines.extend(sim);
     render(&mut s, &lines, rows);

@@ -10,6 +10,7 @@ pub mod commands;
 pub mod compare;
 pub mod compare_body;
 pub mod compare_chain;
+pub mod compare_table;
 pub mod design;
 pub mod edit;
 pub mod init;
