@@ -3,9 +3,8 @@
 //! body's recording (no workspace map or envelopes: those are a point payload's), and the
 //! styles of its orientation series.
 
-use crate::columns::send_cols;
 use crate::layout::*;
-use crate::send::{names, p2, put, style};
+use crate::send::{names, p2, put, send_cols, style};
 use crate::styles::Names;
 use crate::TelemetryError;
 use nalgebra::Vector2;

@@ -4,9 +4,8 @@
 //! are a point payload's) and the styles of its coordinate series. The payload itself is drawn as
 //! a point's or, when it is a body, as a body's ([`crate::body`]).
 
-use crate::columns::send_cols;
 use crate::layout::*;
-use crate::send::{p2, put, style};
+use crate::send::{p2, put, send_cols, style};
 use crate::styles::Names;
 use crate::TelemetryError;
 use nalgebra::{DVector, Vector2};

@@ -2,7 +2,7 @@
 //! log line add, and how each buffer is sent to Rerun as columns (`send_columns`) and emptied.
 
 use crate::layout::*;
-use crate::send::{p2, send_scalars};
+use crate::send::{p2, send_cols, send_scalars};
 use crate::TelemetryError;
 use nalgebra::Vector2;
 use re_sdk::log::TimeColumn;
@@ -256,18 +256,6 @@ impl CableColumn {
                 .map(Iterator::collect),
         )
     }
-}
-
-/// Send serialised columns to `entity` against `time` (errors name the entity).
-pub(crate) fn send_cols(
-    rec: &RecordingStream,
-    entity: &str,
-    time: TimeColumn,
-    cols: Result<Vec<re_sdk::SerializedComponentColumn>, re_sdk::SerializationError>,
-) -> Result<(), TelemetryError> {
-    let cols = cols.map_err(|e| TelemetryError::log(entity, e))?;
-    rec.send_columns(entity, [time], cols)
-        .map_err(|e| TelemetryError::log(entity, e))
 }
 
 /// Rows of one trace piece: its index, the times and the strip so far at each.

@@ -108,6 +108,7 @@ mod send;
 mod sink;
 mod statics;
 mod styles;
+mod tension_scale;
 mod views;
 
 pub use error::TelemetryError;

@@ -87,3 +87,15 @@ pub(crate) fn send_scalar_rows(
 pub(crate) fn names(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()
 }
+
+/// Send serialised columns to `entity` against `time` (errors name the entity).
+pub(crate) fn send_cols(
+    rec: &RecordingStream,
+    entity: &str,
+    time: TimeColumn,
+    cols: Result<Vec<re_sdk::SerializedComponentColumn>, re_sdk::SerializationError>,
+) -> Result<(), TelemetryError> {
+    let cols = cols.map_err(|e| TelemetryError::log(entity, e))?;
+    rec.send_columns(entity, [time], cols)
+        .map_err(|e| TelemetryError::log(entity, e))
+}

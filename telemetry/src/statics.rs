@@ -86,7 +86,7 @@ pub(crate) fn machine(
     if robot.body().is_none() && robot.params.chain.is_none() {
         sew_image(rec, robot)?;
     }
-    crate::scene::tension_scale(rec, ex + margin, ey, tension_range)?;
+    crate::tension_scale::tension_scale(rec, ex + margin, ey, tension_range)?;
     // each exit in its cable's colour: the scene is the colour key of the plots
     put(
         rec,
