@@ -8,7 +8,7 @@
 //! two-link solution for it; a pivoted body adds `phi` as its own coordinate.
 
 use super::{Chain, ChainError, ChainPayload};
-use crate::params::ElbowBranch;
+use crate::elbow::ElbowBranch;
 use nalgebra::{DMatrix, DVector, Vector2};
 
 /// The positions of a chain at one configuration.

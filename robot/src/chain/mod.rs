@@ -27,7 +27,7 @@ pub use regressor::PayloadRegressor;
 pub use workspace::{chain_orientation_map, chain_sew_map, ChainRest, ChainSewMap, RestOrientation};
 
 use crate::field::FieldError;
-use crate::model::perp;
+use crate::plane::perp;
 use nalgebra::{DMatrix, DVector, Vector2};
 use thiserror::Error;
 
@@ -105,18 +105,6 @@ pub struct Chain {
 pub(crate) fn rot(angle: f64, v: Vector2<f64>) -> Vector2<f64> {
     let (s, c) = angle.sin_cos();
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-impl crate::model::Robot {
-    /// The passive chain carrying the payload, if the robot has one (`[chain]`), built on the
-    /// robot's gravity and cable exits. Its parameters were checked when the file was read, so
-    /// an error here means parameters assembled in code that no file would pass.
-    pub fn chain(&self) -> Option<Result<Chain, ChainError>> {
-        self.params.chain.as_ref().map(|c| {
-            let exits = (0..self.cable_count()).map(|i| self.exit_point(i)).collect();
-            Chain::new(c.clone(), self.gravity(), exits)
-        })
-    }
 }
 
 impl Chain {

@@ -1,7 +1,7 @@
 //! The data of a passive serial chain: its links and how the payload sits at its end.
 
+use crate::elbow::ElbowBranch;
 use crate::field::FieldError;
-use crate::params::{ArmParams, ElbowBranch};
 
 /// One revolute link. Its frame has its origin at the link's proximal joint and its X axis along
 /// the link (towards the distal joint), its Y axis 90 degrees counter-clockwise of it.
@@ -82,45 +82,6 @@ fn point(p: [f64; 2]) -> String {
 }
 
 impl ChainParams {
-    /// The paper's `[arm]` with its point payload of `payload_mass_kg` as a two-link chain: link 1
-    /// carries the elbow encoder's mass at its distal end (lumped into its mass, centre of mass
-    /// and inertia), the inertia about O becomes one about the centre of mass.
-    pub fn from_arm(arm: &ArmParams, payload_mass_kg: f64) -> ChainParams {
-        let (m1, me, z1, zg1) = (
-            arm.link1_mass_kg,
-            arm.elbow_encoder_mass_kg,
-            arm.link1_length_m,
-            arm.link1_cog_m,
-        );
-        let mass1 = m1 + me;
-        let com1 = (m1 * zg1 + me * z1) / mass1;
-        let inertia_o = arm.link1_inertia_o_kgm2 + me * z1 * z1;
-        let counts = Some(arm.link_encoder_counts_per_rev);
-        ChainParams {
-            base_joint_m: arm.base_joint_m,
-            links: vec![
-                LinkParams {
-                    length_m: z1,
-                    mass_kg: mass1,
-                    com_m: [com1, 0.0],
-                    inertia_kgm2: inertia_o - mass1 * com1 * com1,
-                    encoder_counts_per_rev: counts,
-                },
-                LinkParams {
-                    length_m: arm.link2_length_m,
-                    mass_kg: arm.link2_mass_kg,
-                    com_m: [arm.link2_cog_m, 0.0],
-                    inertia_kgm2: arm.link2_inertia_g_kgm2,
-                    encoder_counts_per_rev: counts,
-                },
-            ],
-            elbow_branch: arm.elbow_branch,
-            payload: ChainPayload::PivotPoint {
-                mass_kg: payload_mass_kg,
-            },
-        }
-    }
-
     /// The number of links `n`.
     pub fn link_count(&self) -> usize {
         self.links.len()

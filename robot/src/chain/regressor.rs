@@ -62,7 +62,7 @@ impl Chain {
 mod tests {
     use super::super::{ChainBody, ChainParams, ChainPayload, LinkParams};
     use super::*;
-    use crate::params::ElbowBranch;
+    use crate::elbow::ElbowBranch;
 
     fn link(l: f64, m: f64) -> LinkParams {
         LinkParams {

@@ -5,13 +5,8 @@
 
 use crate::error::{Result, RobotError};
 use crate::params::ArmParams;
+use crate::plane::perp;
 use nalgebra::{Matrix2, Vector2};
-
-/// The rotation of `v` by +90 degrees: `(-v.y, v.x)`.
-#[inline]
-pub fn perp(v: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(-v.y, v.x)
-}
 
 #[inline]
 fn unit(angle: f64) -> Vector2<f64> {

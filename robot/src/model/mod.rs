@@ -17,8 +17,10 @@
 
 pub mod arm;
 
-pub use arm::{perp, Arm, SINGULAR_SIN_PHI2R};
+pub use crate::plane::perp;
+pub use arm::{Arm, SINGULAR_SIN_PHI2R};
 
+use crate::chain::{Chain, ChainError};
 use crate::error::{Result, RobotError};
 use crate::params::RobotParams;
 use arm::sq;
@@ -209,6 +211,16 @@ impl Robot {
         self.params.arm.as_ref().map(|params| Arm {
             params,
             gravity: self.gravity(),
+        })
+    }
+
+    /// The passive chain carrying the payload, if the robot has one (`[chain]`), built on the
+    /// robot's gravity and cable exits. Its parameters were checked when the file was read, so
+    /// an error here means parameters assembled in code that no file would pass.
+    pub fn chain(&self) -> Option<std::result::Result<Chain, ChainError>> {
+        self.params.chain.as_ref().map(|c| {
+            let exits = (0..self.cable_count()).map(|i| self.exit_point(i)).collect();
+            Chain::new(c.clone(), self.gravity(), exits)
         })
     }
 

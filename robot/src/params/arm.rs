@@ -1,29 +1,10 @@
 //! The `[arm]` table: the passive two-link arm that carries the payload (the paper's machine).
 
 use super::{finite_point, BaseParams};
+use crate::chain::params::{ChainParams, ChainPayload, LinkParams};
+use crate::elbow::ElbowBranch;
 use crate::field::FieldError;
-use serde::{Deserialize, Serialize};
-
-/// Which of the two inverse-kinematics solutions the passive arm takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ElbowBranch {
-    /// `phi2r = phi2 - phi1 = +acos(...) > 0`: the elbow lies clockwise of the line O->P
-    /// (on the -X side when P is below O).
-    Positive,
-    /// `phi2r < 0`: the mirror branch.
-    Negative,
-}
-
-impl ElbowBranch {
-    /// `+1` or `-1`, the sign of `phi2r`.
-    pub fn sign(self) -> f64 {
-        match self {
-            ElbowBranch::Positive => 1.0,
-            ElbowBranch::Negative => -1.0,
-        }
-    }
-}
+use serde::Serialize;
 
 /// The passive two-link arm.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -134,6 +115,47 @@ impl ArmParams {
                     "the arm (reach {reach} m) cannot reach the base polygon's centroid, {dist:.4} m away"
                 ),
             ));
+        }
+    }
+}
+
+impl ChainParams {
+    /// The paper's `[arm]` with its point payload of `payload_mass_kg` as a two-link chain: link 1
+    /// carries the elbow encoder's mass at its distal end (lumped into its mass, centre of mass
+    /// and inertia), the inertia about O becomes one about the centre of mass.
+    pub fn from_arm(arm: &ArmParams, payload_mass_kg: f64) -> ChainParams {
+        let (m1, me, z1, zg1) = (
+            arm.link1_mass_kg,
+            arm.elbow_encoder_mass_kg,
+            arm.link1_length_m,
+            arm.link1_cog_m,
+        );
+        let mass1 = m1 + me;
+        let com1 = (m1 * zg1 + me * z1) / mass1;
+        let inertia_o = arm.link1_inertia_o_kgm2 + me * z1 * z1;
+        let counts = Some(arm.link_encoder_counts_per_rev);
+        ChainParams {
+            base_joint_m: arm.base_joint_m,
+            links: vec![
+                LinkParams {
+                    length_m: z1,
+                    mass_kg: mass1,
+                    com_m: [com1, 0.0],
+                    inertia_kgm2: inertia_o - mass1 * com1 * com1,
+                    encoder_counts_per_rev: counts,
+                },
+                LinkParams {
+                    length_m: arm.link2_length_m,
+                    mass_kg: arm.link2_mass_kg,
+                    com_m: [arm.link2_cog_m, 0.0],
+                    inertia_kgm2: arm.link2_inertia_g_kgm2,
+                    encoder_counts_per_rev: counts,
+                },
+            ],
+            elbow_branch: arm.elbow_branch,
+            payload: ChainPayload::PivotPoint {
+                mass_kg: payload_mass_kg,
+            },
         }
     }
 }

@@ -6,7 +6,8 @@
 
 use super::keys::{shown, Keys, Mistakes};
 use super::{bad, BaseParams, ElbowBranch, RobotParams};
-use crate::chain::{Chain, ChainBody, ChainError, ChainParams, ChainPayload, LinkParams};
+use crate::chain::params::{ChainBody, ChainParams, ChainPayload, LinkParams};
+use crate::chain::{Chain, ChainError};
 use crate::field::FieldError;
 use serde::{Serialize, Serializer};
 

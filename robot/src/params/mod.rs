@@ -11,7 +11,8 @@ mod keys;
 mod payload;
 mod read;
 
-pub use arm::{ArmParams, ElbowBranch};
+pub use crate::elbow::ElbowBranch;
+pub use arm::ArmParams;
 pub use cable::CableParams;
 pub use chain::joint_word;
 pub use payload::{BodyParams, PayloadKind, PayloadParams, RawPayload, BODY_MAX_CABLES, OUTLINE_MAX_POINTS};
@@ -90,7 +91,7 @@ pub struct RobotParams {
         skip_serializing_if = "Option::is_none",
         serialize_with = "chain::serialize"
     )]
-    pub chain: Option<crate::chain::ChainParams>,
+    pub chain: Option<crate::chain::params::ChainParams>,
     /// The payload: a point, or a rigid body (`kind = "body"`).
     pub payload: PayloadParams,
     /// The admissible tensions (docs/model.md eq. 5), the same for every cable.
