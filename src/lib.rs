@@ -19,6 +19,7 @@ pub mod interrupt;
 pub mod long_run;
 pub mod message;
 pub mod output;
+pub mod plan_times;
 pub mod plant;
 pub mod plots;
 pub mod progress;

@@ -38,8 +38,7 @@ pub struct BodySample {
     pub tension_n: Vec<f64>,
 }
 
-/// Most samples of a body's timed plan written to a file.
-pub const MAX_SAMPLES: usize = 10_000_000;
+pub use crate::plan_times::MAX_SAMPLES;
 
 /// The plan at the times `times` (increasing).
 pub fn samples(
@@ -78,25 +77,12 @@ pub fn samples(
 
 /// `n >= 2` evenly spaced times over the plan, both ends included.
 pub fn even_times(plan: &BodyPlan, n: usize) -> impl Iterator<Item = f64> {
-    let (tf, n) = (plan.duration_s, n.max(2));
-    (0..n).map(move |k| {
-        if k + 1 == n {
-            tf
-        } else {
-            tf * k as f64 / (n - 1) as f64
-        }
-    })
+    crate::plan_times::even_times(plan.duration_s, n)
 }
 
 /// The times `k / rate_hz` over the plan, and its end (at most [`MAX_SAMPLES`]).
 pub fn rate_times(plan: &BodyPlan, rate_hz: f64) -> Vec<f64> {
-    let tf = plan.duration_s;
-    let n = ((tf * rate_hz).floor() as usize).min(MAX_SAMPLES);
-    let mut t: Vec<f64> = (0..=n).map(|k| k as f64 / rate_hz).filter(|&t| t <= tf).collect();
-    if t.last().is_none_or(|&l| l < tf - 1e-12) {
-        t.push(tf);
-    }
-    t
+    crate::plan_times::rate_times(plan.duration_s, rate_hz)
 }
 
 /// A limit of a body's timing, as the JSON names it.

@@ -10,8 +10,7 @@ use taut_planner::chain_verify::tensions_and_violation;
 use taut_planner::profile::Cursor;
 use taut_robot::chain::{Chain, ChainPayload};
 
-/// Most samples a report takes.
-pub const MAX_SAMPLES: usize = 10_000_000;
+pub use crate::plan_times::MAX_SAMPLES;
 
 /// The planned motion at one time.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,27 +65,14 @@ pub fn samples(
     Ok(out)
 }
 
-/// `n` evenly spaced times over the plan, both ends included.
+/// `n >= 2` evenly spaced times over the plan, both ends included.
 pub fn even_times(plan: &ChainPlan, n: usize) -> impl Iterator<Item = f64> {
-    let (tf, n) = (plan.duration_s, n.max(2));
-    (0..n).map(move |k| {
-        if k + 1 == n {
-            tf
-        } else {
-            tf * k as f64 / (n - 1) as f64
-        }
-    })
+    crate::plan_times::even_times(plan.duration_s, n)
 }
 
-/// The times `k / rate_hz` over the plan, and its end.
+/// The times `k / rate_hz` over the plan, and its end (at most [`MAX_SAMPLES`]).
 pub fn rate_times(plan: &ChainPlan, rate_hz: f64) -> Vec<f64> {
-    let tf = plan.duration_s;
-    let n = ((tf * rate_hz).floor() as usize).min(MAX_SAMPLES);
-    let mut t: Vec<f64> = (0..=n).map(|k| k as f64 / rate_hz).filter(|&t| t <= tf).collect();
-    if t.last().is_none_or(|&l| l < tf - 1e-12) {
-        t.push(tf);
-    }
-    t
+    crate::plan_times::rate_times(plan.duration_s, rate_hz)
 }
 
 /// The timed plan: time, path coordinate and rates, the payload's pose, every coordinate

@@ -7,11 +7,12 @@
 //!
 //! `cargo bench --workspace --bench body_step`
 
+mod common;
+
+use common::{best_of_7, load};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector3;
 use std::hint::black_box;
-use std::path::Path;
-use std::time::Instant;
 use taut_planner::body_plan::{gyration_radius_m, plan_body, BodyLimits, BodyTiming};
 use taut_planner::path::Line;
 use taut_planner::path_spec::PathSpec;
@@ -20,44 +21,12 @@ use taut_sim::prelude::*;
 
 const STEPS: u64 = 1000;
 
-/// A 1 s rest-to-rest quintic straight line of a point payload.
-struct QuinticLine(Vector2<f64>, Vector2<f64>);
-
-impl Reference for QuinticLine {
-    fn duration_s(&self) -> f64 {
-        1.0
-    }
-    fn start_m(&self) -> Vector2<f64> {
-        self.0
-    }
-    fn reference_at(&self, time_s: f64) -> ReferenceSample {
-        let t = time_s.clamp(0.0, 1.0);
-        let (s, sd, sdd) = (
-            t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
-            30.0 * t * t * (1.0 - t) * (1.0 - t),
-            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
-        );
-        let d = self.1 - self.0;
-        ReferenceSample {
-            x_m: self.0 + s * d,
-            xd_mps: sd * d,
-            xdd_mps2: sdd * d,
-            ..Default::default()
-        }
-    }
-}
-
-fn load(path: &str) -> Robot {
-    let path = format!("{}/../{path}.toml", env!("CARGO_MANIFEST_DIR"));
-    Robot::load(Path::new(&path)).expect("robot file")
-}
-
 fn body() -> Robot {
-    load("assets/robots/kntu_planar_4cable_vertical")
+    load("kntu_planar_4cable_vertical")
 }
 
 fn point() -> Robot {
-    load("assets/robots/point_mass_4cable")
+    load("point_mass_4cable")
 }
 
 fn world_step(c: &mut Criterion) {
@@ -85,20 +54,6 @@ fn world_step(c: &mut Criterion) {
     group.finish();
 }
 
-/// The best of 7 runs: us per step, real-time factor, steps.
-fn best_of_7(robot: &Robot, reference: &dyn Reference, cfg: &RunConfig) -> (f64, f64, u64) {
-    let mut best = f64::INFINITY;
-    let (mut sim_s, mut steps) = (0.0, 0);
-    for _ in 0..7 {
-        let t = Instant::now();
-        let r = simulate(robot, reference, cfg, &mut NullRecorder).expect("runs");
-        best = best.min(t.elapsed().as_secs_f64());
-        sim_s = r.sim_time_s;
-        steps = r.steps;
-    }
-    (best * 1e6 / steps as f64, sim_s / best, steps)
-}
-
 fn closed_loop(c: &mut Criterion) {
     let cfg = RunConfig::default();
     let b = body();
@@ -122,7 +77,7 @@ fn closed_loop(c: &mut Criterion) {
     };
     let body_plan = plan_body(&b, &path, BodyTiming::Quintic, &limits, 10).expect("plans");
     let p = point();
-    let point_plan = QuinticLine(Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25));
+    let point_plan = common::Line(Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25));
     let mut group = c.benchmark_group("body_closed_loop");
     group.sample_size(10);
     group.bench_function("kntu_vertical_body_line", |bench| {

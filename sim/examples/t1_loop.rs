@@ -16,57 +16,17 @@
 //!   0.5 ms, on T1 and on the too-fast T1 (time scale 0.8), with real-time factors (`ideal`:
 //!   unquantised encoders).
 
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+use common::{load, Line};
 use std::io::Write;
-use std::path::Path;
 use std::time::Instant;
 use taut_planner::prelude::*;
 use taut_sim::prelude::*;
 
 fn robot() -> Robot {
     load("padova_2cable")
-}
-
-fn load(name: &str) -> Robot {
-    let path = format!("{}/../assets/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    Robot::load(Path::new(&path)).expect("robot file")
-}
-
-/// The 1 s straight line of the tests with the quintic time law: `(-0.15, -0.1) -> (0.15, -0.25)` m
-/// for a free payload, `(0.1, -0.25) -> (-0.1, -0.45)` m on the arm's robots.
-struct Line(Vector2<f64>, Vector2<f64>);
-
-impl Line {
-    fn for_robot(robot: &Robot) -> Line {
-        if robot.arm().is_some() {
-            Line(Vector2::new(0.1, -0.25), Vector2::new(-0.1, -0.45))
-        } else {
-            Line(Vector2::new(-0.15, -0.1), Vector2::new(0.15, -0.25))
-        }
-    }
-}
-
-impl Reference for Line {
-    fn duration_s(&self) -> f64 {
-        1.0
-    }
-    fn start_m(&self) -> Vector2<f64> {
-        self.0
-    }
-    fn reference_at(&self, time_s: f64) -> ReferenceSample {
-        let t = time_s.clamp(0.0, 1.0);
-        let (s, sd, sdd) = (
-            t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
-            30.0 * t * t * (1.0 - t) * (1.0 - t),
-            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
-        );
-        let d = self.1 - self.0;
-        ReferenceSample {
-            x_m: self.0 + s * d,
-            xd_mps: sd * d,
-            xdd_mps2: sdd * d,
-            ..Default::default()
-        }
-    }
 }
 
 fn t1(robot: &Robot, time_scale: f64) -> Plan {

@@ -2,24 +2,14 @@
 //! workspace at an orientation with the path and the platform drawn along it); the workspace and
 //! the total-orientation workspace of `taut sew`.
 
-use super::figures::{tension_limits_n, with_cable_name, CEILING, FLOOR};
-use super::model::{Figure, Limit, Panel, Series};
+use super::figures::{planned_speed_panel, planned_tensions_figure, tension_limits_n, with_cable_name};
+use super::model::{Figure, Panel, Series};
 use super::sew::{workspace_svg, PlatformPose, WorkspaceView};
-use super::svg::{colors, GREEN};
+use super::svg::colors;
 use crate::report_body::BodySample;
 use nalgebra::Vector3;
 use taut_robot::body::{body_sew_map, OrientationMap};
 use taut_robot::prelude::*;
-
-fn limit(name: &str, value: f64, unit: &str, stroke: super::model::Stroke) -> Limit {
-    Limit {
-        name: name.into(),
-        value,
-        unit: unit.into(),
-        stroke,
-        always: false,
-    }
-}
 
 /// The view of a body robot's workspace: cells, exits and the legend's words.
 fn view(
@@ -161,30 +151,9 @@ pub fn body_plan_figures(
     samples: &[BodySample],
     speed_limit: Option<f64>,
 ) -> Vec<(String, String)> {
-    let m = robot.cable_count();
-    let (tmin, tmax) = tension_limits_n(robot);
-    let tensions = Figure {
-        scenario: name.into(),
-        title: format!("{name}: planned cable tensions (the rigid body's model)"),
-        x_label: "time [s]".into(),
-        panels: vec![Panel {
-            y_label: "tension [N]".into(),
-            series: (0..m)
-                .map(|i| {
-                    Series::solid(
-                        &with_cable_name(robot, i, format!("T{}", i + 1)),
-                        colors(i).0,
-                        samples.iter().map(|p| (p.time_s, p.tension_n[i])).collect(),
-                    )
-                })
-                .collect(),
-            limits: vec![
-                limit("tension_min", tmin, "N", FLOOR),
-                limit("tension_max", tmax, "N", CEILING),
-            ],
-            ..Panel::default()
-        }],
-    };
+    let tensions = planned_tensions_figure(name, robot, "the rigid body's model", &|i| {
+        samples.iter().map(|p| (p.time_s, p.tension_n[i])).collect()
+    });
     let series = |label: &str, f: &dyn Fn(&BodySample) -> f64, c| {
         Series::solid(label, c, samples.iter().map(|p| (p.time_s, f(p))).collect())
     };
@@ -193,14 +162,7 @@ pub fn body_plan_figures(
         title: format!("{name}: planned speed and orientation"),
         x_label: "time [s]".into(),
         panels: vec![
-            Panel {
-                y_label: "pose speed ld [m/s]".into(),
-                series: vec![series("ld", &|p| p.sd, GREEN)],
-                limits: speed_limit
-                    .map(|v| vec![limit("ld_lim", v, "m/s", CEILING)])
-                    .unwrap_or_default(),
-                ..Panel::default()
-            },
+            planned_speed_panel(samples.iter().map(|p| (p.time_s, p.sd)).collect(), speed_limit),
             Panel {
                 y_label: "orientation [rad]".into(),
                 series: vec![series("phi", &|p| p.q.z, colors(0).0)],

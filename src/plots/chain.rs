@@ -2,21 +2,11 @@
 //! speed and every joint angle) against time, and the scene: the path of the chain's end, the
 //! links and the payload at nine times, the cables at the start, the exits.
 
-use super::figures::{tension_limits_n, with_cable_name, CEILING, FLOOR};
-use super::model::{Dots, Figure, Limit, Panel, Series};
+use super::figures::{planned_speed_panel, planned_tensions_figure, with_cable_name};
+use super::model::{Dots, Figure, Panel, Series};
 use super::svg::{colors, GREEN};
 use crate::report_chain::ChainSample;
 use taut_robot::prelude::*;
-
-fn limit(name: &str, value: f64, unit: &str, stroke: super::model::Stroke) -> Limit {
-    Limit {
-        name: name.into(),
-        value,
-        unit: unit.into(),
-        stroke,
-        always: false,
-    }
-}
 
 /// `tensions.svg`, `profile.svg` and `scene.svg` of a chain's plan.
 pub fn chain_plan_figures(
@@ -25,48 +15,16 @@ pub fn chain_plan_figures(
     samples: &[ChainSample],
     speed_limit: Option<f64>,
 ) -> Vec<(String, String)> {
-    let m = robot.cable_count();
-    let (tmin, tmax) = tension_limits_n(robot);
-    let tensions = Figure {
-        scenario: name.into(),
-        title: format!("{name}: planned cable tensions (the chain's inverse dynamics)"),
-        x_label: "time [s]".into(),
-        panels: vec![Panel {
-            y_label: "tension [N]".into(),
-            series: (0..m)
-                .map(|i| {
-                    Series::solid(
-                        &with_cable_name(robot, i, format!("T{}", i + 1)),
-                        colors(i).0,
-                        samples.iter().map(|p| (p.time_s, p.tension_n[i])).collect(),
-                    )
-                })
-                .collect(),
-            limits: vec![
-                limit("tension_min", tmin, "N", FLOOR),
-                limit("tension_max", tmax, "N", CEILING),
-            ],
-            ..Panel::default()
-        }],
-    };
+    let tensions = planned_tensions_figure(name, robot, "the chain's inverse dynamics", &|i| {
+        samples.iter().map(|p| (p.time_s, p.tension_n[i])).collect()
+    });
     let f = samples.first().map_or(0, |p| p.q.len());
     let profile = Figure {
         scenario: name.into(),
         title: format!("{name}: planned path speed and joint angles"),
         x_label: "time [s]".into(),
         panels: vec![
-            Panel {
-                y_label: "pose speed ld [m/s]".into(),
-                series: vec![Series::solid(
-                    "ld",
-                    GREEN,
-                    samples.iter().map(|p| (p.time_s, p.sd)).collect(),
-                )],
-                limits: speed_limit
-                    .map(|v| vec![limit("ld_lim", v, "m/s", CEILING)])
-                    .unwrap_or_default(),
-                ..Panel::default()
-            },
+            planned_speed_panel(samples.iter().map(|p| (p.time_s, p.sd)).collect(), speed_limit),
             Panel {
                 y_label: "joint angle [rad]".into(),
                 series: (0..f)

@@ -38,7 +38,8 @@ pub(super) const END: Stroke = Stroke {
     dash: Some("6 3 1.5 3"),
 };
 
-fn limit(name: &str, value: f64, unit: &str, stroke: Stroke) -> Limit {
+/// A limit line named `name` at `value` (in `unit`), drawn with `stroke`.
+pub(super) fn limit(name: &str, value: f64, unit: &str, stroke: Stroke) -> Limit {
     Limit {
         name: name.into(),
         value,
@@ -72,6 +73,52 @@ pub(super) fn with_cable_name(robot: &Robot, i: usize, short: String) -> String 
 /// `cable N`, with the robot file's name where it says more than that.
 pub(super) fn cable_label(robot: &Robot, i: usize) -> String {
     with_cable_name(robot, i, format!("cable {}", i + 1))
+}
+
+/// The planned tensions of a rigid body's or a chain's plan against time (`model` says what
+/// gives them), with the tension bounds; `tension(i)` is cable `i`'s series `(time_s, tension_n)`.
+pub(super) fn planned_tensions_figure(
+    name: &str,
+    robot: &Robot,
+    model: &str,
+    tension: &dyn Fn(usize) -> Vec<(f64, f64)>,
+) -> Figure {
+    let (tmin, tmax) = tension_limits_n(robot);
+    Figure {
+        scenario: name.into(),
+        title: format!("{name}: planned cable tensions ({model})"),
+        x_label: "time [s]".into(),
+        panels: vec![Panel {
+            y_label: "tension [N]".into(),
+            series: (0..robot.cable_count())
+                .map(|i| {
+                    Series::solid(
+                        &with_cable_name(robot, i, format!("T{}", i + 1)),
+                        colors(i).0,
+                        tension(i),
+                    )
+                })
+                .collect(),
+            limits: vec![
+                limit("tension_min", tmin, "N", FLOOR),
+                limit("tension_max", tmax, "N", CEILING),
+            ],
+            ..Panel::default()
+        }],
+    }
+}
+
+/// The path coordinate's planned speed `ld` of a rigid body's or a chain's plan against time,
+/// with its limit `ld_lim` where the plan has one, m/s.
+pub(super) fn planned_speed_panel(ld: Vec<(f64, f64)>, speed_limit: Option<f64>) -> Panel {
+    Panel {
+        y_label: "pose speed ld [m/s]".into(),
+        series: vec![Series::solid("ld", GREEN, ld)],
+        limits: speed_limit
+            .map(|v| vec![limit("ld_lim", v, "m/s", CEILING)])
+            .unwrap_or_default(),
+        ..Panel::default()
+    }
 }
 
 /// A one-panel line figure.
