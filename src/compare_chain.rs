@@ -7,8 +7,8 @@
 //! column's `error`.
 
 use crate::compare_table::{
-    cells, orientation_error_line, render, sim_lines, tension_lines, timing_lines, verified_line, PlanColumn,
-    TimingRow,
+    angle_error_line, cells, orientation_error_line, render, sim_lines, tension_lines, timing_lines,
+    verified_line, PlanColumn, TimingRow,
 };
 use crate::report_chain::{even_times, samples, ChainPlanSummary};
 use crate::run_chain::run_chain_plan;
@@ -154,15 +154,7 @@ pub fn table(sc: &Scenario, rows: &[TimingRow]) -> String {
     let mut sim = sim_lines(rows);
     sim.insert(
         2,
-        (
-            "sim max joint error [mrad]".into(),
-            cells(rows, &|r| {
-                r.run
-                    .as_ref()
-                    .and_then(|o| o.joint_error_max_rad)
-                    .map(|e| format!("{:.4}", e * 1e3))
-            }),
-        ),
+        angle_error_line(rows, "sim max joint error [mrad]", |o| o.joint_error_max_rad),
     );
     if sc.robot.params.payload.body.is_some() {
         sim.insert(3, orientation_error_line(rows));

@@ -165,18 +165,25 @@ pub(crate) fn sim_lines(rows: &[TimingRow]) -> Vec<Line> {
     ]
 }
 
+/// The simulated runs' largest angle error `error` (rad; none where the run has no such angle),
+/// shown in mrad under `heading`.
+pub(crate) fn angle_error_line(
+    rows: &[TimingRow],
+    heading: &str,
+    error: fn(&RunSummary) -> Option<f64>,
+) -> Line {
+    let mrad = cells(rows, &|r| {
+        r.run.as_ref().and_then(error).map(|e| format!("{:.4}", e * 1e3))
+    });
+    (heading.into(), mrad)
+}
+
 /// The simulated runs' largest orientation error of a rigid body, mrad (a body's, free or on a
 /// chain).
 pub(crate) fn orientation_error_line(rows: &[TimingRow]) -> Line {
-    (
-        "sim max orientation error [mrad]".into(),
-        cells(rows, &|r| {
-            r.run
-                .as_ref()
-                .and_then(|o| o.orientation_error_max_rad)
-                .map(|e| format!("{:.4}", e * 1e3))
-        }),
-    )
+    angle_error_line(rows, "sim max orientation error [mrad]", |o| {
+        o.orientation_error_max_rad
+    })
 }
 
 /// Append the table of `lines` (headings left, cells right-aligned) and the columns' errors.
