@@ -6,6 +6,7 @@
 //! it down until it passes, aiming inside the bounds by [`SMOOTH_MARGIN`] of their range so that
 //! the tensions between the samples stay within them too.
 
+pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::pose_path::PosePath;
 use crate::profile::{SmoothProfile, TableProfile};
 use crate::smooth::DEFAULT_WINDOW_FRACTION;
@@ -15,10 +16,6 @@ use taut_robot::body::Body;
 /// Points along a piece where the natural period is evaluated.
 const PERIOD_SAMPLES: usize = 33;
 
-/// The fraction of the tension range the smooth timing's samples keep from the bounds (the
-/// tensions are continuous but kink where the averaged acceleration does, so between two
-/// samples they can pass the samples' extremes by about their rate times half the spacing).
-pub const SMOOTH_MARGIN: f64 = 1e-3;
 
 /// The longest natural period of the body on its elastic cables along `path`, s: at each of 33
 /// evenly spaced points the slowest mode of `K v = omega^2 M(phi) v` in the pose coordinates,

@@ -1,6 +1,6 @@
 //! The drives of a chain's cables: the motor torque along a pose path as rows of the timing,
-//! and the torque of a timed motion for the dense verification; the rigid body's construction
-//! ([`crate::body_drives`]) on the chain's tensions and cable lengths.
+//! and the torque of a timed motion for the dense verification: the construction every payload
+//! shares ([`crate::drive_rows`]) on the chain's tensions and cable lengths.
 //!
 //! Along the joint path `q(s)` the generalised force is `Q = a sdd + b sd^2 + c`
 //! ([`taut_robot::chain::JointPathForm`]) and the tensions of the distribution nearest the middle
@@ -12,7 +12,7 @@
 //! `A sdd + B sd^2 + C + K sd` of [`TorqueCoefficients`].
 
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
-use crate::body_drives::{affine_tensions_of, drive_coefficients, torques_of};
+use crate::drive_rows::{affine_tensions_of, drive_coefficients, torques_of};
 use crate::chain_rows::JointPoint;
 use nalgebra::{DMatrix, DVector};
 use taut_robot::chain::{Chain, JointPathForm};

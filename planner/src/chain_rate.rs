@@ -1,11 +1,11 @@
 //! The tension-rate-limited timing of a payload on a passive chain: minimum time with every
-//! cable's tension rate bounded, `|dT_i/dt| <= R`, on the rigid body's rows of the third-order
-//! solver ([`crate::body_rate`], [`crate::topp3`]), and its dense check.
+//! cable's tension rate bounded, `|dT_i/dt| <= R`, on the rows every payload shares of the
+//! third-order solver ([`crate::tension_rate`], [`crate::topp3`]), and its dense check.
 //!
 //! Along the joint path the chain's generalised force is `Q = a sdd + b sd^2 + c` and its
 //! tensions of the distribution nearest the middle of the bounds `T = P Q + t0` (`W^-1 Q`,
 //! unique, when the cables equal the freedom; [`crate::chain_drives`]): `T_i = m_i B + n_i A +
-//! g_i` in `(A, B) = (sd^2, sdd)`, the form the body's rows take. Its second-order rows are each
+//! g_i` in `(A, B) = (sd^2, sdd)`, the form the shared rows take. Its second-order rows are each
 //! cable's tension within the bounds (tightened by the point payload's margin), the rate rows
 //! `sqrt(A) (n_i' A + (m_i' + 2 n_i) B + m_i C + g_i')` within `+-R` (`C = sddd / sd`, the
 //! derivatives along `s` by central differences), the drives' torque rows as in the other
@@ -17,16 +17,16 @@
 //! differences over the spacing against `R (1 + RATE_TOLERANCE)`.
 
 use crate::actuation::{Drive, TorqueCoefficients};
-use crate::body_plan::{BodyLimits, BodyRate};
-use crate::body_rate::{check_rate, rate_limited_rows, AffineTensionPath, BodyRateCheck};
-use crate::body_timing::TimingFailure;
 use crate::chain_drives::{chain_tension_coefficients, chain_torque_coefficients};
-use crate::chain_plan::state_at;
+use crate::chain_state::state_at;
 use crate::chain_rows::{joint_point, path_form, JointPoint};
 use crate::chain_smooth::chain_natural_period;
 use crate::chain_verify::tensions_and_violation;
+use crate::pose_limits::{PoseLimits, PoseRate};
 use crate::pose_path::PosePath;
 use crate::profile::{Cursor, Profile};
+use crate::row_timing::TimingFailure;
+use crate::tension_rate::{check_rate, rate_limited_rows, AffineTensionPath, PoseRateCheck};
 use crate::topp3::RateOptions;
 use nalgebra::DVector;
 use taut_robot::chain::{Chain, JointPathForm};
@@ -89,9 +89,9 @@ pub(crate) fn rate_limited_chain_piece(
     chain: &Chain,
     piece: &PosePath,
     (lo, hi): (f64, f64),
-    limits: &BodyLimits,
+    limits: &PoseLimits,
     drives: Option<&[Drive]>,
-    rate: &BodyRate,
+    rate: &PoseRate,
 ) -> Result<Profile, TimingFailure> {
     let opts = RateOptions {
         grid_points: rate.grid_points,
@@ -117,7 +117,7 @@ pub fn check_chain_rate(
     samples: usize,
     rate_n_per_s: f64,
     (lo, hi): (f64, f64),
-) -> Option<BodyRateCheck> {
+) -> Option<PoseRateCheck> {
     let mut cursor = Cursor::default();
     let mut near: Option<DVector<f64>> = None;
     check_rate(profile, samples, rate_n_per_s, chain.cable_count(), |t| {

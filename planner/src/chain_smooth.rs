@@ -5,7 +5,7 @@
 //! inside the tension rows in general: the planner verifies it densely and slows it down until it
 //! passes, aiming inside the bounds by [`SMOOTH_MARGIN`] of their range.
 
-pub use crate::body_smooth::SMOOTH_MARGIN;
+pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::chain_rows::joint_point;
 use crate::pose_path::PosePath;
 use crate::profile::{SmoothProfile, TableProfile};

@@ -11,7 +11,8 @@
 //! would pass, in closed form from the rows: slowing down by `lambda` turns
 //! `a sdd + b sd^2 + c` into `c + (a sdd + b sd^2) / lambda^2`.
 //!
-//! With the drives it checks every motor torque `u_i = r_i T_i - J_i ldd_i / r_i - cv_i ld_i /
+//! The sample loop is every payload's ([`crate::pose_verification`]). With the drives it checks
+//! every motor torque `u_i = r_i T_i - J_i ldd_i / r_i - cv_i ld_i /
 //! r_i` of those tensions against `motor_torque_max_nm`, the cable lengths' time derivatives
 //! from the timed joint motion by the chain's kinematics ([`crate::chain_drives`], not the
 //! rows); where one is exceeded the time scale that brings it back is found by bisection on the
@@ -19,48 +20,23 @@
 //! form).
 
 use crate::actuation::Drive;
-use crate::body_verify::{largest_passing_rate, record_torques, TorqueExcess};
 use crate::chain_drives::chain_drive_torques;
-use crate::chain_plan::state_at;
 use crate::chain_rows::{joint_point, path_form, tension_rows};
+use crate::chain_state::{state_at, ChainState};
 use crate::pose_path::PosePath;
+use crate::pose_verification::{
+    largest_passing_rate, verify_samples, within_limits, PoseVerification, Sample, SampledPayload,
+};
 use crate::profile::{Cursor, Profile};
-use crate::widening::{largest_rate, smallest_widening};
+use crate::widening::smallest_widening;
 use nalgebra::DVector;
-use serde::Serialize;
 use taut_robot::chain::{Chain, ChainError};
 
 /// What the dense verification of a chain's plan found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChainVerification {
-    pub samples: usize,
-    /// Extremes of each cable's tension over the samples, N.
-    pub tension_min_n: Vec<f64>,
-    pub tension_max_n: Vec<f64>,
-    pub bound_min_n: f64,
-    pub bound_max_n: f64,
-    /// The largest violation, N, with its time and path coordinate.
-    pub worst_violation_n: f64,
-    pub time_of_worst_s: f64,
-    pub s_of_worst_m: f64,
-    pub speed_limit: Option<f64>,
-    pub speed_max: f64,
-    pub ok: bool,
-    /// A sample where the model was undefined (out of reach, singular), if any.
-    pub model_error: Option<String>,
-    /// The smallest `lambda >= 1` with which these samples would pass, if slowing down can help.
-    pub min_time_scale: Option<f64>,
-    /// The largest `|u_i|` of each drive over the samples, N m (empty when the drives are not
-    /// checked).
-    pub torque_abs_max_nm: Vec<f64>,
-    /// The drives' limits `motor_torque_max_nm`, N m (empty when not checked).
-    pub torque_limit_nm: Vec<f64>,
-    /// The sample where a torque exceeds its limit the most, if any.
-    pub torque_worst: Option<TorqueExcess>,
-}
+pub type ChainVerification = PoseVerification;
 
 /// Violations up to this fraction of the bound range count as round-off (the body's).
-pub use crate::body_verify::VIOLATION_TOLERANCE;
+pub use crate::pose_verification::VIOLATION_TOLERANCE;
 
 /// The tensions for the generalised force `force` at `q` and by how much they break `[lo, hi]`.
 pub fn tensions_and_violation(
@@ -105,13 +81,73 @@ fn torque_rate(
         let (qd, qdd) = (qd * mu.sqrt(), qdd * mu);
         let force = chain.generalised_force(q, &qd, &qdd);
         match tensions_and_violation(chain, q, &force, lo, hi) {
-            Ok((t, _)) => chain_drive_torques(chain, drives, (q, &qd, &qdd), t.as_slice())
-                .iter()
-                .zip(drives)
-                .all(|(u, d)| u.abs() <= d.torque_max_nm),
+            Ok((t, _)) => within_limits(
+                &chain_drive_torques(chain, drives, (q, &qd, &qdd), t.as_slice()),
+                drives,
+            ),
             Err(_) => false,
         }
     })
+}
+
+/// A chain's timed pose path, with the tension bounds `[lo, hi]`.
+struct ChainSamples<'a> {
+    chain: &'a Chain,
+    path: &'a PosePath,
+    profile: &'a Profile,
+    cursor: Cursor,
+    /// The joint angles of the last sample, to which the next one's are unwrapped.
+    near: Option<DVector<f64>>,
+    lo: f64,
+    hi: f64,
+}
+
+impl SampledPayload for ChainSamples<'_> {
+    type Motion = ChainState;
+    fn cable_count(&self) -> usize {
+        self.chain.cable_count()
+    }
+    fn sample(&mut self, t: f64) -> Result<Sample<ChainState>, String> {
+        let st = state_at(
+            self.chain,
+            self.path,
+            self.profile,
+            t,
+            &mut self.cursor,
+            self.near.as_ref(),
+        )
+        .map_err(|e| format!("t = {t:.4} s: {e}"))?;
+        self.near = Some(st.q.clone());
+        Ok(Sample {
+            s_m: st.s_m,
+            sd: st.sd,
+            sdd: st.sdd,
+            motion: st,
+        })
+    }
+    fn tensions(&self, st: &ChainState, lo: f64, hi: f64) -> Result<(DVector<f64>, f64), String> {
+        let force = self.chain.generalised_force(&st.q, &st.qd, &st.qdd);
+        tensions_and_violation(self.chain, &st.q, &force, lo, hi).map_err(|e| e.to_string())
+    }
+    fn torques(&self, drives: &[Drive], st: &ChainState, tensions: &[f64]) -> Vec<f64> {
+        chain_drive_torques(self.chain, drives, (&st.q, &st.qd, &st.qdd), tensions)
+    }
+    fn torque_rate(&self, drives: &[Drive], st: &ChainState) -> Option<f64> {
+        torque_rate(self.chain, drives, (&st.q, &st.qd, &st.qdd), self.lo, self.hi)
+    }
+    fn rows(&self, t: f64, at: &Sample<ChainState>) -> Option<Vec<[f64; 4]>> {
+        let e = self.profile.eval_piece_with(t, &mut Cursor::default());
+        let p = self.path.at_piece(e.piece, e.local_l, e.l);
+        let (chain, q) = (self.chain, &at.motion.q);
+        let rows = joint_point(chain, &p, Some(q))
+            .and_then(|jp| tension_rows(chain, &jp.q, &path_form(chain, &jp), self.lo, self.hi))
+            .ok()?;
+        Some(
+            rows.into_iter()
+                .map(|r| [r.c, r.a * at.sdd + r.b * at.sd * at.sd, r.lo, r.hi])
+                .collect(),
+        )
+    }
 }
 
 /// Verify `profile` on `path` at `samples` evenly spaced times (both ends included) against the
@@ -126,111 +162,21 @@ pub fn verify_chain(
     speed_limit: Option<f64>,
     drives: Option<&[Drive]>,
 ) -> ChainVerification {
-    let m = chain.cable_count();
-    let mut v = ChainVerification {
-        samples,
-        tension_min_n: vec![f64::INFINITY; m],
-        tension_max_n: vec![f64::NEG_INFINITY; m],
-        bound_min_n: lo,
-        bound_max_n: hi,
-        worst_violation_n: 0.0,
-        time_of_worst_s: 0.0,
-        s_of_worst_m: 0.0,
-        speed_limit,
-        speed_max: 0.0,
-        ok: true,
-        model_error: None,
-        min_time_scale: Some(1.0),
-        torque_abs_max_nm: drives.map_or(Vec::new(), |d| vec![0.0; d.len()]),
-        torque_limit_nm: drives.map_or(Vec::new(), |d| d.iter().map(|d| d.torque_max_nm).collect()),
-        torque_worst: None,
+    let mut samples_of = ChainSamples {
+        chain,
+        path,
+        profile,
+        cursor: Cursor::default(),
+        near: None,
+        lo,
+        hi,
     };
-    let tol = VIOLATION_TOLERANCE * (hi - lo).max(1.0);
-    let n = samples.max(2);
-    let tf = profile.duration();
-    let mut cursor = Cursor::default();
-    let (mut mu_min, mut hopeless) = (1.0f64, false);
-    let mut near: Option<DVector<f64>> = None;
-    for k in 0..n {
-        let t = if k == n - 1 {
-            tf
-        } else {
-            tf * k as f64 / (n - 1) as f64
-        };
-        let st = match state_at(chain, path, profile, t, &mut cursor, near.as_ref()) {
-            Ok(s) => s,
-            Err(e) => {
-                v.ok = false;
-                v.model_error = Some(format!("t = {t:.4} s: {e}"));
-                hopeless = true;
-                break;
-            }
-        };
-        v.speed_max = v.speed_max.max(st.sd.abs());
-        if let Some(lim) = speed_limit {
-            if st.sd.abs() > lim * (1.0 + 1e-9) {
-                v.ok = false;
-                mu_min = mu_min.min((lim / st.sd).powi(2));
-            }
-        }
-        let force = chain.generalised_force(&st.q, &st.qd, &st.qdd);
-        let (tn, viol) = match tensions_and_violation(chain, &st.q, &force, lo, hi) {
-            Ok(r) => r,
-            Err(e) => {
-                v.ok = false;
-                v.model_error = Some(format!("t = {t:.4} s, s = {:.4} m: {e}", st.s_m));
-                hopeless = true;
-                break;
-            }
-        };
-        for i in 0..m {
-            v.tension_min_n[i] = v.tension_min_n[i].min(tn[i]);
-            v.tension_max_n[i] = v.tension_max_n[i].max(tn[i]);
-        }
-        if let Some(drives) = drives {
-            let motion = (&st.q, &st.qd, &st.qdd);
-            let u = chain_drive_torques(chain, drives, motion, tn.as_slice());
-            let over = record_torques(
-                &mut v.torque_abs_max_nm,
-                &mut v.torque_worst,
-                drives,
-                &u,
-                t,
-                st.s_m,
-            );
-            if over {
-                v.ok = false;
-                match torque_rate(chain, drives, motion, lo, hi) {
-                    Some(mu) => mu_min = mu_min.min(mu),
-                    None => hopeless = true,
-                }
-            }
-        }
-        if viol > v.worst_violation_n {
-            v.worst_violation_n = viol;
-            v.time_of_worst_s = t;
-            v.s_of_worst_m = st.s_m;
-        }
-        if viol > tol {
-            v.ok = false;
-            let e = profile.eval_piece_with(t, &mut Cursor::default());
-            let p = path.at_piece(e.piece, e.local_l, e.l);
-            let rows = joint_point(chain, &p, Some(&st.q))
-                .and_then(|jp| tension_rows(chain, &jp.q, &path_form(chain, &jp), lo, hi));
-            match rows {
-                Ok(rows) => {
-                    for r in rows {
-                        match largest_rate(r.c, r.a * st.sdd + r.b * st.sd * st.sd, r.lo, r.hi) {
-                            Some(mu) => mu_min = mu_min.min(mu),
-                            None => hopeless = true,
-                        }
-                    }
-                }
-                Err(_) => hopeless = true,
-            }
-        }
-        near = Some(st.q);
-    }
-    v.min_time_scale = if hopeless { None } else { Some(1.0 / mu_min.sqrt()) };
-    v
+    verify_samples(
+        &mut samples_of,
+        profile.duration(),
+        samples,
+        (lo, hi),
+        speed_limit,
+        drives,
+    )
 }

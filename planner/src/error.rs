@@ -15,7 +15,7 @@ pub enum PlanError {
     Body(Box<BodyPlanError>),
     /// A plan of a payload on a passive chain ([`crate::chain_plan`]).
     #[error(transparent)]
-    Chain(Box<crate::chain_plan::ChainPlanError>),
+    Chain(Box<ChainPlanError>),
     /// The robot model is undefined at a path point (unreachable, singular, parallel cables).
     #[error("path point at l = {l:.4} {unit}, ({x:.4}, {y:.4}) m: {source}", x = point.x, y = point.y)]
     Model {
@@ -156,6 +156,145 @@ pub enum BodyPlanError {
         model: Option<String>,
     },
 }
+
+/// Why a chain cannot be planned.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ChainPlanError {
+    #[error("{0}")]
+    NotAChain(String),
+    #[error("grid_points = {0}: needs at least 3")]
+    Grid(usize),
+    #[error("s = {s_m:.4} m, the payload at ({x_m:.4}, {y_m:.4}) m: {reason}")]
+    Pose {
+        s_m: f64,
+        x_m: f64,
+        y_m: f64,
+        reason: String,
+    },
+    #[error("s = {s_m:.4} m: {what}")]
+    NoTiming { s_m: f64, what: String },
+    #[error("the dense verification fails{}: worst violation {worst_n:.3e} N at t = {time_s:.4} s (s = {s_m:.4} m){}", if *.scaled { " after slowing down" } else { "" }, model.as_ref().map(|m| format!("; {m}")).unwrap_or_default())]
+    Verification {
+        worst_n: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+        model: Option<String>,
+    },
+    #[error("drives: {drives} given for {cables} cables (one per cable, in cable order)")]
+    Drives { drives: usize, cables: usize },
+    #[error("the dense verification fails{}: motor {motor} needs {torque_nm:.4} N m, beyond its limit motor_torque_max_nm = {limit_nm} N m, at t = {time_s:.4} s (s = {s_m:.4} m)", if *.scaled { " after slowing down" } else { "" })]
+    TorqueVerification {
+        motor: usize,
+        torque_nm: f64,
+        limit_nm: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+    },
+    #[error("the rate-limited timing needs a tension rate bound > 0 N/s (limits.tension_rate_max_n_per_s, got {rate_n_per_s}) and at least 3 third-order grid points (planner.rate_grid_points, got {grid_points})")]
+    RateSetting { rate_n_per_s: f64, grid_points: usize },
+    #[error("the rate-limited timing needs its tension rate bound: plan it with plan_chain_rate_limited")]
+    RateNeeded,
+    #[error("the dense check of the tension rates fails: {rate_n_per_s:.4} N/s against the bound {limit_n_per_s} N/s at t = {time_s:.4} s")]
+    RateVerification {
+        rate_n_per_s: f64,
+        limit_n_per_s: f64,
+        time_s: f64,
+    },
+}
+
+/// Why a pose path's plan (a rigid body's, a chain's) was refused where every payload refuses
+/// it alike: each payload's error says it in its own words (`From`).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum PoseFailure {
+    Grid(usize),
+    Drives { drives: usize, cables: usize },
+    RateNeeded,
+    RateSetting { rate_n_per_s: f64, grid_points: usize },
+    TorqueVerification {
+        motor: usize,
+        torque_nm: f64,
+        limit_nm: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+    },
+    Verification {
+        worst_n: f64,
+        time_s: f64,
+        s_m: f64,
+        scaled: bool,
+        model: Option<String>,
+    },
+    RateVerification {
+        rate_n_per_s: f64,
+        limit_n_per_s: f64,
+        time_s: f64,
+    },
+}
+
+/// The payload's error of a [`PoseFailure`]: the variant of the same name and fields.
+macro_rules! from_pose_failure {
+    ($error:ident) => {
+        impl From<PoseFailure> for $error {
+            fn from(f: PoseFailure) -> Self {
+                match f {
+                    PoseFailure::Grid(n) => $error::Grid(n),
+                    PoseFailure::Drives { drives, cables } => $error::Drives { drives, cables },
+                    PoseFailure::RateNeeded => $error::RateNeeded,
+                    PoseFailure::RateSetting {
+                        rate_n_per_s,
+                        grid_points,
+                    } => $error::RateSetting {
+                        rate_n_per_s,
+                        grid_points,
+                    },
+                    PoseFailure::TorqueVerification {
+                        motor,
+                        torque_nm,
+                        limit_nm,
+                        time_s,
+                        s_m,
+                        scaled,
+                    } => $error::TorqueVerification {
+                        motor,
+                        torque_nm,
+                        limit_nm,
+                        time_s,
+                        s_m,
+                        scaled,
+                    },
+                    PoseFailure::Verification {
+                        worst_n,
+                        time_s,
+                        s_m,
+                        scaled,
+                        model,
+                    } => $error::Verification {
+                        worst_n,
+                        time_s,
+                        s_m,
+                        scaled,
+                        model,
+                    },
+                    PoseFailure::RateVerification {
+                        rate_n_per_s,
+                        limit_n_per_s,
+                        time_s,
+                    } => $error::RateVerification {
+                        rate_n_per_s,
+                        limit_n_per_s,
+                        time_s,
+                    },
+                }
+            }
+        }
+    };
+}
+
+from_pose_failure!(BodyPlanError);
+from_pose_failure!(ChainPlanError);
 
 /// What fails at a point outside the static equilibrium workspace.
 fn sew_what(cable: usize, d: f64, min_n: f64, max_n: f64, facet: bool) -> String {

@@ -33,6 +33,11 @@
 //!   smoothed over the body's natural period ([`body_smooth`]), verified densely by the exact
 //!   tension distribution ([`body_verify`]); the drives' torque limits as rows and checks
 //!   ([`body_drives`]); the tension-rate-limited timing on the third-order solver ([`body_rate`]).
+//! * [`chain_plan`]: a payload on a passive chain along a [`pose_path`], the same timings on the
+//!   chain's tension rows. What a body's and a chain's plans share is written once, generic over
+//!   the payload: [`pose_plan`] (pieces, slowing down, refusals; [`pose_limits`]), `row_timing`
+//!   (TOPP-RA and the quintic on a grid of rows), [`pose_verification`] (the dense sample loop),
+//!   [`tension_rate`] (the rate-limited rows and check), [`drive_rows`] (the drives' torque rows).
 //! * [`compare::plan_all`]: one request with all three timings.
 //! * [`paper`]: the paper's reference requests T1 and T2 (docs/model.md section 6).
 
@@ -44,21 +49,21 @@ pub mod actuation;
 pub mod body_drives;
 pub mod body_plan;
 pub mod body_rate;
-mod body_reference;
 pub mod body_smooth;
 mod body_timing;
 pub mod body_verify;
 pub mod chain_drives;
 pub mod chain_plan;
 pub mod chain_rate;
-mod chain_reference;
 pub mod chain_rows;
 pub mod chain_smooth;
+mod chain_state;
 pub mod chain_verify;
 pub mod compare;
 pub mod constraints;
 mod cubic;
 mod curvature;
+pub mod drive_rows;
 pub mod error;
 pub mod fastmodel;
 mod halfplanes;
@@ -69,16 +74,23 @@ pub mod path;
 pub mod path_spec;
 pub mod pipeline;
 pub mod plan;
+pub mod pose_limits;
 pub mod pose_path;
+pub mod pose_plan;
+mod pose_reference;
+pub mod pose_verification;
 pub mod profile;
 pub mod quintic;
 pub mod quintic_rows;
 pub mod quintic_rule;
 pub mod rate_limited;
+mod rate_rows;
 mod reference;
 pub mod repair;
+mod row_timing;
 pub mod settings;
 pub mod smooth;
+pub mod tension_rate;
 pub mod topp3;
 pub mod toppra;
 pub mod verify;

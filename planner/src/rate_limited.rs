@@ -31,9 +31,10 @@ use crate::constraints::{grid_coordinates, tension_rows, TensionRow};
 use crate::error::PlanError;
 use crate::fastmodel::FastModel;
 use crate::jerk_profile::JerkProfile;
-use crate::optimal::{OptimalLimits, GRID_MARGIN};
+use crate::optimal::OptimalLimits;
 use crate::path::Path;
 use crate::profile::{Cursor, Profile};
+use crate::rate_rows::{limit_rows, push_torque_rows};
 use crate::settings::TensionRateLimit;
 use crate::smooth::natural_period;
 use crate::toppra::{LinearConstraint, Projector};
@@ -239,20 +240,8 @@ pub fn rate_limited<P: Path + ?Sized>(
         }
         for i in 0..m_cables {
             let (m, nn) = (p.coeff.a[i], p.coeff.b[i]);
-            // torque with the viscous envelope on [0, x_m]: the upper bound with the upper
-            // envelope, the lower with the lower one (sound on both sides)
-            let tc = &p.torque[i];
-            let t_max = drives[i].torque_max_nm * (1.0 - GRID_MARGIN);
-            let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
-            let (up, down) = (&mut torque_hi[i], &mut torque_lo[i]);
-            up.a.push(tc.b + bu);
-            up.b.push(tc.a);
-            up.lo.push(f64::NEG_INFINITY);
-            up.hi.push(t_max - tc.c - cu);
-            down.a.push(tc.b + bl);
-            down.b.push(tc.a);
-            down.lo.push(-t_max - tc.c - cl);
-            down.hi.push(f64::INFINITY);
+            // torque with the viscous envelope on [0, x_m]
+            push_torque_rows(&mut torque_hi[i], &mut torque_lo[i], &p.torque[i], &drives[i], x_m);
             // rate: sqrt(A) (n' A + (m' + 2 n) B + m C + g') within +-R
             let z = &mut rate[i];
             z.a.push((pb.coeff.b[i] - pa.coeff.b[i]) * w);
@@ -268,29 +257,7 @@ pub fn rate_limited<P: Path + ?Sized>(
         second.extend(torque_hi);
         second.extend(torque_lo);
     }
-    if let Some(v) = limits.speed_limit {
-        // between stations `a(s) = a_k + 2 b_k x + c x^2` is the quadratic Bezier curve with control
-        // points `a_k`, `a_k + ds_k b_k`, `a_{k+1}`, inside their hull: with the middle one
-        // `<= ld_lim^2` too (the ends are in `a_max`) the speed holds on the whole interval
-        // (the stations alone let T1 reach 1.5003 m/s against 1.5)
-        let ds: Vec<f64> = (0..n)
-            .map(|k| if k + 1 < n { s[k + 1] - s[k] } else { 0.0 })
-            .collect();
-        second.push(SecondOrderRow {
-            a: vec![1.0; n],
-            b: ds,
-            lo: vec![f64::NEG_INFINITY; n],
-            hi: vec![v * v; n],
-        });
-    }
-    if let Some(acc) = limits.acceleration_limit {
-        second.push(SecondOrderRow {
-            a: vec![0.0; n],
-            b: vec![1.0; n],
-            lo: vec![-acc; n],
-            hi: vec![acc; n],
-        });
-    }
+    second.extend(limit_rows(&s, limits.speed_limit, limits.acceleration_limit));
     let problem = Topp3Rows {
         s: s.clone(),
         a_max,

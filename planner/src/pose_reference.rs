@@ -1,13 +1,13 @@
-//! A chain's plan is what the simulator's controller tracks: [`taut_robot::Reference`] for
-//! [`ChainPlan`], the planned payload pose `q(s(t))` with `qd = q' sd` and
-//! `qdd = q' sdd + q'' sd^2` (the controller maps them to joint space with its model's inverse
-//! kinematics).
+//! A pose path's plan (a rigid body's, a chain's) is what the simulator's controller tracks:
+//! [`taut_robot::Reference`] for [`PosePlan`], the planned payload pose `q(s(t))` with
+//! `qd = q' sd` and `qdd = q' sdd + q'' sd^2` (for a chain the controller maps them to joint space
+//! with its model's inverse kinematics).
 
-use crate::chain_plan::ChainPlan;
+use crate::pose_plan::PosePlan;
 use nalgebra::Vector2;
 use taut_robot::{Reference, ReferenceSample};
 
-impl ChainPlan {
+impl<L> PosePlan<L> {
     /// The payload pose, its rate and its acceleration at `time_s` (at rest at the start before
     /// 0 and at the end after the duration, like the profile).
     pub fn sample_pose(&self, time_s: f64) -> ReferenceSample {
@@ -26,7 +26,7 @@ impl ChainPlan {
     }
 }
 
-impl Reference for ChainPlan {
+impl<L> Reference for PosePlan<L> {
     fn duration_s(&self) -> f64 {
         self.duration_s
     }
