@@ -165,7 +165,8 @@ impl PosePayload for BodyPayload<'_> {
                     grid_points: r.grid_points,
                     ..Default::default()
                 };
-                let p = rate_limited_piece(body, piece, limits, drives, r.rate_n_per_s, &opts).map_err(fail)?;
+                let p =
+                    rate_limited_piece(body, piece, limits, drives, r.rate_n_per_s, &opts).map_err(fail)?;
                 (p, rate_run(piece.length()))
             }
         })

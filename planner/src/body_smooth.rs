@@ -6,8 +6,8 @@
 //! it down until it passes, aiming inside the bounds by [`SMOOTH_MARGIN`] of their range so that
 //! the tensions between the samples stay within them too.
 
-pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::pose_path::PosePath;
+pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::profile::{SmoothProfile, TableProfile};
 use crate::smooth::DEFAULT_WINDOW_FRACTION;
 use nalgebra::{Cholesky, Matrix3};
@@ -15,7 +15,6 @@ use taut_robot::body::Body;
 
 /// Points along a piece where the natural period is evaluated.
 const PERIOD_SAMPLES: usize = 33;
-
 
 /// The longest natural period of the body on its elastic cables along `path`, s: at each of 33
 /// evenly spaced points the slowest mode of `K v = omega^2 M(phi) v` in the pose coordinates,

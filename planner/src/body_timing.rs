@@ -194,7 +194,9 @@ pub(crate) fn time_optimal(body: &Body, grid: &BodyGrid, limits: &PoseLimits) ->
     } else {
         "no tensions within the bounds hold the body here at any speed (the static wrench is outside the wrench-feasible set)"
     };
-    row_timing::time_optimal(&grid.rows, limits, empty, |k, tag, upper| grid.facet(k, tag, upper, m))
+    row_timing::time_optimal(&grid.rows, limits, empty, |k, tag, upper| {
+        grid.facet(k, tag, upper, m)
+    })
 }
 
 /// The shortest rest-to-rest quintic of one piece meeting every row at every grid point, the

@@ -12,8 +12,8 @@
 //! `A sdd + B sd^2 + C + K sd` of [`TorqueCoefficients`].
 
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
-use crate::drive_rows::{affine_tensions_of, drive_coefficients, torques_of};
 use crate::chain_rows::JointPoint;
+use crate::drive_rows::{affine_tensions_of, drive_coefficients, torques_of};
 use nalgebra::{DMatrix, DVector};
 use taut_robot::chain::{Chain, JointPathForm};
 use taut_robot::PathCoefficients;

@@ -15,6 +15,7 @@ use crate::chain_rate::{check_chain_rate, rate_limited_chain_piece};
 use crate::chain_rows::{facet_cables, joint_point, path_form, tension_rows, unplannable, JointPoint};
 use crate::chain_smooth::smooth_piece;
 use crate::chain_state::state_at;
+use crate::chain_verify::verify_chain;
 use crate::constraints::grid_coordinates;
 use crate::error::PoseFailure;
 use crate::pose_limits::{LimitRun, PoseLimits, PoseRate, PoseTiming, RunLimit};
@@ -24,7 +25,6 @@ use crate::pose_verification::{PoseVerification, VIOLATION_TOLERANCE};
 use crate::profile::{Cursor, Profile};
 use crate::row_timing::{self, row_grid, tightened, RowGrid, Timed, TimingFailure};
 use crate::tension_rate::PoseRateCheck;
-use crate::chain_verify::verify_chain;
 use nalgebra::DVector;
 use serde::Serialize;
 use taut_robot::chain::Chain;
@@ -137,9 +137,11 @@ fn grid(
         }
         let here: Vec<_> = here.into_iter().map(tightened).collect();
         let coeffs = match drives {
-            Some(drives) => Some(chain_torque_coefficients(chain, drives, &jp, &form, lo, hi).ok_or_else(|| {
-                pose_err("the cables' generalised forces do not span the chain's freedom here".into())
-            })?),
+            Some(drives) => Some(
+                chain_torque_coefficients(chain, drives, &jp, &form, lo, hi).ok_or_else(|| {
+                    pose_err("the cables' generalised forces do not span the chain's freedom here".into())
+                })?,
+            ),
             None => None,
         };
         near = Some(jp.q);

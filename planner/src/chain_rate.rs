@@ -18,9 +18,9 @@
 
 use crate::actuation::{Drive, TorqueCoefficients};
 use crate::chain_drives::{chain_tension_coefficients, chain_torque_coefficients};
-use crate::chain_state::state_at;
 use crate::chain_rows::{joint_point, path_form, JointPoint};
 use crate::chain_smooth::chain_natural_period;
+use crate::chain_state::state_at;
 use crate::chain_verify::tensions_and_violation;
 use crate::pose_limits::{PoseLimits, PoseRate};
 use crate::pose_path::PosePath;

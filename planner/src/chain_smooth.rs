@@ -5,9 +5,9 @@
 //! inside the tension rows in general: the planner verifies it densely and slows it down until it
 //! passes, aiming inside the bounds by [`SMOOTH_MARGIN`] of their range.
 
-pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::chain_rows::joint_point;
 use crate::pose_path::PosePath;
+pub use crate::pose_plan::SMOOTH_MARGIN;
 use crate::profile::{SmoothProfile, TableProfile};
 use crate::smooth::DEFAULT_WINDOW_FRACTION;
 use nalgebra::{DMatrix, DVector};

@@ -209,9 +209,15 @@ pub enum ChainPlanError {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum PoseFailure {
     Grid(usize),
-    Drives { drives: usize, cables: usize },
+    Drives {
+        drives: usize,
+        cables: usize,
+    },
     RateNeeded,
-    RateSetting { rate_n_per_s: f64, grid_points: usize },
+    RateSetting {
+        rate_n_per_s: f64,
+        grid_points: usize,
+    },
     TorqueVerification {
         motor: usize,
         torque_nm: f64,

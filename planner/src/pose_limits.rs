@@ -72,7 +72,11 @@ pub(crate) trait RunLimit: Sized {
 
 /// Append `limit` over `[a, b]` to `runs`, extending a run of the same limit that ends at `a`.
 pub(crate) fn push_run<L: RunLimit>(runs: &mut Vec<LimitRun<L>>, limit: L, a: f64, b: f64) {
-    if let Some(r) = runs.iter_mut().rev().find(|r| r.limit.same_run(&limit) && r.s_to == a) {
+    if let Some(r) = runs
+        .iter_mut()
+        .rev()
+        .find(|r| r.limit.same_run(&limit) && r.s_to == a)
+    {
         r.s_to = b;
     } else {
         runs.push(LimitRun {

@@ -241,7 +241,13 @@ pub fn rate_limited<P: Path + ?Sized>(
         for i in 0..m_cables {
             let (m, nn) = (p.coeff.a[i], p.coeff.b[i]);
             // torque with the viscous envelope on [0, x_m]
-            push_torque_rows(&mut torque_hi[i], &mut torque_lo[i], &p.torque[i], &drives[i], x_m);
+            push_torque_rows(
+                &mut torque_hi[i],
+                &mut torque_lo[i],
+                &p.torque[i],
+                &drives[i],
+                x_m,
+            );
             // rate: sqrt(A) (n' A + (m' + 2 n) B + m C + g') within +-R
             let z = &mut rate[i];
             z.a.push((pb.coeff.b[i] - pa.coeff.b[i]) * w);
