@@ -21,6 +21,12 @@ use crate::path::Path;
 use nalgebra::Vector2;
 use taut_robot::{DynamicTerms, FieldError, PathCoefficients, Robot, TensionBounds};
 
+/// The tension and torque bounds of the planning problems are tightened by this fraction of their
+/// range: the interpolation scheme meets every bound at both ends of each grid interval, and
+/// inside an interval a tension can pass the chord between its ends by a second-order amount
+/// (about `|tau''| ds^2 / 8`, below 1e-7 N at 1000 grid points on the reference paths).
+pub const GRID_MARGIN: f64 = 1e-6;
+
 /// One tension constraint at a grid point: `lo <= a sdd + b sd^2 + c <= hi`, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TensionRow {

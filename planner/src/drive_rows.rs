@@ -8,7 +8,7 @@
 //! [`crate::chain_drives`]).
 
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
-use crate::optimal::GRID_MARGIN;
+use crate::constraints::GRID_MARGIN;
 use crate::toppra::{LinearConstraint, Projector};
 use nalgebra::{DMatrix, DVector};
 use taut_robot::PathCoefficients;
@@ -62,7 +62,7 @@ pub(crate) fn viscous_range(
         .map(|c| TorqueCoefficients { k: 0.0, ..*c })
         .collect();
     let mut with_rigid = rows.to_vec();
-    with_rigid.extend(torque_rows(&rigid, drives, 0.0));
+    with_rigid.extend(torque_rows(&rigid, drives, 0.0, TAG_TORQUE));
     let x_rigid = proj.max_x(&with_rigid, x_speed).unwrap_or(0.0);
     let x_m = proj
         .max_x(rows, x_speed)
@@ -77,16 +77,18 @@ pub(crate) fn viscous_range(
 }
 
 /// The torque rows of every drive at one grid point, for `0 <= sd^2 <= x_m` (the viscous term
-/// by its linear envelope on that range), tightened by [`GRID_MARGIN`] of the limit.
+/// by its linear envelope on that range), tightened by [`GRID_MARGIN`] of the limit; motor `i`'s
+/// tagged `first_tag + i` ([`TAG_TORQUE`] for a pose path's rows).
 pub(crate) fn torque_rows(
     coeffs: &[TorqueCoefficients],
     drives: &[Drive],
     x_m: f64,
+    first_tag: u32,
 ) -> Vec<LinearConstraint> {
     let mut rows = Vec::with_capacity(2 * drives.len());
     for (i, (tc, d)) in coeffs.iter().zip(drives).enumerate() {
         let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
-        let tag = TAG_TORQUE + i as u32;
+        let tag = first_tag + i as u32;
         let t_max = d.torque_max_nm * (1.0 - GRID_MARGIN);
         rows.push(LinearConstraint {
             a: tc.a,

@@ -4,7 +4,7 @@
 //! lower one, sound on both sides), and the speed and acceleration limits on the path coordinate.
 
 use crate::actuation::{Drive, TorqueCoefficients};
-use crate::optimal::GRID_MARGIN;
+use crate::constraints::GRID_MARGIN;
 use crate::topp3::SecondOrderRow;
 
 /// Push the torque rows of one station, `tc` of the drive `d` for `0 <= sd^2 <= x_m`, onto the

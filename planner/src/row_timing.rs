@@ -6,8 +6,8 @@
 //! ([`RunLimit`]); the coordinates here are the piece's.
 
 use crate::actuation::{Drive, TorqueCoefficients};
+use crate::constraints::GRID_MARGIN;
 use crate::drive_rows::{torque_rows, viscous_range, TAG_TORQUE};
-use crate::optimal::GRID_MARGIN;
 use crate::pose_limits::{push_run, LimitRun, PoseLimits, RunLimit};
 use crate::profile::{Profile, TableProfile};
 use crate::quintic_rows::{shortest_quintic, QuinticDecider, QuinticFailure};
@@ -66,7 +66,7 @@ pub(crate) fn row_grid<E>(
         if let (Some(drives), Some(coeffs)) = (drives, coeffs) {
             // the viscous envelope holds on 0 <= sd^2 <= x_m, which is imposed
             x_here = viscous_range(&mut proj, &here, &coeffs, drives, x_speed);
-            here.extend(torque_rows(&coeffs, drives, x_here));
+            here.extend(torque_rows(&coeffs, drives, x_here, TAG_TORQUE));
         }
         rows.push(here);
         x_max.push(x_here);

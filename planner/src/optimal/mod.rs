@@ -32,6 +32,7 @@ mod diagnose;
 use crate::actuation::{CableRates, Drive, TorqueCoefficients};
 use crate::constraints::GridPoint;
 use crate::curvature::Curvature;
+use crate::drive_rows::torque_rows;
 use crate::error::PlanError;
 use crate::profile::TableProfile;
 use crate::quintic::Binding;
@@ -62,11 +63,8 @@ pub fn tension_tag(row: &crate::constraints::TensionRow, facets: bool) -> u32 {
     }
 }
 
-/// The tension and torque bounds of the problem are tightened by this fraction of their range: the
-/// interpolation scheme meets every bound at both ends of each grid interval, and inside an
-/// interval a tension can pass the chord between its ends by a second-order amount (about
-/// `|tau''| ds^2 / 8`, below 1e-7 N at 1000 grid points on the reference paths).
-pub const GRID_MARGIN: f64 = 1e-6;
+/// The fraction of their range by which the grid's rows are tightened.
+pub use crate::constraints::GRID_MARGIN;
 
 /// A limit of the time-optimal problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -216,27 +214,13 @@ pub fn build_problem(grid: &[GridPoint], rates: &[CableRates], limits: &OptimalL
             for t in &tension {
                 p.push_constraint(*t);
             }
-            for (i, d) in drives.iter().enumerate() {
-                let tc = TorqueCoefficients::new(d, &g.coeff, r, i);
-                let ((bl, cl), (bu, cu)) = tc.viscous_envelope(x_m).unwrap_or(((0.0, 0.0), (0.0, 0.0)));
-                let tag = TAG_TORQUE + i as u32;
-                let t_max = d.torque_max_nm * (1.0 - GRID_MARGIN);
-                p.push_constraint(LinearConstraint {
-                    a: tc.a,
-                    b: tc.b + bu,
-                    c: tc.c + cu,
-                    lo: f64::NEG_INFINITY,
-                    hi: t_max,
-                    tag,
-                });
-                p.push_constraint(LinearConstraint {
-                    a: tc.a,
-                    b: tc.b + bl,
-                    c: tc.c + cl,
-                    lo: -t_max,
-                    hi: f64::INFINITY,
-                    tag,
-                });
+            let coeffs: Vec<TorqueCoefficients> = drives
+                .iter()
+                .enumerate()
+                .map(|(i, d)| TorqueCoefficients::new(d, &g.coeff, r, i))
+                .collect();
+            for row in torque_rows(&coeffs, drives, x_m, TAG_TORQUE) {
+                p.push_constraint(row);
             }
         } else {
             p.push_point(g.l, x_max);
