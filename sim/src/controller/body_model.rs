@@ -174,7 +174,7 @@ pub(crate) struct BodyFeedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
-impl super::setpoints::CablePlan for BodyFeedforward {
+impl super::feedforward::CablePlan for BodyFeedforward {
     fn tension_n(&self) -> &[f64] {
         &self.tension_n
     }

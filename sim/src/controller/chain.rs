@@ -133,7 +133,7 @@ struct ChainFeedforward {
     beta_rad: Vec<f64>,
 }
 
-impl super::setpoints::CablePlan for ChainFeedforward {
+impl super::feedforward::CablePlan for ChainFeedforward {
     fn tension_n(&self) -> &[f64] {
         &self.tension_n
     }

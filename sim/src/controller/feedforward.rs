@@ -38,6 +38,17 @@ impl DriveModel {
     }
 }
 
+/// One evaluation of a controller's model along the plan, as the setpoints read it: per cable the
+/// planned tension (unfloored), the cable length at the planned pose and the pulley angle `beta_f`.
+pub(crate) trait CablePlan {
+    /// Planned tensions, N.
+    fn tension_n(&self) -> &[f64];
+    /// Cable lengths at the planned pose, m.
+    fn length_m(&self) -> &[f64];
+    /// Planned pulley angles, rad.
+    fn beta_rad(&self) -> &[f64];
+}
+
 /// The model along the plan at one time (one entry per cable).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Feedforward {
@@ -51,7 +62,7 @@ pub(crate) struct Feedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
-impl super::setpoints::CablePlan for Feedforward {
+impl CablePlan for Feedforward {
     fn tension_n(&self) -> &[f64] {
         &self.tension_n
     }

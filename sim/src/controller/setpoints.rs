@@ -3,7 +3,7 @@
 //! its drives and cables (so the export is what the simulated controller feeds forward when it
 //! tracks without error).
 
-use super::feedforward::DriveModel;
+use super::feedforward::{CablePlan, DriveModel};
 use super::Controller;
 use crate::config::ControllerConfig;
 use crate::error::SimError;
@@ -43,17 +43,6 @@ impl ActuatorSetpoints {
     pub fn ticks(&self) -> usize {
         self.time_s.len()
     }
-}
-
-/// One evaluation of a controller's model along the plan, as the setpoints read it: per cable the
-/// planned tension (unfloored), the cable length at the planned pose and the pulley angle `beta_f`.
-pub(crate) trait CablePlan {
-    /// Planned tensions, N.
-    fn tension_n(&self) -> &[f64];
-    /// Cable lengths at the planned pose, m.
-    fn length_m(&self) -> &[f64];
-    /// Planned pulley angles, rad.
-    fn beta_rad(&self) -> &[f64];
 }
 
 /// The setpoints of a reference of `duration_s` at `rate_hz`, for every payload kind: `compute(ff,
