@@ -174,17 +174,7 @@ pub(crate) struct BodyFeedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
-impl super::feedforward::CablePlan for BodyFeedforward {
-    fn tension_n(&self) -> &[f64] {
-        &self.tension_n
-    }
-    fn length_m(&self) -> &[f64] {
-        &self.length_m
-    }
-    fn beta_rad(&self) -> &[f64] {
-        &self.beta_rad
-    }
-}
+super::feedforward::cable_plan!(BodyFeedforward);
 
 impl BodyFeedforward {
     /// The model along `reference` at `time_s`.

@@ -133,17 +133,7 @@ struct ChainFeedforward {
     beta_rad: Vec<f64>,
 }
 
-impl super::feedforward::CablePlan for ChainFeedforward {
-    fn tension_n(&self) -> &[f64] {
-        &self.tension_n
-    }
-    fn length_m(&self) -> &[f64] {
-        &self.length_m
-    }
-    fn beta_rad(&self) -> &[f64] {
-        &self.beta_rad
-    }
-}
+super::feedforward::cable_plan!(ChainFeedforward);
 
 impl ChainFeedforward {
     fn compute(

@@ -49,6 +49,25 @@ pub(crate) trait CablePlan {
     fn beta_rad(&self) -> &[f64];
 }
 
+/// [`CablePlan`] for a feed-forward struct whose fields `tension_n`, `length_m` and `beta_rad`
+/// hold its per-cable values (invoked beside the struct, where its fields are visible).
+macro_rules! cable_plan {
+    ($t:ty) => {
+        impl $crate::controller::feedforward::CablePlan for $t {
+            fn tension_n(&self) -> &[f64] {
+                &self.tension_n
+            }
+            fn length_m(&self) -> &[f64] {
+                &self.length_m
+            }
+            fn beta_rad(&self) -> &[f64] {
+                &self.beta_rad
+            }
+        }
+    };
+}
+pub(crate) use cable_plan;
+
 /// The model along the plan at one time (one entry per cable).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Feedforward {
@@ -62,17 +81,7 @@ pub(crate) struct Feedforward {
     pub(crate) beta_rad: Vec<f64>,
 }
 
-impl CablePlan for Feedforward {
-    fn tension_n(&self) -> &[f64] {
-        &self.tension_n
-    }
-    fn length_m(&self) -> &[f64] {
-        &self.length_m
-    }
-    fn beta_rad(&self) -> &[f64] {
-        &self.beta_rad
-    }
-}
+cable_plan!(Feedforward);
 
 /// The planned tensions of `model` for the motion `(x, xd, xdd)`, written to `out`: eq. 4
 /// (`DynamicTerms::tensions`) when they are unique, the exact distribution of the required wrench
